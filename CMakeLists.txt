@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(cddr VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Simbody plugin for planar cable-direct-driven robots")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CDDR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CDDR_BUILD_BENCHMARKS "Build the Google Benchmark binary" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CddrDependencies)
+
+# ---------------------------------------------------------------- the plugin
+add_library(cddr_plugin
+  plugin/src/allocator.cpp
+  plugin/src/allocator_exact.cpp
+  plugin/src/allocator_ipopt.cpp
+  plugin/src/robot.cpp
+  plugin/src/trajectory.cpp
+  plugin/src/controller.cpp
+  plugin/src/reduced_plant.cpp
+  plugin/src/simbody_plant.cpp
+)
+add_library(cddr::plugin ALIAS cddr_plugin)
+target_include_directories(cddr_plugin PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(cddr_plugin PUBLIC cxx_std_17)
+target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:cddr::simbody> $<BUILD_INTERFACE:cddr::ipopt>)
+cddr_simbody_sources(plugin/src/simbody_plant.cpp)
+target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
+
+# ------------------------------------------------- scenarios and the runner
+add_library(cddr_scenario scenarios/runner/scenario.cpp)
+target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
+target_link_libraries(cddr_scenario PUBLIC yaml-cpp)
+target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
+
+add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp)
+target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
+target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
+
+add_executable(cddr scenarios/runner/main.cpp)
+target_link_libraries(cddr PRIVATE cddr_runner CLI11::CLI11)
+# The program is build/cddr, whatever the generator.
+set_target_properties(cddr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+install(TARGETS cddr_plugin EXPORT cddrTargets LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+install(DIRECTORY plugin/include/cddr DESTINATION include)
+install(EXPORT cddrTargets NAMESPACE cddr:: DESTINATION lib/cmake/cddr)
+install(TARGETS cddr RUNTIME DESTINATION bin)
+
+if(CDDR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CDDR_BUILD_BENCHMARKS)
+  add_subdirectory(tests/benchmarks)
+endif()

@@ -1,0 +1,84 @@
+// Tension allocation: the paper's "virtual-Cartesian-force-input-to-real-
+// actuator-torque calculation" (Sec. 4, Fig. 4).
+//
+// Problem (static allocation, eq. 5 and 12):
+//
+//     minimise   ||T||^2
+//     subject to S T = W,                      (eq. 5: cable wrench = W)
+//                T_min <= T_i <= T_max         (tension-only cables)
+//
+// S is the 2 x n structure matrix of eq. (6), W the Cartesian force in N that
+// the cables must exert on the end effector, and T the cable tensions in N.
+// The motor torques are then tau = R T (R = diag(r_i)); that last step belongs
+// to the controller, not to the allocator.
+//
+// Two implementations sit behind one interface:
+//   * ExactAllocator: an exact active-set solver for small n (no tolerance on
+//     the active set; the result satisfies the KKT conditions to round-off).
+//   * IpoptAllocator: the same problem handed to Ipopt (interior point).
+// They must agree; tests/test_allocator.cpp holds them to each other.
+//
+// No Ipopt header appears here: the Ipopt problem lives in src/.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <memory>
+#include <string>
+
+namespace cddr {
+
+/// Outcome of one allocation, independent of the solver behind it.
+enum class AllocationStatus {
+  Optimal,      ///< S T = W holds and every bound holds.
+  Infeasible,   ///< No tensions in the bounds produce W; T is the closest
+                ///< feasible choice (least ||S T - W||, then least ||T||).
+  SolverFailed  ///< The solver stopped without an answer (iteration limit,
+                ///< numerical trouble); T is the best it had, clamped to bounds.
+};
+
+std::string toString(AllocationStatus status);
+
+/// Tension bounds in N, the same for every cable.
+struct TensionLimits {
+  double min_N = 1.0;                                       ///< T_min >= 0
+  double max_N = std::numeric_limits<double>::infinity();   ///< T_max > T_min
+};
+
+struct AllocationResult {
+  Eigen::VectorXd tensions_N;    ///< T, size n
+  AllocationStatus status = AllocationStatus::SolverFailed;
+  double wrench_residual_N = 0;  ///< ||S T - W||
+  int iterations = 0;            ///< solver iterations (active-set changes or
+                                 ///< interior-point iterations)
+};
+
+/// Interface of every tension allocator. Implementations are stateless between
+/// calls (no warm start that would make results depend on call history), so
+/// one object may be shared by the plants and the controller.
+class TensionAllocator {
+ public:
+  virtual ~TensionAllocator() = default;
+  /// S: 2 x n structure matrix (eq. 6), n >= 2; W: wrench in N.
+  virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
+                                    const Eigen::Vector2d& W) const = 0;
+  virtual const TensionLimits& limits() const = 0;
+  virtual std::string name() const = 0;
+};
+
+/// Throws std::invalid_argument when min_N < 0, max_N <= min_N or either is NaN.
+std::unique_ptr<TensionAllocator> makeExactAllocator(const TensionLimits& limits);
+
+/// Ipopt options that a user may want to change; defaults are tuned for the
+/// small, well-scaled QPs of the paper.
+struct IpoptSettings {
+  double tolerance = 1e-10;   ///< Ipopt "tol"
+  int max_iterations = 200;   ///< Ipopt "max_iter"
+};
+
+/// Throws std::invalid_argument on bad limits or settings.
+std::unique_ptr<TensionAllocator> makeIpoptAllocator(const TensionLimits& limits,
+                                                     const IpoptSettings& settings = {});
+
+}  // namespace cddr

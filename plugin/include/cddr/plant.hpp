@@ -1,0 +1,64 @@
+// What a simulated plant produces, common to the Simbody model and the
+// paper's reduced model, so that one controller can drive either and the
+// runner can write either.
+#pragma once
+
+#include "cddr/controller.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace cddr {
+
+/// One row of the time series, taken at a sample time.
+struct PlantSample {
+  double t_s = 0;
+  Vec2 X = Vec2::Zero();   ///< true end-effector position, m
+  Vec2 Xd = Vec2::Zero();  ///< true end-effector velocity, m/s
+  VecN beta_rad;           ///< pulley angles
+  VecN betad_radps;        ///< pulley rates
+  VecN tension_N;          ///< the plant's cable tensions: Simbody constraint
+                           ///< multipliers, or eq. (4) in the reduced model
+  std::vector<int> slack;  ///< 1 where cable i is slack (Simbody), else 0
+  ControlOutput control;   ///< what the controller applied at t (held value
+                           ///< when sampled)
+};
+
+enum class CableEventKind { Slack, Taut };
+
+/// A cable going slack, or tightening again (with a plastic impact).
+struct CableEvent {
+  double t_s = 0;
+  int cable = 0;                 ///< 0-based
+  CableEventKind kind = CableEventKind::Slack;
+  double impact_speed_mps = 0;   ///< closing speed taken up at re-tightening
+};
+
+struct SimulationOptions {
+  double duration_s = 1.0;
+  double sample_hz = 1000.0;   ///< rows per second
+  double accuracy = 1e-7;      ///< integrator relative accuracy
+  Vec2 initial_position_m = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+                               ///< NaN: start on the reference X_R(0), at rest
+  /// Called after each sample; return false to stop the run early
+  /// (the result then says so).
+  std::function<bool(const PlantSample&)> on_sample;
+};
+
+struct SimulationResult {
+  std::vector<PlantSample> samples;
+  std::vector<CableEvent> events;
+  bool completed = false;      ///< reached duration_s
+  std::string failure;         ///< why not, when !completed
+  long control_evaluations = 0;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  virtual SimulationResult simulate(const SimulationOptions& options) const = 0;
+  virtual std::string name() const = 0;
+};
+
+}  // namespace cddr

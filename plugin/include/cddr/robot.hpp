@@ -1,0 +1,103 @@
+// The planar CDDR of the paper (Williams, Part II, Sec. 2-3): kinematics and
+// the terms of the Cartesian dynamics model, eq. (1)-(11).
+//
+// Notation (one page, used everywhere in cddr):
+//   X      = {x y}^T           end-effector position in frame {0}, m
+//   A_i                        anchor of cable i on the base, m
+//   L_i    = |X - A_i|         cable length, eq. (7); L0_i = |A_i| at X = 0
+//   u_i    = (X - A_i) / L_i   unit vector from anchor i to the end effector
+//   S      = [-u_1 ... -u_n]   2 x n structure (statics Jacobian) matrix, eq. (6):
+//                              F = S T, eq. (5); cable i pulls X towards A_i
+//   r_i, J_i, c_i              pulley radius (m), inertia (kg m^2), viscous
+//                              damping (N m s); R, J, C are their diagonals
+//   beta_i                     pulley angle, rad; zero at X = 0 and positive
+//                              when it shortens the cable: r_i beta_i = L0_i - L_i
+//                              (eq. 7 with one radius per cable)
+//   T_i >= 0                   cable tension, N
+//   tau_i                      motor torque, N m; J betadd + C betad = tau - R T (eq. 2)
+//
+// Eq. (11) multiplies the mass equation by r and is therefore in torque units
+// (N m). With one radius per cable the natural common form is eq. (11)
+// divided by r, in newtons, which is what this class returns:
+//   M(X) Xdd + N(X, Xd) = S R^-1 tau                                  (11')
+//   M(X)     = m I + S R^-1 J dbeta/dX                                (11a')
+//   N(X, Xd) = S R^-1 (J d/dt(dbeta/dX) + C dbeta/dX) Xd              (11b')
+// For equal radii, eq. (11a) is r M and eq. (11b) is r N.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace cddr {
+
+using Vec2 = Eigen::Vector2d;
+using Mat2 = Eigen::Matrix2d;
+using VecN = Eigen::VectorXd;
+using Mat2N = Eigen::Matrix<double, 2, Eigen::Dynamic>;  ///< 2 x n
+using MatN2 = Eigen::Matrix<double, Eigen::Dynamic, 2>;  ///< n x 2
+
+struct Pulley {
+  double radius_m = 0.05;          ///< r_i > 0
+  double inertia_kgm2 = 0.0008;    ///< J_i > 0
+  double damping_Nms = 0.01;       ///< c_i >= 0
+};
+
+struct RobotParams {
+  std::vector<Vec2> anchors_m;     ///< A_i, n >= 3, counter-clockwise
+  std::vector<Pulley> pulleys;     ///< one per cable (size n)
+  double mass_kg = 1.0;            ///< m > 0
+  Vec2 gravity_mps2 = Vec2::Zero();  ///< in the plane; the paper uses zero
+};
+
+/// Regular polygon of side L (m), centroid at the origin, vertices
+/// counter-clockwise from the lower left, first edge horizontal.
+std::vector<Vec2> regularPolygonAnchors(int n, double side_m);
+
+/// Kinematics and dynamics terms of one robot. Immutable after construction;
+/// every method is a pure function of its arguments.
+class Robot {
+ public:
+  /// Throws std::invalid_argument naming the parameter and value when
+  /// n < 3, sizes disagree, or a value is non-physical or not finite.
+  explicit Robot(RobotParams params);
+
+  int numCables() const { return static_cast<int>(m_params.anchors_m.size()); }
+  const RobotParams& params() const { return m_params; }
+  const VecN& radii() const { return m_r; }     ///< r_i, m
+  const VecN& inertias() const { return m_J; }  ///< J_i, kg m^2
+  const VecN& dampings() const { return m_c; }  ///< c_i, N m s
+  const VecN& initialLengths() const { return m_L0; }  ///< L0_i = |A_i|, m
+  /// True when every pulley has the same radius (needed by the torque reading).
+  bool equalRadii() const;
+
+  VecN cableLengths(const Vec2& X) const;              ///< L_i, m
+  MatN2 unitVectors(const Vec2& X) const;              ///< rows u_i^T
+  Mat2N structureMatrix(const Vec2& X) const;          ///< S, eq. (6)
+  VecN pulleyAngles(const Vec2& X) const;              ///< beta, eq. (7), rad
+  MatN2 dBetadX(const Vec2& X) const;                  ///< eq. (9), rad/m
+  MatN2 dBetadXDot(const Vec2& X, const Vec2& Xd) const;  ///< d/dt of eq. (9), rad/(m s)
+
+  Mat2 massMatrix(const Vec2& X) const;                ///< M, eq. (11a'), kg
+  Vec2 nonlinearForce(const Vec2& X, const Vec2& Xd) const;  ///< N, eq. (11b'), N
+
+  /// Forward kinematics from cable lengths (Williams and Gallina, 2001):
+  /// least squares over all n cables, min sum (|X - A_i| - L_i)^2, started
+  /// from the closed-form linear solution and refined by Gauss-Newton.
+  Vec2 forwardKinematics(const VecN& lengths_m) const;
+  /// Cable lengths from encoder angles: L_i = L0_i - r_i beta_i.
+  VecN lengthsFromAngles(const VecN& beta_rad) const;
+  /// Xd from betad by least squares: betad = dbeta/dX Xd (eq. 8).
+  Vec2 velocityFromRates(const Vec2& X, const VecN& betad_radps) const;
+
+  /// True when X lies strictly inside the anchors' convex polygon with
+  /// at least `margin_m` to every edge.
+  bool isInside(const Vec2& X, double margin_m = 0.0) const;
+
+ private:
+  RobotParams m_params;
+  VecN m_r, m_J, m_c, m_L0;
+  Eigen::MatrixXd m_fkLinear;  ///< pseudo-inverse of the linear FK system
+};
+
+}  // namespace cddr

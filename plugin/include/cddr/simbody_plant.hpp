@@ -1,0 +1,73 @@
+// The high-fidelity plant: a Simbody multibody model of the CDDR.
+//
+//   * End effector: a point mass on a Translation mobilizer (it stays in the
+//     plane: every force on it lies in the plane).
+//   * Pulleys: one Pin mobilizer per cable, inertia J_i about its axis, with
+//     a MobilityLinearDamper c_i. The pin angle is beta_i.
+//   * Cables (the unilateral cable convention, written once):
+//       d_i = |X - A_i| + r_i beta_i           path length taken up, m
+//       taut:  d_i = L0_i is a holonomic Simbody constraint whose multiplier
+//              is the tension T_i >= 0 (force -T_i u_i on the mass, torque
+//              -r_i T_i on pulley i);
+//       slack: d_i < L0_i, no force; the constraint is disabled;
+//       taut -> slack when T_i would become negative (event witness T_i);
+//       slack -> taut when d_i reaches L0_i again (witness L0_i - d_i), with
+//              a plastic, mass-weighted impact that removes the closing speed
+//              of every cable taut after the impact (a small active set:
+//              cables whose impulse would be negative stay slack).
+//     The cable power of cable i is -T_i (u_i . Xd + r_i betad_i), zero while
+//     taut and rigid; the elastic model dissipates through its damping.
+//     Elastic cables (per scenario): tension-only spring-damper
+//       T_i = max(0, EA/l_i (d_i - L0_i) + c_a d(d_i)/dt) while d_i > L0_i,
+//     with l_i = L0_i - r_i beta_i the free length, so stiffness EA/l_i
+//     changes with length.
+//   * Controller: a Force::Custom element that applies tau to the pins, from
+//     the controller evaluated continuously or held between samples (the
+//     held value lives in the Simbody State, updated by a periodic event).
+#pragma once
+
+#include "cddr/plant.hpp"
+
+#include <memory>
+
+namespace cddr {
+
+enum class CableModel { Rigid, Elastic };
+
+struct CableParams {
+  CableModel model = CableModel::Rigid;
+  double stiffness_EA_N = 1e5;   ///< EA, N (elastic)
+  double damping_Nspm = 10.0;    ///< axial damping, N s/m (elastic)
+};
+
+struct SimbodyPlantOptions {
+  CableParams cable;
+  /// Closing speed below which a re-tightening cable is captured without a
+  /// separate impact, m/s. Avoids an endless chain of micro-impacts when
+  /// several cables re-tighten together.
+  double capture_speed_mps = 1e-4;
+};
+
+class SimbodyPlant final : public Plant {
+ public:
+  SimbodyPlant(std::shared_ptr<const CartesianController> controller,
+               SimbodyPlantOptions options = {});
+  ~SimbodyPlant() override;
+  SimulationResult simulate(const SimulationOptions& options) const override;
+  std::string name() const override { return "simbody"; }
+
+  /// Open-loop run for tests: constant motor torques (no controller).
+  /// Returns the samples and, in energy_*, the kinetic energy change, motor
+  /// work and damping loss integrated over the run (J).
+  struct EnergyAudit {
+    double kinetic_change_J = 0, motor_work_J = 0, damping_loss_J = 0, gravity_work_J = 0;
+  };
+  SimulationResult simulateOpenLoop(const VecN& tau_Nm, const SimulationOptions& options,
+                                    EnergyAudit* audit = nullptr) const;
+
+ private:
+  std::shared_ptr<const CartesianController> m_controller;
+  SimbodyPlantOptions m_options;
+};
+
+}  // namespace cddr

@@ -1,0 +1,572 @@
+// The Simbody model of the CDDR; see simbody_plant.hpp for the conventions.
+//
+// This file deliberately does not say `using namespace SimTK`: Simbody's
+// catch-all comparison operator templates then capture Eigen expressions.
+#include "cddr/simbody_plant.hpp"
+
+#include <Simbody.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace cddr {
+namespace {
+
+using SimTK::MobilizedBody;
+using SimTK::MobilizerQIndex;
+using SimTK::MobilizerUIndex;
+using SimTK::Real;
+using SimTK::Stage;
+using SimTK::State;
+using SimTK::Vec3;
+
+Vec3 toVec3(const Vec2& v) { return Vec3(v.x(), v.y(), 0); }
+Vec2 toVec2(const Vec3& v) { return Vec2(v[0], v[1]); }
+
+double dotProduct(const SimTK::Vector& a, const SimTK::Vector& b) {
+  double sum = 0;
+  for (int i = 0; i < a.size(); ++i) sum += a[i] * b[i];
+  return sum;
+}
+
+// ------------------------------------------------------------------ cables
+// The rigid cable while taut: perr = |p - A| + r beta - L0 = 0 (holonomic).
+// Its multiplier is the tension: Simbody applies -G^T lambda, so the mass is
+// pulled by -lambda u towards the anchor and the pulley feels -r lambda.
+class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementation {
+ public:
+  RigidCableConstraint(SimTK::SimbodyMatterSubsystem& matter, const MobilizedBody& mass,
+                       const MobilizedBody& pulley, const Vec3& anchor, Real radius, Real L0)
+      : Implementation(matter, 1, 0, 0), m_anchor(anchor), m_r(radius), m_L0(L0) {
+    // Ground is a constrained body so that the ancestor frame A is Ground.
+    m_ground = addConstrainedBody(matter.Ground());
+    m_mass = addConstrainedBody(mass);
+    m_pulley = addConstrainedMobilizer(pulley);
+  }
+  Implementation* clone() const override { return new RigidCableConstraint(*this); }
+
+  void calcPositionErrors(const State& s, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
+                          const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& q,
+                          SimTK::Array_<Real>& perr) const override {
+    const Vec3 d = getBodyOriginLocation(X_AB, m_mass) - m_anchor;
+    perr[0] = d.norm() + m_r * getOneQ(s, q, m_pulley, MobilizerQIndex(0)) - m_L0;
+  }
+  void calcPositionDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
+                             const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qdot,
+                             SimTK::Array_<Real>& pverr) const override {
+    const Vec3 d = getBodyOriginLocationFromState(s, m_mass) - m_anchor;
+    const Vec3 u = d / d.norm();
+    pverr[0] = SimTK::dot(u, getBodyOriginVelocity(V_AB, m_mass)) +
+               m_r * getOneQDot(s, qdot, m_pulley, MobilizerQIndex(0));
+  }
+  void calcPositionDotDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
+                                const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qdotdot,
+                                SimTK::Array_<Real>& paerr) const override {
+    const Vec3 d = getBodyOriginLocationFromState(s, m_mass) - m_anchor;
+    const Real L = d.norm();
+    const Vec3 u = d / L;
+    const Vec3 v = getBodyOriginVelocityFromState(s, m_mass);
+    const Real uv = SimTK::dot(u, v);
+    // d2/dt2 |d| = u.a + (|v|^2 - (u.v)^2) / L
+    paerr[0] = SimTK::dot(u, getBodyOriginAcceleration(A_AB, m_mass)) + (v.normSqr() - uv * uv) / L +
+               m_r * getOneQDotDot(s, qdotdot, m_pulley, MobilizerQIndex(0));
+  }
+  void addInPositionConstraintForces(const State& s, const SimTK::Array_<Real>& multipliers,
+                                     SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& bodyForcesInA,
+                                     SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qForces) const override {
+    const Vec3 d = getBodyOriginLocationFromState(s, m_mass) - m_anchor;
+    const Real lambda = multipliers[0];
+    addInStationForce(s, m_mass, Vec3(0), lambda * d / d.norm(), bodyForcesInA);  // G^T lambda
+    addInOneQForce(s, m_pulley, MobilizerQIndex(0), lambda * m_r, qForces);
+  }
+
+ private:
+  Vec3 m_anchor;
+  Real m_r, m_L0;
+  SimTK::ConstrainedBodyIndex m_ground, m_mass;
+  SimTK::ConstrainedMobilizerIndex m_pulley;
+};
+
+// Geometry of the model shared by the force elements and event handlers.
+struct Model {
+  const Robot* robot = nullptr;
+  SimTK::SimbodyMatterSubsystem* matter = nullptr;
+  MobilizedBody mass;
+  std::vector<MobilizedBody> pulleys;
+  std::vector<SimTK::Constraint> cables;  // rigid model only
+
+  Vec2 position(const State& s) const { return toVec2(mass.getBodyOriginLocation(s)); }
+  Vec2 velocity(const State& s) const { return toVec2(mass.getBodyOriginVelocity(s)); }
+  VecN angles(const State& s) const {
+    VecN b(pulleys.size());
+    for (size_t i = 0; i < pulleys.size(); ++i) b[i] = pulleys[i].getOneQ(s, MobilizerQIndex(0));
+    return b;
+  }
+  VecN rates(const State& s) const {
+    VecN b(pulleys.size());
+    for (size_t i = 0; i < pulleys.size(); ++i) b[i] = pulleys[i].getOneU(s, MobilizerUIndex(0));
+    return b;
+  }
+  // d_i = |X - A_i| + r_i beta_i and its rate.
+  double pathLength(const State& s, int i) const {
+    return (position(s) - robot->params().anchors_m[i]).norm() +
+           robot->radii()[i] * pulleys[i].getOneQ(s, MobilizerQIndex(0));
+  }
+  double pathRate(const State& s, int i) const {
+    const Vec2 d = position(s) - robot->params().anchors_m[i];
+    return d.normalized().dot(velocity(s)) + robot->radii()[i] * pulleys[i].getOneU(s, MobilizerUIndex(0));
+  }
+  // Tension from the constraint multiplier; the subsystem-index overload is
+  // the one that works inside an Acceleration-stage event witness.
+  double rigidTension(const State& s, int i) const {
+    if (cables[i].isDisabled(s)) return 0.0;
+    SimTK::MultiplierIndex px0, vx0, ax0;
+    cables[i].getIndexOfMultipliersInUse(s, px0, vx0, ax0);
+    return s.getMultipliers(matter->getMySubsystemIndex())[px0];
+  }
+};
+
+// Tension-only elastic cable: T = max(0, EA / l (d - L0) + c_a d'), d > L0.
+class ElasticCableForce final : public SimTK::Force::Custom::Implementation {
+ public:
+  ElasticCableForce(const Model& model, int cable, const CableParams& p)
+      : m_model(model), m_i(cable), m_p(p) {}
+  static double tension(const Model& m, const CableParams& p, int i, const State& s) {
+    const double L0 = m.robot->initialLengths()[i];
+    const double stretch = m.pathLength(s, i) - L0;
+    if (stretch <= 0) return 0.0;
+    const double freeLength = L0 - m.robot->radii()[i] * m.pulleys[i].getOneQ(s, MobilizerQIndex(0));
+    const double k = p.stiffness_EA_N / std::max(freeLength, 1e-6);  // N/m
+    return std::max(0.0, k * stretch + p.damping_Nspm * m.pathRate(s, i));
+  }
+  void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    const double T = tension(m_model, m_p, m_i, s);
+    if (T == 0.0) return;
+    const Vec2 u = (m_model.position(s) - m_model.robot->params().anchors_m[m_i]).normalized();
+    m_model.mass.applyForceToBodyPoint(s, Vec3(0), toVec3(-T * u), bodyForces);
+    m_model.pulleys[m_i].applyOneMobilityForce(s, MobilizerUIndex(0), -m_model.robot->radii()[m_i] * T,
+                                               mobilityForces);
+  }
+  Real calcPotentialEnergy(const State& s) const override {
+    // Spring energy of the stretched cable, for the energy audit.
+    const double L0 = m_model.robot->initialLengths()[m_i];
+    const double stretch = m_model.pathLength(s, m_i) - L0;
+    if (stretch <= 0) return 0.0;
+    const double freeLength = L0 - m_model.robot->radii()[m_i] * m_model.pulleys[m_i].getOneQ(s, MobilizerQIndex(0));
+    return 0.5 * m_p.stiffness_EA_N / std::max(freeLength, 1e-6) * stretch * stretch;
+  }
+
+ private:
+  const Model& m_model;
+  int m_i;
+  CableParams m_p;
+};
+
+// ---------------------------------------------------------------- controller
+// The held controller output (sample-and-hold) is a discrete state variable.
+class MotorTorques final : public SimTK::Force::Custom::Implementation {
+ public:
+  MotorTorques(const Model& model, const CartesianController* controller, const VecN& constantTau,
+               SimTK::GeneralForceSubsystem& forces)
+      : m_model(model), m_controller(controller), m_constantTau(constantTau), m_forces(forces) {}
+
+  void realizeTopology(State& s) const override {
+    m_heldIndex = m_forces.allocateDiscreteVariable(s, Stage::Dynamics, new SimTK::Value<ControlOutput>());
+  }
+  bool sampled() const { return m_controller && m_controller->params().rate_hz > 0; }
+  const ControlOutput& held(const State& s) const {
+    return SimTK::Value<ControlOutput>::downcast(m_forces.getDiscreteVariable(s, m_heldIndex)).get();
+  }
+  ControlOutput& updHeld(State& s) const {
+    return SimTK::Value<ControlOutput>::updDowncast(m_forces.updDiscreteVariable(s, m_heldIndex)).upd();
+  }
+  // The controller reads only the encoders: pulley angles and rates.
+  ControlOutput evaluate(const State& s) const {
+    ++m_evaluations;
+    return m_controller->compute(s.getTime(), m_model.angles(s), m_model.rates(s));
+  }
+  VecN torques(const State& s) const {
+    if (!m_controller) return m_constantTau;
+    return sampled() ? held(s).tau_Nm : evaluate(s).tau_Nm;
+  }
+  void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    const VecN tau = torques(s);
+    for (size_t i = 0; i < m_model.pulleys.size(); ++i)
+      m_model.pulleys[i].applyOneMobilityForce(s, MobilizerUIndex(0), tau[i], mobilityForces);
+  }
+  Real calcPotentialEnergy(const State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+  long evaluations() const { return m_evaluations; }
+
+ private:
+  const Model& m_model;
+  const CartesianController* m_controller;
+  VecN m_constantTau;
+  SimTK::GeneralForceSubsystem& m_forces;
+  mutable SimTK::DiscreteVariableIndex m_heldIndex;  // set once in realizeTopology
+  mutable long m_evaluations = 0;                     // a counter for the summary, not state
+};
+
+class ControlSampler final : public SimTK::PeriodicEventHandler {
+ public:
+  ControlSampler(const SimTK::MultibodySystem& system, const MotorTorques& motors, Real interval)
+      : PeriodicEventHandler(interval), m_system(system), m_motors(motors) {}
+  void handleEvent(State& s, Real, bool&) const override {
+    m_system.realize(s, Stage::Velocity);
+    ControlOutput out = m_motors.evaluate(s);
+    m_motors.updHeld(s) = std::move(out);
+  }
+
+ private:
+  const SimTK::MultibodySystem& m_system;
+  const MotorTorques& m_motors;
+};
+
+// ------------------------------------------------------- slack and impacts
+struct EventLog {
+  std::vector<CableEvent> events;
+};
+
+// Brings the cables to a consistent set after an event:
+//  1. Impact: slack cables that touch (gap ~ 0) and close faster than
+//     -capture speed join the taut set; one plastic, mass-weighted impulse
+//     vector Lambda >= 0 removes the closing speed of every cable in the set:
+//       (G M^-1 G^T) Lambda = G u,   u+ = u - M^-1 G^T Lambda,
+//     and a cable whose impulse would be negative leaves the set.
+//  2. Tensions: any taut cable with a negative multiplier goes slack, most
+//     negative first, until all remaining tensions are >= 0.
+// Simbody's own velocity projection is not mass-weighted, hence step 1.
+class CableResolver {
+ public:
+  CableResolver(const SimTK::MultibodySystem& system, const Model& model, double captureSpeed,
+                double touchGap, EventLog& log)
+      : m_system(system), m_model(model), m_capture(captureSpeed), m_touch(touchGap), m_log(log) {}
+
+  void resolve(State& s) const {
+    const int n = m_model.robot->numCables();
+    std::vector<bool> before(n);
+    for (int i = 0; i < n; ++i) before[i] = !m_model.cables[i].isDisabled(s);
+
+    m_system.realize(s, Stage::Velocity);
+    std::vector<int> set;
+    std::vector<double> closing(n, 0.0);
+    bool impact = false;
+    for (int i = 0; i < n; ++i) {
+      closing[i] = m_model.pathRate(s, i);
+      const double gap = m_model.robot->initialLengths()[i] - m_model.pathLength(s, i);
+      if (before[i]) set.push_back(i);
+      else if (gap <= m_touch && closing[i] > -m_capture) { set.push_back(i); impact = true; }
+    }
+    if (impact) applyImpulse(s, set);
+    for (int i = 0; i < n; ++i) {
+      const bool inSet = std::find(set.begin(), set.end(), i) != set.end();
+      if (inSet && m_model.cables[i].isDisabled(s)) m_model.cables[i].enable(s);
+      if (!inSet && !m_model.cables[i].isDisabled(s)) m_model.cables[i].disable(s);
+    }
+    for (;;) {
+      m_system.realize(s, Stage::Acceleration);
+      int worst = -1;
+      double worstT = -1e-9;  // N; multipliers of a just-captured cable sit at round-off
+      for (int i = 0; i < n; ++i) {
+        if (m_model.cables[i].isDisabled(s)) continue;
+        const double T = m_model.rigidTension(s, i);
+        if (T < worstT) { worstT = T; worst = i; }
+      }
+      if (worst < 0) break;
+      m_model.cables[worst].disable(s);
+    }
+    for (int i = 0; i < n; ++i) {
+      const bool after = !m_model.cables[i].isDisabled(s);
+      if (after == before[i]) continue;
+      CableEvent e;
+      e.t_s = s.getTime();
+      e.cable = i;
+      e.kind = after ? CableEventKind::Taut : CableEventKind::Slack;
+      e.impact_speed_mps = after ? std::max(0.0, closing[i]) : 0.0;
+      m_log.events.push_back(e);
+    }
+  }
+
+ private:
+  // G row of cable i over all mobilities: u_i on the mass's translation, r_i
+  // on its pulley (dd_i/dt = G_i u).
+  SimTK::Vector gRow(const State& s, int i) const {
+    SimTK::Vector g(s.getNU(), 0.0);
+    const Vec2 u = (m_model.position(s) - m_model.robot->params().anchors_m[i]).normalized();
+    const SimTK::UIndex m0 = m_model.mass.getFirstUIndex(s);
+    g[m0] = u.x();
+    g[m0 + 1] = u.y();
+    g[m_model.pulleys[i].getFirstUIndex(s)] = m_model.robot->radii()[i];
+    return g;
+  }
+
+  void applyImpulse(State& s, std::vector<int>& set) const {
+    const auto& matter = *m_model.matter;
+    for (int attempt = 0; attempt <= static_cast<int>(set.size()) && !set.empty(); ++attempt) {
+      const int k = static_cast<int>(set.size());
+      std::vector<SimTK::Vector> G(k), MinvGt(k);
+      for (int a = 0; a < k; ++a) {
+        G[a] = gRow(s, set[a]);
+        matter.multiplyByMInv(s, G[a], MinvGt[a]);
+      }
+      Eigen::MatrixXd A(k, k);
+      Eigen::VectorXd b(k);
+      const SimTK::Vector& u = s.getU();
+      for (int a = 0; a < k; ++a) {
+        b[a] = dotProduct(G[a], u);
+        for (int c = 0; c < k; ++c) A(a, c) = dotProduct(G[a], MinvGt[c]);
+      }
+      const Eigen::VectorXd Lambda = A.ldlt().solve(b);
+      int negative = -1;
+      for (int a = 0; a < k; ++a)
+        if (Lambda[a] < 0 && (negative < 0 || Lambda[a] < Lambda[negative])) negative = a;
+      if (negative >= 0) {  // that cable would push: it leaves the set
+        set.erase(set.begin() + negative);
+        continue;
+      }
+      SimTK::Vector uNew = u;
+      for (int a = 0; a < k; ++a) uNew -= Lambda[a] * MinvGt[a];
+      s.updU() = uNew;
+      m_system.realize(s, Stage::Velocity);
+      return;
+    }
+  }
+
+  const SimTK::MultibodySystem& m_system;
+  const Model& m_model;
+  double m_capture, m_touch;
+  EventLog& m_log;
+};
+
+// Witness of cable i: its tension while taut, L0 - d + touch while slack.
+// Both fall through zero when the cable changes state.
+class CableWitness final : public SimTK::TriggeredEventHandler {
+ public:
+  CableWitness(const Model& model, int cable, double touchGap, const CableResolver& resolver)
+      : TriggeredEventHandler(Stage::Acceleration), m_model(model), m_i(cable), m_touch(touchGap),
+        m_resolver(resolver) {
+    getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    getTriggerInfo().setTriggerOnFallingSignTransition(true);
+    getTriggerInfo().setRequiredLocalizationTimeWindow(1e-9);
+  }
+  Real getValue(const State& s) const override {
+    if (!m_model.cables[m_i].isDisabled(s)) return m_model.rigidTension(s, m_i);
+    return m_model.robot->initialLengths()[m_i] - m_model.pathLength(s, m_i) + m_touch;
+  }
+  void handleEvent(State& s, Real, bool&) const override { m_resolver.resolve(s); }
+
+ private:
+  const Model& m_model;
+  int m_i;
+  double m_touch;
+  const CableResolver& m_resolver;
+};
+
+// ---------------------------------------------------------------- the run
+// Everything a run builds; lives for one simulate() call.
+struct Built {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  Model model;
+  EventLog log;
+  MotorTorques* motors = nullptr;  // owned by the Force::Custom handle
+  std::unique_ptr<CableResolver> resolver;
+  CableParams cable;
+};
+
+// Touch tolerance of the slack witness, m: a slack cable counts as touching
+// when its gap is below this. Far below any tracking error of interest and
+// above the constraint projection tolerance used below (1e-10 m).
+constexpr double kTouchGap_m = 1e-9;
+
+std::unique_ptr<Built> build(const Robot& robot, const CartesianController* controller, const VecN& tau,
+                             const SimbodyPlantOptions& options) {
+  auto b = std::make_unique<Built>();
+  b->cable = options.cable;
+  b->model.robot = &robot;
+  b->model.matter = &b->matter;
+  const int n = robot.numCables();
+  const auto& p = robot.params();
+
+  // End effector: a point mass (no rotational dofs on a Translation mobilizer).
+  SimTK::Body::Rigid massBody(SimTK::MassProperties(p.mass_kg, Vec3(0), SimTK::Inertia(0)));
+  b->model.mass = SimTK::MobilizedBody::Translation(b->matter.Ground(), SimTK::Transform(), massBody,
+                                                    SimTK::Transform());
+  for (int i = 0; i < n; ++i) {
+    // Pulley i: inertia J_i about the pin (z) axis; its mass is irrelevant
+    // (it sits on the axis) but must be positive.
+    const double J = robot.inertias()[i];
+    SimTK::Body::Rigid pulley(SimTK::MassProperties(0.1, Vec3(0), SimTK::Inertia(J, J, J)));
+    SimTK::MobilizedBody::Pin pin(b->matter.Ground(), SimTK::Transform(toVec3(p.anchors_m[i])), pulley,
+                                  SimTK::Transform());
+    b->model.pulleys.push_back(pin);
+    SimTK::Force::MobilityLinearDamper(b->forces, pin, MobilizerUIndex(0), robot.dampings()[i]);
+  }
+  if (p.gravity_mps2.squaredNorm() > 0)
+    SimTK::Force::UniformGravity(b->forces, b->matter, toVec3(p.gravity_mps2));
+
+  for (int i = 0; i < n; ++i) {
+    if (options.cable.model == CableModel::Rigid) {
+      b->model.cables.push_back(SimTK::Constraint::Custom(new RigidCableConstraint(
+          b->matter, b->model.mass, b->model.pulleys[i], toVec3(p.anchors_m[i]), robot.radii()[i],
+          robot.initialLengths()[i])));
+    } else {
+      SimTK::Force::Custom(b->forces, new ElasticCableForce(b->model, i, options.cable));
+    }
+  }
+  b->motors = new MotorTorques(b->model, controller, tau, b->forces);
+  SimTK::Force::Custom(b->forces, b->motors);
+
+  if (options.cable.model == CableModel::Rigid) {
+    b->resolver = std::make_unique<CableResolver>(b->system, b->model, options.capture_speed_mps, kTouchGap_m,
+                                                  b->log);
+    for (int i = 0; i < n; ++i)
+      b->system.addEventHandler(new CableWitness(b->model, i, kTouchGap_m, *b->resolver));
+  }
+  if (controller && controller->params().rate_hz > 0)
+    b->system.addEventHandler(new ControlSampler(b->system, *b->motors, 1.0 / controller->params().rate_hz));
+  b->system.realizeTopology();
+  return b;
+}
+
+PlantSample sampleOf(const Built& b, const State& s, const CartesianController* controller) {
+  const Model& m = b.model;
+  const int n = m.robot->numCables();
+  PlantSample row;
+  row.t_s = s.getTime();
+  row.X = m.position(s);
+  row.Xd = m.velocity(s);
+  row.beta_rad = m.angles(s);
+  row.betad_radps = m.rates(s);
+  row.tension_N = VecN::Zero(n);
+  row.slack.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    if (b.cable.model == CableModel::Rigid) {
+      row.tension_N[i] = m.rigidTension(s, i);
+      row.slack[i] = m.cables[i].isDisabled(s) ? 1 : 0;
+    } else {
+      row.tension_N[i] = ElasticCableForce::tension(m, b.cable, i, s);
+      row.slack[i] = row.tension_N[i] > 0 ? 0 : 1;
+    }
+  }
+  if (controller) row.control = controller->params().rate_hz > 0 ? b.motors->held(s) : b.motors->evaluate(s);
+  return row;
+}
+
+SimulationResult run(const Robot& robot, const CartesianController* controller, const VecN& tau,
+                     const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt,
+                     SimbodyPlant::EnergyAudit* audit) {
+  SimulationResult result;
+  auto b = build(robot, controller, tau, plantOptions);
+  State state = b->system.getDefaultState();
+
+  // Start at rest with every cable taut: beta from eq. (7).
+  Vec2 X0 = opt.initial_position_m;
+  if (!X0.allFinite()) X0 = controller ? controller->trajectory().at(0).X : Vec2::Zero();
+  b->model.mass.setQToFitTranslation(state, toVec3(X0));
+  const VecN beta0 = robot.pulleyAngles(X0);
+  for (int i = 0; i < robot.numCables(); ++i) b->model.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
+  if (controller && controller->params().rate_hz > 0) {
+    b->system.realize(state, Stage::Velocity);
+    b->motors->updHeld(state) = b->motors->evaluate(state);
+  }
+  if (b->resolver) b->resolver->resolve(state);
+  b->log.events.clear();  // a cable that cannot start taut is reported by its flag, not as an event
+
+  SimTK::RungeKuttaMersonIntegrator integ(b->system);
+  integ.setAccuracy(opt.accuracy);
+  integ.setConstraintTolerance(1e-10);
+  SimTK::TimeStepper stepper(b->system, integ);
+  stepper.initialize(state);
+
+  const double E0 = b->system.calcKineticEnergy(integ.getState());
+  const VecN betaStart = b->model.angles(integ.getState());
+  double dampingLoss = 0, lastPower = 0, lastT = 0;
+  auto dampingPower = [&](const State& s) {
+    const VecN w = b->model.rates(s);
+    return robot.dampings().dot(w.cwiseProduct(w));
+  };
+
+  auto take = [&](const State& s) {
+    b->system.realize(s, Stage::Acceleration);
+    result.samples.push_back(sampleOf(*b, s, controller));
+    if (audit) {  // trapezoidal rule on the damping power c betad^2 (W)
+      const double P = dampingPower(s);
+      dampingLoss += 0.5 * (P + lastPower) * (s.getTime() - lastT);
+      lastPower = P;
+      lastT = s.getTime();
+    }
+    return opt.on_sample ? opt.on_sample(result.samples.back()) : true;
+  };
+  {
+    State s0 = integ.getState();
+    lastPower = audit ? dampingPower(s0) : 0;
+    if (!take(s0)) {
+      result.failure = "stopped at t = 0 s";
+      return result;
+    }
+  }
+  const long nSamples = static_cast<long>(std::floor(opt.duration_s * opt.sample_hz + 1e-9));
+  try {
+    for (long k = 1; k <= nSamples; ++k) {
+      const double t = k / opt.sample_hz;
+      stepper.stepTo(t);
+      State s = integ.getState();
+      b->system.realize(s, Stage::Position);
+      const Vec2 X = b->model.position(s);
+      if (!X.allFinite()) throw std::runtime_error("non-finite end-effector position");
+      if (!take(s)) {
+        result.failure = "stopped at t = " + std::to_string(t) + " s";
+        break;
+      }
+    }
+    result.completed = result.failure.empty();
+  } catch (const std::exception& e) {
+    result.failure = std::string("simbody: ") + e.what() + " at t = " + std::to_string(integ.getTime()) + " s";
+  }
+  result.events = b->log.events;
+  result.control_evaluations = b->motors->evaluations();
+  if (audit) {
+    const State& s = integ.getState();
+    audit->kinetic_change_J = b->system.calcKineticEnergy(s) - E0;
+    audit->motor_work_J = tau.dot(b->model.angles(s) - betaStart);  // constant tau
+    audit->damping_loss_J = dampingLoss;
+    audit->gravity_work_J =
+        robot.params().mass_kg * robot.params().gravity_mps2.dot(b->model.position(s) - X0);
+  }
+  return result;
+}
+
+}  // namespace
+
+SimbodyPlant::SimbodyPlant(std::shared_ptr<const CartesianController> controller, SimbodyPlantOptions options)
+    : m_controller(std::move(controller)), m_options(options) {
+  if (!m_controller) throw std::invalid_argument("simbody plant: a controller is required");
+  if (options.cable.model == CableModel::Elastic && !(options.cable.stiffness_EA_N > 0))
+    throw std::invalid_argument("simbody plant: cable stiffness EA must be > 0 N");
+  if (!(options.cable.damping_Nspm >= 0)) throw std::invalid_argument("simbody plant: cable damping must be >= 0");
+  if (!(options.capture_speed_mps >= 0)) throw std::invalid_argument("simbody plant: capture speed must be >= 0");
+}
+
+SimbodyPlant::~SimbodyPlant() = default;
+
+SimulationResult SimbodyPlant::simulate(const SimulationOptions& options) const {
+  return run(m_controller->robot(), m_controller.get(), VecN(), m_options, options, nullptr);
+}
+
+SimulationResult SimbodyPlant::simulateOpenLoop(const VecN& tau, const SimulationOptions& options,
+                                                EnergyAudit* audit) const {
+  const Robot& robot = m_controller->robot();
+  if (tau.size() != robot.numCables()) throw std::invalid_argument("simbody plant: one torque per cable");
+  return run(robot, nullptr, tau, m_options, options, audit);
+}
+
+}  // namespace cddr

@@ -1,0 +1,79 @@
+// build/cddr: run scenarios of the planar CDDR simulator.
+//
+//   cddr run FILE.yaml [--out DIR] [--set key.path=value ...] [--quiet]
+//
+// Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
+// failure are still written); 2 the input was rejected.
+#include "run.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"cddr: planar cable-direct-driven robot simulator (Simbody plugin)"};
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "Run a scenario file and write its results");
+  std::string file, outDir;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  run->add_option("scenario", file, "Scenario YAML file")->required();
+  run->add_option("--out,-o", outDir, "Output folder (default: out/<scenario name>)");
+  run->add_option("--set", overrides, "Override a scenario value, e.g. --set controller.kp=1000")
+      ->allow_extra_args(false);
+  run->add_flag("--quiet,-q", quiet, "No progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  using namespace cddr;
+  scenario::Scenario s;
+  try {
+    s = scenario::loadScenario(file, overrides);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr: " << e.what() << "\n";
+    return 2;
+  }
+  if (outDir.empty()) outDir = "out/" + s.name;
+
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  const double duration = s.simulation.duration;
+  long rows = 0;
+  auto progress = [&](const PlantSample& row) {
+    if (tty && (++rows % 50 == 0)) std::fprintf(stderr, "\r  %s: t = %.3f / %.3f s", s.name.c_str(), row.t_s, duration);
+    return true;
+  };
+
+  runner::RunOutput out;
+  try {
+    out = runner::runScenario(s, progress);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "cddr: " << file << ": " << e.what() << "\n";
+    return 2;
+  }
+  if (tty) std::fprintf(stderr, "\r%60s\r", "");
+  std::vector<std::string> written;
+  try {
+    written = runner::writeOutputs(outDir, out);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr: cannot write outputs to " << outDir << ": " << e.what() << "\n";
+    return 1;
+  }
+  const auto& m = out.summary;
+  std::printf("%s (%s plant): peak error %.2f mm at t = %.3f s, rms %.2f mm, final %.2f mm\n", s.name.c_str(),
+              s.simulation.model.c_str(), 1e3 * m.peak_error_m, m.t_peak_s, 1e3 * m.rms_error_m,
+              1e3 * m.final_error_m);
+  std::printf("  tensions %.2f .. %.2f N, torques %.3f .. %.3f N m, slack events %d (%.1f ms), allocator failures %d\n",
+              m.min_tension_N, m.max_tension_N, m.min_torque_Nm, m.max_torque_Nm, m.slack_events,
+              1e3 * m.slack_time_s, m.allocator_failures);
+  std::printf("  wall time %.3f s (%.1fx real time)\n", m.wall_time_s, m.realtime_factor);
+  std::printf("  results in %s/ (timeseries.csv, summary.json, scenario.yaml)\n", outDir.c_str());
+  if (!m.completed) {
+    std::fprintf(stderr, "cddr: run failed: %s\n", m.failure.c_str());
+    return 1;
+  }
+  return 0;
+}

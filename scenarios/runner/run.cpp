@@ -1,0 +1,141 @@
+#include "run.hpp"
+
+#include <cddr/reduced_plant.hpp>
+#include <cddr/simbody_plant.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace cddr::runner {
+
+std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s) {
+  RobotParams rp;
+  for (const auto& a : scenario::anchorPositions(s.robot)) rp.anchors_m.emplace_back(a[0], a[1]);
+  const int n = static_cast<int>(rp.anchors_m.size());
+  rp.pulleys.assign(n, Pulley{s.robot.pulley.radius, s.robot.pulley.inertia, s.robot.pulley.damping});
+  rp.mass_kg = s.robot.mass;
+  rp.gravity_mps2 = Vec2(s.robot.gravity[0], s.robot.gravity[1]);
+  auto robot = std::make_shared<const Robot>(rp);
+
+  std::shared_ptr<const Trajectory> trajectory;
+  const auto& t = s.trajectory;
+  if (t.type == "circle") {
+    CircleParams cp;
+    cp.center_m = Vec2(t.center[0], t.center[1]);
+    cp.radius_m = t.radius;
+    cp.period_s = t.period;
+    cp.revolutions = t.revolutions;
+    cp.start_angle_rad = t.start_angle_deg * M_PI / 180.0;
+    cp.profile = t.profile == "smooth"     ? CircleProfile::Smooth
+                 : t.profile == "constant" ? CircleProfile::Constant
+                                           : CircleProfile::BangBang;
+    trajectory = makeCircle(cp);
+  } else {
+    trajectory = makeHold(Vec2(t.center[0], t.center[1]), s.simulation.duration);
+  }
+
+  const TensionLimits limits{s.allocator.min_tension, s.allocator.max_tension};
+  std::shared_ptr<const TensionAllocator> allocator =
+      s.allocator.method == "exact" ? makeExactAllocator(limits) : makeIpoptAllocator(limits);
+
+  ControllerParams cp;
+  cp.kp = s.controller.kp;
+  cp.kd = s.controller.kd;
+  cp.feedforward = s.controller.feedforward;
+  cp.virtual_input = s.controller.virtual_input == "torque" ? VirtualInput::Torque : VirtualInput::Force;
+  cp.rate_hz = s.controller.rate_hz;
+  return std::make_shared<const CartesianController>(robot, trajectory, allocator, cp);
+}
+
+std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<const CartesianController> controller) {
+  if (s.simulation.model == "reduced") return std::make_unique<ReducedPlant>(controller);
+  SimbodyPlantOptions options;
+  options.cable.model = s.robot.cable.model == "elastic" ? CableModel::Elastic : CableModel::Rigid;
+  options.cable.stiffness_EA_N = s.robot.cable.stiffness_EA;
+  options.cable.damping_Nspm = s.robot.cable.damping;
+  return std::make_unique<SimbodyPlant>(controller, options);
+}
+
+Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double wall) {
+  Summary sum;
+  sum.completed = r.completed;
+  sum.failure = r.failure;
+  sum.control_evaluations = r.control_evaluations;
+  sum.wall_time_s = wall;
+  const double inf = std::numeric_limits<double>::infinity();
+  sum.min_tension_N = sum.min_cmd_tension_N = sum.min_torque_Nm = inf;
+  sum.max_tension_N = sum.max_cmd_tension_N = sum.max_torque_Nm = -inf;
+  double sumSq = 0;
+  for (const PlantSample& row : r.samples) {
+    const Vec2 e = row.control.ref.X - row.X;
+    sum.peak_error_x_m = std::max(sum.peak_error_x_m, std::abs(e.x()));
+    sum.peak_error_y_m = std::max(sum.peak_error_y_m, std::abs(e.y()));
+    if (e.norm() > sum.peak_error_m) {
+      sum.peak_error_m = e.norm();
+      sum.t_peak_s = row.t_s;
+    }
+    sumSq += e.squaredNorm();
+    sum.min_tension_N = std::min(sum.min_tension_N, row.tension_N.minCoeff());
+    sum.max_tension_N = std::max(sum.max_tension_N, row.tension_N.maxCoeff());
+    sum.min_cmd_tension_N = std::min(sum.min_cmd_tension_N, row.control.tension_cmd_N.minCoeff());
+    sum.max_cmd_tension_N = std::max(sum.max_cmd_tension_N, row.control.tension_cmd_N.maxCoeff());
+    sum.min_torque_Nm = std::min(sum.min_torque_Nm, row.control.tau_Nm.minCoeff());
+    sum.max_torque_Nm = std::max(sum.max_torque_Nm, row.control.tau_Nm.maxCoeff());
+    if (row.control.status != AllocationStatus::Optimal) ++sum.allocator_failures;
+  }
+  if (!r.samples.empty()) {
+    sum.rms_error_m = std::sqrt(sumSq / r.samples.size());
+    const auto& last = r.samples.back();
+    sum.final_error_m = (last.control.ref.X - last.X).norm();
+  }
+  // Slack: from the events where the plant reports them (rigid cables, exact
+  // times), else from the sampled flags (elastic cables).
+  const double tEnd = r.samples.empty() ? 0.0 : r.samples.back().t_s;
+  if (!r.events.empty()) {
+    std::vector<double> since(r.samples.empty() ? 0 : r.samples.front().tension_N.size(), -1.0);
+    for (const CableEvent& e : r.events) {
+      if (e.kind == CableEventKind::Slack) {
+        ++sum.slack_events;
+        since[e.cable] = e.t_s;
+      } else if (since[e.cable] >= 0) {
+        sum.slack_time_s += e.t_s - since[e.cable];
+        since[e.cable] = -1;
+      }
+    }
+    for (double t0 : since)
+      if (t0 >= 0) sum.slack_time_s += tEnd - t0;
+  } else if (r.samples.size() > 1) {
+    const double dt = 1.0 / s.output.sample_hz;
+    for (size_t k = 0; k < r.samples.size(); ++k)
+      for (size_t i = 0; i < r.samples[k].slack.size(); ++i) {
+        if (r.samples[k].slack[i]) sum.slack_time_s += (k + 1 < r.samples.size()) ? dt : 0.0;
+        if (k > 0 && r.samples[k].slack[i] && !r.samples[k - 1].slack[i]) ++sum.slack_events;
+      }
+  }
+  sum.realtime_factor = wall > 0 ? tEnd / wall : 0.0;
+  return sum;
+}
+
+RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const PlantSample&)> on_sample) {
+  RunOutput out;
+  out.scenario = s;
+  auto controller = makeController(s);
+  auto plant = makePlant(s, controller);
+  SimulationOptions opt;
+  opt.duration_s = s.simulation.duration;
+  opt.sample_hz = s.output.sample_hz;
+  opt.accuracy = s.simulation.accuracy;
+  if (std::isfinite(s.robot.initial_position[0]))
+    opt.initial_position_m = Vec2(s.robot.initial_position[0], s.robot.initial_position[1]);
+  opt.on_sample = std::move(on_sample);
+  const auto start = std::chrono::steady_clock::now();
+  out.result = plant->simulate(opt);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.summary = summarize(s, out.result, wall);
+  return out;
+}
+
+}  // namespace cddr::runner

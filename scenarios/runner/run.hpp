@@ -1,0 +1,60 @@
+// The runner: wires a Scenario to the plugin library, runs it, and
+// summarises the result. Knows nothing of rendering.
+#pragma once
+
+#include "scenario.hpp"
+
+#include <cddr/plant.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace cddr::runner {
+
+/// The figures of summary.json. A peak is the largest absolute value over the
+/// run's samples (output.sample_hz), the error is e = X_R - X with X the true
+/// end-effector position, tensions are the plant's.
+struct Summary {
+  double peak_error_x_m = 0, peak_error_y_m = 0, peak_error_m = 0, t_peak_s = 0;
+  double rms_error_m = 0, final_error_m = 0;
+  double min_tension_N = 0, max_tension_N = 0;        ///< plant tensions
+  double min_cmd_tension_N = 0, max_cmd_tension_N = 0;///< allocator's tensions
+  double min_torque_Nm = 0, max_torque_Nm = 0;
+  int slack_events = 0;          ///< taut -> slack transitions
+  double slack_time_s = 0;       ///< summed over cables
+  int allocator_failures = 0;    ///< samples whose allocation was not Optimal
+  double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
+  bool completed = false;
+  std::string failure;
+  long control_evaluations = 0;
+};
+
+struct RunOutput {
+  scenario::Scenario scenario;
+  SimulationResult result;
+  Summary summary;
+};
+
+/// Build the robot, trajectory, allocator, controller and plant of a scenario.
+/// Throws std::invalid_argument from the library's constructors.
+std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s);
+std::unique_ptr<Plant> makePlant(const scenario::Scenario& s,
+                                 std::shared_ptr<const CartesianController> controller);
+
+/// Run a scenario. `on_sample` (may be empty) sees every row as it is made;
+/// returning false stops the run.
+RunOutput runScenario(const scenario::Scenario& s,
+                      std::function<bool(const PlantSample&)> on_sample = {});
+
+Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double wall_time_s);
+
+/// Write timeseries.csv, summary.json and scenario.yaml into `dir` (created
+/// if needed). Each file is written under a temporary name and renamed when
+/// complete. Returns the paths written.
+std::vector<std::string> writeOutputs(const std::string& dir, const RunOutput& run);
+
+/// summary.json text (for tests and the report).
+std::string summaryJson(const RunOutput& run);
+
+}  // namespace cddr::runner

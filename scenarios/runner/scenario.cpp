@@ -1,0 +1,1165 @@
+// Strict loading of scenario files (see scenario.hpp and scenarios/README.md).
+//
+// Loading runs in phases; each phase collects every error it finds and, if
+// there is any, throws one ScenarioError listing them (one per line):
+//   0. parse the YAML text; apply the --set overrides to the tree;
+//   1. structure: every map key known (with a suggestion when not), no
+//      duplicates, sections are maps;
+//   2. values: types, NaN/infinity, enum strings, ranges of single keys;
+//   3. relations: anchors vs cables, anchor polygon convex and
+//      counter-clockwise, min vs max tension, trajectory and initial position
+//      inside the anchors' polygon.
+// Every message reads "<origin>:<line>: <key.path>: <problem> (found `<v>`)",
+// or "--set <override>: ..." for a value that came from an override.
+#include "scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <utility>
+
+namespace cddr::scenario {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+/// Upper bound on robot.cables: far beyond any planar robot, it only stops a
+/// typo from allocating a gigantic polygon.
+constexpr int kMaxCables = 1000;
+/// The trajectory must keep this distance from every edge of the anchors'
+/// polygon, as a fraction of the polygon's longest edge (1 mm for a 1 m frame).
+constexpr double kMarginFraction = 1.0e-3;
+constexpr double kMaxAccuracy = 1.0e-2;
+constexpr std::size_t kMaxErrors = 25;
+
+// ------------------------------------------------------------------ schema
+
+struct Key {
+  std::string name;
+  std::vector<Key> sub;  // empty: a value (leaf); otherwise a section (map)
+  bool isSection() const { return !sub.empty(); }
+  const Key* child(const std::string& n) const {
+    for (const Key& k : sub)
+      if (k.name == n) return &k;
+    return nullptr;
+  }
+};
+
+const Key& schema() {
+  static const Key root{
+      "",
+      {
+          {"name", {}},
+          {"description", {}},
+          {"robot",
+           {{"cables", {}},
+            {"side", {}},
+            {"anchors", {}},
+            {"mass", {}},
+            {"gravity", {}},
+            {"pulley", {{"radius", {}}, {"inertia", {}}, {"damping", {}}}},
+            {"cable", {{"model", {}}, {"stiffness_EA", {}}, {"damping", {}}}},
+            {"initial_position", {}}}},
+          {"trajectory",
+           {{"type", {}},
+            {"center", {}},
+            {"radius", {}},
+            {"period", {}},
+            {"profile", {}},
+            {"start_angle_deg", {}},
+            {"revolutions", {}}}},
+          {"controller",
+           {{"law", {}},
+            {"kp", {}},
+            {"kd", {}},
+            {"feedforward", {}},
+            {"virtual_input", {}},
+            {"rate_hz", {}}}},
+          {"allocator", {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}}},
+          {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
+          {"output", {{"sample_hz", {}}}},
+      }};
+  return root;
+}
+
+std::string join(const std::string& parent, const std::string& name) {
+  return parent.empty() ? name : parent + "." + name;
+}
+
+void allPaths(const Key& k, const std::string& prefix,
+              std::vector<std::pair<std::string, std::string>>& out) {
+  for (const Key& c : k.sub) {
+    const std::string p = join(prefix, c.name);
+    out.emplace_back(p, c.name);
+    if (c.isSection()) allPaths(c, p, out);
+  }
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// Edit distance counting insertions, deletions, substitutions and swaps of
+/// adjacent letters (optimal string alignment).
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev2(b.size() + 1), prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        cur[j] = std::min(cur[j], prev2[j - 2] + 1);  // a transposition
+    }
+    prev2 = prev;
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string backticked(const std::vector<std::string>& items, const char* sep) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) s += (i + 1 == items.size() && std::string(sep) == ", ") ? " or " : sep;
+    s += "`" + items[i] + "`";
+  }
+  return s;
+}
+
+std::string plainList(const std::vector<std::string>& items) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+  return s;
+}
+
+/// " (did you mean `x`?)" for an unknown `name` under section `parent`, or "".
+std::string suggestKey(const Key& parent, const std::string& parentPath,
+                       const std::string& name) {
+  const std::string ln = lower(name);
+  // 1. a sibling with a similar spelling
+  std::size_t best = std::string::npos;
+  std::vector<std::string> close;
+  for (const Key& k : parent.sub) {
+    const std::size_t d = editDistance(ln, lower(k.name));
+    if (d < best) {
+      best = d;
+      close.clear();
+    }
+    if (d == best) close.push_back(join(parentPath, k.name));
+  }
+  const std::size_t threshold = ln.size() <= 3 ? 1 : std::max<std::size_t>(2, ln.size() / 3);
+  if (best <= threshold && !close.empty())
+    return " (did you mean " + backticked(close, ", ") + "?)";
+  // 1b. a sibling with the same first word (sample_rate -> sample_hz)
+  const std::string word = ln.substr(0, ln.find('_'));
+  if (word.size() >= 4 && word.size() < ln.size()) {
+    std::vector<std::string> same;
+    for (const Key& k : parent.sub)
+      if (lower(k.name).compare(0, word.size() + 1, word + "_") == 0)
+        same.push_back(join(parentPath, k.name));
+    if (!same.empty()) return " (did you mean " + backticked(same, ", ") + "?)";
+  }
+  // 2. the same (or nearly the same) name in another section
+  std::vector<std::pair<std::string, std::string>> paths;
+  allPaths(schema(), "", paths);
+  std::vector<std::string> elsewhere;
+  for (const auto& [path, leaf] : paths)
+    if (editDistance(ln, lower(leaf)) <= (ln.size() > 4 ? 1u : 0u) && elsewhere.size() < 3)
+      elsewhere.push_back(path);
+  if (!elsewhere.empty()) return " (did you mean " + backticked(elsewhere, ", ") + "?)";
+  return "";
+}
+
+std::vector<std::string> childNames(const Key& k) {
+  std::vector<std::string> v;
+  for (const Key& c : k.sub) v.push_back(c.name);
+  return v;
+}
+
+// -------------------------------------------------------- text of values
+
+std::string formatNumber(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[64];
+  if (v == std::floor(v) && std::fabs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f.0", v);
+    return buf;
+  }
+  // the shortest %g-style text that reads back to exactly v (locale-independent)
+  for (int precision = 1; precision <= 17; ++precision) {
+    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
+    double back = 0;
+    std::from_chars(buf, r.ptr, back);
+    if (back == v || precision == 17) return std::string(buf, r.ptr);
+  }
+  return "";  // not reached
+}
+
+/// For messages: 6 significant digits.
+std::string shortNumber(double v) {
+  if (!std::isfinite(v)) return formatNumber(v);
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
+  return std::string(buf, r.ptr);
+}
+
+std::string shortPoint(const Point& p) {
+  return "[" + shortNumber(p[0]) + ", " + shortNumber(p[1]) + "]";
+}
+
+std::string formatPoint(const Point& p) {
+  return "[" + formatNumber(p[0]) + ", " + formatNumber(p[1]) + "]";
+}
+
+std::string formatPoints(const std::vector<Point>& ps) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < ps.size(); ++i) s += (i ? ", " : "") + formatPoint(ps[i]);
+  return s + "]";
+}
+
+std::string quoted(const std::string& s) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << s;
+  return e.c_str();
+}
+
+bool isPlainWord(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return std::isalpha(static_cast<unsigned char>(s[0])) && s != "true" && s != "false" &&
+         s != "null" && s != "yes" && s != "no" && s != "on" && s != "off" && s != "y" &&
+         s != "n";
+}
+
+/// The value as written (scalars) or as compact flow YAML, one line, short.
+std::string render(const YAML::Node& n) {
+  std::string s;
+  if (!n.IsDefined() || n.IsNull()) {
+    s = "null";
+  } else if (n.IsScalar()) {
+    s = n.Tag() == "!" ? quoted(n.Scalar()) : n.Scalar();
+  } else {
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    s = e.c_str();
+  }
+  std::string out;
+  for (char c : s) {
+    if (c == '\n') out += "\\n";
+    else out += c;
+  }
+  if (out.size() > 80) out = out.substr(0, 77) + "...";
+  return out;
+}
+
+bool isNumberText(const std::string& s) {
+  bool digit = false;
+  for (char c : s) {
+    if (std::isdigit(static_cast<unsigned char>(c))) digit = true;
+    else if (!(c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-')) return false;
+  }
+  return digit;
+}
+
+/// What kind of YAML value n is, for "expected X, found Y".
+std::string kindOf(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing (null)";
+  if (n.IsMap()) return "a map";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  if (n.Tag() == "!") return "a quoted string";
+  const std::string& s = n.Scalar();
+  if (isNumberText(s) || lower(s) == ".inf" || lower(s) == "-.inf" || lower(s) == "+.inf" ||
+      lower(s) == ".nan")
+    return "a number";
+  if (lower(s) == "true" || lower(s) == "false") return "a boolean";
+  return "a string";
+}
+
+enum class NumStatus { kOk, kNotNumber, kRange };
+
+/// A YAML scalar as a double: decimal or exponent notation, .inf, -.inf, .nan.
+NumStatus scalarToDouble(const YAML::Node& n, double& out) {
+  if (!n.IsScalar() || n.Tag() == "!") return NumStatus::kNotNumber;
+  const std::string& t = n.Tag();
+  if (t != "?" && t != "tag:yaml.org,2002:float" && t != "tag:yaml.org,2002:int")
+    return NumStatus::kNotNumber;
+  const std::string& s = n.Scalar();
+  if (s == ".inf" || s == ".Inf" || s == ".INF" || s == "+.inf" || s == "+.Inf" || s == "+.INF") {
+    out = std::numeric_limits<double>::infinity();
+    return NumStatus::kOk;
+  }
+  if (s == "-.inf" || s == "-.Inf" || s == "-.INF") {
+    out = -std::numeric_limits<double>::infinity();
+    return NumStatus::kOk;
+  }
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") {
+    out = std::numeric_limits<double>::quiet_NaN();
+    return NumStatus::kOk;
+  }
+  if (!isNumberText(s)) return NumStatus::kNotNumber;
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (*b == '+') {
+    ++b;
+    if (b == e || *b == '+' || *b == '-') return NumStatus::kNotNumber;
+  }
+  double v = 0;
+  auto r = std::from_chars(b, e, v);
+  if (r.ec == std::errc::result_out_of_range) return NumStatus::kRange;
+  if (r.ec != std::errc() || r.ptr != e) return NumStatus::kNotNumber;
+  out = v;
+  return NumStatus::kOk;
+}
+
+std::string fileStem(const std::string& origin) {
+  std::string stem = std::filesystem::path(origin).stem().string();
+  return stem.empty() ? std::string("scenario") : stem;
+}
+
+double cross(const Point& a, const Point& b) { return a[0] * b[1] - a[1] * b[0]; }
+Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1]}; }
+double norm(const Point& a) { return std::hypot(a[0], a[1]); }
+
+// ------------------------------------------------------------------ loader
+
+class Loader {
+ public:
+  explicit Loader(std::string origin)
+      : source_(origin), origin_(origin.empty() ? std::string("<scenario text>") : origin) {}
+
+  Scenario run(const std::string& text, const std::vector<std::string>& overrides) {
+    parse(text);
+    for (const std::string& o : overrides) applyOverride(o);
+    flush();
+    if (root_.IsDefined() && !root_.IsNull() && !root_.IsMap()) {
+      error("", root_.Mark(),
+            "the top level must be a map of sections (" + plainList(childNames(schema())) + ")",
+            render(root_));
+      flush();
+    }
+    checkStructure(root_, schema(), "");
+    flush();
+    Scenario s = readValues();
+    flush();
+    checkRelations(s);
+    flush();
+    return s;
+  }
+
+ private:
+  struct Entry {
+    YAML::Node key;
+    YAML::Node value;
+  };
+
+  // ---- messages
+
+  std::optional<std::string> overrideFor(const std::string& path) const {
+    std::string p = path;
+    while (!p.empty()) {
+      auto it = overridden_.find(p);
+      if (it != overridden_.end()) return it->second;
+      const std::size_t cut = p.find_last_of(".[");
+      if (cut == std::string::npos) break;
+      p = p.substr(0, cut);
+    }
+    return std::nullopt;
+  }
+
+  std::string where(const std::string& path, const YAML::Mark& mark) const {
+    if (auto o = overrideFor(path)) return "--set " + *o + ": ";
+    if (mark.line >= 0) return origin_ + ":" + std::to_string(mark.line + 1) + ": ";
+    return origin_ + ": ";
+  }
+
+  void error(const std::string& path, const YAML::Mark& mark, const std::string& problem,
+             const std::string& found) {
+    std::string m = where(path, mark);
+    if (!path.empty()) m += path + ": ";
+    m += problem;
+    if (!found.empty()) m += " (found `" + found + "`)";
+    errors_.push_back(std::move(m));
+  }
+
+  /// An error about the value at `path`, wherever it came from (file, --set
+  /// or the default `fallback` text).
+  void valueError(const std::string& path, const std::string& problem,
+                  const std::string& fallback) {
+    if (auto e = lookup(path)) {
+      error(path, e->key.Mark(), problem, render(e->value));
+    } else {
+      std::string m = where(path, YAML::Mark::null_mark()) + path + ": " + problem +
+                      " (found `" + fallback + "`, the default)";
+      errors_.push_back(std::move(m));
+    }
+  }
+
+  void flush() {
+    if (errors_.empty()) return;
+    std::string all;
+    const std::size_t n = std::min(errors_.size(), kMaxErrors);
+    for (std::size_t i = 0; i < n; ++i) all += (i ? "\n" : "") + errors_[i];
+    if (errors_.size() > n)
+      all += "\n... and " + std::to_string(errors_.size() - n) + " more errors";
+    throw ScenarioError(all);
+  }
+
+  // ---- phase 0: text and overrides
+
+  void parse(const std::string& text) {
+    std::vector<YAML::Node> docs;
+    try {
+      docs = YAML::LoadAll(text);
+    } catch (const YAML::Exception& e) {
+      std::string m = origin_;
+      if (e.mark.line >= 0)
+        m += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+      throw ScenarioError(m + ": invalid YAML: " + e.msg);
+    }
+    if (docs.size() > 1) {
+      error("", docs[1].Mark(),
+            "the file holds " + std::to_string(docs.size()) +
+                " YAML documents; a scenario is exactly one",
+            "");
+      flush();
+    }
+    if (docs.empty() || docs[0].IsNull())
+      root_ = YAML::Node(YAML::NodeType::Map);
+    else
+      root_ = docs[0];
+  }
+
+  void applyOverride(const std::string& o) {
+    auto bad = [&](const std::string& problem) {
+      errors_.push_back("--set " + o + ": " + problem);
+    };
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos) {
+      bad("malformed override: expected `key.path=value` (e.g. `robot.mass=2`), found no `=`");
+      return;
+    }
+    std::string key = o.substr(0, eq);
+    const std::string text = o.substr(eq + 1);
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key.empty()) {
+      bad("malformed override: empty key path before `=` (expected `key.path=value`)");
+      return;
+    }
+    std::vector<std::string> parts;
+    {
+      std::size_t start = 0;
+      while (true) {
+        const std::size_t dot = key.find('.', start);
+        parts.push_back(key.substr(start, dot - start));
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+      }
+    }
+    for (const std::string& p : parts)
+      if (p.empty()) {
+        bad("malformed override: empty component in key path `" + key + "`");
+        return;
+      }
+    // the path must exist in the schema
+    const Key* k = &schema();
+    std::string path;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      if (!k->isSection()) {
+        bad("`" + path + "` is a value, not a section, so `" + key + "` is not a key");
+        return;
+      }
+      const Key* c = k->child(parts[i]);
+      const std::string next = join(path, parts[i]);
+      if (!c) {
+        bad("unknown key `" + next + "`" + suggestKey(*k, path, parts[i]));
+        return;
+      }
+      k = c;
+      path = next;
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      bad("the value `" + text + "` is not valid YAML: " + e.msg);
+      return;
+    }
+    // graft it into the tree (sections are created as needed); a section of
+    // the file that is not a map is left alone: phase 1 reports it
+    if (!root_.IsMap()) return;
+    YAML::Node cur;
+    cur.reset(root_);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      YAML::Node next = cur[parts[i]];
+      if (next.IsDefined() && !next.IsNull() && !next.IsMap()) return;
+      cur.reset(next);
+    }
+    cur[parts.back()] = value;
+    for (auto it = overridden_.begin(); it != overridden_.end();) {
+      const std::string& p = it->first;
+      const bool under = p == key || (p.size() > key.size() && p.compare(0, key.size(), key) == 0 &&
+                                      (p[key.size()] == '.' || p[key.size()] == '['));
+      it = under ? overridden_.erase(it) : std::next(it);
+    }
+    overridden_[key] = o;
+  }
+
+  // ---- phase 1: structure
+
+  void checkStructure(const YAML::Node& node, const Key& spec, const std::string& path) {
+    if (!node.IsDefined() || node.IsNull()) return;  // an empty section: all defaults
+    if (!node.IsMap()) {
+      if (!path.empty())
+        error(path, node.Mark(),
+              "expected a map (with keys " + plainList(childNames(spec)) + "), found " +
+                  kindOf(node),
+              render(node));
+      return;
+    }
+    std::map<std::string, int> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node k = it->first;
+      const YAML::Node v = it->second;
+      if (!k.IsScalar()) {
+        error(path, k.Mark(), "keys must be plain names, found " + kindOf(k), render(k));
+        continue;
+      }
+      const std::string name = k.Scalar();
+      const std::string full = join(path, name);
+      auto [pos, fresh] = seen.emplace(name, k.Mark().line);
+      if (!fresh) {
+        error(full, k.Mark(),
+              "duplicate key" +
+                  (pos->second >= 0 ? " (first given on line " + std::to_string(pos->second + 1) + ")"
+                                    : std::string()),
+              "");
+        continue;
+      }
+      const Key* c = spec.child(name);
+      if (!c) {
+        std::string m = where(full, k.Mark()) + "unknown key `" + full + "`" +
+                        suggestKey(spec, path, name) + "; the keys " +
+                        (path.empty() ? std::string("at the top level") : "of `" + path + "`") +
+                        " are " + plainList(childNames(spec));
+        errors_.push_back(std::move(m));
+        continue;
+      }
+      if (c->isSection()) checkStructure(v, *c, full);
+    }
+  }
+
+  // ---- phase 2: values
+
+  std::optional<Entry> lookup(const std::string& path) const {
+    YAML::Node cur;
+    cur.reset(root_);
+    YAML::Node key;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = path.find('.', start);
+      const std::string part = path.substr(start, dot - start);
+      if (!cur.IsMap()) return std::nullopt;
+      bool found = false;
+      for (auto it = cur.begin(); it != cur.end(); ++it) {
+        if (it->first.IsScalar() && it->first.Scalar() == part) {
+          key.reset(it->first);
+          YAML::Node v = it->second;
+          cur.reset(v);
+          found = true;
+          break;
+        }
+      }
+      if (!found) return std::nullopt;
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    return Entry{key, cur};
+  }
+
+  bool has(const std::string& path) const { return lookup(path).has_value(); }
+
+  /// A number at `value` (the node of `path`, or an element of it). The
+  /// error, if any, is reported at `path`.
+  /// A coordinate of a point: `role` is "x" or "y" and `whole` the point's text.
+  bool number(const std::string& path, const YAML::Node& value, const YAML::Mark& mark,
+              bool allowInf, double& out, const std::string& role = "",
+              const std::string& whole = "") {
+    const std::string shown = whole.empty() ? render(value) : whole;
+    const std::string as = role.empty() ? "" : " as " + role;
+    const std::string part = role.empty() ? "" : " (" + role + " = " + render(value) + ")";
+    double v = 0;
+    switch (scalarToDouble(value, v)) {
+      case NumStatus::kNotNumber:
+        error(path, mark,
+              "expected a number" + as + ", found " + kindOf(value) +
+                  (role.empty() ? "" : " `" + render(value) + "`"),
+              shown);
+        return false;
+      case NumStatus::kRange:
+        error(path, mark, "number out of the range of a double" + part, shown);
+        return false;
+      case NumStatus::kOk:
+        break;
+    }
+    if (std::isnan(v)) {
+      error(path, mark, "NaN is not allowed" + part, shown);
+      return false;
+    }
+    if (std::isinf(v) && !allowInf) {
+      error(path, mark, "must be finite" + part, shown);
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  void readDouble(const std::string& path, double& out, bool allowInf = false) {
+    if (auto e = lookup(path)) number(path, e->value, e->key.Mark(), allowInf, out);
+  }
+
+  void readInt(const std::string& path, int& out) {
+    auto e = lookup(path);
+    if (!e) return;
+    const YAML::Node& n = e->value;
+    std::string s = n.IsScalar() ? n.Scalar() : std::string();
+    bool ok = n.IsScalar() && n.Tag() != "!" && !s.empty();
+    for (std::size_t i = 0; ok && i < s.size(); ++i)
+      ok = std::isdigit(static_cast<unsigned char>(s[i])) || (i == 0 && (s[i] == '-' || s[i] == '+'));
+    long long v = 0;
+    if (ok) {
+      const char* b = s.data() + (s[0] == '+' ? 1 : 0);
+      auto r = std::from_chars(b, s.data() + s.size(), v);
+      ok = r.ec == std::errc() && r.ptr == s.data() + s.size();
+      if (r.ec == std::errc::result_out_of_range || v > 1000000000LL || v < -1000000000LL) {
+        error(path, e->key.Mark(), "integer out of range", render(n));
+        return;
+      }
+    }
+    if (!ok) {
+      error(path, e->key.Mark(), "expected an integer, found " + kindOf(n), render(n));
+      return;
+    }
+    out = static_cast<int>(v);
+  }
+
+  void readBool(const std::string& path, bool& out) {
+    auto e = lookup(path);
+    if (!e) return;
+    const YAML::Node& n = e->value;
+    if (n.IsScalar() && n.Tag() != "!") {
+      const std::string& s = n.Scalar();
+      if (s == "true" || s == "True" || s == "TRUE") {
+        out = true;
+        return;
+      }
+      if (s == "false" || s == "False" || s == "FALSE") {
+        out = false;
+        return;
+      }
+    }
+    error(path, e->key.Mark(), "expected `true` or `false`, found " + kindOf(n), render(n));
+  }
+
+  void readString(const std::string& path, std::string& out) {
+    auto e = lookup(path);
+    if (!e) return;
+    if (!e->value.IsScalar()) {
+      error(path, e->key.Mark(), "expected a string, found " + kindOf(e->value), render(e->value));
+      return;
+    }
+    out = e->value.Scalar();
+  }
+
+  void readEnum(const std::string& path, std::string& out, const std::vector<std::string>& allowed) {
+    auto e = lookup(path);
+    if (!e) return;
+    const YAML::Node& n = e->value;
+    const std::string s = n.IsScalar() ? n.Scalar() : std::string();
+    if (n.IsScalar() && std::find(allowed.begin(), allowed.end(), s) != allowed.end()) {
+      out = s;
+      return;
+    }
+    std::string hint;
+    if (n.IsScalar()) {
+      std::size_t best = std::string::npos;
+      std::string cand;
+      for (const std::string& a : allowed) {
+        const std::size_t d = editDistance(lower(s), a);
+        if (d < best) best = d, cand = a;
+      }
+      if (best <= std::max<std::size_t>(2, s.size() / 3)) hint = " (did you mean `" + cand + "`?)";
+    }
+    error(path, e->key.Mark(),
+          (n.IsScalar() ? std::string("unknown value") : "expected one of the names, found " + kindOf(n)) +
+              "; allowed: " + plainList(allowed) + hint,
+          render(n));
+  }
+
+  bool point(const std::string& path, const YAML::Node& n, const YAML::Mark& mark, Point& out) {
+    if (!n.IsSequence() || n.size() != 2) {
+      error(path, mark, "expected a point [x, y] (a list of 2 numbers), found " + kindOf(n),
+            render(n));
+      return false;
+    }
+    Point p{};
+    for (std::size_t i = 0; i < 2; ++i)
+      if (!number(path, n[i], mark, false, p[i], i == 0 ? "x" : "y", render(n))) return false;
+    out = p;
+    return true;
+  }
+
+  /// A point, or (when allowNull) null meaning NaN (the documented default).
+  void readPoint(const std::string& path, Point& out, bool allowNull = false) {
+    auto e = lookup(path);
+    if (!e) return;
+    if (allowNull && e->value.IsNull()) {
+      out = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+      return;
+    }
+    point(path, e->value, e->key.Mark(), out);
+  }
+
+  /// robot.anchors: a list of points, or null (= regular polygon).
+  void readAnchors(const std::string& path, std::vector<Point>& out) {
+    auto e = lookup(path);
+    if (!e || e->value.IsNull()) return;
+    const YAML::Node& n = e->value;
+    if (!n.IsSequence()) {
+      error(path, e->key.Mark(),
+            "expected a list of points [[x, y], ...] (or null for the regular polygon), found " +
+                kindOf(n),
+            render(n));
+      return;
+    }
+    std::vector<Point> ps;
+    bool ok = true;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      Point p{};
+      const YAML::Mark m = n[i].Mark().line >= 0 ? n[i].Mark() : e->key.Mark();
+      if (point(path + "[" + std::to_string(i) + "]", n[i], m, p)) ps.push_back(p);
+      else ok = false;
+    }
+    if (!ok) return;
+    if (ps.size() < 3) {
+      error(path, e->key.Mark(),
+            "at least 3 anchors are needed (a planar robot needs n >= 3 cables); the list "
+            "has " + std::to_string(ps.size()),
+            render(n));
+      return;
+    }
+    if (ps.size() > static_cast<std::size_t>(kMaxCables)) {
+      error(path, e->key.Mark(), "at most " + std::to_string(kMaxCables) + " anchors", "");
+      return;
+    }
+    out = ps;
+  }
+
+  void require(bool ok, const std::string& path, double v, const std::string& problem) {
+    if (!ok) valueError(path, problem, formatNumber(v));
+  }
+  void positive(const std::string& path, double v) { require(v > 0, path, v, "must be > 0"); }
+  void nonNegative(const std::string& path, double v) { require(v >= 0, path, v, "must be >= 0"); }
+
+  Scenario readValues() {
+    Scenario s;
+    s.source_file = source_;
+    s.name = fileStem(source_);
+
+    readString("name", s.name);
+    if (has("name") && s.name.empty()) valueError("name", "must not be empty", "");
+    readString("description", s.description);
+
+    RobotConfig& r = s.robot;
+    readInt("robot.cables", r.cables);
+    readDouble("robot.side", r.side);
+    readAnchors("robot.anchors", r.anchors);
+    readDouble("robot.mass", r.mass);
+    readPoint("robot.gravity", r.gravity);
+    readDouble("robot.pulley.radius", r.pulley.radius);
+    readDouble("robot.pulley.inertia", r.pulley.inertia);
+    readDouble("robot.pulley.damping", r.pulley.damping);
+    readEnum("robot.cable.model", r.cable.model, {"rigid", "elastic"});
+    readDouble("robot.cable.stiffness_EA", r.cable.stiffness_EA);
+    readDouble("robot.cable.damping", r.cable.damping);
+    readPoint("robot.initial_position", r.initial_position, /*allowNull=*/true);
+
+    TrajectoryConfig& t = s.trajectory;
+    readEnum("trajectory.type", t.type, {"circle", "hold"});
+    readPoint("trajectory.center", t.center);
+    readDouble("trajectory.radius", t.radius);
+    readDouble("trajectory.period", t.period);
+    readEnum("trajectory.profile", t.profile, {"bang_bang", "smooth", "constant"});
+    readDouble("trajectory.start_angle_deg", t.start_angle_deg);
+    readDouble("trajectory.revolutions", t.revolutions);
+
+    ControllerConfig& c = s.controller;
+    readEnum("controller.law", c.law, {"pd_feedforward"});
+    readDouble("controller.kp", c.kp);
+    readDouble("controller.kd", c.kd);
+    readBool("controller.feedforward", c.feedforward);
+    readEnum("controller.virtual_input", c.virtual_input, {"force", "torque"});
+    readDouble("controller.rate_hz", c.rate_hz);
+
+    AllocatorConfig& a = s.allocator;
+    readEnum("allocator.method", a.method, {"ipopt", "exact"});
+    readDouble("allocator.min_tension", a.min_tension);
+    readDouble("allocator.max_tension", a.max_tension, /*allowInf=*/true);
+
+    SimulationConfig& m = s.simulation;
+    readEnum("simulation.model", m.model, {"simbody", "reduced"});
+    readDouble("simulation.duration", m.duration);
+    readDouble("simulation.accuracy", m.accuracy);
+
+    readDouble("output.sample_hz", s.output.sample_hz);
+
+    // ranges of single keys
+    if (r.cables < 3)
+      valueError("robot.cables", "must be >= 3 (a planar robot needs at least 3 cables)",
+                 std::to_string(r.cables));
+    else if (r.cables > kMaxCables)
+      valueError("robot.cables", "must be <= " + std::to_string(kMaxCables),
+                 std::to_string(r.cables));
+    positive("robot.side", r.side);
+    positive("robot.mass", r.mass);
+    positive("robot.pulley.radius", r.pulley.radius);
+    positive("robot.pulley.inertia", r.pulley.inertia);
+    nonNegative("robot.pulley.damping", r.pulley.damping);
+    positive("robot.cable.stiffness_EA", r.cable.stiffness_EA);
+    nonNegative("robot.cable.damping", r.cable.damping);
+    positive("trajectory.radius", t.radius);
+    positive("trajectory.period", t.period);
+    positive("trajectory.revolutions", t.revolutions);
+    nonNegative("controller.kp", c.kp);
+    nonNegative("controller.kd", c.kd);
+    nonNegative("controller.rate_hz", c.rate_hz);
+    nonNegative("allocator.min_tension", a.min_tension);
+    positive("simulation.duration", m.duration);
+    require(m.accuracy > 0 && m.accuracy <= kMaxAccuracy, "simulation.accuracy", m.accuracy,
+            "must be in (0, 1e-2]");
+    positive("output.sample_hz", s.output.sample_hz);
+    return s;
+  }
+
+  // ---- phase 3: relations between keys
+
+  YAML::Mark markOf(const std::string& path) const {
+    auto e = lookup(path);
+    return e ? e->key.Mark() : YAML::Mark::null_mark();
+  }
+
+  YAML::Mark anchorMark(std::size_t i) const {
+    auto e = lookup("robot.anchors");
+    if (!e) return YAML::Mark::null_mark();
+    if (e->value.IsSequence() && i < e->value.size() && e->value[i].Mark().line >= 0)
+      return e->value[i].Mark();
+    return e->key.Mark();
+  }
+
+  std::string anchorsFound(const std::vector<Point>& A) const {
+    auto e = lookup("robot.anchors");
+    return e ? render(e->value) : formatPoints(A);
+  }
+
+  void anchorError(std::size_t i, const std::string& problem, const Point& p) {
+    const std::string path = "robot.anchors[" + std::to_string(i) + "]";
+    auto e = lookup("robot.anchors");
+    const bool written = e && e->value.IsSequence() && i < e->value.size();
+    error(path, anchorMark(i), problem, written ? render(e->value[i]) : formatPoint(p));
+  }
+
+  /// The explicit anchors must be a convex polygon listed counter-clockwise.
+  bool checkAnchorPolygon(const std::vector<Point>& A) {
+    const std::size_t n = A.size();
+    double scale = 0;
+    for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, norm(sub(A[(i + 1) % n], A[i])));
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      if (norm(sub(A[j], A[i])) <= 1e-12 * scale) {
+        anchorError(j, "coincides with robot.anchors[" + std::to_string(i) + "] " +
+                           shortPoint(A[i]) + "; the anchors must be distinct",
+                    A[j]);
+        return false;
+      }
+    }
+    double area2 = 0;
+    for (std::size_t i = 0; i < n; ++i) area2 += cross(A[i], A[(i + 1) % n]);
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (norm(sub(A[i], A[0])) > norm(sub(A[far], A[0]))) far = i;
+    bool collinear = true;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::fabs(cross(sub(A[far], A[0]), sub(A[i], A[0]))) > 1e-12 * scale * scale)
+        collinear = false;
+    if (collinear) {
+      error("robot.anchors", markOf("robot.anchors"),
+            "the anchors are collinear (their polygon has no area)", anchorsFound(A));
+      return false;
+    }
+    // turn at vertex j between edges (i -> j) and (j -> k)
+    double turning = 0;
+    std::vector<std::size_t> clockwiseTurns;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n, k = (i + 2) % n;
+      const Point e1 = sub(A[j], A[i]), e2 = sub(A[k], A[j]);
+      const double c = cross(e1, e2);
+      const double d = e1[0] * e2[0] + e1[1] * e2[1];
+      if (c < -1e-12 * norm(e1) * norm(e2)) clockwiseTurns.push_back(j);
+      turning += std::atan2(c, d);
+    }
+    if (area2 < 0 && clockwiseTurns.size() == n) {
+      error("robot.anchors", markOf("robot.anchors"),
+            "the anchors are listed clockwise; list them counter-clockwise (reverse the list)",
+            anchorsFound(A));
+      return false;
+    }
+    if (!clockwiseTurns.empty()) {
+      const std::size_t j = clockwiseTurns.front();
+      anchorError(j,
+                  "the anchors do not form a convex polygon listed counter-clockwise: the "
+                  "boundary turns clockwise at this anchor" +
+                      std::string(area2 < 0 ? " (the list looks clockwise overall)" : "") +
+                      "; list the vertices of a convex polygon counter-clockwise",
+                  A[j]);
+      return false;
+    }
+    if (turning > 2 * kPi + 1e-6) {
+      error("robot.anchors", markOf("robot.anchors"),
+            "the anchor polygon winds " + std::to_string(static_cast<int>(std::lround(turning / (2 * kPi)))) +
+                " times around (it intersects itself); list the anchors once around, "
+                "counter-clockwise",
+            anchorsFound(A));
+      return false;
+    }
+    return true;
+  }
+
+  /// Smallest distance from p to the edge lines of the CCW convex polygon A
+  /// (positive inside), and the edge's first vertex.
+  static std::pair<double, std::size_t> insideDistance(const std::vector<Point>& A, const Point& p) {
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t edge = 0;
+    for (std::size_t i = 0; i < A.size(); ++i) {
+      const Point e = sub(A[(i + 1) % A.size()], A[i]);
+      const double d = cross(e, sub(p, A[i])) / norm(e);
+      if (d < best) best = d, edge = i;
+    }
+    return {best, edge};
+  }
+
+  void checkRelations(Scenario& s) {
+    RobotConfig& r = s.robot;
+    const std::string polygon =
+        r.anchors.empty() ? "the regular " + std::to_string(r.cables) + "-gon of side " +
+                                shortNumber(r.side) + " m (robot.cables, robot.side)"
+                          : "the polygon of robot.anchors";
+    if (!r.anchors.empty()) {
+      if (has("robot.cables") && static_cast<std::size_t>(r.cables) != r.anchors.size())
+        valueError("robot.cables",
+                   "disagrees with robot.anchors, which lists " + std::to_string(r.anchors.size()) +
+                       " anchors (drop robot.cables or make them agree)",
+                   std::to_string(r.cables));
+      r.cables = static_cast<int>(r.anchors.size());
+      if (!checkAnchorPolygon(r.anchors)) return;
+    }
+
+    const AllocatorConfig& a = s.allocator;
+    if (!(a.max_tension > a.min_tension)) {
+      const std::string both = " (min " + shortNumber(a.min_tension) + " N, max " +
+                               shortNumber(a.max_tension) + " N)";
+      if (has("allocator.max_tension") || !has("allocator.min_tension"))
+        valueError("allocator.max_tension",
+                   "must be greater than allocator.min_tension" + both,
+                   formatNumber(a.max_tension));
+      else
+        valueError("allocator.min_tension", "must be less than allocator.max_tension" + both,
+                   formatNumber(a.min_tension));
+    }
+
+    const std::vector<Point> A = anchorPositions(r);
+    double longest = 0;
+    for (std::size_t i = 0; i < A.size(); ++i)
+      longest = std::max(longest, norm(sub(A[(i + 1) % A.size()], A[i])));
+    const double margin = kMarginFraction * longest;
+    auto edgeName = [&](std::size_t i) {
+      return "the edge from anchor " + std::to_string(i) + " " + shortPoint(A[i]) + " to anchor " +
+             std::to_string((i + 1) % A.size()) + " " + shortPoint(A[(i + 1) % A.size()]);
+    };
+    auto pointInside = [&](const std::string& path, const Point& p, const std::string& what) {
+      const auto [d, edge] = insideDistance(A, p);
+      if (d >= margin) return true;
+      std::ostringstream m;
+      m << what << " " << shortPoint(p) << " must lie strictly inside " << polygon
+        << ", at least the margin " << shortNumber(margin) << " m from every edge; it is "
+        << (d < 0 ? "outside, " : "") << shortNumber(std::fabs(d)) << " m "
+        << (d < 0 ? "beyond " : "from ") << edgeName(edge);
+      valueError(path, m.str(), shortPoint(p));
+      return false;
+    };
+
+    const TrajectoryConfig& t = s.trajectory;
+    if (t.type == "hold") {
+      pointInside("trajectory.center", t.center, "the held point");
+    } else if (pointInside("trajectory.center", t.center, "the circle's centre")) {
+      const auto [d, edge] = insideDistance(A, t.center);
+      if (d - t.radius < margin) {
+        std::ostringstream m;
+        m << "the circle (centre " << shortPoint(t.center) << ", radius " << shortNumber(t.radius)
+          << " m) must lie strictly inside " << polygon << ", at least the margin "
+          << shortNumber(margin) << " m from every edge; the centre is " << shortNumber(d)
+          << " m from " << edgeName(edge) << ", so the radius must be <= "
+          << shortNumber(d - margin) << " m";
+        valueError("trajectory.radius", m.str(), shortNumber(t.radius));
+      }
+    }
+    if (!std::isnan(r.initial_position[0]) && !std::isnan(r.initial_position[1]))
+      pointInside("robot.initial_position", r.initial_position, "the initial position");
+  }
+
+  std::string source_;  // as given (Scenario::source_file)
+  std::string origin_;  // as shown in messages
+  YAML::Node root_;
+  std::map<std::string, std::string> overridden_;  // key path -> the --set text
+  std::vector<std::string> errors_;
+};
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st))
+    throw ScenarioError(path + ": cannot read the scenario file: it does not exist");
+  if (fs::is_directory(st))
+    throw ScenarioError(path + ": cannot read the scenario file: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw ScenarioError(path + ": cannot read the scenario file: " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file: read error");
+  return parseScenario(text.str(), path, overrides);
+}
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& origin,
+                       const std::vector<std::string>& overrides) {
+  return Loader(origin).run(yaml_text, overrides);
+}
+
+std::vector<Point> anchorPositions(const RobotConfig& robot) {
+  if (!robot.anchors.empty()) return robot.anchors;
+  const int n = robot.cables;
+  if (n < 3 || n > kMaxCables)
+    throw ScenarioError("robot.cables: must be in [3, " + std::to_string(kMaxCables) +
+                        "] (found `" + std::to_string(n) + "`)");
+  if (!(robot.side > 0) || !std::isfinite(robot.side))
+    throw ScenarioError("robot.side: must be > 0 and finite (found `" +
+                        formatNumber(robot.side) + "`)");
+  const double L = robot.side;
+  const double R = L / (2.0 * std::sin(kPi / n));  // circumradius
+  std::vector<Point> A(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double th = -kPi / 2 - kPi / n + 2 * kPi * k / n;
+    Point p{R * std::cos(th), R * std::sin(th)};
+    for (double& x : p)
+      if (std::fabs(x) < 1e-14 * R) x = 0.0;  // round-off of cos/sin at +-90 deg etc.
+    A[static_cast<std::size_t>(k)] = p;
+  }
+  return A;
+}
+
+std::string toYaml(const Scenario& s) {
+  auto word = [](const std::string& v) { return isPlainWord(v) ? v : quoted(v); };
+  auto num = formatNumber;
+  auto pt = [](const Point& p) {
+    return (std::isnan(p[0]) || std::isnan(p[1])) ? std::string("~") : formatPoint(p);
+  };
+  const RobotConfig& r = s.robot;
+  std::ostringstream o;
+  o << "# cddr scenario, fully resolved: every key, defaults filled in (SI units).\n";
+  if (!s.source_file.empty()) {
+    std::string src = s.source_file;
+    std::replace(src.begin(), src.end(), '\n', ' ');
+    o << "# loaded from: " << src << "\n";
+  }
+  o << "name: " << quoted(s.name) << "\n";
+  o << "description: " << quoted(s.description) << "\n";
+  o << "robot:\n";
+  o << "  cables: " << (r.anchors.empty() ? r.cables : static_cast<int>(r.anchors.size()))
+    << "\n";
+  o << "  side: " << num(r.side) << "\n";
+  if (r.anchors.empty()) {
+    o << "  anchors: ~  # the regular polygon of `cables` and `side`";
+    try {
+      std::string list;
+      for (const Point& p : anchorPositions(r)) list += (list.empty() ? "" : ", ") + shortPoint(p);
+      o << ": [" << list << "]";
+    } catch (const ScenarioError&) {
+    }
+    o << "\n";
+  } else {
+    o << "  anchors: " << formatPoints(r.anchors) << "\n";
+  }
+  o << "  mass: " << num(r.mass) << "\n";
+  o << "  gravity: " << pt(r.gravity) << "\n";
+  o << "  pulley:\n";
+  o << "    radius: " << num(r.pulley.radius) << "\n";
+  o << "    inertia: " << num(r.pulley.inertia) << "\n";
+  o << "    damping: " << num(r.pulley.damping) << "\n";
+  o << "  cable:\n";
+  o << "    model: " << word(r.cable.model) << "\n";
+  o << "    stiffness_EA: " << num(r.cable.stiffness_EA) << "\n";
+  o << "    damping: " << num(r.cable.damping) << "\n";
+  o << "  initial_position: " << pt(r.initial_position)
+    << (std::isnan(r.initial_position[0]) || std::isnan(r.initial_position[1])
+            ? "  # the trajectory's start"
+            : "")
+    << "\n";
+  const TrajectoryConfig& t = s.trajectory;
+  o << "trajectory:\n";
+  o << "  type: " << word(t.type) << "\n";
+  o << "  center: " << pt(t.center) << "\n";
+  o << "  radius: " << num(t.radius) << "\n";
+  o << "  period: " << num(t.period) << "\n";
+  o << "  profile: " << word(t.profile) << "\n";
+  o << "  start_angle_deg: " << num(t.start_angle_deg) << "\n";
+  o << "  revolutions: " << num(t.revolutions) << "\n";
+  const ControllerConfig& c = s.controller;
+  o << "controller:\n";
+  o << "  law: " << word(c.law) << "\n";
+  o << "  kp: " << num(c.kp) << "\n";
+  o << "  kd: " << num(c.kd) << "\n";
+  o << "  feedforward: " << (c.feedforward ? "true" : "false") << "\n";
+  o << "  virtual_input: " << word(c.virtual_input) << "\n";
+  o << "  rate_hz: " << num(c.rate_hz) << "\n";
+  const AllocatorConfig& a = s.allocator;
+  o << "allocator:\n";
+  o << "  method: " << word(a.method) << "\n";
+  o << "  min_tension: " << num(a.min_tension) << "\n";
+  o << "  max_tension: " << num(a.max_tension) << "\n";
+  const SimulationConfig& m = s.simulation;
+  o << "simulation:\n";
+  o << "  model: " << word(m.model) << "\n";
+  o << "  duration: " << num(m.duration) << "\n";
+  o << "  accuracy: " << num(m.accuracy) << "\n";
+  o << "output:\n";
+  o << "  sample_hz: " << num(s.output.sample_hz) << "\n";
+  return o.str();
+}
+
+}  // namespace cddr::scenario

@@ -1,0 +1,134 @@
+// A scenario: everything one run needs, as plain data with documented
+// defaults (SI units throughout; degrees only where a field's name says so).
+//
+// The YAML shape (see scenarios/README.md for every key):
+//
+//   robot: {cables: 3, side: 1.0, mass: 1.0, gravity: [0, 0],
+//           pulley: {radius: 0.05, inertia: 0.0008, damping: 0.01},
+//           cable: {model: rigid}}
+//   trajectory: {type: circle, center: [0, 0], radius: 0.2165, period: 1.0,
+//                profile: bang_bang}
+//   controller: {kp: 2000, kd: 10, feedforward: true, virtual_input: force,
+//                rate_hz: 0}
+//   allocator: {method: ipopt, min_tension: 1.0, max_tension: .inf}
+//   simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-7}
+//   output: {sample_hz: 1000}
+//
+// Loading is strict: an unknown key, a wrong type, a missing file or a
+// non-physical value throws ScenarioError with file, line, key and value.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cddr::scenario {
+
+/// Thrown for every rejected scenario or override. what() names the file,
+/// the line (1-based, when known), the key path and the offending value.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+using Point = std::array<double, 2>;
+
+struct PulleyConfig {
+  double radius = 0.05;      ///< r_i, m (> 0)
+  double inertia = 0.0008;   ///< J_i, kg m^2 (> 0)
+  double damping = 0.01;     ///< c_i, N m s (>= 0)
+};
+
+struct CableConfig {
+  std::string model = "rigid";   ///< rigid | elastic
+  double stiffness_EA = 1.0e5;   ///< N, axial stiffness EA (elastic only, > 0);
+                                 ///< spring rate is EA / free length
+  double damping = 10.0;         ///< N s/m, axial damping (elastic only, >= 0)
+};
+
+struct RobotConfig {
+  int cables = 3;                 ///< n >= 3; with `side`, a regular polygon
+  double side = 1.0;              ///< L_B, m (> 0): regular polygon side length
+  std::vector<Point> anchors;     ///< explicit anchors A_i, m; when given they
+                                  ///< override cables/side (n = anchors.size())
+  double mass = 1.0;              ///< m, kg (> 0)
+  Point gravity{0.0, 0.0};        ///< m/s^2, in the plane (paper: zero)
+  PulleyConfig pulley;            ///< the same for every cable
+  CableConfig cable;
+  Point initial_position{std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::quiet_NaN()};
+                                  ///< X(0), m; NaN = the trajectory's start
+};
+
+struct TrajectoryConfig {
+  std::string type = "circle";    ///< circle | hold
+  Point center{0.0, 0.0};         ///< m (circle centre, or the held point)
+  double radius = 0.2165;         ///< m (> 0, circle)
+  double period = 1.0;            ///< s (> 0): time for one revolution
+  std::string profile = "bang_bang";  ///< bang_bang (paper) | smooth | constant
+  double start_angle_deg = 0.0;   ///< phi(0), degrees
+  double revolutions = 1.0;       ///< > 0
+};
+
+struct ControllerConfig {
+  std::string law = "pd_feedforward";   ///< pd_feedforward (eq. 14)
+  double kp = 2000.0;             ///< K_P (N/m under `force`, N m/m under `torque`)
+  double kd = 10.0;               ///< K_D (N s/m, or N m s/m)
+  bool feedforward = true;        ///< include M_eq(X_R) Xdd_R of eq. (14)
+  std::string virtual_input = "force";  ///< force | torque (see README)
+  double rate_hz = 0.0;           ///< 0 = continuous, else sample-and-hold rate
+};
+
+struct AllocatorConfig {
+  std::string method = "ipopt";   ///< ipopt | exact
+  double min_tension = 1.0;       ///< N (>= 0)
+  double max_tension = std::numeric_limits<double>::infinity();  ///< N (> min)
+};
+
+struct SimulationConfig {
+  std::string model = "simbody";  ///< simbody | reduced
+  double duration = 1.0;          ///< s (> 0)
+  double accuracy = 1.0e-7;       ///< integrator relative accuracy (0, 1e-2]
+};
+
+struct OutputConfig {
+  double sample_hz = 1000.0;      ///< rows per second in timeseries.csv (> 0)
+};
+
+struct Scenario {
+  std::string name;               ///< file stem unless `name:` is given
+  std::string description;        ///< free text from `description:` ("" if absent)
+  std::string source_file;        ///< path it was loaded from ("" for defaults;
+                                  ///< parseScenario: its `origin`)
+  RobotConfig robot;
+  TrajectoryConfig trajectory;
+  ControllerConfig controller;
+  AllocatorConfig allocator;
+  SimulationConfig simulation;
+  OutputConfig output;
+};
+
+/// Load and validate a scenario file. `overrides` are "key.path=value" strings
+/// (the command line's --set), applied on top of the file before validation;
+/// value is parsed as YAML (so `[0, 1]`, `.inf`, `true` work).
+Scenario loadScenario(const std::string& path,
+                      const std::vector<std::string>& overrides = {});
+
+/// Same, from YAML text; `origin` names the source in error messages, becomes
+/// source_file, and its stem is the default name. Empty text = all defaults.
+Scenario parseScenario(const std::string& yaml_text, const std::string& origin,
+                       const std::vector<std::string>& overrides = {});
+
+/// The fully resolved scenario (every key, defaults filled in) as YAML text
+/// that parseScenario accepts and that reproduces the same Scenario.
+std::string toYaml(const Scenario& scenario);
+
+/// Anchor positions A_i in m: the explicit list, or the regular polygon of
+/// `side` with its centroid at the origin and vertices counter-clockwise from
+/// the lower left (triangle: (-L/2, -L/(2 sqrt 3)), (L/2, -L/(2 sqrt 3)),
+/// (0, L/sqrt 3); square: (+-L/2, +-L/2)).
+std::vector<Point> anchorPositions(const RobotConfig& robot);
+
+}  // namespace cddr::scenario

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)   # libgtest-dev
+include(GoogleTest)
+
+# One test binary per area of the code, mirroring plugin/ and scenarios/.
+function(cddr_test name)
+  cmake_parse_arguments(T "SIMBODY" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  if(T_SIMBODY)
+    cddr_simbody_sources(${T_SOURCES})
+    target_link_libraries(${name} PRIVATE cddr::simbody)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endfunction()
+
+cddr_test(test_allocator  SOURCES test_allocator.cpp  LIBS cddr::plugin)
+cddr_test(test_robot      SOURCES test_robot.cpp      LIBS cddr::plugin)
+cddr_test(test_trajectory SOURCES test_trajectory.cpp LIBS cddr::plugin)
+cddr_test(test_reduced    SOURCES test_reduced.cpp    LIBS cddr::plugin)
+cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
+cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
+cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner)
+cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)

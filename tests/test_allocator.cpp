@@ -1,0 +1,732 @@
+// Tests of the tension allocators (plugin/include/cddr/allocator.hpp).
+//
+// The exact solver is held to the KKT conditions of
+//     min ||T||^2  s.t.  S T = W (eq. 5),  T_min <= T_i <= T_max,
+// checked here independently of its implementation; Ipopt is held to the
+// exact solver; infeasible wrenches are held to the optimality conditions of
+// the lexicographic "closest feasible" problem and to an independent
+// projected-gradient reference.
+//
+// Units: tensions and wrenches in N, lengths in m; S (eq. 6) is
+// dimensionless (unit column vectors), so multipliers nu are in N.
+#include "cddr/allocator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using cddr::AllocationResult;
+using cddr::AllocationStatus;
+using cddr::IpoptSettings;
+using cddr::TensionAllocator;
+using cddr::TensionLimits;
+using StructureMatrix = Eigen::Matrix<double, 2, Eigen::Dynamic>;
+using Vec2 = Eigen::Vector2d;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const double kPi = std::acos(-1.0);
+
+// ------------------------------------------------------------- tolerances
+// Tensions in these tests are at most a few hundred N. Double precision
+// round-off in the exact solver's 2x2 solves is ~1e-16 relative, i.e. ~1e-13 N.
+
+/// ||S T - W|| for an Optimal exact result: 1e3 x round-off at 100 N.
+constexpr double kExactResidualTol_N = 1e-10;
+/// Stationarity T_F = S_F^T nu and the sign of the bound multipliers
+/// mu = T - S^T nu (>= 0 at T_min, <= 0 at T_max): nu is recovered in the
+/// test by least squares from the free cables, which adds the conditioning
+/// of S_F (random geometries reach cond ~1e2) to round-off: 1e-9 N.
+constexpr double kKktTol_N = 1e-9;
+/// A tension within this distance of a bound counts as "at the bound" when
+/// the test sorts cables into free and bound. The solver puts bound cables
+/// exactly on the bound; a free cable this close has |mu| ~ 1e-9 N, which
+/// the sign check above tolerates.
+constexpr double kActiveTol_N = 1e-9;
+/// Ipopt vs exact. Ipopt stops when its scaled KKT error is below
+/// IpoptSettings::tolerance = 1e-10; for this QP (Hessian = identity,
+/// well-conditioned S) the distance to the optimum is of the order of that
+/// error times the tension scale (~10 N) and the barrier parameter, whose
+/// final value is ~tol/10. The worst case observed over the seeded cases is
+/// ~1e-8 N; 1e-6 N leaves two orders of margin and is still far below any
+/// physically meaningful tension difference.
+constexpr double kIpoptVsExactTol_N = 1e-6;
+/// Ipopt's constraint violation at an Optimal return: constr_viol_tol is
+/// 1e-4 by default but tol = 1e-10 governs the scaled problem; observed
+/// ~1e-12 N. 1e-7 N keeps the same two-orders margin as above.
+constexpr double kIpoptResidualTol_N = 1e-7;
+/// Least-squares optimality conditions of an Infeasible result,
+/// (S^T r)_i = 0 / <= 0 / >= 0 with r = W - S T: round-off on r (~1e-13 N)
+/// times |s_i| = 1, with three orders of margin.
+constexpr double kLeastSquaresTol_N = 1e-10;
+/// Weight of ||T||^2 in the projected-gradient reference
+/// 1/2 ||S T - W||^2 + eps/2 ||T||^2 for the closest feasible tensions. The
+/// penalty moves the reference off the lexicographic optimum by
+/// O(eps |T| / lambda), lambda the curvature of ||S T - W||^2 across the
+/// optimal face (>= ~1e-2 for these geometries): < 1e-6 N for |T| < 1e3 N.
+constexpr double kReferenceWeight = 1e-9;
+/// Exact vs that reference: the O(1e-6 N) bias above plus the reference's
+/// own stopping error (1e-12 N), with a factor 10 of margin.
+constexpr double kReferenceTol_N = 1e-5;
+/// The exact solver's ||S T - W|| may not exceed the reference's by more
+/// than round-off (the reference minimises it only approximately, so it can
+/// only be worse, up to round-off in the exact answer).
+constexpr double kResidualOrderTol_N = 1e-10;
+
+// ---------------------------------------------------------------- geometry
+
+/// Anchors of a regular n-gon centred at the origin, circumradius R (m).
+std::vector<Vec2> regularPolygon(int n, double circumradius_m) {
+  std::vector<Vec2> anchors;
+  for (int k = 0; k < n; ++k) {
+    const double angle = kPi / 2 + 2 * kPi * k / n;
+    anchors.emplace_back(circumradius_m * std::cos(angle), circumradius_m * std::sin(angle));
+  }
+  return anchors;
+}
+
+/// Eq. (6): column i is the unit vector from the end effector X to anchor A_i,
+/// -(X - A_i)/|X - A_i|.
+StructureMatrix structureMatrix(const std::vector<Vec2>& anchors, const Vec2& X_m) {
+  StructureMatrix S(2, static_cast<int>(anchors.size()));
+  for (size_t i = 0; i < anchors.size(); ++i) S.col(i) = -(X_m - anchors[i]).normalized();
+  return S;
+}
+
+/// The paper's triangle: side 1 m, centroid at the origin.
+std::vector<Vec2> paperTriangle() {
+  const double r3 = std::sqrt(3.0);
+  return {Vec2(-0.5, -0.5 / r3), Vec2(0.5, -0.5 / r3), Vec2(0.0, 1.0 / r3)};
+}
+
+/// Uniform random point in a disc strictly inside the polygon (radius 0.9 x
+/// the inradius R cos(pi/n)).
+Vec2 randomPointInside(int n, double circumradius_m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double radius = 0.9 * circumradius_m * std::cos(kPi / n) * std::sqrt(unit(rng));
+  const double angle = 2 * kPi * unit(rng);
+  return Vec2(radius * std::cos(angle), radius * std::sin(angle));
+}
+
+std::string describe(const StructureMatrix& S, const Vec2& W, const TensionLimits& limits) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "S =\n" << S << "\nW = " << W.transpose() << " N, T in [" << limits.min_N << ", "
+     << limits.max_N << "] N";
+  return os.str();
+}
+
+std::string vec(const Eigen::VectorXd& v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << "(" << v.transpose() << ")";
+  return os.str();
+}
+
+// ------------------------------------------------------------------ checks
+
+/// Independent KKT check of an Optimal result: primal feasibility, and a
+/// multiplier nu with T = S^T nu + mu, mu_i >= 0 where T_i = T_min,
+/// mu_i <= 0 where T_i = T_max, mu_i = 0 where T_i is free. Because the QP
+/// is convex these conditions prove optimality.
+::testing::AssertionResult satisfiesKkt(const StructureMatrix& S, const Vec2& W,
+                                        const TensionLimits& limits, const AllocationResult& res) {
+  const int n = static_cast<int>(S.cols());
+  const Eigen::VectorXd& T = res.tensions_N;
+  if (res.status != AllocationStatus::Optimal)
+    return ::testing::AssertionFailure() << "status " << cddr::toString(res.status)
+                                         << ", expected optimal";
+  if (T.size() != n) return ::testing::AssertionFailure() << "T has size " << T.size();
+  for (int i = 0; i < n; ++i)
+    if (!(T[i] >= limits.min_N && T[i] <= limits.max_N))
+      return ::testing::AssertionFailure() << "T_" << i << " = " << T[i] << " N outside ["
+                                           << limits.min_N << ", " << limits.max_N << "]";
+  const double residual = (S * T - W).norm();
+  if (!(residual <= kExactResidualTol_N))
+    return ::testing::AssertionFailure() << "||S T - W|| = " << residual
+                                         << " N, tolerance " << kExactResidualTol_N;
+  if (std::abs(res.wrench_residual_N - residual) > kExactResidualTol_N)
+    return ::testing::AssertionFailure() << "reported residual " << res.wrench_residual_N
+                                         << " N, found " << residual << " N";
+
+  // Multiplier from the free cables (least squares on T_F = S_F^T nu).
+  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+  Vec2 rhs = Vec2::Zero();
+  int free_count = 0;
+  for (int i = 0; i < n; ++i) {
+    if (T[i] > limits.min_N + kActiveTol_N && T[i] < limits.max_N - kActiveTol_N) {
+      H += S.col(i) * S.col(i).transpose();
+      rhs += T[i] * S.col(i);
+      ++free_count;
+    }
+  }
+  if (free_count < 2 || std::abs(H.determinant()) < 1e-12)
+    return ::testing::AssertionFailure()
+           << free_count << " free cable(s): multiplier not determined by the free set; this "
+           << "random case is degenerate (choose another seed)";
+  const Vec2 nu = H.ldlt().solve(rhs);
+  for (int i = 0; i < n; ++i) {
+    const double mu = T[i] - S.col(i).dot(nu);  // bound multiplier, N
+    const bool at_min = T[i] <= limits.min_N + kActiveTol_N;
+    const bool at_max = T[i] >= limits.max_N - kActiveTol_N;
+    const char* what = nullptr;
+    if (at_min && mu < -kKktTol_N) what = "mu >= 0 at T_min";
+    if (at_max && mu > kKktTol_N) what = "mu <= 0 at T_max";
+    if (!at_min && !at_max && std::abs(mu) > kKktTol_N) what = "T_i = (S^T nu)_i for free cables";
+    if (what)
+      return ::testing::AssertionFailure()
+             << "KKT violated (" << what << ") for cable " << i << ": T_i = " << T[i]
+             << " N, (S^T nu)_i = " << S.col(i).dot(nu) << " N, mu_i = " << mu
+             << " N, tolerance " << kKktTol_N << " N";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Optimality conditions of min ||S T - W|| over the box: with r = W - S T,
+/// (S^T r)_i = 0 for free cables, <= 0 at T_min, >= 0 at T_max.
+::testing::AssertionResult isLeastSquaresOptimal(const StructureMatrix& S, const Vec2& W,
+                                                 const TensionLimits& limits,
+                                                 const Eigen::VectorXd& T) {
+  const Vec2 r = W - S * T;
+  for (int i = 0; i < S.cols(); ++i) {
+    if (!(T[i] >= limits.min_N && T[i] <= limits.max_N))
+      return ::testing::AssertionFailure() << "T_" << i << " = " << T[i] << " N out of bounds";
+    const double g = S.col(i).dot(r);
+    const bool at_min = T[i] <= limits.min_N + kActiveTol_N;
+    const bool at_max = T[i] >= limits.max_N - kActiveTol_N;
+    const bool ok = at_min ? g <= kLeastSquaresTol_N
+                           : (at_max ? g >= -kLeastSquaresTol_N : std::abs(g) <= kLeastSquaresTol_N);
+    if (!ok)
+      return ::testing::AssertionFailure()
+             << "cable " << i << " (T = " << T[i] << " N): s_i.(W - S T) = " << g
+             << " N has the wrong sign or is not 0, tolerance " << kLeastSquaresTol_N << " N";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Reference for the closest feasible tensions: projected accelerated
+/// gradient (FISTA, constant momentum for strongly convex problems) on
+/// 1/2 ||S T - W||^2 + eps/2 ||T||^2 over the box. Independent of the
+/// solvers under test.
+Eigen::VectorXd closestFeasibleReference(const StructureMatrix& S, const Vec2& W,
+                                         const TensionLimits& limits, double eps) {
+  const int n = static_cast<int>(S.cols());
+  const double L = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S * S.transpose())
+                       .eigenvalues()
+                       .maxCoeff() + eps;
+  const double q = std::sqrt(eps / L);
+  const double beta = (1 - q) / (1 + q);
+  auto project = [&](const Eigen::VectorXd& v) {
+    return v.cwiseMax(limits.min_N).cwiseMin(limits.max_N).eval();
+  };
+  Eigen::VectorXd T = project(Eigen::VectorXd::Zero(n)), Y = T;
+  for (int k = 0; k < 20'000'000; ++k) {
+    const Eigen::VectorXd grad = S.transpose() * (S * Y - W) + eps * Y;
+    const Eigen::VectorXd T_next = project(Y - grad / L);
+    const double step = (T_next - T).cwiseAbs().maxCoeff();
+    Y = T_next + beta * (T_next - T);
+    T = T_next;
+    if (k > 100 && step < 1e-15 * (1 + T.cwiseAbs().maxCoeff())) break;
+  }
+  return T;
+}
+
+std::unique_ptr<TensionAllocator> exact(const TensionLimits& limits) {
+  return cddr::makeExactAllocator(limits);
+}
+std::unique_ptr<TensionAllocator> ipopt(const TensionLimits& limits) {
+  return cddr::makeIpoptAllocator(limits);
+}
+
+// ------------------------------------------------------------------- tests
+
+TEST(AllocationStatus, ToString) {
+  EXPECT_EQ(cddr::toString(AllocationStatus::Optimal), "optimal");
+  EXPECT_EQ(cddr::toString(AllocationStatus::Infeasible), "infeasible");
+  EXPECT_EQ(cddr::toString(AllocationStatus::SolverFailed), "solver failed");
+}
+
+TEST(ExactAllocator, NameAndLimits) {
+  const TensionLimits limits{2.0, 50.0};
+  const auto alloc = exact(limits);
+  EXPECT_EQ(alloc->name(), "exact");
+  EXPECT_EQ(alloc->limits().min_N, 2.0);
+  EXPECT_EQ(alloc->limits().max_N, 50.0);
+  EXPECT_EQ(ipopt(limits)->name(), "ipopt");
+}
+
+/// Random feasible wrenches on regular n-gons: the exact result satisfies
+/// the KKT conditions. W is either random in a disc (always reachable from a
+/// point inside the polygon when T_max = inf) or S T0 for random T0 in the
+/// box (reachable by construction when T_max is finite).
+void runKktCases(int n, bool finite_max, int cases, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto anchors = regularPolygon(n, 1.0);
+  int failures = 0;
+  for (int c = 0; c < cases && failures < 5; ++c) {
+    TensionLimits limits;
+    limits.min_N = c % 5 == 0 ? 0.0 : 1.0 + 4 * unit(rng);
+    limits.max_N = finite_max ? limits.min_N + 5 + 60 * unit(rng) : kInf;
+    const Vec2 X = randomPointInside(n, 1.0, rng);
+    const StructureMatrix S = structureMatrix(anchors, X);
+    Vec2 W;
+    if (finite_max || c % 2 == 0) {
+      const double top = finite_max ? limits.max_N : limits.min_N + 60;
+      Eigen::VectorXd T0(n);
+      for (int i = 0; i < n; ++i) T0[i] = limits.min_N + (top - limits.min_N) * unit(rng);
+      W = S * T0;
+    } else {
+      const double magnitude = 80 * unit(rng), angle = 2 * kPi * unit(rng);
+      W = Vec2(magnitude * std::cos(angle), magnitude * std::sin(angle));
+    }
+    const auto res = exact(limits)->allocate(S, W);
+    const auto ok = satisfiesKkt(S, W, limits, res);
+    EXPECT_TRUE(ok) << "case " << c << ", n = " << n << "\n" << describe(S, W, limits)
+                    << "\nT = " << vec(res.tensions_N);
+    if (!ok) ++failures;
+  }
+}
+
+TEST(ExactAllocator, KktOnRandomFeasibleWrenchesTriangle) {
+  runKktCases(3, false, 2000, 11);
+  runKktCases(3, true, 2000, 12);
+}
+TEST(ExactAllocator, KktOnRandomFeasibleWrenchesSquare) {
+  runKktCases(4, false, 2000, 21);
+  runKktCases(4, true, 2000, 22);
+}
+TEST(ExactAllocator, KktOnRandomFeasibleWrenchesPentagon) {
+  runKktCases(5, false, 2000, 31);
+  runKktCases(5, true, 2000, 32);
+}
+TEST(ExactAllocator, KktOnRandomFeasibleWrenchesManyCables) {
+  // 12 cables: the largest expected robot; 20: beyond the fixed-capacity
+  // storage, exercising the heap-allocated instantiation.
+  runKktCases(12, false, 300, 41);
+  runKktCases(12, true, 300, 42);
+  runKktCases(20, false, 100, 43);
+  runKktCases(20, true, 100, 44);
+}
+
+TEST(ExactAllocator, AllFreeWhenTheLeastNormSolutionIsInside) {
+  // Centre of the triangle, W along +y: T = S^T (S S^T)^{-1} W is inside the
+  // box, no bound is active.
+  const StructureMatrix S = structureMatrix(paperTriangle(), Vec2::Zero());
+  const Vec2 W(0, 30);
+  const TensionLimits limits{0.0, kInf};
+  const auto res = exact(limits)->allocate(S, W);
+  const Eigen::VectorXd expected = S.transpose() * (S * S.transpose()).inverse() * W;
+  ASSERT_EQ(res.status, AllocationStatus::Optimal);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(res.tensions_N[i], expected[i], kExactResidualTol_N) << "cable " << i;
+  EXPECT_TRUE(satisfiesKkt(S, W, limits, res));
+}
+
+/// Ipopt vs exact on random feasible wrenches.
+void runIpoptVsExact(int n, bool finite_max, int cases, unsigned seed, double& worst_N) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto anchors = regularPolygon(n, 1.0);
+  TensionLimits limits;
+  limits.min_N = 1.0;
+  limits.max_N = finite_max ? 60.0 : kInf;
+  const auto ex = exact(limits);
+  const auto ip = ipopt(limits);
+  int failures = 0;
+  for (int c = 0; c < cases && failures < 5; ++c) {
+    const StructureMatrix S = structureMatrix(anchors, randomPointInside(n, 1.0, rng));
+    Eigen::VectorXd T0(n);
+    for (int i = 0; i < n; ++i) T0[i] = limits.min_N + 50 * unit(rng);
+    const Vec2 W = S * T0;
+    const auto a = ex->allocate(S, W);
+    const auto b = ip->allocate(S, W);
+    ASSERT_EQ(a.status, AllocationStatus::Optimal) << describe(S, W, limits);
+    EXPECT_EQ(b.status, AllocationStatus::Optimal) << describe(S, W, limits);
+    EXPECT_GT(b.iterations, 0);
+    EXPECT_LE(b.wrench_residual_N, kIpoptResidualTol_N) << describe(S, W, limits);
+    const double diff = (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff();
+    worst_N = std::max(worst_N, diff);
+    EXPECT_LE(diff, kIpoptVsExactTol_N)
+        << "case " << c << ": exact " << vec(a.tensions_N) << ", ipopt " << vec(b.tensions_N)
+        << "\n" << describe(S, W, limits);
+    if (diff > kIpoptVsExactTol_N) ++failures;
+  }
+}
+
+TEST(IpoptAllocator, AgreesWithExactOnRandomFeasibleWrenches) {
+  double worst_N = 0;
+  runIpoptVsExact(3, false, 200, 51, worst_N);
+  runIpoptVsExact(3, true, 200, 52, worst_N);
+  runIpoptVsExact(4, false, 200, 53, worst_N);
+  runIpoptVsExact(4, true, 200, 54, worst_N);
+  runIpoptVsExact(5, true, 100, 55, worst_N);
+  RecordProperty("worst_ipopt_vs_exact_N", std::to_string(worst_N));
+  std::cout << "[ info     ] worst |T_ipopt - T_exact| = " << worst_N << " N (tolerance "
+            << kIpoptVsExactTol_N << " N)\n";
+}
+
+TEST(Allocators, AgreeOnThePaperGeometry) {
+  // Triangle of side 1 m, X on the circle of radius 0.2165 m, T_min = 1 N.
+  const auto anchors = paperTriangle();
+  const TensionLimits limits{1.0, kInf};
+  const auto ex = exact(limits);
+  const auto ip = ipopt(limits);
+  for (int k = 0; k < 72; ++k) {
+    const double phi = 2 * kPi * k / 72;
+    const Vec2 X = 0.2165 * Vec2(std::cos(phi), std::sin(phi));
+    const StructureMatrix S = structureMatrix(anchors, X);
+    // Wrenches: the centripetal-like inward push, the opposite, gravity-like
+    // and tangential ones, from 0 to 40 N.
+    const Vec2 radial(std::cos(phi), std::sin(phi)), tangent(-std::sin(phi), std::cos(phi));
+    for (const Vec2& W : {Vec2(Vec2::Zero()), Vec2(-10 * radial), Vec2(10 * radial),
+                          Vec2(0, -9.81), Vec2(0, 9.81), Vec2(40 * tangent - 5 * radial)}) {
+      const auto a = ex->allocate(S, W);
+      const auto b = ip->allocate(S, W);
+      EXPECT_TRUE(satisfiesKkt(S, W, limits, a)) << describe(S, W, limits);
+      ASSERT_EQ(b.status, AllocationStatus::Optimal) << describe(S, W, limits);
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(b.tensions_N[i], a.tensions_N[i], kIpoptVsExactTol_N)
+            << "cable " << i << " at phi = " << phi << " rad, W = " << W.transpose() << " N";
+    }
+  }
+}
+
+TEST(Allocators, ResultsDoNotDependOnCallHistory) {
+  const auto anchors = paperTriangle();
+  const TensionLimits limits{1.0, 80.0};
+  const StructureMatrix S1 = structureMatrix(anchors, Vec2(0.1, -0.05));
+  const StructureMatrix S2 = structureMatrix(anchors, Vec2(-0.15, 0.12));
+  const Vec2 W1(3, -9.81), W2(-25, 4);
+  for (const auto& alloc : {exact(limits), ipopt(limits)}) {
+    const auto first = alloc->allocate(S1, W1);
+    const auto other = alloc->allocate(S2, W2);
+    const auto again = alloc->allocate(S1, W1);
+    EXPECT_EQ(first.status, again.status) << alloc->name();
+    EXPECT_EQ(first.iterations, again.iterations) << alloc->name();
+    // Bitwise equal: same input, no state carried between calls.
+    EXPECT_EQ(first.tensions_N, again.tensions_N)
+        << alloc->name() << ": " << vec(first.tensions_N) << " vs " << vec(again.tensions_N);
+    EXPECT_NE(first.tensions_N, other.tensions_N);
+    // A fresh object gives the same answer too.
+    const auto fresh = (alloc->name() == "exact" ? exact(limits) : ipopt(limits))->allocate(S1, W1);
+    EXPECT_EQ(first.tensions_N, fresh.tensions_N) << alloc->name();
+  }
+}
+
+// ------------------------------------------------------------ infeasible
+
+/// Infeasible result: status, bounds, least-squares optimality, reported
+/// residual, and agreement with the projected-gradient reference.
+void expectClosestFeasible(const StructureMatrix& S, const Vec2& W, const TensionLimits& limits,
+                           const AllocationResult& res, const std::string& context) {
+  EXPECT_EQ(res.status, AllocationStatus::Infeasible) << context;
+  ASSERT_EQ(res.tensions_N.size(), S.cols()) << context;
+  EXPECT_TRUE(isLeastSquaresOptimal(S, W, limits, res.tensions_N))
+      << context << "\nT = " << vec(res.tensions_N);
+  const double residual = (S * res.tensions_N - W).norm();
+  EXPECT_NEAR(res.wrench_residual_N, residual, kExactResidualTol_N) << context;
+  const Eigen::VectorXd ref = closestFeasibleReference(S, W, limits, kReferenceWeight);
+  const double ref_residual = (S * ref - W).norm();
+  EXPECT_LE(residual, ref_residual + kResidualOrderTol_N)
+      << context << "\nT = " << vec(res.tensions_N) << ", reference " << vec(ref);
+  const double diff = (res.tensions_N - ref).cwiseAbs().maxCoeff();
+  EXPECT_LE(diff, kReferenceTol_N) << context << "\nT = " << vec(res.tensions_N)
+                                   << ", reference " << vec(ref);
+}
+
+TEST(ExactAllocator, InfeasibleOutsideThePolygonAllAtMinimum) {
+  // X below the triangle: every cable pulls upwards, W pushes down. Moving
+  // any tension above T_min only adds upward force, so the closest feasible
+  // choice is T = T_min for all cables, with residual |W - T_min S 1|.
+  const auto anchors = paperTriangle();
+  const StructureMatrix S = structureMatrix(anchors, Vec2(0, -1.0));
+  const Vec2 W(0, -10);
+  const TensionLimits limits{1.0, kInf};
+  for (const auto& alloc : {exact(limits), ipopt(limits)}) {
+    const auto res = alloc->allocate(S, W);
+    ASSERT_EQ(res.status, AllocationStatus::Infeasible) << alloc->name();
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(res.tensions_N[i], 1.0) << alloc->name() << " cable " << i;
+    EXPECT_NEAR(res.wrench_residual_N, (W - S * Eigen::Vector3d::Ones()).norm(), kExactResidualTol_N);
+    expectClosestFeasible(S, W, limits, res, alloc->name());
+  }
+}
+
+TEST(ExactAllocator, InfeasibleOutsideThePolygonOnTheConeBoundary) {
+  // X to the right of the triangle, W mostly downwards-left: the closest
+  // reachable wrench lies on the edge of the cone of S, so one cable is free.
+  const auto anchors = paperTriangle();
+  const StructureMatrix S = structureMatrix(anchors, Vec2(1.0, -0.6));
+  const TensionLimits limits{1.0, kInf};
+  for (const Vec2& W : {Vec2(-20, -15), Vec2(5, -30), Vec2(-30, 40)}) {
+    for (const auto& alloc : {exact(limits), ipopt(limits)}) {
+      const auto res = alloc->allocate(S, W);
+      expectClosestFeasible(S, W, limits, res,
+                            alloc->name() + ", W = (" + std::to_string(W.x()) + ", " +
+                                std::to_string(W.y()) + ") N\n" + describe(S, W, limits));
+    }
+  }
+}
+
+TEST(ExactAllocator, InfeasibleWhenMaxTensionIsTooLow) {
+  // Centre of the triangle: every wrench is reachable without an upper
+  // limit, but 100 N upwards needs more than 5 N per cable.
+  const StructureMatrix S = structureMatrix(paperTriangle(), Vec2::Zero());
+  const TensionLimits limits{1.0, 5.0};
+  for (const Vec2& W : {Vec2(0, 100), Vec2(30, -60), Vec2(8, 3)}) {
+    for (const auto& alloc : {exact(limits), ipopt(limits)}) {
+      const auto res = alloc->allocate(S, W);
+      expectClosestFeasible(S, W, limits, res, alloc->name() + "\n" + describe(S, W, limits));
+    }
+  }
+  // Straight up at 100 N: cable 2 pulls straight up, cables 0 and 1 pull
+  // 30 deg below the horizontal, so S T = (cos30 (T1 - T0), T2 - (T0 + T1)/2).
+  // Closest: T = (T_min, T_min, T_max) = (1, 1, 5) N, residual 100 - 4 = 96 N.
+  const auto res = exact(limits)->allocate(S, Vec2(0, 100));
+  EXPECT_NEAR(res.tensions_N[0], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(res.tensions_N[1], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(res.tensions_N[2], 5.0, kExactResidualTol_N);
+  EXPECT_NEAR(res.wrench_residual_N, 96.0, kExactResidualTol_N);
+}
+
+/// Random infeasible and borderline cases: points outside the polygon, and
+/// points inside with a low T_max. Checked against the reference; feasible
+/// draws are checked with KKT. At least a third of the draws must be
+/// infeasible for the test to mean something.
+void runRandomClosestFeasible(int n, int cases, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto anchors = regularPolygon(n, 1.0);
+  int infeasible = 0;
+  for (int c = 0; c < cases; ++c) {
+    TensionLimits limits;
+    limits.min_N = 1.0 + 2 * unit(rng);
+    Vec2 X;
+    if (c % 2 == 0) {  // outside: radius 1.2 R .. 3 R
+      const double radius = 1.2 + 1.8 * unit(rng), angle = 2 * kPi * unit(rng);
+      X = Vec2(radius * std::cos(angle), radius * std::sin(angle));
+      limits.max_N = c % 4 == 0 ? kInf : limits.min_N + 5 + 40 * unit(rng);
+    } else {
+      X = randomPointInside(n, 1.0, rng);
+      limits.max_N = limits.min_N + 1 + 10 * unit(rng);
+    }
+    const StructureMatrix S = structureMatrix(anchors, X);
+    const double magnitude = 5 + 60 * unit(rng), angle = 2 * kPi * unit(rng);
+    const Vec2 W(magnitude * std::cos(angle), magnitude * std::sin(angle));
+    const auto res = exact(limits)->allocate(S, W);
+    const std::string context = "case " + std::to_string(c) + "\n" + describe(S, W, limits);
+    if (res.status == AllocationStatus::Optimal) {
+      EXPECT_TRUE(satisfiesKkt(S, W, limits, res)) << context;
+      const Eigen::VectorXd ref = closestFeasibleReference(S, W, limits, kReferenceWeight);
+      EXPECT_LE((res.tensions_N - ref).cwiseAbs().maxCoeff(), kReferenceTol_N) << context;
+    } else {
+      ++infeasible;
+      expectClosestFeasible(S, W, limits, res, context);
+    }
+  }
+  EXPECT_GE(infeasible, cases / 3) << "too few infeasible draws to test anything";
+}
+
+TEST(ExactAllocator, ClosestFeasibleOnRandomInfeasibleWrenches) {
+  runRandomClosestFeasible(3, 150, 61);
+  runRandomClosestFeasible(4, 150, 62);
+  runRandomClosestFeasible(5, 100, 63);
+}
+
+TEST(IpoptAllocator, InfeasibleRandomCasesMatchExact) {
+  std::mt19937 rng(71);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto anchors = regularPolygon(4, 1.0);
+  const TensionLimits limits{1.0, 30.0};
+  const auto ex = exact(limits);
+  const auto ip = ipopt(limits);
+  int infeasible = 0;
+  for (int c = 0; c < 60; ++c) {
+    const double radius = 1.2 + 1.8 * unit(rng), angle = 2 * kPi * unit(rng);
+    const StructureMatrix S = structureMatrix(anchors, radius * Vec2(std::cos(angle), std::sin(angle)));
+    const double magnitude = 5 + 60 * unit(rng), w_angle = 2 * kPi * unit(rng);
+    const Vec2 W(magnitude * std::cos(w_angle), magnitude * std::sin(w_angle));
+    const auto a = ex->allocate(S, W);
+    const auto b = ip->allocate(S, W);
+    EXPECT_EQ(a.status, b.status) << "case " << c << "\n" << describe(S, W, limits);
+    if (a.status == AllocationStatus::Infeasible) ++infeasible;
+    EXPECT_LE((a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff(), kIpoptVsExactTol_N)
+        << "case " << c << ": exact " << vec(a.tensions_N) << " (" << cddr::toString(a.status)
+        << "), ipopt " << vec(b.tensions_N) << " (" << cddr::toString(b.status) << ")";
+  }
+  EXPECT_GE(infeasible, 20) << "too few infeasible draws to test anything";
+}
+
+// ------------------------------------------------------------ degenerate
+
+TEST(Allocators, CollinearCablesRankOne) {
+  // Two anchors on the x axis either side of X = 0: S = [-1 1; 0 0].
+  StructureMatrix S(2, 2);
+  S << -1, 1, 0, 0;
+  const TensionLimits limits{1.0, kInf};
+  // Along the line: -T1 + T2 = 3, least norm with T >= 1: T = (1, 4).
+  const auto along = exact(limits)->allocate(S, Vec2(3, 0));
+  ASSERT_EQ(along.status, AllocationStatus::Optimal);
+  EXPECT_NEAR(along.tensions_N[0], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(along.tensions_N[1], 4.0, kExactResidualTol_N);
+  // Across the line: unreachable; closest is S T = 0 with least norm, T = (1, 1).
+  const auto across = exact(limits)->allocate(S, Vec2(0, -10));
+  ASSERT_EQ(across.status, AllocationStatus::Infeasible);
+  EXPECT_NEAR(across.tensions_N[0], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(across.tensions_N[1], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(across.wrench_residual_N, 10.0, kExactResidualTol_N);
+
+  // Three collinear anchors at x = -1, 1, 2 seen from X = 0.
+  StructureMatrix S3(2, 3);
+  S3 << -1, 1, 1, 0, 0, 0;
+  const auto along3 = exact(limits)->allocate(S3, Vec2(5, 0));  // -T1 + T2 + T3 = 5
+  ASSERT_EQ(along3.status, AllocationStatus::Optimal);
+  EXPECT_NEAR(along3.tensions_N[0], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(along3.tensions_N[1], 3.0, kExactResidualTol_N);
+  EXPECT_NEAR(along3.tensions_N[2], 3.0, kExactResidualTol_N);
+  // Off the line: closest is -T1 + T2 + T3 = 0, least norm T = (2, 1, 1).
+  const auto off3 = exact(limits)->allocate(S3, Vec2(0, 1));
+  ASSERT_EQ(off3.status, AllocationStatus::Infeasible);
+  EXPECT_NEAR(off3.tensions_N[0], 2.0, kExactResidualTol_N);
+  EXPECT_NEAR(off3.tensions_N[1], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(off3.tensions_N[2], 1.0, kExactResidualTol_N);
+  EXPECT_NEAR(off3.wrench_residual_N, 1.0, kExactResidualTol_N);
+
+  // Ipopt on the same rank-deficient problems: no crash, a status, tensions
+  // in the box; when it claims Optimal or Infeasible it must agree with exact.
+  for (const auto& [Sd, W] : {std::pair{S, Vec2(3, 0)}, std::pair{S, Vec2(0, -10)},
+                              std::pair{S3, Vec2(5, 0)}, std::pair{S3, Vec2(0, 1)}}) {
+    const auto e = exact(limits)->allocate(Sd, W);
+    const auto res = ipopt(limits)->allocate(Sd, W);
+    ASSERT_EQ(res.tensions_N.size(), Sd.cols());
+    EXPECT_TRUE((res.tensions_N.array() >= limits.min_N).all()) << vec(res.tensions_N);
+    if (res.status != AllocationStatus::SolverFailed) {
+      EXPECT_EQ(res.status, e.status) << describe(Sd, W, limits);
+      EXPECT_LE((res.tensions_N - e.tensions_N).cwiseAbs().maxCoeff(), kIpoptVsExactTol_N)
+          << "ipopt " << vec(res.tensions_N) << " (" << cddr::toString(res.status)
+          << "), exact " << vec(e.tensions_N) << "\n" << describe(Sd, W, limits);
+    }
+  }
+}
+
+TEST(Allocators, TwoCables) {
+  // Anchors up-left and up-right of X: S columns (-1, 1)/sqrt2, (1, 1)/sqrt2.
+  StructureMatrix S(2, 2);
+  S << -1, 1, 1, 1;
+  S /= std::sqrt(2.0);
+  const TensionLimits limits{1.0, kInf};
+  for (const auto& alloc : {exact(limits), ipopt(limits)}) {
+    // Lifting 10 N: T1 = T2 = 10/sqrt2 N, uniquely (S is invertible).
+    const auto up = alloc->allocate(S, Vec2(0, 10));
+    ASSERT_EQ(up.status, AllocationStatus::Optimal) << alloc->name();
+    EXPECT_NEAR(up.tensions_N[0], 10 / std::sqrt(2.0), kIpoptVsExactTol_N) << alloc->name();
+    EXPECT_NEAR(up.tensions_N[1], 10 / std::sqrt(2.0), kIpoptVsExactTol_N) << alloc->name();
+    // Pushing down is impossible: closest is both at T_min.
+    const auto down = alloc->allocate(S, Vec2(0, -10));
+    ASSERT_EQ(down.status, AllocationStatus::Infeasible) << alloc->name();
+    EXPECT_NEAR(down.tensions_N[0], 1.0, kIpoptVsExactTol_N) << alloc->name();
+    EXPECT_NEAR(down.tensions_N[1], 1.0, kIpoptVsExactTol_N) << alloc->name();
+  }
+}
+
+TEST(Allocators, ZeroColumnIsHeldAtMinimumTension) {
+  // A zero column (the end effector on an anchor, or a slack model) cannot
+  // contribute to S T; the least-norm choice for it is T_min.
+  StructureMatrix S(2, 3);
+  S << -1, 1, 0, 1, 1, 0;
+  S.leftCols(2) /= std::sqrt(2.0);
+  const TensionLimits limits{1.0, kInf};
+  const auto res = exact(limits)->allocate(S, Vec2(0, 10));
+  ASSERT_EQ(res.status, AllocationStatus::Optimal);
+  EXPECT_NEAR(res.tensions_N[0], 10 / std::sqrt(2.0), kExactResidualTol_N);
+  EXPECT_NEAR(res.tensions_N[1], 10 / std::sqrt(2.0), kExactResidualTol_N);
+  EXPECT_EQ(res.tensions_N[2], 1.0);
+}
+
+TEST(Allocators, NonFiniteInputFailsCleanly) {
+  const TensionLimits limits{1.0, kInf};
+  StructureMatrix S = structureMatrix(paperTriangle(), Vec2::Zero());
+  S(0, 1) = std::numeric_limits<double>::quiet_NaN();  // e.g. X exactly on an anchor
+  for (const auto& alloc : {exact(limits), ipopt(limits)}) {
+    const auto res = alloc->allocate(S, Vec2(0, 10));
+    EXPECT_EQ(res.status, AllocationStatus::SolverFailed) << alloc->name();
+    ASSERT_EQ(res.tensions_N.size(), 3);
+    EXPECT_TRUE((res.tensions_N.array() == limits.min_N).all()) << vec(res.tensions_N);
+    const StructureMatrix good = structureMatrix(paperTriangle(), Vec2::Zero());
+    const auto bad_w = alloc->allocate(good, Vec2(kInf, 0));
+    EXPECT_EQ(bad_w.status, AllocationStatus::SolverFailed) << alloc->name();
+  }
+}
+
+TEST(ExactAllocator, FewerThanTwoCablesDoNotCrash) {
+  // Outside the documented n >= 2, but must still return something sane.
+  const TensionLimits limits{1.0, kInf};
+  StructureMatrix S1(2, 1);
+  S1 << 0, 1;
+  const auto reach = exact(limits)->allocate(S1, Vec2(0, 5));
+  EXPECT_EQ(reach.status, AllocationStatus::Optimal);
+  EXPECT_NEAR(reach.tensions_N[0], 5.0, kExactResidualTol_N);
+  const auto miss = exact(limits)->allocate(S1, Vec2(1, 5));
+  EXPECT_EQ(miss.status, AllocationStatus::Infeasible);
+  EXPECT_NEAR(miss.tensions_N[0], 5.0, kExactResidualTol_N);
+  const StructureMatrix S0(2, 0);
+  EXPECT_EQ(exact(limits)->allocate(S0, Vec2::Zero()).status, AllocationStatus::Optimal);
+  EXPECT_EQ(exact(limits)->allocate(S0, Vec2(1, 0)).status, AllocationStatus::Infeasible);
+}
+
+TEST(IpoptAllocator, IterationLimitGivesSolverFailed) {
+  const TensionLimits limits{1.0, kInf};
+  IpoptSettings settings;
+  settings.max_iterations = 1;
+  const auto alloc = cddr::makeIpoptAllocator(limits, settings);
+  const StructureMatrix S = structureMatrix(paperTriangle(), Vec2(0.1, 0.1));
+  const auto res = alloc->allocate(S, Vec2(-20, -15));
+  EXPECT_EQ(res.status, AllocationStatus::SolverFailed);
+  ASSERT_EQ(res.tensions_N.size(), 3);
+  EXPECT_TRUE((res.tensions_N.array() >= limits.min_N).all()) << vec(res.tensions_N);
+  EXPECT_NEAR(res.wrench_residual_N, (S * res.tensions_N - Vec2(-20, -15)).norm(), 1e-12);
+}
+
+// ------------------------------------------------------------ validation
+
+void expectInvalid(const std::function<void()>& make, const std::string& fragment) {
+  try {
+    make();
+    ADD_FAILURE() << "no exception; expected one mentioning \"" << fragment << "\"";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+        << "message \"" << e.what() << "\" does not contain \"" << fragment << "\"";
+  }
+}
+
+TEST(Allocators, ConstructorsValidateLimitsAndSettings) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  using Maker = std::function<std::unique_ptr<TensionAllocator>(const TensionLimits&)>;
+  for (const Maker& make : {Maker(exact), Maker(ipopt)}) {
+    expectInvalid([&] { make({-1.0, kInf}); }, "allocator: min_tension = -1 N must be");
+    expectInvalid([&] { make({nan, kInf}); }, "min_tension = nan");
+    expectInvalid([&] { make({kInf, kInf}); }, "min_tension = inf");
+    expectInvalid([&] { make({2.0, 0.5}); }, "max_tension = 0.5 N must be > min_tension = 2 N");
+    expectInvalid([&] { make({2.0, 2.0}); }, "max_tension = 2 N");
+    expectInvalid([&] { make({1.0, nan}); }, "max_tension = nan");
+    EXPECT_NO_THROW(make({0.0, kInf}));
+    EXPECT_NO_THROW(make({0.0, 1e-3}));
+  }
+  expectInvalid([] { cddr::makeIpoptAllocator({}, {0.0, 100}); }, "tolerance = 0");
+  expectInvalid([nan] { cddr::makeIpoptAllocator({}, {nan, 100}); }, "tolerance = nan");
+  expectInvalid([] { cddr::makeIpoptAllocator({}, {1e-8, 0}); }, "max_iterations = 0");
+}
+
+}  // namespace

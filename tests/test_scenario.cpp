@@ -1,0 +1,1047 @@
+// Scenario loading: defaults, every key, round trip, strict rejections (each
+// message must name origin, line, key and value), anchor polygons, overrides.
+#include "scenario.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace {
+
+using cddr::scenario::anchorPositions;
+using cddr::scenario::loadScenario;
+using cddr::scenario::parseScenario;
+using cddr::scenario::Point;
+using cddr::scenario::RobotConfig;
+using cddr::scenario::Scenario;
+using cddr::scenario::ScenarioError;
+using cddr::scenario::toYaml;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+const double kInf = std::numeric_limits<double>::infinity();
+
+/// The what() of the ScenarioError that parsing throws; a test failure (and
+/// "<no error>") if it does not throw.
+std::string errorOf(const std::string& yaml, const std::vector<std::string>& overrides = {},
+                    const std::string& origin = "case.yaml") {
+  try {
+    parseScenario(yaml, origin, overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ScenarioError, but this parsed fine:\n" << yaml;
+  return "<no error>";
+}
+
+/// Every one of `parts` must occur in the error message of `yaml`.
+void expectError(const std::string& yaml, std::initializer_list<std::string> parts,
+                 const std::vector<std::string>& overrides = {}) {
+  const std::string msg = errorOf(yaml, overrides);
+  for (const std::string& p : parts)
+    EXPECT_THAT(msg, HasSubstr(p)) << "scenario text:\n" << yaml;
+}
+
+/// Parses or fails the test with the message.
+Scenario parseOk(const std::string& yaml, const std::vector<std::string>& overrides = {},
+                 const std::string& origin = "case.yaml") {
+  try {
+    return parseScenario(yaml, origin, overrides);
+  } catch (const ScenarioError& e) {
+    ADD_FAILURE() << "unexpected ScenarioError:\n" << e.what() << "\nfor scenario text:\n" << yaml;
+    return Scenario{};
+  }
+}
+
+bool samePoint(const Point& a, const Point& b) {
+  for (int i = 0; i < 2; ++i) {
+    const bool nan = std::isnan(a[i]) && std::isnan(b[i]);
+    if (!nan && a[i] != b[i]) return false;
+  }
+  return true;
+}
+
+/// Field-by-field equality (exact: a round trip must not lose a bit).
+void expectSame(const Scenario& a, const Scenario& b) {
+#define CDDR_SAME(f) EXPECT_EQ(a.f, b.f) << "field " #f
+  CDDR_SAME(name);
+  CDDR_SAME(description);
+  CDDR_SAME(source_file);
+  CDDR_SAME(robot.cables);
+  CDDR_SAME(robot.side);
+  CDDR_SAME(robot.anchors);
+  CDDR_SAME(robot.mass);
+  CDDR_SAME(robot.gravity);
+  CDDR_SAME(robot.pulley.radius);
+  CDDR_SAME(robot.pulley.inertia);
+  CDDR_SAME(robot.pulley.damping);
+  CDDR_SAME(robot.cable.model);
+  CDDR_SAME(robot.cable.stiffness_EA);
+  CDDR_SAME(robot.cable.damping);
+  EXPECT_TRUE(samePoint(a.robot.initial_position, b.robot.initial_position))
+      << "field robot.initial_position: [" << a.robot.initial_position[0] << ", "
+      << a.robot.initial_position[1] << "] vs [" << b.robot.initial_position[0] << ", "
+      << b.robot.initial_position[1] << "]";
+  CDDR_SAME(trajectory.type);
+  CDDR_SAME(trajectory.center);
+  CDDR_SAME(trajectory.radius);
+  CDDR_SAME(trajectory.period);
+  CDDR_SAME(trajectory.profile);
+  CDDR_SAME(trajectory.start_angle_deg);
+  CDDR_SAME(trajectory.revolutions);
+  CDDR_SAME(controller.law);
+  CDDR_SAME(controller.kp);
+  CDDR_SAME(controller.kd);
+  CDDR_SAME(controller.feedforward);
+  CDDR_SAME(controller.virtual_input);
+  CDDR_SAME(controller.rate_hz);
+  CDDR_SAME(allocator.method);
+  CDDR_SAME(allocator.min_tension);
+  CDDR_SAME(allocator.max_tension);
+  CDDR_SAME(simulation.model);
+  CDDR_SAME(simulation.duration);
+  CDDR_SAME(simulation.accuracy);
+  CDDR_SAME(output.sample_hz);
+#undef CDDR_SAME
+}
+
+/// The example in scenario.hpp's comment, verbatim (the shape of the files
+/// under scenarios/paper/).
+const char* const kHeaderExample = R"(robot: {cables: 3, side: 1.0, mass: 1.0, gravity: [0, 0],
+        pulley: {radius: 0.05, inertia: 0.0008, damping: 0.01},
+        cable: {model: rigid}}
+trajectory: {type: circle, center: [0, 0], radius: 0.2165, period: 1.0,
+             profile: bang_bang}
+controller: {kp: 2000, kd: 10, feedforward: true, virtual_input: force,
+             rate_hz: 0}
+allocator: {method: ipopt, min_tension: 1.0, max_tension: .inf}
+simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-7}
+output: {sample_hz: 1000}
+)";
+
+/// Every key, each with a value different from its default (controller.law
+/// has a single allowed value, so it can only be written explicitly).
+const char* const kEverything = R"(# every key set
+name: everything
+description: |
+  A test scenario.
+  Two lines, "quotes" and a colon: here.
+robot:
+  cables: 4
+  side: 2.5
+  anchors: [[-0.6, -0.5], [0.6, -0.5], [0.6, 0.5], [-0.6, 0.5]]
+  mass: 2.5
+  gravity: [0.0, -9.81]
+  pulley:
+    radius: 0.04
+    inertia: 0.0012
+    damping: 0.02
+  cable:
+    model: elastic
+    stiffness_EA: 20000
+    damping: 5.5
+  initial_position: [0.05, -0.02]
+trajectory:
+  type: hold
+  center: [0.1, 0.05]
+  radius: 0.15
+  period: 2.0
+  profile: smooth
+  start_angle_deg: 90
+  revolutions: 2.5
+controller:
+  law: pd_feedforward
+  kp: 1500
+  kd: 20.5
+  feedforward: false
+  virtual_input: torque
+  rate_hz: 500
+allocator:
+  method: exact
+  min_tension: 0.5
+  max_tension: 50
+simulation:
+  model: reduced
+  duration: 3.0
+  accuracy: 1.0e-5
+output:
+  sample_hz: 250
+)";
+
+// ================================================================ defaults
+
+TEST(ScenarioDefaults, EmptyTextGivesEveryDocumentedDefault) {
+  const Scenario s = parseOk("", {}, "runs/empty.yaml");
+  EXPECT_EQ(s.name, "empty");  // the origin's stem
+  EXPECT_EQ(s.description, "");
+  EXPECT_EQ(s.source_file, "runs/empty.yaml");
+  EXPECT_EQ(s.robot.cables, 3);
+  EXPECT_EQ(s.robot.side, 1.0);
+  EXPECT_TRUE(s.robot.anchors.empty());
+  EXPECT_EQ(s.robot.mass, 1.0);
+  EXPECT_EQ(s.robot.gravity, (Point{0.0, 0.0}));
+  EXPECT_EQ(s.robot.pulley.radius, 0.05);
+  EXPECT_EQ(s.robot.pulley.inertia, 0.0008);
+  EXPECT_EQ(s.robot.pulley.damping, 0.01);
+  EXPECT_EQ(s.robot.cable.model, "rigid");
+  EXPECT_EQ(s.robot.cable.stiffness_EA, 1.0e5);
+  EXPECT_EQ(s.robot.cable.damping, 10.0);
+  EXPECT_TRUE(std::isnan(s.robot.initial_position[0]));
+  EXPECT_TRUE(std::isnan(s.robot.initial_position[1]));
+  EXPECT_EQ(s.trajectory.type, "circle");
+  EXPECT_EQ(s.trajectory.center, (Point{0.0, 0.0}));
+  EXPECT_EQ(s.trajectory.radius, 0.2165);
+  EXPECT_EQ(s.trajectory.period, 1.0);
+  EXPECT_EQ(s.trajectory.profile, "bang_bang");
+  EXPECT_EQ(s.trajectory.start_angle_deg, 0.0);
+  EXPECT_EQ(s.trajectory.revolutions, 1.0);
+  EXPECT_EQ(s.controller.law, "pd_feedforward");
+  EXPECT_EQ(s.controller.kp, 2000.0);
+  EXPECT_EQ(s.controller.kd, 10.0);
+  EXPECT_TRUE(s.controller.feedforward);
+  EXPECT_EQ(s.controller.virtual_input, "force");
+  EXPECT_EQ(s.controller.rate_hz, 0.0);
+  EXPECT_EQ(s.allocator.method, "ipopt");
+  EXPECT_EQ(s.allocator.min_tension, 1.0);
+  EXPECT_EQ(s.allocator.max_tension, kInf);
+  EXPECT_EQ(s.simulation.model, "simbody");
+  EXPECT_EQ(s.simulation.duration, 1.0);
+  EXPECT_EQ(s.simulation.accuracy, 1.0e-7);
+  EXPECT_EQ(s.output.sample_hz, 1000.0);
+}
+
+TEST(ScenarioDefaults, EmptyEquivalentsAreAllDefaults) {
+  Scenario reference = parseOk("", {}, "x.yaml");
+  for (const char* text : {"# only a comment\n", "---\n", "~\n", "\n\n  \n",
+                           "robot:\ntrajectory: {}\noutput:\n"}) {
+    SCOPED_TRACE(std::string("text: ") + text);
+    expectSame(parseOk(text, {}, "x.yaml"), reference);
+  }
+}
+
+TEST(ScenarioDefaults, DefaultConstructedScenarioMatchesEmptyFile) {
+  Scenario s = parseOk("", {}, "");
+  Scenario d;
+  d.name = "scenario";  // an empty origin has no stem
+  expectSame(s, d);
+}
+
+TEST(ScenarioDefaults, EmptyOriginStillGivesReadableMessages) {
+  EXPECT_THAT(errorOf("robot: {mass: 0}\n", {}, ""),
+              HasSubstr("<scenario text>:1: robot.mass: must be > 0 (found `0`)"));
+}
+
+TEST(ScenarioDefaults, NameIsTheFileStemUnlessGiven) {
+  EXPECT_EQ(parseOk("", {}, "scenarios/paper/fig5_circle.yaml").name, "fig5_circle");
+  EXPECT_EQ(parseOk("name: my run\n", {}, "scenarios/paper/fig5_circle.yaml").name, "my run");
+}
+
+// ============================================================= every key
+
+TEST(ScenarioParse, HeaderExampleParses) {
+  const Scenario s = parseOk(kHeaderExample, {}, "scenarios/paper/example.yaml");
+  EXPECT_EQ(s.name, "example");
+  EXPECT_EQ(s.robot.cables, 3);
+  EXPECT_EQ(s.robot.side, 1.0);
+  EXPECT_EQ(s.robot.mass, 1.0);
+  EXPECT_EQ(s.robot.pulley.inertia, 0.0008);
+  EXPECT_EQ(s.robot.cable.model, "rigid");
+  EXPECT_EQ(s.trajectory.radius, 0.2165);
+  EXPECT_EQ(s.trajectory.profile, "bang_bang");
+  EXPECT_EQ(s.controller.kp, 2000.0);
+  EXPECT_EQ(s.controller.rate_hz, 0.0);
+  EXPECT_EQ(s.allocator.max_tension, kInf);
+  EXPECT_EQ(s.simulation.accuracy, 1.0e-7);
+  EXPECT_EQ(s.output.sample_hz, 1000.0);
+}
+
+TEST(ScenarioParse, OneOfEverything) {
+  const Scenario s = parseOk(kEverything, {}, "dir/everything.yaml");
+  EXPECT_EQ(s.name, "everything");
+  EXPECT_EQ(s.description, "A test scenario.\nTwo lines, \"quotes\" and a colon: here.\n");
+  EXPECT_EQ(s.source_file, "dir/everything.yaml");
+  EXPECT_EQ(s.robot.cables, 4);
+  EXPECT_EQ(s.robot.side, 2.5);
+  const std::vector<Point> anchors{{-0.6, -0.5}, {0.6, -0.5}, {0.6, 0.5}, {-0.6, 0.5}};
+  EXPECT_EQ(s.robot.anchors, anchors);
+  EXPECT_EQ(s.robot.mass, 2.5);
+  EXPECT_EQ(s.robot.gravity, (Point{0.0, -9.81}));
+  EXPECT_EQ(s.robot.pulley.radius, 0.04);
+  EXPECT_EQ(s.robot.pulley.inertia, 0.0012);
+  EXPECT_EQ(s.robot.pulley.damping, 0.02);
+  EXPECT_EQ(s.robot.cable.model, "elastic");
+  EXPECT_EQ(s.robot.cable.stiffness_EA, 20000.0);
+  EXPECT_EQ(s.robot.cable.damping, 5.5);
+  EXPECT_EQ(s.robot.initial_position, (Point{0.05, -0.02}));
+  EXPECT_EQ(s.trajectory.type, "hold");
+  EXPECT_EQ(s.trajectory.center, (Point{0.1, 0.05}));
+  EXPECT_EQ(s.trajectory.radius, 0.15);
+  EXPECT_EQ(s.trajectory.period, 2.0);
+  EXPECT_EQ(s.trajectory.profile, "smooth");
+  EXPECT_EQ(s.trajectory.start_angle_deg, 90.0);
+  EXPECT_EQ(s.trajectory.revolutions, 2.5);
+  EXPECT_EQ(s.controller.law, "pd_feedforward");
+  EXPECT_EQ(s.controller.kp, 1500.0);
+  EXPECT_EQ(s.controller.kd, 20.5);
+  EXPECT_FALSE(s.controller.feedforward);
+  EXPECT_EQ(s.controller.virtual_input, "torque");
+  EXPECT_EQ(s.controller.rate_hz, 500.0);
+  EXPECT_EQ(s.allocator.method, "exact");
+  EXPECT_EQ(s.allocator.min_tension, 0.5);
+  EXPECT_EQ(s.allocator.max_tension, 50.0);
+  EXPECT_EQ(s.simulation.model, "reduced");
+  EXPECT_EQ(s.simulation.duration, 3.0);
+  EXPECT_EQ(s.simulation.accuracy, 1.0e-5);
+  EXPECT_EQ(s.output.sample_hz, 250.0);
+}
+
+TEST(ScenarioParse, OtherAllowedEnumValues) {
+  const Scenario s = parseOk(
+      "trajectory: {profile: constant}\nrobot: {cable: {model: rigid}}\n"
+      "controller: {virtual_input: force}\nallocator: {method: ipopt}\n"
+      "simulation: {model: simbody}\n");
+  EXPECT_EQ(s.trajectory.profile, "constant");
+}
+
+TEST(ScenarioParse, MaxTensionInfinitySpellings) {
+  for (const char* v : {".inf", ".Inf", ".INF", "+.inf"}) {
+    SCOPED_TRACE(v);
+    EXPECT_EQ(parseOk(std::string("allocator: {max_tension: ") + v + "}\n").allocator.max_tension,
+              kInf);
+  }
+}
+
+TEST(ScenarioParse, NumberSpellings) {
+  EXPECT_EQ(parseOk("robot: {mass: 2}\n").robot.mass, 2.0);
+  EXPECT_EQ(parseOk("robot: {mass: +2.5}\n").robot.mass, 2.5);
+  EXPECT_EQ(parseOk("robot: {mass: .5}\n").robot.mass, 0.5);
+  EXPECT_EQ(parseOk("robot: {mass: 5e-1}\n").robot.mass, 0.5);
+  EXPECT_EQ(parseOk("robot: {mass: 1.5E+0}\n").robot.mass, 1.5);
+  EXPECT_EQ(parseOk("robot: {gravity: [-1, -9.81]}\n").robot.gravity, (Point{-1.0, -9.81}));
+  EXPECT_EQ(parseOk("robot: {cables: +4}\n").robot.cables, 4);
+  EXPECT_TRUE(parseOk("controller: {feedforward: True}\n").controller.feedforward);
+  EXPECT_FALSE(parseOk("controller: {feedforward: FALSE}\n").controller.feedforward);
+}
+
+TEST(ScenarioParse, BlockStyleListsAndFlowStyleMapsMix) {
+  const Scenario s = parseOk(
+      "robot:\n"
+      "  anchors:\n"
+      "    - [-1, -1]\n"
+      "    - [1, -1]\n"
+      "    -\n"
+      "      - 1\n"
+      "      - 1\n"
+      "    - [-1, 1]\n"
+      "trajectory: {center: [0.1, 0.1], radius: 0.5}\n");
+  EXPECT_EQ(s.robot.cables, 4);
+  EXPECT_EQ(s.robot.anchors[2], (Point{1.0, 1.0}));
+}
+
+TEST(ScenarioParse, AnchorsOverrideCablesAndSide) {
+  const Scenario s =
+      parseOk("robot: {side: 7, anchors: [[-1, -1], [1, -1], [1, 1], [-1, 1]]}\n"
+              "trajectory: {radius: 0.5}\n");
+  EXPECT_EQ(s.robot.cables, 4);  // n = anchors.size()
+  EXPECT_EQ(s.robot.side, 7.0);  // kept, but unused
+  EXPECT_EQ(anchorPositions(s.robot), s.robot.anchors);
+  // agreeing cables are fine
+  EXPECT_EQ(parseOk("robot: {cables: 4, anchors: [[-1, -1], [1, -1], [1, 1], [-1, 1]]}\n")
+                .robot.cables,
+            4);
+}
+
+TEST(ScenarioParse, AnchorsMayHaveCollinearVertices) {
+  // a 2 x 1 frame with two pulleys in the middle of the long sides
+  const Scenario s = parseOk(
+      "robot: {anchors: [[-1, -0.5], [0, -0.5], [1, -0.5], [1, 0.5], [0, 0.5], [-1, 0.5]]}\n");
+  EXPECT_EQ(s.robot.cables, 6);
+}
+
+TEST(ScenarioParse, NullMeansTheDocumentedDefault) {
+  const Scenario s = parseOk("robot: {anchors: ~, initial_position: null}\n");
+  EXPECT_TRUE(s.robot.anchors.empty());
+  EXPECT_TRUE(std::isnan(s.robot.initial_position[0]));
+}
+
+TEST(ScenarioParse, LoadScenarioFromFile) {
+  const std::string path = ::testing::TempDir() + "/cddr_load_ok.yaml";
+  {
+    std::ofstream(path) << kHeaderExample;
+  }
+  const Scenario s = loadScenario(path);
+  EXPECT_EQ(s.name, "cddr_load_ok");
+  EXPECT_EQ(s.source_file, path);
+  EXPECT_EQ(s.trajectory.radius, 0.2165);
+  std::filesystem::remove(path);
+}
+
+// =============================================================== round trip
+
+void expectRoundTrip(const std::string& yaml) {
+  const Scenario s = parseOk(yaml, {}, "rt/source.yaml");
+  const std::string text = toYaml(s);
+  SCOPED_TRACE("toYaml gave:\n" + text);
+  expectSame(parseOk(text, {}, "rt/source.yaml"), s);
+  EXPECT_EQ(toYaml(parseOk(text, {}, "rt/source.yaml")), text);  // a fixed point
+}
+
+TEST(ScenarioRoundTrip, Defaults) { expectRoundTrip(""); }
+TEST(ScenarioRoundTrip, HeaderExample) { expectRoundTrip(kHeaderExample); }
+TEST(ScenarioRoundTrip, OneOfEverything) { expectRoundTrip(kEverything); }
+
+TEST(ScenarioRoundTrip, NumbersThatNeedAllTheirDigits) {
+  expectRoundTrip(
+      "robot: {mass: 0.30000000000000004, side: 1.2345678901234567, gravity: [1e-300, -3.3e7],\n"
+      "        pulley: {inertia: 6.02214076e-23}, initial_position: [0.1, 0.07071067811865475]}\n"
+      "trajectory: {radius: 0.33333333333333331, start_angle_deg: -123456789.125}\n"
+      "allocator: {min_tension: 0, max_tension: 1e15}\n"
+      "controller: {kp: 123456789012345678}\n");
+}
+
+TEST(ScenarioRoundTrip, AwkwardStrings) {
+  expectRoundTrip(
+      "name: \"a: b # c, [d] 'e' \\\"f\\\" \\\\ g\"\n"
+      "description: \"tab\\there, newline\\nthere, unicode \\u00e9, trailing space \"\n");
+  expectRoundTrip("name: 'true'\ndescription: '123'\n");
+  expectRoundTrip("description: ''\n");
+}
+
+TEST(ScenarioRoundTrip, ToYamlWritesEveryKey) {
+  const std::string text = toYaml(parseOk(""));
+  for (const char* key :
+       {"name:", "description:", "robot:", "cables:", "side:", "anchors:", "mass:", "gravity:",
+        "pulley:", "radius:", "inertia:", "damping:", "cable:", "model:", "stiffness_EA:",
+        "initial_position:", "trajectory:", "type:", "center:", "period:", "profile:",
+        "start_angle_deg:", "revolutions:", "controller:", "law:", "kp:", "kd:", "feedforward:",
+        "virtual_input:", "rate_hz:", "allocator:", "method:", "min_tension:", "max_tension:",
+        "simulation:", "duration:", "accuracy:", "output:", "sample_hz:"})
+    EXPECT_THAT(text, HasSubstr(key));
+  EXPECT_THAT(text, HasSubstr("max_tension: .inf"));
+  EXPECT_THAT(text, HasSubstr("anchors: ~"));
+  EXPECT_THAT(text, HasSubstr("initial_position: ~"));
+}
+
+TEST(ScenarioRoundTrip, ToYamlResolvesCablesFromExplicitAnchors) {
+  Scenario s;
+  s.robot.cables = 3;  // stale: the anchors say 4
+  s.robot.anchors = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  const Scenario back = parseOk(toYaml(s), {}, "");
+  EXPECT_EQ(back.robot.cables, 4);
+  EXPECT_EQ(back.robot.anchors, s.robot.anchors);
+}
+
+// ========================================================== anchor polygons
+
+// Tolerance: the vertices are R cos(theta), R sin(theta) with R = L/(2 sin(pi/n));
+// each is a handful of correctly rounded operations on O(1) numbers, so the
+// error is a few ulp (~1e-16). 1e-12 is far above round-off and far below any
+// mistake in the geometry.
+constexpr double kTol = 1e-12;
+
+void expectPoints(const std::vector<Point>& got, const std::vector<Point>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_NEAR(got[i][0], want[i][0], kTol) << "x of anchor " << i;
+    EXPECT_NEAR(got[i][1], want[i][1], kTol) << "y of anchor " << i;
+  }
+}
+
+TEST(ScenarioAnchors, TriangleExactCoordinates) {
+  for (double L : {1.0, 0.5, 3.0}) {
+    SCOPED_TRACE("L = " + std::to_string(L));
+    RobotConfig r;
+    r.cables = 3;
+    r.side = L;
+    const double s3 = std::sqrt(3.0);
+    expectPoints(anchorPositions(r),
+                 {{-L / 2, -L / (2 * s3)}, {L / 2, -L / (2 * s3)}, {0.0, L / s3}});
+  }
+}
+
+TEST(ScenarioAnchors, SquareExactCoordinates) {
+  RobotConfig r;
+  r.cables = 4;
+  r.side = 2.0;
+  expectPoints(anchorPositions(r), {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}});
+}
+
+TEST(ScenarioAnchors, RegularPolygonsAreCcwWithBottomEdgeFirst) {
+  for (int n = 3; n <= 12; ++n) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    RobotConfig r;
+    r.cables = n;
+    r.side = 1.5;
+    const std::vector<Point> A = anchorPositions(r);
+    ASSERT_EQ(A.size(), static_cast<std::size_t>(n));
+    double cx = 0, cy = 0;
+    for (const Point& p : A) cx += p[0] / n, cy += p[1] / n;
+    EXPECT_NEAR(cx, 0.0, kTol);
+    EXPECT_NEAR(cy, 0.0, kTol);
+    EXPECT_NEAR(A[0][1], A[1][1], kTol) << "first edge horizontal";
+    EXPECT_LT(A[0][0], A[1][0]) << "first edge left to right (lower left first)";
+    for (int k = 0; k < n; ++k) {
+      const Point& a = A[k];
+      const Point& b = A[(k + 1) % n];
+      const Point& c = A[(k + 2) % n];
+      EXPECT_NEAR(std::hypot(b[0] - a[0], b[1] - a[1]), 1.5, kTol) << "side " << k;
+      EXPECT_GE(a[1], A[0][1] - kTol) << "the first edge is the bottom";
+      EXPECT_GT((b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]), 0.0)
+          << "counter-clockwise turn at " << (k + 1) % n;
+    }
+  }
+}
+
+TEST(ScenarioAnchors, ExplicitListIsReturnedAsGiven) {
+  RobotConfig r;
+  r.anchors = {{0, 0}, {2, 0}, {1, 3}};
+  r.cables = 99;  // ignored when anchors are given
+  EXPECT_EQ(anchorPositions(r), r.anchors);
+}
+
+TEST(ScenarioAnchors, InvalidRegularPolygonThrows) {
+  RobotConfig r;
+  r.cables = 2;
+  EXPECT_THROW(anchorPositions(r), ScenarioError);
+  r.cables = 3;
+  r.side = 0;
+  EXPECT_THROW(anchorPositions(r), ScenarioError);
+}
+
+// ============================================================== rejections
+
+TEST(ScenarioReject, UnknownTopLevelKey) {
+  expectError("robot: {mass: 1}\ntrajectroy: {radius: 0.1}\n",
+              {"case.yaml:2:", "unknown key `trajectroy`", "did you mean `trajectory`?"});
+}
+
+TEST(ScenarioReject, UnknownNestedKeyWithSuggestion) {
+  expectError("robot:\n  pulley:\n    radis: 0.05\n",
+              {"case.yaml:3:", "unknown key `robot.pulley.radis`",
+               "did you mean `robot.pulley.radius`?", "radius, inertia, damping"});
+}
+
+TEST(ScenarioReject, UnknownKeyInFlowMap) {
+  expectError("\n\nrobot: {mass: 1, cabels: 3}\n",
+              {"case.yaml:3:", "unknown key `robot.cabels`", "did you mean `robot.cables`?"});
+}
+
+TEST(ScenarioReject, MisplacedKeySuggestsItsSection) {
+  expectError("simulation:\n  sample_hz: 100\n",
+              {"case.yaml:2:", "unknown key `simulation.sample_hz`",
+               "did you mean `output.sample_hz`?"});
+}
+
+TEST(ScenarioReject, UnknownKeyWithTheSameFirstWord) {
+  expectError("output:\n  sample_rate: 100\n",
+              {"case.yaml:2:", "unknown key `output.sample_rate`",
+               "did you mean `output.sample_hz`?"});
+}
+
+TEST(ScenarioReject, UnknownKeyWithoutCloseMatchListsTheKeys) {
+  const std::string msg = errorOf("output: {colour: blue}\n");
+  EXPECT_THAT(msg, HasSubstr("case.yaml:1: unknown key `output.colour`"));
+  EXPECT_THAT(msg, Not(HasSubstr("did you mean")));
+  EXPECT_THAT(msg, HasSubstr("sample_hz"));
+}
+
+TEST(ScenarioReject, DuplicateKey) {
+  expectError("robot:\n  mass: 1\n  mass: 2\n",
+              {"case.yaml:3:", "robot.mass", "duplicate key", "line 2"});
+}
+
+TEST(ScenarioReject, StringWhereNumberExpected) {
+  expectError("robot:\n  mass: heavy\n",
+              {"case.yaml:2:", "robot.mass", "expected a number", "found `heavy`"});
+}
+
+TEST(ScenarioReject, QuotedNumberIsAString) {
+  expectError("simulation:\n  duration: \"1.0\"\n",
+              {"case.yaml:2:", "simulation.duration", "expected a number, found a quoted string",
+               "`\"1.0\"`"});
+}
+
+TEST(ScenarioReject, NumberWithTrailingGarbage) {
+  expectError("robot: {mass: 1.0kg}\n", {"case.yaml:1:", "robot.mass", "`1.0kg`"});
+  expectError("robot: {mass: 1,5}\n", {"case.yaml:1:", "robot"});  // YAML: a flow map entry `5`
+}
+
+TEST(ScenarioReject, NullWhereNumberExpected) {
+  expectError("robot:\n  mass:\n  side: 1\n",
+              {"case.yaml:2:", "robot.mass", "expected a number, found nothing (null)"});
+}
+
+TEST(ScenarioReject, MapWhereListExpected) {
+  expectError("robot:\n  gravity: {x: 0, y: -9.81}\n",
+              {"case.yaml:2:", "robot.gravity", "expected a point [x, y]", "found a map",
+               "`{x: 0, y: -9.81}`"});
+}
+
+TEST(ScenarioReject, PointWithWrongLength) {
+  expectError("trajectory:\n  center: [0, 0, 0]\n",
+              {"case.yaml:2:", "trajectory.center", "a list of 2 numbers", "found a list of 3",
+               "`[0, 0, 0]`"});
+  expectError("trajectory:\n  center: [0]\n",
+              {"case.yaml:2:", "trajectory.center", "found a list of 1", "`[0]`"});
+  expectError("trajectory:\n  center: 0\n",
+              {"case.yaml:2:", "trajectory.center", "found a number", "`0`"});
+}
+
+TEST(ScenarioReject, PointWithNonNumber) {
+  expectError("trajectory:\n  center: [0, north]\n",
+              {"case.yaml:2:", "trajectory.center",
+               "expected a number as y, found a string `north`", "`[0, north]`"});
+}
+
+TEST(ScenarioReject, ListWhereMapExpected) {
+  expectError("robot: [1, 2]\n",
+              {"case.yaml:1:", "robot", "expected a map", "found a list of 2", "`[1, 2]`"});
+}
+
+TEST(ScenarioReject, ScalarWhereMapExpected) {
+  expectError("\nrobot: 3\n", {"case.yaml:2:", "robot", "expected a map", "`3`"});
+}
+
+TEST(ScenarioReject, TopLevelNotAMap) {
+  expectError("- robot\n- trajectory\n", {"case.yaml:1:", "top level must be a map"});
+  expectError("just text\n", {"case.yaml:1:", "top level must be a map", "`just text`"});
+}
+
+TEST(ScenarioReject, NonIntegerCables) {
+  expectError("robot:\n  cables: 3.5\n",
+              {"case.yaml:2:", "robot.cables", "expected an integer", "`3.5`"});
+  expectError("robot:\n  cables: three\n",
+              {"case.yaml:2:", "robot.cables", "expected an integer", "`three`"});
+}
+
+TEST(ScenarioReject, NonBooleanFeedforward) {
+  expectError("controller:\n  feedforward: 1\n",
+              {"case.yaml:2:", "controller.feedforward", "expected `true` or `false`", "`1`"});
+  expectError("controller:\n  feedforward: yes\n",
+              {"case.yaml:2:", "controller.feedforward", "`yes`"});
+}
+
+TEST(ScenarioReject, NonStringName) {
+  expectError("name: [a, b]\n", {"case.yaml:1:", "name", "expected a string", "`[a, b]`"});
+  expectError("description: {a: 1}\n", {"case.yaml:1:", "description", "expected a string"});
+  expectError("name: ''\n", {"case.yaml:1:", "name", "must not be empty"});
+}
+
+TEST(ScenarioReject, MultipleDocuments) {
+  expectError("robot: {mass: 1}\n---\nrobot: {mass: 2}\n",
+              {"case.yaml:", "2 YAML documents", "exactly one"});
+}
+
+TEST(ScenarioReject, YamlSyntaxError) {
+  expectError("robot:\n  mass: 1\n  gravity: [0, 0\n", {"case.yaml:", "invalid YAML"});
+  expectError("robot:\n  mass: 1\n mass: 2\n", {"case.yaml:3:", "invalid YAML"});
+}
+
+TEST(ScenarioReject, MissingFileNamesThePath) {
+  const std::string path = ::testing::TempDir() + "/cddr_no_such_dir/missing.yaml";
+  try {
+    loadScenario(path);
+    ADD_FAILURE() << "no error for a missing file";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path));
+    EXPECT_THAT(e.what(), HasSubstr("does not exist"));
+  }
+  try {
+    loadScenario(::testing::TempDir());
+    ADD_FAILURE() << "no error for a directory";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("is a directory"));
+  }
+}
+
+TEST(ScenarioReject, LoadScenarioReportsFileAndLine) {
+  const std::string path = ::testing::TempDir() + "/cddr_bad_line.yaml";
+  {
+    std::ofstream(path) << "# comment\n\nrobot:\n  # another\n  mass: -2\n";
+  }
+  try {
+    loadScenario(path);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path + ":5: robot.mass: must be > 0 (found `-2`)"));
+  }
+  std::filesystem::remove(path);
+}
+
+// ---- non-physical values: one row per rule, every message must carry
+// origin:line, the key and the value as written
+
+struct Bad {
+  const char* yaml;
+  const char* where;    // "case.yaml:<line>:"
+  const char* key;
+  const char* found;    // "`<value>`"
+  const char* problem;  // a piece of the explanation
+};
+
+void PrintTo(const Bad& b, std::ostream* os) { *os << b.key << " = " << b.found; }
+
+class ScenarioNonPhysical : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(ScenarioNonPhysical, IsRejectedWithFileLineKeyValue) {
+  const Bad& b = GetParam();
+  expectError(b.yaml, {b.where, b.key, b.found, b.problem});
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rules, ScenarioNonPhysical,
+    ::testing::Values(
+        Bad{"robot:\n  mass: 0\n", "case.yaml:2:", "robot.mass", "`0`", "must be > 0"},
+        Bad{"robot:\n  mass: -1.5\n", "case.yaml:2:", "robot.mass", "`-1.5`", "must be > 0"},
+        Bad{"robot:\n  side: 0\n", "case.yaml:2:", "robot.side", "`0`", "must be > 0"},
+        Bad{"robot:\n  side: -1\n", "case.yaml:2:", "robot.side", "`-1`", "must be > 0"},
+        Bad{"robot:\n  cables: 2\n", "case.yaml:2:", "robot.cables", "`2`", "must be >= 3"},
+        Bad{"robot:\n  cables: -3\n", "case.yaml:2:", "robot.cables", "`-3`", "must be >= 3"},
+        Bad{"robot:\n  cables: 1001\n", "case.yaml:2:", "robot.cables", "`1001`", "<= 1000"},
+        Bad{"robot:\n  anchors: [[0, 0], [1, 0]]\n", "case.yaml:2:", "robot.anchors",
+            "`[[0, 0], [1, 0]]`", "at least 3 anchors"},
+        Bad{"robot:\n  anchors: []\n", "case.yaml:2:", "robot.anchors", "`[]`",
+            "at least 3 anchors"},
+        Bad{"robot:\n  pulley:\n    radius: 0\n", "case.yaml:3:", "robot.pulley.radius", "`0`",
+            "must be > 0"},
+        Bad{"robot:\n  pulley:\n    inertia: -1e-4\n", "case.yaml:3:", "robot.pulley.inertia",
+            "`-1e-4`", "must be > 0"},
+        Bad{"robot:\n  pulley:\n    damping: -0.01\n", "case.yaml:3:", "robot.pulley.damping",
+            "`-0.01`", "must be >= 0"},
+        Bad{"robot:\n  cable:\n    model: elastic\n    stiffness_EA: 0\n", "case.yaml:4:",
+            "robot.cable.stiffness_EA", "`0`", "must be > 0"},
+        Bad{"robot:\n  cable:\n    model: elastic\n    stiffness_EA: -5e4\n", "case.yaml:4:",
+            "robot.cable.stiffness_EA", "`-5e4`", "must be > 0"},
+        Bad{"robot:\n  cable:\n    damping: -1\n", "case.yaml:3:", "robot.cable.damping", "`-1`",
+            "must be >= 0"},
+        Bad{"allocator:\n  min_tension: -1\n", "case.yaml:2:", "allocator.min_tension", "`-1`",
+            "must be >= 0"},
+        Bad{"allocator:\n  min_tension: 10\n  max_tension: 5\n", "case.yaml:3:",
+            "allocator.max_tension", "`5`", "greater than allocator.min_tension"},
+        Bad{"allocator:\n  min_tension: 5\n  max_tension: 5\n", "case.yaml:3:",
+            "allocator.max_tension", "`5`", "greater than allocator.min_tension"},
+        Bad{"allocator:\n  max_tension: -.inf\n", "case.yaml:2:", "allocator.max_tension",
+            "`-.inf`", "greater than allocator.min_tension"},
+        Bad{"allocator:\n  min_tension: .inf\n", "case.yaml:2:", "allocator.min_tension",
+            "`.inf`", "must be finite"},
+        Bad{"simulation:\n  duration: 0\n", "case.yaml:2:", "simulation.duration", "`0`",
+            "must be > 0"},
+        Bad{"simulation:\n  accuracy: 0\n", "case.yaml:2:", "simulation.accuracy", "`0`",
+            "(0, 1e-2]"},
+        Bad{"simulation:\n  accuracy: 0.0100001\n", "case.yaml:2:", "simulation.accuracy",
+            "`0.0100001`", "(0, 1e-2]"},
+        Bad{"simulation:\n  accuracy: -1e-7\n", "case.yaml:2:", "simulation.accuracy", "`-1e-7`",
+            "(0, 1e-2]"},
+        Bad{"output:\n  sample_hz: 0\n", "case.yaml:2:", "output.sample_hz", "`0`", "must be > 0"},
+        Bad{"controller:\n  rate_hz: -1\n", "case.yaml:2:", "controller.rate_hz", "`-1`",
+            "must be >= 0"},
+        Bad{"controller:\n  kp: -1\n", "case.yaml:2:", "controller.kp", "`-1`", "must be >= 0"},
+        Bad{"controller:\n  kd: -0.5\n", "case.yaml:2:", "controller.kd", "`-0.5`",
+            "must be >= 0"},
+        Bad{"trajectory:\n  radius: 0\n", "case.yaml:2:", "trajectory.radius", "`0`",
+            "must be > 0"},
+        Bad{"trajectory:\n  radius: -0.1\n", "case.yaml:2:", "trajectory.radius", "`-0.1`",
+            "must be > 0"},
+        Bad{"trajectory:\n  period: 0\n", "case.yaml:2:", "trajectory.period", "`0`",
+            "must be > 0"},
+        Bad{"trajectory:\n  revolutions: -1\n", "case.yaml:2:", "trajectory.revolutions", "`-1`",
+            "must be > 0"},
+        Bad{"robot:\n  mass: .nan\n", "case.yaml:2:", "robot.mass", "`.nan`", "NaN"},
+        Bad{"trajectory:\n  center: [.NaN, 0]\n", "case.yaml:2:", "trajectory.center",
+            "`[.NaN, 0]`", "NaN"},
+        Bad{"robot:\n  anchors: [[0, 0], [1, 0], [.nan, 1]]\n", "case.yaml:2:",
+            "robot.anchors[2]", "`[.nan, 1]`", "NaN"},
+        Bad{"controller:\n  kp: .nan\n", "case.yaml:2:", "controller.kp", "`.nan`", "NaN"},
+        Bad{"allocator:\n  max_tension: .nan\n", "case.yaml:2:", "allocator.max_tension",
+            "`.nan`", "NaN"},
+        Bad{"robot:\n  mass: .inf\n", "case.yaml:2:", "robot.mass", "`.inf`", "must be finite"},
+        Bad{"robot:\n  mass: 1e999\n", "case.yaml:2:", "robot.mass", "`1e999`", "out of the range"},
+        Bad{"robot:\n  initial_position: [.nan, .nan]\n", "case.yaml:2:",
+            "robot.initial_position", "`[.nan, .nan]`", "NaN"}));
+
+// ---- enum strings: the message lists the allowed values
+
+struct BadEnum {
+  const char* yaml;
+  const char* key;
+  const char* found;
+  const char* allowed;
+};
+
+void PrintTo(const BadEnum& b, std::ostream* os) { *os << b.key << " = " << b.found; }
+
+class ScenarioUnknownEnum : public ::testing::TestWithParam<BadEnum> {};
+
+TEST_P(ScenarioUnknownEnum, ListsTheAllowedValues) {
+  const BadEnum& b = GetParam();
+  expectError(b.yaml, {"case.yaml:2:", b.key, b.found, "unknown value", b.allowed});
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Keys, ScenarioUnknownEnum,
+    ::testing::Values(
+        BadEnum{"robot:\n  cable: {model: stretchy}\n", "robot.cable.model", "`stretchy`",
+                "allowed: rigid, elastic"},
+        BadEnum{"trajectory:\n  type: square\n", "trajectory.type", "`square`",
+                "allowed: circle, hold"},
+        BadEnum{"trajectory:\n  profile: bangbang\n", "trajectory.profile", "`bangbang`",
+                "allowed: bang_bang, smooth, constant"},
+        BadEnum{"controller:\n  law: pid\n", "controller.law", "`pid`", "allowed: pd_feedforward"},
+        BadEnum{"controller:\n  virtual_input: Force\n", "controller.virtual_input", "`Force`",
+                "allowed: force, torque"},
+        BadEnum{"allocator:\n  method: qp\n", "allocator.method", "`qp`", "allowed: ipopt, exact"},
+        BadEnum{"simulation:\n  model: 3\n", "simulation.model", "`3`",
+                "allowed: simbody, reduced"}));
+
+TEST(ScenarioReject, UnknownEnumSuggestsTheClosestValue) {
+  expectError("robot:\n  cable: {model: rigd}\n", {"did you mean `rigid`?"});
+  expectError("trajectory:\n  profile: bang-bang\n", {"did you mean `bang_bang`?"});
+}
+
+TEST(ScenarioReject, EnumGivenAList) {
+  expectError("trajectory:\n  type: [circle]\n",
+              {"case.yaml:2:", "trajectory.type", "found a list of 1", "circle, hold"});
+}
+
+// ---- anchors
+
+TEST(ScenarioReject, AnchorsAndCablesDisagree) {
+  expectError("robot:\n  cables: 4\n  anchors: [[0, 0], [1, 0], [0, 1]]\n",
+              {"case.yaml:2:", "robot.cables", "`4`", "disagrees with robot.anchors", "3 anchors"});
+}
+
+TEST(ScenarioReject, AnchorsClockwise) {
+  expectError("robot:\n  anchors: [[-1, -1], [-1, 1], [1, 1], [1, -1]]\n",
+              {"case.yaml:2:", "robot.anchors", "clockwise", "counter-clockwise",
+               "`[[-1, -1], [-1, 1], [1, 1], [1, -1]]`"});
+}
+
+TEST(ScenarioReject, AnchorsNotConvex) {
+  expectError(
+      "robot:\n  anchors:\n    - [-1, -1]\n    - [1, -1]\n    - [0, -0.5]\n    - [1, 1]\n"
+      "    - [-1, 1]\n",
+      {"case.yaml:5:", "robot.anchors[2]", "`[0, -0.5]`", "convex"});
+}
+
+TEST(ScenarioReject, AnchorsSelfIntersecting) {
+  // a bow tie
+  expectError("robot:\n  anchors: [[-1, -1], [1, -1], [-1, 1], [1, 1]]\n",
+              {"case.yaml:2:", "robot.anchors[", "convex"});
+  // a pentagram: every turn is counter-clockwise, but it winds twice
+  std::string star = "robot:\n  anchors: [";
+  for (int k = 0; k < 5; ++k) {
+    const double th = 2 * 3.14159265358979323846 * (2 * k) / 5;
+    star += (k ? ", [" : "[") + std::to_string(std::cos(th)) + ", " + std::to_string(std::sin(th)) + "]";
+  }
+  star += "]\ntrajectory: {radius: 0.1}\n";
+  expectError(star, {"case.yaml:2:", "robot.anchors", "winds 2 times"});
+}
+
+TEST(ScenarioReject, AnchorsDuplicateOrCollinear) {
+  expectError("robot:\n  anchors: [[-1, -1], [1, -1], [1, -1], [0, 1]]\n",
+              {"case.yaml:2:", "robot.anchors[2]", "coincides with robot.anchors[1]"});
+  expectError("robot:\n  anchors: [[0, 0], [1, 0], [2, 0]]\n",
+              {"case.yaml:2:", "robot.anchors", "collinear"});
+}
+
+TEST(ScenarioReject, AnchorsNotAList) {
+  expectError("robot:\n  anchors: {a: [0, 0]}\n",
+              {"case.yaml:2:", "robot.anchors", "expected a list of points", "found a map"});
+  expectError("robot:\n  anchors: [[0, 0], [1, 0], [0, 1, 2]]\n",
+              {"case.yaml:2:", "robot.anchors[2]", "found a list of 3", "`[0, 1, 2]`"});
+}
+
+// ---- the trajectory must lie inside the anchors' polygon
+
+// Inradius of the unit triangle: L / (2 sqrt 3) = 0.288675...; margin 1e-3 L.
+TEST(ScenarioGeometry, CircleTooLarge) {
+  expectError("trajectory:\n  radius: 0.29\n",
+              {"case.yaml:2:", "trajectory.radius", "`0.29`", "margin 0.001 m",
+               "radius must be <= 0.287675"});
+}
+
+TEST(ScenarioGeometry, CircleJustInsideIsAcceptedJustOutsideRejected) {
+  const double inradius = 1.0 / (2 * std::sqrt(3.0));
+  const double limit = inradius - 1e-3;
+  parseOk("trajectory: {radius: " + std::to_string(limit - 1e-6) + "}\n");
+  expectError("trajectory: {radius: " + std::to_string(limit + 1e-6) + "}\n",
+              {"trajectory.radius"});
+}
+
+TEST(ScenarioGeometry, CircleOffCentreLeavesThePolygon) {
+  // centred: 0.2 + margin < 0.288675 fits; 0.1 m to the right, the right edge
+  // is 0.288675 - 0.1 cos 30deg = 0.202 m away
+  parseOk("trajectory: {center: [0, 0], radius: 0.2}\n");
+  expectError("trajectory:\n  center: [0.1, 0]\n  radius: 0.21\n",
+              {"case.yaml:3:", "trajectory.radius", "`0.21`", "centre [0.1, 0]",
+               "radius must be <= 0.201"});
+}
+
+TEST(ScenarioGeometry, CircleCentreOutside) {
+  expectError("trajectory:\n  center: [0, 1]\n  radius: 0.1\n",
+              {"case.yaml:2:", "trajectory.center", "`[0, 1]`", "outside"});
+}
+
+TEST(ScenarioGeometry, DefaultRadiusTooLargeForASmallFrame) {
+  // the radius comes from the defaults: no line to point at, but the message says so
+  expectError("robot:\n  side: 0.5\n",
+              {"case.yaml: trajectory.radius", "`0.2165`, the default", "side 0.5 m"});
+}
+
+TEST(ScenarioGeometry, HoldPointOutside) {
+  expectError("trajectory:\n  type: hold\n  center: [0.6, 0]\n",
+              {"case.yaml:3:", "trajectory.center", "`[0.6, 0]`", "held point", "outside"});
+  // hold ignores the radius: a point near the edge is fine
+  parseOk("trajectory: {type: hold, center: [0, -0.28], radius: 5}\n");
+}
+
+TEST(ScenarioGeometry, InitialPositionOutside) {
+  expectError("robot:\n  initial_position: [0, -0.3]\n",
+              {"case.yaml:2:", "robot.initial_position", "`[0, -0.3]`", "initial position",
+               "outside"});
+  parseOk("robot: {initial_position: [0, -0.28]}\n");
+}
+
+TEST(ScenarioGeometry, ExplicitAnchorsEncloseTheCircle) {
+  const std::string anchors = "robot: {anchors: [[-1, -1], [3, -1], [3, 1], [-1, 1]]}\n";
+  parseOk(anchors + "trajectory: {center: [1, 0], radius: 0.99}\n");
+  expectError(anchors + "trajectory: {center: [2.5, 0], radius: 0.6}\n",
+              {"case.yaml:2:", "trajectory.radius", "`0.6`", "the polygon of robot.anchors"});
+}
+
+TEST(ScenarioReject, SeveralErrorsAreReportedTogether) {
+  const std::string msg = errorOf("robot:\n  mass: -1\n  side: abc\noutput: {sample_hz: 0}\n");
+  EXPECT_THAT(msg, HasSubstr("case.yaml:2: robot.mass"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:3: robot.side"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:4: output.sample_hz"));
+}
+
+// =============================================================== overrides
+
+TEST(ScenarioOverrides, ReplaceAndAddValues) {
+  const Scenario s = parseOk(kHeaderExample,
+                             {"robot.mass=2.5", "trajectory.center=[0.01, -0.02]",
+                              "allocator.max_tension=100", "controller.feedforward=false",
+                              "name=from the command line", "simulation.model=reduced",
+                              "trajectory.start_angle_deg=45"});
+  EXPECT_EQ(s.robot.mass, 2.5);
+  EXPECT_EQ(s.trajectory.center, (Point{0.01, -0.02}));
+  EXPECT_EQ(s.allocator.max_tension, 100.0);
+  EXPECT_FALSE(s.controller.feedforward);
+  EXPECT_EQ(s.name, "from the command line");
+  EXPECT_EQ(s.simulation.model, "reduced");
+  EXPECT_EQ(s.trajectory.start_angle_deg, 45.0);
+  EXPECT_EQ(s.robot.side, 1.0);  // untouched keys keep the file's value
+}
+
+TEST(ScenarioOverrides, CreateSectionsInAnEmptyFile) {
+  const Scenario s = parseOk("", {"robot.pulley.radius=0.02", "output.sample_hz=10"});
+  EXPECT_EQ(s.robot.pulley.radius, 0.02);
+  EXPECT_EQ(s.output.sample_hz, 10.0);
+  const Scenario t = parseOk("robot:\n", {"robot.mass=3"});  // an empty (null) section
+  EXPECT_EQ(t.robot.mass, 3.0);
+}
+
+TEST(ScenarioOverrides, YamlValues) {
+  const Scenario s =
+      parseOk("allocator: {max_tension: 10}\n",
+              {"allocator.max_tension=.inf", "robot.pulley={radius: 0.03, inertia: 0.001}",
+               "robot.anchors=[[-1, -1], [1, -1], [1, 1], [-1, 1]]", "description=a=b",
+               " trajectory.radius = 0.5"});
+  EXPECT_EQ(s.allocator.max_tension, kInf);
+  EXPECT_EQ(s.robot.pulley.radius, 0.03);
+  EXPECT_EQ(s.robot.pulley.inertia, 0.001);
+  EXPECT_EQ(s.robot.pulley.damping, 0.01);  // the replaced section's other keys: defaults
+  EXPECT_EQ(s.robot.cables, 4);
+  EXPECT_EQ(s.description, "a=b");
+  EXPECT_EQ(s.trajectory.radius, 0.5);
+}
+
+TEST(ScenarioOverrides, LaterOverridesWin) {
+  EXPECT_EQ(parseOk("", {"robot.mass=2", "robot.mass=3"}).robot.mass, 3.0);
+  EXPECT_EQ(parseOk("", {"robot.mass=2", "robot={side: 2}"}).robot.mass, 1.0);
+  // the later one also takes over the blame
+  EXPECT_THAT(errorOf("", {"robot.mass=-1", "robot={mass: -2}"}),
+              HasSubstr("--set robot={mass: -2}: robot.mass: must be > 0 (found `-2`)"));
+}
+
+TEST(ScenarioOverrides, NullRestoresADefault) {
+  const Scenario s = parseOk("robot: {initial_position: [0.1, 0]}\n",
+                             {"robot.initial_position=~"});
+  EXPECT_TRUE(std::isnan(s.robot.initial_position[0]));
+}
+
+TEST(ScenarioOverrides, UnknownKeyNamesTheOverride) {
+  EXPECT_THAT(errorOf("", {"robot.mas=2"}),
+              HasSubstr("--set robot.mas=2: unknown key `robot.mas` (did you mean `robot.mass`?)"));
+  EXPECT_THAT(errorOf("", {"robto.mass=2"}),
+              HasSubstr("--set robto.mass=2: unknown key `robto` (did you mean `robot`?)"));
+  EXPECT_THAT(errorOf("", {"robot.pulley={radis: 1}"}),
+              HasSubstr("--set robot.pulley={radis: 1}: unknown key `robot.pulley.radis` (did "
+                        "you mean `robot.pulley.radius`?)"));
+}
+
+TEST(ScenarioOverrides, KeyBelowAValue) {
+  EXPECT_THAT(errorOf("", {"robot.mass.value=2"}),
+              HasSubstr("--set robot.mass.value=2: `robot.mass` is a value, not a section"));
+}
+
+TEST(ScenarioOverrides, Malformed) {
+  EXPECT_THAT(errorOf("", {"robot.mass"}),
+              HasSubstr("--set robot.mass: malformed override: expected `key.path=value`"));
+  EXPECT_THAT(errorOf("", {"=2"}), HasSubstr("--set =2: malformed override: empty key path"));
+  EXPECT_THAT(errorOf("", {"  =2"}), HasSubstr("malformed override: empty key path"));
+  EXPECT_THAT(errorOf("", {"robot..mass=2"}),
+              HasSubstr("--set robot..mass=2: malformed override: empty component"));
+  EXPECT_THAT(errorOf("", {".robot=2"}), HasSubstr("empty component"));
+  EXPECT_THAT(errorOf("", {"trajectory.center=[0, 0"}),
+              HasSubstr("--set trajectory.center=[0, 0: the value `[0, 0` is not valid YAML"));
+}
+
+TEST(ScenarioOverrides, ValidationBlamesTheOverride) {
+  EXPECT_THAT(errorOf("robot: {mass: 1}\n", {"robot.mass=-1"}),
+              HasSubstr("--set robot.mass=-1: robot.mass: must be > 0 (found `-1`)"));
+  EXPECT_THAT(errorOf("", {"trajectory.center=[0, 0, 0]"}),
+              HasSubstr("--set trajectory.center=[0, 0, 0]: trajectory.center: expected a point"));
+  EXPECT_THAT(errorOf("", {"robot.mass=heavy"}),
+              HasSubstr("--set robot.mass=heavy: robot.mass: expected a number"));
+  EXPECT_THAT(errorOf("", {"robot.mass="}),
+              HasSubstr("--set robot.mass=: robot.mass: expected a number, found nothing"));
+  EXPECT_THAT(errorOf("", {"trajectory.radius=0.5"}),
+              HasSubstr("--set trajectory.radius=0.5: trajectory.radius: the circle"));
+  EXPECT_THAT(errorOf("", {"robot.cable={model: elastic, stiffness_EA: 0}"}),
+              HasSubstr("--set robot.cable={model: elastic, stiffness_EA: 0}: "
+                        "robot.cable.stiffness_EA: must be > 0"));
+  EXPECT_THAT(errorOf("", {"trajectory.type=spiral"}),
+              HasSubstr("--set trajectory.type=spiral: trajectory.type: unknown value"));
+}
+
+TEST(ScenarioOverrides, FileErrorsStillPointAtTheFile) {
+  const std::string msg = errorOf("robot:\n  mass: 1\n  side: -1\n", {"robot.mass=2"});
+  EXPECT_THAT(msg, HasSubstr("case.yaml:3: robot.side: must be > 0 (found `-1`)"));
+  EXPECT_THAT(msg, Not(HasSubstr("--set")));
+}
+
+TEST(ScenarioOverrides, LoadScenarioAppliesThem) {
+  const std::string path = ::testing::TempDir() + "/cddr_load_override.yaml";
+  {
+    std::ofstream(path) << kHeaderExample;
+  }
+  EXPECT_EQ(loadScenario(path, {"robot.mass=4"}).robot.mass, 4.0);
+  try {
+    loadScenario(path, {"robot.mass=0"});
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set robot.mass=0: robot.mass: must be > 0"));
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace

@@ -1,0 +1,141 @@
+// The Simbody plant on its own: cable sign convention, statics, energy
+// balance, the elastic cable, and the unilateral cable invariants.
+#include "cddr/simbody_plant.hpp"
+
+#include "cddr/reduced_plant.hpp"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace cddr {
+namespace {
+
+Robot paperTriangle(Vec2 gravity = Vec2::Zero()) {
+  RobotParams p;
+  p.anchors_m = regularPolygonAnchors(3, 1.0);
+  p.pulleys.assign(3, Pulley{0.05, 0.0008, 0.01});
+  p.mass_kg = 1.0;
+  p.gravity_mps2 = gravity;
+  return Robot(p);
+}
+
+std::shared_ptr<const CartesianController> controllerFor(const Robot& robot, ControllerParams cp = {}) {
+  auto r = std::make_shared<const Robot>(robot);
+  return std::make_shared<CartesianController>(r, makeHold(Vec2::Zero(), 1.0),
+                                               makeExactAllocator(TensionLimits{1.0, 1e9}), cp);
+}
+
+TEST(SimbodyPlant, HoldsAWeightWithTheStaticTensionsOfEquation5) {
+  // Gravity down; torques tau = r T with S T = -m g (eq. 5) hold the mass at
+  // the origin, and the constraint multipliers are the tensions T.
+  const Robot robot = paperTriangle(Vec2(0, -9.81));
+  const Mat2N S = robot.structureMatrix(Vec2::Zero());
+  // At the centroid the null space of S is (1, 1, 1): add 2 N to every cable.
+  VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(Vec2(0, 9.81));
+  T.array() += 2.0 - T.minCoeff();
+  SimbodyPlant plant(controllerFor(robot));
+  SimulationOptions opt;
+  opt.duration_s = 0.5;
+  opt.sample_hz = 100;
+  const auto result = plant.simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
+  ASSERT_TRUE(result.completed) << result.failure;
+  // The equilibrium is exact; drift comes from the integrator (accuracy 1e-7)
+  // and the constraint tolerance (1e-10 m): micrometres at most.
+  constexpr double kPosTol_m = 1e-6;
+  // Multipliers solve the same linear system to round-off.
+  constexpr double kTensionTol_N = 1e-6;
+  for (const auto& row : result.samples) {
+    ASSERT_LT(row.X.norm(), kPosTol_m) << "t = " << row.t_s << " X = " << row.X.transpose();
+    for (int i = 0; i < 3; ++i)
+      ASSERT_NEAR(row.tension_N[i], T[i], kTensionTol_N) << "cable " << i + 1 << " at t = " << row.t_s;
+  }
+  EXPECT_TRUE(result.events.empty());
+}
+
+TEST(SimbodyPlant, EnergyBalancesUnderConstantTorques) {
+  // No controller: constant, unequal torques accelerate the mass while all
+  // cables stay taut (checked). Rigid taut cables do no net work, so
+  // delta KE = motor work - damping loss.
+  const Robot robot = paperTriangle();
+  SimbodyPlant plant(controllerFor(robot));
+  SimulationOptions opt;
+  opt.duration_s = 0.15;
+  opt.sample_hz = 20000;  // dense samples for the trapezoidal damping integral
+  opt.accuracy = 1e-9;
+  SimbodyPlant::EnergyAudit audit;
+  const VecN tau = (VecN(3) << 0.30, 0.10, 0.12).finished();
+  const auto result = plant.simulateOpenLoop(tau, opt, &audit);
+  ASSERT_TRUE(result.completed) << result.failure;
+  for (const auto& row : result.samples)
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(row.slack[i], 0) << "cable " << i + 1 << " went slack at " << row.t_s;
+  ASSERT_GT(audit.kinetic_change_J, 1e-3) << "the mass must actually move";
+  // Trapezoid error on the damping integral (h = 5e-5 s) is ~1e-9 J; the
+  // integrator at accuracy 1e-9 adds relative errors ~1e-8. 1e-6 relative.
+  const double residual = audit.kinetic_change_J - (audit.motor_work_J - audit.damping_loss_J);
+  std::printf("energy: dKE = %.9g J, motor work = %.9g J, damping = %.9g J, residual = %.3g J\n",
+              audit.kinetic_change_J, audit.motor_work_J, audit.damping_loss_J, residual);
+  EXPECT_LT(std::abs(residual), 1e-6 * audit.motor_work_J)
+      << "dKE = " << audit.kinetic_change_J << " J, motor work = " << audit.motor_work_J
+      << " J, damping loss = " << audit.damping_loss_J << " J";
+}
+
+TEST(SimbodyPlant, ACableWithoutTorqueThatIsPulledGoesSlackAtOnce) {
+  // tau_3 < 0 unwinds pulley 3: the cable cannot push, so it must be slack
+  // (and carry no tension) from the start.
+  const Robot robot = paperTriangle();
+  SimbodyPlant plant(controllerFor(robot));
+  SimulationOptions opt;
+  opt.duration_s = 0.05;
+  opt.sample_hz = 1000;
+  const auto result = plant.simulateOpenLoop((VecN(3) << 0.1, 0.1, -0.05).finished(), opt);
+  ASSERT_TRUE(result.completed) << result.failure;
+  for (const auto& row : result.samples) {
+    EXPECT_EQ(row.slack[2], 1) << "t = " << row.t_s;
+    EXPECT_EQ(row.tension_N[2], 0.0);
+    EXPECT_GE(row.tension_N.head<2>().minCoeff(), 0.0);
+  }
+}
+
+TEST(SimbodyPlant, AgreesWithTheReducedModelWhileEveryCableIsTaut) {
+  // The high-fidelity regression. A slow, smooth circle (period 2 s, radius
+  // 0.1 m) with min_tension 5 N keeps every Simbody tension above zero, so
+  // both plants integrate the same equations (11): they differ only by
+  // integration error. Both run at accuracy 1e-9 with the same controller.
+  const Robot robot = paperTriangle();
+  auto r = std::make_shared<const Robot>(robot);
+  CircleParams cp;
+  cp.radius_m = 0.1;
+  cp.period_s = 2.0;
+  cp.profile = CircleProfile::Smooth;
+  auto ctrl = std::make_shared<CartesianController>(r, makeCircle(cp), makeExactAllocator(TensionLimits{5.0, 1e9}),
+                                                    ControllerParams{});
+  SimulationOptions opt;
+  opt.duration_s = 2.0;
+  opt.sample_hz = 200;
+  opt.accuracy = 1e-9;
+  const auto a = SimbodyPlant(ctrl).simulate(opt);
+  const auto b = ReducedPlant(ctrl).simulate(opt);
+  ASSERT_TRUE(a.completed) << a.failure;
+  ASSERT_TRUE(b.completed) << b.failure;
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  EXPECT_TRUE(a.events.empty()) << "a cable went slack: the premise of this test is broken";
+  // Integration errors at accuracy 1e-9 over 2 s accumulate to ~1e-8 m in
+  // position; the tensions (from multipliers vs eq. 4) then agree to ~1e-5 N.
+  // 1e-7 m and 1e-4 N leave a margin of ten.
+  constexpr double kPosTol_m = 1e-7, kTensionTol_N = 1e-4;
+  double worstX = 0, worstT = 0;
+  for (size_t k = 0; k < a.samples.size(); ++k) {
+    worstX = std::max(worstX, (a.samples[k].X - b.samples[k].X).norm());
+    worstT = std::max(worstT, (a.samples[k].tension_N - b.samples[k].tension_N).cwiseAbs().maxCoeff());
+    ASSERT_GT(a.samples[k].tension_N.minCoeff(), 0.0) << "t = " << a.samples[k].t_s;
+  }
+  std::printf("simbody vs reduced: largest |dX| = %.3g m, largest |dT| = %.3g N\n", worstX, worstT);
+  EXPECT_LT(worstX, kPosTol_m) << "largest position difference " << worstX << " m";
+  EXPECT_LT(worstT, kTensionTol_N) << "largest tension difference " << worstT << " N";
+}
+
+}  // namespace
+}  // namespace cddr
