@@ -24,6 +24,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -172,10 +173,40 @@ std::string vec(const Eigen::VectorXd& v) {
       ++free_count;
     }
   }
-  if (free_count < 2 || std::abs(H.determinant()) < 1e-12)
+  if (free_count < 2 || std::abs(H.determinant()) < 1e-12) {
+    // Fewer than two free cables (e.g. all three at T_min at the centre):
+    // nu is not fixed by the free set, and the KKT conditions ask whether
+    // some nu satisfies the linear conditions
+    //   s_f . nu = T_f (free), s_i . nu <= T_i (at T_min), s_i . nu >= T_i (at T_max).
+    // That set is a polygon, a segment or a line in the plane; if it is not
+    // empty, one of its vertices (an intersection of two boundary lines) or,
+    // for a whole line, the foot point T_f s_f is in it. Try them all.
+    std::vector<Vec2> candidates{Vec2::Zero()};
+    for (int i = 0; i < n; ++i) {
+      candidates.push_back(T[i] * S.col(i));
+      for (int j = i + 1; j < n; ++j) {
+        Eigen::Matrix2d A;
+        A << S.col(i).transpose(), S.col(j).transpose();
+        if (std::abs(A.determinant()) > 1e-12) candidates.push_back(A.inverse() * Vec2(T[i], T[j]));
+      }
+    }
+    for (const Vec2& nu : candidates) {
+      bool ok = true;
+      for (int i = 0; i < n && ok; ++i) {
+        const double mu = T[i] - S.col(i).dot(nu);
+        const bool at_min = T[i] <= limits.min_N + kActiveTol_N;
+        const bool at_max = T[i] >= limits.max_N - kActiveTol_N;
+        if (at_min && at_max) continue;  // T_min == T_max: any mu
+        if (at_min) ok = mu >= -kKktTol_N;
+        else if (at_max) ok = mu <= kKktTol_N;
+        else ok = std::abs(mu) <= kKktTol_N;
+      }
+      if (ok) return ::testing::AssertionSuccess();
+    }
     return ::testing::AssertionFailure()
-           << free_count << " free cable(s): multiplier not determined by the free set; this "
-           << "random case is degenerate (choose another seed)";
+           << free_count << " free cable(s): no multiplier nu satisfies the KKT sign conditions"
+           << " (tried " << candidates.size() << " vertices)";
+  }
   const Vec2 nu = H.ldlt().solve(rhs);
   for (int i = 0; i < n; ++i) {
     const double mu = T[i] - S.col(i).dot(nu);  // bound multiplier, N
@@ -321,14 +352,19 @@ TEST(ExactAllocator, KktOnRandomFeasibleWrenchesManyCables) {
   runKktCases(20, true, 100, 44);
 }
 
-TEST(ExactAllocator, AllFreeWhenTheLeastNormSolutionIsInside) {
-  // Centre of the triangle, W along +y: T = S^T (S S^T)^{-1} W is inside the
-  // box, no bound is active.
+TEST(ExactAllocator, LeastNormSolutionHasANegativeTensionAtTheCentre) {
+  // Centre of the triangle, W along +y. The null space of S is spanned by
+  // h = (1, 1, 1) > 0 and the least-norm solution T_p = S^+ W is orthogonal
+  // to it, so T_p always has a negative entry: the unconstrained answer is
+  // never usable, and the allocator must move along h. With T_min = 0 the
+  // optimum is T_p + alpha h with alpha = -min(T_p), one cable at 0 N.
   const StructureMatrix S = structureMatrix(paperTriangle(), Vec2::Zero());
   const Vec2 W(0, 30);
   const TensionLimits limits{0.0, kInf};
   const auto res = exact(limits)->allocate(S, W);
-  const Eigen::VectorXd expected = S.transpose() * (S * S.transpose()).inverse() * W;
+  const Eigen::VectorXd T_p = S.transpose() * (S * S.transpose()).inverse() * W;
+  ASSERT_LT(T_p.minCoeff(), 0.0) << "T_p = " << vec(T_p);
+  const Eigen::VectorXd expected = (T_p.array() - T_p.minCoeff()).matrix();
   ASSERT_EQ(res.status, AllocationStatus::Optimal);
   for (int i = 0; i < 3; ++i)
     EXPECT_NEAR(res.tensions_N[i], expected[i], kExactResidualTol_N) << "cable " << i;

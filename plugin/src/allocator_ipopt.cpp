@@ -235,6 +235,11 @@ class IpoptAllocator final : public TensionAllocator {
     ok &= opts->SetStringValue("jac_c_constant", "yes");    // S is constant per solve
     ok &= opts->SetStringValue("jac_d_constant", "yes");    // (no inequalities)
     ok &= opts->SetStringValue("mu_strategy", "adaptive");
+    // Keep Ipopt's iterates inside the true box (its default relaxes bounds
+    // by 1e-8 relative, which at 60 N breaks S T = W by ~1e-6 N once the
+    // result is clipped back), and ask for the same accuracy on S T = W.
+    ok &= opts->SetNumericValue("bound_relax_factor", 0.0);
+    ok &= opts->SetNumericValue("constr_viol_tol", settings.tolerance);
     if (!ok) throw std::runtime_error("allocator: Ipopt rejected an option");
     // Empty file name: do not read an ipopt.opt from the working directory.
     if (m_app->Initialize("") != Ipopt::Solve_Succeeded)

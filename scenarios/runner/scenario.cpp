@@ -778,7 +778,7 @@ class Loader {
   Scenario readValues() {
     Scenario s;
     s.source_file = source_;
-    s.name = fileStem(source_);
+    if (!fileStem(source_).empty()) s.name = fileStem(source_);
 
     readString("name", s.name);
     if (has("name") && s.name.empty()) valueError("name", "must not be empty", "");

@@ -98,7 +98,7 @@ struct OutputConfig {
 };
 
 struct Scenario {
-  std::string name;               ///< file stem unless `name:` is given
+  std::string name = "scenario";  ///< file stem unless `name:` is given; "scenario" for text
   std::string description;        ///< free text from `description:` ("" if absent)
   std::string source_file;        ///< path it was loaded from ("" for defaults;
                                   ///< parseScenario: its `origin`)
