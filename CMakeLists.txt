@@ -47,8 +47,13 @@ target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenar
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
 
+# ------------------------------------------------ rendering, plots, reports
+# render/ reads a run's outputs (timeseries.csv, scenario.yaml); it knows
+# nothing of the simulation internals.
+add_subdirectory(render)
+
 add_executable(cddr scenarios/runner/main.cpp)
-target_link_libraries(cddr PRIVATE cddr_runner CLI11::CLI11)
+target_link_libraries(cddr PRIVATE cddr_runner cddr_render CLI11::CLI11)
 # The program is build/cddr, whatever the generator.
 set_target_properties(cddr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -23,3 +23,6 @@ cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
 cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner)
 cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
+
+# Rendering, video, plots and reports (render/).
+add_subdirectory(render)

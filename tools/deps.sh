@@ -8,6 +8,8 @@ CDDR_PACKAGES=(
   libsimbody-dev libeigen3-dev coinor-libipopt-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libosmesa6-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  libfreetype-dev fonts-dejavu-core libpng-dev gnuplot-nox
 )
 
 cddr_install_missing() {

@@ -87,7 +87,9 @@ const Key& schema() {
             {"rate_hz", {}}}},
           {"allocator", {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}}},
           {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
-          {"output", {{"sample_hz", {}}}},
+          {"output",
+           {{"sample_hz", {}},
+            {"video", {{"enabled", {}}, {"fps", {}}, {"width", {}}, {"height", {}}}}}},
       }};
   return root;
 }
@@ -826,6 +828,11 @@ class Loader {
     readDouble("simulation.accuracy", m.accuracy);
 
     readDouble("output.sample_hz", s.output.sample_hz);
+    VideoConfig& v = s.output.video;
+    readBool("output.video.enabled", v.enabled);
+    readDouble("output.video.fps", v.fps);
+    readInt("output.video.width", v.width);
+    readInt("output.video.height", v.height);
 
     // ranges of single keys
     if (r.cables < 3)
@@ -852,6 +859,14 @@ class Loader {
     require(m.accuracy > 0 && m.accuracy <= kMaxAccuracy, "simulation.accuracy", m.accuracy,
             "must be in (0, 1e-2]");
     positive("output.sample_hz", s.output.sample_hz);
+    require(v.fps > 0 && v.fps <= 240, "output.video.fps", v.fps, "must be in (0, 240]");
+    // H.264 with 4:2:0 chroma needs even sizes.
+    if (v.width < 64 || v.width > 3840 || v.width % 2 != 0)
+      valueError("output.video.width", "must be an even number of pixels in [64, 3840]",
+                 std::to_string(v.width));
+    if (v.height < 64 || v.height > 2160 || v.height % 2 != 0)
+      valueError("output.video.height", "must be an even number of pixels in [64, 2160]",
+                 std::to_string(v.height));
     return s;
   }
 
@@ -1159,6 +1174,11 @@ std::string toYaml(const Scenario& s) {
   o << "  accuracy: " << num(m.accuracy) << "\n";
   o << "output:\n";
   o << "  sample_hz: " << num(s.output.sample_hz) << "\n";
+  o << "  video:\n";
+  o << "    enabled: " << (s.output.video.enabled ? "true" : "false") << "\n";
+  o << "    fps: " << num(s.output.video.fps) << "\n";
+  o << "    width: " << s.output.video.width << "\n";
+  o << "    height: " << s.output.video.height << "\n";
   return o.str();
 }
 

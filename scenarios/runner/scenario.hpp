@@ -12,7 +12,8 @@
 //                rate_hz: 0}
 //   allocator: {method: ipopt, min_tension: 1.0, max_tension: .inf}
 //   simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-7}
-//   output: {sample_hz: 1000}
+//   output: {sample_hz: 1000,
+//            video: {enabled: true, fps: 60, width: 1280, height: 720}}
 //
 // Loading is strict: an unknown key, a wrong type, a missing file or a
 // non-physical value throws ScenarioError with file, line, key and value.
@@ -93,8 +94,16 @@ struct SimulationConfig {
   double accuracy = 1.0e-7;       ///< integrator relative accuracy (0, 1e-2]
 };
 
+struct VideoConfig {
+  bool enabled = true;            ///< write DIR/video.mp4 (H.264)
+  double fps = 60.0;              ///< frames per second of simulated time (> 0, <= 240)
+  int width = 1280;               ///< pixels (even, 64..3840)
+  int height = 720;               ///< pixels (even, 64..2160)
+};
+
 struct OutputConfig {
   double sample_hz = 1000.0;      ///< rows per second in timeseries.csv (> 0)
+  VideoConfig video;
 };
 
 struct Scenario {

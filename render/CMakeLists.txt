@@ -1,0 +1,2 @@
+# Placeholder until the renderer lands: an empty library so the program links.
+add_library(cddr_render INTERFACE)
