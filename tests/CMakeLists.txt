@@ -25,4 +25,6 @@ cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner)
 cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
 
 # Rendering, video, plots and reports (render/).
+if(CDDR_TMP_RENDER)
 add_subdirectory(render)
+endif()

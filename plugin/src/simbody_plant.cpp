@@ -120,6 +120,15 @@ struct Model {
     const Vec2 d = position(s) - robot->params().anchors_m[i];
     return d.normalized().dot(velocity(s)) + robot->radii()[i] * pulleys[i].getOneU(s, MobilizerUIndex(0));
   }
+  // dd_i/dt^2 = u.Xdd + (|Xd|^2 - (u.Xd)^2) / L + r betadd (needs Acceleration).
+  double pathAcceleration(const State& s, int i) const {
+    const Vec2 d = position(s) - robot->params().anchors_m[i];
+    const double L = d.norm();
+    const Vec2 u = d / L, v = velocity(s);
+    const double uv = u.dot(v);
+    return u.dot(toVec2(mass.getBodyOriginAcceleration(s))) + (v.squaredNorm() - uv * uv) / L +
+           robot->radii()[i] * pulleys[i].getOneUDot(s, MobilizerUIndex(0));
+  }
   // Tension from the constraint multiplier; the subsystem-index overload is
   // the one that works inside an Acceleration-stage event witness.
   double rigidTension(const State& s, int i) const {
@@ -230,6 +239,16 @@ class ControlSampler final : public SimTK::PeriodicEventHandler {
 };
 
 // ------------------------------------------------------- slack and impacts
+// Multipliers of a just-captured cable sit at round-off (~1e-12 N); a
+// negative value smaller than this does not make a cable slack.
+constexpr double kRoundoffTension_N = 1e-9;
+// A cable whose witness fired goes slack unless its tension is above this:
+// the crossing is localized within 1e-9 s, over which the tension moves by
+// |dT/dt| 1e-9 s < 1e-6 N for the |dT/dt| < 1e3 N/s seen in the paper runs.
+constexpr double kFallingTension_N = 1e-6;
+// A slack cable in contact counts as opening when d'' is below this, m/s^2:
+// the acceleration a tension of kFallingTension_N gives the 1 kg mass.
+constexpr double kOpeningAccel_mps2 = 1e-6;
 struct EventLog {
   std::vector<CableEvent> events;
 };
@@ -240,8 +259,14 @@ struct EventLog {
 //     vector Lambda >= 0 removes the closing speed of every cable in the set:
 //       (G M^-1 G^T) Lambda = G u,   u+ = u - M^-1 G^T Lambda,
 //     and a cable whose impulse would be negative leaves the set.
-//  2. Tensions: any taut cable with a negative multiplier goes slack, most
-//     negative first, until all remaining tensions are >= 0.
+//  2. Tensions: every cable now in contact (taut, or touching with no
+//     closing speed) is either taut with T_i >= 0 or slack with the gap
+//     opening, d_i'' <= 0. That is a linear complementarity problem in the
+//     accelerations with the positive-definite matrix G M^-1 G^T, so exactly
+//     one split is consistent; it is found by trying the splits, most cables
+//     taut first (n is small; this runs only at events). Dropping only the
+//     most negative tension instead leaves cables whose gap closes again at
+//     once, and several cables then chatter in an endless chain of events.
 // Simbody's own velocity projection is not mass-weighted, hence step 1.
 class CableResolver {
  public:
@@ -249,7 +274,11 @@ class CableResolver {
                 double touchGap, EventLog& log)
       : m_system(system), m_model(model), m_capture(captureSpeed), m_touch(touchGap), m_log(log) {}
 
-  void resolve(State& s) const {
+  /// `falling`: the cable whose tension witness just crossed zero (-1 if
+  /// none). The witness localizes the crossing to a window, so its tension
+  /// here is within round-off of zero on either side; it goes slack unless
+  /// it is clearly positive.
+  void resolve(State& s, int falling = -1) const {
     const int n = m_model.robot->numCables();
     std::vector<bool> before(n);
     for (int i = 0; i < n; ++i) before[i] = !m_model.cables[i].isDisabled(s);
@@ -270,18 +299,7 @@ class CableResolver {
       if (inSet && m_model.cables[i].isDisabled(s)) m_model.cables[i].enable(s);
       if (!inSet && !m_model.cables[i].isDisabled(s)) m_model.cables[i].disable(s);
     }
-    for (;;) {
-      m_system.realize(s, Stage::Acceleration);
-      int worst = -1;
-      double worstT = -1e-9;  // N; multipliers of a just-captured cable sit at round-off
-      for (int i = 0; i < n; ++i) {
-        if (m_model.cables[i].isDisabled(s)) continue;
-        const double T = m_model.rigidTension(s, i);
-        if (T < worstT) { worstT = T; worst = i; }
-      }
-      if (worst < 0) break;
-      m_model.cables[worst].disable(s);
-    }
+    chooseTautSet(s, set, falling);
     for (int i = 0; i < n; ++i) {
       const bool after = !m_model.cables[i].isDisabled(s);
       if (after == before[i]) continue;
@@ -295,6 +313,43 @@ class CableResolver {
   }
 
  private:
+  // Step 2 above. `contact`: the cables that are taut or touching without
+  // closing speed.
+  void chooseTautSet(State& s, const std::vector<int>& contact, int falling) const {
+    const int k = static_cast<int>(contact.size());
+    if (k == 0) return;
+    std::vector<unsigned> masks(1u << k);
+    for (unsigned m = 0; m < masks.size(); ++m) masks[m] = m;
+    // Most cables taut first; among equals, the lower mask value first
+    // (deterministic).
+    std::stable_sort(masks.begin(), masks.end(), [](unsigned a, unsigned b) {
+      return __builtin_popcount(a) > __builtin_popcount(b);
+    });
+    for (unsigned mask : masks) {
+      for (int a = 0; a < k; ++a) {
+        const auto& c = m_model.cables[contact[a]];
+        const bool taut = mask & (1u << a);
+        if (taut && c.isDisabled(s)) c.enable(s);
+        if (!taut && !c.isDisabled(s)) c.disable(s);
+      }
+      m_system.realize(s, Stage::Acceleration);
+      bool consistent = true;
+      for (int a = 0; a < k && consistent; ++a) {
+        const int i = contact[a];
+        if (mask & (1u << a))
+          consistent = m_model.rigidTension(s, i) >= (i == falling ? kFallingTension_N : -kRoundoffTension_N);
+        else
+          consistent = m_model.pathAcceleration(s, i) <= kOpeningAccel_mps2;
+      }
+      if (consistent) return;
+    }
+    // No split passed the round-off tests (should not happen for a positive
+    // definite G M^-1 G^T): leave the cables with non-negative tension taut.
+    for (int i : contact)
+      if (m_model.rigidTension(s, i) < 0) m_model.cables[i].disable(s);
+    m_system.realize(s, Stage::Acceleration);
+  }
+
   // G row of cable i over all mobilities: u_i on the mass's translation, r_i
   // on its pulley (dd_i/dt = G_i u).
   SimTK::Vector gRow(const State& s, int i) const {
@@ -325,8 +380,12 @@ class CableResolver {
       }
       const Eigen::VectorXd Lambda = A.ldlt().solve(b);
       int negative = -1;
+      // A negative impulse would pull a cable apart from its anchor side; it
+      // is dropped unless the separation it prevents is below the capture
+      // speed (Lambda_a A_aa is the speed change the impulse makes).
       for (int a = 0; a < k; ++a)
-        if (Lambda[a] < 0 && (negative < 0 || Lambda[a] < Lambda[negative])) negative = a;
+        if (Lambda[a] * A(a, a) < -m_capture && (negative < 0 || Lambda[a] < Lambda[negative]))
+          negative = a;
       if (negative >= 0) {  // that cable would push: it leaves the set
         set.erase(set.begin() + negative);
         continue;
@@ -360,7 +419,9 @@ class CableWitness final : public SimTK::TriggeredEventHandler {
     if (!m_model.cables[m_i].isDisabled(s)) return m_model.rigidTension(s, m_i);
     return m_model.robot->initialLengths()[m_i] - m_model.pathLength(s, m_i) + m_touch;
   }
-  void handleEvent(State& s, Real, bool&) const override { m_resolver.resolve(s); }
+  void handleEvent(State& s, Real, bool&) const override {
+    m_resolver.resolve(s, m_model.cables[m_i].isDisabled(s) ? -1 : m_i);
+  }
 
  private:
   const Model& m_model;

@@ -42,10 +42,14 @@ struct CableParams {
 
 struct SimbodyPlantOptions {
   CableParams cable;
-  /// Closing speed below which a re-tightening cable is captured without a
-  /// separate impact, m/s. Avoids an endless chain of micro-impacts when
-  /// several cables re-tighten together.
-  double capture_speed_mps = 1e-4;
+  /// Capture speed, m/s. At a re-tightening impact, a touching cable whose
+  /// plastic impulse would have to pull (negative) stays taut when the
+  /// separation it prevents is below this; and a slack cable touching its
+  /// anchor side joins the impact unless it opens faster than this. Without
+  /// it, cables pulled in by their motors rattle in an endless chain of
+  /// micro-impacts (seen: 7051 events in 0.27 s on the 4-cable paper case).
+  /// The energy it can add per event is 1/2 m v^2 ~ 5e-7 J for 1 kg.
+  double capture_speed_mps = 1e-3;
 };
 
 class SimbodyPlant final : public Plant {
