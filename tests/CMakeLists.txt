@@ -21,7 +21,10 @@ cddr_test(test_trajectory SOURCES test_trajectory.cpp LIBS cddr::plugin)
 cddr_test(test_reduced    SOURCES test_reduced.cpp    LIBS cddr::plugin)
 cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
-cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner)
+cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner nlohmann_json::nlohmann_json GTest::gmock)
+# The CLI tests run the program itself.
+target_compile_definitions(test_runner PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>")
+add_dependencies(test_runner cddr)
 cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
 
 # Rendering, video, plots and reports (render/).
