@@ -766,3 +766,36 @@ TEST(Allocators, ConstructorsValidateLimitsAndSettings) {
 }
 
 }  // namespace
+
+namespace {
+
+// IpoptSettings::seed_from_exact: Ipopt started at the exact optimum (on its
+// central path) must confirm it, agree with exact, and stay a function of
+// the input only (bitwise equal on repeated input after other calls).
+TEST(IpoptAllocator, SeedFromExactAgreesAndIsHistoryFree) {
+  IpoptSettings settings;
+  settings.seed_from_exact = true;
+  std::mt19937 rng(61);
+  for (const int n : {3, 4, 5}) {
+    const TensionLimits limits{1.0, 80.0};
+    const auto ex = exact(limits);
+    const auto ip = cddr::makeIpoptAllocator(limits, settings);
+    const auto anchors = regularPolygon(n, 0.5);
+    std::uniform_real_distribution<double> u(-0.15, 0.15), w(-30, 30);
+    for (int c = 0; c < 100; ++c) {
+      const StructureMatrix S = structureMatrix(anchors, Vec2(u(rng), u(rng)));
+      const Vec2 W(w(rng), w(rng));
+      const auto a = ex->allocate(S, W);
+      const auto b = ip->allocate(S, W);
+      if (a.status != AllocationStatus::Optimal) continue;
+      ASSERT_EQ(b.status, AllocationStatus::Optimal) << describe(S, W, limits);
+      EXPECT_LE((a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff(), kIpoptVsExactTol_N)
+          << describe(S, W, limits);
+      EXPECT_LE(b.wrench_residual_N, kIpoptResidualTol_N) << describe(S, W, limits);
+      const auto again = ip->allocate(S, W);
+      EXPECT_EQ(b.tensions_N, again.tensions_N) << describe(S, W, limits);
+    }
+  }
+}
+
+}  // namespace

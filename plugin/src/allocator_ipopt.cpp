@@ -40,6 +40,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace cddr {
 namespace {
@@ -65,7 +66,16 @@ class TensionQp final : public Ipopt::TNLP {
     m_have_solution = false;
     m_iterations = 0;
     m_T.setConstant(S->cols(), t_min);
+    m_seed = nullptr;
   }
+
+  /// Starting point for the next solve only (warm-start options on): primal
+  /// x, bound multipliers z_L, z_U and constraint multipliers lambda.
+  struct Seed {
+    Eigen::VectorXd x, z_L, z_U;
+    Eigen::Vector2d lambda;
+  };
+  void setSeed(const Seed* seed) { m_seed = seed; }
 
   std::exception_ptr error() const { return m_error; }
   bool haveSolution() const { return m_have_solution; }
@@ -93,12 +103,23 @@ class TensionQp final : public Ipopt::TNLP {
     });
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool /*init_z*/, Number* /*z_L*/,
-                          Number* /*z_U*/, Index /*m*/, bool /*init_lambda*/,
-                          Number* /*lambda*/) override {
-    // The unconstrained least-norm tensions S^T (S S^T)^+ W, clamped to the
-    // box: a function of the input only (no warm start from earlier calls).
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
+                          Number* z_U, Index m, bool init_lambda, Number* lambda) override {
     return guarded([&] {
+      if (m_seed != nullptr) {
+        // Seeded solve (IpoptSettings::seed_from_exact): the point built by
+        // IpoptAllocator::makeSeed(), itself a function of the input only.
+        if (init_x) Eigen::Map<Eigen::VectorXd>(x, n) = m_seed->x;
+        if (init_z) {
+          Eigen::Map<Eigen::VectorXd>(z_L, n) = m_seed->z_L;
+          Eigen::Map<Eigen::VectorXd>(z_U, n) = m_seed->z_U;
+        }
+        if (init_lambda)
+          for (Index k = 0; k < m; ++k) lambda[k] = m_seed->lambda[k];
+        return;
+      }
+      // The unconstrained least-norm tensions S^T (S S^T)^+ W, clamped to the
+      // box: a function of the input only (no warm start from earlier calls).
       if (!init_x) return;
       const StructureMatrix& S = *m_S;
       const Eigen::Matrix2d G = S * S.transpose();
@@ -194,6 +215,7 @@ class TensionQp final : public Ipopt::TNLP {
   int m_iterations = 0;
   bool m_have_solution = false;
   std::exception_ptr m_error;
+  const Seed* m_seed = nullptr;  // owned by the caller of allocate()
 };
 
 /// Serialises every Ipopt solve in the process (see file comment).
@@ -220,30 +242,8 @@ class IpoptAllocator final : public TensionAllocator {
     if (settings.max_iterations < 1)
       throw std::invalid_argument("allocator: ipopt max_iterations = " +
                                   std::to_string(settings.max_iterations) + " must be >= 1");
-
-    // No console journal at all, plus print_level 0 and the undocumented
-    // "sb" option that suppresses the banner.
-    m_app = new Ipopt::IpoptApplication(/*create_console_out=*/false);
-    m_app->RethrowNonIpoptException(false);
-    auto opts = m_app->Options();
-    bool ok = true;
-    ok &= opts->SetIntegerValue("print_level", 0);
-    ok &= opts->SetStringValue("sb", "yes");
-    ok &= opts->SetNumericValue("tol", settings.tolerance);
-    ok &= opts->SetIntegerValue("max_iter", settings.max_iterations);
-    ok &= opts->SetStringValue("hessian_constant", "yes");  // eval_h once
-    ok &= opts->SetStringValue("jac_c_constant", "yes");    // S is constant per solve
-    ok &= opts->SetStringValue("jac_d_constant", "yes");    // (no inequalities)
-    ok &= opts->SetStringValue("mu_strategy", "adaptive");
-    // Keep Ipopt's iterates inside the true box (its default relaxes bounds
-    // by 1e-8 relative, which at 60 N breaks S T = W by ~1e-6 N once the
-    // result is clipped back), and ask for the same accuracy on S T = W.
-    ok &= opts->SetNumericValue("bound_relax_factor", 0.0);
-    ok &= opts->SetNumericValue("constr_viol_tol", settings.tolerance);
-    if (!ok) throw std::runtime_error("allocator: Ipopt rejected an option");
-    // Empty file name: do not read an ipopt.opt from the working directory.
-    if (m_app->Initialize("") != Ipopt::Solve_Succeeded)
-      throw std::runtime_error("allocator: Ipopt failed to initialise");
+    m_app = makeApplication(/*seeded=*/false);
+    if (settings.seed_from_exact) m_seeded_app = makeApplication(/*seeded=*/true);
     m_qp = new TensionQp();
   }
 
@@ -258,15 +258,27 @@ class IpoptAllocator final : public TensionAllocator {
       return result;
     }
 
+    // Seeded solve only where the exact solver finds the problem feasible;
+    // otherwise (and by default) the cold start of get_starting_point().
+    TensionQp::Seed seed;
+    bool seeded = false;
+    if (m_settings.seed_from_exact) {
+      const AllocationResult exact = m_exact->allocate(S, W);
+      seeded = exact.status == AllocationStatus::Optimal && makeSeed(S, exact.tensions_N, seed);
+    }
+
     Ipopt::ApplicationReturnStatus ipopt_status;
     {
       std::lock_guard<std::mutex> lock(ipoptMutex());
       m_qp->setProblem(&S, W, m_limits.min_N, m_limits.max_N);
+      m_qp->setSeed(seeded ? &seed : nullptr);
+      Ipopt::IpoptApplication& app = seeded ? *m_seeded_app : *m_app;
       try {
-        ipopt_status = m_app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(m_qp)));
+        ipopt_status = app.OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(m_qp)));
       } catch (...) {
         ipopt_status = Ipopt::NonIpopt_Exception_Thrown;
       }
+      m_qp->setSeed(nullptr);
       if (m_qp->error()) std::rethrow_exception(m_qp->error());
       result.iterations = m_qp->iterations();
       result.tensions_N = m_qp->tensions();  // T_min if Ipopt gave no point
@@ -301,11 +313,152 @@ class IpoptAllocator final : public TensionAllocator {
   std::string name() const override { return "ipopt"; }
 
  private:
-  std::unique_ptr<TensionAllocator> m_exact;  ///< for the Infeasible fallback
+  /// Barrier parameter of the seeded start: the seed is a point on the
+  /// central path for this mu, and Ipopt starts with mu_init = kSeedMu.
+  static constexpr double kSeedMu = 1e-11;
+
+  /// One configured IpoptApplication. Options (see the report in
+  /// tests/benchmarks/bench_allocator.cpp for the measurements behind them):
+  ///   mu_oracle loqo            adaptive mu with LOQO's formula instead
+  ///                             of the default quality-function oracle,
+  ///                             which costs 2-3 extra linear solves and
+  ///                             ~250 timed tasks (4 getrusage syscalls
+  ///                             each) per iteration. (mu_strategy monotone
+  ///                             is as cheap but on rank-deficient S it
+  ///                             stops "optimal" 7e-4 N away, with huge
+  ///                             multipliers hiding the dual infeasibility
+  ///                             in the scaled error; mehrotra_algorithm
+  ///                             fails there outright.)
+  ///   min_refinement_steps 0    no unconditional iterative-refinement
+  ///                             solve; Ipopt still refines when the residual
+  ///                             ratio is poor (residual_ratio_max).
+  ///   constr_mult_init_max 0    lambda_0 = 0 instead of a least-squares
+  ///                             estimate (one factorisation + solve less).
+  /// Each MUMPS 5.5 call (factorise or solve) has a fixed cost of ~0.3 M
+  /// instructions (DMUMPS_COMPUTE_MEMORY_SAVE), so these options cut the
+  /// cost roughly in proportion to the number of MUMPS calls.
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> makeApplication(bool seeded) const {
+    // No console journal at all, plus print_level 0 and the undocumented
+    // "sb" option that suppresses the banner.
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+        new Ipopt::IpoptApplication(/*create_console_out=*/false);
+    app->RethrowNonIpoptException(false);
+    auto opts = app->Options();
+    bool ok = true;
+    ok &= opts->SetIntegerValue("print_level", 0);
+    ok &= opts->SetStringValue("sb", "yes");
+    ok &= opts->SetNumericValue("tol", m_settings.tolerance);
+    ok &= opts->SetIntegerValue("max_iter", m_settings.max_iterations);
+    ok &= opts->SetStringValue("hessian_constant", "yes");  // eval_h once
+    ok &= opts->SetStringValue("jac_c_constant", "yes");    // S is constant per solve
+    ok &= opts->SetStringValue("jac_d_constant", "yes");    // (no inequalities)
+    ok &= opts->SetStringValue("mu_strategy", "adaptive");
+    ok &= opts->SetStringValue("mu_oracle", "loqo");
+    ok &= opts->SetIntegerValue("min_refinement_steps", 0);
+    ok &= opts->SetNumericValue("constr_mult_init_max", 0.0);
+    // Keep Ipopt's iterates inside the true box (its default relaxes bounds
+    // by 1e-8 relative, which at 60 N breaks S T = W by ~1e-6 N once the
+    // result is clipped back), and ask for the same accuracy on S T = W.
+    ok &= opts->SetNumericValue("bound_relax_factor", 0.0);
+    ok &= opts->SetNumericValue("constr_viol_tol", m_settings.tolerance);
+    if (seeded) {
+      // Take x, z_L, z_U, lambda from get_starting_point() as they are (the
+      // seed is already strictly inside the box and centred for kSeedMu).
+      ok &= opts->SetStringValue("warm_start_init_point", "yes");
+      ok &= opts->SetNumericValue("mu_init", kSeedMu);
+      ok &= opts->SetStringValue("mu_strategy", "monotone");
+      ok &= opts->SetNumericValue("warm_start_bound_push", 1e-14);
+      ok &= opts->SetNumericValue("warm_start_bound_frac", 1e-14);
+      ok &= opts->SetNumericValue("warm_start_mult_bound_push", 1e-14);
+    }
+    if (!ok) throw std::runtime_error("allocator: Ipopt rejected an option");
+    // Empty file name: do not read an ipopt.opt from the working directory.
+    if (app->Initialize("") != Ipopt::Solve_Succeeded)
+      throw std::runtime_error("allocator: Ipopt failed to initialise");
+    return app;
+  }
+
+  /// Seed from the exact optimum T: multipliers of the KKT conditions
+  /// T + S^T lambda - z_L + z_U = 0 (Ipopt's sign convention), then every
+  /// pair (slack, z) moved onto the central path s z = kSeedMu. False when
+  /// the seed is not usable (non-finite); the caller then starts cold.
+  bool makeSeed(const StructureMatrix& S, const Eigen::VectorXd& T,
+                TensionQp::Seed& seed) const {
+    const int n = static_cast<int>(T.size());
+    const double lo = m_limits.min_N, hi = m_limits.max_N;
+    const bool has_hi = std::isfinite(hi);
+    const double tol_lo = 1e-9 * (1 + std::abs(lo));
+    const double tol_hi = has_hi ? 1e-9 * (1 + std::abs(hi)) : 0.0;
+    // lambda from the free cables: S_F^T lambda = -T_F (least squares).
+    std::vector<int> free;
+    for (int i = 0; i < n; ++i)
+      if (T[i] > lo + tol_lo && (!has_hi || T[i] < hi - tol_hi)) free.push_back(i);
+    // All cables at a bound: lambda is not pinned down; start cold.
+    if (free.empty()) return false;
+    Eigen::MatrixXd A(static_cast<int>(free.size()), 2);
+    Eigen::VectorXd b(static_cast<int>(free.size()));
+    for (size_t k = 0; k < free.size(); ++k) {
+      A.row(static_cast<int>(k)) = S.col(free[k]).transpose();
+      b[static_cast<int>(k)] = -T[free[k]];
+    }
+    const auto cod = A.completeOrthogonalDecomposition();
+    seed.lambda = cod.solve(b);
+    if (cod.rank() < 2) {
+      // One free direction lambda0 + t v (v spans the null space of S_F^T,
+      // degenerate vertex): choose t maximising the smallest bound
+      // multiplier, z_i(t) = a_i + c_i t (a 1-D max-min over breakpoints).
+      const Eigen::Vector2d v = cod.rank() == 0 ? Eigen::Vector2d(1, 0)
+                                                : Eigen::Vector2d(-A(0, 1), A(0, 0)).normalized();
+      std::vector<double> a, c;
+      for (int i = 0; i < n; ++i) {
+        const double sign = T[i] <= lo + tol_lo ? 1.0 : (has_hi && T[i] >= hi - tol_hi ? -1.0 : 0.0);
+        if (sign == 0.0) continue;
+        a.push_back(sign * (T[i] + S.col(i).dot(seed.lambda)));
+        c.push_back(sign * S.col(i).dot(v));
+      }
+      std::vector<double> candidates{0.0};
+      for (size_t i = 0; i < a.size(); ++i)
+        for (size_t j = i + 1; j < a.size(); ++j)
+          if (c[i] != c[j]) candidates.push_back((a[j] - a[i]) / (c[i] - c[j]));
+      double best_t = 0, best = -std::numeric_limits<double>::infinity();
+      for (double t : candidates) {
+        double worst = std::numeric_limits<double>::infinity();
+        for (size_t i = 0; i < a.size(); ++i) worst = std::min(worst, a[i] + c[i] * t);
+        if (worst > best) best = worst, best_t = t;
+      }
+      seed.lambda += best_t * v;
+    }
+    const Eigen::VectorXd r = T + S.transpose() * seed.lambda;  // = z_L - z_U
+    seed.x = T;
+    seed.z_L.resize(n);
+    seed.z_U.resize(n);
+    const double z_floor = std::sqrt(kSeedMu);
+    const double half_width = has_hi ? 0.5 * (hi - lo) : 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (T[i] <= lo + tol_lo) {  // at T_min: z_L from the KKT residual
+        const double z = std::max(r[i], z_floor);
+        seed.x[i] = lo + std::min(kSeedMu / z, 0.5 * (has_hi ? half_width : 1.0));
+        seed.z_L[i] = z;
+      } else if (has_hi && T[i] >= hi - tol_hi) {  // at T_max
+        const double z = std::max(-r[i], z_floor);
+        seed.x[i] = hi - std::min(kSeedMu / z, 0.5 * half_width);
+        seed.z_U[i] = z;
+      }
+      seed.z_L[i] = (T[i] <= lo + tol_lo) ? seed.z_L[i] : kSeedMu / (seed.x[i] - lo);
+      seed.z_U[i] = (has_hi && T[i] >= hi - tol_hi) ? seed.z_U[i]
+                    : has_hi                        ? kSeedMu / (hi - seed.x[i])
+                                                    : 0.0;
+    }
+    return seed.x.allFinite() && seed.z_L.allFinite() && seed.z_U.allFinite() &&
+           seed.lambda.allFinite();
+  }
+
+  std::unique_ptr<TensionAllocator> m_exact;  ///< Infeasible fallback and seed
   TensionLimits m_limits;
   IpoptSettings m_settings;
   // Reused across calls; written only under ipoptMutex().
-  mutable Ipopt::SmartPtr<Ipopt::IpoptApplication> m_app;
+  mutable Ipopt::SmartPtr<Ipopt::IpoptApplication> m_app;         // cold start
+  mutable Ipopt::SmartPtr<Ipopt::IpoptApplication> m_seeded_app;  // seed_from_exact
   mutable Ipopt::SmartPtr<TensionQp> m_qp;
 };
 

@@ -75,6 +75,14 @@ std::unique_ptr<TensionAllocator> makeExactAllocator(const TensionLimits& limits
 struct IpoptSettings {
   double tolerance = 1e-10;   ///< Ipopt "tol"
   int max_iterations = 200;   ///< Ipopt "max_iter"
+  /// Start Ipopt from the exact solver's optimum (pushed onto Ipopt's central
+  /// path for a small barrier parameter, with matching multipliers) instead
+  /// of the clamped least-norm point. Ipopt then only has to confirm the
+  /// KKT conditions to `tolerance`, in 1-2 iterations instead of ~8; it still
+  /// iterates to the true optimum if that seed is wrong. The seed is a
+  /// function of (S, W) only, so results still do not depend on call history.
+  /// Off by default: the cold start keeps Ipopt independent of the exact solver.
+  bool seed_from_exact = false;
 };
 
 /// Throws std::invalid_argument on bad limits or settings.
