@@ -1,0 +1,54 @@
+// PNG plots of the paper's figures from a run's timeseries.csv, drawn by
+// gnuplot (pngcairo) run as a subprocess on a generated script and data file.
+#pragma once
+
+#include "cddr/render/timeseries.hpp"
+
+#include <string>
+#include <vector>
+
+namespace cddr::scenario { struct Scenario; }
+
+namespace cddr::render {
+
+struct PlotOptions {
+  int width_px = 900, height_px = 500;
+  std::string gnuplot = "gnuplot";   ///< executable (PATH lookup)
+};
+
+/// Write DIR/plots/*.png for one run, plus plots.gp and plots.dat that
+/// reproduce them (`cd DIR/plots && gnuplot plots.gp`):
+///   reference_position.png      x_R, y_R vs t                  (Fig. 7a)
+///   reference_acceleration.png  xdd_R, ydd_R                   (Fig. 7b)
+///   tracking_error.png          e_x, e_y in mm, slack shaded   (Figs. 8, 9a, 10, 11a)
+///   virtual_force.png           F_Vx, F_Vy                     (Figs. 9b, 11b)
+///   cable_tensions.png          t_i actual, commanded dashed   (Figs. 9c, 11c)
+///   motor_torques.png           tau_i                          (Figs. 9d, 11d)
+///   path.png                    X and X_R in the plane         (Figs. 5, 6)
+/// Returns the PNG paths in that order. Throws std::runtime_error if gnuplot
+/// fails (with its stderr) or a PNG is missing afterwards.
+std::vector<std::string> writeRunPlots(const std::string& plots_dir,
+                                       const scenario::Scenario& scenario,
+                                       const TimeSeries& series,
+                                       const PlotOptions& options = {});
+
+/// A quantity plotted from several runs on one plot.
+enum class OverlayQuantity {
+  ErrorX_mm,        ///< e_x (Figs. 8-11a, solid)
+  ErrorY_mm,        ///< e_y (Figs. 8-11a, dash)
+  ErrorNorm_mm,     ///< |e|
+  MinTension_N,     ///< min_i t_i: dips below zero (Figs. 9c, 11c)
+  MinTorque_Nm,     ///< min_i tau_i: stays positive (Figs. 9d, 11d)
+};
+
+struct OverlayRun {
+  std::string label;        ///< legend entry
+  const TimeSeries* series = nullptr;
+};
+
+/// One PNG with `quantity` vs t for every run (consistent colours by order).
+void writeOverlayPlot(const std::string& png_path, OverlayQuantity quantity,
+                      const std::vector<OverlayRun>& runs, const std::string& title,
+                      const PlotOptions& options = {});
+
+}  // namespace cddr::render

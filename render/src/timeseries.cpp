@@ -1,0 +1,200 @@
+#include "cddr/render/timeseries.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace cddr::render {
+namespace {
+
+std::string readFile(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(std::string("cannot open ") + what + " '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    std::size_t comma = line.find(',', start);
+    std::string cell = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+    out.push_back(cell);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+TimeSeries TimeSeries::load(const std::string& csv_path) {
+  return parse(readFile(csv_path, "time series"), csv_path);
+}
+
+TimeSeries TimeSeries::parse(const std::string& text, const std::string& origin) {
+  TimeSeries ts;
+  ts.m_origin = origin;
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || splitCsv(line).size() < 2)
+    throw std::runtime_error(origin + ": empty file or no CSV header line");
+  ts.m_names = splitCsv(line);
+  for (std::size_t i = 0; i < ts.m_names.size(); ++i) {
+    if (ts.m_index.count(ts.m_names[i]))
+      throw std::runtime_error(origin + ": line 1: duplicate column '" + ts.m_names[i] + "'");
+    ts.m_index[ts.m_names[i]] = i;
+  }
+  ts.m_columns.assign(ts.m_names.size(), {});
+
+  // Required columns: the frame (Fig. 5/6 drawing) and the plots (Figs. 7-11).
+  const char* required[] = {"t_s", "x_m", "y_m", "xr_m", "yr_m", "ex_m", "ey_m",
+                            "xrdd_mps2", "yrdd_mps2", "fvx_N", "fvy_N"};
+  for (const char* name : required)
+    if (!ts.m_index.count(name))
+      throw std::runtime_error(origin + ": line 1: missing column '" + name + "'");
+  while (ts.m_index.count("t" + std::to_string(ts.m_num_cables + 1) + "_N")) ++ts.m_num_cables;
+  if (ts.m_num_cables < 3)
+    throw std::runtime_error(origin + ": line 1: expected columns t1_N .. t<n>_N with n >= 3, found n = " +
+                             std::to_string(ts.m_num_cables));
+  for (int i = 1; i <= ts.m_num_cables; ++i)
+    for (const char* pat : {"tcmd%d_N", "tau%d_Nm", "beta%d_rad", "slack%d"}) {
+      char name[32];
+      std::snprintf(name, sizeof name, pat, i);
+      if (!ts.m_index.count(name))
+        throw std::runtime_error(origin + ": line 1: missing column '" + name + "'");
+    }
+
+  std::size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    auto cells = splitCsv(line);
+    if (cells.size() != ts.m_names.size())
+      throw std::runtime_error(origin + ": line " + std::to_string(line_no) + ": " +
+                               std::to_string(cells.size()) + " values, header has " +
+                               std::to_string(ts.m_names.size()));
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::string& s = cells[c];
+      double v;
+      if (s == "true") v = 1;
+      else if (s == "false") v = 0;
+      else {
+        char* end = nullptr;
+        errno = 0;
+        v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size())
+          throw std::runtime_error(origin + ": line " + std::to_string(line_no) + ", column '" +
+                                   ts.m_names[c] + "': not a number: '" + s + "'");
+      }
+      ts.m_columns[c].push_back(v);
+    }
+  }
+  ts.m_time_s = ts.m_columns[ts.m_index.at("t_s")];
+  if (ts.m_time_s.size() < 2)
+    throw std::runtime_error(origin + ": need at least 2 data rows, found " +
+                             std::to_string(ts.m_time_s.size()));
+  for (std::size_t i = 1; i < ts.m_time_s.size(); ++i)
+    if (!(ts.m_time_s[i] > ts.m_time_s[i - 1]))
+      throw std::runtime_error(origin + ": line " + std::to_string(i + 2) +
+                               ", column 't_s': time does not increase (" +
+                               std::to_string(ts.m_time_s[i - 1]) + " then " +
+                               std::to_string(ts.m_time_s[i]) + ")");
+  return ts;
+}
+
+const std::vector<double>& TimeSeries::column(const std::string& name) const {
+  auto it = m_index.find(name);
+  if (it == m_index.end()) throw std::runtime_error(m_origin + ": no column '" + name + "'");
+  return m_columns[it->second];
+}
+
+const std::vector<double>& TimeSeries::cableColumn(const std::string& prefix, int cable,
+                                                   const std::string& suffix) const {
+  return column(prefix + std::to_string(cable) + suffix);
+}
+
+void TimeSeries::locate(double t_s, std::size_t& row, double& fraction) const {
+  const auto& t = m_time_s;
+  if (t_s <= t.front()) { row = 0; fraction = 0; return; }
+  if (t_s >= t.back()) { row = t.size() - 2; fraction = 1; return; }
+  auto it = std::upper_bound(t.begin(), t.end(), t_s);   // first > t_s
+  row = std::size_t(it - t.begin()) - 1;
+  fraction = (t_s - t[row]) / (t[row + 1] - t[row]);
+}
+
+double TimeSeries::interpolate(const std::string& name, double t_s) const {
+  const auto& c = column(name);
+  std::size_t i;
+  double f;
+  locate(t_s, i, f);
+  return c[i] + f * (c[i + 1] - c[i]);
+}
+
+RunSummary::RunSummary() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  peak_error_x_m = peak_error_y_m = peak_error_m = t_peak_s = nan;
+  rms_error_m = final_error_m = nan;
+  min_tension_N = max_tension_N = min_torque_Nm = max_torque_Nm = nan;
+  slack_events = slack_time_s = allocator_failures = nan;
+  wall_time_s = realtime_factor = nan;
+}
+
+RunSummary loadSummary(const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readFile(path, "summary"));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": invalid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error(path + ": expected a JSON object");
+  RunSummary s;
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it->is_number()) s.numbers[it.key()] = it->get<double>();
+  auto num = [&](const char* key, double& out) {
+    auto it = s.numbers.find(key);
+    if (it != s.numbers.end()) out = it->second;
+  };
+  num("peak_error_x_m", s.peak_error_x_m);
+  num("peak_error_y_m", s.peak_error_y_m);
+  num("peak_error_m", s.peak_error_m);
+  num("t_peak_s", s.t_peak_s);
+  num("rms_error_m", s.rms_error_m);
+  num("final_error_m", s.final_error_m);
+  num("min_tension_N", s.min_tension_N);
+  num("max_tension_N", s.max_tension_N);
+  num("min_torque_Nm", s.min_torque_Nm);
+  num("max_torque_Nm", s.max_torque_Nm);
+  num("slack_events", s.slack_events);
+  num("slack_time_s", s.slack_time_s);
+  num("allocator_failures", s.allocator_failures);
+  num("wall_time_s", s.wall_time_s);
+  num("realtime_factor", s.realtime_factor);
+  if (j.contains("scenario") && j["scenario"].is_string()) s.scenario = j["scenario"];
+  if (j.contains("plant") && j["plant"].is_string()) s.plant = j["plant"];
+  if (j.contains("completed") && j["completed"].is_boolean()) s.completed = j["completed"];
+  if (j.contains("cable_events") && j["cable_events"].is_array())
+    for (const auto& e : j["cable_events"]) {
+      CableEvent ev;
+      if (e.contains("t_s") && e["t_s"].is_number()) ev.t_s = e["t_s"];
+      if (e.contains("cable") && e["cable"].is_number()) ev.cable = e["cable"];
+      if (e.contains("kind") && e["kind"].is_string()) ev.kind = e["kind"];
+      if (e.contains("impact_speed_mps") && e["impact_speed_mps"].is_number())
+        ev.impact_speed_mps = e["impact_speed_mps"];
+      s.cable_events.push_back(ev);
+    }
+  return s;
+}
+
+}  // namespace cddr::render

@@ -1,0 +1,85 @@
+// A tiny synthetic run directory for the render tests: scenario.yaml (the
+// resolved defaults with a few overrides), timeseries.csv with every column
+// the runner writes, and summary.json. The mass goes once around a circle of
+// radius 0.2 m in `duration_s`; cable 2 is slack for t in [0.10, 0.15) s.
+#pragma once
+
+#include "scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace cddr::render::test {
+
+struct SyntheticRun {
+  int cables = 3;
+  double duration_s = 0.5;
+  double sample_hz = 1000;
+  double fps = 30;
+  int width = 128, height = 96;
+  bool feedforward = true;
+  std::string name = "synthetic";
+  double error_scale_m = 0.01;   ///< tracking error amplitude
+};
+
+inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun& p) {
+  namespace fs = std::filesystem;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto sc = cddr::scenario::parseScenario(
+      "", p.name,
+      {"name=" + p.name, "robot.cables=" + std::to_string(p.cables), "robot.side=" + std::string(p.cables == 3 ? "1.0" : "0.658"),
+       "simulation.duration=" + std::to_string(p.duration_s), "simulation.model=reduced",
+       "trajectory.period=" + std::to_string(p.duration_s), "trajectory.radius=0.2",
+       "controller.feedforward=" + std::string(p.feedforward ? "true" : "false"),
+       "output.video.fps=" + std::to_string(p.fps), "output.video.width=" + std::to_string(p.width),
+       "output.video.height=" + std::to_string(p.height), "output.sample_hz=" + std::to_string(p.sample_hz)});
+  std::ofstream(dir / "scenario.yaml") << cddr::scenario::toYaml(sc);
+
+  const int n = p.cables;
+  std::ofstream csv(dir / "timeseries.csv");
+  csv << "t_s,x_m,y_m,xr_m,yr_m,ex_m,ey_m,xrdd_mps2,yrdd_mps2,fvx_N,fvy_N";
+  for (const char* pre : {"tcmd", "t"})
+    for (int i = 1; i <= n; ++i) csv << "," << pre << i << "_N";
+  for (int i = 1; i <= n; ++i) csv << ",tau" << i << "_Nm";
+  for (int i = 1; i <= n; ++i) csv << ",beta" << i << "_rad";
+  for (int i = 1; i <= n; ++i) csv << ",betad" << i << "_radps";
+  for (int i = 1; i <= n; ++i) csv << ",slack" << i;
+  csv << ",alloc_ok\n";
+  const int rows = int(std::lround(p.duration_s * p.sample_hz)) + 1;
+  csv.precision(10);
+  for (int k = 0; k < rows; ++k) {
+    const double t = k / p.sample_hz, w = 2 * M_PI / p.duration_s, ph = w * t;
+    const double xr = 0.2 * std::cos(ph), yr = 0.2 * std::sin(ph);
+    const double ex = p.error_scale_m * std::sin(ph), ey = -p.error_scale_m * std::sin(2 * ph);
+    csv << t << "," << xr - ex << "," << yr - ey << "," << xr << "," << yr << "," << ex << "," << ey << ","
+        << -w * w * xr << "," << -w * w * yr << "," << 10 * std::sin(ph) << "," << 10 * std::cos(ph);
+    const bool slack2 = t >= 0.10 && t < 0.15;
+    for (int i = 1; i <= n; ++i) csv << "," << 5 + 3 * std::sin(ph + i);                       // tcmd
+    for (int i = 1; i <= n; ++i) csv << "," << (i == 2 && slack2 ? -0.5 : 5 + 3 * std::sin(ph + i));  // t
+    for (int i = 1; i <= n; ++i) csv << "," << 0.05 * (5 + 3 * std::sin(ph + i));              // tau
+    for (int i = 1; i <= n; ++i) csv << "," << 0.5 * i * std::sin(ph);                          // beta
+    for (int i = 1; i <= n; ++i) csv << "," << 0.5 * i * w * std::cos(ph);                      // betad
+    for (int i = 1; i <= n; ++i) csv << "," << (i == 2 && slack2 ? 1 : 0);
+    csv << ",1\n";
+  }
+  std::ofstream(dir / "summary.json")
+      << "{\"scenario\": \"" << p.name << "\", \"plant\": \"reduced\", \"completed\": true,"
+      << " \"peak_error_x_m\": " << p.error_scale_m << ", \"peak_error_y_m\": " << p.error_scale_m
+      << ", \"peak_error_m\": " << 1.3 * p.error_scale_m << ", \"t_peak_s\": " << 0.6 * p.duration_s
+      << ", \"rms_error_m\": " << 0.7 * p.error_scale_m << ", \"final_error_m\": 0.0001,"
+      << " \"min_tension_N\": -0.5, \"max_tension_N\": 8, \"min_torque_Nm\": 0.1, \"max_torque_Nm\": 0.4,"
+      << " \"slack_events\": 1, \"slack_time_s\": 0.05, \"allocator_failures\": 0, \"wall_time_s\": 0.01,"
+      << " \"realtime_factor\": 50, \"cable_events\": [{\"t_s\": 0.1, \"cable\": 2, \"kind\": \"slack\","
+      << " \"impact_speed_mps\": 0}]}\n";
+  return dir.string();
+}
+
+inline std::filesystem::path scratchDir(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("cddr_render_test_" + name);
+}
+
+}  // namespace cddr::render::test

@@ -1,0 +1,202 @@
+// The OSMesa backend, judged on its pixels: cables where the state puts
+// them, slack cables drawn differently, the mass at its position (which also
+// pins the bottom-up -> top-down row flip), and a tiny golden image.
+#include <cddr/render/backend.hpp>
+#include <cddr/render/png_io.hpp>
+#include <cddr/render/scene.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+using namespace cddr::render;
+
+namespace {
+
+constexpr Color kRed{0.90f, 0.10f, 0.10f, 1};
+constexpr Color kGreen{0.10f, 0.65f, 0.20f, 1};
+constexpr Color kGrey{0.55f, 0.55f, 0.55f, 1};
+
+/// A known scene: triangle base, cable 1 taut red, cable 2 slack grey,
+/// cable 3 taut green, mass at (0.2, -0.1), the reference point far off
+/// the cables, no paths (so nothing else crosses the cables).
+Scene knownScene() {
+  Scene s;
+  s.view_m = {-1, -1, 1, 1};
+  s.base_polygon_m = {{-0.8, -0.7}, {0.8, -0.7}, {0.0, 0.8}};
+  s.mass_m = {0.2, -0.1};
+  s.reference_m = {-0.45, 0.35};
+  const Color colors[3] = {kRed, kGrey, kGreen};
+  for (int i = 0; i < 3; ++i) {
+    s.pulleys.push_back({s.base_polygon_m[i], 0.05, 0.3 * i});
+    SceneCable c;
+    c.anchor_m = s.base_polygon_m[i];
+    c.end_m = s.mass_m;
+    c.tension_N = i == 1 ? -1 : 5;
+    c.slack = i == 1;
+    c.color = colors[i];
+    s.cables.push_back(c);
+  }
+  return s;
+}
+
+int channelDistance(const std::uint8_t* p, const Color& c) {
+  return std::max({std::abs(p[0] - int(c.r * 255)), std::abs(p[1] - int(c.g * 255)), std::abs(p[2] - int(c.b * 255))});
+}
+
+std::string rgb(const std::uint8_t* p) {
+  return "(" + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + ")";
+}
+
+// 720x720 frame: the backend's line widths are specified at 720 px height,
+// so a taut cable is 4 px wide with a 3 px opaque core.
+constexpr int kSize = 720;
+
+// A pixel on the core of an opaque line has exactly the line colour up to
+// 8-bit quantisation of the float colour (<= 1) and llvmpipe's rounding (1).
+constexpr int kCoreColourTol = 3;
+
+// "Not far from it": beyond 8 px from the axis (2 px feathered half-width +
+// margin) the cable's colour must be gone; anything within this distance of
+// the colour counts as "cable coloured".
+constexpr int kLikeColourTol = 40;
+constexpr double kAwayFromLine_px = 8;
+
+struct Sampler {
+  const Frame& f;
+  Viewport vp;
+  const std::uint8_t* at(double x, double y) const {
+    return f.pixel(std::clamp(int(std::floor(x)), 0, f.width - 1), std::clamp(int(std::floor(y)), 0, f.height - 1));
+  }
+};
+
+}  // namespace
+
+class OSMesaFrame : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    backend_ = makeOSMesaBackend(kSize, kSize).release();
+    scene_ = new Scene(knownScene());
+    frame_ = new Frame;
+    backend_->draw(*scene_, *frame_);
+  }
+  static void TearDownTestSuite() {
+    delete backend_;
+    delete scene_;
+    delete frame_;
+  }
+  static Backend* backend_;
+  static Scene* scene_;
+  static Frame* frame_;
+};
+Backend* OSMesaFrame::backend_ = nullptr;
+Scene* OSMesaFrame::scene_ = nullptr;
+Frame* OSMesaFrame::frame_ = nullptr;
+
+TEST_F(OSMesaFrame, FrameHasRequestedSizeAndBackground) {
+  ASSERT_EQ(frame_->width, kSize);
+  ASSERT_EQ(frame_->height, kSize);
+  const std::uint8_t* corner = frame_->pixel(2, 2);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(corner[c], kBackgroundRGB[c]) << "corner " << rgb(corner);
+}
+
+TEST_F(OSMesaFrame, TautCableColourIsOnItsSegmentAndNowhereNear) {
+  const Viewport vp = fitViewport(*scene_, kSize, kSize);
+  const Sampler s{*frame_, vp};
+  for (int idx : {0, 2}) {
+    const auto& cab = scene_->cables[idx];
+    const auto a = vp.toPixel(cab.anchor_m), b = vp.toPixel(cab.end_m);
+    const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+    const double nx = -(b[1] - a[1]) / len, ny = (b[0] - a[0]) / len;
+    // Between the pulley rim and the mass disc: fractions 0.2 .. 0.8.
+    for (double u = 0.2; u <= 0.8; u += 0.05) {
+      const double x = a[0] + u * (b[0] - a[0]), y = a[1] + u * (b[1] - a[1]);
+      const auto* on = s.at(x, y);
+      EXPECT_LE(channelDistance(on, cab.color), kCoreColourTol)
+          << "cable " << idx + 1 << " at fraction " << u << " pixel (" << x << ", " << y << "): found " << rgb(on)
+          << ", expected the cable colour within " << kCoreColourTol;
+      for (double side : {-1.0, 1.0}) {
+        const auto* off = s.at(x + side * kAwayFromLine_px * nx, y + side * kAwayFromLine_px * ny);
+        EXPECT_GT(channelDistance(off, cab.color), kLikeColourTol)
+            << "cable " << idx + 1 << " colour found " << kAwayFromLine_px << " px off its axis: " << rgb(off);
+      }
+    }
+  }
+}
+
+TEST_F(OSMesaFrame, SlackCableIsDashedGreyNotSolid) {
+  const Viewport vp = fitViewport(*scene_, kSize, kSize);
+  const Sampler s{*frame_, vp};
+  auto coverage = [&](const SceneCable& cab) {
+    const auto a = vp.toPixel(cab.anchor_m), b = vp.toPixel(cab.end_m);
+    int hits = 0, total = 0;
+    for (double u = 0.2; u <= 0.8; u += 0.002, ++total)
+      if (channelDistance(s.at(a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])), cab.color) <= kLikeColourTol) ++hits;
+    return double(hits) / total;
+  };
+  const double taut = coverage(scene_->cables[0]), slack = coverage(scene_->cables[1]);
+  // Taut: solid, every sample on the core. Slack: dashes 9 px on, 6 px off
+  // = 60% nominal; the feathered dash ends blur it, so accept 35% .. 85%.
+  EXPECT_GT(taut, 0.99) << "taut cable coverage " << taut;
+  EXPECT_GT(slack, 0.35) << "slack cable coverage " << slack << " (expected dashed, ~0.6)";
+  EXPECT_LT(slack, 0.85) << "slack cable coverage " << slack << " (expected dashed, ~0.6, not solid)";
+}
+
+TEST_F(OSMesaFrame, MassIsWhereTheStatePutsIt) {
+  const Viewport vp = fitViewport(*scene_, kSize, kSize);
+  const auto expect = vp.toPixel(scene_->mass_m);
+  // Centroid of the mass's dark pixels (R, G, B < 60; nothing else is that
+  // dark except the pulley hubs, far away, excluded by a 40 px window).
+  double sx = 0, sy = 0;
+  int n = 0;
+  for (int y = int(expect[1]) - 40; y < int(expect[1]) + 40; ++y)
+    for (int x = int(expect[0]) - 40; x < int(expect[0]) + 40; ++x) {
+      const auto* p = frame_->pixel(x, y);
+      if (p[0] < 60 && p[1] < 60 && p[2] < 60) { sx += x + 0.5; sy += y + 0.5; ++n; }
+    }
+  ASSERT_GT(n, 50) << "no dark mass disc near pixel (" << expect[0] << ", " << expect[1] << ")";
+  // The disc is symmetric; its centroid is its centre to within half a pixel
+  // of rasterisation, plus the orange cross-hair covering none of it here.
+  const double kCentroidTol_px = 1.0;
+  EXPECT_NEAR(sx / n, expect[0], kCentroidTol_px);
+  EXPECT_NEAR(sy / n, expect[1], kCentroidTol_px) << "a wrong row flip would put it at y = " << kSize - expect[1];
+  // And y up in the world is up in the frame: the top anchor is in the top half.
+  EXPECT_LT(vp.toPixel(scene_->base_polygon_m[2])[1], kSize / 2);
+}
+
+TEST(OSMesaGolden, TinyFrameMatchesGolden) {
+  // 64x48 frame of the known scene. Tolerance: llvmpipe is deterministic for
+  // one Mesa build, but another Mesa version or SIMD width may round blended
+  // feather pixels differently. Following drake's render tests, 99% of
+  // channels must be within 2 levels, and none may be off by more than 48
+  // (a moved feather pixel changes by at most its edge contrast share).
+  constexpr int kChannelTol = 2;
+  constexpr double kFractionWithinTol = 0.99;
+  constexpr int kMaxChannelDiff = 48;
+  auto backend = makeOSMesaBackend(64, 48);
+  Frame f;
+  backend->draw(knownScene(), f);
+  const char* src = std::getenv("CDDR_SOURCE_DIR");
+  ASSERT_NE(src, nullptr) << "CDDR_SOURCE_DIR is set by ctest";
+  const auto golden_path = std::filesystem::path(src) / "tests/render/golden/known_scene_64x48.png";
+  if (std::getenv("CDDR_UPDATE_GOLDEN")) {
+    writePng(golden_path.string(), f);
+    GTEST_SKIP() << "wrote " << golden_path;
+  }
+  const Frame g = readPng(golden_path.string());
+  ASSERT_EQ(g.width, f.width);
+  ASSERT_EQ(g.height, f.height);
+  int within = 0, total = 0, worst = 0;
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x)
+      for (int c = 0; c < 3; ++c, ++total) {
+        const int d = std::abs(f.pixel(x, y)[c] - g.pixel(x, y)[c]);
+        within += d <= kChannelTol;
+        worst = std::max(worst, d);
+      }
+  EXPECT_GE(double(within) / total, kFractionWithinTol)
+      << within << " of " << total << " channels within " << kChannelTol << " of " << golden_path;
+  EXPECT_LE(worst, kMaxChannelDiff) << "largest channel difference vs " << golden_path;
+}
