@@ -50,12 +50,7 @@ target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
 # ------------------------------------------------ rendering, plots, reports
 # render/ reads a run's outputs (timeseries.csv, scenario.yaml); it knows
 # nothing of the simulation internals.
-option(CDDR_TMP_RENDER "temporary" ON)
-if(CDDR_TMP_RENDER)
 add_subdirectory(render)
-else()
-add_library(cddr_render INTERFACE)
-endif()
 
 add_executable(cddr scenarios/runner/main.cpp)
 target_link_libraries(cddr PRIVATE cddr_runner cddr_render CLI11::CLI11)

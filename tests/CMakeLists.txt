@@ -28,6 +28,4 @@ add_dependencies(test_runner cddr)
 cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
 
 # Rendering, video, plots and reports (render/).
-if(CDDR_TMP_RENDER)
 add_subdirectory(render)
-endif()

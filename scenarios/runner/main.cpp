@@ -1,10 +1,14 @@
 // build/cddr: run scenarios of the planar CDDR simulator.
 //
 //   cddr run FILE.yaml [--out DIR] [--set key.path=value ...] [--quiet]
+//            [--frames] [--no-video] [--no-render]
+//   cddr report DIR1 DIR2 ... [--out DIR]
 //
 // Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
 // failure are still written); 2 the input was rejected.
 #include "run.hpp"
+
+#include <cddr/render/render.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -27,7 +31,28 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "Override a scenario value, e.g. --set controller.kp=1000")
       ->allow_extra_args(false);
   run->add_flag("--quiet,-q", quiet, "No progress line");
+  bool keepFrames = false, noVideo = false, noRender = false;
+  run->add_flag("--frames", keepFrames, "Also keep the video frames as PNG files in DIR/frames/");
+  run->add_flag("--no-video", noVideo, "Do not write DIR/video.mp4 (plots and report still made)");
+  run->add_flag("--no-render", noRender, "Only the time series and summary: no video, plots or report");
+
+  auto* report = app.add_subcommand("report", "Build one comparison page across run folders");
+  std::vector<std::string> reportDirs;
+  std::string reportOut = "report";
+  report->add_option("runs", reportDirs, "Run folders written by `cddr run`")->required();
+  report->add_option("--out,-o", reportOut, "Folder of the comparison page (default: report)");
   CLI11_PARSE(app, argc, argv);
+
+  if (report->parsed()) {
+    try {
+      const auto files = cddr::render::writeComparisonReport(reportOut, reportDirs);
+      std::printf("comparison of %zu runs: %s\n", reportDirs.size(), files.front().c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "cddr report: " << e.what() << "\n";
+      return 2;
+    }
+  }
 
   using namespace cddr;
   scenario::Scenario s;
@@ -71,6 +96,26 @@ int main(int argc, char** argv) {
               1e3 * m.slack_time_s, m.allocator_failures);
   std::printf("  wall time %.3f s (%.1fx real time)\n", m.wall_time_s, m.realtime_factor);
   std::printf("  results in %s/ (timeseries.csv, summary.json, scenario.yaml)\n", outDir.c_str());
+  if (!noRender && !out.result.samples.empty()) {
+    cddr::render::RenderOptions ro;
+    ro.video = !noVideo;
+    ro.keep_frames = keepFrames;
+    if (tty)
+      ro.progress = [](const std::string& stage, double f) {
+        std::fprintf(stderr, "\r  rendering %s: %3.0f %%", stage.c_str(), 100 * f);
+      };
+    try {
+      const auto r = cddr::render::renderRun(outDir, ro);
+      if (tty) std::fprintf(stderr, "\r%60s\r", "");
+      if (!r.video_path.empty())
+        std::printf("  video %s (%d frames, %.2f s to render)\n", r.video_path.c_str(), r.frames_written,
+                    r.video_seconds_wall);
+      if (!r.report_path.empty()) std::printf("  report %s (plots in %s/plots/)\n", r.report_path.c_str(), outDir.c_str());
+    } catch (const std::exception& e) {
+      std::cerr << "\ncddr: rendering failed: " << e.what() << "\n";
+      return 1;
+    }
+  }
   if (!m.completed) {
     std::fprintf(stderr, "cddr: run failed: %s\n", m.failure.c_str());
     return 1;

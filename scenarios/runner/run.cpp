@@ -38,8 +38,10 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   }
 
   const TensionLimits limits{s.allocator.min_tension, s.allocator.max_tension};
+  IpoptSettings ipopt;
+  ipopt.seed_from_exact = s.allocator.ipopt_seed_from_exact;
   std::shared_ptr<const TensionAllocator> allocator =
-      s.allocator.method == "exact" ? makeExactAllocator(limits) : makeIpoptAllocator(limits);
+      s.allocator.method == "exact" ? makeExactAllocator(limits) : makeIpoptAllocator(limits, ipopt);
 
   ControllerParams cp;
   cp.kp = s.controller.kp;

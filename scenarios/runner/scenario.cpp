@@ -85,7 +85,8 @@ const Key& schema() {
             {"feedforward", {}},
             {"virtual_input", {}},
             {"rate_hz", {}}}},
-          {"allocator", {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}}},
+          {"allocator",
+           {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}, {"ipopt_seed_from_exact", {}}}},
           {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
           {"output",
            {{"sample_hz", {}},
@@ -821,6 +822,7 @@ class Loader {
     readEnum("allocator.method", a.method, {"ipopt", "exact"});
     readDouble("allocator.min_tension", a.min_tension);
     readDouble("allocator.max_tension", a.max_tension, /*allowInf=*/true);
+    readBool("allocator.ipopt_seed_from_exact", a.ipopt_seed_from_exact);
 
     SimulationConfig& m = s.simulation;
     readEnum("simulation.model", m.model, {"simbody", "reduced"});
@@ -1167,6 +1169,7 @@ std::string toYaml(const Scenario& s) {
   o << "  method: " << word(a.method) << "\n";
   o << "  min_tension: " << num(a.min_tension) << "\n";
   o << "  max_tension: " << num(a.max_tension) << "\n";
+  o << "  ipopt_seed_from_exact: " << (a.ipopt_seed_from_exact ? "true" : "false") << "\n";
   const SimulationConfig& m = s.simulation;
   o << "simulation:\n";
   o << "  model: " << word(m.model) << "\n";

@@ -86,6 +86,9 @@ struct AllocatorConfig {
   std::string method = "ipopt";   ///< ipopt | exact
   double min_tension = 1.0;       ///< N (>= 0)
   double max_tension = std::numeric_limits<double>::infinity();  ///< N (> min)
+  bool ipopt_seed_from_exact = true;  ///< ipopt only: start Ipopt at the exact
+                                  ///< solver's optimum (about 0.3 ms a call)
+                                  ///< instead of a cold start (about 7.5 ms)
 };
 
 struct SimulationConfig {

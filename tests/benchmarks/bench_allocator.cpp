@@ -1,0 +1,109 @@
+// Per-call cost of the tension allocators on the paper geometry.
+//
+//   BM_ExactAllocator/n      active-set solver (allocator_exact.cpp)
+//   BM_IpoptAllocator/n      Ipopt, default IpoptSettings (cold start)
+//   BM_IpoptAllocatorSeeded/n Ipopt with IpoptSettings::seed_from_exact = true
+//
+// n = 3: the paper's triangle (side 1 m, centroid at the origin);
+// n = 4: the square of side 1 m centred at the origin.
+// Every call is a different problem: the pose X cycles around the circle of
+// radius 0.2165 m (the paper's trajectory) and the wrench W, 10..40 N, turns
+// with it, so no two consecutive calls share S or W. T_min = 1 N, T_max = 150 N
+// (every problem feasible, so Ipopt never takes the infeasible path).
+//
+// No BENCHMARK_MAIN here: main() comes from another translation unit.
+#include "cddr/allocator.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <vector>
+
+namespace {
+
+using StructureMatrix = Eigen::Matrix<double, 2, Eigen::Dynamic>;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kPoses = 360;  // poses per revolution
+
+std::vector<Eigen::Vector2d> anchorsFor(int n) {
+  if (n == 3) {
+    const double r3 = std::sqrt(3.0);
+    return {Eigen::Vector2d(-0.5, -0.5 / r3), Eigen::Vector2d(0.5, -0.5 / r3),
+            Eigen::Vector2d(0.0, 1.0 / r3)};
+  }
+  // Square of side 1 m centred at the origin, counter-clockwise.
+  return {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(0.5, -0.5), Eigen::Vector2d(0.5, 0.5),
+          Eigen::Vector2d(-0.5, 0.5)};
+}
+
+struct Problem {
+  StructureMatrix S;
+  Eigen::Vector2d W;
+};
+
+/// kPoses problems around the circle; S = [-u_1 ... -u_n], u_i = (X - A_i)/|X - A_i|.
+std::vector<Problem> makeProblems(int n) {
+  const auto anchors = anchorsFor(n);
+  std::vector<Problem> problems;
+  problems.reserve(kPoses);
+  for (int k = 0; k < kPoses; ++k) {
+    const double phi = 2 * kPi * k / kPoses;
+    const Eigen::Vector2d radial(std::cos(phi), std::sin(phi));
+    const Eigen::Vector2d tangent(-std::sin(phi), std::cos(phi));
+    const Eigen::Vector2d X = 0.2165 * radial;
+    Problem p;
+    p.S.resize(2, n);
+    for (int i = 0; i < n; ++i) p.S.col(i) = -(X - anchors[i]).normalized();
+    // 10..40 N, mostly tangential with a varying radial part.
+    const double magnitude = 25 + 15 * std::sin(3 * phi);
+    p.W = magnitude * (0.8 * tangent - 0.6 * std::cos(5 * phi) * radial).normalized();
+    problems.push_back(p);
+  }
+  return problems;
+}
+
+void runAllocator(benchmark::State& state, const cddr::TensionAllocator& alloc) {
+  const auto problems = makeProblems(static_cast<int>(state.range(0)));
+  size_t k = 0;
+  long iterations = 0;
+  long failures = 0;
+  for (auto _ : state) {
+    const auto& p = problems[k];
+    k = (k + 1) % problems.size();
+    const cddr::AllocationResult r = alloc.allocate(p.S, p.W);
+    benchmark::DoNotOptimize(r.tensions_N.data());
+    iterations += r.iterations;
+    if (r.status != cddr::AllocationStatus::Optimal) ++failures;
+  }
+  const double calls = static_cast<double>(state.iterations());
+  state.counters["solver_iter"] = calls > 0 ? iterations / calls : 0.0;
+  state.counters["non_optimal"] = static_cast<double>(failures);
+}
+
+const cddr::TensionLimits kLimits{1.0, 150.0};
+
+void BM_ExactAllocator(benchmark::State& state) {
+  const auto alloc = cddr::makeExactAllocator(kLimits);
+  runAllocator(state, *alloc);
+}
+
+void BM_IpoptAllocator(benchmark::State& state) {
+  const auto alloc = cddr::makeIpoptAllocator(kLimits);
+  runAllocator(state, *alloc);
+}
+
+void BM_IpoptAllocatorSeeded(benchmark::State& state) {
+  cddr::IpoptSettings settings;
+  settings.seed_from_exact = true;
+  const auto alloc = cddr::makeIpoptAllocator(kLimits, settings);
+  runAllocator(state, *alloc);
+}
+
+}  // namespace
+
+BENCHMARK(BM_ExactAllocator)->Arg(3)->Arg(4);
+BENCHMARK(BM_IpoptAllocator)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IpoptAllocatorSeeded)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
