@@ -29,3 +29,4 @@ cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
 
 # Rendering, video, plots and reports (render/).
 add_subdirectory(render)
+cddr_test(test_cable_models SOURCES test_cable_models.cpp LIBS cddr_runner)
