@@ -26,6 +26,7 @@ add_library(cddr_plugin
   plugin/src/controller.cpp
   plugin/src/reduced_plant.cpp
   plugin/src/simbody_plant.cpp
+  plugin/src/workspace.cpp
 )
 add_library(cddr::plugin ALIAS cddr_plugin)
 target_include_directories(cddr_plugin PUBLIC

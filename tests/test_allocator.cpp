@@ -798,4 +798,135 @@ TEST(IpoptAllocator, SeedFromExactAgreesAndIsHistoryFree) {
   }
 }
 
+// ------------------------------------------------- per-call, per-cable bounds
+// allocate(S, W, lower, upper): the box of the dynamic allocation (motor
+// torque limits mapped to tensions). Same tolerances as above.
+
+/// KKT check with per-cable bounds when at least two cables are free (then
+/// nu is fixed by the free set); otherwise only feasibility is checked and
+/// the result is held to Ipopt by the caller.
+::testing::AssertionResult satisfiesBoxKkt(const StructureMatrix& S, const Vec2& W, const Eigen::VectorXd& lo,
+                                           const Eigen::VectorXd& hi, const AllocationResult& res) {
+  const int n = static_cast<int>(S.cols());
+  const Eigen::VectorXd& T = res.tensions_N;
+  for (int i = 0; i < n; ++i)
+    if (!(T[i] >= lo[i] && T[i] <= hi[i]))
+      return ::testing::AssertionFailure() << "T_" << i << " = " << T[i] << " outside [" << lo[i] << ", " << hi[i] << "]";
+  // The solver's own feasibility test is relative (1e-11 of |W| + sum |T_i|:
+  // random boxes put tensions up to ~70 N, sums ~300 N); allow twice that.
+  const double residual_tol = kExactResidualTol_N + 2e-11 * (W.norm() + T.cwiseAbs().sum());
+  if ((S * T - W).norm() > residual_tol)
+    return ::testing::AssertionFailure() << "||S T - W|| = " << (S * T - W).norm() << " > " << residual_tol;
+  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+  Vec2 rhs = Vec2::Zero();
+  int free_count = 0;
+  for (int i = 0; i < n; ++i)
+    if (T[i] > lo[i] + kActiveTol_N && T[i] < hi[i] - kActiveTol_N) {
+      H += S.col(i) * S.col(i).transpose();
+      rhs += T[i] * S.col(i);
+      ++free_count;
+    }
+  if (free_count < 2 || std::abs(H.determinant()) < 1e-12) return ::testing::AssertionSuccess();
+  const Vec2 nu = H.ldlt().solve(rhs);
+  // nu = H^-1 (...) amplifies the round-off of T by cond(H); with random
+  // boxes H of two nearly parallel free cables reaches cond ~1e2-1e3.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(H);
+  const double cond = eig.eigenvalues()[1] / eig.eigenvalues()[0];
+  const double tol = kKktTol_N * std::max(1.0, cond) * (1.0 + T.cwiseAbs().maxCoeff());
+  for (int i = 0; i < n; ++i) {
+    const double mu = T[i] - S.col(i).dot(nu);
+    const bool at_min = T[i] <= lo[i] + kActiveTol_N, at_max = T[i] >= hi[i] - kActiveTol_N;
+    if ((at_min && mu < -tol) || (at_max && mu > tol) || (!at_min && !at_max && std::abs(mu) > tol))
+      return ::testing::AssertionFailure() << "KKT violated for cable " << i << ": mu = " << mu << ", tol " << tol
+                                           << ", cond " << cond << ", T_i " << T[i] << " in [" << lo[i] << ", " << hi[i] << "]";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(PerCableBounds, EqualToTheLimitsGiveTheTwoArgumentResultBitForBit) {
+  const TensionLimits limits{1.0, 60.0};
+  const auto ex = exact(limits);
+  const auto ip = ipopt(limits);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.2, 0.2), w(-40, 40);
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(3, 1.0), hi = Eigen::VectorXd::Constant(3, 60.0);
+  for (int c = 0; c < 50; ++c) {
+    const StructureMatrix S = structureMatrix(paperTriangle(), Vec2(u(rng), u(rng)));
+    const Vec2 W(w(rng), w(rng));
+    const auto a = ex->allocate(S, W), b = ex->allocate(S, W, lo, hi);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_TRUE((a.tensions_N.array() == b.tensions_N.array()).all()) << describe(S, W, limits);
+    const auto c2 = ip->allocate(S, W), d = ip->allocate(S, W, lo, hi);
+    EXPECT_EQ(c2.status, d.status);
+    EXPECT_TRUE((c2.tensions_N.array() == d.tensions_N.array()).all()) << describe(S, W, limits);
+  }
+}
+
+TEST(PerCableBounds, ExactIsOptimalAndIpoptAgrees) {
+  // Random per-cable boxes (lower in [0, 10] N, width in [2, 60] N or
+  // unbounded) at random positions in the square and the triangle.
+  const auto ex = exact(TensionLimits{0.0, kInf});
+  const auto ip = ipopt(TensionLimits{0.0, kInf});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.15, 0.15), w(-40, 40), lo_d(0, 10), width(2, 60), coin(0, 1);
+  int optimal = 0, infeasible = 0;
+  for (int n : {3, 4, 5}) {
+    const auto anchors = regularPolygon(n, 0.5);
+    for (int c = 0; c < 150; ++c) {
+      const StructureMatrix S = structureMatrix(anchors, Vec2(u(rng), u(rng)));
+      const Vec2 W(w(rng), w(rng));
+      Eigen::VectorXd lo(n), hi(n);
+      for (int i = 0; i < n; ++i) {
+        lo[i] = lo_d(rng);
+        hi[i] = coin(rng) < 0.3 ? kInf : lo[i] + width(rng);
+      }
+      const auto a = ex->allocate(S, W, lo, hi);
+      const auto b = ip->allocate(S, W, lo, hi);
+      for (int i = 0; i < n; ++i) {
+        ASSERT_GE(a.tensions_N[i], lo[i]);
+        ASSERT_LE(a.tensions_N[i], hi[i]);
+        ASSERT_GE(b.tensions_N[i], lo[i]);
+        ASSERT_LE(b.tensions_N[i], hi[i]);
+      }
+      if (a.status == AllocationStatus::Optimal) {
+        ++optimal;
+        EXPECT_TRUE(satisfiesBoxKkt(S, W, lo, hi, a));
+        ASSERT_EQ(b.status, AllocationStatus::Optimal);
+        EXPECT_LE((a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff(), kIpoptVsExactTol_N);
+      } else {
+        ++infeasible;
+        EXPECT_EQ(a.status, AllocationStatus::Infeasible);
+        EXPECT_NE(b.status, AllocationStatus::Optimal);
+        // Least-squares optimality of the closest feasible tensions.
+        const Vec2 r = W - S * a.tensions_N;
+        for (int i = 0; i < n; ++i) {
+          const double g = S.col(i).dot(r);
+          if (a.tensions_N[i] <= lo[i] + kActiveTol_N) EXPECT_LE(g, kKktTol_N * 10);
+          else if (a.tensions_N[i] >= hi[i] - kActiveTol_N) EXPECT_GE(g, -kKktTol_N * 10);
+          else EXPECT_NEAR(g, 0.0, kKktTol_N * 10);
+        }
+      }
+    }
+  }
+  EXPECT_GT(optimal, 50);
+  EXPECT_GT(infeasible, 5);
+}
+
+TEST(PerCableBounds, FixedCablesAndBadBounds) {
+  const auto ex = exact(TensionLimits{1.0, kInf});
+  const StructureMatrix S = structureMatrix(paperTriangle(), Vec2(0.02, -0.01));
+  // Cable 0 fixed at 7 N (lower == upper): the others carry the rest.
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(3, 1.0), hi = Eigen::VectorXd::Constant(3, kInf);
+  lo[0] = hi[0] = 7.0;
+  const Vec2 W(3.0, 2.0);
+  const auto a = ex->allocate(S, W, lo, hi);
+  ASSERT_EQ(a.status, AllocationStatus::Optimal);
+  EXPECT_EQ(a.tensions_N[0], 7.0);
+  EXPECT_LE((S * a.tensions_N - W).norm(), kExactResidualTol_N);
+  lo[1] = 5;
+  hi[1] = 4;  // empty box
+  EXPECT_EQ(ex->allocate(S, W, lo, hi).status, AllocationStatus::SolverFailed);
+  EXPECT_THROW(ex->allocate(S, W, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2)), std::invalid_argument);
+}
+
 }  // namespace

@@ -7,6 +7,9 @@
 // limits with the same messages.
 #include "cddr/allocator.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace cddr {
 
 std::string toString(AllocationStatus status) {
@@ -19,6 +22,24 @@ std::string toString(AllocationStatus status) {
       return "solver failed";
   }
   return "unknown allocation status";
+}
+
+bool boundsUsable(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  if (lower.size() != upper.size()) return false;
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    if (!std::isfinite(lower[i]) || std::isnan(upper[i]) || !(lower[i] <= upper[i])) return false;
+  }
+  return true;
+}
+
+AllocationResult TensionAllocator::allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
+                                            const Eigen::Vector2d& W, const Eigen::VectorXd& lower,
+                                            const Eigen::VectorXd& upper) const {
+  const TensionLimits& lim = limits();
+  if ((lower.array() == lim.min_N).all() && (upper.array() == lim.max_N).all() &&
+      lower.size() == S.cols() && upper.size() == S.cols())
+    return allocate(S, W);
+  throw std::logic_error("allocator " + name() + ": per-cable tension bounds are not supported");
 }
 
 }  // namespace cddr

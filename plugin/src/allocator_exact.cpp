@@ -124,16 +124,23 @@ constexpr int twice() {
 
 enum class Side : signed char { Lower, Free, Upper };
 
-/// Problem data shared by both solution paths.
+/// Problem data shared by both solution paths. The box is either one pair
+/// (t_min, t_max) for every cable, or per-cable bounds lo_ptr[i], hi_ptr[i]
+/// (allocate(S, W, lower, upper)); lo(i), hi(i), hasHi(i) hide the difference.
 struct Problem {
   const StructureMatrix& S;  ///< eq. (6), 2 x n
   Vec2 W;                    ///< N
-  double t_min;              ///< N
-  double t_max;              ///< N, may be +inf
+  double t_min;              ///< N (used when lo_ptr is null)
+  double t_max;              ///< N, may be +inf (used when hi_ptr is null)
   bool has_max;              ///< t_max finite
+  const double* lo_ptr = nullptr;  ///< per-cable lower bounds, N, or null
+  const double* hi_ptr = nullptr;  ///< per-cable upper bounds, N (may be +inf), or null
 
   int n() const { return static_cast<int>(S.cols()); }
-  double clamp(double a) const { return std::min(std::max(a, t_min), t_max); }
+  double lo(int i) const { return lo_ptr ? lo_ptr[i] : t_min; }
+  double hi(int i) const { return hi_ptr ? hi_ptr[i] : t_max; }
+  bool hasHi(int i) const { return hi_ptr ? std::isfinite(hi_ptr[i]) : has_max; }
+  double clamp(int i, double a) const { return std::min(std::max(a, lo(i)), hi(i)); }
   /// |W| + sum |s_i| |T_i|: the size of the terms that make up S T - W.
   template <class V>
   double wrenchScale(const V& T) const {
@@ -143,7 +150,7 @@ struct Problem {
   }
   /// Size of the terms compared with the bounds for cable i at multiplier nu.
   double boundScale(int i, const Vec2& nu) const {
-    return S.col(i).norm() * nu.norm() + t_min + (has_max ? t_max : 0.0);
+    return S.col(i).norm() * nu.norm() + std::abs(lo(i)) + (hasHi(i) ? std::abs(hi(i)) : 0.0);
   }
 };
 
@@ -177,17 +184,17 @@ double exactLineSearch(const Problem& p, const WorkVec<MaxN>& a, const WorkVec<M
   unbounded = false;
   auto phiPrime = [&](double alpha) {
     double v = dW;
-    for (int i = 0; i < n; ++i) v -= c[i] * p.clamp(a[i] + alpha * c[i]);
+    for (int i = 0; i < n; ++i) v -= c[i] * p.clamp(i, a[i] + alpha * c[i]);
     return v;
   };
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, twice<MaxN>(), 1> breaks(2 * n);
   int m = 0;
   for (int i = 0; i < n; ++i) {
     if (c[i] == 0) continue;
-    const double to_min = (p.t_min - a[i]) / c[i];
+    const double to_min = (p.lo(i) - a[i]) / c[i];
     if (to_min > 0) breaks[m++] = to_min;
-    if (p.has_max) {
-      const double to_max = (p.t_max - a[i]) / c[i];
+    if (p.hasHi(i)) {
+      const double to_max = (p.hi(i) - a[i]) / c[i];
       if (to_max > 0) breaks[m++] = to_max;
     }
   }
@@ -204,9 +211,8 @@ double exactLineSearch(const Problem& p, const WorkVec<MaxN>& a, const WorkVec<M
   // Beyond the last breakpoint only cables with c_i > 0 and no upper bound
   // are still free; phi' falls with slope -sum c_i^2 over them.
   double slope = 0;
-  if (!p.has_max)
-    for (int i = 0; i < n; ++i)
-      if (c[i] > 0) slope -= c[i] * c[i];
+  for (int i = 0; i < n; ++i)
+    if (c[i] > 0 && !p.hasHi(i)) slope -= c[i] * c[i];
   if (slope < 0) return prev + f_prev / -slope;
   // phi' constant: g grows without bound iff d.W > max_{T in box} d.S T.
   unbounded = f_prev > certificate_tol;
@@ -236,12 +242,12 @@ NewtonOutcome newtonDual(const Problem& p, Eigen::VectorXd& T, int& iterations) 
     Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
     for (int i = 0; i < n; ++i) {
       a[i] = S.col(i).dot(nu);
-      if (a[i] <= p.t_min) {
+      if (a[i] <= p.lo(i)) {
         side[i] = static_cast<signed char>(Side::Lower);
-        b -= p.t_min * S.col(i);
-      } else if (a[i] >= p.t_max) {
+        b -= p.lo(i) * S.col(i);
+      } else if (a[i] >= p.hi(i)) {
         side[i] = static_cast<signed char>(Side::Upper);
-        b -= p.t_max * S.col(i);
+        b -= p.hi(i) * S.col(i);
       } else {
         side[i] = static_cast<signed char>(Side::Free);
         H.noalias() += S.col(i) * S.col(i).transpose();
@@ -260,19 +266,19 @@ NewtonOutcome newtonDual(const Problem& p, Eigen::VectorXd& T, int& iterations) 
         const double an = S.col(i).dot(nu_newton);
         const double tol = kRoundoffRelTol * p.boundScale(i, nu_newton);
         switch (static_cast<Side>(side[i])) {
-          case Side::Lower: consistent = an <= p.t_min + tol; break;
-          case Side::Upper: consistent = an >= p.t_max - tol; break;
+          case Side::Lower: consistent = an <= p.lo(i) + tol; break;
+          case Side::Upper: consistent = an >= p.hi(i) - tol; break;
           case Side::Free:
-            consistent = an >= p.t_min - tol && (!p.has_max || an <= p.t_max + tol);
+            consistent = an >= p.lo(i) - tol && (!p.hasHi(i) || an <= p.hi(i) + tol);
             break;
         }
       }
       if (consistent) {
         for (int i = 0; i < n; ++i) {
           switch (static_cast<Side>(side[i])) {
-            case Side::Lower: T[i] = p.t_min; break;
-            case Side::Upper: T[i] = p.t_max; break;
-            case Side::Free: T[i] = p.clamp(S.col(i).dot(nu_newton)); break;  // clip round-off
+            case Side::Lower: T[i] = p.lo(i); break;
+            case Side::Upper: T[i] = p.hi(i); break;
+            case Side::Free: T[i] = p.clamp(i, S.col(i).dot(nu_newton)); break;  // clip round-off
           }
         }
         const double residual = (S * T - p.W).norm();
@@ -282,7 +288,7 @@ NewtonOutcome newtonDual(const Problem& p, Eigen::VectorXd& T, int& iterations) 
       d = nu_newton - nu;
     } else {
       // Fewer than two independent free cables: regularised step.
-      for (int i = 0; i < n; ++i) T[i] = p.clamp(a[i]);
+      for (int i = 0; i < n; ++i) T[i] = p.clamp(i, a[i]);
       const Vec2 grad = p.W - S * T;  // = W - S clamp(S^T nu)
       if (grad.norm() <= kFeasibleRelTol * p.wrenchScale(T)) return NewtonOutcome::Converged;
       d = solve2(H + kRegularisation * G, grad);
@@ -291,7 +297,8 @@ NewtonOutcome newtonDual(const Problem& p, Eigen::VectorXd& T, int& iterations) 
     // Exact line search along d (g strictly increases: no cycling).
     for (int i = 0; i < n; ++i) c[i] = S.col(i).dot(d);
     double bound_scale = p.W.norm();
-    for (int i = 0; i < n; ++i) bound_scale += S.col(i).norm() * (p.t_min + (p.has_max ? p.t_max : 0.0));
+    for (int i = 0; i < n; ++i)
+      bound_scale += S.col(i).norm() * (std::abs(p.lo(i)) + (p.hasHi(i) ? std::abs(p.hi(i)) : 0.0));
     const double certificate_tol = kVerifyRelTol * d.norm() * bound_scale;
     bool unbounded = false;
     const double alpha = exactLineSearch<MaxN>(p, a, c, d.dot(p.W), certificate_tol, unbounded);
@@ -317,15 +324,15 @@ void classify(const Problem& p, const Vec2& nu, Pattern& pattern, std::vector<si
   for (int i = 0; i < n; ++i) {
     const double a = p.S.col(i).dot(nu);
     const double tol = kOnLineRelTol * p.boundScale(i, nu);
-    if (std::abs(a - p.t_min) <= tol) {
+    if (std::abs(a - p.lo(i)) <= tol) {
       pattern[i] = 'L';
       on[i] = 1;
-    } else if (p.has_max && std::abs(a - p.t_max) <= tol) {
+    } else if (p.hasHi(i) && std::abs(a - p.hi(i)) <= tol) {
       pattern[i] = 'U';
       on[i] = 2;
-    } else if (a < p.t_min) {
+    } else if (a < p.lo(i)) {
       pattern[i] = 'L';
-    } else if (a > p.t_max) {
+    } else if (a > p.hi(i)) {
       pattern[i] = 'U';
     } else {
       pattern[i] = 'F';
@@ -351,8 +358,8 @@ std::vector<Pattern> arrangementPatterns(const Problem& p) {
     const double s2 = s.squaredNorm();
     if (s2 == 0) continue;
     const Vec2 along = Vec2(-s.y(), s.x()) / std::sqrt(s2);
-    lines.push_back({i, p.t_min, 1, s, p.t_min * s / s2, along});
-    if (p.has_max) lines.push_back({i, p.t_max, 2, s, p.t_max * s / s2, along});
+    lines.push_back({i, p.lo(i), 1, s, p.lo(i) * s / s2, along});
+    if (p.hasHi(i)) lines.push_back({i, p.hi(i), 2, s, p.hi(i) * s / s2, along});
   }
 
   std::vector<Pattern> patterns;
@@ -439,11 +446,11 @@ Candidate evaluate(const Problem& p, const Pattern& pattern) {
   Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
   for (int i = 0; i < n; ++i) {
     if (pattern[i] == 'L') {
-      cand.T[i] = p.t_min;
-      b -= p.t_min * S.col(i);
+      cand.T[i] = p.lo(i);
+      b -= p.lo(i) * S.col(i);
     } else if (pattern[i] == 'U') {
-      cand.T[i] = p.t_max;
-      b -= p.t_max * S.col(i);
+      cand.T[i] = p.hi(i);
+      b -= p.hi(i) * S.col(i);
     } else {
       H.noalias() += S.col(i) * S.col(i).transpose();
     }
@@ -468,8 +475,8 @@ Candidate evaluate(const Problem& p, const Pattern& pattern) {
     if (pattern[i] != 'F') continue;
     const double t = S.col(i).dot(nu);
     const double tol = kVerifyRelTol * p.boundScale(i, nu);
-    if (t < p.t_min - tol || (p.has_max && t > p.t_max + tol)) ok = false;
-    cand.T[i] = p.clamp(t);
+    if (t < p.lo(i) - tol || (p.hasHi(i) && t > p.hi(i) + tol)) ok = false;
+    cand.T[i] = p.clamp(i, t);
   }
   // (b) least-squares optimality of T for ||S T - W|| over the box.
   const Vec2 r = p.W - S * cand.T;
@@ -495,7 +502,7 @@ Candidate evaluate(const Problem& p, const Pattern& pattern) {
       // z along v2 (rank 1); fixed z = 0 for rank 2.
       const double sigma = rank == 1 ? S.col(i).dot(v2) : 0.0;
       const double sign = pattern[i] == 'L' ? 1.0 : -1.0;
-      const double slack = sign * ((pattern[i] == 'L' ? p.t_min : p.t_max) - a) + tol;  // >= sign*z*sigma
+      const double slack = sign * ((pattern[i] == 'L' ? p.lo(i) : p.hi(i)) - a) + tol;  // >= sign*z*sigma
       const double coef = sign * sigma;
       if (std::abs(sigma) <= kParallelRelTol * S.col(i).norm()) {
         ok = slack >= 0;
@@ -571,6 +578,7 @@ AllocationResult solve(const Problem& p) {
 
 class ExactAllocator final : public TensionAllocator {
  public:
+  using TensionAllocator::allocate;
   explicit ExactAllocator(const TensionLimits& limits) : m_limits(limits) {}
 
   AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W) const override {
@@ -583,6 +591,26 @@ class ExactAllocator final : public TensionAllocator {
       return result;
     }
     if (S.cols() <= kMaxFixedCables) return solve<kMaxFixedCables>(p);
+    return solve<Eigen::Dynamic>(p);
+  }
+  AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W,
+                            const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const override {
+    const int n = static_cast<int>(S.cols());
+    if (lower.size() != n || upper.size() != n)
+      throw std::invalid_argument("allocator: per-cable bounds have sizes " + std::to_string(lower.size()) +
+                                  " and " + std::to_string(upper.size()) + " for " + std::to_string(n) +
+                                  " cables");
+    if (!boundsUsable(lower, upper) || !S.allFinite() || !W.allFinite()) {
+      AllocationResult result;
+      result.status = AllocationStatus::SolverFailed;
+      result.tensions_N = lower.array().isFinite().select(lower, m_limits.min_N);
+      result.wrench_residual_N = std::numeric_limits<double>::quiet_NaN();
+      return result;
+    }
+    Problem p{S, W, m_limits.min_N, m_limits.max_N, std::isfinite(m_limits.max_N)};
+    p.lo_ptr = lower.data();
+    p.hi_ptr = upper.data();
+    if (n <= kMaxFixedCables) return solve<kMaxFixedCables>(p);
     return solve<Eigen::Dynamic>(p);
   }
   const TensionLimits& limits() const override { return m_limits; }

@@ -57,15 +57,17 @@ constexpr double kIpoptInfinity = 2e19;
 /// the caller after OptimizeTNLP returns).
 class TensionQp final : public Ipopt::TNLP {
  public:
-  void setProblem(const StructureMatrix* S, const Eigen::Vector2d& W, double t_min, double t_max) {
+  /// Per-cable bounds lower_i <= T_i <= upper_i (N; upper may be +inf).
+  void setProblem(const StructureMatrix* S, const Eigen::Vector2d& W, const Eigen::VectorXd& lower,
+                  const Eigen::VectorXd& upper) {
     m_S = S;
     m_W = W;
-    m_t_min = t_min;
-    m_t_max = t_max;
+    m_lo = lower;
+    m_hi = upper;
     m_error = nullptr;
     m_have_solution = false;
     m_iterations = 0;
-    m_T.setConstant(S->cols(), t_min);
+    m_T = lower;
     m_seed = nullptr;
   }
 
@@ -96,8 +98,8 @@ class TensionQp final : public Ipopt::TNLP {
                        Number* g_u) override {
     return guarded([&] {
       for (Index i = 0; i < n; ++i) {
-        x_l[i] = m_t_min;
-        x_u[i] = std::isfinite(m_t_max) ? m_t_max : kIpoptInfinity;
+        x_l[i] = m_lo[i];
+        x_u[i] = std::isfinite(m_hi[i]) ? m_hi[i] : kIpoptInfinity;
       }
       for (Index k = 0; k < m; ++k) g_l[k] = g_u[k] = m_W[k];  // S T = W
     });
@@ -126,7 +128,7 @@ class TensionQp final : public Ipopt::TNLP {
       const Eigen::Vector2d nu = G.completeOrthogonalDecomposition().solve(m_W);
       for (Index i = 0; i < n; ++i) {
         const double t = S.col(i).dot(nu);
-        x[i] = std::isfinite(t) ? std::min(std::max(t, m_t_min), m_t_max) : m_t_min;
+        x[i] = std::isfinite(t) ? std::min(std::max(t, m_lo[i]), m_hi[i]) : m_lo[i];
       }
     });
   }
@@ -209,8 +211,8 @@ class TensionQp final : public Ipopt::TNLP {
 
   const StructureMatrix* m_S = nullptr;  // eq. (6); owned by the caller of allocate()
   Eigen::Vector2d m_W = Eigen::Vector2d::Zero();  // N
-  double m_t_min = 0;                             // N
-  double m_t_max = 0;                             // N, may be +inf
+  Eigen::VectorXd m_lo;                           // N, per cable
+  Eigen::VectorXd m_hi;                           // N, per cable, may be +inf
   Eigen::VectorXd m_T;                            // N, Ipopt's final iterate
   int m_iterations = 0;
   bool m_have_solution = false;
@@ -247,30 +249,67 @@ class IpoptAllocator final : public TensionAllocator {
     m_qp = new TensionQp();
   }
 
+  using TensionAllocator::allocate;
+
   AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W) const override {
-    AllocationResult result;
     const int n = static_cast<int>(S.cols());
     if (!S.allFinite() || !W.allFinite() || n == 0) {
       if (n == 0) return m_exact->allocate(S, W);  // nothing for Ipopt to solve
+      AllocationResult result;
       result.status = AllocationStatus::SolverFailed;
       result.tensions_N = Eigen::VectorXd::Constant(n, m_limits.min_N);
       result.wrench_residual_N = std::numeric_limits<double>::quiet_NaN();
       return result;
     }
+    return solveBox(S, W, Eigen::VectorXd::Constant(n, m_limits.min_N),
+                    Eigen::VectorXd::Constant(n, m_limits.max_N), /*per_call=*/false);
+  }
+
+  AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W,
+                            const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const override {
+    const int n = static_cast<int>(S.cols());
+    if (lower.size() != n || upper.size() != n)
+      throw std::invalid_argument("allocator: per-cable bounds have sizes " + std::to_string(lower.size()) +
+                                  " and " + std::to_string(upper.size()) + " for " + std::to_string(n) +
+                                  " cables");
+    if (!boundsUsable(lower, upper) || !S.allFinite() || !W.allFinite() || n == 0) {
+      if (n == 0) return m_exact->allocate(S, W, lower, upper);
+      AllocationResult result;
+      result.status = AllocationStatus::SolverFailed;
+      result.tensions_N = lower.array().isFinite().select(lower, m_limits.min_N);
+      result.wrench_residual_N = std::numeric_limits<double>::quiet_NaN();
+      return result;
+    }
+    return solveBox(S, W, lower, upper, /*per_call=*/true);
+  }
+
+  const TensionLimits& limits() const override { return m_limits; }
+  std::string name() const override { return "ipopt"; }
+
+ private:
+  /// One Ipopt solve over the box [lower, upper]. per_call selects the
+  /// exact solver's per-bound overload for the seed and the infeasible
+  /// fallback (false: its two-argument form, the original code path).
+  AllocationResult solveBox(const StructureMatrix& S, const Eigen::Vector2d& W,
+                            const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                            bool per_call) const {
+    AllocationResult result;
+    auto exact = [&] { return per_call ? m_exact->allocate(S, W, lower, upper) : m_exact->allocate(S, W); };
 
     // Seeded solve only where the exact solver finds the problem feasible;
     // otherwise (and by default) the cold start of get_starting_point().
     TensionQp::Seed seed;
     bool seeded = false;
     if (m_settings.seed_from_exact) {
-      const AllocationResult exact = m_exact->allocate(S, W);
-      seeded = exact.status == AllocationStatus::Optimal && makeSeed(S, exact.tensions_N, seed);
+      const AllocationResult exact_result = exact();
+      seeded = exact_result.status == AllocationStatus::Optimal &&
+               makeSeed(S, exact_result.tensions_N, lower, upper, seed);
     }
 
     Ipopt::ApplicationReturnStatus ipopt_status;
     {
       std::lock_guard<std::mutex> lock(ipoptMutex());
-      m_qp->setProblem(&S, W, m_limits.min_N, m_limits.max_N);
+      m_qp->setProblem(&S, W, lower, upper);
       m_qp->setSeed(seeded ? &seed : nullptr);
       Ipopt::IpoptApplication& app = seeded ? *m_seeded_app : *m_app;
       try {
@@ -292,7 +331,7 @@ class IpoptAllocator final : public TensionAllocator {
       case Ipopt::Infeasible_Problem_Detected: {
         // Closest feasible tensions from the exact lexicographic solver.
         const int ipopt_iterations = result.iterations;
-        result = m_exact->allocate(S, W);
+        result = exact();
         result.status = AllocationStatus::Infeasible;
         result.iterations = ipopt_iterations;
         return result;
@@ -303,16 +342,11 @@ class IpoptAllocator final : public TensionAllocator {
     }
     // Ipopt relaxes bounds by bound_relax_factor internally; return tensions
     // inside the true box.
-    result.tensions_N =
-        result.tensions_N.cwiseMax(m_limits.min_N).cwiseMin(m_limits.max_N).eval();
+    result.tensions_N = result.tensions_N.cwiseMax(lower).cwiseMin(upper).eval();
     result.wrench_residual_N = (S * result.tensions_N - W).norm();
     return result;
   }
 
-  const TensionLimits& limits() const override { return m_limits; }
-  std::string name() const override { return "ipopt"; }
-
- private:
   /// Barrier parameter of the seeded start: the seed is a point on the
   /// central path for this mu, and Ipopt starts with mu_init = kSeedMu.
   static constexpr double kSeedMu = 1e-11;
@@ -382,17 +416,24 @@ class IpoptAllocator final : public TensionAllocator {
   /// T + S^T lambda - z_L + z_U = 0 (Ipopt's sign convention), then every
   /// pair (slack, z) moved onto the central path s z = kSeedMu. False when
   /// the seed is not usable (non-finite); the caller then starts cold.
-  bool makeSeed(const StructureMatrix& S, const Eigen::VectorXd& T,
-                TensionQp::Seed& seed) const {
+  bool makeSeed(const StructureMatrix& S, const Eigen::VectorXd& T, const Eigen::VectorXd& lower,
+                const Eigen::VectorXd& upper, TensionQp::Seed& seed) const {
     const int n = static_cast<int>(T.size());
-    const double lo = m_limits.min_N, hi = m_limits.max_N;
-    const bool has_hi = std::isfinite(hi);
-    const double tol_lo = 1e-9 * (1 + std::abs(lo));
-    const double tol_hi = has_hi ? 1e-9 * (1 + std::abs(hi)) : 0.0;
+    // Per-cable bounds: lo, hi, has_hi and their tolerances for cable i.
+#define CDDR_SEED_BOUNDS(i)                                       \
+  const double lo = lower[i], hi = upper[i];                      \
+  const bool has_hi = std::isfinite(hi);                          \
+  const double tol_lo = 1e-9 * (1 + std::abs(lo));                \
+  const double tol_hi = has_hi ? 1e-9 * (1 + std::abs(hi)) : 0.0; \
+  (void)tol_hi
+
     // lambda from the free cables: S_F^T lambda = -T_F (least squares).
     std::vector<int> free;
     for (int i = 0; i < n; ++i)
-      if (T[i] > lo + tol_lo && (!has_hi || T[i] < hi - tol_hi)) free.push_back(i);
+      {
+        CDDR_SEED_BOUNDS(i);
+        if (T[i] > lo + tol_lo && (!has_hi || T[i] < hi - tol_hi)) free.push_back(i);
+      }
     // All cables at a bound: lambda is not pinned down; start cold.
     if (free.empty()) return false;
     Eigen::MatrixXd A(static_cast<int>(free.size()), 2);
@@ -411,6 +452,7 @@ class IpoptAllocator final : public TensionAllocator {
                                                 : Eigen::Vector2d(-A(0, 1), A(0, 0)).normalized();
       std::vector<double> a, c;
       for (int i = 0; i < n; ++i) {
+        CDDR_SEED_BOUNDS(i);
         const double sign = T[i] <= lo + tol_lo ? 1.0 : (has_hi && T[i] >= hi - tol_hi ? -1.0 : 0.0);
         if (sign == 0.0) continue;
         a.push_back(sign * (T[i] + S.col(i).dot(seed.lambda)));
@@ -433,8 +475,9 @@ class IpoptAllocator final : public TensionAllocator {
     seed.z_L.resize(n);
     seed.z_U.resize(n);
     const double z_floor = std::sqrt(kSeedMu);
-    const double half_width = has_hi ? 0.5 * (hi - lo) : 0.0;
     for (int i = 0; i < n; ++i) {
+      CDDR_SEED_BOUNDS(i);
+      const double half_width = has_hi ? 0.5 * (hi - lo) : 0.0;
       if (T[i] <= lo + tol_lo) {  // at T_min: z_L from the KKT residual
         const double z = std::max(r[i], z_floor);
         seed.x[i] = lo + std::min(kSeedMu / z, 0.5 * (has_hi ? half_width : 1.0));
@@ -449,6 +492,7 @@ class IpoptAllocator final : public TensionAllocator {
                     : has_hi                        ? kSeedMu / (hi - seed.x[i])
                                                     : 0.0;
     }
+#undef CDDR_SEED_BOUNDS
     return seed.x.allFinite() && seed.z_L.allFinite() && seed.z_U.allFinite() &&
            seed.lambda.allFinite();
   }

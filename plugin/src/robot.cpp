@@ -47,6 +47,7 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
   if (!(m_params.mass_kg > 0) || !std::isfinite(m_params.mass_kg))
     reject("mass = " + str(m_params.mass_kg) + " kg must be > 0");
   if (!m_params.gravity_mps2.allFinite()) reject("gravity must be finite");
+  if (!m_params.external_force_N.allFinite()) reject("external force must be finite");
   for (int i = 0; i < n; ++i) {
     if (!A[i].allFinite()) reject("anchor " + std::to_string(i + 1) + " is not finite");
     const Pulley& p = m_params.pulleys[i];

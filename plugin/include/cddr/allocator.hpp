@@ -40,6 +40,10 @@ enum class AllocationStatus {
 
 std::string toString(AllocationStatus status);
 
+/// True when per-cable bounds are usable by allocate(S, W, lower, upper):
+/// same size, lower finite, upper not NaN and lower_i <= upper_i.
+bool boundsUsable(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+
 /// Tension bounds in N, the same for every cable.
 struct TensionLimits {
   double min_N = 1.0;                                       ///< T_min >= 0
@@ -63,6 +67,19 @@ class TensionAllocator {
   /// S: 2 x n structure matrix (eq. 6), n >= 2; W: wrench in N.
   virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
                                     const Eigen::Vector2d& W) const = 0;
+  /// The same problem with per-call, per-cable bounds lower_i <= T_i <=
+  /// upper_i (N) in place of limits() (which they need not respect: the
+  /// caller intersects them). Used by the dynamic allocation of the
+  /// controller, where motor torque limits map to tension bounds.
+  /// Requirements: sizes n (else std::invalid_argument); lower finite,
+  /// upper > -inf (may be +inf), lower_i <= upper_i; otherwise status
+  /// SolverFailed (T = lower where finite). The base implementation only
+  /// handles bounds equal to limits() (forwarding to the two-argument form)
+  /// and throws std::logic_error otherwise; both allocators of this header
+  /// override it.
+  virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
+                                    const Eigen::Vector2d& W, const Eigen::VectorXd& lower,
+                                    const Eigen::VectorXd& upper) const;
   virtual const TensionLimits& limits() const = 0;
   virtual std::string name() const = 0;
 };

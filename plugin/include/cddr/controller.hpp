@@ -7,6 +7,8 @@
 #include "cddr/robot.hpp"
 #include "cddr/trajectory.hpp"
 
+#include <cstdint>
+#include <limits>
 #include <memory>
 
 namespace cddr {
@@ -18,12 +20,54 @@ enum class VirtualInput {
   Torque   ///< F_V = S tau in N m, eq. (11)-(14) read literally (equal radii).
 };
 
+/// Control law for F_V.
+enum class ControlLaw {
+  PdFeedforward,   ///< eq. (14): F_V = M_eq(X_R) Xdd_R + K_P e + K_D edot (the paper)
+  ComputedTorque   ///< F_V = M_eq(X^) a + N(X^, Xd^) - m g - F_ext with
+                   ///< a = Xdd_R + (K_P e + K_D edot) / m: eq. (13) inverted at the
+                   ///< measured state. Gains keep their units (N/m, N s/m; under
+                   ///< Torque N m/m, divided by r m); the nominal error dynamics are
+                   ///< e'' + (K_D/m) e' + (K_P/m) e = 0 (for the paper's m = 1 kg
+                   ///< this is M_eq (Xdd_R + K_D edot + K_P e) + N read literally).
+};
+
+/// How F_V becomes motor torques.
+enum class Allocation {
+  Static,   ///< the paper: S T = F_V (N), tau = R T. The tensions the cables
+            ///< really carry, eq. (4), then differ by the pulley dynamics
+            ///< and may go negative (slack).
+  Dynamic   ///< the acceleration F_V commands on eq. (11'),
+            ///< Xdd_cmd = M^-1 (F_V - N + m g + F_ext), is what the point mass
+            ///< must do: S T = m (Xdd_cmd - g) - F_ext with
+            ///< T_min <= T <= T_max, and tau = R T + J betadd_cmd + C betad with
+            ///< betadd_cmd = dbeta/dX Xdd_cmd + d/dt(dbeta/dX) Xd. With exact
+            ///< feedback the cables then carry exactly T (eq. 4). Motor torque
+            ///< limits become per-cable tension bounds.
+};
+
 struct ControllerParams {
   double kp = 2000.0;         ///< K_P (N/m, or N m/m under Torque)
   double kd = 10.0;           ///< K_D (N s/m, or N m s/m under Torque)
   bool feedforward = true;    ///< include M_eq(X_R) Xdd_R
   VirtualInput virtual_input = VirtualInput::Force;
   double rate_hz = 0.0;       ///< 0: continuous; else sample-and-hold rate
+
+  // ---- Beyond the paper (defaults reproduce the paper's controller exactly)
+  ControlLaw law = ControlLaw::PdFeedforward;
+  Allocation allocation = Allocation::Static;
+  /// Motor torque limits, N m, the same for every motor (tau_min < tau_max).
+  /// Static allocation: tau is clipped after allocation (ControlOutput::saturated).
+  /// Dynamic allocation: they are constraints of the allocation.
+  double tau_min_Nm = -std::numeric_limits<double>::infinity();
+  double tau_max_Nm = std::numeric_limits<double>::infinity();
+  /// Encoder counts per pulley revolution; 0 = ideal (no quantisation).
+  /// beta is rounded to the nearest count (error <= half a count, pi/counts rad).
+  long encoder_counts_per_rev = 0;
+  /// Standard deviation of Gaussian noise on each measured angle, rad (added
+  /// before quantisation). The noise is a pure function of (seed, t, cable):
+  /// the same call gives the same reading, whatever the call history.
+  double encoder_noise_rad = 0.0;
+  std::uint64_t noise_seed = 1;
 };
 
 /// Everything the controller computed at one instant (for logging too).
@@ -38,7 +82,21 @@ struct ControlOutput {
   VecN tension_cmd_N;            ///< allocated tensions T, N
   VecN tau_Nm;                   ///< motor torques tau = R T, N m
   AllocationStatus status = AllocationStatus::Optimal;
+  // ---- Beyond the paper
+  VecN beta_measured_rad;        ///< the angles fed to forward kinematics (after noise/quantisation)
+  Vec2 Xdd_cmd = Vec2::Zero();   ///< commanded acceleration M^-1 (F_V - N + m g + F_ext), m/s^2
+                                 ///< (computed for Dynamic allocation and ComputedTorque; else zero)
+  bool saturated = false;        ///< some tau_i was clipped (Static) or sits on a torque limit (Dynamic)
+  int saturated_motors = 0;      ///< how many
+  bool bounds_conflict = false;  ///< Dynamic: torque limits left no tension in [T_min, T_max] for
+                                 ///< some cable; the torque limit won
 };
+
+/// Nearest encoder count: round(beta counts / 2 pi) 2 pi / counts (counts > 0).
+double quantizeAngle(double beta_rad, long counts_per_rev);
+/// Standard normal sample that is a pure function of (seed, t, index)
+/// (splitmix64 of the bits of t, Box-Muller).
+double hashedGaussian(std::uint64_t seed, double t_s, int index);
 
 class CartesianController {
  public:
@@ -52,6 +110,10 @@ class CartesianController {
   /// One evaluation from encoder angles beta (rad) and rates betad (rad/s) at
   /// time t (s). Pure: no state is kept between calls.
   ControlOutput compute(double t_s, const VecN& beta_rad, const VecN& betad_radps) const;
+
+  /// The encoder reading at t of the true angles beta: beta + noise, quantised.
+  /// Identity with the default parameters.
+  VecN measureAngles(double t_s, const VecN& beta_rad) const;
 
   const ControllerParams& params() const { return m_params; }
   const Robot& robot() const { return *m_robot; }

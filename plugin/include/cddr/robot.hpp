@@ -48,6 +48,11 @@ struct RobotParams {
   std::vector<Pulley> pulleys;     ///< one per cable (size n)
   double mass_kg = 1.0;            ///< m > 0
   Vec2 gravity_mps2 = Vec2::Zero();  ///< in the plane; the paper uses zero
+  /// Constant force the environment exerts on the end effector, N (a
+  /// gravity-like disturbance the plants add to m Xdd = S T + m g + F_ext).
+  /// The companion paper's F_R is the force the end effector exerts on the
+  /// environment, so F_ext = -F_R. Zero in Part II (Sec. 5: F_R = 0).
+  Vec2 external_force_N = Vec2::Zero();
 };
 
 /// Regular polygon of side L (m), centroid at the origin, vertices

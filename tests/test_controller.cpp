@@ -1,0 +1,322 @@
+// The controller beyond the paper: dynamic (slack-free) tension allocation,
+// computed torque, motor torque limits, encoder quantisation and noise.
+// Every run is the paper's 3-cable case (Sec. 5): L_B = 1 m, m = 1 kg,
+// J = 0.0008 kg m^2, c = 0.01 N m s, r = 0.05 m, K_P = 2000, K_D = 10, the
+// bang-bang circle of radius 0.2165 m in 1 s, T_min = 1 N.
+#include "cddr/controller.hpp"
+#include "cddr/reduced_plant.hpp"
+#include "cddr/simbody_plant.hpp"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace cddr {
+namespace {
+
+std::shared_ptr<const Robot> triangle(Vec2 external = Vec2::Zero()) {
+  RobotParams p;
+  p.anchors_m = regularPolygonAnchors(3, 1.0);
+  p.pulleys.assign(3, Pulley{0.05, 0.0008, 0.01});
+  p.external_force_N = external;
+  return std::make_shared<const Robot>(p);
+}
+
+std::shared_ptr<const CartesianController> paperController(ControllerParams cp = {},
+                                                           std::shared_ptr<const Robot> robot = triangle()) {
+  return std::make_shared<CartesianController>(robot, makeCircle(CircleParams{}),
+                                               makeExactAllocator(TensionLimits{1.0, 1e9}), cp);
+}
+
+struct Metrics {
+  double peak_error_m = 0, rms_error_m = 0;
+  double min_tension_N = 1e300;      ///< the plant's tensions (eq. 4 or Simbody multipliers)
+  double min_cmd_tension_N = 1e300;  ///< the allocator's T
+  double max_abs_tau_Nm = 0, min_tau_Nm = 1e300, max_tau_Nm = -1e300;
+  int saturated_samples = 0;
+  int slack_events = 0;
+  bool completed = false;
+};
+
+Metrics run(const Plant& plant, double sample_hz = 1000) {
+  SimulationOptions opt;
+  opt.sample_hz = sample_hz;
+  opt.accuracy = 1e-9;
+  const SimulationResult r = plant.simulate(opt);
+  Metrics m;
+  m.completed = r.completed;
+  double sum2 = 0;
+  for (const PlantSample& s : r.samples) {
+    const double e = (s.control.ref.X - s.X).norm();  // true error
+    m.peak_error_m = std::max(m.peak_error_m, e);
+    sum2 += e * e;
+    m.min_tension_N = std::min(m.min_tension_N, s.tension_N.minCoeff());
+    m.min_cmd_tension_N = std::min(m.min_cmd_tension_N, s.control.tension_cmd_N.minCoeff());
+    m.max_abs_tau_Nm = std::max(m.max_abs_tau_Nm, s.control.tau_Nm.cwiseAbs().maxCoeff());
+    m.min_tau_Nm = std::min(m.min_tau_Nm, s.control.tau_Nm.minCoeff());
+    m.max_tau_Nm = std::max(m.max_tau_Nm, s.control.tau_Nm.maxCoeff());
+    if (s.control.saturated) ++m.saturated_samples;
+  }
+  m.rms_error_m = std::sqrt(sum2 / std::max<size_t>(1, r.samples.size()));
+  for (const CableEvent& ev : r.events)
+    if (ev.kind == CableEventKind::Slack) ++m.slack_events;
+  return m;
+}
+
+void print(const char* label, const Metrics& m) {
+  std::printf("[ metrics  ] %-34s peak %.6f m  rms %.6f m  min T %.4f N  min T_cmd %.4f N  tau [%.4f, %.4f] N m  "
+              "saturated %d  slack events %d\n",
+              label, m.peak_error_m, m.rms_error_m, m.min_tension_N, m.min_cmd_tension_N, m.min_tau_Nm,
+              m.max_tau_Nm, m.saturated_samples, m.slack_events);
+}
+
+ControllerParams dynamicParams() {
+  ControllerParams cp;
+  cp.allocation = Allocation::Dynamic;
+  return cp;
+}
+
+TEST(Controller, DefaultsAreEquation14WithStaticAllocationBitForBit) {
+  // The default parameters must reproduce the paper's controller exactly:
+  // F_V = M(X_R) Xdd_R + K_P e + K_D edot, S T = F_V, tau = r T (==, not near).
+  auto ctrl = paperController();
+  const Robot& robot = ctrl->robot();
+  auto alloc = makeExactAllocator(TensionLimits{1.0, 1e9});
+  const Vec2 X(0.05, -0.03), Xd(0.4, 0.2);
+  const VecN beta = robot.pulleyAngles(X), betad = robot.dBetadX(X) * Xd;
+  for (double t : {0.0, 0.3, 0.77}) {
+    const ControlOutput out = ctrl->compute(t, beta, betad);
+    const Vec2 Xh = robot.forwardKinematics(robot.lengthsFromAngles(beta));
+    const Vec2 Xdh = robot.velocityFromRates(Xh, betad);
+    const Reference ref = ctrl->trajectory().at(t);
+    Vec2 F_V = 2000.0 * (ref.X - Xh) + 10.0 * (ref.Xd - Xdh);
+    F_V += robot.massMatrix(ref.X) * ref.Xdd;
+    const AllocationResult a = alloc->allocate(robot.structureMatrix(Xh), F_V);
+    EXPECT_TRUE((out.F_V.array() == F_V.array()).all());
+    EXPECT_TRUE((out.tau_Nm.array() == robot.radii().cwiseProduct(a.tensions_N).array()).all());
+    EXPECT_FALSE(out.saturated);
+    EXPECT_TRUE((out.beta_measured_rad.array() == beta.array()).all());
+  }
+}
+
+TEST(Controller, DynamicAllocationKeepsTheReducedPlantsTensionsAtOrAboveTmin) {
+  // Static allocation (the paper, Fig. 9c): the tensions of eq. (4) dip below
+  // zero. Dynamic allocation compensates the pulley inertia and damping, so
+  // the cables carry exactly the allocated T >= T_min = 1 N. Tolerance
+  // kTensionTol_N = 1e-6 N: analytically T(eq. 4) = T_cmd (Xdd = Xdd_cmd);
+  // what is left is round-off in M^-1 and FK (~1e-12 N).
+  // The commanded acceleration is the one the static law produces on the
+  // same plant, so the tracking is the same up to the integrator's error
+  // (accuracy 1e-9 over 1 s: kSameTrackingTol_m = 1e-6 m).
+  constexpr double kTensionTol_N = 1e-6;
+  constexpr double kSameTrackingTol_m = 1e-6;
+  const Metrics st = run(ReducedPlant(paperController()));
+  const Metrics dy = run(ReducedPlant(paperController(dynamicParams())));
+  print("reduced, PD+FF, static", st);
+  print("reduced, PD+FF, dynamic", dy);
+  ASSERT_TRUE(st.completed && dy.completed);
+  EXPECT_LT(st.min_tension_N, 0.0) << "the paper's slack problem should be reproduced";
+  EXPECT_GE(dy.min_tension_N, 1.0 - kTensionTol_N);
+  EXPECT_LE(dy.peak_error_m, st.peak_error_m + kSameTrackingTol_m);
+  EXPECT_NEAR(dy.rms_error_m, st.rms_error_m, kSameTrackingTol_m);
+}
+
+TEST(Controller, DynamicAllocationHasNoSlackEventsInSimbody) {
+  // The unilateral Simbody cables: static allocation goes slack (the paper's
+  // tensions dip below zero), dynamic allocation never does, and its
+  // constraint tensions stay >= T_min up to the integrator's error
+  // (kTensionTol_N = 1e-3 N at accuracy 1e-9 on tensions of ~10-60 N).
+  // Taut rigid cables make Simbody the reduced model, so dynamic allocation
+  // tracks in Simbody as in the reduced plant (kSamePlant_m = 1e-5 m:
+  // two integrators at accuracy 1e-9 plus the constraint projection).
+  constexpr double kTensionTol_N = 1e-3;
+  constexpr double kSamePlant_m = 1e-5;
+  const Metrics st = run(SimbodyPlant(paperController()));
+  const Metrics dy = run(SimbodyPlant(paperController(dynamicParams())));
+  print("simbody, PD+FF, static", st);
+  print("simbody, PD+FF, dynamic", dy);
+  ASSERT_TRUE(st.completed && dy.completed);
+  EXPECT_GT(st.slack_events, 0);
+  EXPECT_EQ(dy.slack_events, 0);
+  EXPECT_GE(dy.min_tension_N, 1.0 - kTensionTol_N);
+  const Metrics red = run(ReducedPlant(paperController(dynamicParams())));
+  EXPECT_NEAR(dy.peak_error_m, red.peak_error_m, kSamePlant_m);
+  EXPECT_NEAR(dy.rms_error_m, red.rms_error_m, kSamePlant_m);
+}
+
+TEST(Controller, ComputedTorqueTracksTheCircleFarBetterThanPdFeedforward) {
+  // With exact feedback, the exact model and X(0) = X_R(0) at rest, computed
+  // torque gives e'' + K_D/m e' + K_P/m e = 0 with e(0) = e'(0) = 0: e = 0.
+  // The residual is integrator error (accuracy 1e-9): kComputedTorquePeak_m
+  // = 1e-5 m, three orders below the paper's ~2 cm of PD+FF.
+  constexpr double kComputedTorquePeak_m = 1e-5;
+  ControllerParams ct;
+  ct.law = ControlLaw::ComputedTorque;
+  const Metrics pd = run(ReducedPlant(paperController()));
+  const Metrics c = run(ReducedPlant(paperController(ct)));
+  ct.allocation = Allocation::Dynamic;
+  const Metrics cd = run(ReducedPlant(paperController(ct)));
+  print("reduced, PD+FF, static", pd);
+  print("reduced, computed torque, static", c);
+  print("reduced, computed torque, dynamic", cd);
+  EXPECT_LT(c.peak_error_m, kComputedTorquePeak_m);
+  EXPECT_LT(c.rms_error_m, pd.rms_error_m);
+  EXPECT_LT(c.peak_error_m, pd.peak_error_m);
+  EXPECT_LT(cd.peak_error_m, kComputedTorquePeak_m);
+  EXPECT_GE(cd.min_tension_N, 1.0 - 1e-6);
+  // Sampled at 1 kHz (zero-order hold) computed torque still wins.
+  ct.rate_hz = 1000;
+  ct.allocation = Allocation::Static;
+  ControllerParams pds;
+  pds.rate_hz = 1000;
+  const Metrics pd_s = run(ReducedPlant(paperController(pds)));
+  const Metrics c_s = run(ReducedPlant(paperController(ct)));
+  print("reduced 1 kHz, PD+FF, static", pd_s);
+  print("reduced 1 kHz, computed torque", c_s);
+  EXPECT_LT(c_s.peak_error_m, pd_s.peak_error_m);
+}
+
+TEST(Controller, StaticTorqueLimitsClipAndAreCounted) {
+  // Limits set inside the unlimited run's torque range: every applied torque
+  // is within [tau_min, tau_max] (exactly: the clip is the last operation),
+  // and the clipped samples are flagged.
+  const Metrics free_run = run(ReducedPlant(paperController()));
+  ControllerParams cp;
+  cp.tau_min_Nm = 0.05;  // 1 N of tension at r = 0.05 m
+  cp.tau_max_Nm = 0.8 * free_run.max_tau_Nm;
+  const Metrics lim = run(ReducedPlant(paperController(cp)));
+  print("reduced, static, tau limited", lim);
+  ASSERT_TRUE(lim.completed);
+  EXPECT_GE(lim.min_tau_Nm, cp.tau_min_Nm);
+  EXPECT_LE(lim.max_tau_Nm, cp.tau_max_Nm);
+  EXPECT_GT(lim.saturated_samples, 0);
+  EXPECT_EQ(free_run.saturated_samples, 0);
+}
+
+TEST(Controller, DynamicAllocationRespectsTorqueLimitsAsConstraints) {
+  // Torque limits become tension bounds of the allocation; tau is within
+  // them to round-off (kTorqueTol_Nm = 1e-9 N m, then clipped exactly).
+  const Metrics free_run = run(ReducedPlant(paperController(dynamicParams())));
+  ControllerParams cp = dynamicParams();
+  cp.tau_min_Nm = 0.0;
+  cp.tau_max_Nm = 0.8 * free_run.max_tau_Nm;
+  const Metrics lim = run(ReducedPlant(paperController(cp)));
+  print("reduced, dynamic, tau unlimited", free_run);
+  print("reduced, dynamic, tau limited", lim);
+  ASSERT_TRUE(lim.completed);
+  EXPECT_GE(lim.min_tau_Nm, cp.tau_min_Nm);
+  EXPECT_LE(lim.max_tau_Nm, cp.tau_max_Nm);
+  EXPECT_GT(lim.saturated_samples, 0);
+  // A limit that is never reached changes nothing.
+  cp.tau_max_Nm = 10 * free_run.max_tau_Nm;
+  cp.tau_min_Nm = -10 * free_run.max_tau_Nm;
+  const Metrics loose = run(ReducedPlant(paperController(cp)));
+  EXPECT_EQ(loose.saturated_samples, 0);
+  EXPECT_NEAR(loose.peak_error_m, free_run.peak_error_m, 1e-12);
+}
+
+TEST(Controller, EncoderQuantisationErrorIsAtMostHalfACount) {
+  // Per angle |beta_q - beta| <= pi / counts (half a count; plus 1e-15 rad of
+  // round-off). Through least-squares FK (X = pinv(U) L to first order) the
+  // position error is bounded by ||pinv(U)||_2 sqrt(n) r pi / counts; the
+  // second-order term (~dL^2 / L ~ 1e-9 m) is covered by a factor 1.01.
+  constexpr long kCounts = 4096;
+  ControllerParams cp;
+  cp.encoder_counts_per_rev = kCounts;
+  auto ctrl = paperController(cp);
+  const Robot& robot = ctrl->robot();
+  const double half_count = M_PI / kCounts;
+  double worst_angle = 0, worst_ratio = 0;
+  for (double x = -0.25; x <= 0.25; x += 0.01) {
+    for (double y = -0.2; y <= 0.3; y += 0.01) {
+      const Vec2 X(x, y);
+      if (!robot.isInside(X, 0.05)) continue;
+      const VecN beta = robot.pulleyAngles(X);
+      const VecN q = ctrl->measureAngles(0.0, beta);
+      worst_angle = std::max(worst_angle, (q - beta).cwiseAbs().maxCoeff());
+      const ControlOutput out = ctrl->compute(0.0, beta, VecN::Zero(3));
+      const MatN2 U = robot.unitVectors(X);
+      const Eigen::MatrixXd pinv = (U.transpose() * U).inverse() * U.transpose();
+      const double bound = pinv.norm() * std::sqrt(3.0) * 0.05 * half_count;  // Frobenius >= 2-norm
+      worst_ratio = std::max(worst_ratio, (out.X_hat - X).norm() / bound);
+    }
+  }
+  std::printf("[ metrics  ] quantisation: worst angle error %.3e rad (half count %.3e), worst X error / bound %.3f\n",
+              worst_angle, half_count, worst_ratio);
+  EXPECT_LE(worst_angle, half_count + 1e-15);
+  EXPECT_GT(worst_angle, 0.5 * half_count) << "quantisation does not seem to be applied";
+  EXPECT_LE(worst_ratio, 1.01);
+  EXPECT_DOUBLE_EQ(quantizeAngle(0.3, 0), 0.3);
+}
+
+TEST(Controller, EncoderNoiseIsGaussianAndAFunctionOfTimeOnly) {
+  // Same (seed, t) -> same reading regardless of call order; sample std of
+  // 20000 draws within 3% of sigma (std error of the std is 0.5%, so 6 sigma),
+  // mean within 0.03 sigma (4 standard errors).
+  ControllerParams cp;
+  cp.encoder_noise_rad = 1e-3;
+  auto ctrl = paperController(cp);
+  const VecN beta = VecN::Zero(3);
+  const VecN a = ctrl->measureAngles(0.123, beta);
+  ctrl->measureAngles(0.5, beta);
+  EXPECT_TRUE((ctrl->measureAngles(0.123, beta).array() == a.array()).all());
+  EXPECT_FALSE((ctrl->measureAngles(0.124, beta).array() == a.array()).all());
+  double sum = 0, sum2 = 0;
+  const int kDraws = 20000;
+  for (int k = 0; k < kDraws; ++k) {
+    const double z = hashedGaussian(7, k * 1e-4, k % 3);
+    sum += z;
+    sum2 += z * z;
+  }
+  const double mean = sum / kDraws, sd = std::sqrt(sum2 / kDraws - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.03);
+  EXPECT_NEAR(sd, 1.0, 0.03);
+  // Closed loop with noise stays near the noise-free tracking: 1e-3 rad on
+  // r = 5 cm is 50 um of length; the PD loop passes it with gain ~1, so the
+  // peak error moves by less than 1 mm. Sampled at 1 kHz: noise that is a
+  // function of t is discontinuous, which a continuous controller would
+  // make the adaptive integrator resolve step by step.
+  cp.rate_hz = 1000;
+  ControllerParams clean_cp;
+  clean_cp.rate_hz = 1000;
+  const Metrics clean = run(ReducedPlant(paperController(clean_cp)));
+  const Metrics noisy = run(ReducedPlant(paperController(cp)));
+  print("reduced, PD+FF, noise 1e-3 rad", noisy);
+  EXPECT_NEAR(noisy.peak_error_m, clean.peak_error_m, 1e-3);
+}
+
+TEST(Controller, ComputedTorqueCompensatesAKnownExternalForce) {
+  // F_ext enters eq. (11') as m g does; computed torque subtracts it from F_V.
+  ControllerParams ct;
+  ct.law = ControlLaw::ComputedTorque;
+  const Vec2 F_ext(3.0, -4.0);
+  auto with = paperController(ct, triangle(F_ext));
+  auto without = paperController(ct, triangle());
+  const Robot& robot = with->robot();
+  const Vec2 X(0.02, 0.01);
+  const VecN beta = robot.pulleyAngles(X), betad = VecN::Zero(3);
+  const Vec2 d = with->compute(0.2, beta, betad).F_V - without->compute(0.2, beta, betad).F_V;
+  EXPECT_NEAR((d + F_ext).norm(), 0.0, 1e-12);
+  RobotParams bad = robot.params();
+  bad.external_force_N = Vec2(NAN, 0);
+  EXPECT_THROW(Robot{bad}, std::invalid_argument);
+}
+
+TEST(Controller, RejectsBadNewParameters) {
+  ControllerParams cp;
+  cp.tau_min_Nm = 1.0;
+  cp.tau_max_Nm = 0.5;
+  EXPECT_THROW(paperController(cp), std::invalid_argument);
+  cp = {};
+  cp.encoder_counts_per_rev = -1;
+  EXPECT_THROW(paperController(cp), std::invalid_argument);
+  cp = {};
+  cp.encoder_noise_rad = -1;
+  EXPECT_THROW(paperController(cp), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cddr
