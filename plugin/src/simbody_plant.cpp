@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -37,34 +38,40 @@ double dotProduct(const SimTK::Vector& a, const SimTK::Vector& b) {
 // The rigid cable while taut: perr = |p - A| + r beta - L0 = 0 (holonomic).
 // Its multiplier is the tension: Simbody applies -G^T lambda, so the mass is
 // pulled by -lambda u towards the anchor and the pulley feels -r lambda.
+//
+// The pulley enters as a constrained *body*, not a constrained mobilizer: its
+// Pin turns about Ground's z axis, so beta' = w_z and the generalized force
+// r lambda is the body torque r lambda z. Same G, same multipliers, but
+// Simbody then needs no q-to-u force conversions (N^-T) and no qdot = N u
+// products in every evaluation of the multipliers, which in this Simbody
+// build cost more than the rest of the constraint.
 class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementation {
  public:
   RigidCableConstraint(SimTK::SimbodyMatterSubsystem& matter, const MobilizedBody& mass,
                        const MobilizedBody& pulley, const Vec3& anchor, Real radius, Real L0)
-      : Implementation(matter, 1, 0, 0), m_anchor(anchor), m_r(radius), m_L0(L0) {
+      : Implementation(matter, 1, 0, 0), m_pulleyMobod(pulley), m_anchor(anchor), m_r(radius), m_L0(L0) {
     // Ground is a constrained body so that the ancestor frame A is Ground.
     m_ground = addConstrainedBody(matter.Ground());
     m_mass = addConstrainedBody(mass);
-    m_pulley = addConstrainedMobilizer(pulley);
+    m_pulley = addConstrainedBody(pulley);
   }
   Implementation* clone() const override { return new RigidCableConstraint(*this); }
 
   void calcPositionErrors(const State& s, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
-                          const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& q,
+                          const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                           SimTK::Array_<Real>& perr) const override {
     const Vec3 d = getBodyOriginLocation(X_AB, m_mass) - m_anchor;
-    perr[0] = d.norm() + m_r * getOneQ(s, q, m_pulley, MobilizerQIndex(0)) - m_L0;
+    perr[0] = d.norm() + m_r * m_pulleyMobod.getOneQ(s, MobilizerQIndex(0)) - m_L0;
   }
   void calcPositionDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
-                             const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qdot,
+                             const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                              SimTK::Array_<Real>& pverr) const override {
     const Vec3 d = getBodyOriginLocationFromState(s, m_mass) - m_anchor;
     const Vec3 u = d / d.norm();
-    pverr[0] = SimTK::dot(u, getBodyOriginVelocity(V_AB, m_mass)) +
-               m_r * getOneQDot(s, qdot, m_pulley, MobilizerQIndex(0));
+    pverr[0] = SimTK::dot(u, getBodyOriginVelocity(V_AB, m_mass)) + m_r * getBodyAngularVelocity(V_AB, m_pulley)[2];
   }
   void calcPositionDotDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
-                                const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qdotdot,
+                                const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                                 SimTK::Array_<Real>& paerr) const override {
     const Vec3 d = getBodyOriginLocationFromState(s, m_mass) - m_anchor;
     const Real L = d.norm();
@@ -73,22 +80,22 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
     const Real uv = SimTK::dot(u, v);
     // d2/dt2 |d| = u.a + (|v|^2 - (u.v)^2) / L
     paerr[0] = SimTK::dot(u, getBodyOriginAcceleration(A_AB, m_mass)) + (v.normSqr() - uv * uv) / L +
-               m_r * getOneQDotDot(s, qdotdot, m_pulley, MobilizerQIndex(0));
+               m_r * getBodyAngularAcceleration(A_AB, m_pulley)[2];
   }
   void addInPositionConstraintForces(const State& s, const SimTK::Array_<Real>& multipliers,
                                      SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& bodyForcesInA,
-                                     SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qForces) const override {
+                                     SimTK::Array_<Real, SimTK::ConstrainedQIndex>&) const override {
     const Vec3 d = getBodyOriginLocationFromState(s, m_mass) - m_anchor;
     const Real lambda = multipliers[0];
     addInStationForce(s, m_mass, Vec3(0), lambda * d / d.norm(), bodyForcesInA);  // G^T lambda
-    addInOneQForce(s, m_pulley, MobilizerQIndex(0), lambda * m_r, qForces);
+    addInBodyTorque(s, m_pulley, Vec3(0, 0, lambda * m_r), bodyForcesInA);
   }
 
  private:
+  MobilizedBody m_pulleyMobod;
   Vec3 m_anchor;
   Real m_r, m_L0;
-  SimTK::ConstrainedBodyIndex m_ground, m_mass;
-  SimTK::ConstrainedMobilizerIndex m_pulley;
+  SimTK::ConstrainedBodyIndex m_ground, m_mass, m_pulley;
 };
 
 // Geometry of the model shared by the force elements and event handlers.
@@ -221,21 +228,6 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
   SimTK::GeneralForceSubsystem& m_forces;
   mutable SimTK::DiscreteVariableIndex m_heldIndex;  // set once in realizeTopology
   mutable long m_evaluations = 0;                     // a counter for the summary, not state
-};
-
-class ControlSampler final : public SimTK::PeriodicEventHandler {
- public:
-  ControlSampler(const SimTK::MultibodySystem& system, const MotorTorques& motors, Real interval)
-      : PeriodicEventHandler(interval), m_system(system), m_motors(motors) {}
-  void handleEvent(State& s, Real, bool&) const override {
-    m_system.realize(s, Stage::Velocity);
-    ControlOutput out = m_motors.evaluate(s);
-    m_motors.updHeld(s) = std::move(out);
-  }
-
- private:
-  const SimTK::MultibodySystem& m_system;
-  const MotorTorques& m_motors;
 };
 
 // ------------------------------------------------------- slack and impacts
@@ -492,8 +484,6 @@ std::unique_ptr<Built> build(const Robot& robot, const CartesianController* cont
     for (int i = 0; i < n; ++i)
       b->system.addEventHandler(new CableWitness(b->model, i, kTouchGap_m, *b->resolver));
   }
-  if (controller && controller->params().rate_hz > 0)
-    b->system.addEventHandler(new ControlSampler(b->system, *b->motors, 1.0 / controller->params().rate_hz));
   b->system.realizeTopology();
   return b;
 }
@@ -542,11 +532,14 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
   if (b->resolver) b->resolver->resolve(state);
   b->log.events.clear();  // a cable that cannot start taut is reported by its flag, not as an event
 
+  // RungeKuttaMerson: of Simbody's integrators the fewest evaluations here
+  // (RK3, RKF, Verlet, SemiExplicitEuler2 and CPodes measured slower, both
+  // at 1 kHz, where the ticks bound the step to 1 ms, and continuous).
   SimTK::RungeKuttaMersonIntegrator integ(b->system);
   integ.setAccuracy(opt.accuracy);
   integ.setConstraintTolerance(1e-10);
-  SimTK::TimeStepper stepper(b->system, integ);
-  stepper.initialize(state);
+  integ.setReturnEveryInternalStep(false);
+  integ.initialize(state);
 
   const double E0 = b->system.calcKineticEnergy(integ.getState());
   const VecN betaStart = b->model.angles(integ.getState());
@@ -556,6 +549,8 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
     return robot.dampings().dot(w.cwiseProduct(w));
   };
 
+  // Samples are read from the integrator's state in place: a State copy
+  // costs more than an integration step.
   auto take = [&](const State& s) {
     b->system.realize(s, Stage::Acceleration);
     result.samples.push_back(sampleOf(*b, s, controller));
@@ -567,20 +562,76 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
     }
     return opt.on_sample ? opt.on_sample(result.samples.back()) : true;
   };
-  {
-    State s0 = integ.getState();
-    lastPower = audit ? dampingPower(s0) : 0;
-    if (!take(s0)) {
-      result.failure = "stopped at t = 0 s";
-      return result;
-    }
+  lastPower = audit ? dampingPower(integ.getState()) : 0;
+  if (!take(integ.getState())) {
+    result.failure = "stopped at t = 0 s";
+    return result;
   }
+
+  // Triggered (witness) events, handled as SimTK::TimeStepper does.
+  auto handleTriggered = [&] {
+    SimTK::HandleEventsOptions handleOpts(integ.getConstraintToleranceInUse());
+    SimTK::HandleEventsResults results;
+    b->system.handleEvents(integ.updAdvancedState(), SimTK::Event::Cause::Triggered, integ.getTriggeredEvents(),
+                           handleOpts, results);
+    integ.reinitialize(results.getLowestModifiedStage(),
+                       results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
+  };
+  // Advance to tStop; `hard`: stop exactly there (a control tick) instead of
+  // stepping past it and interpolating back.
+  auto advanceTo = [&](double tStop, bool hard) {
+    while (integ.getTime() < tStop) {
+      const auto status = hard ? integ.stepTo(tStop, tStop) : integ.stepTo(tStop);
+      switch (status) {
+        case SimTK::Integrator::ReachedEventTrigger: handleTriggered(); break;
+        case SimTK::Integrator::EndOfSimulation:
+          throw std::runtime_error(integ.getTerminationReasonString(integ.getTerminationReason()));
+        default: break;
+      }
+      if (status == SimTK::Integrator::ReachedReportTime || status == SimTK::Integrator::ReachedScheduledEvent)
+        break;
+    }
+  };
+  // Sample-and-hold control tick at the current (advanced, not interpolated)
+  // state, done here rather than by a periodic event handler: the held
+  // output is written straight into the state and the integrator restarted.
+  // A torque step can make a taut cable's tension jump below zero, a change
+  // its witness cannot see (no crossing within a step): the cables are
+  // re-resolved then.
+  auto controlTick = [&] {
+    State& s = integ.updAdvancedState();
+    b->system.realize(s, Stage::Velocity);
+    b->motors->updHeld(s) = b->motors->evaluate(s);
+    Stage lowest = Stage::Dynamics;
+    if (b->resolver) {
+      b->system.realize(s, Stage::Acceleration);
+      bool pushing = false;
+      for (int i = 0; i < robot.numCables() && !pushing; ++i)
+        pushing = !b->model.cables[i].isDisabled(s) && b->model.rigidTension(s, i) < -kRoundoffTension_N;
+      if (pushing) {
+        b->resolver->resolve(s);
+        lowest = Stage::Instance;
+      }
+    }
+    integ.reinitialize(lowest, false);
+  };
+
+  const bool sampled = controller && controller->params().rate_hz > 0;
+  const double rate = sampled ? controller->params().rate_hz : 0.0;
   const long nSamples = static_cast<long>(std::floor(opt.duration_s * opt.sample_hz + 1e-9));
   try {
+    long tick = 1;  // next control tick: t = tick / rate
     for (long k = 1; k <= nSamples; ++k) {
       const double t = k / opt.sample_hz;
-      stepper.stepTo(t);
-      State s = integ.getState();
+      // Control ticks up to t; one that coincides with the sample (within
+      // 1e-12 s) is applied before it is taken, as the event handler was.
+      while (sampled && tick / rate <= t + 1e-12) {
+        advanceTo(tick / rate, true);
+        controlTick();
+        ++tick;
+      }
+      if (integ.getTime() < t) advanceTo(t, false);
+      const State& s = integ.getState();
       b->system.realize(s, Stage::Position);
       const Vec2 X = b->model.position(s);
       if (!X.allFinite()) throw std::runtime_error("non-finite end-effector position");
