@@ -55,6 +55,35 @@ TEST(SimbodyPlant, HoldsAWeightWithTheStaticTensionsOfEquation5) {
   EXPECT_TRUE(result.events.empty());
 }
 
+TEST(SimbodyPlant, ExternalForceIsHeldByTheTensionsThatBalanceIt) {
+  // A constant environment force F_ext = -F_R = (4, -3) N (the companion
+  // paper's F_R) instead of gravity: the static tensions of S T = -F_ext hold
+  // the mass at the origin in both plants' equations; here the Simbody one.
+  Robot base = paperTriangle();
+  RobotParams p = base.params();
+  p.external_force_N = Vec2(4, -3);
+  const Robot robot(p);
+  const Mat2N S = robot.structureMatrix(Vec2::Zero());
+  VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(-p.external_force_N);
+  T.array() += 2.0 - T.minCoeff();
+  SimbodyPlant plant(controllerFor(robot));
+  SimulationOptions opt;
+  opt.duration_s = 0.5;
+  opt.sample_hz = 100;
+  const auto result = plant.simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
+  ASSERT_TRUE(result.completed) << result.failure;
+  constexpr double kPosTol_m = 1e-6;      // as in the weight test above
+  constexpr double kTensionTol_N = 1e-6;
+  for (const auto& row : result.samples) {
+    ASSERT_LT(row.X.norm(), kPosTol_m) << "t = " << row.t_s << " X = " << row.X.transpose();
+    for (int i = 0; i < 3; ++i)
+      ASSERT_NEAR(row.tension_N[i], T[i], kTensionTol_N) << "cable " << i + 1 << " at t = " << row.t_s;
+  }
+  // And the same torques without the force do not hold it: the mass moves.
+  const auto free = SimbodyPlant(controllerFor(base)).simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
+  EXPECT_GT(free.samples.back().X.norm(), 1e-3);
+}
+
 TEST(SimbodyPlant, EnergyBalancesUnderConstantTorques) {
   // No controller: constant, unequal torques accelerate the mass while all
   // cables stay taut (checked). Rigid taut cables do no net work, so

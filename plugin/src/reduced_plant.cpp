@@ -23,12 +23,13 @@ Measured measure(const Robot& robot, const State& y) {
   return {robot.pulleyAngles(X), robot.dBetadX(X) * Xd};
 }
 
-// eq. (11'): M(X) Xdd + N(X, Xd) = S R^-1 tau (+ m g, zero in the paper).
+// eq. (11'): M(X) Xdd + N(X, Xd) = S R^-1 tau (+ m g + F_ext, both zero in
+// the paper; F_ext = -F_R, the environment's force on the end effector).
 Vec2 acceleration(const Robot& robot, const State& y, const VecN& tau) {
   const Vec2 X = y.head<2>(), Xd = y.tail<2>();
   const Mat2N SRinv = robot.structureMatrix(X) * robot.radii().cwiseInverse().asDiagonal();
   const Vec2 rhs = SRinv * tau - robot.nonlinearForce(X, Xd) +
-                   robot.params().mass_kg * robot.params().gravity_mps2;
+                   robot.params().mass_kg * robot.params().gravity_mps2 + robot.params().external_force_N;
   return robot.massMatrix(X).partialPivLu().solve(rhs);
 }
 

@@ -465,6 +465,10 @@ std::unique_ptr<Built> build(const Robot& robot, const CartesianController* cont
   }
   if (p.gravity_mps2.squaredNorm() > 0)
     SimTK::Force::UniformGravity(b->forces, b->matter, toVec3(p.gravity_mps2));
+  // Constant force of the environment on the end effector, F_ext = -F_R
+  // (the companion paper's F_R; zero in this paper).
+  if (p.external_force_N.squaredNorm() > 0)
+    SimTK::Force::ConstantForce(b->forces, b->model.mass, Vec3(0), toVec3(p.external_force_N));
 
   for (int i = 0; i < n; ++i) {
     if (options.cable.model == CableModel::Rigid) {
@@ -652,7 +656,8 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
     audit->motor_work_J = tau.dot(b->model.angles(s) - betaStart);  // constant tau
     audit->damping_loss_J = dampingLoss;
     audit->gravity_work_J =
-        robot.params().mass_kg * robot.params().gravity_mps2.dot(b->model.position(s) - X0);
+        (robot.params().mass_kg * robot.params().gravity_mps2 + robot.params().external_force_N)
+            .dot(b->model.position(s) - X0);
   }
   return result;
 }

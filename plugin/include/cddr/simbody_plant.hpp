@@ -64,7 +64,8 @@ class SimbodyPlant final : public Plant {
   /// Returns the samples and, in energy_*, the kinetic energy change, motor
   /// work and damping loss integrated over the run (J).
   struct EnergyAudit {
-    double kinetic_change_J = 0, motor_work_J = 0, damping_loss_J = 0, gravity_work_J = 0;
+    double kinetic_change_J = 0, motor_work_J = 0, damping_loss_J = 0;
+    double gravity_work_J = 0;  ///< work of gravity and of the external force F_ext
   };
   SimulationResult simulateOpenLoop(const VecN& tau_Nm, const SimulationOptions& options,
                                     EnergyAudit* audit = nullptr) const;
