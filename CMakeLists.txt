@@ -43,7 +43,8 @@ target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scen
 target_link_libraries(cddr_scenario PUBLIC yaml-cpp)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
 
-add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp)
+add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
+  scenarios/runner/workspace_map.cpp)
 target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runner PRIVATE -Wall -Wextra)

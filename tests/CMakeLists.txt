@@ -22,6 +22,7 @@ cddr_test(test_reduced    SOURCES test_reduced.cpp    LIBS cddr::plugin)
 cddr_test(test_controller SOURCES test_controller.cpp LIBS cddr::plugin)
 cddr_test(test_workspace  SOURCES test_workspace.cpp  LIBS cddr::plugin)
 cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
+cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
 cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner nlohmann_json::nlohmann_json GTest::gmock)
 # The CLI tests run the program itself.
@@ -32,3 +33,4 @@ cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
 # Rendering, video, plots and reports (render/).
 add_subdirectory(render)
 cddr_test(test_cable_models SOURCES test_cable_models.cpp LIBS cddr_runner)
+cddr_test(test_workspace_map SOURCES test_workspace_map.cpp LIBS cddr_runner cddr_render)

@@ -4,6 +4,7 @@
 
 #include "cddr/render/timeseries.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -50,5 +51,13 @@ struct OverlayRun {
 void writeOverlayPlot(const std::string& png_path, OverlayQuantity quantity,
                       const std::vector<OverlayRun>& runs, const std::string& title,
                       const PlotOptions& options = {});
+
+/// DIR/workspace.png from DIR/workspace.csv (written by the runner's
+/// writeWorkspaceMap: x_m, y_m, inside, feasible, forces_feasible): feasible
+/// points green, inside but infeasible red, the base polygon outlined.
+/// Returns the PNG path; throws std::runtime_error if gnuplot fails.
+std::string writeWorkspacePlot(const std::string& dir,
+                               const std::vector<std::array<double, 2>>& anchors_m,
+                               const std::string& title, const PlotOptions& options = {});
 
 }  // namespace cddr::render
