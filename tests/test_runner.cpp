@@ -7,7 +7,12 @@
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <cmath>
 #include <cstdio>
@@ -202,6 +207,185 @@ TEST(Cli, BadOverrideIsRejectedWithKeyAndValue) {
                    " --set controller.kpp=1 --quiet", out), 2);
   EXPECT_THAT(out, HasSubstr("controller.kpp"));
 }
+
+
+// ------------------------------------------------ runs that fail part-way
+
+scenario::Scenario reducedScenario(const std::vector<std::string>& more) {
+  std::vector<std::string> o = {"allocator.method=exact", "simulation.model=reduced"};
+  o.insert(o.end(), more.begin(), more.end());
+  return scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o);
+}
+
+int csvRows(const fs::path& file) {
+  std::ifstream csv(file);
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(csv, line)) ++rows;
+  return rows;
+}
+
+TEST(RunnerFailures, AllocatorInfeasibleForTooLongStopsAndSaysWhen) {
+  // A tension ceiling of 1.2 N cannot hold the circle: every allocation is
+  // Infeasible, so the run stops after kMaxConsecutiveAllocatorFailures + 1.
+  const auto out = runner::runScenario(reducedScenario({"allocator.max_tension=1.2"}));
+  EXPECT_FALSE(out.summary.completed);
+  EXPECT_EQ(out.summary.failure_kind, "allocator_infeasible");
+  EXPECT_THAT(out.summary.failure, HasSubstr("consecutive samples"));
+  ASSERT_EQ(out.result.samples.size(), static_cast<size_t>(runner::kMaxConsecutiveAllocatorFailures + 1));
+  EXPECT_DOUBLE_EQ(out.summary.failure_time_s, out.result.samples.back().t_s);
+  EXPECT_NEAR(out.summary.failure_time_s, 0.1, 1e-9);
+
+  const fs::path dir = freshDir("infeasible");
+  runner::writeOutputs(dir.string(), out);
+  EXPECT_EQ(csvRows(dir / "timeseries.csv"), runner::kMaxConsecutiveAllocatorFailures + 1);
+  const auto j = nlohmann::json::parse(readFile(dir / "summary.json"));
+  EXPECT_FALSE(j["completed"].get<bool>());
+  EXPECT_EQ(j["failure_kind"], "allocator_infeasible");
+  EXPECT_NEAR(j["failure_time_s"].get<double>(), 0.1, 1e-9);
+  EXPECT_THAT(j["failure"].get<std::string>(), HasSubstr("consecutive"));
+  fs::remove_all(dir);
+}
+
+TEST(RunnerFailures, CallerStopIsRecordedWithItsTime) {
+  const auto out = runner::runScenario(reducedScenario({"simulation.duration=1"}),
+                                       [](const PlantSample& row) { return row.t_s < 0.02 - 1e-9; });
+  EXPECT_FALSE(out.summary.completed);
+  EXPECT_EQ(out.summary.failure_kind, "stopped");
+  EXPECT_NEAR(out.summary.failure_time_s, 0.02, 1e-9);
+  EXPECT_EQ(out.result.samples.size(), 21u);
+}
+
+TEST(RunnerFailures, CompletedRunHasNoFailureFields) {
+  const auto out = runner::runScenario(reducedScenario({"simulation.duration=0.01"}));
+  EXPECT_TRUE(out.summary.completed) << out.summary.failure;
+  EXPECT_EQ(out.summary.failure_kind, "");
+  const auto j = nlohmann::json::parse(runner::summaryJson(out));
+  EXPECT_FALSE(j.contains("failure_time_s"));
+}
+
+TEST(RunnerFaults, ExtremeGainFinishesOrIsFlagged) {
+  // kp = 1e9 N/m with the paper's kd: the loader accepts it; the run must
+  // either finish with finite figures or stop flagged, keeping its samples.
+  for (const char* model : {"reduced", "simbody"}) {
+    const auto out = runner::runScenario(
+        reducedScenario({std::string("simulation.model=") + model, "controller.kp=1e9", "simulation.duration=0.05"}));
+    ASSERT_FALSE(out.result.samples.empty()) << model;
+    if (out.summary.completed) {
+      EXPECT_TRUE(std::isfinite(out.summary.peak_error_m)) << model;
+    } else {
+      EXPECT_THAT(out.summary.failure_kind, ::testing::AnyOf("integrator", "non_finite", "allocator_infeasible"))
+          << model << ": " << out.summary.failure;
+      EXPECT_FALSE(out.summary.failure.empty()) << model;
+    }
+    RecordProperty(std::string("kp1e9_") + model,
+                   out.summary.completed ? "completed" : out.summary.failure_kind + ": " + out.summary.failure);
+  }
+}
+
+TEST(RunnerFaults, SingularInitialPositionBypassingTheLoaderIsRejectedOrFlagged) {
+  // The loader rejects an initial position on an anchor (test_scenario:
+  // ScenarioFaults.InitialPositionOnAnAnchorIsRejected); a Scenario built in
+  // code can still ask for it: the runner must not crash or hang.
+  for (const char* model : {"reduced", "simbody"}) {
+    auto s = reducedScenario({std::string("simulation.model=") + model, "simulation.duration=0.05"});
+    s.robot.initial_position = scenario::anchorPositions(s.robot)[0];
+    try {
+      const auto out = runner::runScenario(s);
+      if (!out.summary.completed) {
+        EXPECT_FALSE(out.summary.failure.empty()) << model;
+      }
+      RecordProperty(std::string("on_anchor_") + model,
+                     out.summary.completed ? "completed" : out.summary.failure_kind + ": " + out.summary.failure);
+    } catch (const std::invalid_argument& e) {
+      RecordProperty(std::string("on_anchor_") + model, std::string("rejected: ") + e.what());
+    }
+  }
+}
+
+TEST(Cli, RunFailingPartWayExits1AndKeepsItsOutputs) {
+  const fs::path dir = freshDir("cli_fail");
+  std::string out;
+  const int rc = runCli("run " + sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml --out " +
+                            dir.string() + " --set allocator.method=exact --set simulation.model=reduced"
+                            " --set allocator.max_tension=1.2 --no-render --quiet",
+                        out);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_THAT(out, HasSubstr("run failed (allocator_infeasible)"));
+  EXPECT_EQ(csvRows(dir / "timeseries.csv"), runner::kMaxConsecutiveAllocatorFailures + 1);
+  const auto j = nlohmann::json::parse(readFile(dir / "summary.json"));
+  EXPECT_FALSE(j["completed"].get<bool>());
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".part");
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ZeroDurationIsRejectedWithExit2) {
+  std::string out;
+  EXPECT_EQ(runCli("run " + sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml"
+                   " --set simulation.duration=0 --quiet --no-render", out), 2);
+  EXPECT_THAT(out, HasSubstr("simulation.duration: must be > 0"));
+}
+
+/// Starts build/cddr with `args` (no shell), output to `log`; returns its pid.
+pid_t spawnCli(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stdout);
+    if (f) ::dup2(::fileno(stdout), 2);
+    std::vector<char*> argv{const_cast<char*>(CDDR_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(CDDR_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits up to `seconds` for pid; the exit status, or -1 (killed, timed out).
+int waitCli(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
+void expectInterruptedBy(int sig, const char* name) {
+  const fs::path dir = freshDir(std::string("sig") + name);
+  fs::create_directories(dir);
+  const fs::path log = dir.string() + ".log";
+  const pid_t pid = spawnCli({"run", sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", "--out",
+                              dir.string(), "--set", "simulation.duration=100", "--set", "allocator.method=exact",
+                              "--no-render", "--quiet"},
+                             log);
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ::kill(pid, sig);
+  const int rc = waitCli(pid, 60);
+  const std::string out = readFile(log);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_THAT(out, HasSubstr(std::string("interrupted by ") + name));
+  const int rows = csvRows(dir / "timeseries.csv");
+  EXPECT_GT(rows, 1) << "the samples up to the signal are kept";
+  EXPECT_LT(rows, 100001) << "it stopped before the end";
+  const auto j = nlohmann::json::parse(readFile(dir / "summary.json"));
+  EXPECT_FALSE(j["completed"].get<bool>());
+  EXPECT_EQ(j["failure_kind"], "interrupted");
+  EXPECT_THAT(j["failure"].get<std::string>(), HasSubstr(std::string("interrupted by ") + name));
+  EXPECT_GT(j["failure_time_s"].get<double>(), 0.0);
+  EXPECT_NEAR(j["failure_time_s"].get<double>(), j["duration_s"].get<double>(), 1e-9);
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".part");
+  fs::remove_all(dir);
+  fs::remove(log);
+}
+
+TEST(Cli, SigintStopsTheRunAndKeepsItsOutputs) { expectInterruptedBy(SIGINT, "SIGINT"); }
+TEST(Cli, SigtermStopsTheRunAndKeepsItsOutputs) { expectInterruptedBy(SIGTERM, "SIGTERM"); }
 
 }  // namespace
 }  // namespace cddr

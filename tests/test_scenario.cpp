@@ -2,12 +2,18 @@
 // message must name origin, line, key and value), anchor polygons, overrides.
 #include "scenario.hpp"
 
+#include "fuzz/overrides_input.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <typeinfo>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <initializer_list>
 #include <limits>
 #include <string>
@@ -1042,6 +1048,157 @@ TEST(ScenarioOverrides, LoadScenarioAppliesThem) {
     EXPECT_THAT(e.what(), HasSubstr("--set robot.mass=0: robot.mass: must be > 0"));
   }
   std::filesystem::remove(path);
+}
+
+
+// ------------------------------------------- robustness (tests/fuzz corpus)
+
+std::string sourceDir() {
+  const char* dir = std::getenv("CDDR_SOURCE_DIR");
+  return dir ? dir : ".";
+}
+
+std::vector<std::filesystem::path> corpusFiles(const std::string& target) {
+  std::vector<std::filesystem::path> files;
+  const auto dir = std::filesystem::path(sourceDir()) / "tests/fuzz/corpus" / target;
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.is_regular_file()) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string fileText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Parses or throws ScenarioError with a non-empty message; anything else
+/// escaping (another exception type) is a failure. A crash or hang fails the
+/// test binary.
+void expectParsesOrScenarioError(const std::string& text, const std::vector<std::string>& overrides,
+                                 const std::string& what) {
+  try {
+    const Scenario s = parseScenario(text, "corpus.yaml", overrides);
+    // and what parses must load back from its own toYaml
+    EXPECT_NO_THROW(parseScenario(toYaml(s), "again.yaml")) << what;
+  } catch (const ScenarioError& e) {
+    EXPECT_STRNE(e.what(), "") << what;
+    EXPECT_THAT(e.what(), Not(::testing::StartsWith("corpus.yaml: internal error"))) << what;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << what << ": a " << typeid(e).name() << " escaped: " << e.what();
+  } catch (...) {
+    ADD_FAILURE() << what << ": a non-std exception escaped";
+  }
+}
+
+TEST(ScenarioCorpus, EveryFuzzScenarioInputParsesOrThrowsScenarioError) {
+  const auto files = corpusFiles("fuzz_scenario");
+  ASSERT_GT(files.size(), 10u) << "tests/fuzz/corpus/fuzz_scenario is missing (CDDR_SOURCE_DIR = "
+                               << sourceDir() << ")";
+  for (const auto& f : files) expectParsesOrScenarioError(fileText(f), {}, f.string());
+}
+
+TEST(ScenarioCorpus, EveryFuzzOverridesInputParsesOrThrowsScenarioError) {
+  const auto files = corpusFiles("fuzz_overrides");
+  ASSERT_GT(files.size(), 10u) << "tests/fuzz/corpus/fuzz_overrides is missing";
+  for (const auto& f : files) {
+    const auto in = cddr::fuzz::splitOverridesInput(fileText(f));
+    expectParsesOrScenarioError(in.base, in.overrides, f.string());
+  }
+}
+
+// The findings of the fuzzing, each with the message it now gives.
+
+TEST(ScenarioRobustness, StrayCommaAtTheTopLevelIsRejectedNotAnEndlessLoop) {
+  // yaml-cpp 0.7's LoadAll loops forever (allocating) on these.
+  for (const char* text : {",", " ,", "\n,", "# c\n,", ",a"}) {
+    const std::string m = errorOf(text);
+    EXPECT_THAT(m, HasSubstr("invalid YAML")) << text;
+    EXPECT_THAT(m, HasSubstr("unexpected `,`")) << text;
+  }
+  EXPECT_THAT(errorOf("", {"robot.mass=,"}),
+              HasSubstr("--set robot.mass=,: the value `,` is not valid YAML: unexpected `,`"));
+}
+
+TEST(ScenarioRobustness, DeepNestingIsRejectedWithAClearMessage) {
+  for (const std::string& text : {std::string(100000, '['), std::string("robot: ") + std::string(5000, '{'),
+                                  std::string("description: ") + std::string(3000, '[') + std::string(3000, ']')}) {
+    const std::string m = errorOf(text);
+    EXPECT_THAT(m, HasSubstr("nests too deeply")) << m.substr(0, 200);
+    EXPECT_THAT(m, Not(HasSubstr("bad file")));
+  }
+  EXPECT_THAT(errorOf("", {"robot.gravity=" + std::string(2000, '[')}), HasSubstr("nests too deeply"));
+}
+
+TEST(ScenarioRobustness, AliasBombIsShownShortAndQuickly) {
+  // 10^30 nodes through aliases: the messages must not expand them.
+  std::string items = "&a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]";
+  for (int i = 1; i < 30; ++i) {
+    items += ", &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) items += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    items += "]";
+  }
+  const std::string m = errorOf("description: [" + items + "]\ntrajectory: *a29\n");
+  EXPECT_THAT(m, HasSubstr("trajectory: expected a map"));
+  EXPECT_LT(m.size(), 400u);
+  EXPECT_THAT(errorOf("description: [" + items + "]\nrobot: {gravity: *a29}\n"),
+              HasSubstr("robot.gravity: expected a point"));
+}
+
+TEST(ScenarioRobustness, SeveralDocumentsInAnOverrideValueAreRejected) {
+  EXPECT_THAT(errorOf("", {"robot.mass=1\n---\n2"}), HasSubstr("several YAML documents"));
+  EXPECT_THAT(errorOf("a: 1\n---\nb: 2\n---\nc: 3\n"), HasSubstr("more than 2 YAML documents"));
+  EXPECT_THAT(errorOf("name: x\n---\nname: y\n"), HasSubstr("case.yaml:3: the file holds 2 YAML documents"));
+}
+
+TEST(ScenarioRobustness, HugeAndNonFiniteNumbersAreRejectedByName) {
+  EXPECT_THAT(errorOf("robot: {mass: 1e400}"), HasSubstr("robot.mass: number out of the range of a double"));
+  EXPECT_THAT(errorOf("robot: {mass: .nan}"), HasSubstr("robot.mass: NaN is not allowed"));
+  EXPECT_THAT(errorOf("robot: {mass: .inf}"), HasSubstr("robot.mass: must be finite"));
+  EXPECT_THAT(errorOf("robot: {cables: 99999999999999999999}"), HasSubstr("robot.cables: integer out of range"));
+  EXPECT_THAT(errorOf("", {"controller.kp=1e999"}), HasSubstr("--set controller.kp=1e999"));
+  EXPECT_THAT(errorOf("output: {video: {width: -4}}"), HasSubstr("output.video.width"));
+}
+
+TEST(ScenarioRobustness, MessagesEscapeControlCharactersAndSayStringNotNumber) {
+  // found by fuzzing: "expected a number, found a number (found `e0`)"
+  EXPECT_THAT(errorOf("robot: {side: e0}"), HasSubstr("robot.side: expected a number, found a string (found `e0`)"));
+  const std::string m = errorOf(std::string("robot: {si\x01" "de: 1}"));
+  EXPECT_THAT(m, HasSubstr("unknown key `robot.si\\x01de`"));
+  EXPECT_THAT(errorOf("", {"robot.mass=\"a\tb\""}), HasSubstr("--set robot.mass=\"a\\tb\""));
+}
+
+// ------------------------------------------------------- numerical faults
+
+TEST(ScenarioFaults, TrajectoryLeavingTheWorkspaceIsRejected) {
+  // The default triangle of side 1 m has an inradius of 0.2887 m.
+  EXPECT_THAT(errorOf("trajectory: {radius: 0.5}"),
+              HasSubstr("trajectory.radius: the circle (centre [0, 0], radius 0.5 m) must lie strictly inside"));
+  EXPECT_THAT(errorOf("trajectory: {type: hold, center: [2, 0]}"),
+              HasSubstr("trajectory.center: the held point [2, 0] must lie strictly inside"));
+}
+
+TEST(ScenarioFaults, InitialPositionOnAnAnchorIsRejected) {
+  const auto A = anchorPositions(RobotConfig{});
+  const std::string at = "[" + std::to_string(A[0][0]) + ", " + std::to_string(A[0][1]) + "]";
+  const std::string m = errorOf("robot: {initial_position: " + at + "}");
+  EXPECT_THAT(m, HasSubstr("robot.initial_position: the initial position"));
+  EXPECT_THAT(m, HasSubstr("must lie strictly inside"));
+}
+
+TEST(ScenarioFaults, ZeroOrNegativeDurationIsRejected) {
+  EXPECT_THAT(errorOf("simulation: {duration: 0}"), HasSubstr("case.yaml:1: simulation.duration: must be > 0 (found `0`)"));
+  EXPECT_THAT(errorOf("", {"simulation.duration=-1"}),
+              HasSubstr("--set simulation.duration=-1: simulation.duration: must be > 0"));
+}
+
+TEST(ScenarioFaults, ExtremeGainsAreAccepted) {
+  // kp = 1e9 is legal input: what it does is the runner's business
+  // (test_runner: RunnerFaults.ExtremeGainFinishesOrIsFlagged).
+  EXPECT_EQ(parseScenario("controller: {kp: 1.0e9, kd: 1.0e6}", "x.yaml").controller.kp, 1e9);
 }
 
 }  // namespace

@@ -12,11 +12,36 @@
 
 #include <CLI/CLI.hpp>
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+
+namespace {
+
+/// The signal that asked the run to stop (SIGINT, SIGTERM), or 0. The run's
+/// on_sample callback checks it, so the run ends at the next sample and the
+/// outputs up to there are written. The handler is one-shot: a second Ctrl-C
+/// kills the program at once.
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void onStopSignal(int sig) { g_stop_signal.store(sig); }
+
+void installStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"cddr: planar cable-direct-driven robot simulator (Simbody plugin)"};
@@ -69,15 +94,28 @@ int main(int argc, char** argv) {
   long rows = 0;
   auto progress = [&](const PlantSample& row) {
     if (tty && (++rows % 50 == 0)) std::fprintf(stderr, "\r  %s: t = %.3f / %.3f s", s.name.c_str(), row.t_s, duration);
-    return true;
+    return g_stop_signal.load() == 0;
   };
 
+  installStopHandlers();
   runner::RunOutput out;
   try {
     out = runner::runScenario(s, progress);
   } catch (const std::invalid_argument& e) {
     std::cerr << "cddr: " << file << ": " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "cddr: " << file << ": cannot set up the run: " << e.what() << "\n";
+    return 2;
+  }
+  const bool interrupted = g_stop_signal.load() != 0;
+  if (interrupted && !out.summary.completed) {
+    const int sig = g_stop_signal.load();
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "interrupted by %s at t = %.6g s", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
+                  out.summary.failure_time_s);
+    out.summary.failure = buf;
+    out.summary.failure_kind = "interrupted";
   }
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
   std::vector<std::string> written;
@@ -96,7 +134,8 @@ int main(int argc, char** argv) {
               1e3 * m.slack_time_s, m.allocator_failures);
   std::printf("  wall time %.3f s (%.1fx real time)\n", m.wall_time_s, m.realtime_factor);
   std::printf("  results in %s/ (timeseries.csv, summary.json, scenario.yaml)\n", outDir.c_str());
-  if (!noRender && !out.result.samples.empty()) {
+  // An interrupted run writes its data but does not start rendering.
+  if (!noRender && !interrupted && !out.result.samples.empty()) {
     cddr::render::RenderOptions ro;
     ro.video = !noVideo;
     ro.keep_frames = keepFrames;
@@ -117,7 +156,8 @@ int main(int argc, char** argv) {
     }
   }
   if (!m.completed) {
-    std::fprintf(stderr, "cddr: run failed: %s\n", m.failure.c_str());
+    std::fprintf(stderr, "cddr: run failed (%s): %s; outputs up to t = %.6g s are in %s/\n",
+                 m.failure_kind.c_str(), m.failure.c_str(), m.failure_time_s, outDir.c_str());
     return 1;
   }
   return 0;

@@ -42,7 +42,11 @@ std::string summaryJson(const RunOutput& run) {
   j["scenario"] = run.scenario.name;
   j["plant"] = run.scenario.simulation.model;
   j["completed"] = s.completed;
-  if (!s.completed) j["failure"] = s.failure;
+  if (!s.completed) {
+    j["failure"] = s.failure;
+    j["failure_kind"] = s.failure_kind;
+    j["failure_time_s"] = s.failure_time_s;
+  }
   j["duration_s"] = run.result.samples.empty() ? 0.0 : run.result.samples.back().t_s;
   j["peak_error_x_m"] = s.peak_error_x_m;
   j["peak_error_y_m"] = s.peak_error_y_m;

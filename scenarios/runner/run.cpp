@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -121,6 +122,23 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
   return sum;
 }
 
+namespace {
+
+bool finiteSample(const PlantSample& row) {
+  return row.X.allFinite() && row.Xd.allFinite() && row.tension_N.allFinite() &&
+         row.beta_rad.allFinite() && row.betad_radps.allFinite() &&
+         row.control.tau_Nm.allFinite() && row.control.tension_cmd_N.allFinite() &&
+         row.control.F_V.allFinite();
+}
+
+std::string at(double t) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, " at t = %.6g s", t);
+  return buf;
+}
+
+}  // namespace
+
 RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const PlantSample&)> on_sample) {
   RunOutput out;
   out.scenario = s;
@@ -132,11 +150,71 @@ RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const Plan
   opt.accuracy = s.simulation.accuracy;
   if (std::isfinite(s.robot.initial_position[0]))
     opt.initial_position_m = Vec2(s.robot.initial_position[0], s.robot.initial_position[1]);
-  opt.on_sample = std::move(on_sample);
+
+  // Our own checks on every sample, before the caller's. The rows are also
+  // kept here so that an exception out of the plant does not lose them.
+  std::string failure, kind;
+  double failureTime = 0;
+  int notOptimal = 0;
+  double notOptimalSince = 0;
+  std::vector<PlantSample> rows;
+  opt.on_sample = [&](const PlantSample& row) {
+    rows.push_back(row);
+    if (!finiteSample(row)) {
+      kind = "non_finite";
+      failure = "non-finite value (NaN or infinity) in the state or the commands" + at(row.t_s);
+      failureTime = row.t_s;
+      return false;
+    }
+    if (row.control.status != AllocationStatus::Optimal) {
+      if (notOptimal++ == 0) notOptimalSince = row.t_s;
+      if (notOptimal > kMaxConsecutiveAllocatorFailures) {
+        kind = "allocator_infeasible";
+        failure = "tension allocation not Optimal (" + toString(row.control.status) + ") for " +
+                  std::to_string(notOptimal) + " consecutive samples since t = " +
+                  std::to_string(notOptimalSince) + " s; stopped" + at(row.t_s);
+        failureTime = row.t_s;
+        return false;
+      }
+    } else {
+      notOptimal = 0;
+    }
+    if (on_sample && !on_sample(row)) {
+      kind = "stopped";
+      failure = "stopped by the caller" + at(row.t_s);
+      failureTime = row.t_s;
+      return false;
+    }
+    return true;
+  };
   const auto start = std::chrono::steady_clock::now();
-  out.result = plant->simulate(opt);
+  try {
+    out.result = plant->simulate(opt);
+  } catch (const std::exception& e) {
+    out.result = SimulationResult{};
+    out.result.samples = std::move(rows);
+    out.result.completed = false;
+    kind = "exception";
+    failureTime = out.result.samples.empty() ? 0.0 : out.result.samples.back().t_s;
+    failure = std::string(plant->name()) + " failed: " + e.what() + at(failureTime);
+  }
+  rows.clear();
+  rows.shrink_to_fit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!kind.empty()) {
+    out.result.completed = false;
+    out.result.failure = failure;
+  }
   out.summary = summarize(s, out.result, wall);
+  if (!out.summary.completed) {
+    if (kind.empty()) {
+      kind = "integrator";
+      failureTime = out.result.samples.empty() ? 0.0 : out.result.samples.back().t_s;
+    }
+    out.summary.failure_kind = kind;
+    out.summary.failure_time_s = failureTime;
+    if (out.summary.failure.empty()) out.summary.failure = "the run stopped early" + at(failureTime);
+  }
   return out;
 }
 

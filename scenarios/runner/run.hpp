@@ -26,9 +26,20 @@ struct Summary {
   int allocator_failures = 0;    ///< samples whose allocation was not Optimal
   double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
   bool completed = false;
-  std::string failure;
+  std::string failure;           ///< what stopped the run, when !completed
+  /// A word for the failure, for scripts: "integrator" (the plant gave up),
+  /// "non_finite" (NaN or infinity in the state or the commands),
+  /// "allocator_infeasible" (too many consecutive samples not Optimal),
+  /// "interrupted" (SIGINT/SIGTERM), "stopped" (the caller's on_sample said
+  /// stop), "exception" (an error thrown during the run); "" when completed.
+  std::string failure_kind;
+  double failure_time_s = 0;     ///< simulated time of the failure (the last sample's)
   long control_evaluations = 0;
 };
+
+/// A run stops (failure_kind "allocator_infeasible") once more than this many
+/// consecutive samples have an allocation that is not Optimal.
+constexpr int kMaxConsecutiveAllocatorFailures = 100;
 
 struct RunOutput {
   scenario::Scenario scenario;
@@ -43,7 +54,11 @@ std::unique_ptr<Plant> makePlant(const scenario::Scenario& s,
                                  std::shared_ptr<const CartesianController> controller);
 
 /// Run a scenario. `on_sample` (may be empty) sees every row as it is made;
-/// returning false stops the run.
+/// returning false stops the run (failure_kind "stopped"). The run also stops,
+/// keeping the samples so far, on a non-finite sample, on more than
+/// kMaxConsecutiveAllocatorFailures consecutive non-Optimal allocations, and
+/// on an exception thrown while simulating. Throws std::invalid_argument only
+/// when the robot, controller or plant cannot be built.
 RunOutput runScenario(const scenario::Scenario& s,
                       std::function<bool(const PlantSample&)> on_sample = {});
 

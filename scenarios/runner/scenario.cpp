@@ -13,6 +13,8 @@
 // or "--set <override>: ..." for a value that came from an override.
 #include "scenario.hpp"
 
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -248,25 +250,76 @@ bool isPlainWord(const std::string& s) {
          s != "n";
 }
 
+/// Appends n as compact flow YAML to s, stopping once s is long enough to be
+/// cut to 80 characters (aliases can make a tiny file an exponential tree).
+void flowText(const YAML::Node& n, std::string& s, int depth) {
+  if (s.size() > 100) return;
+  if (depth > 50) {
+    s += "...";
+    return;
+  }
+  if (n.IsSequence() || n.IsMap()) {
+    const bool seq = n.IsSequence();
+    s += seq ? "[" : "{";
+    bool first = true;
+    for (auto it = n.begin(); it != n.end() && s.size() <= 100; ++it) {
+      if (!first) s += ", ";
+      first = false;
+      if (seq) {
+        flowText(*it, s, depth + 1);
+      } else {
+        flowText(it->first, s, depth + 1);
+        s += ": ";
+        flowText(it->second, s, depth + 1);
+      }
+    }
+    s += seq ? "]" : "}";
+    return;
+  }
+  if (!n.IsDefined() || n.IsNull()) {
+    s += "~";
+    return;
+  }
+  const std::string& v = n.Scalar();
+  YAML::Emitter e;
+  if (n.Tag() == "!") e << YAML::DoubleQuoted;
+  e << YAML::Flow << (v.size() > 100 ? v.substr(0, 100) : v);
+  s += e.c_str();
+}
+
+/// Text from the input as it may appear in a one-line message: control
+/// characters escaped (\n, \t, \xNN), at most `max` characters.
+std::string printable(const std::string& in, std::size_t max = 80) {
+  std::string out;
+  for (char ch : in) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (c == '\r') out += "\\r";
+    else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else out += ch;
+    if (out.size() > max + 8) break;
+  }
+  if (out.size() > max) out = out.substr(0, max - 3) + "...";
+  return out;
+}
+
 /// The value as written (scalars) or as compact flow YAML, one line, short.
 std::string render(const YAML::Node& n) {
   std::string s;
   if (!n.IsDefined() || n.IsNull()) {
     s = "null";
   } else if (n.IsScalar()) {
-    s = n.Tag() == "!" ? quoted(n.Scalar()) : n.Scalar();
+    s = n.Scalar();
+    if (n.Tag() == "!" || s.size() > 200) s = quoted(s.size() > 200 ? s.substr(0, 200) : s);
   } else {
-    YAML::Emitter e;
-    e << YAML::Flow << n;
-    s = e.c_str();
+    // Only as much as is shown: aliases can make a small file a huge tree.
+    flowText(n, s, 0);
   }
-  std::string out;
-  for (char c : s) {
-    if (c == '\n') out += "\\n";
-    else out += c;
-  }
-  if (out.size() > 80) out = out.substr(0, 77) + "...";
-  return out;
+  return printable(s);
 }
 
 bool isNumberText(const std::string& s) {
@@ -276,20 +329,6 @@ bool isNumberText(const std::string& s) {
     else if (!(c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-')) return false;
   }
   return digit;
-}
-
-/// What kind of YAML value n is, for "expected X, found Y".
-std::string kindOf(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "nothing (null)";
-  if (n.IsMap()) return "a map";
-  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
-  if (n.Tag() == "!") return "a quoted string";
-  const std::string& s = n.Scalar();
-  if (isNumberText(s) || lower(s) == ".inf" || lower(s) == "-.inf" || lower(s) == "+.inf" ||
-      lower(s) == ".nan")
-    return "a number";
-  if (lower(s) == "true" || lower(s) == "false") return "a boolean";
-  return "a string";
 }
 
 enum class NumStatus { kOk, kNotNumber, kRange };
@@ -326,6 +365,113 @@ NumStatus scalarToDouble(const YAML::Node& n, double& out) {
   if (r.ec != std::errc() || r.ptr != e) return NumStatus::kNotNumber;
   out = v;
   return NumStatus::kOk;
+}
+
+
+/// What kind of YAML value n is, for "expected X, found Y".
+std::string kindOf(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing (null)";
+  if (n.IsMap()) return "a map";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  if (n.Tag() == "!") return "a quoted string";
+  const std::string& s = n.Scalar();
+  double ignored = 0;
+  if (scalarToDouble(n, ignored) != NumStatus::kNotNumber || lower(s) == ".inf" ||
+      lower(s) == "-.inf" || lower(s) == "+.inf" || lower(s) == ".nan")
+    return "a number";
+  if (lower(s) == "true" || lower(s) == "false") return "a boolean";
+  return "a string";
+}
+
+
+/// Why yaml-cpp rejected a text, as one sentence.
+std::string yamlProblem(const YAML::Exception& e) {
+  if (dynamic_cast<const YAML::DeepRecursion*>(&e))
+    return "the YAML nests too deeply (more than a few hundred levels of lists or maps)";
+  return printable(e.msg, 200);
+}
+
+/// Counts the documents of a YAML text without building them, and stops at
+/// the point where yaml-cpp 0.7 would loop forever: a stray `,` (or other
+/// flow indicator) at the top level of a block document makes
+/// Parser::HandleNextDocument return an empty document at the same position
+/// without consuming anything, so YAML::LoadAll never ends (found by
+/// tests/fuzz/fuzz_scenario, input `,`).
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    ++documents;
+    stuck = documents > 1 && mark.pos == last.pos;
+    last = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnMapEnd() override {}
+  void node(const YAML::Mark& m) {
+    if (documents == 2 && second.line < 0) second = m;
+  }
+  int documents = 0;
+  YAML::Mark second = YAML::Mark::null_mark();  // the second document's root
+  bool stuck = false;
+  YAML::Mark last = YAML::Mark::null_mark();
+};
+
+/// The outcome of reading a YAML text safely: the documents (at most 2, as
+/// that is enough to say "more than one"), or the problem.
+struct YamlText {
+  std::vector<YAML::Node> docs;
+  int documents = 0;      // counted, at most 3
+  std::string problem;    // non-empty: rejected
+  YAML::Mark mark = YAML::Mark::null_mark();
+};
+
+YamlText readYaml(const std::string& text) {
+  YamlText out;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (counter.documents < 3 && parser.HandleNextDocument(counter)) {
+      if (counter.stuck) {
+        const std::size_t pos = static_cast<std::size_t>(std::max(0, counter.last.pos));
+        const char c = pos < text.size() ? text[pos] : '?';
+        out.problem = std::string("unexpected `") + c +
+                      "` outside a [list] or {map} (quote the value if it is text)";
+        out.mark = counter.last;
+        return out;
+      }
+    }
+    out.documents = counter.documents;
+    if (out.documents <= 1) {
+      YAML::Node n = YAML::Load(text);
+      if (out.documents == 1) out.docs.push_back(n);
+    } else {
+      // the second document's position, for the message
+      out.docs.resize(2);
+      out.docs[1] = YAML::Node();
+      out.mark = counter.second;
+    }
+  } catch (const YAML::Exception& e) {
+    out.problem = yamlProblem(e);
+    out.mark = e.mark;
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc from a huge text
+    out.problem = std::string("cannot be read: ") + e.what();
+  }
+  return out;
 }
 
 std::string fileStem(const std::string& origin) {
@@ -384,7 +530,7 @@ class Loader {
   }
 
   std::string where(const std::string& path, const YAML::Mark& mark) const {
-    if (auto o = overrideFor(path)) return "--set " + *o + ": ";
+    if (auto o = overrideFor(path)) return "--set " + printable(*o, 120) + ": ";
     if (mark.line >= 0) return origin_ + ":" + std::to_string(mark.line + 1) + ": ";
     return origin_ + ": ";
   }
@@ -392,7 +538,7 @@ class Loader {
   void error(const std::string& path, const YAML::Mark& mark, const std::string& problem,
              const std::string& found) {
     std::string m = where(path, mark);
-    if (!path.empty()) m += path + ": ";
+    if (!path.empty()) m += printable(path, 120) + ": ";
     m += problem;
     if (!found.empty()) m += " (found `" + found + "`)";
     errors_.push_back(std::move(m));
@@ -424,31 +570,29 @@ class Loader {
   // ---- phase 0: text and overrides
 
   void parse(const std::string& text) {
-    std::vector<YAML::Node> docs;
-    try {
-      docs = YAML::LoadAll(text);
-    } catch (const YAML::Exception& e) {
+    const YamlText y = readYaml(text);
+    if (!y.problem.empty()) {
       std::string m = origin_;
-      if (e.mark.line >= 0)
-        m += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
-      throw ScenarioError(m + ": invalid YAML: " + e.msg);
+      if (y.mark.line >= 0)
+        m += ":" + std::to_string(y.mark.line + 1) + ":" + std::to_string(y.mark.column + 1);
+      throw ScenarioError(m + ": invalid YAML: " + y.problem);
     }
-    if (docs.size() > 1) {
-      error("", docs[1].Mark(),
-            "the file holds " + std::to_string(docs.size()) +
+    if (y.documents > 1) {
+      error("", y.mark,
+            "the file holds " + std::string(y.documents > 2 ? "more than 2" : "2") +
                 " YAML documents; a scenario is exactly one",
             "");
       flush();
     }
-    if (docs.empty() || docs[0].IsNull())
+    if (y.docs.empty() || y.docs[0].IsNull())
       root_ = YAML::Node(YAML::NodeType::Map);
     else
-      root_ = docs[0];
+      root_ = y.docs[0];
   }
 
   void applyOverride(const std::string& o) {
     auto bad = [&](const std::string& problem) {
-      errors_.push_back("--set " + o + ": " + problem);
+      errors_.push_back("--set " + printable(o, 120) + ": " + problem);
     };
     const std::size_t eq = o.find('=');
     if (eq == std::string::npos) {
@@ -489,19 +633,23 @@ class Loader {
       const Key* c = k->child(parts[i]);
       const std::string next = join(path, parts[i]);
       if (!c) {
-        bad("unknown key `" + next + "`" + suggestKey(*k, path, parts[i]));
+        bad("unknown key `" + printable(next) + "`" + suggestKey(*k, path, parts[i]));
         return;
       }
       k = c;
       path = next;
     }
-    YAML::Node value;
-    try {
-      value = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      bad("the value `" + text + "` is not valid YAML: " + e.msg);
+    const YamlText y = readYaml(text);
+    const std::string shown = printable(text);
+    if (!y.problem.empty()) {
+      bad("the value `" + shown + "` is not valid YAML: " + y.problem);
       return;
     }
+    if (y.documents > 1) {
+      bad("the value `" + shown + "` holds several YAML documents; give one value");
+      return;
+    }
+    YAML::Node value = y.docs.empty() ? YAML::Node(YAML::NodeType::Null) : y.docs[0];
     // graft it into the tree (sections are created as needed); a section of
     // the file that is not a map is left alone: phase 1 reports it
     if (!root_.IsMap()) return;
@@ -555,7 +703,7 @@ class Loader {
       }
       const Key* c = spec.child(name);
       if (!c) {
-        std::string m = where(full, k.Mark()) + "unknown key `" + full + "`" +
+        std::string m = where(full, k.Mark()) + "unknown key `" + printable(full) + "`" +
                         suggestKey(spec, path, name) + "; the keys " +
                         (path.empty() ? std::string("at the top level") : "of `" + path + "`") +
                         " are " + plainList(childNames(spec));
@@ -1075,7 +1223,22 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& origin,
                        const std::vector<std::string>& overrides) {
-  return Loader(origin).run(yaml_text, overrides);
+  // The loader reports every problem it knows as a ScenarioError; this net
+  // keeps the promise for anything it does not (a yaml-cpp exception from a
+  // tree shape not foreseen, std::bad_alloc). The fuzz targets treat
+  // "internal error" as a bug.
+  const std::string shown = origin.empty() ? std::string("<scenario text>") : origin;
+  try {
+    return Loader(origin).run(yaml_text, overrides);
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(shown + ": internal error while reading the scenario (yaml-cpp: " +
+                        printable(e.what(), 200) + ")");
+  } catch (const std::exception& e) {
+    throw ScenarioError(shown + ": internal error while reading the scenario (" +
+                        printable(e.what(), 200) + ")");
+  }
 }
 
 std::vector<Point> anchorPositions(const RobotConfig& robot) {
