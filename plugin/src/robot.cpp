@@ -59,6 +59,12 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
     if (!(p.damping_Nms >= 0) || !std::isfinite(p.damping_Nms))
       reject("pulley " + std::to_string(i + 1) + " damping = " + str(p.damping_Nms) +
              " N m s must be >= 0");
+    if (!(p.coulomb_Nm >= 0) || !std::isfinite(p.coulomb_Nm))
+      reject("pulley " + std::to_string(i + 1) + " coulomb_Nm = " + str(p.coulomb_Nm) +
+             " N m (Coulomb friction level) must be >= 0");
+    if (!(p.coulomb_speed_radps > 0) || !std::isfinite(p.coulomb_speed_radps))
+      reject("pulley " + std::to_string(i + 1) + " coulomb_speed_radps = " + str(p.coulomb_speed_radps) +
+             " rad/s (friction regularisation speed) must be > 0");
   }
   for (int i = 0; i < n; ++i)
     if (cross(A[i], A[(i + 1) % n], A[(i + 2) % n]) <= 0)
@@ -67,8 +73,11 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
   if (!isInside(Vec2::Zero()))
     reject("the origin of frame {0} (where beta = 0) must lie inside the anchor polygon");
 
-  m_r.resize(n); m_J.resize(n); m_c.resize(n); m_L0.resize(n);
+  m_r.resize(n); m_J.resize(n); m_c.resize(n); m_L0.resize(n); m_tauc.resize(n); m_ws.resize(n);
   for (int i = 0; i < n; ++i) {
+    m_tauc[i] = m_params.pulleys[i].coulomb_Nm;
+    m_ws[i] = m_params.pulleys[i].coulomb_speed_radps;
+    if (m_tauc[i] > 0) m_hasFriction = true;
     m_r[i] = m_params.pulleys[i].radius_m;
     m_J[i] = m_params.pulleys[i].inertia_kgm2;
     m_c[i] = m_params.pulleys[i].damping_Nms;
@@ -136,7 +145,23 @@ Vec2 Robot::nonlinearForce(const Vec2& X, const Vec2& Xd) const {
   const Mat2N SRinv = structureMatrix(X) * m_r.cwiseInverse().asDiagonal();
   const VecN betadd_velocity = dBetadXDot(X, Xd) * Xd;  // (d/dt dbeta/dX) Xd
   const VecN betad = dBetadX(X) * Xd;
-  return SRinv * (m_J.cwiseProduct(betadd_velocity) + m_c.cwiseProduct(betad));
+  if (!m_hasFriction) return SRinv * (m_J.cwiseProduct(betadd_velocity) + m_c.cwiseProduct(betad));
+  // The friction torque enters the pulley equation like the motor torque:
+  // J betadd + C betad - tau_f = tau - R T.
+  return SRinv * (m_J.cwiseProduct(betadd_velocity) + m_c.cwiseProduct(betad) - frictionTorques(betad));
+}
+
+VecN Robot::frictionTorques(const VecN& betad) const {
+  const int n = numCables();
+  VecN tf = VecN::Zero(n);
+  if (!m_hasFriction) return tf;
+  for (int i = 0; i < n; ++i) tf[i] = -m_tauc[i] * std::tanh(betad[i] / m_ws[i]);
+  return tf;
+}
+
+double Robot::frictionPower(const VecN& betad) const {
+  if (!m_hasFriction) return 0.0;
+  return -frictionTorques(betad).dot(betad);
 }
 
 Vec2 Robot::forwardKinematics(const VecN& L) const {

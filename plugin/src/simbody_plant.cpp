@@ -230,6 +230,26 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
   mutable long m_evaluations = 0;                     // a counter for the summary, not state
 };
 
+// ------------------------------------------------------------ pulley friction
+// Smooth Coulomb friction on every pulley pin, tau_f = -tau_c tanh(betad / w_s)
+// (robot.hpp). Added to the system only when some tau_c > 0, so that runs
+// without friction are unchanged bit for bit.
+class PulleyFriction final : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit PulleyFriction(const Model& model) : m_model(model) {}
+  void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    const VecN tf = m_model.robot->frictionTorques(m_model.rates(s));
+    for (size_t i = 0; i < m_model.pulleys.size(); ++i)
+      m_model.pulleys[i].applyOneMobilityForce(s, MobilizerUIndex(0), tf[i], mobilityForces);
+  }
+  Real calcPotentialEnergy(const State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  const Model& m_model;
+};
+
 // ------------------------------------------------------- slack and impacts
 // Multipliers of a just-captured cable sit at round-off (~1e-12 N); a
 // negative value smaller than this does not make a cable slack.
@@ -463,6 +483,7 @@ std::unique_ptr<Built> build(const Robot& robot, const CartesianController* cont
     b->model.pulleys.push_back(pin);
     SimTK::Force::MobilityLinearDamper(b->forces, pin, MobilizerUIndex(0), robot.dampings()[i]);
   }
+  if (robot.hasFriction()) SimTK::Force::Custom(b->forces, new PulleyFriction(b->model));
   if (p.gravity_mps2.squaredNorm() > 0)
     SimTK::Force::UniformGravity(b->forces, b->matter, toVec3(p.gravity_mps2));
   // Constant force of the environment on the end effector, F_ext = -F_R
@@ -548,25 +569,34 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
   const double E0 = b->system.calcKineticEnergy(integ.getState());
   const VecN betaStart = b->model.angles(integ.getState());
   double dampingLoss = 0, lastPower = 0, lastT = 0;
+  double frictionLoss = 0, lastFrictionPower = 0;
   auto dampingPower = [&](const State& s) {
     const VecN w = b->model.rates(s);
     return robot.dampings().dot(w.cwiseProduct(w));
   };
+  // sum tau_c tanh(betad / w_s) betad, W (zero without friction).
+  auto frictionPower = [&](const State& s) { return robot.frictionPower(b->model.rates(s)); };
 
   // Samples are read from the integrator's state in place: a State copy
   // costs more than an integration step.
   auto take = [&](const State& s) {
     b->system.realize(s, Stage::Acceleration);
     result.samples.push_back(sampleOf(*b, s, controller));
-    if (audit) {  // trapezoidal rule on the damping power c betad^2 (W)
+    if (audit) {  // trapezoidal rule on the damping power c betad^2 and the friction power (W)
       const double P = dampingPower(s);
       dampingLoss += 0.5 * (P + lastPower) * (s.getTime() - lastT);
       lastPower = P;
+      if (robot.hasFriction()) {
+        const double Pf = frictionPower(s);
+        frictionLoss += 0.5 * (Pf + lastFrictionPower) * (s.getTime() - lastT);
+        lastFrictionPower = Pf;
+      }
       lastT = s.getTime();
     }
     return opt.on_sample ? opt.on_sample(result.samples.back()) : true;
   };
   lastPower = audit ? dampingPower(integ.getState()) : 0;
+  lastFrictionPower = audit ? frictionPower(integ.getState()) : 0;
   if (!take(integ.getState())) {
     result.failure = "stopped at t = 0 s";
     return result;
@@ -655,6 +685,7 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
     audit->kinetic_change_J = b->system.calcKineticEnergy(s) - E0;
     audit->motor_work_J = tau.dot(b->model.angles(s) - betaStart);  // constant tau
     audit->damping_loss_J = dampingLoss;
+    audit->friction_loss_J = frictionLoss;
     audit->gravity_work_J =
         (robot.params().mass_kg * robot.params().gravity_mps2 + robot.params().external_force_N)
             .dot(b->model.position(s) - X0);

@@ -63,6 +63,7 @@ std::string summaryJson(const RunOutput& run) {
   j["slack_events"] = s.slack_events;
   j["slack_time_s"] = s.slack_time_s;
   j["allocator_failures"] = s.allocator_failures;
+  j["saturated_samples"] = s.saturated_samples;
   j["control_evaluations"] = s.control_evaluations;
   auto& events = j["cable_events"] = nlohmann::ordered_json::array();
   for (const CableEvent& e : run.result.events) {

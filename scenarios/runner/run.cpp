@@ -16,9 +16,13 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   RobotParams rp;
   for (const auto& a : scenario::anchorPositions(s.robot)) rp.anchors_m.emplace_back(a[0], a[1]);
   const int n = static_cast<int>(rp.anchors_m.size());
-  rp.pulleys.assign(n, Pulley{s.robot.pulley.radius, s.robot.pulley.inertia, s.robot.pulley.damping});
+  Pulley pulley{s.robot.pulley.radius, s.robot.pulley.inertia, s.robot.pulley.damping};
+  pulley.coulomb_Nm = s.robot.pulley.coulomb;
+  pulley.coulomb_speed_radps = s.robot.pulley.coulomb_speed;
+  rp.pulleys.assign(n, pulley);
   rp.mass_kg = s.robot.mass;
   rp.gravity_mps2 = Vec2(s.robot.gravity[0], s.robot.gravity[1]);
+  rp.external_force_N = Vec2(s.robot.external_force[0], s.robot.external_force[1]);
   auto robot = std::make_shared<const Robot>(rp);
 
   std::shared_ptr<const Trajectory> trajectory;
@@ -50,6 +54,13 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   cp.feedforward = s.controller.feedforward;
   cp.virtual_input = s.controller.virtual_input == "torque" ? VirtualInput::Torque : VirtualInput::Force;
   cp.rate_hz = s.controller.rate_hz;
+  cp.law = s.controller.law == "computed_torque" ? ControlLaw::ComputedTorque : ControlLaw::PdFeedforward;
+  cp.allocation = s.controller.allocation == "dynamic" ? Allocation::Dynamic : Allocation::Static;
+  cp.tau_min_Nm = s.controller.tau_min;
+  cp.tau_max_Nm = s.controller.tau_max;
+  cp.encoder_counts_per_rev = s.controller.encoder_counts;
+  cp.encoder_noise_rad = s.controller.encoder_noise;
+  cp.noise_seed = static_cast<std::uint64_t>(s.controller.noise_seed);
   return std::make_shared<const CartesianController>(robot, trajectory, allocator, cp);
 }
 
@@ -88,6 +99,7 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
     sum.min_torque_Nm = std::min(sum.min_torque_Nm, row.control.tau_Nm.minCoeff());
     sum.max_torque_Nm = std::max(sum.max_torque_Nm, row.control.tau_Nm.maxCoeff());
     if (row.control.status != AllocationStatus::Optimal) ++sum.allocator_failures;
+    if (row.control.saturated) ++sum.saturated_samples;
   }
   if (!r.samples.empty()) {
     sum.rms_error_m = std::sqrt(sumSq / r.samples.size());

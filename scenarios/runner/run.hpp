@@ -24,6 +24,7 @@ struct Summary {
   int slack_events = 0;          ///< taut -> slack transitions
   double slack_time_s = 0;       ///< summed over cables
   int allocator_failures = 0;    ///< samples whose allocation was not Optimal
+  int saturated_samples = 0;     ///< samples where a motor torque hit a limit
   double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
   bool completed = false;
   std::string failure;           ///< what stopped the run, when !completed

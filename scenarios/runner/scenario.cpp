@@ -69,7 +69,9 @@ const Key& schema() {
             {"anchors", {}},
             {"mass", {}},
             {"gravity", {}},
-            {"pulley", {{"radius", {}}, {"inertia", {}}, {"damping", {}}}},
+            {"external_force", {}},
+            {"pulley",
+             {{"radius", {}}, {"inertia", {}}, {"damping", {}}, {"coulomb", {}}, {"coulomb_speed", {}}}},
             {"cable", {{"model", {}}, {"stiffness_EA", {}}, {"damping", {}}}},
             {"initial_position", {}}}},
           {"trajectory",
@@ -86,7 +88,13 @@ const Key& schema() {
             {"kd", {}},
             {"feedforward", {}},
             {"virtual_input", {}},
-            {"rate_hz", {}}}},
+            {"rate_hz", {}},
+            {"allocation", {}},
+            {"tau_min", {}},
+            {"tau_max", {}},
+            {"encoder_counts", {}},
+            {"encoder_noise", {}},
+            {"noise_seed", {}}}},
           {"allocator",
            {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}, {"ipopt_seed_from_exact", {}}}},
           {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
@@ -941,9 +949,12 @@ class Loader {
     readAnchors("robot.anchors", r.anchors);
     readDouble("robot.mass", r.mass);
     readPoint("robot.gravity", r.gravity);
+    readPoint("robot.external_force", r.external_force);
     readDouble("robot.pulley.radius", r.pulley.radius);
     readDouble("robot.pulley.inertia", r.pulley.inertia);
     readDouble("robot.pulley.damping", r.pulley.damping);
+    readDouble("robot.pulley.coulomb", r.pulley.coulomb);
+    readDouble("robot.pulley.coulomb_speed", r.pulley.coulomb_speed);
     readEnum("robot.cable.model", r.cable.model, {"rigid", "elastic"});
     readDouble("robot.cable.stiffness_EA", r.cable.stiffness_EA);
     readDouble("robot.cable.damping", r.cable.damping);
@@ -959,12 +970,18 @@ class Loader {
     readDouble("trajectory.revolutions", t.revolutions);
 
     ControllerConfig& c = s.controller;
-    readEnum("controller.law", c.law, {"pd_feedforward"});
+    readEnum("controller.law", c.law, {"pd_feedforward", "computed_torque"});
     readDouble("controller.kp", c.kp);
     readDouble("controller.kd", c.kd);
     readBool("controller.feedforward", c.feedforward);
     readEnum("controller.virtual_input", c.virtual_input, {"force", "torque"});
     readDouble("controller.rate_hz", c.rate_hz);
+    readEnum("controller.allocation", c.allocation, {"static", "dynamic"});
+    readDouble("controller.tau_min", c.tau_min, /*allowInf=*/true);
+    readDouble("controller.tau_max", c.tau_max, /*allowInf=*/true);
+    readInt("controller.encoder_counts", c.encoder_counts);
+    readDouble("controller.encoder_noise", c.encoder_noise);
+    readInt("controller.noise_seed", c.noise_seed);
 
     AllocatorConfig& a = s.allocator;
     readEnum("allocator.method", a.method, {"ipopt", "exact"});
@@ -996,6 +1013,8 @@ class Loader {
     positive("robot.pulley.radius", r.pulley.radius);
     positive("robot.pulley.inertia", r.pulley.inertia);
     nonNegative("robot.pulley.damping", r.pulley.damping);
+    nonNegative("robot.pulley.coulomb", r.pulley.coulomb);
+    positive("robot.pulley.coulomb_speed", r.pulley.coulomb_speed);
     positive("robot.cable.stiffness_EA", r.cable.stiffness_EA);
     nonNegative("robot.cable.damping", r.cable.damping);
     positive("trajectory.radius", t.radius);
@@ -1004,6 +1023,13 @@ class Loader {
     nonNegative("controller.kp", c.kp);
     nonNegative("controller.kd", c.kd);
     nonNegative("controller.rate_hz", c.rate_hz);
+    require(c.tau_max > c.tau_min, "controller.tau_max", c.tau_max, "must be > controller.tau_min");
+    if (c.encoder_counts < 0)
+      valueError("controller.encoder_counts", "must be >= 0 (0 = ideal encoder)",
+                 std::to_string(c.encoder_counts));
+    nonNegative("controller.encoder_noise", c.encoder_noise);
+    if (c.noise_seed < 0)
+      valueError("controller.noise_seed", "must be >= 0", std::to_string(c.noise_seed));
     nonNegative("allocator.min_tension", a.min_tension);
     positive("simulation.duration", m.duration);
     require(m.accuracy > 0 && m.accuracy <= kMaxAccuracy, "simulation.accuracy", m.accuracy,
@@ -1297,10 +1323,13 @@ std::string toYaml(const Scenario& s) {
   }
   o << "  mass: " << num(r.mass) << "\n";
   o << "  gravity: " << pt(r.gravity) << "\n";
+  o << "  external_force: " << pt(r.external_force) << "\n";
   o << "  pulley:\n";
   o << "    radius: " << num(r.pulley.radius) << "\n";
   o << "    inertia: " << num(r.pulley.inertia) << "\n";
   o << "    damping: " << num(r.pulley.damping) << "\n";
+  o << "    coulomb: " << num(r.pulley.coulomb) << "\n";
+  o << "    coulomb_speed: " << num(r.pulley.coulomb_speed) << "\n";
   o << "  cable:\n";
   o << "    model: " << word(r.cable.model) << "\n";
   o << "    stiffness_EA: " << num(r.cable.stiffness_EA) << "\n";
@@ -1327,6 +1356,12 @@ std::string toYaml(const Scenario& s) {
   o << "  feedforward: " << (c.feedforward ? "true" : "false") << "\n";
   o << "  virtual_input: " << word(c.virtual_input) << "\n";
   o << "  rate_hz: " << num(c.rate_hz) << "\n";
+  o << "  allocation: " << word(c.allocation) << "\n";
+  o << "  tau_min: " << num(c.tau_min) << "\n";
+  o << "  tau_max: " << num(c.tau_max) << "\n";
+  o << "  encoder_counts: " << c.encoder_counts << "\n";
+  o << "  encoder_noise: " << num(c.encoder_noise) << "\n";
+  o << "  noise_seed: " << c.noise_seed << "\n";
   const AllocatorConfig& a = s.allocator;
   o << "allocator:\n";
   o << "  method: " << word(a.method) << "\n";

@@ -40,6 +40,9 @@ struct PulleyConfig {
   double radius = 0.05;      ///< r_i, m (> 0)
   double inertia = 0.0008;   ///< J_i, kg m^2 (> 0)
   double damping = 0.01;     ///< c_i, N m s (>= 0)
+  double coulomb = 0.0;      ///< Coulomb friction torque tau_c, N m (>= 0):
+                             ///< tau_f = -tau_c tanh(betad / coulomb_speed)
+  double coulomb_speed = 1e-3;  ///< regularisation speed w_s, rad/s (> 0)
 };
 
 struct CableConfig {
@@ -56,6 +59,8 @@ struct RobotConfig {
                                   ///< override cables/side (n = anchors.size())
   double mass = 1.0;              ///< m, kg (> 0)
   Point gravity{0.0, 0.0};        ///< m/s^2, in the plane (paper: zero)
+  Point external_force{0.0, 0.0}; ///< N, constant force of the environment on
+                                  ///< the end effector, -F_R (paper: zero)
   PulleyConfig pulley;            ///< the same for every cable
   CableConfig cable;
   Point initial_position{std::numeric_limits<double>::quiet_NaN(),
@@ -74,12 +79,20 @@ struct TrajectoryConfig {
 };
 
 struct ControllerConfig {
-  std::string law = "pd_feedforward";   ///< pd_feedforward (eq. 14)
+  std::string law = "pd_feedforward";   ///< pd_feedforward (eq. 14) | computed_torque
   double kp = 2000.0;             ///< K_P (N/m under `force`, N m/m under `torque`)
   double kd = 10.0;               ///< K_D (N s/m, or N m s/m)
   bool feedforward = true;        ///< include M_eq(X_R) Xdd_R of eq. (14)
   std::string virtual_input = "force";  ///< force | torque (see README)
   double rate_hz = 0.0;           ///< 0 = continuous, else sample-and-hold rate
+  std::string allocation = "static";  ///< static (paper: tau = r T) | dynamic
+                                  ///< (T for the commanded acceleration, plus
+                                  ///< J betadd_cmd + C betad)
+  double tau_min = -std::numeric_limits<double>::infinity();  ///< N m, every motor
+  double tau_max = std::numeric_limits<double>::infinity();   ///< N m (> tau_min)
+  int encoder_counts = 0;         ///< counts per pulley revolution, 0 = ideal
+  double encoder_noise = 0.0;     ///< rad, std of Gaussian noise on each angle
+  int noise_seed = 1;             ///< >= 0; same seed, same run
 };
 
 struct AllocatorConfig {

@@ -14,7 +14,25 @@
 //                              when it shortens the cable: r_i beta_i = L0_i - L_i
 //                              (eq. 7 with one radius per cable)
 //   T_i >= 0                   cable tension, N
-//   tau_i                      motor torque, N m; J betadd + C betad = tau - R T (eq. 2)
+//   tau_i                      motor torque, N m; J betadd + C betad = tau + tau_f - R T
+//                              (eq. 2, with the pulley friction tau_f below)
+//   tau_c_i, w_s_i             Coulomb friction level (N m) and its regularisation
+//                              speed (rad/s) of pulley i
+//   tau_f_i = -tau_c_i tanh(betad_i / w_s_i)   smooth Coulomb friction torque, N m
+//
+// Pulley friction (not in the paper, which has viscous c_i only): the bearing
+// and motor's dry friction is a torque of magnitude tau_c opposing the pulley
+// rate, regularised by tanh so that both plants stay smooth ODEs:
+//   tau_f = -tau_c tanh(betad / w_s).
+// For |betad| >> w_s it is the Coulomb torque -tau_c sign(betad); below w_s
+// it is a steep viscous law of slope tau_c / w_s. A held pulley therefore
+// needs a net torque |tau| > tau_c to move; below that it only creeps, at the
+// rate where friction balances the torque, betad ~ w_s atanh(|tau| / tau_c)
+// (plus the viscous c betad, which only lowers it). With tau_c = 0 (the
+// default) the model is the paper's and both plants are unchanged bit for bit.
+// Coupled through taut cables the threshold is that of the whole system: at
+// the centroid of the equilateral triangle, moving pulley 1 turns pulleys 2
+// and 3 by half as much the other way, so its extra torque must exceed 2 tau_c.
 //
 // Eq. (11) multiplies the mass equation by r and is therefore in torque units
 // (N m). With one radius per cable the natural common form is eq. (11)
@@ -22,6 +40,7 @@
 //   M(X) Xdd + N(X, Xd) = S R^-1 tau                                  (11')
 //   M(X)     = m I + S R^-1 J dbeta/dX                                (11a')
 //   N(X, Xd) = S R^-1 (J d/dt(dbeta/dX) + C dbeta/dX) Xd              (11b')
+//              - S R^-1 tau_f(dbeta/dX Xd)          (friction; zero if tau_c = 0)
 // For equal radii, eq. (11a) is r M and eq. (11b) is r N.
 #pragma once
 
@@ -41,6 +60,11 @@ struct Pulley {
   double radius_m = 0.05;          ///< r_i > 0
   double inertia_kgm2 = 0.0008;    ///< J_i > 0
   double damping_Nms = 0.01;       ///< c_i >= 0
+  /// tau_c_i >= 0, N m: Coulomb friction torque level, tau_f = -tau_c tanh(betad / w_s).
+  double coulomb_Nm = 0.0;
+  /// w_s_i > 0, rad/s: regularisation speed of the friction (below it the
+  /// friction acts as a viscous law of slope tau_c / w_s).
+  double coulomb_speed_radps = 1e-3;
 };
 
 struct RobotParams {
@@ -72,6 +96,14 @@ class Robot {
   const VecN& radii() const { return m_r; }     ///< r_i, m
   const VecN& inertias() const { return m_J; }  ///< J_i, kg m^2
   const VecN& dampings() const { return m_c; }  ///< c_i, N m s
+  const VecN& coulombTorques() const { return m_tauc; }  ///< tau_c_i, N m
+  const VecN& coulombSpeeds() const { return m_ws; }     ///< w_s_i, rad/s
+  /// True when some pulley has tau_c > 0 (otherwise friction is skipped).
+  bool hasFriction() const { return m_hasFriction; }
+  /// tau_f_i = -tau_c_i tanh(betad_i / w_s_i), N m (zeros when !hasFriction()).
+  VecN frictionTorques(const VecN& betad_radps) const;
+  /// Power dissipated by friction, -tau_f . betad = sum tau_c tanh(betad / w_s) betad >= 0, W.
+  double frictionPower(const VecN& betad_radps) const;
   const VecN& initialLengths() const { return m_L0; }  ///< L0_i = |A_i|, m
   /// True when every pulley has the same radius (needed by the torque reading).
   bool equalRadii() const;
@@ -101,7 +133,8 @@ class Robot {
 
  private:
   RobotParams m_params;
-  VecN m_r, m_J, m_c, m_L0;
+  VecN m_r, m_J, m_c, m_L0, m_tauc, m_ws;
+  bool m_hasFriction = false;
   Eigen::MatrixXd m_fkLinear;  ///< pseudo-inverse of the linear FK system
 };
 

@@ -3,7 +3,9 @@
 //   * End effector: a point mass on a Translation mobilizer (it stays in the
 //     plane: every force on it lies in the plane).
 //   * Pulleys: one Pin mobilizer per cable, inertia J_i about its axis, with
-//     a MobilityLinearDamper c_i. The pin angle is beta_i.
+//     a MobilityLinearDamper c_i and, when tau_c_i > 0, the smooth Coulomb
+//     friction tau_f = -tau_c tanh(betad / w_s) of robot.hpp (a Force::Custom
+//     on the pin mobility). The pin angle is beta_i.
 //   * Cables (the unilateral cable convention, written once):
 //       d_i = |X - A_i| + r_i beta_i           path length taken up, m
 //       taut:  d_i = L0_i is a holonomic Simbody constraint whose multiplier
@@ -62,9 +64,14 @@ class SimbodyPlant final : public Plant {
 
   /// Open-loop run for tests: constant motor torques (no controller).
   /// Returns the samples and, in energy_*, the kinetic energy change, motor
-  /// work and damping loss integrated over the run (J).
+  /// work, damping loss and friction loss integrated over the run (J):
+  /// kinetic_change = motor_work + gravity_work - damping_loss - friction_loss
+  /// (rigid taut cables do no net work).
   struct EnergyAudit {
     double kinetic_change_J = 0, motor_work_J = 0, damping_loss_J = 0;
+    /// Pulley friction loss, integral of sum tau_c tanh(betad / w_s) betad dt
+    /// (trapezoidal rule on the samples, like damping_loss); 0 when tau_c = 0.
+    double friction_loss_J = 0;
     double gravity_work_J = 0;  ///< work of gravity and of the external force F_ext
   };
   SimulationResult simulateOpenLoop(const VecN& tau_Nm, const SimulationOptions& options,
