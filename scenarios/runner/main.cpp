@@ -3,11 +3,14 @@
 //   cddr run FILE.yaml [--out DIR] [--set key.path=value ...] [--quiet]
 //            [--frames] [--no-video] [--no-render]
 //   cddr report DIR1 DIR2 ... [--out DIR]
+//   cddr workspace FILE.yaml [--out DIR] [--force N] [--directions K] [--grid N]
 //
 // Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
 // failure are still written); 2 the input was rejected.
 #include "run.hpp"
+#include "workspace_map.hpp"
 
+#include <cddr/render/plots.hpp>
 #include <cddr/render/render.hpp>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 namespace {
 
@@ -66,7 +70,37 @@ int main(int argc, char** argv) {
   std::string reportOut = "report";
   report->add_option("runs", reportDirs, "Run folders written by `cddr run`")->required();
   report->add_option("--out,-o", reportOut, "Folder of the comparison page (default: report)");
+
+  auto* workspace = app.add_subcommand(
+      "workspace", "Map where a set of forces can be produced with the allocator's tension limits");
+  std::string wsFile, wsOut;
+  std::vector<std::string> wsOverrides;
+  cddr::runner::WorkspaceRequest wsRequest;
+  workspace->add_option("scenario", wsFile, "Scenario YAML file (robot and allocator limits)")->required();
+  workspace->add_option("--out,-o", wsOut, "Output folder (default: out/<scenario name>_workspace)");
+  workspace->add_option("--set", wsOverrides, "Override a scenario value")->allow_extra_args(false);
+  workspace->add_option("--force", wsRequest.force_N, "Magnitude of each force, N (default 10)");
+  workspace->add_option("--directions", wsRequest.directions, "Number of force directions (default 8)");
+  workspace->add_option("--grid", wsRequest.grid, "Grid points per axis (default 101)");
   CLI11_PARSE(app, argc, argv);
+
+  if (workspace->parsed()) {
+    try {
+      const auto s = cddr::scenario::loadScenario(wsFile, wsOverrides);
+      if (wsOut.empty()) wsOut = "out/" + s.name + "_workspace";
+      const auto r = cddr::runner::writeWorkspaceMap(s, wsRequest, wsOut);
+      std::ostringstream title;
+      title << s.name << ": " << wsRequest.force_N << " N in " << wsRequest.directions
+            << " directions, T in [" << s.allocator.min_tension << ", " << s.allocator.max_tension << "] N";
+      const auto png = cddr::render::writeWorkspacePlot(wsOut, cddr::scenario::anchorPositions(s.robot), title.str());
+      std::printf("%s: %d of %d grid points inside the base polygon are feasible (%.1f %%)\n  %s\n  %s\n",
+                  s.name.c_str(), r.feasible, r.inside, 100 * r.fraction, r.csv_path.c_str(), png.c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "cddr workspace: " << e.what() << "\n";
+      return 2;
+    }
+  }
 
   if (report->parsed()) {
     try {

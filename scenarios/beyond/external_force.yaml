@@ -1,0 +1,16 @@
+# The companion paper's constant force on the environment: F_R = (0, 5) N, so the
+# environment pushes the end effector with F_ext = -F_R = (0, -5) N.
+description: "constant environment force F_R = (0, 5) N"
+robot:
+  cables: 3
+  side: 1.0
+  mass: 1.0
+  gravity: [0, 0]
+  external_force: [0, -5.0]
+  pulley: {radius: 0.05, inertia: 0.0008, damping: 0.01}
+  cable: {model: rigid}
+trajectory: {type: circle, center: [0, 0], radius: 0.2165, period: 1.0, profile: bang_bang}
+controller: {kp: 2000, kd: 10, feedforward: true, virtual_input: force, rate_hz: 0}
+allocator: {method: exact, min_tension: 1.0, max_tension: .inf}
+simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-7}
+output: {sample_hz: 1000}

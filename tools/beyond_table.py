@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""Runs scenarios/beyond/*.yaml and the paper's 3-cable feedforward case (the
+baseline: the paper's controller and static allocator on the same circle) on
+the Simbody plant and prints the README's comparison table (markdown).
+
+    tools/beyond_table.py [--cddr build/cddr] [--out out/beyond]
+"""
+import argparse
+import glob
+import json
+import os
+import subprocess
+
+
+def run(cddr, path, out, extra=()):
+    folder = os.path.join(out, os.path.basename(path)[:-5])
+    subprocess.run([cddr, "run", path, "--out", folder, "--quiet", "--no-render", *extra],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(folder, "summary.json")) as f:
+        return json.load(f)
+
+
+def row(name, s):
+    torque = max(abs(s["min_torque_Nm"]), abs(s["max_torque_Nm"]))
+    return (f"| {name} | {1e3 * s['peak_error_m']:.3g} | {1e3 * s['rms_error_m']:.3g} | "
+            f"{s['min_tension_N']:.2f} | {s['slack_events']} ({1e3 * s['slack_time_s']:.0f} ms) | "
+            f"{torque:.2f} | {s['min_torque_Nm']:.2f} | {s.get('saturated_samples', 0)} |")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cddr", default="build/cddr")
+    ap.add_argument("--out", default="out/beyond")
+    a = ap.parse_args()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    print("| scenario (Simbody plant) | peak error (mm) | RMS error (mm) | min actual tension (N) "
+          "| slack events (time) | peak torque (N m) | min torque (N m) | saturated samples |")
+    print("|---|---|---|---|---|---|---|---|")
+    base = os.path.join(root, "scenarios", "paper", "three_cable_feedforward.yaml")
+    print(row("paper: PD + feedforward, static allocation (baseline)",
+              run(a.cddr, base, a.out, ("--set", "allocator.method=exact"))))
+    print(row("baseline at 1 kHz (for encoder_noise)",
+              run(a.cddr, base, os.path.join(a.out, "1khz"),
+                  ("--set", "allocator.method=exact", "--set", "controller.rate_hz=1000"))))
+    for path in sorted(glob.glob(os.path.join(root, "scenarios", "beyond", "*.yaml"))):
+        print(row(f"`beyond/{os.path.basename(path)}`", run(a.cddr, path, a.out)))
+
+
+if __name__ == "__main__":
+    main()
