@@ -15,7 +15,9 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <limits>
@@ -302,7 +304,19 @@ TEST(ExactAllocator, NameAndLimits) {
 /// the KKT conditions. W is either random in a disc (always reachable from a
 /// point inside the polygon when T_max = inf) or S T0 for random T0 in the
 /// box (reachable by construction when T_max is finite).
+/// Number of random cases to draw: `full`, scaled by CDDR_TEST_CASES_SCALE in
+/// (0, 1] when it is set. tools/sanitize.sh sets it (the projected-gradient
+/// reference is ~50x slower under ASan); the seeds are the same, so a scaled
+/// run checks the first cases of the full run.
+int scaledCases(int full) {
+  const char* env = std::getenv("CDDR_TEST_CASES_SCALE");
+  const double scale = env ? std::atof(env) : 1.0;
+  if (!(scale > 0 && scale <= 1)) return full;
+  return std::max(1, static_cast<int>(full * scale));
+}
+
 void runKktCases(int n, bool finite_max, int cases, unsigned seed) {
+  cases = scaledCases(cases);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const auto anchors = regularPolygon(n, 1.0);
@@ -373,6 +387,7 @@ TEST(ExactAllocator, LeastNormSolutionHasANegativeTensionAtTheCentre) {
 
 /// Ipopt vs exact on random feasible wrenches.
 void runIpoptVsExact(int n, bool finite_max, int cases, unsigned seed, double& worst_N) {
+  cases = scaledCases(cases);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const auto anchors = regularPolygon(n, 1.0);
@@ -420,7 +435,8 @@ TEST(Allocators, AgreeOnThePaperGeometry) {
   const TensionLimits limits{1.0, kInf};
   const auto ex = exact(limits);
   const auto ip = ipopt(limits);
-  for (int k = 0; k < 72; ++k) {
+  const int poses = scaledCases(72);
+  for (int k = 0; k < poses; ++k) {
     const double phi = 2 * kPi * k / 72;
     const Vec2 X = 0.2165 * Vec2(std::cos(phi), std::sin(phi));
     const StructureMatrix S = structureMatrix(anchors, X);
@@ -542,6 +558,7 @@ TEST(ExactAllocator, InfeasibleWhenMaxTensionIsTooLow) {
 /// draws are checked with KKT. At least a third of the draws must be
 /// infeasible for the test to mean something.
 void runRandomClosestFeasible(int n, int cases, unsigned seed) {
+  cases = scaledCases(cases);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const auto anchors = regularPolygon(n, 1.0);
@@ -850,7 +867,7 @@ TEST(PerCableBounds, EqualToTheLimitsGiveTheTwoArgumentResultBitForBit) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.2, 0.2), w(-40, 40);
   const Eigen::VectorXd lo = Eigen::VectorXd::Constant(3, 1.0), hi = Eigen::VectorXd::Constant(3, 60.0);
-  for (int c = 0; c < 50; ++c) {
+  for (int c = 0; c < scaledCases(50); ++c) {
     const StructureMatrix S = structureMatrix(paperTriangle(), Vec2(u(rng), u(rng)));
     const Vec2 W(w(rng), w(rng));
     const auto a = ex->allocate(S, W), b = ex->allocate(S, W, lo, hi);
@@ -872,7 +889,7 @@ TEST(PerCableBounds, ExactIsOptimalAndIpoptAgrees) {
   int optimal = 0, infeasible = 0;
   for (int n : {3, 4, 5}) {
     const auto anchors = regularPolygon(n, 0.5);
-    for (int c = 0; c < 150; ++c) {
+    for (int c = 0; c < scaledCases(150); ++c) {
       const StructureMatrix S = structureMatrix(anchors, Vec2(u(rng), u(rng)));
       const Vec2 W(w(rng), w(rng));
       Eigen::VectorXd lo(n), hi(n);
@@ -908,8 +925,11 @@ TEST(PerCableBounds, ExactIsOptimalAndIpoptAgrees) {
       }
     }
   }
-  EXPECT_GT(optimal, 50);
-  EXPECT_GT(infeasible, 5);
+  // Both kinds must occur often enough to test anything: at full scale
+  // (450 draws) more than 50 optimal and 5 infeasible.
+  const int draws = 3 * scaledCases(150);
+  EXPECT_GT(optimal, draws / 9);
+  EXPECT_GT(infeasible, draws / 90);
 }
 
 TEST(PerCableBounds, FixedCablesAndBadBounds) {

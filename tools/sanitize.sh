@@ -31,6 +31,9 @@ built=$(date +%s)
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0:strict_string_checks=1:check_initialization_order=1:detect_odr_violation=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$src/tools/sanitize.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$src/tools/ubsan.supp}"
+# The random-case allocator tests draw 5 % of their cases (same seeds):
+# their projected-gradient reference is ~50x slower under ASan.
+export CDDR_TEST_CASES_SCALE="${CDDR_TEST_CASES_SCALE:-0.05}"
 ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600
 end=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s"
