@@ -1202,3 +1202,28 @@ TEST(ScenarioFaults, ExtremeGainsAreAccepted) {
 }
 
 }  // namespace
+
+namespace {
+
+// Every scenario the project ships loads (a user's first contact with the
+// loader must not be a rejection), and its resolved YAML loads back to the
+// same text.
+TEST(ShippedScenarios, EveryFileLoadsAndRoundTrips) {
+  int count = 0;
+  const auto root = std::filesystem::path(sourceDir()) / "scenarios";
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    try {
+      const auto s = cddr::scenario::loadScenario(entry.path().string());
+      const auto text = cddr::scenario::toYaml(s);
+      const auto back = cddr::scenario::parseScenario(text, entry.path().string());
+      EXPECT_EQ(cddr::scenario::toYaml(back), text) << entry.path();
+    } catch (const cddr::scenario::ScenarioError& e) {
+      ADD_FAILURE() << entry.path() << ": " << e.what();
+    }
+  }
+  EXPECT_GE(count, 16) << "paper (4), torque reading (4), beyond (8)";
+}
+
+}  // namespace
