@@ -316,8 +316,9 @@ std::string writeWorkspacePlot(const std::string& dir, const std::vector<std::ar
     // 0 outside, 1 inside but infeasible, 2 feasible
     << "set palette defined (0 '#ffffff', 1 '#e4572e', 2 '#4caf50')\nset cbrange [0:2]\n"
     << "$polygon << EOD\n";
-  for (const auto& a : anchors_m) g << a[0] << " " << a[1] << "\n";
-  if (!anchors_m.empty()) g << anchors_m.front()[0] << " " << anchors_m.front()[1] << "\n";
+  // Comma-separated like the CSV: `set datafile separator` applies here too.
+  for (const auto& a : anchors_m) g << a[0] << "," << a[1] << "\n";
+  if (!anchors_m.empty()) g << anchors_m.front()[0] << "," << anchors_m.front()[1] << "\n";
   g << "EOD\n"
     << "plot 'workspace.csv' skip 1 using 1:2:($3 + $4) with image notitle, \\\n"
     << "  NaN with boxes fs solid lc rgb '#4caf50' title 'every force feasible', \\\n"
