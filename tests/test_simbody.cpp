@@ -28,59 +28,58 @@ std::shared_ptr<const CartesianController> controllerFor(const Robot& robot, Con
                                                makeExactAllocator(TensionLimits{1.0, 1e9}), cp);
 }
 
+/// Statics, eq. (5): the tensions T with S T = -F (F the constant force on
+/// the mass: gravity m g plus F_ext) at the centroid, lifted so the smallest
+/// is 2 N (the null space of S there is (1, 1, 1)).
+VecN staticTensions(const Robot& robot, const Vec2& F_N) {
+  const Mat2N S = robot.structureMatrix(Vec2::Zero());
+  VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(-F_N);
+  T.array() += 2.0 - T.minCoeff();
+  return T;
+}
+
+/// Open-loop run with tau = r T for 0.5 s: the mass stays at the origin and
+/// the constraint multipliers are T. The equilibrium is exact; drift comes
+/// from the integrator (accuracy 1e-7) and the constraint tolerance (1e-10 m):
+/// micrometres at most. Multipliers solve the same linear system to round-off.
+SimulationResult expectStaticHold(const Robot& robot, const VecN& T) {
+  constexpr double kPosTol_m = 1e-6;
+  constexpr double kTensionTol_N = 1e-6;
+  SimulationOptions opt;
+  opt.duration_s = 0.5;
+  opt.sample_hz = 100;
+  const auto result = SimbodyPlant(controllerFor(robot)).simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
+  EXPECT_TRUE(result.completed) << result.failure;
+  for (const auto& row : result.samples) {
+    EXPECT_LT(row.X.norm(), kPosTol_m) << "t = " << row.t_s << " X = " << row.X.transpose();
+    for (int i = 0; i < robot.numCables(); ++i)
+      EXPECT_NEAR(row.tension_N[i], T[i], kTensionTol_N) << "cable " << i + 1 << " at t = " << row.t_s;
+  }
+  return result;
+}
+
 TEST(SimbodyPlant, HoldsAWeightWithTheStaticTensionsOfEquation5) {
   // Gravity down; torques tau = r T with S T = -m g (eq. 5) hold the mass at
   // the origin, and the constraint multipliers are the tensions T.
   const Robot robot = paperTriangle(Vec2(0, -9.81));
-  const Mat2N S = robot.structureMatrix(Vec2::Zero());
-  // At the centroid the null space of S is (1, 1, 1): add 2 N to every cable.
-  VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(Vec2(0, 9.81));
-  T.array() += 2.0 - T.minCoeff();
-  SimbodyPlant plant(controllerFor(robot));
-  SimulationOptions opt;
-  opt.duration_s = 0.5;
-  opt.sample_hz = 100;
-  const auto result = plant.simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
-  ASSERT_TRUE(result.completed) << result.failure;
-  // The equilibrium is exact; drift comes from the integrator (accuracy 1e-7)
-  // and the constraint tolerance (1e-10 m): micrometres at most.
-  constexpr double kPosTol_m = 1e-6;
-  // Multipliers solve the same linear system to round-off.
-  constexpr double kTensionTol_N = 1e-6;
-  for (const auto& row : result.samples) {
-    ASSERT_LT(row.X.norm(), kPosTol_m) << "t = " << row.t_s << " X = " << row.X.transpose();
-    for (int i = 0; i < 3; ++i)
-      ASSERT_NEAR(row.tension_N[i], T[i], kTensionTol_N) << "cable " << i + 1 << " at t = " << row.t_s;
-  }
+  const auto result = expectStaticHold(robot, staticTensions(robot, Vec2(0, -9.81)));
   EXPECT_TRUE(result.events.empty());
 }
 
 TEST(SimbodyPlant, ExternalForceIsHeldByTheTensionsThatBalanceIt) {
   // A constant environment force F_ext = -F_R = (4, -3) N (the companion
-  // paper's F_R) instead of gravity: the static tensions of S T = -F_ext hold
-  // the mass at the origin in both plants' equations; here the Simbody one.
-  Robot base = paperTriangle();
+  // paper's F_R) instead of gravity is held by the tensions of S T = -F_ext.
+  const Robot base = paperTriangle();
   RobotParams p = base.params();
   p.external_force_N = Vec2(4, -3);
   const Robot robot(p);
-  const Mat2N S = robot.structureMatrix(Vec2::Zero());
-  VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(-p.external_force_N);
-  T.array() += 2.0 - T.minCoeff();
-  SimbodyPlant plant(controllerFor(robot));
+  const VecN T = staticTensions(robot, p.external_force_N);
+  expectStaticHold(robot, T);
+  // And the same torques without the force do not hold it: the mass moves.
   SimulationOptions opt;
   opt.duration_s = 0.5;
   opt.sample_hz = 100;
-  const auto result = plant.simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
-  ASSERT_TRUE(result.completed) << result.failure;
-  constexpr double kPosTol_m = 1e-6;      // as in the weight test above
-  constexpr double kTensionTol_N = 1e-6;
-  for (const auto& row : result.samples) {
-    ASSERT_LT(row.X.norm(), kPosTol_m) << "t = " << row.t_s << " X = " << row.X.transpose();
-    for (int i = 0; i < 3; ++i)
-      ASSERT_NEAR(row.tension_N[i], T[i], kTensionTol_N) << "cable " << i + 1 << " at t = " << row.t_s;
-  }
-  // And the same torques without the force do not hold it: the mass moves.
-  const auto free = SimbodyPlant(controllerFor(base)).simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
+  const auto free = SimbodyPlant(controllerFor(base)).simulateOpenLoop(base.radii().cwiseProduct(T), opt);
   EXPECT_GT(free.samples.back().X.norm(), 1e-3);
 }
 
