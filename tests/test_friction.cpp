@@ -4,10 +4,12 @@
 #include "cddr/simbody_plant.hpp"
 
 #include "cddr/reduced_plant.hpp"
+#include "taut_circle.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -181,50 +183,26 @@ TEST(Friction, ReducedAndSimbodyPlantsAgreeWithFrictionOn) {
   // w_s = 1e-2 rad/s: the friction changes tensions by tau_c / r = 0.4 N,
   // far from the 5 N margin, so every cable stays taut (checked) and both
   // plants integrate the same eq. (11') with the friction term.
-  const Robot robot = frictionTriangle(0.02, 1e-2);
-  auto r = std::make_shared<const Robot>(robot);
-  CircleParams cp;
-  cp.radius_m = 0.1;
-  cp.period_s = 2.0;
-  cp.profile = CircleProfile::Smooth;
-  auto ctrl = std::make_shared<CartesianController>(r, makeCircle(cp), makeExactAllocator(TensionLimits{5.0, 1e9}),
-                                                    ControllerParams{});
-  SimulationOptions opt;
-  opt.duration_s = 2.0;
-  opt.sample_hz = 200;
-  opt.accuracy = 1e-9;
-  const auto a = SimbodyPlant(ctrl).simulate(opt);
-  const auto b = ReducedPlant(ctrl).simulate(opt);
-  ASSERT_TRUE(a.completed) << a.failure;
-  ASSERT_TRUE(b.completed) << b.failure;
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  EXPECT_TRUE(a.events.empty()) << "a cable went slack: the premise of this test is broken";
+  const auto runs = testing::runTautCircle(frictionTriangle(0.02, 1e-2));
   // Tolerances as in test_simbody's agreement test (1e-7 m, 1e-4 N: ten times
   // the accumulated integration error at accuracy 1e-9 over 2 s). The
   // friction is smooth (slope tau_c / w_s = 2 N m s at betad = 0, the pulley
   // rates cross zero a few times per period) and does not change the error
   // order, so the same tolerances apply.
   constexpr double kPosTol_m = 1e-7, kTensionTol_N = 1e-4;
-  double worstX = 0, worstT = 0;
-  for (size_t k = 0; k < a.samples.size(); ++k) {
-    worstX = std::max(worstX, (a.samples[k].X - b.samples[k].X).norm());
-    worstT = std::max(worstT, (a.samples[k].tension_N - b.samples[k].tension_N).cwiseAbs().maxCoeff());
-    ASSERT_GT(a.samples[k].tension_N.minCoeff(), 0.0) << "t = " << a.samples[k].t_s;
-  }
   // The friction must matter: the tracking differs from the friction-free run.
-  auto r0 = std::make_shared<const Robot>(frictionTriangle(0.0, 1e-2));
-  auto ctrl0 = std::make_shared<CartesianController>(r0, makeCircle(cp), makeExactAllocator(TensionLimits{5.0, 1e9}),
-                                                     ControllerParams{});
-  const auto c = ReducedPlant(ctrl0).simulate(opt);
+  const auto c = ReducedPlant(testing::tautCircleController(frictionTriangle(0.0, 1e-2)))
+                     .simulate(testing::tautCircleOptions());
   ASSERT_TRUE(c.completed) << c.failure;
   double frictionEffect = 0;
-  for (size_t k = 0; k < b.samples.size(); ++k)
-    frictionEffect = std::max(frictionEffect, (b.samples[k].X - c.samples[k].X).norm());
+  for (size_t k = 0; k < std::min(c.samples.size(), runs.reduced.samples.size()); ++k)
+    frictionEffect = std::max(frictionEffect, (runs.reduced.samples[k].X - c.samples[k].X).norm());
   std::printf("friction on: simbody vs reduced largest |dX| = %.3g m, |dT| = %.3g N; friction moves X by %.3g m\n",
-              worstX, worstT, frictionEffect);
+              runs.worst_dX_m, runs.worst_dT_N, frictionEffect);
   EXPECT_GT(frictionEffect, 100 * kPosTol_m) << "friction effect " << frictionEffect << " m is too small to test";
-  EXPECT_LT(worstX, kPosTol_m) << "expected |dX| < " << kPosTol_m << " m, found " << worstX << " m";
-  EXPECT_LT(worstT, kTensionTol_N) << "expected |dT| < " << kTensionTol_N << " N, found " << worstT << " N";
+  EXPECT_LT(runs.worst_dX_m, kPosTol_m) << "expected |dX| < " << kPosTol_m << " m, found " << runs.worst_dX_m << " m";
+  EXPECT_LT(runs.worst_dT_N, kTensionTol_N)
+      << "expected |dT| < " << kTensionTol_N << " N, found " << runs.worst_dT_N << " N";
 }
 
 }  // namespace

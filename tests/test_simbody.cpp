@@ -3,6 +3,7 @@
 #include "cddr/simbody_plant.hpp"
 
 #include "cddr/reduced_plant.hpp"
+#include "taut_circle.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -128,41 +129,19 @@ TEST(SimbodyPlant, ACableWithoutTorqueThatIsPulledGoesSlackAtOnce) {
 }
 
 TEST(SimbodyPlant, AgreesWithTheReducedModelWhileEveryCableIsTaut) {
-  // The high-fidelity regression. A slow, smooth circle (period 2 s, radius
-  // 0.1 m) with min_tension 5 N keeps every Simbody tension above zero, so
-  // both plants integrate the same equations (11): they differ only by
-  // integration error. Both run at accuracy 1e-9 with the same controller.
-  const Robot robot = paperTriangle();
-  auto r = std::make_shared<const Robot>(robot);
-  CircleParams cp;
-  cp.radius_m = 0.1;
-  cp.period_s = 2.0;
-  cp.profile = CircleProfile::Smooth;
-  auto ctrl = std::make_shared<CartesianController>(r, makeCircle(cp), makeExactAllocator(TensionLimits{5.0, 1e9}),
-                                                    ControllerParams{});
-  SimulationOptions opt;
-  opt.duration_s = 2.0;
-  opt.sample_hz = 200;
-  opt.accuracy = 1e-9;
-  const auto a = SimbodyPlant(ctrl).simulate(opt);
-  const auto b = ReducedPlant(ctrl).simulate(opt);
-  ASSERT_TRUE(a.completed) << a.failure;
-  ASSERT_TRUE(b.completed) << b.failure;
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  EXPECT_TRUE(a.events.empty()) << "a cable went slack: the premise of this test is broken";
-  // Integration errors at accuracy 1e-9 over 2 s accumulate to ~1e-8 m in
-  // position; the tensions (from multipliers vs eq. 4) then agree to ~1e-5 N.
-  // 1e-7 m and 1e-4 N leave a margin of ten.
+  // The high-fidelity regression (tests/taut_circle.hpp): every Simbody
+  // tension stays above zero, so both plants integrate the same equations
+  // (11) and differ only by integration error.
+  const auto runs = testing::runTautCircle(paperTriangle());
+  // Bound: relative accuracy 1e-9 on ~0.1 m positions gives local errors of
+  // ~1e-10 m; over the 400 samples of 2 s they add up to at most ~1e-8 m,
+  // and tensions (multipliers vs eq. 4) to ~1e-5 N; 1e-7 m and 1e-4 N leave a
+  // margin of ten over that bound. Measured: 8e-12 m and 1.5e-8 N.
   constexpr double kPosTol_m = 1e-7, kTensionTol_N = 1e-4;
-  double worstX = 0, worstT = 0;
-  for (size_t k = 0; k < a.samples.size(); ++k) {
-    worstX = std::max(worstX, (a.samples[k].X - b.samples[k].X).norm());
-    worstT = std::max(worstT, (a.samples[k].tension_N - b.samples[k].tension_N).cwiseAbs().maxCoeff());
-    ASSERT_GT(a.samples[k].tension_N.minCoeff(), 0.0) << "t = " << a.samples[k].t_s;
-  }
-  std::printf("simbody vs reduced: largest |dX| = %.3g m, largest |dT| = %.3g N\n", worstX, worstT);
-  EXPECT_LT(worstX, kPosTol_m) << "largest position difference " << worstX << " m";
-  EXPECT_LT(worstT, kTensionTol_N) << "largest tension difference " << worstT << " N";
+  std::printf("simbody vs reduced: largest |dX| = %.3g m, largest |dT| = %.3g N\n", runs.worst_dX_m,
+              runs.worst_dT_N);
+  EXPECT_LT(runs.worst_dX_m, kPosTol_m) << "largest position difference " << runs.worst_dX_m << " m";
+  EXPECT_LT(runs.worst_dT_N, kTensionTol_N) << "largest tension difference " << runs.worst_dT_N << " N";
 }
 
 }  // namespace

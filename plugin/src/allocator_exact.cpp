@@ -68,6 +68,8 @@
 // SolverFailed with T = T_min for every cable and a NaN residual.
 #include "cddr/allocator.hpp"
 
+#include "allocator_bounds.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -596,10 +598,7 @@ class ExactAllocator final : public TensionAllocator {
   AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W,
                             const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const override {
     const int n = static_cast<int>(S.cols());
-    if (lower.size() != n || upper.size() != n)
-      throw std::invalid_argument("allocator: per-cable bounds have sizes " + std::to_string(lower.size()) +
-                                  " and " + std::to_string(upper.size()) + " for " + std::to_string(n) +
-                                  " cables");
+    detail::requireBoundSizes(n, lower, upper);
     if (!boundsUsable(lower, upper) || !S.allFinite() || !W.allFinite()) {
       AllocationResult result;
       result.status = AllocationStatus::SolverFailed;

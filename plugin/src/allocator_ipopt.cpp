@@ -27,6 +27,8 @@
 // known to be re-entrant), so one allocator may be shared between threads.
 #include "cddr/allocator.hpp"
 
+#include "allocator_bounds.hpp"
+
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
@@ -268,10 +270,7 @@ class IpoptAllocator final : public TensionAllocator {
   AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W,
                             const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const override {
     const int n = static_cast<int>(S.cols());
-    if (lower.size() != n || upper.size() != n)
-      throw std::invalid_argument("allocator: per-cable bounds have sizes " + std::to_string(lower.size()) +
-                                  " and " + std::to_string(upper.size()) + " for " + std::to_string(n) +
-                                  " cables");
+    detail::requireBoundSizes(n, lower, upper);
     if (!boundsUsable(lower, upper) || !S.allFinite() || !W.allFinite() || n == 0) {
       if (n == 0) return m_exact->allocate(S, W, lower, upper);
       AllocationResult result;

@@ -1,0 +1,62 @@
+// The high-fidelity regression case shared by test_simbody and test_friction:
+// a slow, smooth circle (radius 0.1 m, period 2 s, min_tension 5 N) on which
+// every Simbody cable stays taut, run on both plants with the same
+// controller at accuracy 1e-9, 200 samples per second.
+#pragma once
+
+#include "cddr/reduced_plant.hpp"
+#include "cddr/simbody_plant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+namespace cddr::testing {
+
+struct TautCircleRuns {
+  SimulationResult simbody, reduced;
+  double worst_dX_m = 0;  ///< largest |X_simbody - X_reduced| over the samples
+  double worst_dT_N = 0;  ///< largest |T_simbody - T_reduced| over samples and cables
+};
+
+inline std::shared_ptr<const CartesianController> tautCircleController(const Robot& robot) {
+  CircleParams cp;
+  cp.radius_m = 0.1;
+  cp.period_s = 2.0;
+  cp.profile = CircleProfile::Smooth;
+  return std::make_shared<CartesianController>(std::make_shared<const Robot>(robot), makeCircle(cp),
+                                               makeExactAllocator(TensionLimits{5.0, 1e9}), ControllerParams{});
+}
+
+inline SimulationOptions tautCircleOptions() {
+  SimulationOptions opt;
+  opt.duration_s = 2.0;
+  opt.sample_hz = 200;
+  opt.accuracy = 1e-9;
+  return opt;
+}
+
+/// Runs both plants and checks the premise (both complete, same samples, no
+/// slack event, every Simbody tension > 0) with gtest failures.
+inline TautCircleRuns runTautCircle(const Robot& robot) {
+  TautCircleRuns r;
+  const auto ctrl = tautCircleController(robot);
+  r.simbody = SimbodyPlant(ctrl).simulate(tautCircleOptions());
+  r.reduced = ReducedPlant(ctrl).simulate(tautCircleOptions());
+  EXPECT_TRUE(r.simbody.completed) << r.simbody.failure;
+  EXPECT_TRUE(r.reduced.completed) << r.reduced.failure;
+  EXPECT_EQ(r.simbody.samples.size(), r.reduced.samples.size());
+  EXPECT_TRUE(r.simbody.events.empty()) << "a cable went slack: the premise of this test is broken";
+  const size_t n = std::min(r.simbody.samples.size(), r.reduced.samples.size());
+  for (size_t k = 0; k < n; ++k) {
+    const auto& a = r.simbody.samples[k];
+    const auto& b = r.reduced.samples[k];
+    r.worst_dX_m = std::max(r.worst_dX_m, (a.X - b.X).norm());
+    r.worst_dT_N = std::max(r.worst_dT_N, (a.tension_N - b.tension_N).cwiseAbs().maxCoeff());
+    EXPECT_GT(a.tension_N.minCoeff(), 0.0) << "t = " << a.t_s;
+  }
+  return r;
+}
+
+}  // namespace cddr::testing
