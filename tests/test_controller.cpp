@@ -7,12 +7,15 @@
 #include "cddr/reduced_plant.hpp"
 #include "cddr/simbody_plant.hpp"
 
+#include "../plugin/src/dense_qp.hpp"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 namespace cddr {
 namespace {
@@ -37,6 +40,8 @@ struct Metrics {
   double min_cmd_tension_N = 1e300;  ///< the allocator's T
   double max_abs_tau_Nm = 0, min_tau_Nm = 1e300, max_tau_Nm = -1e300;
   int saturated_samples = 0;
+  int limited_samples = 0;           ///< dynamic: acceleration cut back to what the limits allow
+  int not_optimal_samples = 0;       ///< allocation status other than Optimal
   int slack_events = 0;
   bool completed = false;
 };
@@ -59,6 +64,8 @@ Metrics run(const Plant& plant, double sample_hz = 1000) {
     m.min_tau_Nm = std::min(m.min_tau_Nm, s.control.tau_Nm.minCoeff());
     m.max_tau_Nm = std::max(m.max_tau_Nm, s.control.tau_Nm.maxCoeff());
     if (s.control.saturated) ++m.saturated_samples;
+    if (s.control.acceleration_shortfall_mps2 > 0) ++m.limited_samples;
+    if (s.control.status != AllocationStatus::Optimal) ++m.not_optimal_samples;
   }
   m.rms_error_m = std::sqrt(sum2 / std::max<size_t>(1, r.samples.size()));
   for (const CableEvent& ev : r.events)
@@ -68,9 +75,9 @@ Metrics run(const Plant& plant, double sample_hz = 1000) {
 
 void print(const char* label, const Metrics& m) {
   std::printf("[ metrics  ] %-34s peak %.6f m  rms %.6f m  min T %.4f N  min T_cmd %.4f N  tau [%.4f, %.4f] N m  "
-              "saturated %d  slack events %d\n",
+              "saturated %d  limited %d  not optimal %d  slack events %d\n",
               label, m.peak_error_m, m.rms_error_m, m.min_tension_N, m.min_cmd_tension_N, m.min_tau_Nm,
-              m.max_tau_Nm, m.saturated_samples, m.slack_events);
+              m.max_tau_Nm, m.saturated_samples, m.limited_samples, m.not_optimal_samples, m.slack_events);
 }
 
 ControllerParams dynamicParams() {
@@ -216,6 +223,194 @@ TEST(Controller, DynamicAllocationRespectsTorqueLimitsAsConstraints) {
   const Metrics loose = run(ReducedPlant(paperController(cp)));
   EXPECT_EQ(loose.saturated_samples, 0);
   EXPECT_NEAR(loose.peak_error_m, free_run.peak_error_m, 1e-12);
+}
+
+TEST(Controller, DynamicAllocationAtTightTorqueLimitsKeepsCablesTautInSimbody) {
+  // tau in [0.05, 1.8] N m, below the 2.27 N m the paper's run needs: the
+  // law's acceleration is then out of reach for part of the circle. Dynamic
+  // allocation delivers the closest acceleration the limits allow, so the
+  // Simbody cables stay taut at T >= T_min (kTensionTol_N = 1e-3 N, the
+  // integrator's error as in DynamicAllocationHasNoSlackEventsInSimbody)
+  // with every motor inside its limits and every allocation Optimal, where
+  // clipping the static allocation slackens cables.
+  constexpr double kTensionTol_N = 1e-3;
+  ControllerParams cp = dynamicParams();
+  cp.tau_min_Nm = 0.05;
+  cp.tau_max_Nm = 1.8;
+  ControllerParams clip;
+  clip.tau_min_Nm = cp.tau_min_Nm;
+  clip.tau_max_Nm = cp.tau_max_Nm;
+  const Metrics dy = run(SimbodyPlant(paperController(cp)));
+  const Metrics st = run(SimbodyPlant(paperController(clip)));
+  print("simbody, dynamic, tau in [0.05, 1.8]", dy);
+  print("simbody, static clipped, same limits", st);
+  ASSERT_TRUE(dy.completed && st.completed);
+  EXPECT_GT(st.slack_events, 0) << "premise: clipped static torques slacken a cable";
+  EXPECT_EQ(dy.slack_events, 0);
+  EXPECT_GE(dy.min_tension_N, 1.0 - kTensionTol_N);
+  EXPECT_GT(dy.limited_samples, 0) << "premise: the limits must bind";
+  EXPECT_EQ(dy.not_optimal_samples, 0);
+  EXPECT_GE(dy.min_tau_Nm, cp.tau_min_Nm);
+  EXPECT_LE(dy.max_tau_Nm, cp.tau_max_Nm);
+}
+
+TEST(Controller, LimitedAccelerationIsTheClosestTheLimitsAllow) {
+  // At one instant where the limits bind, perturbing the delivered tensions
+  // along any feasible direction cannot bring S T closer to the law's cable
+  // force. Checked by sampling: 2000 random tension vectors near the answer,
+  // kept when they satisfy every limit (with the torques recomputed from the
+  // model), none has a smaller wrench error (beyond 1e-9 N of round-off).
+  ControllerParams cp = dynamicParams();
+  cp.tau_min_Nm = 0.05;
+  cp.tau_max_Nm = 1.8;
+  auto ctrl = paperController(cp);
+  ControllerParams free_cp = dynamicParams();
+  auto free_ctrl = paperController(free_cp);
+  const Robot& robot = ctrl->robot();
+  // The reference at t = 0.42 s (2.2 m/s along the circle) missed by 2 cm:
+  // K_P e = 40 N more than the limits can give.
+  const Reference ref = ctrl->trajectory().at(0.42);
+  const Vec2 X = ref.X + Vec2(0.02, 0.0);
+  const VecN beta = robot.pulleyAngles(X), betad = robot.dBetadX(X) * ref.Xd;
+  const ControlOutput out = ctrl->compute(0.42, beta, betad);
+  const ControlOutput law = free_ctrl->compute(0.42, beta, betad);
+  ASSERT_GT(out.acceleration_shortfall_mps2, 0.0) << "premise: the limits must bind here";
+  ASSERT_EQ(out.status, AllocationStatus::Optimal);
+  EXPECT_NEAR(out.acceleration_shortfall_mps2, (out.Xdd_cmd - law.Xdd_cmd).norm(), 1e-12);
+  const Mat2N S = robot.structureMatrix(X);
+  const double m = robot.params().mass_kg;
+  const Vec2 W_law = m * law.Xdd_cmd;
+  auto torques = [&](const VecN& T) {  // tau = R T + J betadd(a(T)) + C betad, a(T) = S T / m
+    const Vec2 a = S * T / m;
+    return VecN(robot.radii().cwiseProduct(T) +
+                robot.inertias().cwiseProduct(robot.dBetadX(X) * a + robot.dBetadXDot(X, ref.Xd) * ref.Xd) +
+                robot.dampings().cwiseProduct(betad));
+  };
+  const VecN tau = torques(out.tension_cmd_N);
+  EXPECT_LE((tau - out.tau_Nm).cwiseAbs().maxCoeff(), 1e-9) << "tau does not follow from T and the model";
+  EXPECT_GE(out.tension_cmd_N.minCoeff(), 1.0 - 1e-9);
+  const double best = (S * out.tension_cmd_N - W_law).norm();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> z(0.0, 1.0);
+  int feasible = 0, better = 0;
+  for (int k = 0; k < 2000; ++k) {
+    VecN T = out.tension_cmd_N;
+    for (int i = 0; i < 3; ++i) T[i] += 0.05 * z(rng);  // N
+    const VecN t = torques(T);
+    if (T.minCoeff() < 1.0 || t.minCoeff() < cp.tau_min_Nm || t.maxCoeff() > cp.tau_max_Nm) continue;
+    ++feasible;
+    if ((S * T - W_law).norm() < best - 1e-9) ++better;
+  }
+  std::printf("[ metrics  ] shortfall %.4f m/s^2, wrench error %.4f N, %d feasible perturbations, %d better\n",
+              out.acceleration_shortfall_mps2, best, feasible, better);
+  EXPECT_GT(feasible, 50) << "too few feasible samples to say anything";
+  EXPECT_EQ(better, 0);
+}
+
+TEST(DenseQp, MatchesEnumerationOfActiveSets) {
+  // Strictly convex QPs with 3-4 variables and up to 10 inequality rows,
+  // feasible start x0: the optimum is the unique KKT point, found here by
+  // trying every working set of size <= n (equality QP, then primal
+  // feasibility and multipliers >= 0). kSameX = 1e-9: both are exact up to
+  // the round-off of well-conditioned 7x7 solves.
+  constexpr double kSameX = 1e-9;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> z(0.0, 1.0);
+  double worst = 0;
+  int with_active = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 3 + trial % 2, m = 4 + trial % 7;
+    Eigen::MatrixXd L(n, n), A(m, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) L(i, j) = z(rng);
+    const Eigen::MatrixXd H = L * L.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd g(n), x0(n), b(m);
+    for (int i = 0; i < n; ++i) g[i] = 3 * z(rng), x0[i] = z(rng);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < n; ++j) A(i, j) = z(rng);
+      b[i] = A.row(i).dot(x0) - std::abs(z(rng));  // x0 strictly feasible
+    }
+    const detail::DenseQpResult r = detail::solveDenseQp(H, g, A, b, x0);
+    ASSERT_TRUE(r.optimal) << "trial " << trial;
+    ASSERT_GE((A * r.x - b).minCoeff(), -1e-12) << "trial " << trial << ": infeasible";
+    // Enumeration.
+    Eigen::VectorXd best;
+    for (unsigned mask = 0; mask < (1u << m); ++mask) {
+      const int k = __builtin_popcount(mask);
+      if (k > n) continue;
+      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + k, n + k);
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + k);
+      K.topLeftCorner(n, n) = H;
+      rhs.head(n) = -g;
+      int a = 0;
+      for (int i = 0; i < m; ++i) {
+        if (!(mask & (1u << i))) continue;
+        K.block(0, n + a, n, 1) = -A.row(i).transpose();
+        K.block(n + a, 0, 1, n) = A.row(i);
+        rhs[n + a] = b[i];
+        ++a;
+      }
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+      if (lu.rank() < n + k) continue;
+      const Eigen::VectorXd sol = lu.solve(rhs);
+      const Eigen::VectorXd x = sol.head(n);
+      if ((A * x - b).minCoeff() < -1e-10) continue;
+      if (k > 0 && sol.tail(k).minCoeff() < -1e-10) continue;
+      best = x;
+      break;
+    }
+    ASSERT_EQ(best.size(), n) << "trial " << trial << ": enumeration found no KKT point";
+    worst = std::max(worst, (best - r.x).norm());
+    if (!r.active.empty()) ++with_active;
+  }
+  std::printf("[ metrics  ] 300 QPs: worst |x - x_enum| %.3e, %d with active constraints\n", worst, with_active);
+  EXPECT_LE(worst, kSameX);
+  EXPECT_GT(with_active, 100) << "premise: most cases must have active constraints";
+}
+
+TEST(Controller, DynamicAllocationCompensatesPulleyFriction) {
+  // Coulomb friction tau_c = 0.02 N m at every pulley is 0.4 N of tension at
+  // r = 0.05 m. Dynamic allocation adds -tau_f(betad) to the motor torque,
+  // so the reduced plant's cables still carry exactly T >= T_min (same
+  // kTensionTol_N = 1e-6 N as without friction); without the compensation
+  // the minimum would sit ~0.4 N below T_min.
+  constexpr double kTensionTol_N = 1e-6;
+  RobotParams p = triangle()->params();
+  for (auto& pulley : p.pulleys) pulley.coulomb_Nm = 0.02, pulley.coulomb_speed_radps = 1e-2;
+  const auto robot = std::make_shared<const Robot>(p);
+  const Metrics dy = run(ReducedPlant(paperController(dynamicParams(), robot)));
+  print("reduced, dynamic, Coulomb 0.02 N m", dy);
+  ASSERT_TRUE(dy.completed);
+  EXPECT_GE(dy.min_tension_N, 1.0 - kTensionTol_N);
+  EXPECT_LE(dy.min_cmd_tension_N, 1.0 + 1e-9) << "premise: T_min must be active somewhere";
+}
+
+TEST(Controller, DynamicAllocationMovesTheMassAsStaticAllocationWhileCablesAreTaut) {
+  // Both allocations produce the same F_V = S tau / r on eq. (11): dynamic
+  // allocation only moves tension into the null space of S and pays the
+  // pulley terms explicitly. So in Simbody the two runs coincide until the
+  // static run's first slack event (kSameMotion_m = 1e-6 m: two runs at
+  // accuracy 1e-9), and from then on dynamic allocation follows the
+  // taut-cable (reduced) model the controller was designed for.
+  constexpr double kSameMotion_m = 1e-6;
+  SimulationOptions opt;
+  opt.sample_hz = 1000;
+  opt.accuracy = 1e-9;
+  const SimulationResult st = SimbodyPlant(paperController()).simulate(opt);
+  const SimulationResult dy = SimbodyPlant(paperController(dynamicParams())).simulate(opt);
+  ASSERT_TRUE(st.completed && dy.completed);
+  ASSERT_FALSE(st.events.empty()) << "premise: the static run goes slack";
+  const double t_slack = st.events.front().t_s;
+  double worst = 0;
+  size_t compared = 0;
+  for (size_t k = 0; k < std::min(st.samples.size(), dy.samples.size()) && st.samples[k].t_s < t_slack; ++k) {
+    worst = std::max(worst, (st.samples[k].X - dy.samples[k].X).norm());
+    ++compared;
+  }
+  std::printf("[ metrics  ] first static slack at %.4f s; worst |X_static - X_dynamic| before it %.3e m (%zu samples)\n",
+              t_slack, worst, compared);
+  EXPECT_GT(compared, 100u);
+  EXPECT_LE(worst, kSameMotion_m);
 }
 
 TEST(Controller, EncoderQuantisationErrorIsAtMostHalfACount) {

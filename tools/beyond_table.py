@@ -24,7 +24,8 @@ def row(name, s):
     torque = max(abs(s["min_torque_Nm"]), abs(s["max_torque_Nm"]))
     return (f"| {name} | {1e3 * s['peak_error_m']:.3g} | {1e3 * s['rms_error_m']:.3g} | "
             f"{s['min_tension_N']:.2f} | {s['slack_events']} ({1e3 * s['slack_time_s']:.0f} ms) | "
-            f"{torque:.2f} | {s['min_torque_Nm']:.2f} | {s.get('saturated_samples', 0)} |")
+            f"{torque:.2f} | {s['min_torque_Nm']:.2f} | {s.get('saturated_samples', 0)} | "
+            f"{s.get('limited_samples', 0)} |")
 
 
 def main():
@@ -34,8 +35,9 @@ def main():
     a = ap.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     print("| scenario (Simbody plant) | peak error (mm) | RMS error (mm) | min actual tension (N) "
-          "| slack events (time) | peak torque (N m) | min torque (N m) | saturated samples |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| slack events (time) | peak torque (N m) | min torque (N m) | saturated samples "
+          "| acceleration-limited samples |")
+    print("|---|---|---|---|---|---|---|---|---|")
     base = os.path.join(root, "scenarios", "paper", "three_cable_feedforward.yaml")
     print(row("paper: PD + feedforward, static allocation (baseline)",
               run(a.cddr, base, a.out, ("--set", "allocator.method=exact"))))

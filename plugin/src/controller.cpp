@@ -1,5 +1,7 @@
 #include "cddr/controller.hpp"
 
+#include "dense_qp.hpp"
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -16,6 +18,122 @@ std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
 }
+
+// The dynamic allocation at one instant (ControllerParams::Allocation::Dynamic).
+// For a Cartesian acceleration a (m/s^2):
+//   the cable force the point mass needs (eq. 1 and 5): S T = m a - m g - F_ext;
+//   the pulley torque that accelerates, damps and overcomes the friction of
+//   the pulleys, eq. (2) with eq. (8): b(a) = J betadd(a) + C betad - tau_f(betad),
+//   betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd (betad: the measured rates);
+//   motor torques tau = R T + b(a);
+//   limits T_min <= T_i <= T_max and tau_min <= tau_i <= tau_max.
+class DynamicAllocation {
+ public:
+  struct Solution {
+    Vec2 Xdd = Vec2::Zero();  ///< the acceleration delivered, m/s^2
+    Vec2 W = Vec2::Zero();    ///< S T, N
+    VecN T, tau;              ///< N, N m
+    AllocationStatus status = AllocationStatus::SolverFailed;
+    bool conflict = false;    ///< some cable had no tension within both limits
+    bool ok() const { return status == AllocationStatus::Optimal && !conflict; }
+  };
+
+  DynamicAllocation(const Robot& robot, const ControllerParams& params, const TensionLimits& limits,
+                    const Mat2N& S, const Vec2& X, const Vec2& Xd, const VecN& betad)
+      : m_robot(robot), m_params(params), m_limits(limits), m_S(S), m_n(robot.numCables()),
+        m_mass(robot.params().mass_kg),
+        m_known(m_mass * robot.params().gravity_mps2 + robot.params().external_force_N),
+        m_dBeta(robot.dBetadX(X)),
+        m_betaddVelocity(robot.dBetadXDot(X, Xd) * Xd),
+        m_bVelocity(robot.dampings().cwiseProduct(betad) - robot.frictionTorques(betad)) {}
+
+  /// Minimum-norm tensions for acceleration a: the torque limits become
+  /// per-cable tension bounds (tau_lim - b_i(a)) / r_i.
+  Solution forAcceleration(const TensionAllocator& allocator, const Vec2& a) const {
+    Solution sol;
+    sol.Xdd = a;
+    sol.W = m_mass * a - m_known;
+    const VecN b = pulleyTorque(a);
+    VecN lower = VecN::Constant(m_n, m_limits.min_N), upper = VecN::Constant(m_n, m_limits.max_N);
+    for (int i = 0; i < m_n; ++i) {
+      const double ri = m_robot.radii()[i];
+      lower[i] = std::max(lower[i], (m_params.tau_min_Nm - b[i]) / ri);  // -inf when tau_min = -inf
+      upper[i] = std::min(upper[i], (m_params.tau_max_Nm - b[i]) / ri);  // +inf when tau_max = +inf
+      if (lower[i] > upper[i]) {
+        // No tension in [T_min, T_max] is reachable within the torque limits:
+        // the motor limit is physical, so take the reachable tension closest
+        // to the tension range.
+        sol.conflict = true;
+        lower[i] = upper[i] = upper[i] < m_limits.min_N ? upper[i] : lower[i];
+      }
+    }
+    const AllocationResult alloc = allocator.allocate(m_S, sol.W, lower, upper);
+    sol.status = alloc.status;
+    sol.T = alloc.tensions_N;
+    sol.tau = m_robot.radii().cwiseProduct(sol.T) + b;
+    return sol;
+  }
+
+  /// The acceleration closest to a_law that the limits can deliver. In the
+  /// tensions T the acceleration is a(T) = (S T + m g + F_ext) / m, so the
+  /// torques are affine in T, tau(T) = (R + B) T + b0, and the problem is
+  ///   minimise 1/2 ||S T - W_law||^2 + eps/2 ||T||^2
+  ///   subject to T_min <= T <= T_max, tau_min <= tau(T) <= tau_max,
+  /// a strictly convex QP (eps breaks ties towards least tension), solved
+  /// exactly from the feasible tensions of a = 0. Status SolverFailed when
+  /// a = 0 is out of reach too (the caller then keeps its own result).
+  Solution closestFeasible(const TensionAllocator& allocator, const Vec2& a_law) const {
+    const Solution start = forAcceleration(allocator, Vec2::Zero());
+    if (!start.ok()) return start;
+    const VecN R = m_robot.radii();
+    const Eigen::MatrixXd B = m_robot.inertias().asDiagonal() * m_dBeta * m_S / m_mass;  // db/dT, m
+    const Eigen::MatrixXd RB = Eigen::MatrixXd(R.asDiagonal()) + B;
+    // b(a(T)) = b(0) + B T + J dbeta/dX (m g + F_ext) / m = B T + b0
+    const VecN b0 = pulleyTorque(Vec2::Zero()) + m_robot.inertias().cwiseProduct(m_dBeta * m_known) / m_mass;
+    std::vector<Eigen::RowVectorXd> rows;
+    std::vector<double> rhs;
+    for (int i = 0; i < m_n; ++i) {
+      const Eigen::RowVectorXd e = Eigen::RowVectorXd::Unit(m_n, i);
+      rows.push_back(e), rhs.push_back(m_limits.min_N);
+      if (std::isfinite(m_limits.max_N)) rows.push_back(-e), rhs.push_back(-m_limits.max_N);
+      if (std::isfinite(m_params.tau_min_Nm))
+        rows.push_back(RB.row(i)), rhs.push_back(m_params.tau_min_Nm - b0[i]);
+      if (std::isfinite(m_params.tau_max_Nm))
+        rows.push_back(-RB.row(i)), rhs.push_back(b0[i] - m_params.tau_max_Nm);
+    }
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), m_n);
+    Eigen::VectorXd lo(static_cast<Eigen::Index>(rows.size()));
+    for (size_t k = 0; k < rows.size(); ++k) A.row(k) = rows[k], lo[k] = rhs[k];
+    const Vec2 W_law = m_mass * a_law - m_known;
+    const Eigen::MatrixXd StS = m_S.transpose() * m_S;
+    const double eps = 1e-9 * std::max(1.0, StS.trace());  // tie-break weight, dimensionless
+    const Eigen::MatrixXd H = StS + eps * Eigen::MatrixXd::Identity(m_n, m_n);
+    const detail::DenseQpResult qp = detail::solveDenseQp(H, -m_S.transpose() * W_law, A, lo, start.T);
+    Solution sol;
+    sol.T = qp.x;
+    sol.W = m_S * sol.T;
+    sol.Xdd = (sol.W + m_known) / m_mass;
+    sol.tau = R.cwiseProduct(sol.T) + pulleyTorque(sol.Xdd);
+    sol.status = qp.optimal ? AllocationStatus::Optimal : AllocationStatus::SolverFailed;
+    return sol;
+  }
+
+ private:
+  VecN pulleyTorque(const Vec2& a) const {
+    return m_robot.inertias().cwiseProduct(m_dBeta * a + m_betaddVelocity) + m_bVelocity;
+  }
+
+  const Robot& m_robot;
+  const ControllerParams& m_params;
+  const TensionLimits& m_limits;
+  const Mat2N& m_S;
+  int m_n;
+  double m_mass;
+  Vec2 m_known;          ///< m g + F_ext, N
+  MatN2 m_dBeta;         ///< dbeta/dX, rad/m
+  VecN m_betaddVelocity; ///< d/dt(dbeta/dX) Xd, rad/s^2
+  VecN m_bVelocity;      ///< C betad - tau_f(betad), N m
+};
 
 }  // namespace
 
@@ -141,37 +259,24 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
 
   // Dynamic allocation. The acceleration that F_V commands on eq. (11'):
   const Vec2 Nx = robot.nonlinearForce(out.X_hat, out.Xd_hat);
-  out.Xdd_cmd = robot.massMatrix(out.X_hat).partialPivLu().solve(out.wrench_N - Nx + known_N);
-  // The cable force the point mass needs for it (eq. 1 and 5): m Xdd = S T + m g + F_ext.
-  const Vec2 W_mass = m * out.Xdd_cmd - known_N;
-  // Pulley torque that goes into accelerating and damping the pulleys, eq. (2)
-  // with eq. (8): b = J betadd_cmd + C betad (betad: the measured rates).
-  const VecN betadd_cmd =
-      robot.dBetadX(out.X_hat) * out.Xdd_cmd + robot.dBetadXDot(out.X_hat, out.Xd_hat) * out.Xd_hat;
-  const VecN b = robot.inertias().cwiseProduct(betadd_cmd) + robot.dampings().cwiseProduct(betad);
-  const TensionLimits& lim = m_allocator->limits();
-  VecN lower = VecN::Constant(n, lim.min_N), upper = VecN::Constant(n, lim.max_N);
-  if (has_torque_limits) {
-    for (int i = 0; i < n; ++i) {
-      const double ri = robot.radii()[i];
-      const double t_lo = (m_params.tau_min_Nm - b[i]) / ri;  // -inf when tau_min = -inf
-      const double t_hi = (m_params.tau_max_Nm - b[i]) / ri;  // +inf when tau_max = +inf
-      lower[i] = std::max(lower[i], t_lo);
-      upper[i] = std::min(upper[i], t_hi);
-      if (lower[i] > upper[i]) {
-        // No tension in [T_min, T_max] is reachable within the torque limits:
-        // the motor limit is physical, so take the reachable tension closest
-        // to the tension range.
-        out.bounds_conflict = true;
-        lower[i] = upper[i] = t_hi < lim.min_N ? t_hi : t_lo;
-      }
+  const Vec2 Xdd_law = robot.massMatrix(out.X_hat).partialPivLu().solve(out.wrench_N - Nx + known_N);
+  const DynamicAllocation problem(robot, m_params, m_allocator->limits(), S, out.X_hat, out.Xd_hat, betad);
+  DynamicAllocation::Solution chosen = problem.forAcceleration(*m_allocator, Xdd_law);
+  if (!chosen.ok()) {
+    // The limits cannot deliver the law's acceleration: deliver the closest
+    // one they can, keeping the cables taut while the motors saturate.
+    DynamicAllocation::Solution limited = problem.closestFeasible(*m_allocator, Xdd_law);
+    if (limited.ok()) {
+      out.acceleration_shortfall_mps2 = (limited.Xdd - Xdd_law).norm();
+      chosen = std::move(limited);
     }
   }
-  const AllocationResult alloc = m_allocator->allocate(S, W_mass, lower, upper);
-  out.wrench_N = W_mass;
-  out.status = alloc.status;
-  out.tension_cmd_N = alloc.tensions_N;
-  out.tau_Nm = robot.radii().cwiseProduct(alloc.tensions_N) + b;
+  out.Xdd_cmd = chosen.Xdd;
+  out.bounds_conflict = chosen.conflict;
+  out.wrench_N = chosen.W;
+  out.status = chosen.status;
+  out.tension_cmd_N = chosen.T;
+  out.tau_Nm = chosen.tau;
   if (has_torque_limits) {
     for (int i = 0; i < n; ++i) {
       const double tol = 1e-9 * (1.0 + std::abs(out.tau_Nm[i]));  // round-off of r T + b

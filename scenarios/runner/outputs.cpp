@@ -64,6 +64,8 @@ std::string summaryJson(const RunOutput& run) {
   j["slack_time_s"] = s.slack_time_s;
   j["allocator_failures"] = s.allocator_failures;
   j["saturated_samples"] = s.saturated_samples;
+  j["limited_samples"] = s.limited_samples;
+  j["max_acceleration_shortfall_mps2"] = s.max_acceleration_shortfall_mps2;
   j["control_evaluations"] = s.control_evaluations;
   auto& events = j["cable_events"] = nlohmann::ordered_json::array();
   for (const CableEvent& e : run.result.events) {

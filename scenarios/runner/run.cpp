@@ -100,6 +100,9 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
     sum.max_torque_Nm = std::max(sum.max_torque_Nm, row.control.tau_Nm.maxCoeff());
     if (row.control.status != AllocationStatus::Optimal) ++sum.allocator_failures;
     if (row.control.saturated) ++sum.saturated_samples;
+    if (row.control.acceleration_shortfall_mps2 > 0) ++sum.limited_samples;
+    sum.max_acceleration_shortfall_mps2 =
+        std::max(sum.max_acceleration_shortfall_mps2, row.control.acceleration_shortfall_mps2);
   }
   if (!r.samples.empty()) {
     sum.rms_error_m = std::sqrt(sumSq / r.samples.size());

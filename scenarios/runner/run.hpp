@@ -25,6 +25,10 @@ struct Summary {
   double slack_time_s = 0;       ///< summed over cables
   int allocator_failures = 0;    ///< samples whose allocation was not Optimal
   int saturated_samples = 0;     ///< samples where a motor torque hit a limit
+  /// Dynamic allocation: samples whose commanded acceleration the limits
+  /// could not deliver (the closest one was), and the largest shortfall.
+  int limited_samples = 0;
+  double max_acceleration_shortfall_mps2 = 0;
   double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
   bool completed = false;
   std::string failure;           ///< what stopped the run, when !completed

@@ -40,9 +40,14 @@ enum class Allocation {
             ///< Xdd_cmd = M^-1 (F_V - N + m g + F_ext), is what the point mass
             ///< must do: S T = m (Xdd_cmd - g) - F_ext with
             ///< T_min <= T <= T_max, and tau = R T + J betadd_cmd + C betad with
-            ///< betadd_cmd = dbeta/dX Xdd_cmd + d/dt(dbeta/dX) Xd. With exact
-            ///< feedback the cables then carry exactly T (eq. 4). Motor torque
-            ///< limits become per-cable tension bounds.
+            ///< betadd_cmd = dbeta/dX Xdd_cmd + d/dt(dbeta/dX) Xd, plus the
+            ///< pulley friction -tau_f(betad) when the robot has Coulomb friction.
+            ///< With exact feedback the cables then carry exactly T (eq. 4).
+            ///< Motor torque limits become per-cable tension bounds. When the
+            ///< limits cannot deliver Xdd_cmd, the closest acceleration they can
+            ///< is delivered instead (least ||S T - m (Xdd_cmd - g) + F_ext||,
+            ///< ControlOutput::acceleration_shortfall_mps2), so the cables stay
+            ///< taut at T >= T_min while the motors saturate.
 };
 
 struct ControllerParams {
@@ -84,12 +89,15 @@ struct ControlOutput {
   AllocationStatus status = AllocationStatus::Optimal;
   // ---- Beyond the paper
   VecN beta_measured_rad;        ///< the angles fed to forward kinematics (after noise/quantisation)
-  Vec2 Xdd_cmd = Vec2::Zero();   ///< commanded acceleration M^-1 (F_V - N + m g + F_ext), m/s^2
+  Vec2 Xdd_cmd = Vec2::Zero();   ///< commanded acceleration M^-1 (F_V - N + m g + F_ext), m/s^2 (delivered)
                                  ///< (computed for Dynamic allocation and ComputedTorque; else zero)
   bool saturated = false;        ///< some tau_i was clipped (Static) or sits on a torque limit (Dynamic)
   int saturated_motors = 0;      ///< how many
   bool bounds_conflict = false;  ///< Dynamic: torque limits left no tension in [T_min, T_max] for
                                  ///< some cable; the torque limit won
+  /// Dynamic: |Xdd_cmd - the law's acceleration|, m/s^2; > 0 when the tension and
+  /// torque limits cannot deliver the law's acceleration and Xdd_cmd is the closest they can.
+  double acceleration_shortfall_mps2 = 0;
 };
 
 /// Nearest encoder count: round(beta counts / 2 pi) 2 pi / counts (counts > 0).
