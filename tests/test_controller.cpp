@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 
 namespace cddr {
 namespace {
@@ -481,6 +482,81 @@ TEST(Controller, EncoderNoiseIsGaussianAndAFunctionOfTimeOnly) {
   const Metrics noisy = run(ReducedPlant(paperController(cp)));
   print("reduced, PD+FF, noise 1e-3 rad", noisy);
   EXPECT_NEAR(noisy.peak_error_m, clean.peak_error_m, 1e-3);
+}
+
+TEST(Controller, DifferencedRatesAreTheBackwardDifferenceOfTheReadings) {
+  // Exactly (==) (q(t1) - q(t0)) / (t1 - t0) of the quantised readings, and
+  // zero at the first sample, whatever the true rates passed in.
+  ControllerParams cp;
+  cp.rate_hz = 1000;
+  cp.encoder_counts_per_rev = 4096;
+  cp.rate_measurement = RateMeasurement::Differenced;
+  auto ctrl = paperController(cp);
+  const Robot& robot = ctrl->robot();
+  const Vec2 X0(0.05, -0.03), X1(0.0512, -0.0297);
+  const VecN beta0 = robot.pulleyAngles(X0), beta1 = robot.pulleyAngles(X1);
+  const VecN bogus = VecN::Constant(3, 123.0);  // true rates: must not be used
+  const ControlOutput first = ctrl->compute(0.100, beta0, bogus, nullptr);
+  EXPECT_TRUE((first.betad_measured_radps.array() == 0.0).all());
+  const ControlOutput next = ctrl->compute(0.101, beta1, bogus, &first);
+  const VecN expected = (ctrl->measureAngles(0.101, beta1) - ctrl->measureAngles(0.100, beta0)) / (0.101 - 0.100);
+  EXPECT_TRUE((next.betad_measured_radps.array() == expected.array()).all())
+      << "expected " << expected.transpose() << ", found " << next.betad_measured_radps.transpose();
+  EXPECT_LE((next.Xd_hat - robot.velocityFromRates(next.X_hat, expected)).norm(), 1e-15);
+  // A continuous controller cannot difference.
+  cp.rate_hz = 0;
+  EXPECT_THROW(paperController(cp), std::invalid_argument);
+}
+
+TEST(Controller, DifferencedRateErrorIsBoundedByQuantisationAndLag) {
+  // Closed loop, 1 kHz, 4096 counts. The backward difference over h = 1 ms
+  // of readings that are each within half a count of the truth is within
+  // 2 pi / (counts h) (one count over h) of the secant slope, a mean of the
+  // rate over the interval, so within max |betad(s) - betad(t_k)| of the rate
+  // at its end; that is taken as the largest change of the rate between
+  // samples, max_k |betad_k - betad_k-1| (x 1.01: the change within an
+  // interval can exceed the sampled one slightly). It covers the jumps of
+  // the rates at the Simbody cable impacts too. The quantisation must
+  // reach the rates (error above half a count over h somewhere) and the loop
+  // must still track (peak error within 1 mm of the exact-rate run: the
+  // rate noise is 1.5 rad/s, 0.08 m/s on r = 5 cm, 0.8 N through K_D).
+  constexpr long kCounts = 4096;
+  constexpr double h = 1e-3;  // s
+  ControllerParams cp;
+  cp.rate_hz = 1000;
+  cp.encoder_counts_per_rev = kCounts;
+  cp.rate_measurement = RateMeasurement::Differenced;
+  SimulationOptions opt;
+  opt.sample_hz = 1000;
+  opt.accuracy = 1e-9;
+  // Both plants: each hands the controller its previous held output.
+  for (const char* plant : {"reduced", "simbody"}) {
+    const auto ctrl = paperController(cp);
+    const SimulationResult r = std::string(plant) == "reduced" ? ReducedPlant(ctrl).simulate(opt)
+                                                               : SimbodyPlant(ctrl).simulate(opt);
+    ASSERT_TRUE(r.completed) << plant;
+    double max_change = 0, worst = 0;
+    for (size_t k = 1; k < r.samples.size(); ++k) {
+      max_change = std::max(max_change, (r.samples[k].betad_radps - r.samples[k - 1].betad_radps)
+                                            .cwiseAbs().maxCoeff());
+      worst = std::max(worst, (r.samples[k].control.betad_measured_radps - r.samples[k].betad_radps)
+                                  .cwiseAbs().maxCoeff());
+    }
+    const double count_over_h = 2 * M_PI / kCounts / h;  // rad/s
+    const double bound = 1.01 * (count_over_h + max_change);
+    std::printf("[ metrics  ] %s, differenced rates: worst error %.4f rad/s, bound %.4f rad/s (one count / h "
+                "%.4f, largest rate change per sample %.4f rad/s)\n", plant, worst, bound, count_over_h, max_change);
+    EXPECT_LE(worst, bound) << plant;
+    EXPECT_GT(worst, 0.5 * count_over_h) << plant << ": the quantisation does not seem to reach the rates";
+  }
+  ControllerParams exact_cp;
+  exact_cp.rate_hz = 1000;
+  exact_cp.encoder_counts_per_rev = kCounts;
+  const Metrics exact = run(ReducedPlant(paperController(exact_cp)));
+  const Metrics diff = run(ReducedPlant(paperController(cp)));
+  print("reduced 1 kHz, 4096 counts, exact rates", exact);
+  print("reduced 1 kHz, 4096 counts, differenced", diff);
+  EXPECT_NEAR(diff.peak_error_m, exact.peak_error_m, 1e-3);
 }
 
 TEST(Controller, ComputedTorqueCompensatesAKnownExternalForce) {

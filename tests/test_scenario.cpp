@@ -803,8 +803,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadEnum{"controller:\n  virtual_input: Force\n", "controller.virtual_input", "`Force`",
                 "allowed: force, torque"},
         BadEnum{"allocator:\n  method: qp\n", "allocator.method", "`qp`", "allowed: ipopt, exact"},
+        BadEnum{"controller:\n  rate_measurement: tacho\n", "controller.rate_measurement", "`tacho`",
+                "allowed: exact, differenced"},
         BadEnum{"simulation:\n  model: 3\n", "simulation.model", "`3`",
                 "allowed: simbody, reduced"}));
+
+TEST(ScenarioReject, DifferencedRatesNeedASampledController) {
+  expectError("controller:\n  rate_measurement: differenced\n",
+              {"case.yaml:2:", "controller.rate_measurement", "`differenced`", "controller.rate_hz > 0"});
+}
 
 TEST(ScenarioReject, UnknownEnumSuggestsTheClosestValue) {
   expectError("robot:\n  cable: {model: rigd}\n", {"did you mean `rigid`?"});

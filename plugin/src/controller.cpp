@@ -178,6 +178,10 @@ CartesianController::CartesianController(std::shared_ptr<const Robot> robot,
   if (!(m_params.encoder_noise_rad >= 0) || !std::isfinite(m_params.encoder_noise_rad))
     throw std::invalid_argument("controller: encoder_noise = " + std::to_string(m_params.encoder_noise_rad) +
                                 " rad must be finite and >= 0");
+  if (m_params.rate_measurement == RateMeasurement::Differenced && !(m_params.rate_hz > 0))
+    throw std::invalid_argument(
+        "controller: differenced rate measurement needs a sampled controller (rate_hz > 0), got rate_hz = " +
+        std::to_string(m_params.rate_hz));
   if (m_params.virtual_input == VirtualInput::Torque && !m_robot->equalRadii())
     throw std::invalid_argument(
         "controller: virtual_input torque reads eq. (11)-(14) with one pulley radius r; "
@@ -194,12 +198,22 @@ VecN CartesianController::measureAngles(double t, const VecN& beta) const {
   return measured;
 }
 
-ControlOutput CartesianController::compute(double t, const VecN& beta_true, const VecN& betad) const {
+ControlOutput CartesianController::compute(double t, const VecN& beta_true, const VecN& betad_true,
+                                           const ControlOutput* previous) const {
   const Robot& robot = *m_robot;
   ControlOutput out;
+  out.t_s = t;
   const bool ideal_encoder = m_params.encoder_counts_per_rev == 0 && m_params.encoder_noise_rad == 0;
   out.beta_measured_rad = ideal_encoder ? beta_true : measureAngles(t, beta_true);
   const VecN& beta = out.beta_measured_rad;
+  if (m_params.rate_measurement == RateMeasurement::Exact) {
+    out.betad_measured_radps = betad_true;
+  } else if (previous && t > previous->t_s && previous->beta_measured_rad.size() == beta.size()) {
+    out.betad_measured_radps = (beta - previous->beta_measured_rad) / (t - previous->t_s);
+  } else {
+    out.betad_measured_radps = VecN::Zero(beta.size());
+  }
+  const VecN& betad = out.betad_measured_radps;
   // Feedback (Sec. 4): encoder angles -> cable lengths -> forward kinematics.
   out.X_hat = robot.forwardKinematics(robot.lengthsFromAngles(beta));
   out.Xd_hat = robot.velocityFromRates(out.X_hat, betad);

@@ -79,10 +79,10 @@ SimulationResult ReducedPlant::simulate(const SimulationOptions& opt) const {
   const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : ctrl.trajectory().at(0).X;
   y << X0, Vec2::Zero();
 
-  auto control = [&](double t, const State& s) {
+  auto control = [&](double t, const State& s, const ControlOutput* previous = nullptr) {
     ++result.control_evaluations;
     const Measured m = measure(robot, s);
-    return ctrl.compute(t, m.beta, m.betad);
+    return ctrl.compute(t, m.beta, m.betad, previous);
   };
   ControlOutput held = control(0.0, y);
   auto f = [&](double t, const State& s) -> State {
@@ -151,7 +151,7 @@ SimulationResult ReducedPlant::simulate(const SimulationOptions& opt) const {
     }
     t = tStop;
     if (sampled && kControl <= nControl && std::abs(t - kControl / rate) < 1e-12) {
-      held = control(t, y);
+      held = control(t, y, &held);
       k1 = f(t, y);  // the held torque changed: restart the FSAL derivative
       ++kControl;
     }

@@ -202,9 +202,10 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
     return SimTK::Value<ControlOutput>::updDowncast(m_forces.updDiscreteVariable(s, m_heldIndex)).upd();
   }
   // The controller reads only the encoders: pulley angles and rates.
-  ControlOutput evaluate(const State& s) const {
+  // `previous`: the held output of the last control sample, if any.
+  ControlOutput evaluate(const State& s, const ControlOutput* previous = nullptr) const {
     ++m_evaluations;
-    return m_controller->compute(s.getTime(), m_model.angles(s), m_model.rates(s));
+    return m_controller->compute(s.getTime(), m_model.angles(s), m_model.rates(s), previous);
   }
   VecN torques(const State& s) const {
     if (!m_controller) return m_constantTau;
@@ -635,7 +636,8 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
   auto controlTick = [&] {
     State& s = integ.updAdvancedState();
     b->system.realize(s, Stage::Velocity);
-    b->motors->updHeld(s) = b->motors->evaluate(s);
+    ControlOutput next = b->motors->evaluate(s, &b->motors->held(s));
+    b->motors->updHeld(s) = std::move(next);
     Stage lowest = Stage::Dynamics;
     if (b->resolver) {
       b->system.realize(s, Stage::Acceleration);

@@ -61,6 +61,8 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   cp.encoder_counts_per_rev = s.controller.encoder_counts;
   cp.encoder_noise_rad = s.controller.encoder_noise;
   cp.noise_seed = static_cast<std::uint64_t>(s.controller.noise_seed);
+  cp.rate_measurement =
+      s.controller.rate_measurement == "differenced" ? RateMeasurement::Differenced : RateMeasurement::Exact;
   return std::make_shared<const CartesianController>(robot, trajectory, allocator, cp);
 }
 

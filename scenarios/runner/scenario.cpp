@@ -94,7 +94,8 @@ const Key& schema() {
             {"tau_max", {}},
             {"encoder_counts", {}},
             {"encoder_noise", {}},
-            {"noise_seed", {}}}},
+            {"noise_seed", {}},
+            {"rate_measurement", {}}}},
           {"allocator",
            {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}, {"ipopt_seed_from_exact", {}}}},
           {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
@@ -982,6 +983,7 @@ class Loader {
     readInt("controller.encoder_counts", c.encoder_counts);
     readDouble("controller.encoder_noise", c.encoder_noise);
     readInt("controller.noise_seed", c.noise_seed);
+    readEnum("controller.rate_measurement", c.rate_measurement, {"exact", "differenced"});
 
     AllocatorConfig& a = s.allocator;
     readEnum("allocator.method", a.method, {"ipopt", "exact"});
@@ -1030,6 +1032,10 @@ class Loader {
     nonNegative("controller.encoder_noise", c.encoder_noise);
     if (c.noise_seed < 0)
       valueError("controller.noise_seed", "must be >= 0", std::to_string(c.noise_seed));
+    if (c.rate_measurement == "differenced" && !(c.rate_hz > 0))
+      valueError("controller.rate_measurement",
+                 "`differenced` needs a sampled controller: set controller.rate_hz > 0",
+                 c.rate_measurement);
     nonNegative("allocator.min_tension", a.min_tension);
     positive("simulation.duration", m.duration);
     require(m.accuracy > 0 && m.accuracy <= kMaxAccuracy, "simulation.accuracy", m.accuracy,
@@ -1362,6 +1368,7 @@ std::string toYaml(const Scenario& s) {
   o << "  encoder_counts: " << c.encoder_counts << "\n";
   o << "  encoder_noise: " << num(c.encoder_noise) << "\n";
   o << "  noise_seed: " << c.noise_seed << "\n";
+  o << "  rate_measurement: " << word(c.rate_measurement) << "\n";
   const AllocatorConfig& a = s.allocator;
   o << "allocator:\n";
   o << "  method: " << word(a.method) << "\n";

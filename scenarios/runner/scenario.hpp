@@ -93,6 +93,8 @@ struct ControllerConfig {
   int encoder_counts = 0;         ///< counts per pulley revolution, 0 = ideal
   double encoder_noise = 0.0;     ///< rad, std of Gaussian noise on each angle
   int noise_seed = 1;             ///< >= 0; same seed, same run
+  std::string rate_measurement = "exact";  ///< exact (ideal tachometer) | differenced
+                                  ///< (backward difference of encoder readings; rate_hz > 0)
 };
 
 struct AllocatorConfig {

@@ -20,6 +20,16 @@ enum class VirtualInput {
   Torque   ///< F_V = S tau in N m, eq. (11)-(14) read literally (equal radii).
 };
 
+/// Where the controller's pulley rates come from.
+enum class RateMeasurement {
+  Exact,       ///< the true rates (an ideal tachometer); the paper's assumption
+  Differenced  ///< backward difference of successive encoder readings,
+               ///< (beta_meas(t_k) - beta_meas(t_k-1)) / (t_k - t_k-1), so that
+               ///< quantisation and noise reach the velocity feedback as on a
+               ///< real controller. Needs a sampled controller (rate_hz > 0);
+               ///< the first sample reads zero rates (the plants start at rest).
+};
+
 /// Control law for F_V.
 enum class ControlLaw {
   PdFeedforward,   ///< eq. (14): F_V = M_eq(X_R) Xdd_R + K_P e + K_D edot (the paper)
@@ -73,6 +83,7 @@ struct ControllerParams {
   /// the same call gives the same reading, whatever the call history.
   double encoder_noise_rad = 0.0;
   std::uint64_t noise_seed = 1;
+  RateMeasurement rate_measurement = RateMeasurement::Exact;
 };
 
 /// Everything the controller computed at one instant (for logging too).
@@ -88,7 +99,9 @@ struct ControlOutput {
   VecN tau_Nm;                   ///< motor torques tau = R T, N m
   AllocationStatus status = AllocationStatus::Optimal;
   // ---- Beyond the paper
+  double t_s = 0;                ///< time of the reading, s
   VecN beta_measured_rad;        ///< the angles fed to forward kinematics (after noise/quantisation)
+  VecN betad_measured_radps;     ///< the rates fed back (exact or differenced), rad/s
   Vec2 Xdd_cmd = Vec2::Zero();   ///< commanded acceleration M^-1 (F_V - N + m g + F_ext), m/s^2 (delivered)
                                  ///< (computed for Dynamic allocation and ComputedTorque; else zero)
   bool saturated = false;        ///< some tau_i was clipped (Static) or sits on a torque limit (Dynamic)
@@ -116,8 +129,11 @@ class CartesianController {
                       ControllerParams params);
 
   /// One evaluation from encoder angles beta (rad) and rates betad (rad/s) at
-  /// time t (s). Pure: no state is kept between calls.
-  ControlOutput compute(double t_s, const VecN& beta_rad, const VecN& betad_radps) const;
+  /// time t (s). Pure: no state is kept between calls. `previous`: the
+  /// output of the previous control sample (nullptr at the first), whose
+  /// reading the Differenced rate measurement needs; ignored otherwise.
+  ControlOutput compute(double t_s, const VecN& beta_rad, const VecN& betad_radps,
+                        const ControlOutput* previous = nullptr) const;
 
   /// The encoder reading at t of the true angles beta: beta + noise, quantised.
   /// Identity with the default parameters.
