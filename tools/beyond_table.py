@@ -41,7 +41,7 @@ def main():
     base = os.path.join(root, "scenarios", "paper", "three_cable_feedforward.yaml")
     print(row("paper: PD + feedforward, static allocation (baseline)",
               run(a.cddr, base, a.out, ("--set", "allocator.method=exact"))))
-    print(row("baseline at 1 kHz (for encoder_noise)",
+    print(row("baseline at 1 kHz (for the encoder rows)",
               run(a.cddr, base, os.path.join(a.out, "1khz"),
                   ("--set", "allocator.method=exact", "--set", "controller.rate_hz=1000"))))
     for path in sorted(glob.glob(os.path.join(root, "scenarios", "beyond", "*.yaml"))):
