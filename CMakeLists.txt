@@ -42,6 +42,8 @@ add_library(cddr_scenario scenarios/runner/scenario.cpp)
 target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_scenario PUBLIC yaml-cpp)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
+# Position-independent: cddr_render_module (render/) takes in a copy.
+set_target_properties(cddr_scenario PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
   scenarios/runner/workspace_map.cpp)
@@ -54,8 +56,13 @@ target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
 # nothing of the simulation internals.
 add_subdirectory(render)
 
-add_executable(cddr scenarios/runner/main.cpp)
-target_link_libraries(cddr PRIVATE cddr_runner cddr_render CLI11::CLI11)
+# The program does not link cddr_render: it dlopens cddr_render_module when
+# it renders (scenarios/runner/render_module.cpp), so a --no-render run does
+# not load OSMesa (-> LLVM) and libav* (~0.15 s of start-up each time).
+add_executable(cddr scenarios/runner/main.cpp scenarios/runner/render_module.cpp)
+target_link_libraries(cddr PRIVATE cddr_runner cddr_render_api CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_compile_definitions(cddr PRIVATE CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
+add_dependencies(cddr cddr_render_module)
 # The program is build/cddr, whatever the generator.
 set_target_properties(cddr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -22,13 +22,34 @@ add_library(cddr_render
   src/render.cpp
 )
 add_library(cddr::render ALIAS cddr_render)
-target_include_directories(cddr_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(cddr_render PUBLIC cxx_std_17)
+# The headers alone (types and the module table), for build/cddr, which
+# reaches the code through cddr_render_module.
+add_library(cddr_render_api INTERFACE)
+target_include_directories(cddr_render_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(cddr_render_api INTERFACE cxx_std_17)
 target_link_libraries(cddr_render
-  PUBLIC cddr_scenario
+  PUBLIC cddr_render_api cddr_scenario
   PRIVATE PkgConfig::CDDR_OSMESA PkgConfig::CDDR_FREETYPE PkgConfig::CDDR_PNG
           PkgConfig::CDDR_FFMPEG nlohmann_json::nlohmann_json)
 target_compile_definitions(cddr_render PRIVATE
   CDDR_DEFAULT_FONT="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
   CDDR_DEFAULT_FONT_BOLD="/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf")
 target_compile_options(cddr_render PRIVATE -Wall -Wextra)
+# Position-independent so that the module below can take it in.
+set_target_properties(cddr_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# cddr_render_module: the same code as a dlopen-able module, so build/cddr
+# loads OSMesa and libav* only when it renders (scenarios/runner/
+# render_module.cpp finds it next to the program or in ../lib/cddr/). Its
+# version script exports the entry point alone; everything else, including
+# its static copy of cddr_scenario, stays private to it.
+add_library(cddr_render_module MODULE src/module.cpp)
+target_link_libraries(cddr_render_module PRIVATE cddr_render)
+target_compile_options(cddr_render_module PRIVATE -Wall -Wextra)
+target_link_options(cddr_render_module PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/module.map)
+set_target_properties(cddr_render_module PROPERTIES
+  PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/module.map
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS cddr_render_module LIBRARY DESTINATION lib/cddr)

@@ -26,7 +26,8 @@ cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
 cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner nlohmann_json::nlohmann_json GTest::gmock)
 # The CLI tests run the program itself.
-target_compile_definitions(test_runner PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>")
+target_compile_definitions(test_runner PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
+  CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
 add_dependencies(test_runner cddr)
 cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
 

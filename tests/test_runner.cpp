@@ -21,6 +21,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace cddr {
 namespace {
@@ -47,10 +48,10 @@ fs::path freshDir(const std::string& name) {
   return dir;
 }
 
-/// Runs build/cddr with arguments; returns the exit status, fills output
-/// with stdout and stderr together.
-int runCli(const std::string& args, std::string& output) {
-  const std::string cmd = std::string(CDDR_BINARY) + " " + args + " 2>&1";
+/// Runs a shell command; returns its exit status, fills output with its
+/// stdout and stderr together.
+int runCommand(const std::string& command, std::string& output) {
+  const std::string cmd = command + " 2>&1";
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return -1;
   char buf[4096];
@@ -58,6 +59,11 @@ int runCli(const std::string& args, std::string& output) {
   while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) output.append(buf, n);
   const int status = ::pclose(pipe);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Runs build/cddr with arguments, as runCommand.
+int runCli(const std::string& args, std::string& output) {
+  return runCommand(std::string(CDDR_BINARY) + " " + args, output);
 }
 
 scenario::Scenario shortPaperScenario(double duration_s) {
@@ -208,6 +214,49 @@ TEST(Cli, BadOverrideIsRejectedWithKeyAndValue) {
   EXPECT_THAT(out, HasSubstr("controller.kpp"));
 }
 
+// ------------------------------------------- the rendering module (dlopen)
+
+TEST(Cli, ProgramDoesNotLinkTheRenderingLibraries) {
+  // build/cddr dlopens cddr_render_module only when it renders, so that a
+  // --no-render run of a sweep does not load OSMesa (-> LLVM) and libav*.
+  std::string dynamic;
+  ASSERT_EQ(runCommand(std::string("readelf -d ") + CDDR_BINARY, dynamic), 0) << dynamic;
+  std::vector<std::string> needed;
+  std::istringstream lines(dynamic);
+  for (std::string line; std::getline(lines, line);) {
+    const auto open = line.find('['), close = line.rfind(']');
+    if (line.find("(NEEDED)") != std::string::npos && open != std::string::npos && close > open)
+      needed.push_back(line.substr(open + 1, close - open - 1));
+  }
+  ASSERT_FALSE(needed.empty()) << "no NEEDED entries in `readelf -d " << CDDR_BINARY << "`:\n" << dynamic;
+  std::string list, rendering;
+  for (const auto& lib : needed) {
+    list += "\n  " + lib;
+    for (const char* name : {"libOSMesa", "libavcodec", "libavformat", "libswscale"})
+      if (lib.rfind(name, 0) == 0) rendering += " " + lib;
+  }
+  EXPECT_EQ(rendering, "") << CDDR_BINARY << " links rendering libraries; all its NEEDED entries:" << list;
+}
+
+TEST(Cli, WithoutTheRenderingModuleOnlyRenderingFailsAndSaysWhereItLooked) {
+  // The program alone in DIR/bin/: it looks in DIR/bin/ and DIR/lib/cddr/.
+  const fs::path dir = freshDir("no_module");
+  fs::create_directories(dir / "bin");
+  const fs::path exe = dir / "bin" / "cddr";
+  fs::copy_file(CDDR_BINARY, exe);
+  const std::string run = exe.string() + " run " + sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml" +
+                          " --set allocator.method=exact --set simulation.duration=0.02 --quiet --out ";
+  std::string out;
+  EXPECT_EQ(runCommand(run + (dir / "data").string() + " --no-render", out), 0) << out;
+  EXPECT_TRUE(fs::is_regular_file(dir / "data" / "summary.json"));
+
+  EXPECT_EQ(runCommand(run + (dir / "rendered").string() + " --set output.video.enabled=false", out), 1) << out;
+  EXPECT_THAT(out, HasSubstr("cannot load the rendering module"));
+  EXPECT_THAT(out, HasSubstr((dir / "bin" / CDDR_RENDER_MODULE_FILE).string() + ": no such file"));
+  EXPECT_THAT(out, HasSubstr((dir / "lib" / "cddr" / CDDR_RENDER_MODULE_FILE).string() + ": no such file"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "rendered" / "summary.json")) << "the run's data comes before rendering";
+  fs::remove_all(dir);
+}
 
 // ------------------------------------------------ runs that fail part-way
 

@@ -7,11 +7,9 @@
 //
 // Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
 // failure are still written); 2 the input was rejected.
+#include "render_module.hpp"
 #include "run.hpp"
 #include "workspace_map.hpp"
-
-#include <cddr/render/plots.hpp>
-#include <cddr/render/render.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -92,7 +90,8 @@ int main(int argc, char** argv) {
       std::ostringstream title;
       title << s.name << ": " << wsRequest.force_N << " N in " << wsRequest.directions
             << " directions, T in [" << s.allocator.min_tension << ", " << s.allocator.max_tension << "] N";
-      const auto png = cddr::render::writeWorkspacePlot(wsOut, cddr::scenario::anchorPositions(s.robot), title.str());
+      const auto png = cddr::runner::renderModule().write_workspace_plot(
+          wsOut, cddr::scenario::anchorPositions(s.robot), title.str(), cddr::render::PlotOptions{});
       std::printf("%s: %d of %d grid points inside the base polygon are feasible (%.1f %%)\n  %s\n  %s\n",
                   s.name.c_str(), r.feasible, r.inside, 100 * r.fraction, r.csv_path.c_str(), png.c_str());
       return 0;
@@ -104,7 +103,7 @@ int main(int argc, char** argv) {
 
   if (report->parsed()) {
     try {
-      const auto files = cddr::render::writeComparisonReport(reportOut, reportDirs);
+      const auto files = cddr::runner::renderModule().write_comparison_report(reportOut, reportDirs);
       std::printf("comparison of %zu runs: %s\n", reportDirs.size(), files.front().c_str());
       return 0;
     } catch (const std::exception& e) {
@@ -178,7 +177,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "\r  rendering %s: %3.0f %%", stage.c_str(), 100 * f);
       };
     try {
-      const auto r = cddr::render::renderRun(outDir, ro);
+      const auto r = runner::renderModule().render_run(outDir, ro);
       if (tty) std::fprintf(stderr, "\r%60s\r", "");
       if (!r.video_path.empty())
         std::printf("  video %s (%d frames, %.2f s to render)\n", r.video_path.c_str(), r.frames_written,
