@@ -5,4 +5,6 @@ add_executable(cddr_bench ${CDDR_BENCH_SOURCES})
 target_link_libraries(cddr_bench PRIVATE cddr_runner cddr_render benchmark::benchmark)
 target_compile_options(cddr_bench PRIVATE -Wall -Wextra)
 set_target_properties(cddr_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_compile_definitions(cddr_bench PRIVATE CDDR_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(cddr_bench PRIVATE CDDR_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
+  CDDR_BINARY_DEFAULT="$<TARGET_FILE:cddr>")
+add_dependencies(cddr_bench cddr)  # bench_cli.cpp runs the program
