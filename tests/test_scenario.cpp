@@ -6,6 +6,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -1231,6 +1232,33 @@ TEST(ShippedScenarios, EveryFileLoadsAndRoundTrips) {
     }
   }
   EXPECT_GE(count, 16) << "paper (4), torque reading (4), beyond (8)";
+}
+
+// ------------------------------------------------------ the key reference
+
+void collectKeys(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& keys) {
+  for (const auto& kv : node) {
+    const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    if (kv.second.IsMap()) collectKeys(kv.second, key, keys);
+    else keys.push_back(key);
+  }
+}
+
+TEST(ScenarioDocs, EveryKeyIsInTheScenariosReadme) {
+  // toYaml writes every key the loader knows (the resolved scenario); each
+  // must have its row in scenarios/README.md, the users' key reference.
+  std::vector<std::string> keys;
+  collectKeys(YAML::Load(toYaml(parseScenario("", "defaults.yaml"))), "", keys);
+  ASSERT_GT(keys.size(), 30u) << "premise: toYaml lists every key";
+  std::ifstream in(std::filesystem::path(sourceDir()) / "scenarios" / "README.md");
+  ASSERT_TRUE(in) << "scenarios/README.md not found (CDDR_SOURCE_DIR = " << sourceDir() << ")";
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string missing;
+  for (const auto& key : keys)
+    if (key != "name" && key != "description" && text.str().find("`" + key + "`") == std::string::npos)
+      missing += " " + key;
+  EXPECT_EQ(missing, "") << "keys without a row in scenarios/README.md";
 }
 
 }  // namespace
