@@ -138,7 +138,8 @@ TEST(Outputs, WritesTheThreeFilesWithUnitsAndOneRowPerSample) {
   std::string header, line;
   std::getline(csv, header);
   for (const char* col : {"t_s", "x_m", "y_m", "xr_m", "ex_m", "fvx_N", "tcmd1_N", "t3_N", "tau2_Nm",
-                          "beta1_rad", "betad3_radps", "slack1"})
+                          "beta1_rad", "betad3_radps", "slack1", "alloc_ok", "saturated",
+                          "accel_shortfall_mps2"})
     EXPECT_THAT(header, HasSubstr(col));
   int rows = 0;
   while (std::getline(csv, line)) ++rows;

@@ -165,6 +165,10 @@ int main(int argc, char** argv) {
   std::printf("  tensions %.2f .. %.2f N, torques %.3f .. %.3f N m, slack events %d (%.1f ms), allocator failures %d\n",
               m.min_tension_N, m.max_tension_N, m.min_torque_Nm, m.max_torque_Nm, m.slack_events,
               1e3 * m.slack_time_s, m.allocator_failures);
+  if (m.saturated_samples > 0 || m.limited_samples > 0)
+    std::printf("  motor torque at a limit in %d samples; acceleration cut back by the limits in %d samples "
+                "(up to %.3g m/s^2)\n",
+                m.saturated_samples, m.limited_samples, m.max_acceleration_shortfall_mps2);
   std::printf("  wall time %.3f s (%.1fx real time)\n", m.wall_time_s, m.realtime_factor);
   std::printf("  results in %s/ (timeseries.csv, summary.json, scenario.yaml)\n", outDir.c_str());
   // An interrupted run writes its data but does not start rendering.

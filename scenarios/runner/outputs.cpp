@@ -103,7 +103,9 @@ std::vector<std::string> writeOutputs(const std::string& dirName, const RunOutpu
   cols("beta", "rad");
   cols("betad", "radps");
   for (int i = 1; i <= n; ++i) csv += ",slack" + std::to_string(i);
-  csv += ",alloc_ok\n";
+  // saturated: a motor torque at a limit; accel_shortfall: dynamic allocation
+  // at its limits, |delivered - commanded acceleration|.
+  csv += ",alloc_ok,saturated,accel_shortfall_mps2\n";
   for (const PlantSample& row : samples) {
     std::string line;
     char buf[32];
@@ -119,7 +121,10 @@ std::vector<std::string> writeOutputs(const std::string& dirName, const RunOutpu
     for (int i = 0; i < n; ++i) put(line, row.beta_rad[i]);
     for (int i = 0; i < n; ++i) put(line, row.betad_radps[i]);
     for (int i = 0; i < n; ++i) line += row.slack[i] ? ",1" : ",0";
-    line += row.control.status == AllocationStatus::Optimal ? ",1\n" : ",0\n";
+    line += row.control.status == AllocationStatus::Optimal ? ",1" : ",0";
+    line += row.control.saturated ? ",1" : ",0";
+    put(line, row.control.acceleration_shortfall_mps2);
+    line += "\n";
     csv += line;
   }
   std::vector<std::string> written;
