@@ -39,6 +39,7 @@ struct Metrics {
   double peak_error_m = 0, rms_error_m = 0;
   double min_tension_N = 1e300;      ///< the plant's tensions (eq. 4 or Simbody multipliers)
   double min_cmd_tension_N = 1e300;  ///< the allocator's T
+  double max_cmd_tension_N = -1e300;
   double max_abs_tau_Nm = 0, min_tau_Nm = 1e300, max_tau_Nm = -1e300;
   int saturated_samples = 0;
   int limited_samples = 0;           ///< dynamic: acceleration cut back to what the limits allow
@@ -61,6 +62,7 @@ Metrics run(const Plant& plant, double sample_hz = 1000) {
     sum2 += e * e;
     m.min_tension_N = std::min(m.min_tension_N, s.tension_N.minCoeff());
     m.min_cmd_tension_N = std::min(m.min_cmd_tension_N, s.control.tension_cmd_N.minCoeff());
+    m.max_cmd_tension_N = std::max(m.max_cmd_tension_N, s.control.tension_cmd_N.maxCoeff());
     m.max_abs_tau_Nm = std::max(m.max_abs_tau_Nm, s.control.tau_Nm.cwiseAbs().maxCoeff());
     m.min_tau_Nm = std::min(m.min_tau_Nm, s.control.tau_Nm.minCoeff());
     m.max_tau_Nm = std::max(m.max_tau_Nm, s.control.tau_Nm.maxCoeff());
@@ -253,6 +255,60 @@ TEST(Controller, DynamicAllocationAtTightTorqueLimitsKeepsCablesTautInSimbody) {
   EXPECT_EQ(dy.not_optimal_samples, 0);
   EXPECT_GE(dy.min_tau_Nm, cp.tau_min_Nm);
   EXPECT_LE(dy.max_tau_Nm, cp.tau_max_Nm);
+}
+
+TEST(Controller, DynamicAllocationWithTensionAndTorqueLimitsTogether) {
+  // T_max = 25 N and tau in [0.05, 1.8] N m: at speed the motors cannot
+  // brake a pulley paying out cable (tau >= 0.05) and the cable may not pull
+  // harder (T <= 25 N), so even zero acceleration is out of reach at times;
+  // the allocation then starts from the tensions of least limit violation
+  // (none is needed here) and still delivers the closest acceleration. Every
+  // sample stays Optimal with the cables in [T_min, T_max] (kTensionTol_N =
+  // 1e-6 N: the reduced plant's tensions equal the allocated ones to
+  // round-off) and the torques in their limits. The circle is then out of
+  // the robot's reach: the error grows to ~0.1 m, which is not asserted.
+  constexpr double kTensionTol_N = 1e-6;
+  ControllerParams cp = dynamicParams();
+  cp.tau_min_Nm = 0.05;
+  cp.tau_max_Nm = 1.8;
+  auto ctrl = std::make_shared<CartesianController>(triangle(), makeCircle(CircleParams{}),
+                                                    makeExactAllocator(TensionLimits{1.0, 25.0}), cp);
+  const Metrics m = run(ReducedPlant(ctrl));
+  print("reduced, dynamic, T <= 25 N, tau in [0.05, 1.8]", m);
+  ASSERT_TRUE(m.completed);
+  EXPECT_EQ(m.not_optimal_samples, 0);
+  EXPECT_GT(m.limited_samples, 0);
+  EXPECT_GE(m.min_tension_N, 1.0 - kTensionTol_N);
+  EXPECT_LE(m.max_cmd_tension_N, 25.0 + kTensionTol_N);
+  EXPECT_GE(m.min_tau_Nm, cp.tau_min_Nm);
+  EXPECT_LE(m.max_tau_Nm, cp.tau_max_Nm);
+}
+
+TEST(Controller, WhenNoTensionsMeetTheLimitsTheyAreRelaxedConsistently) {
+  // tau_max = 0.04 N m < r T_min = 0.05 N m: no tensions in [T_min, T_max]
+  // are reachable at all. The allocation says so (Infeasible) and relaxes the
+  // tension limits as little as the torque limit allows: every cable below
+  // T_min but still pulling, every torque within its limit, and the torques
+  // the model's for those tensions (kModelTol_Nm = 1e-9 N m of round-off),
+  // so the plant's cables carry what was allocated.
+  constexpr double kModelTol_Nm = 1e-9;
+  ControllerParams cp = dynamicParams();
+  cp.tau_max_Nm = 0.04;
+  auto ctrl = paperController(cp);
+  const Robot& robot = ctrl->robot();
+  const Vec2 X(0.01, 0.02);
+  const VecN beta = robot.pulleyAngles(X), betad = VecN::Zero(3);
+  const ControlOutput out = ctrl->compute(0.0, beta, betad);
+  EXPECT_EQ(out.status, AllocationStatus::Infeasible);
+  EXPECT_LE(out.tau_Nm.maxCoeff(), cp.tau_max_Nm + kModelTol_Nm);
+  EXPECT_GT(out.tension_cmd_N.minCoeff(), 0.0);
+  EXPECT_LT(out.tension_cmd_N.minCoeff(), 1.0);
+  const Mat2N S = robot.structureMatrix(X);
+  const Vec2 a = S * out.tension_cmd_N / robot.params().mass_kg;
+  const VecN model = robot.radii().cwiseProduct(out.tension_cmd_N) +
+                     robot.inertias().cwiseProduct(robot.dBetadX(X) * a);  // betad = 0
+  EXPECT_LE((model - out.tau_Nm).cwiseAbs().maxCoeff(), kModelTol_Nm)
+      << "expected " << model.transpose() << ", found " << out.tau_Nm.transpose();
 }
 
 TEST(Controller, LimitedAccelerationIsTheClosestTheLimitsAllow) {

@@ -80,22 +80,26 @@ class DynamicAllocation {
   ///   minimise 1/2 ||S T - W_law||^2 + eps/2 ||T||^2
   ///   subject to T_min <= T <= T_max, tau_min <= tau(T) <= tau_max,
   /// a strictly convex QP (eps breaks ties towards least tension), solved
-  /// exactly from the feasible tensions of a = 0. Status SolverFailed when
-  /// a = 0 is out of reach too (the caller then keeps its own result).
+  /// exactly from a feasible start: the tensions of a = 0 when the limits
+  /// allow it, else the end of a phase-1 QP that minimises the violation.
+  /// Status Infeasible when no tensions satisfy all the limits (the caller
+  /// then keeps its own result).
   Solution closestFeasible(const TensionAllocator& allocator, const Vec2& a_law) const {
-    const Solution start = forAcceleration(allocator, Vec2::Zero());
-    if (!start.ok()) return start;
     const VecN R = m_robot.radii();
     const Eigen::MatrixXd B = m_robot.inertias().asDiagonal() * m_dBeta * m_S / m_mass;  // db/dT, m
     const Eigen::MatrixXd RB = Eigen::MatrixXd(R.asDiagonal()) + B;
     // b(a(T)) = b(0) + B T + J dbeta/dX (m g + F_ext) / m = B T + b0
     const VecN b0 = pulleyTorque(Vec2::Zero()) + m_robot.inertias().cwiseProduct(m_dBeta * m_known) / m_mass;
+    // Rows A T >= lo: the tension limits first, then the torque limits.
     std::vector<Eigen::RowVectorXd> rows;
     std::vector<double> rhs;
     for (int i = 0; i < m_n; ++i) {
       const Eigen::RowVectorXd e = Eigen::RowVectorXd::Unit(m_n, i);
       rows.push_back(e), rhs.push_back(m_limits.min_N);
       if (std::isfinite(m_limits.max_N)) rows.push_back(-e), rhs.push_back(-m_limits.max_N);
+    }
+    const Eigen::Index tensionRows = static_cast<Eigen::Index>(rows.size());
+    for (int i = 0; i < m_n; ++i) {
       if (std::isfinite(m_params.tau_min_Nm))
         rows.push_back(RB.row(i)), rhs.push_back(m_params.tau_min_Nm - b0[i]);
       if (std::isfinite(m_params.tau_max_Nm))
@@ -104,21 +108,74 @@ class DynamicAllocation {
     Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), m_n);
     Eigen::VectorXd lo(static_cast<Eigen::Index>(rows.size()));
     for (size_t k = 0; k < rows.size(); ++k) A.row(k) = rows[k], lo[k] = rhs[k];
+
+    Solution sol;
+    sol.status = AllocationStatus::Optimal;
+    VecN T0;
+    const Solution rest = forAcceleration(allocator, Vec2::Zero());
+    if (rest.ok()) {
+      T0 = rest.T;
+    } else {
+      // No a = 0 within the limits: start from the least violation of the
+      // tension limits that the (physical) torque limits allow. When that
+      // violation is not zero, no tensions meet every limit: the tension
+      // limits are relaxed by it (the cables stay as close to taut within
+      // [T_min, T_max] as the motors allow) and the status says so.
+      const VecN violation = leastTensionViolation(A, lo, tensionRows, RB, b0, T0);
+      if (violation.maxCoeff() > kViolationTol_N) {
+        lo.head(tensionRows) -= violation;
+        sol.status = AllocationStatus::Infeasible;
+      }
+    }
     const Vec2 W_law = m_mass * a_law - m_known;
     const Eigen::MatrixXd StS = m_S.transpose() * m_S;
     const double eps = 1e-9 * std::max(1.0, StS.trace());  // tie-break weight, dimensionless
     const Eigen::MatrixXd H = StS + eps * Eigen::MatrixXd::Identity(m_n, m_n);
-    const detail::DenseQpResult qp = detail::solveDenseQp(H, -m_S.transpose() * W_law, A, lo, start.T);
-    Solution sol;
+    const detail::DenseQpResult qp = detail::solveDenseQp(H, -m_S.transpose() * W_law, A, lo, T0);
     sol.T = qp.x;
     sol.W = m_S * sol.T;
     sol.Xdd = (sol.W + m_known) / m_mass;
     sol.tau = R.cwiseProduct(sol.T) + pulleyTorque(sol.Xdd);
-    sol.status = qp.optimal ? AllocationStatus::Optimal : AllocationStatus::SolverFailed;
+    if (!qp.optimal) sol.status = AllocationStatus::SolverFailed;
     return sol;
   }
 
  private:
+  /// Round-off below which a tension limit counts as met, N.
+  static constexpr double kViolationTol_N = 1e-9;
+
+  /// Phase 1: T meeting the torque rows of A T >= lo (rows from tensionRows
+  /// on) exactly, with the least violation v >= 0 of the tension rows:
+  ///   minimise 1/2 ||v||^2 + eps/2 ||T||^2
+  ///   subject to A_tension T + v >= lo_tension, A_torque T >= lo_torque, v >= 0,
+  /// from the torques in the middle of their limits (or 1 N m inside a
+  /// one-sided limit), T0 = (R + B)^-1 (tau0 - b0), v0 = the violation there.
+  /// Returns v; T receives the tensions.
+  VecN leastTensionViolation(const Eigen::MatrixXd& A, const Eigen::VectorXd& lo, Eigen::Index tensionRows,
+                             const Eigen::MatrixXd& RB, const VecN& b0, VecN& T) const {
+    const Eigen::Index m = A.rows(), n = A.cols(), k = tensionRows;
+    const double lo_tau = m_params.tau_min_Nm, hi_tau = m_params.tau_max_Nm;
+    const double tau0 = std::isfinite(lo_tau) && std::isfinite(hi_tau) ? 0.5 * (lo_tau + hi_tau)
+                        : std::isfinite(lo_tau)                         ? lo_tau + 1.0
+                        : std::isfinite(hi_tau)                         ? hi_tau - 1.0
+                                                                        : 0.0;
+    Eigen::VectorXd z0(n + k);
+    z0.head(n) = RB.partialPivLu().solve(VecN::Constant(n, tau0) - b0);
+    z0.tail(k) = (lo.head(k) - A.topRows(k) * z0.head(n)).cwiseMax(0.0);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Identity(n + k, n + k);
+    H.topLeftCorner(n, n) *= 1e-12;  // tie-break; biases v by ~1e-12 T, far below kViolationTol_N
+    Eigen::MatrixXd A1 = Eigen::MatrixXd::Zero(m + k, n + k);
+    A1.topLeftCorner(m, n) = A;
+    A1.topRightCorner(k, k).setIdentity();
+    A1.bottomRightCorner(k, k).setIdentity();
+    Eigen::VectorXd lo1 = Eigen::VectorXd::Zero(m + k);
+    lo1.head(m) = lo;
+    const detail::DenseQpResult qp = detail::solveDenseQp(H, Eigen::VectorXd::Zero(n + k), A1, lo1, z0);
+    T = qp.x.head(n);
+    // Margin of round-off so that T is feasible for the relaxed rows.
+    return (lo.head(k) - A.topRows(k) * T).cwiseMax(0.0).array() + (qp.x.tail(k).maxCoeff() > 0 ? 1e-12 : 0.0);
+  }
+
   VecN pulleyTorque(const Vec2& a) const {
     return m_robot.inertias().cwiseProduct(m_dBeta * a + m_betaddVelocity) + m_bVelocity;
   }
@@ -278,9 +335,11 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
   DynamicAllocation::Solution chosen = problem.forAcceleration(*m_allocator, Xdd_law);
   if (!chosen.ok()) {
     // The limits cannot deliver the law's acceleration: deliver the closest
-    // one they can, keeping the cables taut while the motors saturate.
+    // one they can, keeping the cables taut while the motors saturate (and,
+    // when no tensions meet every limit, the tension limits relaxed as
+    // little as the torque limits allow; status Infeasible).
     DynamicAllocation::Solution limited = problem.closestFeasible(*m_allocator, Xdd_law);
-    if (limited.ok()) {
+    if (limited.status != AllocationStatus::SolverFailed) {
       out.acceleration_shortfall_mps2 = (limited.Xdd - Xdd_law).norm();
       chosen = std::move(limited);
     }
