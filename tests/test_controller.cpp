@@ -228,6 +228,17 @@ TEST(Controller, DynamicAllocationRespectsTorqueLimitsAsConstraints) {
   EXPECT_NEAR(loose.peak_error_m, free_run.peak_error_m, 1e-12);
 }
 
+/// A dynamic-allocation run at binding limits: the limits did bind, every
+/// allocation was Optimal, the plant's tensions stayed >= min_tension_N and
+/// every torque within [tau_min, tau_max].
+void expectLimitedWithinLimits(const Metrics& m, const ControllerParams& cp, double min_tension_N) {
+  EXPECT_GT(m.limited_samples, 0) << "premise: the limits must bind";
+  EXPECT_EQ(m.not_optimal_samples, 0);
+  EXPECT_GE(m.min_tension_N, min_tension_N);
+  EXPECT_GE(m.min_tau_Nm, cp.tau_min_Nm);
+  EXPECT_LE(m.max_tau_Nm, cp.tau_max_Nm);
+}
+
 TEST(Controller, DynamicAllocationAtTightTorqueLimitsKeepsCablesTautInSimbody) {
   // tau in [0.05, 1.8] N m, below the 2.27 N m the paper's run needs: the
   // law's acceleration is then out of reach for part of the circle. Dynamic
@@ -250,11 +261,7 @@ TEST(Controller, DynamicAllocationAtTightTorqueLimitsKeepsCablesTautInSimbody) {
   ASSERT_TRUE(dy.completed && st.completed);
   EXPECT_GT(st.slack_events, 0) << "premise: clipped static torques slacken a cable";
   EXPECT_EQ(dy.slack_events, 0);
-  EXPECT_GE(dy.min_tension_N, 1.0 - kTensionTol_N);
-  EXPECT_GT(dy.limited_samples, 0) << "premise: the limits must bind";
-  EXPECT_EQ(dy.not_optimal_samples, 0);
-  EXPECT_GE(dy.min_tau_Nm, cp.tau_min_Nm);
-  EXPECT_LE(dy.max_tau_Nm, cp.tau_max_Nm);
+  expectLimitedWithinLimits(dy, cp, 1.0 - kTensionTol_N);
 }
 
 TEST(Controller, DynamicAllocationWithTensionAndTorqueLimitsTogether) {
@@ -276,12 +283,8 @@ TEST(Controller, DynamicAllocationWithTensionAndTorqueLimitsTogether) {
   const Metrics m = run(ReducedPlant(ctrl));
   print("reduced, dynamic, T <= 25 N, tau in [0.05, 1.8]", m);
   ASSERT_TRUE(m.completed);
-  EXPECT_EQ(m.not_optimal_samples, 0);
-  EXPECT_GT(m.limited_samples, 0);
-  EXPECT_GE(m.min_tension_N, 1.0 - kTensionTol_N);
+  expectLimitedWithinLimits(m, cp, 1.0 - kTensionTol_N);
   EXPECT_LE(m.max_cmd_tension_N, 25.0 + kTensionTol_N);
-  EXPECT_GE(m.min_tau_Nm, cp.tau_min_Nm);
-  EXPECT_LE(m.max_tau_Nm, cp.tau_max_Nm);
 }
 
 TEST(Controller, WhenNoTensionsMeetTheLimitsTheyAreRelaxedConsistently) {
