@@ -121,7 +121,11 @@ class DynamicAllocation {
       // violation is not zero, no tensions meet every limit: the tension
       // limits are relaxed by it (the cables stay as close to taut within
       // [T_min, T_max] as the motors allow) and the status says so.
-      const VecN violation = leastTensionViolation(A, lo, tensionRows, RB, b0, T0);
+      VecN violation;
+      if (!leastTensionViolation(A, lo, tensionRows, RB, b0, T0, violation)) {
+        sol.status = AllocationStatus::SolverFailed;
+        return sol;
+      }
       if (violation.maxCoeff() > kViolationTol_N) {
         lo.head(tensionRows) -= violation;
         sol.status = AllocationStatus::Infeasible;
@@ -150,9 +154,10 @@ class DynamicAllocation {
   ///   subject to A_tension T + v >= lo_tension, A_torque T >= lo_torque, v >= 0,
   /// from the torques in the middle of their limits (or 1 N m inside a
   /// one-sided limit), T0 = (R + B)^-1 (tau0 - b0), v0 = the violation there.
-  /// Returns v; T receives the tensions.
-  VecN leastTensionViolation(const Eigen::MatrixXd& A, const Eigen::VectorXd& lo, Eigen::Index tensionRows,
-                             const Eigen::MatrixXd& RB, const VecN& b0, VecN& T) const {
+  /// T receives the tensions and v the violation; false when the QP did not
+  /// converge.
+  bool leastTensionViolation(const Eigen::MatrixXd& A, const Eigen::VectorXd& lo, Eigen::Index tensionRows,
+                             const Eigen::MatrixXd& RB, const VecN& b0, VecN& T, VecN& v) const {
     const Eigen::Index m = A.rows(), n = A.cols(), k = tensionRows;
     const double lo_tau = m_params.tau_min_Nm, hi_tau = m_params.tau_max_Nm;
     const double tau0 = std::isfinite(lo_tau) && std::isfinite(hi_tau) ? 0.5 * (lo_tau + hi_tau)
@@ -173,7 +178,8 @@ class DynamicAllocation {
     const detail::DenseQpResult qp = detail::solveDenseQp(H, Eigen::VectorXd::Zero(n + k), A1, lo1, z0);
     T = qp.x.head(n);
     // Margin of round-off so that T is feasible for the relaxed rows.
-    return (lo.head(k) - A.topRows(k) * T).cwiseMax(0.0).array() + (qp.x.tail(k).maxCoeff() > 0 ? 1e-12 : 0.0);
+    v = (lo.head(k) - A.topRows(k) * T).cwiseMax(0.0).array() + (qp.x.tail(k).maxCoeff() > 0 ? 1e-12 : 0.0);
+    return qp.optimal;
   }
 
   VecN pulleyTorque(const Vec2& a) const {
@@ -342,6 +348,10 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
     if (limited.status != AllocationStatus::SolverFailed) {
       out.acceleration_shortfall_mps2 = (limited.Xdd - Xdd_law).norm();
       chosen = std::move(limited);
+    } else {
+      // Kept for want of better, but its torques assume the law's
+      // acceleration, which its tensions do not give: not an answer.
+      chosen.status = AllocationStatus::SolverFailed;
     }
   }
   out.Xdd_cmd = chosen.Xdd;

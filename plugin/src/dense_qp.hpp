@@ -38,6 +38,13 @@ inline DenseQpResult solveDenseQp(const Eigen::MatrixXd& H, const Eigen::VectorX
   std::vector<int>& W = r.active;
   // Scale of the problem for the round-off tests.
   const double scale = std::max({1.0, H.cwiseAbs().maxCoeff(), g.cwiseAbs().maxCoeff()});
+  // After a full, unblocked step x minimises the objective on the working
+  // set's subspace, so the next step is zero in exact arithmetic; it is
+  // taken as zero (Algorithm 16.3 does the same). Testing ||p|| instead
+  // stalls when H is ill-conditioned along the subspace: round-off in
+  // H x + g then gives ||p|| far above any fixed threshold (seen with the
+  // controller's H = S^T S + eps I, eps ~ 1e-9).
+  bool onSubspaceMinimum = false;
   for (r.iterations = 0; r.iterations < max_iterations; ++r.iterations) {
     const Eigen::Index k = static_cast<Eigen::Index>(W.size());
     // Equality-constrained step: H p - A_W^T lambda = -(H x + g), A_W p = 0.
@@ -52,7 +59,8 @@ inline DenseQpResult solveDenseQp(const Eigen::MatrixXd& H, const Eigen::VectorX
     const Eigen::VectorXd sol = K.fullPivLu().solve(rhs);
     const Eigen::VectorXd p = sol.head(n);
     const Eigen::VectorXd lambda = sol.tail(k);
-    if (p.norm() <= 1e-12 * (1.0 + r.x.norm())) {
+    if (onSubspaceMinimum || p.norm() <= 1e-12 * (1.0 + r.x.norm())) {
+      onSubspaceMinimum = false;
       if (k == 0 || lambda.minCoeff() >= -1e-12 * scale) {
         r.optimal = true;
         return r;
@@ -76,6 +84,7 @@ inline DenseQpResult solveDenseQp(const Eigen::MatrixXd& H, const Eigen::VectorX
     }
     r.x += alpha * p;
     if (block >= 0) W.push_back(block);
+    else onSubspaceMinimum = true;
   }
   return r;
 }

@@ -102,7 +102,8 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
     sum.max_torque_Nm = std::max(sum.max_torque_Nm, row.control.tau_Nm.maxCoeff());
     if (row.control.status != AllocationStatus::Optimal) ++sum.allocator_failures;
     if (row.control.saturated) ++sum.saturated_samples;
-    if (row.control.acceleration_shortfall_mps2 > 0) ++sum.limited_samples;
+    // Counted above round-off of the delivered acceleration (m/s^2).
+    if (row.control.acceleration_shortfall_mps2 > 1e-9) ++sum.limited_samples;
     sum.max_acceleration_shortfall_mps2 =
         std::max(sum.max_acceleration_shortfall_mps2, row.control.acceleration_shortfall_mps2);
   }

@@ -26,7 +26,8 @@ struct Summary {
   int allocator_failures = 0;    ///< samples whose allocation was not Optimal
   int saturated_samples = 0;     ///< samples where a motor torque hit a limit
   /// Dynamic allocation: samples whose commanded acceleration the limits
-  /// could not deliver (the closest one was), and the largest shortfall.
+  /// could not deliver (the closest one was; shortfall > 1e-9 m/s^2), and
+  /// the largest shortfall.
   int limited_samples = 0;
   double max_acceleration_shortfall_mps2 = 0;
   double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
