@@ -194,6 +194,9 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
   if (std::isfinite(sc.allocator.min_tension) && sc.allocator.min_tension > 0)
     g << ", " << sc.allocator.min_tension << " w l lw 1 dt 3 lc rgb '#000000' t 'allocator minimum "
       << sc.allocator.min_tension << " N'";
+  if (std::isfinite(sc.allocator.max_tension))
+    g << ", " << sc.allocator.max_tension << " w l lw 1 dt 3 lc rgb '#000000' t 'allocator maximum "
+      << sc.allocator.max_tension << " N'";
   g << shade_keys.str() << "\n" << unshade << "set key inside top right\n";
 
   out("motor_torques.png", "Actuator torques  (" + figs + "d)", "torque (N m)");
@@ -201,7 +204,11 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
   for (int i = 1; i <= n; ++i)
     g << (i > 1 ? ", " : "") << "'plots.dat' u 1:" << c_tau + i - 1 << " w l lw 2.2 dt " << dashOf(i - 1)
       << " lc rgb '" << colorOf(i - 1) << "' t '{/Symbol t}_" << i << "'";
-  g << ", 0 w l lw 1 lc rgb '#555555' notitle" << shade_keys.str() << "\n" << unshade;
+  g << ", 0 w l lw 1 lc rgb '#555555' notitle";
+  // The motor torque limits, when the scenario sets them.
+  for (const double limit : {sc.controller.tau_min, sc.controller.tau_max})
+    if (std::isfinite(limit)) g << ", " << limit << " w l lw 1 dt 3 lc rgb '#000000' t 'limit " << limit << " N m'";
+  g << shade_keys.str() << "\n" << unshade;
 
   // Path in the plane with the base polygon (Figs. 5, 6).
   const auto anchors = scenario::anchorPositions(sc.robot);
