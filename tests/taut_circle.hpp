@@ -1,4 +1,5 @@
-// The high-fidelity regression case shared by test_simbody and test_friction:
+// The cases shared by test_simbody and test_friction. The high-fidelity
+// regression case:
 // a slow, smooth circle (radius 0.1 m, period 2 s, min_tension 5 N) on which
 // every Simbody cable stays taut, run on both plants with the same
 // controller at accuracy 1e-9, 200 samples per second.
@@ -57,6 +58,26 @@ inline TautCircleRuns runTautCircle(const Robot& robot) {
     EXPECT_GT(a.tension_N.minCoeff(), 0.0) << "t = " << a.t_s;
   }
   return r;
+}
+
+/// The energy-balance case shared by test_simbody and test_friction: no
+/// controller, the constant unequal torques tau = (0.30, 0.10, 0.12) N m for
+/// 0.15 s at accuracy 1e-9, sampled at 20 kHz (dense samples for the
+/// trapezoidal loss integrals). Checks the premise with gtest failures: the
+/// run completes, every cable stays taut, the mass moves (dKE > 1e-3 J).
+inline SimbodyPlant::EnergyAudit runConstantTorqueAudit(const SimbodyPlant& plant) {
+  SimulationOptions opt;
+  opt.duration_s = 0.15;
+  opt.sample_hz = 20000;
+  opt.accuracy = 1e-9;
+  SimbodyPlant::EnergyAudit audit;
+  const VecN tau = (VecN(3) << 0.30, 0.10, 0.12).finished();
+  const auto result = plant.simulateOpenLoop(tau, opt, &audit);
+  EXPECT_TRUE(result.completed) << result.failure;
+  for (const auto& row : result.samples)
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(row.slack[i], 0) << "cable " << i + 1 << " went slack at " << row.t_s;
+  EXPECT_GT(audit.kinetic_change_J, 1e-3) << "the mass must actually move";
+  return audit;
 }
 
 }  // namespace cddr::testing

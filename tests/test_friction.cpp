@@ -150,17 +150,8 @@ TEST(Friction, EnergyBalancesWithFrictionOn) {
   // tau_c = 0.02 N m (w_s = 1e-3 rad/s): the mass accelerates, every cable
   // stays taut, and dKE = motor work - damping loss - friction loss.
   const Robot robot = frictionTriangle(0.02, 1e-3);
-  SimulationOptions opt;
-  opt.duration_s = 0.15;
-  opt.sample_hz = 20000;  // dense samples for the trapezoidal loss integrals
-  opt.accuracy = 1e-9;
-  SimbodyPlant::EnergyAudit audit;
-  const VecN tau = (VecN(3) << 0.30, 0.10, 0.12).finished();
-  const auto result = SimbodyPlant(holdController(robot)).simulateOpenLoop(tau, opt, &audit);
-  ASSERT_TRUE(result.completed) << result.failure;
-  for (const auto& row : result.samples)
-    for (int i = 0; i < 3; ++i) ASSERT_EQ(row.slack[i], 0) << "cable " << i + 1 << " went slack at " << row.t_s;
-  ASSERT_GT(audit.kinetic_change_J, 1e-3) << "the mass must actually move";
+  const auto audit = testing::runConstantTorqueAudit(SimbodyPlant(holdController(robot)));
+  if (::testing::Test::HasFailure()) return;  // the premise failed
   ASSERT_GT(audit.friction_loss_J, 1e-2 * audit.motor_work_J) << "friction must take a visible share";
   // Tolerance: as in test_simbody (trapezoid h = 5e-5 s on smooth powers,
   // ~1e-9 J; integrator ~1e-8 relative), plus the friction power's start-up:

@@ -89,18 +89,8 @@ TEST(SimbodyPlant, EnergyBalancesUnderConstantTorques) {
   // cables stay taut (checked). Rigid taut cables do no net work, so
   // delta KE = motor work - damping loss.
   const Robot robot = paperTriangle();
-  SimbodyPlant plant(controllerFor(robot));
-  SimulationOptions opt;
-  opt.duration_s = 0.15;
-  opt.sample_hz = 20000;  // dense samples for the trapezoidal damping integral
-  opt.accuracy = 1e-9;
-  SimbodyPlant::EnergyAudit audit;
-  const VecN tau = (VecN(3) << 0.30, 0.10, 0.12).finished();
-  const auto result = plant.simulateOpenLoop(tau, opt, &audit);
-  ASSERT_TRUE(result.completed) << result.failure;
-  for (const auto& row : result.samples)
-    for (int i = 0; i < 3; ++i) ASSERT_EQ(row.slack[i], 0) << "cable " << i + 1 << " went slack at " << row.t_s;
-  ASSERT_GT(audit.kinetic_change_J, 1e-3) << "the mass must actually move";
+  const auto audit = testing::runConstantTorqueAudit(SimbodyPlant(controllerFor(robot)));
+  if (::testing::Test::HasFailure()) return;  // the premise failed
   // Trapezoid error on the damping integral (h = 5e-5 s) is ~1e-9 J; the
   // integrator at accuracy 1e-9 adds relative errors ~1e-8. 1e-6 relative.
   const double residual = audit.kinetic_change_J - (audit.motor_work_J - audit.damping_loss_J);
