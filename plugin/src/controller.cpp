@@ -312,17 +312,20 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
   const Mat2N S = robot.structureMatrix(out.X_hat);
   const bool has_torque_limits = std::isfinite(m_params.tau_min_Nm) || std::isfinite(m_params.tau_max_Nm);
   const int n = robot.numCables();
+  // The acceleration that the cable force W commands on eq. (11'),
+  // M^-1 (W - N + m g + F_ext), at the measured state.
+  auto commandedAcceleration = [&] {
+    return Vec2(robot.massMatrix(out.X_hat)
+                    .partialPivLu()
+                    .solve(out.wrench_N - robot.nonlinearForce(out.X_hat, out.Xd_hat) + known_N));
+  };
 
   if (m_params.allocation == Allocation::Static) {
     const AllocationResult alloc = m_allocator->allocate(S, out.wrench_N);
     out.status = alloc.status;
     out.tension_cmd_N = alloc.tensions_N;
     out.tau_Nm = robot.radii().cwiseProduct(alloc.tensions_N);
-    if (m_params.law == ControlLaw::ComputedTorque) {
-      out.Xdd_cmd = robot.massMatrix(out.X_hat)
-                        .partialPivLu()
-                        .solve(out.wrench_N - robot.nonlinearForce(out.X_hat, out.Xd_hat) + known_N);
-    }
+    if (m_params.law == ControlLaw::ComputedTorque) out.Xdd_cmd = commandedAcceleration();
     if (has_torque_limits) {
       for (int i = 0; i < n; ++i) {
         const double clipped = std::min(std::max(out.tau_Nm[i], m_params.tau_min_Nm), m_params.tau_max_Nm);
@@ -334,9 +337,8 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
     return out;
   }
 
-  // Dynamic allocation. The acceleration that F_V commands on eq. (11'):
-  const Vec2 Nx = robot.nonlinearForce(out.X_hat, out.Xd_hat);
-  const Vec2 Xdd_law = robot.massMatrix(out.X_hat).partialPivLu().solve(out.wrench_N - Nx + known_N);
+  // Dynamic allocation, for the acceleration that F_V commands:
+  const Vec2 Xdd_law = commandedAcceleration();
   const DynamicAllocation problem(robot, m_params, m_allocator->limits(), S, out.X_hat, out.Xd_hat, betad);
   DynamicAllocation::Solution chosen = problem.forAcceleration(*m_allocator, Xdd_law);
   if (!chosen.ok()) {
