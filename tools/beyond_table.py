@@ -7,17 +7,13 @@ the Simbody plant and prints the README's comparison table (markdown).
 """
 import argparse
 import glob
-import json
 import os
-import subprocess
+
+from cddr_runs import run_summary
 
 
 def run(cddr, path, out, extra=()):
-    folder = os.path.join(out, os.path.basename(path)[:-5])
-    subprocess.run([cddr, "run", path, "--out", folder, "--quiet", "--no-render", *extra],
-                   check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(folder, "summary.json")) as f:
-        return json.load(f)
+    return run_summary(cddr, path, os.path.join(out, os.path.basename(path)[:-5]), extra)
 
 
 def row(name, s):

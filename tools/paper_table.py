@@ -5,10 +5,10 @@ the README's reproduction table (markdown). Standard library only.
     tools/paper_table.py [--cddr build/cddr] [--out out/paper]
 """
 import argparse
-import json
 import os
-import subprocess
 import sys
+
+from cddr_runs import run_summary
 
 CASES = [("three_cable_no_feedforward", "3 cables, no feedforward"),
          ("three_cable_feedforward", "3 cables, feedforward"),
@@ -24,10 +24,7 @@ PAPER = {
 
 def run(cddr, scenario, reading, plant, out):
     folder = os.path.join(out, f"{os.path.basename(scenario)[:-5]}_{reading}_{plant}")
-    subprocess.run([cddr, "run", scenario, "--out", folder, "--quiet", "--no-render",
-                    "--set", f"simulation.model={plant}"], check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(folder, "summary.json")) as f:
-        return json.load(f)
+    return run_summary(cddr, scenario, folder, ("--set", f"simulation.model={plant}"))
 
 
 def cell(s):
