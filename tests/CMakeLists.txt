@@ -23,6 +23,7 @@ cddr_test(test_controller SOURCES test_controller.cpp LIBS cddr::plugin)
 cddr_test(test_workspace  SOURCES test_workspace.cpp  LIBS cddr::plugin)
 cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
 cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
+cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
 cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner nlohmann_json::nlohmann_json GTest::gmock)
 # The CLI tests run the program itself.

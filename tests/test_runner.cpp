@@ -78,7 +78,10 @@ PlantSample row(double t, Vec2 X, Vec2 XR, VecN T, VecN tau) {
   PlantSample r;
   r.t_s = t;
   r.X = X;
-  r.control.ref.X = XR;
+  r.ref.X = XR;
+  // The held controller output's own reference is older under sampled
+  // control; the summary must not use it.
+  r.control.ref.X = Vec2(9.0, 9.0);
   r.tension_N = T;
   r.control.tension_cmd_N = T;
   r.control.tau_Nm = tau;

@@ -1,5 +1,7 @@
 #include "cddr/reduced_plant.hpp"
 
+#include "run_clock.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -68,99 +70,100 @@ ReducedPlant::ReducedPlant(std::shared_ptr<const CartesianController> controller
   if (!m_controller) throw std::invalid_argument("reduced plant: a controller is required");
 }
 
-SimulationResult ReducedPlant::simulate(const SimulationOptions& opt) const {
-  const CartesianController& ctrl = *m_controller;
-  const Robot& robot = ctrl.robot();
-  const double rate = ctrl.params().rate_hz;
-  const bool sampled = rate > 0;
-  SimulationResult result;
+namespace {
 
-  State y;
-  const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : ctrl.trajectory().at(0).X;
-  y << X0, Vec2::Zero();
+// One run of eq. (11') through the instants of a RunClock (run_clock.hpp),
+// integrated by adaptive Dormand-Prince 5(4) that stops exactly at every
+// instant asked for.
+class ReducedRun final : public detail::SteppedPlant {
+ public:
+  ReducedRun(const CartesianController& ctrl, const SimulationOptions& opt, long& evaluations)
+      : m_ctrl(ctrl), m_robot(ctrl.robot()), m_sampled(ctrl.params().rate_hz > 0), m_tol(opt.accuracy),
+        m_evaluations(evaluations) {
+    const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : ctrl.trajectory().at(0).X;
+    m_y << X0, Vec2::Zero();
+    m_held = control(0.0, m_y);
+    m_k1 = f(m_t, m_y);
+  }
 
-  auto control = [&](double t, const State& s, const ControlOutput* previous = nullptr) {
-    ++result.control_evaluations;
-    const Measured m = measure(robot, s);
-    return ctrl.compute(t, m.beta, m.betad, previous);
-  };
-  ControlOutput held = control(0.0, y);
-  auto f = [&](double t, const State& s) -> State {
-    const VecN tau = sampled ? held.tau_Nm : control(t, s).tau_Nm;
-    State dy;
-    dy << s.tail<2>(), acceleration(robot, s, tau);
-    return dy;
-  };
-  auto record = [&](double t) {
-    PlantSample row;
-    row.t_s = t;
-    row.X = y.head<2>();
-    row.Xd = y.tail<2>();
-    const Measured m = measure(robot, y);
-    row.beta_rad = m.beta;
-    row.betad_radps = m.betad;
-    row.control = sampled ? held : control(t, y);
-    row.tension_N = tensions(robot, y, row.control.tau_Nm);
-    row.slack.assign(robot.numCables(), 0);
-    result.samples.push_back(row);
-    return opt.on_sample ? opt.on_sample(result.samples.back()) : true;
-  };
+  double time() const override { return m_t; }
 
-  const double rtol = opt.accuracy, atol = opt.accuracy;
-  const long nSamples = static_cast<long>(std::floor(opt.duration_s * opt.sample_hz + 1e-9));
-  const long nControl = sampled ? static_cast<long>(std::floor(opt.duration_s * rate + 1e-9)) : 0;
-  long kSample = 0, kControl = 1;
-  double t = 0.0, h = 1e-4;
-  if (!record(0.0)) { result.failure = "stopped at t = 0 s"; return result; }
-  kSample = 1;
-
-  State k1 = f(t, y);
-  while (t < opt.duration_s) {
-    // Stop exactly at the next output sample and the next control sample.
-    double tStop = opt.duration_s;
-    if (kSample <= nSamples) tStop = std::min(tStop, kSample / opt.sample_hz);
-    if (sampled && kControl <= nControl) tStop = std::min(tStop, kControl / rate);
-    while (t < tStop - 1e-14) {
-      const double hStep = std::min(h, tStop - t);
-      const State k2 = f(t + c2 * hStep, y + hStep * (a21 * k1));
-      const State k3 = f(t + c3 * hStep, y + hStep * (a31 * k1 + a32 * k2));
-      const State k4 = f(t + c4 * hStep, y + hStep * (a41 * k1 + a42 * k2 + a43 * k3));
-      const State k5 = f(t + c5 * hStep, y + hStep * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4));
-      const State k6 = f(t + hStep, y + hStep * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5));
-      const State yNew = y + hStep * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
-      const State k7 = f(t + hStep, yNew);
-      const State err = hStep * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
+  void advanceTo(double tStop, double /*limit: this plant stops exactly at tStop*/) override {
+    while (m_t < tStop - 1e-14) {
+      const double h = std::min(m_h, tStop - m_t);
+      const State k2 = f(m_t + c2 * h, m_y + h * (a21 * m_k1));
+      const State k3 = f(m_t + c3 * h, m_y + h * (a31 * m_k1 + a32 * k2));
+      const State k4 = f(m_t + c4 * h, m_y + h * (a41 * m_k1 + a42 * k2 + a43 * k3));
+      const State k5 = f(m_t + c5 * h, m_y + h * (a51 * m_k1 + a52 * k2 + a53 * k3 + a54 * k4));
+      const State k6 = f(m_t + h, m_y + h * (a61 * m_k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5));
+      const State yNew = m_y + h * (b1 * m_k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
+      const State k7 = f(m_t + h, yNew);
+      const State err = h * (e1 * m_k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
       double errNorm = 0;
       for (int i = 0; i < 4; ++i)
-        errNorm = std::max(errNorm, std::abs(err[i]) / (atol + rtol * std::max(std::abs(y[i]), std::abs(yNew[i]))));
-      if (!std::isfinite(errNorm)) {
-        result.failure = "reduced model: non-finite state at t = " + std::to_string(t) + " s";
-        return result;
-      }
+        errNorm = std::max(errNorm, std::abs(err[i]) / (m_tol + m_tol * std::max(std::abs(m_y[i]), std::abs(yNew[i]))));
+      if (!std::isfinite(errNorm)) throw std::runtime_error("non-finite state");
       if (errNorm <= 1.0) {
-        t += hStep;
-        y = yNew;
-        k1 = k7;  // first-same-as-last
+        m_t += h;
+        m_y = yNew;
+        m_k1 = k7;  // first-same-as-last
       }
       const double factor = errNorm > 0 ? 0.9 * std::pow(errNorm, -0.2) : 5.0;
-      h = hStep * std::clamp(factor, 0.2, 5.0);
-      if (h < 1e-12) {
-        result.failure = "reduced model: step size underflow at t = " + std::to_string(t) + " s";
-        return result;
-      }
+      m_h = h * std::clamp(factor, 0.2, 5.0);
+      if (m_h < 1e-12) throw std::runtime_error("step size underflow");
     }
-    t = tStop;
-    if (sampled && kControl <= nControl && std::abs(t - kControl / rate) < 1e-12) {
-      held = control(t, y, &held);
-      k1 = f(t, y);  // the held torque changed: restart the FSAL derivative
-      ++kControl;
-    }
-    if (kSample <= nSamples && std::abs(t - kSample / opt.sample_hz) < 1e-12) {
-      if (!record(t)) { result.failure = "stopped at t = " + std::to_string(t) + " s"; return result; }
-      ++kSample;
-    }
+    m_t = std::max(m_t, tStop);
   }
-  result.completed = true;
+
+  void controlTick() override {
+    m_held = control(m_t, m_y, &m_held);
+    m_k1 = f(m_t, m_y);  // the held torque changed: restart the FSAL derivative
+  }
+
+  PlantSample sample() override {
+    PlantSample row;
+    row.t_s = m_t;
+    row.X = m_y.head<2>();
+    row.Xd = m_y.tail<2>();
+    const Measured m = measure(m_robot, m_y);
+    row.beta_rad = m.beta;
+    row.betad_radps = m.betad;
+    row.control = m_sampled ? m_held : control(m_t, m_y);
+    row.tension_N = tensions(m_robot, m_y, row.control.tau_Nm);
+    row.slack.assign(m_robot.numCables(), 0);
+    return row;
+  }
+
+ private:
+  ControlOutput control(double t, const State& s, const ControlOutput* previous = nullptr) const {
+    ++m_evaluations;
+    const Measured m = measure(m_robot, s);
+    return m_ctrl.compute(t, m.beta, m.betad, previous);
+  }
+  State f(double t, const State& s) const {
+    const VecN tau = m_sampled ? m_held.tau_Nm : control(t, s).tau_Nm;
+    State dy;
+    dy << s.tail<2>(), acceleration(m_robot, s, tau);
+    return dy;
+  }
+
+  const CartesianController& m_ctrl;
+  const Robot& m_robot;
+  bool m_sampled;
+  double m_tol;  ///< relative and absolute tolerance
+  long& m_evaluations;
+  State m_y, m_k1;
+  double m_t = 0.0, m_h = 1e-4;
+  ControlOutput m_held;
+};
+
+}  // namespace
+
+SimulationResult ReducedPlant::simulate(const SimulationOptions& opt) const {
+  const detail::RunClock clock(opt.duration_s, opt.sample_hz, m_controller->params().rate_hz);
+  SimulationResult result;
+  ReducedRun plant(*m_controller, opt, result.control_evaluations);
+  detail::driveRun(plant, clock, &m_controller->trajectory(), opt, "reduced model", result);
   return result;
 }
 

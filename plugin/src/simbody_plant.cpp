@@ -4,6 +4,8 @@
 // catch-all comparison operator templates then capture Eigen expressions.
 #include "cddr/simbody_plant.hpp"
 
+#include "run_clock.hpp"
+
 #include <Simbody.h>
 
 #include <Eigen/Dense>
@@ -538,160 +540,159 @@ PlantSample sampleOf(const Built& b, const State& s, const CartesianController* 
   return row;
 }
 
-SimulationResult run(const Robot& robot, const CartesianController* controller, const VecN& tau,
-                     const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt,
-                     SimbodyPlant::EnergyAudit* audit) {
-  SimulationResult result;
-  auto b = build(robot, controller, tau, plantOptions);
-  State state = b->system.getDefaultState();
-
-  // Start at rest with every cable taut: beta from eq. (7).
-  Vec2 X0 = opt.initial_position_m;
-  if (!X0.allFinite()) X0 = controller ? controller->trajectory().at(0).X : Vec2::Zero();
-  b->model.mass.setQToFitTranslation(state, toVec3(X0));
-  const VecN beta0 = robot.pulleyAngles(X0);
-  for (int i = 0; i < robot.numCables(); ++i) b->model.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
-  if (controller && controller->params().rate_hz > 0) {
-    b->system.realize(state, Stage::Velocity);
-    b->motors->updHeld(state) = b->motors->evaluate(state);
-  }
-  if (b->resolver) b->resolver->resolve(state);
-  b->log.events.clear();  // a cable that cannot start taut is reported by its flag, not as an event
-
-  // RungeKuttaMerson: of Simbody's integrators the fewest evaluations here
-  // (RK3, RKF, Verlet, SemiExplicitEuler2 and CPodes measured slower, both
-  // at 1 kHz, where the ticks bound the step to 1 ms, and continuous).
-  SimTK::RungeKuttaMersonIntegrator integ(b->system);
-  integ.setAccuracy(opt.accuracy);
-  integ.setConstraintTolerance(1e-10);
-  integ.setReturnEveryInternalStep(false);
-  integ.initialize(state);
-
-  const double E0 = b->system.calcKineticEnergy(integ.getState());
-  const VecN betaStart = b->model.angles(integ.getState());
-  double dampingLoss = 0, lastPower = 0, lastT = 0;
-  double frictionLoss = 0, lastFrictionPower = 0;
-  auto dampingPower = [&](const State& s) {
-    const VecN w = b->model.rates(s);
-    return robot.dampings().dot(w.cwiseProduct(w));
-  };
-  // sum tau_c tanh(betad / w_s) betad, W (zero without friction).
-  auto frictionPower = [&](const State& s) { return robot.frictionPower(b->model.rates(s)); };
-
-  // Samples are read from the integrator's state in place: a State copy
-  // costs more than an integration step.
-  auto take = [&](const State& s) {
-    b->system.realize(s, Stage::Acceleration);
-    result.samples.push_back(sampleOf(*b, s, controller));
-    if (audit) {  // trapezoidal rule on the damping power c betad^2 and the friction power (W)
-      const double P = dampingPower(s);
-      dampingLoss += 0.5 * (P + lastPower) * (s.getTime() - lastT);
-      lastPower = P;
-      if (robot.hasFriction()) {
-        const double Pf = frictionPower(s);
-        frictionLoss += 0.5 * (Pf + lastFrictionPower) * (s.getTime() - lastT);
-        lastFrictionPower = Pf;
-      }
-      lastT = s.getTime();
+// One run of the model through the instants of a RunClock (run_clock.hpp).
+// Samples are read from the integrator's state in place: a State copy costs
+// more than an integration step.
+class SimbodyRun final : public detail::SteppedPlant {
+ public:
+  SimbodyRun(const Robot& robot, const CartesianController* controller, const VecN& tau,
+             const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt,
+             SimbodyPlant::EnergyAudit* audit)
+      : m_robot(robot), m_controller(controller), m_tau(tau), m_audit(audit),
+        m_b(build(robot, controller, tau, plantOptions)), m_integ(m_b->system) {
+    State state = m_b->system.getDefaultState();
+    // Start at rest with every cable at its length: beta from eq. (7).
+    m_X0 = opt.initial_position_m;
+    if (!m_X0.allFinite()) m_X0 = controller ? controller->trajectory().at(0).X : Vec2::Zero();
+    m_b->model.mass.setQToFitTranslation(state, toVec3(m_X0));
+    const VecN beta0 = robot.pulleyAngles(m_X0);
+    for (int i = 0; i < robot.numCables(); ++i) m_b->model.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
+    if (sampled()) {
+      m_b->system.realize(state, Stage::Velocity);
+      m_b->motors->updHeld(state) = m_b->motors->evaluate(state);
     }
-    return opt.on_sample ? opt.on_sample(result.samples.back()) : true;
-  };
-  lastPower = audit ? dampingPower(integ.getState()) : 0;
-  lastFrictionPower = audit ? frictionPower(integ.getState()) : 0;
-  if (!take(integ.getState())) {
-    result.failure = "stopped at t = 0 s";
-    return result;
+    // The cables that cannot start taut (their tension would be negative)
+    // start slack: logged as slack events at t = 0.
+    if (m_b->resolver) m_b->resolver->resolve(state);
+
+    // RungeKuttaMerson: of Simbody's integrators the fewest evaluations here
+    // (RK3, RKF, Verlet, SemiExplicitEuler2 and CPodes measured slower, both
+    // at 1 kHz, where the ticks bound the step to 1 ms, and continuous).
+    m_integ.setAccuracy(opt.accuracy);
+    m_integ.setConstraintTolerance(1e-10);
+    m_integ.setReturnEveryInternalStep(false);
+    m_integ.initialize(state);
+
+    m_E0 = m_b->system.calcKineticEnergy(m_integ.getState());
+    m_betaStart = m_b->model.angles(m_integ.getState());
+    if (m_audit) {
+      m_lastPower = dampingPower(m_integ.getState());
+      m_lastFrictionPower = frictionPower(m_integ.getState());
+    }
   }
 
-  // Triggered (witness) events, handled as SimTK::TimeStepper does.
-  auto handleTriggered = [&] {
-    SimTK::HandleEventsOptions handleOpts(integ.getConstraintToleranceInUse());
-    SimTK::HandleEventsResults results;
-    b->system.handleEvents(integ.updAdvancedState(), SimTK::Event::Cause::Triggered, integ.getTriggeredEvents(),
-                           handleOpts, results);
-    integ.reinitialize(results.getLowestModifiedStage(),
-                       results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
-  };
-  // Advance to tStop; `hard`: stop exactly there (a control tick) instead of
-  // stepping past it and interpolating back.
-  auto advanceTo = [&](double tStop, bool hard) {
-    while (integ.getTime() < tStop) {
-      const auto status = hard ? integ.stepTo(tStop, tStop) : integ.stepTo(tStop);
+  double time() const override { return m_integ.getTime(); }
+
+  // Triggered (witness) events are handled as SimTK::TimeStepper does. The
+  // integrator never steps beyond `limit`, the next control tick.
+  void advanceTo(double t, double limit) override {
+    while (m_integ.getTime() < t) {
+      const auto status = m_integ.stepTo(t, limit);
       switch (status) {
         case SimTK::Integrator::ReachedEventTrigger: handleTriggered(); break;
         case SimTK::Integrator::EndOfSimulation:
-          throw std::runtime_error(integ.getTerminationReasonString(integ.getTerminationReason()));
+          throw std::runtime_error(m_integ.getTerminationReasonString(m_integ.getTerminationReason()));
         default: break;
       }
       if (status == SimTK::Integrator::ReachedReportTime || status == SimTK::Integrator::ReachedScheduledEvent)
         break;
     }
-  };
-  // Sample-and-hold control tick at the current (advanced, not interpolated)
-  // state, done here rather than by a periodic event handler: the held
-  // output is written straight into the state and the integrator restarted.
-  // A torque step can make a taut cable's tension jump below zero, a change
-  // its witness cannot see (no crossing within a step): the cables are
-  // re-resolved then.
-  auto controlTick = [&] {
-    State& s = integ.updAdvancedState();
-    b->system.realize(s, Stage::Velocity);
-    ControlOutput next = b->motors->evaluate(s, &b->motors->held(s));
-    b->motors->updHeld(s) = std::move(next);
+  }
+
+  // Sample-and-hold control tick at the current state, which is the
+  // integrator's advanced state (it stopped exactly at the tick): the held
+  // output is written straight into it and the integrator restarted. A torque
+  // step can make a taut cable's tension jump below zero, a change its witness
+  // cannot see (no crossing within a step): the cables are re-resolved then.
+  void controlTick() override {
+    State& s = m_integ.updAdvancedState();
+    m_b->system.realize(s, Stage::Velocity);
+    ControlOutput next = m_b->motors->evaluate(s, &m_b->motors->held(s));
+    m_b->motors->updHeld(s) = std::move(next);
     Stage lowest = Stage::Dynamics;
-    if (b->resolver) {
-      b->system.realize(s, Stage::Acceleration);
+    if (m_b->resolver) {
+      m_b->system.realize(s, Stage::Acceleration);
       bool pushing = false;
-      for (int i = 0; i < robot.numCables() && !pushing; ++i)
-        pushing = !b->model.cables[i].isDisabled(s) && b->model.rigidTension(s, i) < -kRoundoffTension_N;
+      for (int i = 0; i < m_robot.numCables() && !pushing; ++i)
+        pushing = !m_b->model.cables[i].isDisabled(s) && m_b->model.rigidTension(s, i) < -kRoundoffTension_N;
       if (pushing) {
-        b->resolver->resolve(s);
+        m_b->resolver->resolve(s);
         lowest = Stage::Instance;
       }
     }
-    integ.reinitialize(lowest, false);
-  };
+    m_integ.reinitialize(lowest, false);
+  }
 
-  const bool sampled = controller && controller->params().rate_hz > 0;
-  const double rate = sampled ? controller->params().rate_hz : 0.0;
-  const long nSamples = static_cast<long>(std::floor(opt.duration_s * opt.sample_hz + 1e-9));
-  try {
-    long tick = 1;  // next control tick: t = tick / rate
-    for (long k = 1; k <= nSamples; ++k) {
-      const double t = k / opt.sample_hz;
-      // Control ticks up to t; one that coincides with the sample (within
-      // 1e-12 s) is applied before it is taken, as the event handler was.
-      while (sampled && tick / rate <= t + 1e-12) {
-        advanceTo(tick / rate, true);
-        controlTick();
-        ++tick;
+  PlantSample sample() override {
+    const State& s = m_integ.getState();
+    m_b->system.realize(s, Stage::Acceleration);
+    if (m_audit) {  // trapezoidal rule on the damping power c betad^2 and the friction power (W)
+      const double dt = s.getTime() - m_lastT;
+      const double P = dampingPower(s);
+      m_dampingLoss += 0.5 * (P + m_lastPower) * dt;
+      m_lastPower = P;
+      if (m_robot.hasFriction()) {
+        const double Pf = frictionPower(s);
+        m_frictionLoss += 0.5 * (Pf + m_lastFrictionPower) * dt;
+        m_lastFrictionPower = Pf;
       }
-      if (integ.getTime() < t) advanceTo(t, false);
-      const State& s = integ.getState();
-      b->system.realize(s, Stage::Position);
-      const Vec2 X = b->model.position(s);
-      if (!X.allFinite()) throw std::runtime_error("non-finite end-effector position");
-      if (!take(s)) {
-        result.failure = "stopped at t = " + std::to_string(t) + " s";
-        break;
-      }
+      m_lastT = s.getTime();
     }
-    result.completed = result.failure.empty();
-  } catch (const std::exception& e) {
-    result.failure = std::string("simbody: ") + e.what() + " at t = " + std::to_string(integ.getTime()) + " s";
+    return sampleOf(*m_b, s, m_controller);
   }
-  result.events = b->log.events;
-  result.control_evaluations = b->motors->evaluations();
-  if (audit) {
-    const State& s = integ.getState();
-    audit->kinetic_change_J = b->system.calcKineticEnergy(s) - E0;
-    audit->motor_work_J = tau.dot(b->model.angles(s) - betaStart);  // constant tau
-    audit->damping_loss_J = dampingLoss;
-    audit->friction_loss_J = frictionLoss;
-    audit->gravity_work_J =
-        (robot.params().mass_kg * robot.params().gravity_mps2 + robot.params().external_force_N)
-            .dot(b->model.position(s) - X0);
+
+  void finish(SimulationResult& result) const {
+    result.events = m_b->log.events;
+    result.control_evaluations = m_b->motors->evaluations();
+    if (!m_audit) return;
+    const State& s = m_integ.getState();
+    m_audit->kinetic_change_J = m_b->system.calcKineticEnergy(s) - m_E0;
+    m_audit->motor_work_J = m_tau.dot(m_b->model.angles(s) - m_betaStart);  // constant tau
+    m_audit->damping_loss_J = m_dampingLoss;
+    m_audit->friction_loss_J = m_frictionLoss;
+    m_audit->gravity_work_J =
+        (m_robot.params().mass_kg * m_robot.params().gravity_mps2 + m_robot.params().external_force_N)
+            .dot(m_b->model.position(s) - m_X0);
   }
+
+ private:
+  bool sampled() const { return m_controller && m_controller->params().rate_hz > 0; }
+  void handleTriggered() {
+    SimTK::HandleEventsOptions handleOpts(m_integ.getConstraintToleranceInUse());
+    SimTK::HandleEventsResults results;
+    m_b->system.handleEvents(m_integ.updAdvancedState(), SimTK::Event::Cause::Triggered,
+                             m_integ.getTriggeredEvents(), handleOpts, results);
+    m_integ.reinitialize(results.getLowestModifiedStage(),
+                         results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
+  }
+  double dampingPower(const State& s) const {
+    const VecN w = m_b->model.rates(s);
+    return m_robot.dampings().dot(w.cwiseProduct(w));
+  }
+  // sum tau_c tanh(betad / w_s) betad, W (zero without friction).
+  double frictionPower(const State& s) const { return m_robot.frictionPower(m_b->model.rates(s)); }
+
+  const Robot& m_robot;
+  const CartesianController* m_controller;
+  VecN m_tau;
+  SimbodyPlant::EnergyAudit* m_audit;
+  std::unique_ptr<Built> m_b;
+  SimTK::RungeKuttaMersonIntegrator m_integ;
+  Vec2 m_X0 = Vec2::Zero();
+  double m_E0 = 0;
+  VecN m_betaStart;
+  double m_dampingLoss = 0, m_lastPower = 0, m_lastT = 0;
+  double m_frictionLoss = 0, m_lastFrictionPower = 0;
+};
+
+SimulationResult run(const Robot& robot, const CartesianController* controller, const VecN& tau,
+                     const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt,
+                     SimbodyPlant::EnergyAudit* audit) {
+  const detail::RunClock clock(opt.duration_s, opt.sample_hz, controller ? controller->params().rate_hz : 0.0);
+  SimulationResult result;
+  SimbodyRun plant(robot, controller, tau, plantOptions, opt, audit);
+  detail::driveRun(plant, clock, controller ? &controller->trajectory() : nullptr, opt, "simbody", result);
+  plant.finish(result);
   return result;
 }
 

@@ -111,7 +111,7 @@ std::vector<std::string> writeOutputs(const std::string& dirName, const RunOutpu
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.10g", row.t_s);
     line += buf;
-    const Reference& ref = row.control.ref;
+    const Reference& ref = row.ref;
     for (double v : {row.X.x(), row.X.y(), ref.X.x(), ref.X.y(), ref.X.x() - row.X.x(), ref.X.y() - row.X.y(),
                      ref.Xdd.x(), ref.Xdd.y(), row.control.F_V.x(), row.control.F_V.y()})
       put(line, v);

@@ -86,7 +86,7 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
   sum.max_tension_N = sum.max_cmd_tension_N = sum.max_torque_Nm = -inf;
   double sumSq = 0;
   for (const PlantSample& row : r.samples) {
-    const Vec2 e = row.control.ref.X - row.X;
+    const Vec2 e = row.ref.X - row.X;
     sum.peak_error_x_m = std::max(sum.peak_error_x_m, std::abs(e.x()));
     sum.peak_error_y_m = std::max(sum.peak_error_y_m, std::abs(e.y()));
     if (e.norm() > sum.peak_error_m) {
@@ -110,7 +110,7 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
   if (!r.samples.empty()) {
     sum.rms_error_m = std::sqrt(sumSq / r.samples.size());
     const auto& last = r.samples.back();
-    sum.final_error_m = (last.control.ref.X - last.X).norm();
+    sum.final_error_m = (last.ref.X - last.X).norm();
   }
   // Slack: from the events where the plant reports them (rigid cables, exact
   // times), else from the sampled flags (elastic cables).

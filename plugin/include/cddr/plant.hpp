@@ -21,8 +21,10 @@ struct PlantSample {
   VecN tension_N;          ///< the plant's cable tensions: Simbody constraint
                            ///< multipliers, or eq. (4) in the reduced model
   std::vector<int> slack;  ///< 1 where cable i is slack (Simbody), else 0
-  ControlOutput control;   ///< what the controller applied at t (held value
-                           ///< when sampled)
+  Reference ref;           ///< X_R, Xd_R, Xdd_R at t_s (zero without a controller)
+  ControlOutput control;   ///< what the controller applied at t: under sampled
+                           ///< control the output held from the last tick, whose
+                           ///< own reference (control.ref, at control.t_s) is older
 };
 
 enum class CableEventKind { Slack, Taut };
@@ -35,15 +37,23 @@ struct CableEvent {
   double impact_speed_mps = 0;   ///< closing speed taken up at re-tightening
 };
 
+/// The timing of a run (the same in every plant): samples at k / sample_hz
+/// and always at duration_s; under sampled control (rate_hz > 0) the held
+/// torques change only at the ticks j / rate_hz, and a tick at a sample's
+/// instant is applied before the sample. Sampling never changes the physics:
+/// the plants may step past a sample and interpolate back to it.
 struct SimulationOptions {
   double duration_s = 1.0;
-  double sample_hz = 1000.0;   ///< rows per second
+  double sample_hz = 1000.0;   ///< rows per second (the last row is at duration_s)
   double accuracy = 1e-7;      ///< integrator relative accuracy
   Vec2 initial_position_m = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
                                ///< NaN: start on the reference X_R(0), at rest
   /// Called after each sample; return false to stop the run early
   /// (the result then says so).
   std::function<bool(const PlantSample&)> on_sample;
+  /// Keep every row in SimulationResult::samples. A caller that streams the
+  /// rows from on_sample sets it false, so memory does not grow with the run.
+  bool keep_samples = true;
 };
 
 struct SimulationResult {

@@ -24,8 +24,12 @@
 //     with l_i = L0_i - r_i beta_i the free length, so stiffness EA/l_i
 //     changes with length.
 //   * Controller: a Force::Custom element that applies tau to the pins, from
-//     the controller evaluated continuously or held between samples (the
-//     held value lives in the Simbody State, updated by a periodic event).
+//     the controller evaluated continuously or held between control ticks.
+//     The held value is a discrete variable of the Simbody State; the run
+//     loop (plugin/src/run_clock.hpp, shared with the reduced plant) stops
+//     the integrator exactly at each tick, writes the new output into the
+//     state and restarts it. Output samples are interpolated between steps
+//     and never move a tick.
 #pragma once
 
 #include "cddr/plant.hpp"
