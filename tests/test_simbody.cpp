@@ -5,11 +5,15 @@
 #include "cddr/reduced_plant.hpp"
 #include "taut_circle.hpp"
 
+#include "../plugin/src/cable_lcp.hpp"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 namespace cddr {
 namespace {
@@ -111,6 +115,11 @@ TEST(SimbodyPlant, ACableWithoutTorqueThatIsPulledGoesSlackAtOnce) {
   opt.sample_hz = 1000;
   const auto result = plant.simulateOpenLoop((VecN(3) << 0.1, 0.1, -0.05).finished(), opt);
   ASSERT_TRUE(result.completed) << result.failure;
+  // It starts slack, and the event log says so at t = 0.
+  ASSERT_FALSE(result.events.empty()) << "no event for the cable that starts slack";
+  EXPECT_EQ(result.events.front().t_s, 0.0);
+  EXPECT_EQ(result.events.front().cable, 2);
+  EXPECT_EQ(result.events.front().kind, CableEventKind::Slack);
   for (const auto& row : result.samples) {
     EXPECT_EQ(row.slack[2], 1) << "t = " << row.t_s;
     EXPECT_EQ(row.tension_N[2], 0.0);
@@ -132,6 +141,117 @@ TEST(SimbodyPlant, AgreesWithTheReducedModelWhileEveryCableIsTaut) {
               runs.worst_dT_N);
   EXPECT_LT(runs.worst_dX_m, kPosTol_m) << "largest position difference " << runs.worst_dX_m << " m";
   EXPECT_LT(runs.worst_dT_N, kTensionTol_N) << "largest tension difference " << runs.worst_dT_N << " N";
+}
+
+// ------------------------------------------------------ the cable LCP
+
+/// The unique split of the k cables into taut (T = A_FF^-1 a0_F >= 0) and
+/// slack (w = A T - a0 >= 0) found by trying all 2^k of them.
+Eigen::VectorXd enumerateSplits(const Eigen::MatrixXd& A, const Eigen::VectorXd& a0, double tol) {
+  const int k = static_cast<int>(a0.size());
+  for (unsigned mask = 0; mask < (1u << k); ++mask) {
+    std::vector<int> F;
+    for (int i = 0; i < k; ++i)
+      if (mask & (1u << i)) F.push_back(i);
+    Eigen::VectorXd T = Eigen::VectorXd::Zero(k);
+    if (!F.empty()) {
+      Eigen::MatrixXd AFF(F.size(), F.size());
+      Eigen::VectorXd aF(F.size());
+      for (size_t a = 0; a < F.size(); ++a) {
+        aF[a] = a0[F[a]];
+        for (size_t b = 0; b < F.size(); ++b) AFF(a, b) = A(F[a], F[b]);
+      }
+      const Eigen::VectorXd TF = AFF.ldlt().solve(aF);
+      for (size_t a = 0; a < F.size(); ++a) T[F[a]] = TF[a];
+    }
+    const Eigen::VectorXd w = A * T - a0;
+    bool ok = true;
+    for (int i = 0; i < k && ok; ++i) ok = (mask & (1u << i)) ? T[i] >= -tol : w[i] >= -tol;
+    if (ok) return T;
+  }
+  return {};
+}
+
+TEST(CableLcp, MatchesTheEnumerationOfSplits) {
+  // Random positive definite A = G M^-1 G^T-like matrices (k = 1..10 cables)
+  // and free accelerations a0 of both signs, from every first guess. The
+  // solution is unique (A is a P-matrix), so pivoting and enumeration must
+  // give the same tensions; 1e-9 N: both are one well-conditioned solve
+  // (condition number < 1e3 here) of the same split.
+  constexpr double kSameT_N = 1e-9;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> z(0.0, 1.0);
+  int maxIterations = 0, withBoth = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int k = 1 + trial % 10;
+    Eigen::MatrixXd L(k, k + 2);
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k + 2; ++j) L(i, j) = z(rng);
+    const Eigen::MatrixXd A = L * L.transpose() + 0.05 * Eigen::MatrixXd::Identity(k, k);
+    Eigen::VectorXd a0(k);
+    for (int i = 0; i < k; ++i) a0[i] = z(rng);
+    const Eigen::VectorXd expected = enumerateSplits(A, a0, 1e-12);
+    ASSERT_EQ(expected.size(), k) << "trial " << trial << ": the enumeration found no split";
+    std::vector<bool> guess(k);
+    for (int i = 0; i < k; ++i) guess[i] = (trial >> (i % 4)) & 1;
+    const auto r = detail::solveCableLcp(A, a0, 1e-12, 1e-12, {}, guess);
+    ASSERT_TRUE(r.solved) << "trial " << trial << " (k = " << k << ") did not terminate";
+    EXPECT_LE((r.T - expected).cwiseAbs().maxCoeff(), kSameT_N)
+        << "trial " << trial << ": expected T = " << expected.transpose() << ", found " << r.T.transpose();
+    maxIterations = std::max(maxIterations, r.iterations);
+    const auto taut = std::count(r.taut.begin(), r.taut.end(), true);
+    if (taut > 0 && taut < k) ++withBoth;
+  }
+  std::printf("[ metrics  ] 400 LCPs: at most %d pivoting iterations, %d with taut and slack cables\n",
+              maxIterations, withBoth);
+  EXPECT_GT(withBoth, 150) << "premise: most cases must split into taut and slack cables";
+}
+
+TEST(CableLcp, ACableForcedSlackCarriesNoTension) {
+  // Two cables that both pull (a0 > 0): forcing the first slack leaves the
+  // second to take the acceleration alone, T_2 = a0_2 / A_22.
+  Eigen::MatrixXd A(2, 2);
+  A << 2.0, 0.5, 0.5, 1.0;
+  const Eigen::Vector2d a0(1.0, 1.0);
+  const auto r = detail::solveCableLcp(A, a0, 1e-12, 1e-12, {true, false});
+  ASSERT_TRUE(r.solved);
+  EXPECT_EQ(r.T[0], 0.0);
+  EXPECT_NEAR(r.T[1], 1.0, 1e-15);
+  EXPECT_FALSE(r.taut[0]);
+}
+
+TEST(SimbodyPlant, FortyCablesStayTautAndMatchTheReducedModel) {
+  // A 40-gon (circumradius 0.5 m) tracing the slow taut circle: with 40
+  // rigid unilateral cables the start and every event resolve through the
+  // LCP (2^40 splits would never finish), every tension stays above zero
+  // and the motion is the reduced model's. Tolerances as in
+  // AgreesWithTheReducedModelWhileEveryCableIsTaut, over 1 s.
+  constexpr int n = 40;
+  RobotParams p;
+  p.anchors_m = regularPolygonAnchors(n, 2 * 0.5 * std::sin(M_PI / n));
+  p.pulleys.assign(n, Pulley{0.05, 0.0008, 0.01});
+  const Robot robot(p);
+  const auto ctrl = testing::tautCircleController(robot);
+  SimulationOptions opt = testing::tautCircleOptions();
+  opt.duration_s = 1.0;
+  opt.sample_hz = 100;
+  const auto start = std::chrono::steady_clock::now();
+  const auto simbody = SimbodyPlant(ctrl).simulate(opt);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto reduced = ReducedPlant(ctrl).simulate(opt);
+  ASSERT_TRUE(simbody.completed) << simbody.failure;
+  ASSERT_TRUE(reduced.completed) << reduced.failure;
+  EXPECT_TRUE(simbody.events.empty()) << simbody.events.size() << " events; the premise is that no cable slackens";
+  ASSERT_EQ(simbody.samples.size(), reduced.samples.size());
+  double worst = 0, minT = 1e9;
+  for (size_t k = 0; k < simbody.samples.size(); ++k) {
+    worst = std::max(worst, (simbody.samples[k].X - reduced.samples[k].X).norm());
+    minT = std::min(minT, simbody.samples[k].tension_N.minCoeff());
+  }
+  std::printf("[ metrics  ] 40 cables: |dX| <= %.3g m, min tension %.3f N, Simbody run %.2f s wall\n", worst, minT,
+              wall);
+  EXPECT_GT(minT, 0.0) << "every tension must stay positive";
+  EXPECT_LT(worst, 1e-7) << "expected the plants within 1e-7 m, found " << worst << " m";
 }
 
 }  // namespace

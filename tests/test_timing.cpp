@@ -82,7 +82,9 @@ void expectOnTheGridWithHeldOutputFromTheLastTick(const SimulationResult& r, con
   for (size_t k = 0; k < r.samples.size(); ++k) {
     const double t = r.samples[k].t_s;
     EXPECT_NEAR(t, clock.sampleTime(static_cast<long>(k)), detail::kSameInstant_s) << what << ", row " << k;
-    if (k > 0) EXPECT_GT(t, r.samples[k - 1].t_s) << what << ", row " << k;
+    if (k > 0) {
+      EXPECT_GT(t, r.samples[k - 1].t_s) << what << ", row " << k;
+    }
     const double lastTick = std::floor(t * control_hz + 1e-6) / control_hz;
     EXPECT_NEAR(r.samples[k].control.t_s, lastTick, detail::kSameInstant_s)
         << what << ": the row at t = " << t << " s holds the output of t = " << r.samples[k].control.t_s
@@ -152,7 +154,9 @@ TEST(Timing, OutputSamplingDoesNotChangeThePhysics) {
       const auto r1000 = run(1000), r500 = run(500), r137 = run(137);
       const std::string what = std::string(simbody ? "simbody" : "reduced") + ", control at " + std::to_string(rate) + " Hz";
       ASSERT_TRUE(r1000.completed && r500.completed && r137.completed) << what;
-      if (simbody) EXPECT_FALSE(r1000.events.empty()) << what << ": the case should have slack events";
+      if (simbody) {
+        EXPECT_FALSE(r1000.events.empty()) << what << ": the case should have slack events";
+      }
       EXPECT_LT(worstAtCommonTimes(r1000, r500), kSame_m) << what << ", 1000 vs 500 Hz";
       EXPECT_LT(worstAtCommonTimes(r1000, r137), kSame_m) << what << ", 1000 vs 137 Hz";
       EXPECT_LT((r1000.samples.back().X - r137.samples.back().X).norm(), kSame_m) << what << ", at the end";

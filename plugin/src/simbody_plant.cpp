@@ -4,6 +4,7 @@
 // catch-all comparison operator templates then capture Eigen expressions.
 #include "cddr/simbody_plant.hpp"
 
+#include "cable_lcp.hpp"
 #include "run_clock.hpp"
 
 #include <Simbody.h>
@@ -278,10 +279,11 @@ struct EventLog {
 //     closing speed) is either taut with T_i >= 0 or slack with the gap
 //     opening, d_i'' <= 0. That is a linear complementarity problem in the
 //     accelerations with the positive-definite matrix G M^-1 G^T, so exactly
-//     one split is consistent; it is found by trying the splits, most cables
-//     taut first (n is small; this runs only at events). Dropping only the
-//     most negative tension instead leaves cables whose gap closes again at
-//     once, and several cables then chatter in an endless chain of events.
+//     one split is consistent; it is found by block principal pivoting
+//     (cable_lcp.hpp), polynomial in the number of cables per iteration,
+//     starting from the cables taut before. Dropping only the most negative
+//     tension instead leaves cables whose gap closes again at once, and
+//     several cables then chatter in an endless chain of events.
 // Simbody's own velocity projection is not mass-weighted, hence step 1.
 class CableResolver {
  public:
@@ -329,39 +331,48 @@ class CableResolver {
 
  private:
   // Step 2 above. `contact`: the cables that are taut or touching without
-  // closing speed.
+  // closing speed. With every contact cable released, a0_i = d_i'' and
+  // A = G M^-1 G^T (one M^-1 product per cable); the LCP gives the taut set.
+  // The falling cable (its witness localized T_i = 0 within a window) is
+  // taut only with a tension clearly above zero, else slack and the rest
+  // re-solved; a slack cable whose d_i'' is within kOpeningAccel_mps2 of
+  // closing counts as opening.
   void chooseTautSet(State& s, const std::vector<int>& contact, int falling) const {
     const int k = static_cast<int>(contact.size());
     if (k == 0) return;
-    std::vector<unsigned> masks(1u << k);
-    for (unsigned m = 0; m < masks.size(); ++m) masks[m] = m;
-    // Most cables taut first; among equals, the lower mask value first
-    // (deterministic).
-    std::stable_sort(masks.begin(), masks.end(), [](unsigned a, unsigned b) {
-      return __builtin_popcount(a) > __builtin_popcount(b);
-    });
-    for (unsigned mask : masks) {
-      for (int a = 0; a < k; ++a) {
-        const auto& c = m_model.cables[contact[a]];
-        const bool taut = mask & (1u << a);
-        if (taut && c.isDisabled(s)) c.enable(s);
-        if (!taut && !c.isDisabled(s)) c.disable(s);
-      }
-      m_system.realize(s, Stage::Acceleration);
-      bool consistent = true;
-      for (int a = 0; a < k && consistent; ++a) {
-        const int i = contact[a];
-        if (mask & (1u << a))
-          consistent = m_model.rigidTension(s, i) >= (i == falling ? kFallingTension_N : -kRoundoffTension_N);
-        else
-          consistent = m_model.pathAcceleration(s, i) <= kOpeningAccel_mps2;
-      }
-      if (consistent) return;
+    std::vector<bool> guess(k);
+    for (int a = 0; a < k; ++a) {
+      const auto& c = m_model.cables[contact[a]];
+      guess[a] = !c.isDisabled(s);
+      if (!c.isDisabled(s)) c.disable(s);
     }
-    // No split passed the round-off tests (should not happen for a positive
-    // definite G M^-1 G^T): leave the cables with non-negative tension taut.
-    for (int i : contact)
-      if (m_model.rigidTension(s, i) < 0) m_model.cables[i].disable(s);
+    m_system.realize(s, Stage::Acceleration);
+    Eigen::VectorXd a0(k);
+    std::vector<SimTK::Vector> G(k), MinvGt(k);
+    for (int a = 0; a < k; ++a) {
+      a0[a] = m_model.pathAcceleration(s, contact[a]);
+      G[a] = gRow(s, contact[a]);
+      m_model.matter->multiplyByMInv(s, G[a], MinvGt[a]);
+    }
+    Eigen::MatrixXd A(k, k);
+    for (int a = 0; a < k; ++a)
+      for (int c = 0; c < k; ++c) A(a, c) = dotProduct(G[a], MinvGt[c]);
+    A = 0.5 * (A + A.transpose()).eval();  // symmetric to round-off
+    if (std::none_of(guess.begin(), guess.end(), [](bool b) { return b; })) guess.assign(k, true);
+    detail::CableLcpResult lcp = detail::solveCableLcp(A, a0, kRoundoffTension_N, kOpeningAccel_mps2, {}, guess);
+    const auto fallingAt = std::find(contact.begin(), contact.end(), falling);
+    if (fallingAt != contact.end()) {
+      const auto f = static_cast<size_t>(fallingAt - contact.begin());
+      if (lcp.taut[f] && lcp.T[static_cast<Eigen::Index>(f)] < kFallingTension_N) {
+        std::vector<bool> forced(k, false);
+        forced[f] = true;
+        lcp = detail::solveCableLcp(A, a0, kRoundoffTension_N, kOpeningAccel_mps2, forced, lcp.taut);
+      }
+    }
+    // lcp.solved is false only if pivoting did not terminate, which Murty's
+    // rule excludes for a positive definite A; the set it ends with is used.
+    for (int a = 0; a < k; ++a)
+      if (lcp.taut[a]) m_model.cables[contact[a]].enable(s);
     m_system.realize(s, Stage::Acceleration);
   }
 
