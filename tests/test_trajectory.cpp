@@ -64,6 +64,26 @@ TEST(Circle, SmoothProfileStartsAndEndsWithZeroAcceleration) {
   EXPECT_LT(circle->at(1 - 1e-9).Xdd.norm(), 1e-6);
 }
 
+TEST(Circle, PeriodIsTheTimeOfOneRevolution) {
+  // Two revolutions of period 1 s take 2 s. Under the bang-bang profile
+  // (alpha = 4 Phi / T^2 = 4 pi rad/s^2 for Phi = 4 pi, T = 2 s) phi(0.5 s)
+  // = alpha t^2 / 2 = pi / 2, a quarter turn; the mass is back at the start
+  // only at the end (and halfway, at t = 1 s, after one revolution).
+  CircleParams p;
+  p.revolutions = 2;
+  p.period_s = 1.0;
+  auto circle = makeCircle(p);
+  EXPECT_DOUBLE_EQ(circle->duration(), 2.0);
+  constexpr double kTol = 1e-12;  // closed forms, round-off only
+  EXPECT_LT((circle->at(0.5).X - Vec2(0.0, p.radius_m)).norm(), kTol) << circle->at(0.5).X.transpose();
+  EXPECT_LT((circle->at(1.0).X - Vec2(p.radius_m, 0.0)).norm(), kTol) << circle->at(1.0).X.transpose();
+  EXPECT_GT(circle->at(1.0).Xd.norm(), 1.0) << "at one revolution the motion is at full speed, not over";
+  EXPECT_LT(circle->at(2.0).Xd.norm(), kTol);
+  // Constant profile: one revolution per period.
+  p.profile = CircleProfile::Constant;
+  EXPECT_NEAR(makeCircle(p)->at(0.25).Xd.norm(), 2 * M_PI * p.radius_m / p.period_s, kTol);
+}
+
 TEST(Hold, StaysPut) {
   auto hold = makeHold(Vec2(0.1, 0.2), 2.0);
   EXPECT_EQ(hold->at(1.5).X, Vec2(0.1, 0.2));

@@ -31,12 +31,13 @@ class Circle final : public Trajectory {
     return ref;
   }
 
-  double duration() const override { return m_p.period_s; }
+  double duration() const override { return m_p.period_s * m_p.revolutions; }
 
  private:
-  // phi(t) = phi0 + Phi s(t/T), with Phi = 2 pi k the total angle.
+  // phi(t) = phi0 + Phi s(t/T), with Phi = 2 pi k the total angle and
+  // T = k period the time of the whole motion.
   void angle(double t, double& phi, double& phid, double& phidd) const {
-    const double T = m_p.period_s;
+    const double T = duration();
     const double Phi = 2.0 * M_PI * m_p.revolutions;
     phi = m_p.start_angle_rad;
     phid = phidd = 0.0;

@@ -27,16 +27,18 @@ class Trajectory {
 enum class CircleProfile {
   BangBang,  ///< the paper's: constant angular acceleration alpha for the first
              ///< half, -alpha for the second; starts and ends at rest
-             ///< (alpha = 8 pi k / T^2: the paper's 8 pi rad/s^2 for k = 1, T = 1 s)
+             ///< (alpha = 4 Phi / T^2 over the whole motion, Phi = 2 pi k and
+             ///< T = k period: the paper's 8 pi rad/s^2 for k = 1, period 1 s)
   Smooth,    ///< quintic s(t) = 10 t^3 - 15 t^4 + 6 t^5: zero speed and
              ///< acceleration at both ends (no acceleration jumps)
-  Constant   ///< constant angular speed 2 pi k / T (jumps in speed at the ends)
+  Constant   ///< constant angular speed 2 pi / period (jumps in speed at the ends)
 };
 
 struct CircleParams {
   Vec2 center_m = Vec2::Zero();
   double radius_m = 0.2165;
-  double period_s = 1.0;        ///< time for all revolutions, s
+  double period_s = 1.0;        ///< time for one revolution, s; the motion takes
+                                ///< period_s * revolutions (its profile spans all of it)
   double revolutions = 1.0;
   double start_angle_rad = 0.0; ///< phi(0), measured from +x, counter-clockwise
   CircleProfile profile = CircleProfile::BangBang;
