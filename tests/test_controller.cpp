@@ -57,7 +57,7 @@ Metrics run(const Plant& plant, double sample_hz = 1000) {
   m.completed = r.completed;
   double sum2 = 0;
   for (const PlantSample& s : r.samples) {
-    const double e = (s.control.ref.X - s.X).norm();  // true error
+    const double e = (s.ref.X - s.X).norm();  // true error: X_R at the sample's own time
     m.peak_error_m = std::max(m.peak_error_m, e);
     sum2 += e * e;
     m.min_tension_N = std::min(m.min_tension_N, s.tension_N.minCoeff());
@@ -673,6 +673,60 @@ TEST(Controller, ComputedTorqueCompensatesAKnownExternalForce) {
   RobotParams bad = robot.params();
   bad.external_force_N = Vec2(NAN, 0);
   EXPECT_THROW(Robot{bad}, std::invalid_argument);
+}
+
+/// A vertical triangle (g = -9.81 m/s^2 along y, m = 1 kg) holding a point
+/// off the centroid under the paper's PD + feedforward, on the Simbody plant.
+SimulationResult verticalHold(bool gravity_compensation, double duration_s, const Vec2& point) {
+  RobotParams p = triangle()->params();
+  p.gravity_mps2 = Vec2(0, -9.81);
+  ControllerParams cp;
+  cp.gravity_compensation = gravity_compensation;
+  auto ctrl = std::make_shared<CartesianController>(std::make_shared<const Robot>(p), makeHold(point, duration_s),
+                                                    makeExactAllocator(TensionLimits{1.0, 1e9}), cp);
+  SimulationOptions opt;
+  opt.duration_s = duration_s;
+  opt.sample_hz = 100;
+  opt.accuracy = 1e-9;
+  return SimbodyPlant(ctrl).simulate(opt);
+}
+
+TEST(Controller, GravityCompensationHoldsAVerticalRobotAtTheReference) {
+  // With -m g in the allocated wrench the hold is an exact equilibrium: the
+  // mass stays on the reference and the cables carry the statics tensions
+  // S T = -m g (eq. 5), T >= T_min, which the exact allocator gives here
+  // independently of the run. Bounds as for the open-loop static hold of
+  // test_simbody: integrator drift (accuracy 1e-9) and the constraint
+  // tolerance 1e-10 m, far below 1e-7 m; multipliers to round-off, 1e-6 N.
+  const Vec2 point(0.05, -0.05);
+  const auto r = verticalHold(true, 1.0, point);
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_TRUE(r.events.empty()) << r.events.size() << " cable events; every cable must stay taut";
+  RobotParams p = triangle()->params();
+  const Robot robot(p);
+  const VecN statics =
+      makeExactAllocator(TensionLimits{1.0, 1e9})->allocate(robot.structureMatrix(point), Vec2(0, 9.81)).tensions_N;
+  for (const PlantSample& row : r.samples) {
+    EXPECT_LT((row.X - point).norm(), 1e-7) << "t = " << row.t_s << ": X = " << row.X.transpose();
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(row.tension_N[i], statics[i], 1e-6) << "cable " << i + 1 << " at t = " << row.t_s;
+  }
+}
+
+TEST(Controller, WithoutGravityCompensationEquation14SagsByMgOverKp) {
+  // The paper's law has no gravity term: at rest K_P e = -m g, so the mass
+  // settles m g / K_P = 9.81 / 2000 m = 4.9 mm below the reference (the
+  // allocator asks for S T = K_P e alone). The hold is lightly damped
+  // (K_D = 10 N s/m on ~1.5 kg with the pulleys' inertia): after 4 s the
+  // residual oscillation is below 1 % of the sag (measured: 4.9050 mm).
+  const Vec2 point(0.05, -0.05);
+  const auto r = verticalHold(false, 4.0, point);
+  ASSERT_TRUE(r.completed) << r.failure;
+  const double sag = 9.81 / 2000;
+  const Vec2 X = r.samples.back().X;
+  EXPECT_NEAR(X.y(), point.y() - sag, 0.01 * sag) << "expected a sag of " << sag << " m, found " << point.y() - X.y();
+  EXPECT_NEAR(X.x(), point.x(), 0.01 * sag);
+  std::printf("[ metrics  ] sag %.4f mm (m g / K_P = %.4f mm)\n", 1e3 * (point.y() - X.y()), 1e3 * sag);
 }
 
 TEST(Controller, RejectsBadNewParameters) {

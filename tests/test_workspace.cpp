@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 
@@ -79,6 +82,64 @@ TEST(Workspace, FiniteTmaxShrinksTheFeasibleRegion) {
   auto tight = makeExactAllocator(TensionLimits{1.0, 20.0});
   const Vec2 nearVertex = 0.95 * robot.params().anchors_m[0];
   EXPECT_FALSE(wrenchFeasible(robot, *tight, nearVertex, gp.forces_N));
+}
+
+/// Independent statics for a 3-cable robot: S T = W has the solutions
+/// T = S^+ W + lambda n with n spanning the null space of S (all components
+/// of one sign inside the triangle). W is feasible when some lambda puts every
+/// T_i in [T_min, T_max]: an interval intersection, no allocator involved.
+bool threeCableStaticsFeasible(const Robot& robot, const Vec2& X, const Vec2& W, double Tmin, double Tmax) {
+  const Mat2N S = robot.structureMatrix(X);
+  const VecN Tp = S.transpose() * (S * S.transpose()).inverse() * W;
+  const Eigen::Vector3d n = Eigen::Vector3d(S.col(0).x(), S.col(1).x(), S.col(2).x())
+                                .cross(Eigen::Vector3d(S.col(0).y(), S.col(1).y(), S.col(2).y()));
+  double lo = -kInf, hi = kInf;
+  for (int i = 0; i < 3; ++i) {
+    const double a = (Tmin - Tp[i]) / n[i], b = (Tmax - Tp[i]) / n[i];
+    lo = std::max(lo, std::min(a, b));
+    hi = std::min(hi, std::max(a, b));
+  }
+  return lo <= hi;
+}
+
+TEST(Workspace, TheWeightShrinksTheWorkspaceOfAVerticalRobot) {
+  // A vertical triangle (g = -9.81 m/s^2 along y), 10 N in 8 directions on
+  // top of the weight, T in [1, 60] N. A heavier mass needs more tension
+  // everywhere, so the feasible region shrinks; at a few points the verdict
+  // is the independent statics one (threeCableStaticsFeasible).
+  const auto alloc = makeExactAllocator(TensionLimits{1.0, 60.0});
+  double previous = 2.0;
+  int infeasibleChecks = 0, checks = 0;
+  for (double mass : {0.0, 2.0, 4.0}) {
+    RobotParams p;
+    p.anchors_m = regularPolygonAnchors(3, 1.0);
+    p.pulleys.assign(3, Pulley{0.05, 0.0008, 0.01});
+    p.mass_kg = mass > 0 ? mass : 1.0;
+    p.gravity_mps2 = mass > 0 ? Vec2(0, -9.81) : Vec2::Zero();
+    const Robot robot(p);
+    WorkspaceGridParams gp;
+    gp.nx = gp.ny = 41;
+    gp.forces_N = forceDirections(8, 10.0);
+    gp.static_load_N = staticLoad(robot);
+    EXPECT_EQ(gp.static_load_N, Vec2(0, mass > 0 ? 9.81 * mass : 0.0));
+    const WorkspaceGrid g = wrenchFeasibleWorkspace(robot, *alloc, gp);
+    std::printf("[ metrics  ] m g = %.2f N: %.1f %% of the triangle feasible\n", 9.81 * mass,
+                100 * g.feasibleFraction());
+    EXPECT_LT(g.feasibleFraction(), previous) << "mass " << mass << " kg";
+    previous = g.feasibleFraction();
+    for (const Vec2& X : {Vec2(0, 0), Vec2(0.1, -0.1), Vec2(0, 0.45), Vec2(-0.38, -0.22), Vec2(0, -0.27), Vec2(0.3, -0.25)}) {
+      bool expected = true;
+      for (const Vec2& F : gp.forces_N)
+        expected = expected && threeCableStaticsFeasible(robot, X, F + gp.static_load_N, 1.0, 60.0);
+      EXPECT_EQ(wrenchFeasible(robot, *alloc, X, gp.forces_N, gp.static_load_N), expected)
+          << "mass " << mass << " kg at X = " << X.transpose();
+      ++checks;
+      if (!expected) ++infeasibleChecks;
+    }
+  }
+  EXPECT_LT(previous, 0.9) << "premise: the heaviest mass must leave part of the triangle";
+  EXPECT_GT(infeasibleChecks, 0) << "premise: some checked points must be infeasible";
+  EXPECT_LT(infeasibleChecks, checks) << "premise: some checked points must be feasible";
 }
 
 TEST(Workspace, RejectsBadGrids) {

@@ -63,6 +63,24 @@ TEST(WorkspaceMap, AFiniteTensionLimitShrinksTheFeasibleRegion) {
   fs::remove_all(dir);
 }
 
+TEST(WorkspaceMap, TheMapHoldsTheWeightOfAVerticalRobot) {
+  // The same robot and request at 0, 2 and 20 kg with g = -9.81 m/s^2 and
+  // T_max = 100 N: every wrench of the map includes -m g, so the feasible
+  // fraction must fall as the mass grows (it did not: 74.6 % at all three).
+  const fs::path dir = fs::temp_directory_path() / ("cddr_ws_mass_" + std::to_string(::getpid()));
+  runner::WorkspaceRequest req;
+  req.grid = 41;
+  double previous = 2.0;
+  for (const char* mass : {"0.001", "2", "20"}) {
+    const auto r = runner::writeWorkspaceMap(
+        paper(3, {"allocator.max_tension=100", "robot.gravity=[0, -9.81]", std::string("robot.mass=") + mass}), req,
+        dir.string());
+    EXPECT_LT(r.fraction, previous) << "mass " << mass << " kg: " << r.fraction << " feasible";
+    previous = r.fraction;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(WorkspaceMap, BadRequestNamesTheOption) {
   runner::WorkspaceRequest req;
   req.grid = 1;

@@ -291,24 +291,26 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
   const double m = robot.params().mass_kg;
   // Known non-cable forces on the point mass, N: m g + F_ext (zero in the paper).
   const Vec2 known_N = m * robot.params().gravity_mps2 + robot.params().external_force_N;
+  // What the cables must add to hold them, N (gravity compensation).
+  const Vec2 compensation_N = m_params.gravity_compensation ? Vec2(-known_N) : Vec2::Zero();
   if (m_params.law == ControlLaw::PdFeedforward) {
     out.F_V = m_params.kp * out.error + m_params.kd * out.error_rate;
     if (m_params.feedforward) {
       const Mat2 M_eq = torque ? Mat2(r * robot.massMatrix(out.ref.X)) : robot.massMatrix(out.ref.X);
       out.F_V += M_eq * out.ref.Xdd;
     }
+    // Allocation: S T = W with W the cable force in N (F_V = S tau = r S T
+    // under the torque reading, so W = F_V / r there), then tau = R T.
+    out.wrench_N = (torque ? Vec2(out.F_V / r) : out.F_V) + compensation_N;
   } else {
     // Computed torque on eq. (11'): M a + N - (m g + F_ext), at the measured state.
     const double gain_scale = torque ? r * m : m;  // gains / (m) in N, / (r m) in N m
     Vec2 a = (m_params.kp * out.error + m_params.kd * out.error_rate) / gain_scale;
     if (m_params.feedforward) a += out.ref.Xdd;
-    const Vec2 F = robot.massMatrix(out.X_hat) * a + robot.nonlinearForce(out.X_hat, out.Xd_hat) - known_N;
+    const Vec2 F = robot.massMatrix(out.X_hat) * a + robot.nonlinearForce(out.X_hat, out.Xd_hat) + compensation_N;
     out.F_V = torque ? Vec2(r * F) : F;
+    out.wrench_N = F;
   }
-
-  // Allocation: S T = W with W the cable force in N (F_V = S tau = r S T
-  // under the torque reading, so W = F_V / r there), then tau = R T.
-  out.wrench_N = torque ? Vec2(out.F_V / r) : out.F_V;
   const Mat2N S = robot.structureMatrix(out.X_hat);
   const bool has_torque_limits = std::isfinite(m_params.tau_min_Nm) || std::isfinite(m_params.tau_max_Nm);
   const int n = robot.numCables();

@@ -18,18 +18,22 @@ std::vector<Vec2> forceDirections(int count, double magnitude_N) {
 
 namespace {
 int countFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
-                  const std::vector<Vec2>& forces) {
+                  const std::vector<Vec2>& forces, const Vec2& load) {
   const Mat2N S = robot.structureMatrix(X);
   int ok = 0;
   for (const Vec2& F : forces)
-    if (allocator.allocate(S, F).status == AllocationStatus::Optimal) ++ok;
+    if (allocator.allocate(S, F + load).status == AllocationStatus::Optimal) ++ok;
   return ok;
 }
 }  // namespace
 
+Vec2 staticLoad(const Robot& robot) {
+  return -(robot.params().mass_kg * robot.params().gravity_mps2 + robot.params().external_force_N);
+}
+
 bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
-                    const std::vector<Vec2>& forces_N) {
-  return countFeasible(robot, allocator, X, forces_N) == static_cast<int>(forces_N.size());
+                    const std::vector<Vec2>& forces_N, const Vec2& static_load_N) {
+  return countFeasible(robot, allocator, X, forces_N, static_load_N) == static_cast<int>(forces_N.size());
 }
 
 WorkspaceGrid wrenchFeasibleWorkspace(const Robot& robot, const TensionAllocator& allocator,
@@ -63,7 +67,7 @@ WorkspaceGrid wrenchFeasibleWorkspace(const Robot& robot, const TensionAllocator
       if (!robot.isInside(X, params.margin_m)) continue;
       grid.inside[k] = 1;
       ++grid.num_inside;
-      grid.forces_feasible[k] = countFeasible(robot, allocator, X, params.forces_N);
+      grid.forces_feasible[k] = countFeasible(robot, allocator, X, params.forces_N, params.static_load_N);
       if (grid.forces_feasible[k] == nf) {
         grid.feasible[k] = 1;
         ++grid.num_feasible;

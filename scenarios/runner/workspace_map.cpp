@@ -27,6 +27,7 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Scenario& s, const Workspac
   WorkspaceGridParams p;
   p.nx = p.ny = request.grid;
   p.forces_N = forceDirections(request.directions, request.force_N);
+  p.static_load_N = staticLoad(controller->robot());  // weight and environment force, always held
   const WorkspaceGrid g = wrenchFeasibleWorkspace(controller->robot(), *allocator, p);
 
   std::filesystem::create_directories(dir);

@@ -1,7 +1,8 @@
 // Wrench-feasible workspace map of a scenario's robot (issue "Beyond the
 // paper", companion paper's statics workspace): a grid over the base
-// polygon, each point feasible when every force of the set can be produced
-// with tensions in [allocator.min_tension, allocator.max_tension].
+// polygon, each point feasible when every force of the set, on top of the
+// static load -m g - F_ext, can be produced with tensions in
+// [allocator.min_tension, allocator.max_tension].
 #pragma once
 
 #include "scenario.hpp"

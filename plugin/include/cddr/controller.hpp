@@ -32,8 +32,10 @@ enum class RateMeasurement {
 
 /// Control law for F_V.
 enum class ControlLaw {
-  PdFeedforward,   ///< eq. (14): F_V = M_eq(X_R) Xdd_R + K_P e + K_D edot (the paper)
-  ComputedTorque   ///< F_V = M_eq(X^) a + N(X^, Xd^) - m g - F_ext with
+  PdFeedforward,   ///< eq. (14): F_V = M_eq(X_R) Xdd_R + K_P e + K_D edot (the paper);
+                   ///< the allocator produces F_V - m g - F_ext (gravity_compensation)
+  ComputedTorque   ///< F_V = M_eq(X^) a + N(X^, Xd^) - m g - F_ext (the last two with
+                   ///< gravity_compensation) with
                    ///< a = Xdd_R + (K_P e + K_D edot) / m: eq. (13) inverted at the
                    ///< measured state. Gains keep their units (N/m, N s/m; under
                    ///< Torque N m/m, divided by r m); the nominal error dynamics are
@@ -84,6 +86,13 @@ struct ControllerParams {
   double encoder_noise_rad = 0.0;
   std::uint64_t noise_seed = 1;
   RateMeasurement rate_measurement = RateMeasurement::Exact;
+  /// Add -m g - F_ext (the known weight and environment force, N) to the
+  /// cable wrench the allocator must produce, so that the law's F_V acts on
+  /// the tracking error alone. Without it, eq. (14) on a vertical robot
+  /// settles m g / K_P below the reference. No effect when g = 0 and F_ext = 0
+  /// (the paper). Computed torque includes the same term in its model
+  /// inversion, and leaves it out when this is false.
+  bool gravity_compensation = true;
 };
 
 /// Everything the controller computed at one instant (for logging too).

@@ -22,6 +22,10 @@ struct WorkspaceGridParams {
   int ny = 101;                ///< grid points along y (>= 2)
   double margin_m = 1e-9;      ///< points closer than this to an edge count as outside
   std::vector<Vec2> forces_N;  ///< the force set F that the cables must produce (N)
+  /// The constant load the cables must hold on top of each force, N: for a
+  /// robot with weight and an environment force, -m g - F_ext. Every test
+  /// wrench is forces_N[k] + static_load_N.
+  Vec2 static_load_N = Vec2::Zero();
 };
 
 struct WorkspaceGrid {
@@ -40,9 +44,14 @@ struct WorkspaceGrid {
   int index(int i, int j) const { return j * nx + i; }
 };
 
-/// True when every force in `forces_N` is produced at X within the allocator's limits.
+/// True when every force in `forces_N`, plus `static_load_N`, is produced at
+/// X within the allocator's limits.
 bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
-                    const std::vector<Vec2>& forces_N);
+                    const std::vector<Vec2>& forces_N, const Vec2& static_load_N = Vec2::Zero());
+
+/// The static load of a robot: what the cables must add to hold its weight
+/// and the environment's force, -m g - F_ext, N.
+Vec2 staticLoad(const Robot& robot);
 
 /// Throws std::invalid_argument on nx, ny < 2 or an empty force set.
 WorkspaceGrid wrenchFeasibleWorkspace(const Robot& robot, const TensionAllocator& allocator,
