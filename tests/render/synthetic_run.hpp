@@ -2,6 +2,9 @@
 // resolved defaults with a few overrides), timeseries.csv with every column
 // the runner writes, and summary.json. The mass goes once around a circle of
 // radius 0.2 m in `duration_s`; cable 2 is slack for t in [0.10, 0.15) s.
+// paperCase() gives the paper's setup (1 s circle of radius 0.2165 m, every
+// other key at the paper's value), `overrides` change any key after that, and
+// `completed = false` writes the failure fields of an unfinished run.
 #pragma once
 
 #include "scenario.hpp"
@@ -23,20 +26,39 @@ struct SyntheticRun {
   bool feedforward = true;
   std::string name = "synthetic";
   double error_scale_m = 0.01;   ///< tracking error amplitude
+  double radius_m = 0.2;         ///< trajectory.radius in scenario.yaml
+  std::vector<std::string> overrides;   ///< "key.path=value", applied last
+  bool completed = true;         ///< false: summary.json says the run failed
+  std::string failure_kind = "non_finite";
+  std::string failure = "state is not finite at t = 0.1 s";
+  double failure_time_s = 0.1;
 };
+
+/// The paper's 3- or 4-cable case of Section 5 (reduced plant, 1 s circle).
+inline SyntheticRun paperCase(int cables, bool feedforward, const std::string& name) {
+  SyntheticRun p;
+  p.cables = cables;
+  p.feedforward = feedforward;
+  p.name = name;
+  p.duration_s = 1.0;
+  p.radius_m = 0.2165;
+  return p;
+}
 
 inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun& p) {
   namespace fs = std::filesystem;
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const auto sc = cddr::scenario::parseScenario(
-      "", p.name,
-      {"name=" + p.name, "robot.cables=" + std::to_string(p.cables), "robot.side=" + std::string(p.cables == 3 ? "1.0" : "0.658"),
+  std::vector<std::string> keys = {
+       "name=" + p.name, "robot.cables=" + std::to_string(p.cables),
+       "robot.side=" + std::string(p.cables == 3 ? "1.0" : "0.658"),
        "simulation.duration=" + std::to_string(p.duration_s), "simulation.model=reduced",
-       "trajectory.period=" + std::to_string(p.duration_s), "trajectory.radius=0.2",
+       "trajectory.period=" + std::to_string(p.duration_s), "trajectory.radius=" + std::to_string(p.radius_m),
        "controller.feedforward=" + std::string(p.feedforward ? "true" : "false"),
        "output.video.fps=" + std::to_string(p.fps), "output.video.width=" + std::to_string(p.width),
-       "output.video.height=" + std::to_string(p.height), "output.sample_hz=" + std::to_string(p.sample_hz)});
+       "output.video.height=" + std::to_string(p.height), "output.sample_hz=" + std::to_string(p.sample_hz)};
+  keys.insert(keys.end(), p.overrides.begin(), p.overrides.end());
+  const auto sc = cddr::scenario::parseScenario("", p.name, keys);
   std::ofstream(dir / "scenario.yaml") << cddr::scenario::toYaml(sc);
 
   const int n = p.cables;
@@ -66,9 +88,12 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
     for (int i = 1; i <= n; ++i) csv << "," << (i == 2 && slack2 ? 1 : 0);
     csv << ",1\n";
   }
-  std::ofstream(dir / "summary.json")
-      << "{\"scenario\": \"" << p.name << "\", \"plant\": \"reduced\", \"completed\": true,"
-      << " \"peak_error_x_m\": " << p.error_scale_m << ", \"peak_error_y_m\": " << p.error_scale_m
+  std::ofstream json(dir / "summary.json");
+  json << "{\"scenario\": \"" << p.name << "\", \"plant\": \"reduced\", \"completed\": " << (p.completed ? "true," : "false,");
+  if (!p.completed)
+    json << " \"failure\": \"" << p.failure << "\", \"failure_kind\": \"" << p.failure_kind
+         << "\", \"failure_time_s\": " << p.failure_time_s << ",";
+  json << " \"peak_error_x_m\": " << p.error_scale_m << ", \"peak_error_y_m\": " << p.error_scale_m
       << ", \"peak_error_m\": " << 1.3 * p.error_scale_m << ", \"t_peak_s\": " << 0.6 * p.duration_s
       << ", \"rms_error_m\": " << 0.7 * p.error_scale_m << ", \"final_error_m\": 0.0001,"
       << " \"min_tension_N\": -0.5, \"max_tension_N\": 8, \"min_torque_Nm\": 0.1, \"max_torque_Nm\": 0.4,"

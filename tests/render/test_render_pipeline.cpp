@@ -172,11 +172,9 @@ TEST(Reports, RunReportAndPlotsExistAndEveryReferenceResolves) {
 }
 
 TEST(Reports, ComparisonPageOverlaysRunsAndQuotesThePaper) {
-  t::SyntheticRun a, b;
-  a.duration_s = b.duration_s = 0.2;
-  a.name = "three_ff";
-  b.name = "three_noff";
-  b.feedforward = false;
+  // The paper's 3-cable case with and without feedforward (the statements
+  // are shown for paper cases only; test_render_compare covers the rest).
+  t::SyntheticRun a = t::paperCase(3, true, "three_ff"), b = t::paperCase(3, false, "three_noff");
   b.error_scale_m = 0.02;
   const auto da = t::makeRun(t::scratchDir("cmp_a"), a);
   const auto db = t::makeRun(t::scratchDir("cmp_b"), b);
