@@ -8,11 +8,14 @@
 
 #include "scenario.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -61,6 +64,7 @@ video{max-width:100%;border:1px solid #ccc;background:#000}
 .ok{color:#1a7f37;font-weight:600}.bad{color:#b42318;font-weight:600}.na{color:#777}
 pre{background:#fff;border:1px solid #ddd;padding:10px;overflow-x:auto;font-size:.85em}
 details summary{cursor:pointer;color:#345}
+td.fail,th.fail{background:#fdf0ee}figure.fail{border-color:#e8a39b}
 )";
 
 std::string pageStart(const std::string& title) {
@@ -147,18 +151,53 @@ struct Run {
   scenario::Scenario sc;
   RunSummary sum;
   TimeSeries ts;
-  int cables() const { return ts.numCables(); }
+  bool has_ts = true;            ///< false: an incomplete run whose timeseries.csv cannot be read
+  std::string ts_error;          ///< why, when !has_ts
+  std::string failure;           ///< summary.json's failure_kind and failure, when !sum.completed
+  int cables() const { return static_cast<int>(scenario::anchorPositions(sc.robot).size()); }
   bool ff() const { return sc.controller.feedforward; }
   std::string plant() const { return sum.plant.empty() ? sc.simulation.model : sum.plant; }
+  std::string reading() const { return sc.controller.virtual_input; }
   double peak_m() const { return std::max(sum.peak_error_x_m, sum.peak_error_y_m); }
 };
 
-Run loadRun(const std::string& dir) {
+/// summary.json's failure_kind and failure as one line (the run summary
+/// keeps numbers only). Empty for a completed run.
+std::string failureText(const fs::path& json_path, const RunSummary& sum) {
+  if (sum.completed) return "";
+  std::string kind, what;
+  try {
+    std::ifstream in(json_path);
+    const auto j = nlohmann::json::parse(in);
+    if (!j.contains("completed")) return "summary.json has no 'completed' key";
+    if (j.contains("failure_kind") && j["failure_kind"].is_string()) kind = j["failure_kind"];
+    if (j.contains("failure") && j["failure"].is_string()) what = j["failure"];
+  } catch (const nlohmann::json::exception&) {
+    // loadSummary has read it already; a second read cannot fail but for a race.
+  }
+  // The runner's failure texts say when (failure_time_s), so that is not repeated.
+  return (kind.empty() ? std::string("failed") : kind) + ": " +
+         (what.empty() ? std::string("summary.json gives no failure text") : what);
+}
+
+/// The run folder's three files. With `allow_partial`, a run that did not
+/// complete is kept even when its time series cannot be read (too few rows).
+Run loadRun(const std::string& dir, bool allow_partial = false) {
   const fs::path d(dir);
   for (const char* f : {"scenario.yaml", "timeseries.csv", "summary.json"})
     if (!fs::exists(d / f)) throw std::runtime_error("missing '" + (d / f).string() + "' (written by `cddr run`)");
-  Run r{dir, "", scenario::loadScenario((d / "scenario.yaml").string()), loadSummary((d / "summary.json").string()),
-        TimeSeries::load((d / "timeseries.csv").string())};
+  Run r;
+  r.dir = dir;
+  r.sc = scenario::loadScenario((d / "scenario.yaml").string());
+  r.sum = loadSummary((d / "summary.json").string());
+  r.failure = failureText(d / "summary.json", r.sum);
+  try {
+    r.ts = TimeSeries::load((d / "timeseries.csv").string());
+  } catch (const std::runtime_error& e) {
+    if (!allow_partial || r.sum.completed) throw;
+    r.has_ts = false;
+    r.ts_error = e.what();
+  }
   r.label = r.sc.name + " (" + r.plant() + ")";
   return r;
 }
@@ -238,14 +277,170 @@ std::string writeRunReport(const std::string& run_dir) {
 
 namespace {
 
+// ---------------------------------------------------------------------------
+// Which runs are the paper's cases. Decided from the run's resolved scenario
+// (scenario.yaml read by scenario::loadScenario), key by key against the
+// setup of the paper's Section 5; see kPaperCaseRule for what may differ.
+
+/// Relative tolerance of a floating parameter against the paper's value:
+/// scenario.yaml holds the shortest text that reads back exactly, so any
+/// deliberate change is far larger, and 1e-9 still forgives a hand-written
+/// value rounded at the tenth digit.
+constexpr double kPaperRelTol = 1e-9;
+/// Absolute tolerance where the paper's value is zero (gravity in m/s^2,
+/// external force in N, Coulomb torque in N m, encoder noise in rad).
+constexpr double kPaperZeroTol = 1e-12;
+
+bool matchesPaper(double v, double paper) {
+  if (std::isinf(paper)) return v == paper;
+  if (paper == 0) return std::abs(v) <= kPaperZeroTol;
+  return std::abs(v - paper) <= kPaperRelTol * std::abs(paper);
+}
+
+const char* kPaperCaseRule =
+    "A run is one of the paper's cases (Section 5) when its resolved scenario has: the regular triangle of side 1 m "
+    "(3 cables) or the square of side 0.658 m (4 cables), as <code>robot.side</code> or as the same explicit anchors; "
+    "m = 1 kg; J = 0.0008 kg m&sup2;; c = 0.01 N m s; r = 0.05 m; no Coulomb friction; no gravity; no external force; "
+    "rigid cables; the start on the reference; a circle of centre (0, 0), radius 0.2165 m, period 1 s, bang_bang "
+    "profile, 1 revolution from 0&deg;; the pd_feedforward law with K<sub>P</sub> = 2000, K<sub>D</sub> = 10, "
+    "continuous control (rate_hz 0), static allocation, no torque limits, ideal encoders and exact rates; "
+    "tensions from 1 N with no maximum; 1 s simulated. Floating values match within 1e-9 relative "
+    "(1e-12 absolute where the paper's value is 0; anchors within 1e-9 &times; the side). "
+    "<b>May differ</b>, since they leave the paper's setup as it is: <code>controller.feedforward</code> (it tells the "
+    "cases apart), <code>controller.virtual_input</code> (force or torque reading of eq. 14; runs are paired only "
+    "with runs of the same reading), <code>simulation.model</code> (plant) and <code>simulation.accuracy</code>, "
+    "<code>allocator.method</code> and <code>allocator.ipopt_seed_from_exact</code>, everything under "
+    "<code>output</code> (sample rate, video), <code>name</code>, <code>description</code>, and keys without effect "
+    "here: <code>robot.cable.stiffness_EA</code> and <code>damping</code> (rigid cables), "
+    "<code>robot.pulley.coulomb_speed</code> (no Coulomb friction), <code>controller.noise_seed</code> (no noise). "
+    "Runs that did not complete are left out of the verdicts.";
+
+struct PaperCase {
+  bool is = false;
+  std::string name;                     ///< e.g. "3-cable, feedforward (Fig. 9)", when `is`
+  std::vector<std::string> mismatches;  ///< HTML: "key = value (paper: value)", when not
+};
+
+PaperCase paperCase(const scenario::Scenario& s) {
+  PaperCase pc;
+  auto& mm = pc.mismatches;
+  // Enough digits to show any difference beyond kPaperRelTol.
+  auto f = [](double v) { return num(v, "%.12g"); };
+  auto fp = [&](const scenario::Point& p) { return "(" + f(p[0]) + ", " + f(p[1]) + ")"; };
+  auto real = [&](const char* key, double v, double paper, const std::string& unit) {
+    if (!matchesPaper(v, paper)) mm.push_back(std::string(key) + " = " + f(v) + " (paper: " + f(paper) + unit + ")");
+  };
+  auto pt = [&](const char* key, const scenario::Point& v, const scenario::Point& paper, const std::string& unit) {
+    if (!matchesPaper(v[0], paper[0]) || !matchesPaper(v[1], paper[1]))
+      mm.push_back(std::string(key) + " = " + fp(v) + " (paper: " + fp(paper) + unit + ")");
+  };
+  auto word = [&](const char* key, const std::string& v, const std::string& paper) {
+    if (v != paper) mm.push_back(std::string(key) + " = " + esc(v) + " (paper: " + paper + ")");
+  };
+
+  const auto& r = s.robot;
+  std::vector<scenario::Point> anchors;
+  try {
+    anchors = scenario::anchorPositions(r);
+  } catch (const std::exception&) {
+  }
+  const int n = static_cast<int>(anchors.size());
+  if (n != 3 && n != 4) {
+    mm.push_back("robot.cables = " + std::to_string(n) + " (paper: 3 or 4)");
+  } else {
+    scenario::RobotConfig paper;
+    paper.cables = n;
+    paper.side = n == 3 ? 1.0 : 0.658;
+    const auto pa = scenario::anchorPositions(paper);
+    bool same = true;
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 2; ++k) same = same && std::abs(anchors[i][k] - pa[i][k]) <= kPaperRelTol * paper.side;
+    const std::string shape = n == 3 ? "the regular triangle of side 1 m" : "the square of side 0.658 m";
+    if (!same)
+      mm.push_back(r.anchors.empty() ? "robot.side = " + f(r.side) + " m (paper, " + std::to_string(n) + " cables: " + f(paper.side) + " m)"
+                                     : "robot.anchors are not " + shape);
+  }
+  real("robot.mass", r.mass, 1.0, " kg");
+  pt("robot.gravity", r.gravity, {0, 0}, " m/s&sup2;");
+  pt("robot.external_force", r.external_force, {0, 0}, " N");
+  real("robot.pulley.radius", r.pulley.radius, 0.05, " m");
+  real("robot.pulley.inertia", r.pulley.inertia, 0.0008, " kg m&sup2;");
+  real("robot.pulley.damping", r.pulley.damping, 0.01, " N m s");
+  real("robot.pulley.coulomb", r.pulley.coulomb, 0.0, " N m");
+  word("robot.cable.model", r.cable.model, "rigid");
+
+  const auto& t = s.trajectory;
+  word("trajectory.type", t.type, "circle");
+  pt("trajectory.center", t.center, {0, 0}, " m");
+  real("trajectory.radius", t.radius, 0.2165, " m");
+  real("trajectory.period", t.period, 1.0, " s");
+  word("trajectory.profile", t.profile, "bang_bang");
+  real("trajectory.start_angle_deg", t.start_angle_deg, 0.0, "&deg;");
+  real("trajectory.revolutions", t.revolutions, 1.0, "");
+  // The paper starts on the reference: no initial position, or the circle's start.
+  if (!(std::isnan(r.initial_position[0]) && std::isnan(r.initial_position[1])))
+    pt("robot.initial_position", r.initial_position, {0.2165, 0.0}, " m, the circle's start");
+
+  const auto& c = s.controller;
+  word("controller.law", c.law, "pd_feedforward");
+  real("controller.kp", c.kp, 2000.0, "");
+  real("controller.kd", c.kd, 10.0, "");
+  real("controller.rate_hz", c.rate_hz, 0.0, ", continuous");
+  word("controller.allocation", c.allocation, "static");
+  real("controller.tau_min", c.tau_min, -std::numeric_limits<double>::infinity(), " N m");
+  real("controller.tau_max", c.tau_max, std::numeric_limits<double>::infinity(), " N m");
+  if (c.encoder_counts != 0)
+    mm.push_back("controller.encoder_counts = " + std::to_string(c.encoder_counts) + " (paper: 0, ideal)");
+  real("controller.encoder_noise", c.encoder_noise, 0.0, " rad");
+  word("controller.rate_measurement", c.rate_measurement, "exact");
+
+  real("allocator.min_tension", s.allocator.min_tension, 1.0, " N");
+  real("allocator.max_tension", s.allocator.max_tension, std::numeric_limits<double>::infinity(), " N");
+  real("simulation.duration", s.simulation.duration, 1.0, " s");
+
+  pc.is = mm.empty();
+  if (pc.is) {
+    const char* fig = n == 3 ? (c.feedforward ? "Fig. 9" : "Fig. 8") : (c.feedforward ? "Fig. 11" : "Fig. 10");
+    pc.name = std::to_string(n) + "-cable, " + (c.feedforward ? "feedforward" : "no feedforward") + " (" + fig + ")" +
+              (c.virtual_input == "force" ? "" : ", " + esc(c.virtual_input) + " reading");
+  }
+  return pc;
+}
+
+/// The paper-case cell: its name, or why not (the first three reasons).
+std::string paperCaseCell(const PaperCase& pc) {
+  if (pc.is) return "<td class=\"ok\">yes: " + pc.name + "</td>";
+  std::string h = "<td>no: ";
+  const std::size_t shown = std::min<std::size_t>(pc.mismatches.size(), 3);
+  for (std::size_t i = 0; i < shown; ++i) h += (i ? "; " : "") + pc.mismatches[i];
+  if (shown < pc.mismatches.size()) h += "; and " + std::to_string(pc.mismatches.size() - shown) + " more";
+  return h + "</td>";
+}
+
+// ---------------------------------------------------------------------------
+
 struct Verdict {
   std::string measured;
   int state;   // 1 agrees, 0 differs, -1 not tested
+  void add(const std::string& line, bool ok) {
+    measured += line + "<br>";
+    state = state == -1 ? ok : (state && ok);
+  }
 };
 
 std::string verdictCell(int state) {
   return state == 1 ? "<td class=\"ok\">agrees</td>" : state == 0 ? "<td class=\"bad\">differs</td>"
                                                                    : "<td class=\"na\">not tested</td>";
+}
+
+/// A run's column header: its label (linked to its report), flagged with the
+/// failure text when it did not complete.
+std::string runHeader(const Run& r, const fs::path& out) {
+  const fs::path rep = fs::path(r.dir) / "report.html";
+  std::string h = r.sum.completed ? "<th>" : "<th class=\"fail\">";
+  h += fs::exists(rep) ? "<a href=\"" + esc(rel(rep, out)) + "\">" + esc(r.label) + "</a>" : esc(r.label);
+  if (!r.sum.completed) h += "<br><span class=\"bad\">did not complete</span> &mdash; " + esc(r.failure);
+  return h + "</th>";
 }
 
 }  // namespace
@@ -255,158 +450,193 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   fs::create_directories(fs::path(out_dir) / "plots");
   std::vector<std::string> files;
   std::vector<Run> runs;
-  for (const auto& d : run_dirs) runs.push_back(loadRun(d));
+  for (const auto& d : run_dirs) runs.push_back(loadRun(d, /*allow_partial=*/true));
   // Unique labels (two runs of the same scenario and plant: add the folder).
   std::map<std::string, int> count;
   for (const auto& r : runs) ++count[r.label];
   for (auto& r : runs)
     if (count[r.label] > 1) r.label += " [" + fs::path(r.dir).filename().string() + "]";
+  // Runs that did not complete carry the flag into every legend and caption.
+  for (auto& r : runs)
+    if (!r.sum.completed) r.label += " [incomplete]";
+  std::vector<PaperCase> cases;
+  for (const auto& r : runs) cases.push_back(paperCase(r.sc));
+  // The paper's statements are checked on the completed paper-case runs only.
+  std::vector<const Run*> paper, paper_incomplete;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (cases[i].is) (runs[i].sum.completed ? paper : paper_incomplete).push_back(&runs[i]);
+  const bool any_paper = !paper.empty() || !paper_incomplete.empty();
+
   // Each run's own plots, if missing.
   for (const auto& r : runs)
-    if (!fs::exists(fs::path(r.dir) / "plots" / "tracking_error.png"))
+    if (r.has_ts && !fs::exists(fs::path(r.dir) / "plots" / "tracking_error.png"))
       for (auto& f : writeRunPlots((fs::path(r.dir) / "plots").string(), r.sc, r.ts)) files.push_back(f);
 
   // Overlay plots of the error (Figs. 8-11a) and of the sign checks.
   std::vector<OverlayRun> ov;
-  for (const auto& r : runs) ov.push_back({r.label, &r.ts});
-  struct O { const char* file; OverlayQuantity q; const char* title; };
+  for (const auto& r : runs)
+    if (r.has_ts) ov.push_back({r.label, &r.ts});
+  struct O { const char* file; OverlayQuantity q; const char* title; const char* plain_title; };
   const O overlays[] = {
-      {"error_x.png", OverlayQuantity::ErrorX_mm, "Tracking error e_x across runs (Figs. 8-11a, solid)"},
-      {"error_y.png", OverlayQuantity::ErrorY_mm, "Tracking error e_y across runs (Figs. 8-11a, dash)"},
-      {"error_norm.png", OverlayQuantity::ErrorNorm_mm, "Tracking error magnitude |e| across runs"},
-      {"min_tension.png", OverlayQuantity::MinTension_N, "Smallest cable tension across runs (Figs. 9c, 11c)"},
-      {"min_torque.png", OverlayQuantity::MinTorque_Nm, "Smallest actuator torque across runs (Figs. 9d, 11d)"}};
+      {"error_x.png", OverlayQuantity::ErrorX_mm, "Tracking error e_x across runs (Figs. 8-11a, solid)", "Tracking error e_x across runs"},
+      {"error_y.png", OverlayQuantity::ErrorY_mm, "Tracking error e_y across runs (Figs. 8-11a, dash)", "Tracking error e_y across runs"},
+      {"error_norm.png", OverlayQuantity::ErrorNorm_mm, "Tracking error magnitude |e| across runs", "Tracking error magnitude |e| across runs"},
+      {"min_tension.png", OverlayQuantity::MinTension_N, "Smallest cable tension across runs (Figs. 9c, 11c)", "Smallest cable tension across runs"},
+      {"min_torque.png", OverlayQuantity::MinTorque_Nm, "Smallest actuator torque across runs (Figs. 9d, 11d)", "Smallest actuator torque across runs"}};
+  auto title = [&](const O& o) { return any_paper ? o.title : o.plain_title; };
   const fs::path plots = fs::path(out_dir) / "plots";
-  for (const auto& o : overlays) {
-    writeOverlayPlot((plots / o.file).string(), o.q, ov, o.title);
-    files.push_back((plots / o.file).string());
-  }
+  if (!ov.empty())
+    for (const auto& o : overlays) {
+      writeOverlayPlot((plots / o.file).string(), o.q, ov, title(o));
+      files.push_back((plots / o.file).string());
+    }
 
-  // The paper's statements (Section 5) against the runs.
+  // The paper's statements (Section 5) against the paper-case runs.
   auto cm = [](double m) { return num(100 * m, "%.2f") + " cm"; };
+  auto reading = [](const Run& r) { return r.reading() == "force" ? std::string() : " (" + esc(r.reading()) + " reading)"; };
   auto find = [&](int n, bool ff) {
     std::vector<const Run*> v;
-    for (const auto& r : runs)
-      if (r.cables() == n && r.ff() == ff) v.push_back(&r);
+    for (const Run* r : paper)
+      if (r->cables() == n && r->ff() == ff) v.push_back(r);
     return v;
   };
+  // Runs compared with each other: same cables or feedforward as asked, same plant and reading.
+  auto comparable = [](const Run& a, const Run& b) { return a.plant() == b.plant() && a.reading() == b.reading(); };
+  // Which two runs a paired line compares (several runs may share cables and plant).
+  auto pair = [](const Run& a, const Run& b) { return " <span class=\"na\">(" + esc(a.label) + " / " + esc(b.label) + ")</span>"; };
   struct S { std::string paper; Verdict v; std::string criterion; };
   std::vector<S> st;
   auto near = [&](int n, bool ff, double paper_m, const std::string& text) {
     Verdict v{"", -1};
-    for (const Run* r : find(n, ff)) {
-      const bool ok = std::abs(r->peak_m() - paper_m) <= 0.3 * paper_m;
-      v.measured += esc(r->label) + ": peak e<sub>x</sub> " + cm(r->sum.peak_error_x_m) + ", e<sub>y</sub> " +
-                    cm(r->sum.peak_error_y_m) + "<br>";
-      v.state = v.state == -1 ? ok : (v.state && ok);
-    }
+    for (const Run* r : find(n, ff))
+      v.add(esc(r->label) + ": peak e<sub>x</sub> " + cm(r->sum.peak_error_x_m) + ", e<sub>y</sub> " + cm(r->sum.peak_error_y_m),
+            std::abs(r->peak_m() - paper_m) <= 0.3 * paper_m);
     st.push_back({text, v, "larger peak of |e<sub>x</sub>|, |e<sub>y</sub>| within &plusmn;30% of " + cm(paper_m)});
   };
   near(3, false, 0.04, "3-cable, without feedforward: peak errors approximately &plusmn;4 cm (Fig. 8)");
   near(3, true, 0.02, "3-cable, with feedforward: peak errors approximately &plusmn;2 cm (Fig. 9a)");
   {
     Verdict v{"", -1};
-    for (const auto& r : runs) {
-      if (r.sc.trajectory.type != "circle") continue;
-      const double half = 0.5 * r.sc.trajectory.period * r.sc.trajectory.revolutions;
-      const bool ok = r.sum.t_peak_s > half;
-      v.measured += esc(r.label) + ": t<sub>peak</sub> = " + num(r.sum.t_peak_s, "%.3f") + " s (half: " + num(half, "%.3f") + " s)<br>";
-      v.state = v.state == -1 ? ok : (v.state && ok);
+    for (const Run* r : paper) {
+      const double half = 0.5 * r->sc.trajectory.period * r->sc.trajectory.revolutions;
+      v.add(esc(r->label) + ": t<sub>peak</sub> = " + num(r->sum.t_peak_s, "%.3f") + " s (half: " + num(half, "%.3f") + " s)",
+            r->sum.t_peak_s > half);
     }
     st.push_back({"The peak errors occur after the halfway point of the circle, when the velocity is greatest (Figs. 8, 9a)",
-                  v, "t of peak |e| &gt; half the motion time, every circle run"});
+                  v, "t of peak |e| &gt; half the motion time, every run"});
   }
   {
     Verdict v{"", -1};
-    for (const auto& a : runs)
-      for (const auto& b : runs)
-        if (!a.ff() && b.ff() && a.cables() == b.cables() && a.plant() == b.plant()) {
-          const double ratio = a.peak_m() / b.peak_m();
-          const bool ok = ratio >= 1.5;
-          v.measured += std::to_string(a.cables()) + "-cable " + esc(a.plant()) + ": peak without / with = " + num(ratio, "%.2f") + "<br>";
-          v.state = v.state == -1 ? ok : (v.state && ok);
+    for (const Run* a : paper)
+      for (const Run* b : paper)
+        if (!a->ff() && b->ff() && a->cables() == b->cables() && comparable(*a, *b)) {
+          const double ratio = a->peak_m() / b->peak_m();
+          v.add(std::to_string(a->cables()) + "-cable " + esc(a->plant()) + reading(*a) + ": peak without / with = " + num(ratio, "%.2f") + pair(*a, *b),
+                ratio >= 1.5);
         }
     st.push_back({"The feedforward term cuts the tracking error nearly in half (3- and 4-cable)", v,
-                  "peak error ratio without/with feedforward &ge; 1.5 (same cables, plant)"});
+                  "peak error ratio without/with feedforward &ge; 1.5 (same cables, plant, reading)"});
   }
   {
     Verdict v{"", -1};
-    for (const auto& a : runs)
-      for (const auto& b : runs)
-        if (a.cables() == 4 && b.cables() == 3 && a.ff() == b.ff() && a.plant() == b.plant()) {
-          const bool ok = a.peak_m() > b.peak_m();
-          v.measured += std::string(a.ff() ? "with" : "without") + " FF, " + esc(a.plant()) + ": 4-cable " + cm(a.peak_m()) +
-                        " vs 3-cable " + cm(b.peak_m()) + "<br>";
-          v.state = v.state == -1 ? ok : (v.state && ok);
-        }
+    for (const Run* a : paper)
+      for (const Run* b : paper)
+        if (a->cables() == 4 && b->cables() == 3 && a->ff() == b->ff() && comparable(*a, *b))
+          v.add(std::string(a->ff() ? "with" : "without") + " FF, " + esc(a->plant()) + reading(*a) + ": 4-cable " + cm(a->peak_m()) +
+                    " vs 3-cable " + cm(b->peak_m()) + pair(*a, *b),
+                a->peak_m() > b->peak_m());
     st.push_back({"The 4-cable tracking errors are worse than the 3-cable ones (extra pulley inertia)", v,
-                  "peak error 4-cable &gt; 3-cable (same feedforward, plant)"});
+                  "peak error 4-cable &gt; 3-cable (same feedforward, plant, reading)"});
   }
   {
     Verdict v{"", -1};
-    for (const auto& a : runs)
-      for (const auto& b : runs)
-        if (a.cables() == 4 && b.cables() == 3 && a.ff() && b.ff() && a.plant() == b.plant()) {
-          const bool ok = a.sum.max_tension_N > b.sum.max_tension_N && a.sum.max_torque_Nm > b.sum.max_torque_Nm;
-          v.measured += esc(a.plant()) + ": max tension " + num(a.sum.max_tension_N, "%.1f") + " vs " + num(b.sum.max_tension_N, "%.1f") +
-                        " N; max torque " + num(a.sum.max_torque_Nm, "%.2f") + " vs " + num(b.sum.max_torque_Nm, "%.2f") + " N m<br>";
-          v.state = v.state == -1 ? ok : (v.state && ok);
-        }
+    for (const Run* a : paper)
+      for (const Run* b : paper)
+        if (a->cables() == 4 && b->cables() == 3 && a->ff() && b->ff() && comparable(*a, *b))
+          v.add(esc(a->plant()) + reading(*a) + ": max tension " + num(a->sum.max_tension_N, "%.1f") + " vs " +
+                    num(b->sum.max_tension_N, "%.1f") + " N; max torque " + num(a->sum.max_torque_Nm, "%.2f") + " vs " +
+                    num(b->sum.max_torque_Nm, "%.2f") + " N m" + pair(*a, *b),
+                a->sum.max_tension_N > b->sum.max_tension_N && a->sum.max_torque_Nm > b->sum.max_torque_Nm);
     st.push_back({"With feedforward, 4-cable tensions and torques are higher than 3-cable (Figs. 11c, 11d vs 9c, 9d)", v,
-                  "max tension and max torque, 4-cable &gt; 3-cable"});
+                  "max tension and max torque, 4-cable &gt; 3-cable (same plant, reading)"});
   }
   {
     Verdict v{"", -1};
-    for (const auto& r : runs) {
-      const bool ok = r.sum.min_tension_N < 0 || r.sum.slack_events > 0;
-      v.measured += esc(r.label) + ": min tension " + num(r.sum.min_tension_N, "%.2f") + " N, slack events " + num(r.sum.slack_events, "%.0f") + "<br>";
-      v.state = v.state == -1 ? ok : (v.state && ok);
-    }
+    for (const Run* r : paper)
+      v.add(esc(r->label) + ": min tension " + num(r->sum.min_tension_N, "%.2f") + " N, slack events " + num(r->sum.slack_events, "%.0f"),
+            r->sum.min_tension_N < 0 || r->sum.slack_events > 0);
     st.push_back({"Despite the 1 N allocator minimum, cable tensions dip below zero at times, due to dynamics (Figs. 9c, 11c)", v,
                   "min tension &lt; 0 N (reduced plant) or a slack event (Simbody), every run"});
   }
   {
     Verdict v{"", -1};
-    for (const auto& r : runs) {
-      const bool ok = r.sum.min_torque_Nm > 0;
-      v.measured += esc(r.label) + ": min torque " + num(r.sum.min_torque_Nm, "%.3f") + " N m<br>";
-      v.state = v.state == -1 ? ok : (v.state && ok);
-    }
+    for (const Run* r : paper) v.add(esc(r->label) + ": min torque " + num(r->sum.min_torque_Nm, "%.3f") + " N m", r->sum.min_torque_Nm > 0);
     st.push_back({"All actuator torques remain positive (Figs. 9d, 11d)", v, "min torque &gt; 0, every run"});
   }
 
   const fs::path out(out_dir);
   std::ostringstream h;
   h << pageStart("cddr comparison report");
-  h << "<h1>Comparison of " << runs.size() << " runs</h1>\n<p class=\"sub\">Planar cable-direct-driven robots, "
-    << "Part II: dynamics and control &mdash; the paper's Section 5 results beside this simulator's.</p>\n";
+  h << "<h1>Comparison of " << runs.size() << " runs</h1>\n<p class=\"sub\">Planar cable-direct-driven robots"
+    << (any_paper ? ", Part II: dynamics and control &mdash; the paper's Section 5 results beside this simulator's."
+                  : ": the runs' summary figures, the parameters that differ and their plots.")
+    << "</p>\n";
+  std::size_t failed = 0;
+  for (const auto& r : runs) failed += !r.sum.completed;
+  if (failed)
+    h << "<p class=\"bad\">" << failed << " of " << runs.size()
+      << " runs did not complete; their figures cover only the time up to the failure and are flagged below.</p>\n";
 
-  h << "<h2>The paper's statements</h2>\n<table><tr><th>paper (Section 5)</th><th>this simulator</th><th>criterion</th><th>verdict</th></tr>\n";
-  for (const auto& s : st)
-    h << "<tr><td>" << s.paper << "</td><td>" << (s.v.measured.empty() ? "<span class=\"na\">no matching run</span>" : s.v.measured)
-      << "</td><td>" << s.criterion << "</td>" << verdictCell(s.v.state) << "</tr>\n";
-  h << "</table>\n";
-
-  h << "<h2>Summary figures</h2>\n<table><tr><th></th>";
-  for (const auto& r : runs) {
-    const fs::path rep = fs::path(r.dir) / "report.html";
-    h << "<th>" << (fs::exists(rep) ? "<a href=\"" + esc(rel(rep, out)) + "\">" + esc(r.label) + "</a>" : esc(r.label))
-      << "</th>";
+  h << "<h2>The paper's statements</h2>\n";
+  if (paper.empty()) {
+    h << "<p class=\"na\" id=\"no-paper-case\">"
+      << (paper_incomplete.empty() ? "None of these runs is one of the paper's cases (see &ldquo;paper case&rdquo; in the summary figures), so the paper's statements are not shown."
+                                   : "No paper-case run completed (see &ldquo;completed&rdquo; in the summary figures), so the paper's statements are not shown.")
+      << "</p>\n";
+  } else {
+    h << "<table id=\"paper-statements\"><tr><th>paper (Section 5)</th><th>this simulator</th><th>criterion</th><th>verdict</th></tr>\n";
+    for (const auto& s : st)
+      h << "<tr><td>" << s.paper << "</td><td>" << (s.v.measured.empty() ? "<span class=\"na\">no matching run</span>" : s.v.measured)
+        << "</td><td>" << s.criterion << "</td>" << verdictCell(s.v.state) << "</tr>\n";
+    h << "</table>\n<p class=\"sub\">Checked on " << paper.size() << " of " << runs.size() << " runs (the paper's cases";
+    if (!paper_incomplete.empty()) h << "; " << paper_incomplete.size() << " paper-case run(s) did not complete and are left out";
+    h << "); see &ldquo;paper case&rdquo; in the summary figures.</p>\n";
   }
-  h << "<th>unit</th></tr>\n<tr><th>cables / feedforward</th>";
-  for (const auto& r : runs) h << "<td>" << r.cables() << " / " << (r.ff() ? "on" : "off") << "</td>";
+  h << "<details><summary>which runs are the paper's cases</summary><p>" << kPaperCaseRule << "</p></details>\n";
+
+  h << "<h2>Summary figures</h2>\n<table id=\"summary\"><tr><th></th>";
+  for (const auto& r : runs) h << runHeader(r, out);
+  // A value cell; shaded for a run that did not complete.
+  const auto cell = [](const Run& r, const std::string& cls = "") {
+    const std::string c = r.sum.completed ? cls : cls.empty() ? "fail" : "fail " + cls;
+    return c.empty() ? std::string("<td>") : "<td class=\"" + c + "\">";
+  };
+  h << "<th>unit</th></tr>\n<tr><th>completed</th>";
+  for (const auto& r : runs)
+    h << (r.sum.completed ? "<td class=\"ok\">yes</td>" : "<td class=\"fail bad\">no &mdash; " + esc(r.failure) + "</td>");
+  h << "<td></td></tr>\n<tr><th>paper case</th>";
+  for (const auto& pc : cases) h << paperCaseCell(pc);
+  h << "<td></td></tr>\n<tr><th>cables / feedforward</th>";
+  for (const auto& r : runs) h << cell(r) << r.cables() << " / " << (r.ff() ? "on" : "off") << "</td>";
   h << "<td></td></tr>\n";
   for (const auto& sr : kSummaryRows) {
     h << "<tr><th>" << sr.label << "</th>";
-    for (const auto& r : runs) h << "<td class=\"n\">" << scaled(r.sum, sr) << "</td>";
+    for (const auto& r : runs) h << cell(r, "n") << scaled(r.sum, sr) << "</td>";
     h << "<td>" << sr.unit << "</td></tr>\n";
   }
   h << "</table>\n";
+  if (failed)
+    h << "<p class=\"sub\">Shaded columns: runs that did not complete; their figures are over the samples written "
+         "before the failure.</p>\n";
 
-  h << "<h2>Tracking error across runs</h2>\n<div class=\"grid\">\n";
-  for (const auto& o : overlays)
-    h << "<figure><img src=\"plots/" << o.file << "\" alt=\"" << o.file << "\"><figcaption>" << esc(o.title) << "</figcaption></figure>\n";
-  h << "</div>\n";
+  if (!ov.empty()) {
+    h << "<h2>Tracking error across runs</h2>\n<div class=\"grid\">\n";
+    for (const auto& o : overlays)
+      h << "<figure><img src=\"plots/" << o.file << "\" alt=\"" << o.file << "\"><figcaption>" << esc(title(o)) << "</figcaption></figure>\n";
+    h << "</div>\n";
+  }
+  for (const auto& r : runs)
+    if (!r.has_ts) h << "<p class=\"bad\">" << esc(r.label) << ": no plots, its time series cannot be read (" << esc(r.ts_error) << ").</p>\n";
 
   struct P { const char* file; const char* caption; };
   const P per_run[] = {{"tracking_error.png", "tracking error"}, {"cable_tensions.png", "cable tensions"},
@@ -417,7 +647,9 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
     for (const auto& r : runs) {
       const fs::path img = fs::path(r.dir) / "plots" / p.file;
       if (!fs::exists(img)) continue;
-      h << "<figure><img src=\"" << esc(rel(img, out)) << "\" alt=\"" << esc(r.label) << "\"><figcaption>" << esc(r.label)
+      h << "<figure" << (r.sum.completed ? "" : " class=\"fail\"") << "><img src=\"" << esc(rel(img, out)) << "\" alt=\""
+        << esc(r.label) << "\"><figcaption>" << esc(r.label)
+        << (r.sum.completed ? "" : " &mdash; <span class=\"bad\">did not complete: " + esc(r.failure) + "</span>")
         << "</figcaption></figure>\n";
     }
     h << "</div>\n";
@@ -427,7 +659,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
     const fs::path rep = fs::path(r.dir) / "report.html";
     h << "<li>" << esc(r.label) << ": " << esc(r.sc.description) << " &mdash; "
       << (fs::exists(rep) ? "<a href=\"" + esc(rel(rep, out)) + "\">report</a>" : std::string("<code>") + esc(r.dir) + "</code>")
-      << "</li>\n";
+      << (r.sum.completed ? "" : " &mdash; <span class=\"bad\">did not complete: " + esc(r.failure) + "</span>") << "</li>\n";
   }
   h << "</ul>\n" << kPageEnd;
 

@@ -3,3 +3,4 @@
 cddr_test(test_render_scene    SOURCES test_render_scene.cpp    LIBS cddr_render)
 cddr_test(test_render_gl       SOURCES test_render_gl.cpp       LIBS cddr_render)
 cddr_test(test_render_pipeline SOURCES test_render_pipeline.cpp LIBS cddr_render PkgConfig::CDDR_FFMPEG)
+cddr_test(test_render_compare  SOURCES test_render_compare.cpp  LIBS cddr_render)

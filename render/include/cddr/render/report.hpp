@@ -12,11 +12,18 @@ namespace cddr::render {
 /// cable events. Returns the path. Throws naming the file on bad input.
 std::string writeRunReport(const std::string& run_dir);
 
-/// out_dir/index.html comparing runs: the summary figures side by side, each
-/// of the paper's statements (Section 5) beside what the runs show, and
-/// overlay plots of the tracking error across runs (out_dir/plots/). Plots a
-/// run's own figures first if its DIR/plots is missing. Returns the files
-/// written (index.html first).
+/// out_dir/index.html comparing runs of any robot: the summary figures side
+/// by side (with a "completed" and a "paper case" row) and overlay plots of the tracking
+/// error across runs (out_dir/plots/). The paper's Section 5 statements, each
+/// beside what the runs show, appear only when some completed run is one of
+/// the paper's cases; whether it is is decided from its resolved scenario
+/// (loadScenario) against the paper's setup (report.cpp, kPaperCaseRule,
+/// names what may differ). Runs whose summary.json says `completed: false`
+/// are marked with their failure_kind and failure in their column headers,
+/// legends and captions, and left out of the paper's verdicts; such a run is
+/// kept even if its time series is too short to read. Plots a run's own
+/// figures first if its DIR/plots is missing. Returns the files written
+/// (index.html first).
 std::vector<std::string> writeComparisonReport(const std::string& out_dir,
                                                const std::vector<std::string>& run_dirs);
 
