@@ -1,12 +1,13 @@
 // The comparison page (`cddr report A B ...`) for any robot: the paper's
-// statements only where runs are the paper's cases, and runs that did not
-// complete marked.
+// statements only where runs are the paper's cases, the table of scenario
+// keys that differ between runs, and runs that did not complete marked.
 // Run folders are synthetic (synthetic_run.hpp); the page is read back as text.
 #include "synthetic_run.hpp"
 
 #include <cddr/render/report.hpp>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -47,11 +48,36 @@ std::string table(const std::string& html, const std::string& id) {
   return html.substr(at, html.find("</table>", at) - at);
 }
 
+/// The key paths listed in the differing-parameters table (its row headers).
+std::set<std::string> listedKeys(const std::string& html) {
+  const std::string tab = table(html, "differing-parameters");
+  std::set<std::string> keys;
+  const std::regex row("<tr><th><code>([^<]+)</code></th>");
+  for (auto it = std::sregex_iterator(tab.begin(), tab.end(), row); it != std::sregex_iterator(); ++it)
+    keys.insert((*it)[1]);
+  return keys;
+}
+
 /// One table row (from "<tr><th>LABEL" to "</tr>").
 std::string rowOf(const std::string& tab, const std::string& label) {
   const auto at = tab.find("<tr><th>" + label);
   if (at == std::string::npos) return "";
   return tab.substr(at, tab.find("</tr>", at) - at);
+}
+
+std::string join(const std::set<std::string>& s) {
+  std::string o;
+  for (const auto& k : s) o += (o.empty() ? "" : ", ") + k;
+  return "{" + o + "}";
+}
+
+/// Leaf key paths of a YAML file (maps walked, anything else one value):
+/// the test's own count of the keys a page compares.
+std::size_t leafKeys(const YAML::Node& n) {
+  if (!n.IsMap()) return 1;
+  std::size_t c = 0;
+  for (auto it = n.begin(); it != n.end(); ++it) c += leafKeys(it->second);
+  return c;
 }
 
 int count(const std::string& text, const std::string& what) {
@@ -141,6 +167,36 @@ TEST(ComparisonPage, KpJustOutsideTheToleranceIsNotThePaper) {
   EXPECT_EQ(table(html, "paper-statements"), "");
   const std::string pc = rowOf(table(html, "summary"), "paper case");
   EXPECT_NE(pc.find("controller.kp = 2000.002 (paper: 2000)"), std::string::npos) << "found: " << pc;
+}
+
+TEST(ComparisonPage, DifferingParametersTableListsExactlyTheKeysThatDiffer) {
+  // Same name and setup; B has kp 500, C has gravity and a kd that differs
+  // from 10 by 1e-11 relative (the same value within the page's 1e-9).
+  t::SyntheticRun a = t::paperCase(3, true, "same"), b = a, c = a;
+  b.overrides = {"controller.kp=500"};
+  c.overrides = {"robot.gravity=[0, -9.81]", "controller.kd=10.0000000001"};
+  const std::string html = comparisonPage("cmpx_diff", {a, b, c});
+  const std::set<std::string> expected = {"controller.kp", "robot.gravity"};
+  EXPECT_EQ(listedKeys(html), expected) << "expected " << join(expected) << ", found " << join(listedKeys(html));
+  const std::string tab = table(html, "differing-parameters");
+  const std::string kp = rowOf(tab, "<code>controller.kp");
+  EXPECT_NE(kp.find("<code>2000.0</code>"), std::string::npos) << kp;
+  EXPECT_NE(kp.find("<code>500.0</code>"), std::string::npos) << kp;
+  EXPECT_EQ(count(kp, "<td"), 3) << "one column per run: " << kp;
+  const std::string g = rowOf(tab, "<code>robot.gravity");
+  EXPECT_NE(g.find("[0.0, -9.81]"), std::string::npos) << g;
+  // The identical keys are counted, from the test's own walk of scenario.yaml.
+  const std::size_t total = leafKeys(YAML::LoadFile((t::scratchDir("cmpx_diff_0") / "scenario.yaml").string()));
+  const std::string note = std::to_string(expected.size()) + " of " + std::to_string(total) + " keys of the resolved scenario.yaml differ; the " +
+                           std::to_string(total - expected.size()) + " keys that are the same";
+  EXPECT_NE(html.find(note), std::string::npos) << "expected: " << note;
+}
+
+TEST(ComparisonPage, IdenticalRunsHaveNoDifferingParameters) {
+  const t::SyntheticRun a = t::paperCase(4, false, "twin");
+  const std::string html = comparisonPage("cmpx_twins", {a, a});
+  EXPECT_EQ(table(html, "differing-parameters"), "") << "found keys " << join(listedKeys(html));
+  EXPECT_NE(html.find("id=\"no-differing-parameters\""), std::string::npos);
 }
 
 TEST(ComparisonPage, FailedRunIsMarkedAndLeftOutOfTheVerdicts) {

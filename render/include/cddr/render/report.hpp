@@ -13,7 +13,9 @@ namespace cddr::render {
 std::string writeRunReport(const std::string& run_dir);
 
 /// out_dir/index.html comparing runs of any robot: the summary figures side
-/// by side (with a "completed" and a "paper case" row) and overlay plots of the tracking
+/// by side (with a "completed" and a "paper case" row), the scenario keys
+/// whose values differ between the runs (scenario.yaml walked with yaml-cpp;
+/// identical keys are counted, not listed), and overlay plots of the tracking
 /// error across runs (out_dir/plots/). The paper's Section 5 statements, each
 /// beside what the runs show, appear only when some completed run is one of
 /// the paper's cases; whether it is is decided from its resolved scenario
