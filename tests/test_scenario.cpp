@@ -764,7 +764,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"trajectory:\n  center: [.NaN, 0]\n", "case.yaml:2:", "trajectory.center",
             "`[.NaN, 0]`", "NaN"},
         Bad{"robot:\n  anchors: [[0, 0], [1, 0], [.nan, 1]]\n", "case.yaml:2:",
-            "robot.anchors[2]", "`[.nan, 1]`", "NaN"},
+            "robot.anchors[3]", "`[.nan, 1]`", "NaN"},
         Bad{"controller:\n  kp: .nan\n", "case.yaml:2:", "controller.kp", "`.nan`", "NaN"},
         Bad{"allocator:\n  max_tension: .nan\n", "case.yaml:2:", "allocator.max_tension",
             "`.nan`", "NaN"},
@@ -841,7 +841,7 @@ TEST(ScenarioReject, AnchorsNotConvex) {
   expectError(
       "robot:\n  anchors:\n    - [-1, -1]\n    - [1, -1]\n    - [0, -0.5]\n    - [1, 1]\n"
       "    - [-1, 1]\n",
-      {"case.yaml:5:", "robot.anchors[2]", "`[0, -0.5]`", "convex"});
+      {"case.yaml:5:", "robot.anchors[3]", "`[0, -0.5]`", "convex"});
 }
 
 TEST(ScenarioReject, AnchorsSelfIntersecting) {
@@ -860,7 +860,7 @@ TEST(ScenarioReject, AnchorsSelfIntersecting) {
 
 TEST(ScenarioReject, AnchorsDuplicateOrCollinear) {
   expectError("robot:\n  anchors: [[-1, -1], [1, -1], [1, -1], [0, 1]]\n",
-              {"case.yaml:2:", "robot.anchors[2]", "coincides with robot.anchors[1]"});
+              {"case.yaml:2:", "robot.anchors[3]", "coincides with robot.anchors[2]"});
   expectError("robot:\n  anchors: [[0, 0], [1, 0], [2, 0]]\n",
               {"case.yaml:2:", "robot.anchors", "collinear"});
 }
@@ -869,7 +869,22 @@ TEST(ScenarioReject, AnchorsNotAList) {
   expectError("robot:\n  anchors: {a: [0, 0]}\n",
               {"case.yaml:2:", "robot.anchors", "expected a list of points", "found a map"});
   expectError("robot:\n  anchors: [[0, 0], [1, 0], [0, 1, 2]]\n",
-              {"case.yaml:2:", "robot.anchors[2]", "found a list of 3", "`[0, 1, 2]`"});
+              {"case.yaml:2:", "robot.anchors[3]", "found a list of 3", "`[0, 1, 2]`"});
+}
+
+TEST(ScenarioReject, AnchorsAreNumberedFromOneAsInTheVideoCsvAndSummary) {
+  // cable i (t<i>_N in timeseries.csv, "cable i" in the summary) is
+  // robot.anchors[i]: the first anchor is robot.anchors[1]
+  const std::string first = errorOf("robot:\n  anchors: [[.nan, 0], [1, 0], [0, 1]]\n");
+  EXPECT_THAT(first, HasSubstr("robot.anchors[1]: NaN is not allowed"));
+  EXPECT_THAT(first, Not(HasSubstr("robot.anchors[0]")));
+  // the edges of the default triangle: the bottom one, and the closing one
+  EXPECT_THAT(errorOf("trajectory: {type: hold, center: [0, -0.5]}\n"),
+              HasSubstr("beyond the edge from anchor 1 [-0.5, -0.288675] to anchor 2 "
+                        "[0.5, -0.288675]"));
+  EXPECT_THAT(errorOf("trajectory: {type: hold, center: [-0.5, 0.3]}\n"),
+              HasSubstr("beyond the edge from anchor 3 [0, 0.57735] to anchor 1 "
+                        "[-0.5, -0.288675]"));
 }
 
 // ---- the trajectory must lie inside the anchors' polygon

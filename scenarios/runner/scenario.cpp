@@ -483,6 +483,14 @@ YamlText readYaml(const std::string& text) {
   return out;
 }
 
+/// The path of the i-th anchor (0-based index) in messages: anchors and
+/// cables are numbered from 1 everywhere the user looks (the video, the
+/// CSV's t1_N..., the summary's "cable 1"), so robot.anchors[1] is the first.
+std::string anchorPath(std::size_t i) { return "robot.anchors[" + std::to_string(i + 1) + "]"; }
+
+/// "anchor 1" for index 0, as anchorPath.
+std::string anchorName(std::size_t i) { return "anchor " + std::to_string(i + 1); }
+
 std::string fileStem(const std::string& origin) {
   std::string stem = std::filesystem::path(origin).stem().string();
   return stem.empty() ? std::string("scenario") : stem;
@@ -911,7 +919,7 @@ class Loader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       Point p{};
       const YAML::Mark m = n[i].Mark().line >= 0 ? n[i].Mark() : e->key.Mark();
-      if (point(path + "[" + std::to_string(i) + "]", n[i], m, p)) ps.push_back(p);
+      if (point(anchorPath(i), n[i], m, p)) ps.push_back(p);
       else ok = false;
     }
     if (!ok) return;
@@ -1073,7 +1081,7 @@ class Loader {
   }
 
   void anchorError(std::size_t i, const std::string& problem, const Point& p) {
-    const std::string path = "robot.anchors[" + std::to_string(i) + "]";
+    const std::string path = anchorPath(i);
     auto e = lookup("robot.anchors");
     const bool written = e && e->value.IsSequence() && i < e->value.size();
     error(path, anchorMark(i), problem, written ? render(e->value[i]) : formatPoint(p));
@@ -1087,7 +1095,7 @@ class Loader {
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t j = (i + 1) % n;
       if (norm(sub(A[j], A[i])) <= 1e-12 * scale) {
-        anchorError(j, "coincides with robot.anchors[" + std::to_string(i) + "] " +
+        anchorError(j, "coincides with " + anchorPath(i) + " " +
                            shortPoint(A[i]) + "; the anchors must be distinct",
                     A[j]);
         return false;
@@ -1193,8 +1201,9 @@ class Loader {
       longest = std::max(longest, norm(sub(A[(i + 1) % A.size()], A[i])));
     const double margin = kMarginFraction * longest;
     auto edgeName = [&](std::size_t i) {
-      return "the edge from anchor " + std::to_string(i) + " " + shortPoint(A[i]) + " to anchor " +
-             std::to_string((i + 1) % A.size()) + " " + shortPoint(A[(i + 1) % A.size()]);
+      const std::size_t j = (i + 1) % A.size();
+      return "the edge from " + anchorName(i) + " " + shortPoint(A[i]) + " to " + anchorName(j) +
+             " " + shortPoint(A[j]);
     };
     auto pointInside = [&](const std::string& path, const Point& p, const std::string& what) {
       const auto [d, edge] = insideDistance(A, p);

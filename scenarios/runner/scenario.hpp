@@ -56,7 +56,9 @@ struct RobotConfig {
   int cables = 3;                 ///< n >= 3; with `side`, a regular polygon
   double side = 1.0;              ///< L_B, m (> 0): regular polygon side length
   std::vector<Point> anchors;     ///< explicit anchors A_i, m; when given they
-                                  ///< override cables/side (n = anchors.size())
+                                  ///< override cables/side (n = anchors.size());
+                                  ///< anchors[0] is anchor (and cable) 1, named
+                                  ///< robot.anchors[1] in messages
   double mass = 1.0;              ///< m, kg (> 0)
   Point gravity{0.0, 0.0};        ///< m/s^2, in the plane (paper: zero)
   Point external_force{0.0, 0.0}; ///< N, constant force of the environment on
