@@ -17,6 +17,7 @@
 #include <sstream>
 #include <initializer_list>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -1192,6 +1193,176 @@ TEST(ScenarioRobustness, MessagesEscapeControlCharactersAndSayStringNotNumber) {
   const std::string m = errorOf(std::string("robot: {si\x01" "de: 1}"));
   EXPECT_THAT(m, HasSubstr("unknown key `robot.si\\x01de`"));
   EXPECT_THAT(errorOf("", {"robot.mass=\"a\tb\""}), HasSubstr("--set robot.mass=\"a\\tb\""));
+}
+
+/// Whether s is well-formed UTF-8 with no control characters but the
+/// newlines between messages; *why says what is wrong and where. Decodes each
+/// code point (independently of the loader's check) and rejects overlong
+/// forms, surrogates and code points above U+10FFFF.
+bool isCleanUtf8(const std::string& s, std::string* why = nullptr) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto fail = [&](const std::string& what) {
+      if (why) *why = what + " at byte " + std::to_string(i);
+      return false;
+    };
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (n == 0) return fail("a byte that starts no character");
+    if (i + n > s.size()) return fail("a truncated sequence");
+    unsigned cp = n == 1 ? c : c & (0x7fu >> n);
+    for (int k = 1; k < n; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if ((b & 0xc0) != 0x80) return fail("a missing continuation byte");
+      cp = (cp << 6) | (b & 0x3fu);
+    }
+    static const unsigned kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kLeast[n]) return fail("an overlong encoding");
+    if (cp >= 0xd800 && cp <= 0xdfff) return fail("a surrogate");
+    if (cp > 0x10ffff) return fail("a code point above U+10FFFF");
+    if ((cp < 0x20 && cp != '\n') || (cp >= 0x7f && cp < 0xa0)) return fail("a control character");
+    i += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+std::string hexDump(const std::string& s) {
+  std::string out;
+  char buf[4];
+  for (char c : s) {
+    std::snprintf(buf, sizeof buf, "%02x", static_cast<unsigned char>(c));
+    out += buf;
+  }
+  return out;
+}
+
+void expectCleanMessage(const std::string& msg, const std::string& input) {
+  std::string why;
+  EXPECT_TRUE(isCleanUtf8(msg, &why)) << why << " in the message\n" << msg << "\nfor the input (hex) "
+                                      << hexDump(input);
+}
+
+TEST(ScenarioRobustness, TestPremiseTheUtf8CheckerRejectsWhatItShould) {
+  EXPECT_TRUE(isCleanUtf8("plain, caf\xc3\xa9, \xe6\x97\xa5, \xf0\x9f\x98\x80\nnext line"));
+  for (const char* bad : {"\x80", "\xc3", "\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80",
+                          "\xff", "\x1b[31m", "\xc2\x9b"})
+    EXPECT_FALSE(isCleanUtf8(bad)) << hexDump(bad);
+}
+
+TEST(ScenarioRobustness, InvalidUtf8IsEscapedInEveryMessage) {
+  struct Case {
+    std::string bytes;  // inside a key, a value, an override, a file name
+    std::string shown;  // as every message must show them
+  };
+  const std::vector<Case> cases = {
+      {"\x80", "\\x80"},                                      // a lone continuation byte
+      {"\xbf\xbf", "\\xbf\\xbf"},                             // two of them
+      {"\xc3", "\\xc3"},                                      // truncated: half of an e-acute
+      {"\xe6\x97", "\\xe6\\x97"},                             // truncated 3-byte character
+      {"\xf0\x9f\x98", "\\xf0\\x9f\\x98"},                    // truncated 4-byte character
+      {"\xc0\xaf", "\\xc0\\xaf"},                             // overlong `/` in 2 bytes
+      {"\xe0\x80\xaf", "\\xe0\\x80\\xaf"},                    // overlong `/` in 3 bytes
+      {"\xf0\x80\x80\xaf", "\\xf0\\x80\\x80\\xaf"},           // overlong `/` in 4 bytes
+      {"\xed\xa0\x80", "\\xed\\xa0\\x80"},                    // a UTF-16 surrogate
+      {"\xf4\x90\x80\x80", "\\xf4\\x90\\x80\\x80"},           // above U+10FFFF
+      {"\xfe", "\\xfe"},
+      {"\xe9", "\\xe9"},                                      // Latin-1 e-acute
+      {"\xc2\x9b", "\\xc2\\x9b"},                             // U+009B, a C1 control (CSI)
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE("bytes (hex) " + hexDump(c.bytes));
+    const std::string key = "robot: {ma" + c.bytes + "ss: 1}\n";
+    std::string m = errorOf(key);
+    EXPECT_THAT(m, HasSubstr("case.yaml:1: unknown key `robot.ma" + c.shown + "ss`"));
+    expectCleanMessage(m, key);
+
+    const std::string value = "robot: {mass: h" + c.bytes + "eavy}\n";
+    m = errorOf(value);
+    EXPECT_THAT(m, HasSubstr("robot.mass: expected a number, found a string (found `h" + c.shown + "eavy`)"));
+    expectCleanMessage(m, value);
+
+    const std::string point = "trajectory: {center: [0, n" + c.bytes + "]}\n";
+    m = errorOf(point);
+    EXPECT_THAT(m, HasSubstr("trajectory.center: expected a number as y"));
+    EXPECT_THAT(m, HasSubstr(c.shown));
+    expectCleanMessage(m, point);
+
+    m = errorOf("", {"robot.ma" + c.bytes + "ss=1"});
+    EXPECT_THAT(m, HasSubstr("--set robot.ma" + c.shown + "ss=1: unknown key `robot.ma" + c.shown + "ss`"));
+    expectCleanMessage(m, c.bytes);
+    m = errorOf("", {"robot..ma" + c.bytes + "ss=1"});
+    EXPECT_THAT(m, HasSubstr("empty component in key path `robot..ma" + c.shown + "ss`"));
+    expectCleanMessage(m, c.bytes);
+    m = errorOf("", {"robot.mass=" + c.bytes});
+    expectCleanMessage(m, c.bytes);
+
+    m = errorOf("robot: {mass: 0}\n", {}, "dir/" + c.bytes + ".yaml");
+    EXPECT_THAT(m, HasSubstr("dir/" + c.shown + ".yaml:1: robot.mass: must be > 0"));
+    expectCleanMessage(m, c.bytes);
+  }
+}
+
+TEST(ScenarioRobustness, TextThatIsNotUtf8IsRejected) {
+  // toYaml could not write it back (yaml-cpp writes U+FFFD instead)
+  expectError("description: \"caf\xe9\"\n",
+              {"case.yaml:1: description: must be UTF-8 text", "(found `\"caf\\xe9\"`)"});
+  expectError("name: run\xc0\xaf\n", {"case.yaml:1: name: must be UTF-8 text", "(found `run\\xc0\\xaf`)"});
+  EXPECT_EQ(parseOk("description: caf\xc3\xa9\n").description, "caf\xc3\xa9");
+}
+
+TEST(ScenarioRobustness, ValidUtf8IsShownAsItIsAndCutBetweenCharacters) {
+  EXPECT_THAT(errorOf("robot: {m\xc3\xa4sse: 1}\n"), HasSubstr("unknown key `robot.m\xc3\xa4sse`"));
+  EXPECT_THAT(errorOf("robot: {mass: \xe6\x97\xa5\xe6\x9c\xac \xf0\x9f\x98\x80}\n"),
+              HasSubstr("(found `\xe6\x97\xa5\xe6\x9c\xac \xf0\x9f\x98\x80`)"));
+  // a long value is cut to one line: never in the middle of a character
+  for (const std::string& ch : {std::string("\xc3\xa9"), std::string("\xe6\x97\xa5"),
+                                std::string("\xf0\x9f\x98\x80")}) {
+    for (std::size_t pad = 0; pad < 4; ++pad) {
+      std::string v = std::string(pad, 'x');
+      for (int i = 0; i < 60; ++i) v += ch;
+      const std::string text = "robot: {mass: " + v + "}\n";
+      const std::string m = errorOf(text);
+      EXPECT_THAT(m, HasSubstr("...`)"));
+      expectCleanMessage(m, text);
+    }
+  }
+}
+
+TEST(ScenarioRobustness, RandomBytesGiveCleanMessages) {
+  // a file of random bytes, and random bytes inside keys, values and
+  // overrides: every message must be clean UTF-8 (or the text parses)
+  std::mt19937 rng(20240609);
+  std::uniform_int_distribution<int> byte(0, 255), length(1, 200);
+  auto randomBytes = [&] {
+    std::string s(static_cast<std::size_t>(length(rng)), '\0');
+    for (char& c : s) c = static_cast<char>(byte(rng));
+    return s;
+  };
+  auto check = [&](const std::string& text, const std::vector<std::string>& overrides) {
+    try {
+      parseScenario(text, "random.yaml", overrides);
+    } catch (const ScenarioError& e) {
+      expectCleanMessage(e.what(), text + (overrides.empty() ? "" : " --set " + overrides[0]));
+    }
+  };
+  for (int i = 0; i < 500; ++i) {
+    const std::string r = randomBytes();
+    check(r, {});
+    check("robot:\n  " + r + ": 1\n", {});
+    check("robot: {mass: " + r + "}\n", {});
+    check("description: \"" + r + "\"\nname: '" + r + "'\n", {});
+    check("", {"robot.mass=" + r});
+    check("", {r + "=1"});
+  }
+  const std::string path = ::testing::TempDir() + "/cddr_random_bytes.yaml";
+  {
+    std::ofstream(path, std::ios::binary) << randomBytes() << randomBytes();
+  }
+  try {
+    loadScenario(path);
+  } catch (const ScenarioError& e) {
+    expectCleanMessage(e.what(), "the file " + path);
+  }
+  std::filesystem::remove(path);
 }
 
 // ------------------------------------------------------- numerical faults

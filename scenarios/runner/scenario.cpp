@@ -43,6 +43,10 @@ constexpr int kMaxCables = 1000;
 constexpr double kMarginFraction = 1.0e-3;
 constexpr double kMaxAccuracy = 1.0e-2;
 constexpr std::size_t kMaxErrors = 25;
+/// A file path in a message is shown whole (but printable) up to this length.
+constexpr std::size_t kMaxShownPath = 4096;
+
+std::string printable(const std::string& in, std::size_t max = 80);
 
 // ------------------------------------------------------------------ schema
 
@@ -244,6 +248,53 @@ std::string formatPoints(const std::vector<Point>& ps) {
   return s + "]";
 }
 
+/// The length (1 to 4) of the well-formed UTF-8 sequence that starts at
+/// s[i], or 0 if the bytes there are not one: a lone continuation byte, a
+/// truncated sequence, an overlong encoding, a surrogate (U+D800..U+DFFF) or
+/// a code point above U+10FFFF (the table of well-formed sequences in the
+/// Unicode standard, section 3.9).
+std::size_t utf8Length(const std::string& s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char lead = byte(i);
+  if (lead < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xbf;  // the range of the second byte
+  if (lead >= 0xc2 && lead <= 0xdf) n = 2;
+  else if (lead == 0xe0) n = 3, lo = 0xa0;          // no overlong 3-byte forms
+  else if (lead == 0xed) n = 3, hi = 0x9f;          // no surrogates
+  else if (lead >= 0xe1 && lead <= 0xef) n = 3;
+  else if (lead == 0xf0) n = 4, lo = 0x90;          // no overlong 4-byte forms
+  else if (lead >= 0xf1 && lead <= 0xf3) n = 4;
+  else if (lead == 0xf4) n = 4, hi = 0x8f;          // nothing above U+10FFFF
+  else return 0;  // 0x80..0xc1 (continuation, overlong 2-byte lead), 0xf5..0xff
+  if (i + n > s.size() || byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xbf) return 0;
+  return n;
+}
+
+bool isUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = utf8Length(s, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+/// s in double quotes with `"` and `\` escaped and every other byte as it
+/// is, for messages (printable() then escapes what a message cannot show):
+/// unlike quoted(), it keeps the bytes that are not UTF-8, where yaml-cpp's
+/// emitter writes U+FFFD.
+std::string quotedAsIs(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string quoted(const std::string& s) {
   YAML::Emitter e;
   e << YAML::DoubleQuoted << s;
@@ -289,30 +340,49 @@ void flowText(const YAML::Node& n, std::string& s, int depth) {
     s += "~";
     return;
   }
-  const std::string& v = n.Scalar();
+  const std::string v = n.Scalar().substr(0, 100);
+  if (!isUtf8(v)) {
+    s += quotedAsIs(v);  // the emitter would replace the bytes
+    return;
+  }
   YAML::Emitter e;
   if (n.Tag() == "!") e << YAML::DoubleQuoted;
-  e << YAML::Flow << (v.size() > 100 ? v.substr(0, 100) : v);
+  e << YAML::Flow << v;
   s += e.c_str();
 }
 
-/// Text from the input as it may appear in a one-line message: control
-/// characters escaped (\n, \t, \xNN), at most `max` characters.
-std::string printable(const std::string& in, std::size_t max = 80) {
+/// Text from the input as it may appear in a one-line message: valid UTF-8
+/// with no control characters, at most `max` bytes (cut at a character, with
+/// "..."). Control characters become \n, \t, \r or \xNN, and so does every
+/// byte that is not part of well-formed UTF-8 (a binary file, a Latin-1
+/// name), so a message never carries a raw invalid byte to the terminal.
+std::string printable(const std::string& in, std::size_t max) {
+  auto hex = [](unsigned char c) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "\\x%02x", c);
+    return std::string(buf);
+  };
   std::string out;
-  for (char ch : in) {
-    const unsigned char c = static_cast<unsigned char>(ch);
+  std::vector<std::size_t> ends;  // where each character of `out` ends
+  for (std::size_t i = 0; i < in.size() && out.size() <= max;) {
+    const unsigned char c = static_cast<unsigned char>(in[i]);
+    const std::size_t n = utf8Length(in, i);
     if (c == '\n') out += "\\n";
     else if (c == '\t') out += "\\t";
     else if (c == '\r') out += "\\r";
-    else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else out += ch;
-    if (out.size() > max + 8) break;
+    else if (n == 0 || c < 0x20 || c == 0x7f) out += hex(c);
+    else if (c == 0xc2 && static_cast<unsigned char>(in[i + 1]) < 0xa0)  // C1 controls
+      out += hex(c) + hex(static_cast<unsigned char>(in[i + 1]));
+    else out.append(in, i, n);
+    i += std::max<std::size_t>(n, 1);
+    ends.push_back(out.size());
   }
-  if (out.size() > max) out = out.substr(0, max - 3) + "...";
+  if (out.size() > max) {
+    std::size_t keep = 0;
+    for (std::size_t e : ends)
+      if (e + 3 <= max) keep = e;
+    out = out.substr(0, keep) + "...";
+  }
   return out;
 }
 
@@ -323,7 +393,7 @@ std::string render(const YAML::Node& n) {
     s = "null";
   } else if (n.IsScalar()) {
     s = n.Scalar();
-    if (n.Tag() == "!" || s.size() > 200) s = quoted(s.size() > 200 ? s.substr(0, 200) : s);
+    if (n.Tag() == "!" || s.size() > 200) s = quotedAsIs(s.substr(0, 200));
   } else {
     // Only as much as is shown: aliases can make a small file a huge tree.
     flowText(n, s, 0);
@@ -458,7 +528,7 @@ YamlText readYaml(const std::string& text) {
       if (counter.stuck) {
         const std::size_t pos = static_cast<std::size_t>(std::max(0, counter.last.pos));
         const char c = pos < text.size() ? text[pos] : '?';
-        out.problem = std::string("unexpected `") + c +
+        out.problem = "unexpected `" + printable(std::string(1, c)) +
                       "` outside a [list] or {map} (quote the value if it is text)";
         out.mark = counter.last;
         return out;
@@ -505,7 +575,8 @@ double norm(const Point& a) { return std::hypot(a[0], a[1]); }
 class Loader {
  public:
   explicit Loader(std::string origin)
-      : source_(origin), origin_(origin.empty() ? std::string("<scenario text>") : origin) {}
+      : source_(origin),
+        origin_(origin.empty() ? std::string("<scenario text>") : printable(origin, kMaxShownPath)) {}
 
   Scenario run(const std::string& text, const std::vector<std::string>& overrides) {
     parse(text);
@@ -569,7 +640,7 @@ class Loader {
       error(path, e->key.Mark(), problem, render(e->value));
     } else {
       std::string m = where(path, YAML::Mark::null_mark()) + path + ": " + problem +
-                      " (found `" + fallback + "`, the default)";
+                      " (found `" + printable(fallback) + "`, the default)";
       errors_.push_back(std::move(m));
     }
   }
@@ -636,7 +707,7 @@ class Loader {
     }
     for (const std::string& p : parts)
       if (p.empty()) {
-        bad("malformed override: empty component in key path `" + key + "`");
+        bad("malformed override: empty component in key path `" + printable(key) + "`");
         return;
       }
     // the path must exist in the schema
@@ -644,7 +715,7 @@ class Loader {
     std::string path;
     for (std::size_t i = 0; i < parts.size(); ++i) {
       if (!k->isSection()) {
-        bad("`" + path + "` is a value, not a section, so `" + key + "` is not a key");
+        bad("`" + path + "` is a value, not a section, so `" + printable(key) + "` is not a key");
         return;
       }
       const Key* c = k->child(parts[i]);
@@ -848,6 +919,13 @@ class Loader {
     if (!e) return;
     if (!e->value.IsScalar()) {
       error(path, e->key.Mark(), "expected a string, found " + kindOf(e->value), render(e->value));
+      return;
+    }
+    // toYaml could not write other bytes back (yaml-cpp's emitter replaces
+    // them), and the name becomes a folder and a JSON string
+    if (!isUtf8(e->value.Scalar())) {
+      error(path, e->key.Mark(),
+            "must be UTF-8 text (the bytes shown as \\xNN are not)", render(e->value));
       return;
     }
     out = e->value.Scalar();
@@ -1247,18 +1325,19 @@ class Loader {
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
+  const std::string shown = printable(path, kMaxShownPath);
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st))
-    throw ScenarioError(path + ": cannot read the scenario file: it does not exist");
+    throw ScenarioError(shown + ": cannot read the scenario file: it does not exist");
   if (fs::is_directory(st))
-    throw ScenarioError(path + ": cannot read the scenario file: it is a directory");
+    throw ScenarioError(shown + ": cannot read the scenario file: it is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw ScenarioError(path + ": cannot read the scenario file: " + std::strerror(errno));
+    throw ScenarioError(shown + ": cannot read the scenario file: " + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file: read error");
+  if (in.bad()) throw ScenarioError(shown + ": cannot read the scenario file: read error");
   return parseScenario(text.str(), path, overrides);
 }
 
@@ -1268,7 +1347,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin,
   // keeps the promise for anything it does not (a yaml-cpp exception from a
   // tree shape not foreseen, std::bad_alloc). The fuzz targets treat
   // "internal error" as a bug.
-  const std::string shown = origin.empty() ? std::string("<scenario text>") : origin;
+  const std::string shown =
+      origin.empty() ? std::string("<scenario text>") : printable(origin, kMaxShownPath);
   try {
     return Loader(origin).run(yaml_text, overrides);
   } catch (const ScenarioError&) {
@@ -1313,11 +1393,8 @@ std::string toYaml(const Scenario& s) {
   const RobotConfig& r = s.robot;
   std::ostringstream o;
   o << "# cddr scenario, fully resolved: every key, defaults filled in (SI units).\n";
-  if (!s.source_file.empty()) {
-    std::string src = s.source_file;
-    std::replace(src.begin(), src.end(), '\n', ' ');
-    o << "# loaded from: " << src << "\n";
-  }
+  if (!s.source_file.empty())  // one comment line, whatever bytes the path holds
+    o << "# loaded from: " << printable(s.source_file, kMaxShownPath) << "\n";
   o << "name: " << quoted(s.name) << "\n";
   o << "description: " << quoted(s.description) << "\n";
   o << "robot:\n";
