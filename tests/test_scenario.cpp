@@ -953,6 +953,42 @@ TEST(ScenarioReject, SeveralErrorsAreReportedTogether) {
   EXPECT_THAT(msg, HasSubstr("case.yaml:4: output.sample_hz"));
 }
 
+TEST(ScenarioReject, StructureAndValueErrorsAreReportedInOnePass) {
+  // an unknown key, a duplicate key, a bad enum value and a NaN: fixing the
+  // first two must not reveal the other two
+  const std::string msg = errorOf(
+      "robot:\n"
+      "  mass: 1\n"
+      "  mass: 2\n"
+      "  pully: {radius: 0.05}\n"
+      "trajectory: {type: square}\n"
+      "controller: {kp: .nan}\n");
+  EXPECT_THAT(msg, HasSubstr("case.yaml:3: robot.mass: duplicate key (first given on line 2)"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:4: unknown key `robot.pully` (did you mean `robot.pulley`?)"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:5: trajectory.type: unknown value; allowed: circle, hold"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:6: controller.kp: NaN is not allowed (found `.nan`)"));
+  // structure first, then values
+  EXPECT_LT(msg.find("unknown key"), msg.find("trajectory.type"));
+  // an override's mistake and the file's, together
+  const std::string both = errorOf("robot: {mass: -1, sid: 1}\n", {"robot.mas=2"});
+  EXPECT_THAT(both, HasSubstr("--set robot.mas=2: unknown key `robot.mas`"));
+  EXPECT_THAT(both, HasSubstr("unknown key `robot.sid`"));
+  EXPECT_THAT(both, HasSubstr("case.yaml:1: robot.mass: must be > 0 (found `-1`)"));
+  // a section that is not a map beside a value error
+  const std::string section = errorOf("robot: 3\nsimulation: {duration: 0}\n");
+  EXPECT_THAT(section, HasSubstr("case.yaml:1: robot: expected a map"));
+  EXPECT_THAT(section, HasSubstr("case.yaml:2: simulation.duration: must be > 0"));
+}
+
+TEST(ScenarioReject, RelationChecksWaitForTheSingleValuesToBeValid) {
+  // the circle is too large for the triangle, but that is said only once
+  // the mass is fixed (the relations assume valid single values)
+  const std::string msg = errorOf("robot: {mass: 0}\ntrajectory: {radius: 0.5}\n");
+  EXPECT_THAT(msg, HasSubstr("robot.mass: must be > 0"));
+  EXPECT_THAT(msg, Not(HasSubstr("trajectory.radius")));
+  EXPECT_THAT(errorOf("trajectory: {radius: 0.5}\n"), HasSubstr("trajectory.radius: the circle"));
+}
+
 // =============================================================== overrides
 
 TEST(ScenarioOverrides, ReplaceAndAddValues) {

@@ -1,14 +1,20 @@
 // Strict loading of scenario files (see scenario.hpp and scenarios/README.md).
 //
-// Loading runs in phases; each phase collects every error it finds and, if
-// there is any, throws one ScenarioError listing them (one per line):
-//   0. parse the YAML text; apply the --set overrides to the tree;
+// Loading runs in phases:
+//   0. parse the YAML text (a text that is not YAML, or holds several
+//      documents, is rejected at once); apply the --set overrides to the tree;
 //   1. structure: every map key known (with a suggestion when not), no
 //      duplicates, sections are maps;
-//   2. values: types, NaN/infinity, enum strings, ranges of single keys;
+//   2. values: types, NaN/infinity, enum strings, ranges of single keys (read
+//      from the tree as it is: the first of duplicate keys, unknown keys
+//      skipped, a section that is not a map gives its defaults);
 //   3. relations: anchors vs cables, anchor polygon convex and
-//      counter-clockwise, min vs max tension, trajectory and initial position
-//      inside the anchors' polygon.
+//      counter-clockwise, min vs max tension, output grid vs duration,
+//      trajectory and initial position inside the anchors' polygon.
+// The override, structure and value errors are collected together and thrown
+// as one ScenarioError (one per line), so a user fixes them in one round.
+// Phase 3 runs only when there were none: its checks take every single value
+// as valid (a polygon test on an anchor that is NaN would say nothing useful).
 // Every message reads "<origin>:<line>: <key.path>: <problem> (found `<v>`)",
 // or "--set <override>: ..." for a value that came from an override.
 #include "scenario.hpp"
@@ -581,17 +587,13 @@ class Loader {
   Scenario run(const std::string& text, const std::vector<std::string>& overrides) {
     parse(text);
     for (const std::string& o : overrides) applyOverride(o);
-    flush();
-    if (root_.IsDefined() && !root_.IsNull() && !root_.IsMap()) {
+    if (root_.IsDefined() && !root_.IsNull() && !root_.IsMap())
       error("", root_.Mark(),
             "the top level must be a map of sections (" + plainList(childNames(schema())) + ")",
             render(root_));
-      flush();
-    }
     checkStructure(root_, schema(), "");
-    flush();
     Scenario s = readValues();
-    flush();
+    flush();  // every override, structure and value error, in one message
     checkRelations(s);
     flush();
     return s;
