@@ -1425,6 +1425,24 @@ TEST(ScenarioFaults, ZeroOrNegativeDurationIsRejected) {
               HasSubstr("--set simulation.duration=-1: simulation.duration: must be > 0"));
 }
 
+TEST(ScenarioFaults, SampleRateMustGiveTwoSamplesOnTheGrid) {
+  // samples at k / sample_hz from t = 0: sample_hz * duration >= 1
+  EXPECT_THAT(errorOf("simulation: {duration: 2}\noutput: {sample_hz: 0.4}\n"),
+              HasSubstr("case.yaml:2: output.sample_hz: must be >= 0.5 Hz (1 / simulation.duration, 2 s) "
+                        "so that the output grid k / sample_hz holds at least 2 samples within the run "
+                        "(found `0.4`)"));
+  EXPECT_THAT(errorOf("", {"output.sample_hz=0.5"}),
+              HasSubstr("--set output.sample_hz=0.5: output.sample_hz: must be >= 1 Hz"));
+  EXPECT_THAT(errorOf("simulation: {duration: 1.0e-4}\n"),
+              HasSubstr("case.yaml: output.sample_hz: must be >= 10000 Hz (1 / simulation.duration, "
+                        "0.0001 s)"));
+  EXPECT_THAT(errorOf("simulation: {duration: 1.0e-4}\n"), HasSubstr("(found `1000.0`, the default)"));
+  // exactly 2 samples (t = 0 and t = duration) is enough, also after round-off
+  EXPECT_EQ(parseOk("simulation: {duration: 2}\noutput: {sample_hz: 0.5}\n").output.sample_hz, 0.5);
+  parseOk("simulation: {duration: 0.3}\noutput: {sample_hz: 3.3333333333333333}\n");
+  parseOk("simulation: {duration: 0.1}\noutput: {sample_hz: 10}\n");
+}
+
 TEST(ScenarioFaults, ExtremeGainsAreAccepted) {
   // kp = 1e9 is legal input: what it does is the runner's business
   // (test_runner: RunnerFaults.ExtremeGainFinishesOrIsFlagged).

@@ -1275,6 +1275,16 @@ class Loader {
                    formatNumber(a.min_tension));
     }
 
+    // The plants sample at t_k = k / sample_hz for k = 0 .. floor(duration *
+    // sample_hz + 1e-9) (and always at t = duration): the grid needs t_1.
+    const double hz = s.output.sample_hz, duration = s.simulation.duration;
+    if (hz * duration + 1e-9 < 1.0)
+      valueError("output.sample_hz",
+                 "must be >= " + shortNumber(1.0 / duration) + " Hz (1 / simulation.duration, " +
+                     shortNumber(duration) + " s) so that the output grid k / sample_hz holds at "
+                     "least 2 samples within the run",
+                 formatNumber(hz));
+
     const std::vector<Point> A = anchorPositions(r);
     double longest = 0;
     for (std::size_t i = 0; i < A.size(); ++i)

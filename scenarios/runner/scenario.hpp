@@ -122,7 +122,9 @@ struct VideoConfig {
 };
 
 struct OutputConfig {
-  double sample_hz = 1000.0;      ///< rows per second in timeseries.csv (> 0)
+  double sample_hz = 1000.0;      ///< rows per second in timeseries.csv, at
+                                  ///< t = k / sample_hz (and t = duration);
+                                  ///< >= 1 / simulation.duration
   VideoConfig video;
 };
 
