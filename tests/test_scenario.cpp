@@ -416,8 +416,8 @@ TEST(ScenarioRoundTrip, NumbersThatNeedAllTheirDigits) {
 
 TEST(ScenarioRoundTrip, AwkwardStrings) {
   expectRoundTrip(
-      "name: \"a: b # c, [d] 'e' \\\"f\\\" \\\\ g\"\n"
-      "description: \"tab\\there, newline\\nthere, unicode \\u00e9, trailing space \"\n");
+      "name: \"a: b # c, [d] 'e' \\\"f\\\" g\"\n"  // a name cannot hold a `\\` (a folder)
+      "description: \"tab\\there, newline\\nthere, unicode \\u00e9, \\\\, trailing space \"\n");
   expectRoundTrip("name: 'true'\ndescription: '123'\n");
   expectRoundTrip("description: ''\n");
 }
@@ -640,6 +640,44 @@ TEST(ScenarioReject, NonStringName) {
   expectError("name: [a, b]\n", {"case.yaml:1:", "name", "expected a string", "`[a, b]`"});
   expectError("description: {a: 1}\n", {"case.yaml:1:", "description", "expected a string"});
   expectError("name: ''\n", {"case.yaml:1:", "name", "must not be empty"});
+}
+
+TEST(ScenarioReject, NameMustBeAnOutputFolderName) {
+  // the run writes to out/<name>
+  struct BadName {
+    std::string yaml;
+    std::string found;
+    std::string problem;
+  };
+  for (const BadName& b : std::vector<BadName>{
+           {"name: runs/a\n", "`runs/a`", "must not contain a path separator (`/` or `\\`)"},
+           {"name: ../../etc\n", "`../../etc`", "must not contain a path separator"},
+           {"name: /tmp/x\n", "`/tmp/x`", "must not contain a path separator"},
+           {"name: 'a\\b'\n", "`\"a\\\\b\"`", "must not contain a path separator"},
+           {"name: .\n", "`.`", "must not be `.` or `..`"},
+           {"name: '..'\n", "`\"..\"`", "must not be `.` or `..`"},
+           {"name: ''\n", "`\"\"`", "must not be empty"},
+           {"name: -rf\n", "`-rf`", "must not start with `-`"},
+           {"name: \"a\\tb\"\n", "`\"a\\tb\"`", "must not contain control characters"},
+           {"name: \"a\\x1bb\"\n", "`\"a\\x1bb\"`", "must not contain control characters"},
+           {"name: \"a\\u009bb\"\n", "`\"a\\xc2\\x9bb\"`", "must not contain control characters"},
+           {"name: " + std::string(246, 'n') + "\n", "`\"nnn", "must be at most 245 bytes long (it has 246)"},
+       }) {
+    SCOPED_TRACE(b.yaml);
+    expectError(b.yaml, {"case.yaml:1: name: " + b.problem, "out/<name>", "(found " + b.found});
+  }
+  // an override is checked the same way
+  EXPECT_THAT(errorOf("", {"name=a/b"}), HasSubstr("--set name=a/b: name: must not contain a path separator"));
+  // and so is the default, the file's stem
+  EXPECT_THAT(errorOf("", {}, "runs/-x.yaml"),
+              HasSubstr("runs/-x.yaml: name: must not start with `-` (commands would read the folder's "
+                        "name as an option); it names the run's output folder out/<name> (the default is "
+                        "the file's stem: set `name:`) (found `-x`, the default)"));
+  EXPECT_EQ(parseOk("name: good\n", {}, "runs/-x.yaml").name, "good");
+  // what a folder may be called
+  for (const char* ok : {"fig 5, take 2", "caf\xc3\xa9", "..a", ".hidden", "a.b", "x-", "name_with-dash"})
+    EXPECT_EQ(parseOk(std::string("name: \"") + ok + "\"\n").name, ok);
+  EXPECT_EQ(parseOk("name: " + std::string(245, 'n') + "\n").name.size(), 245u);
 }
 
 TEST(ScenarioReject, MultipleDocuments) {

@@ -279,6 +279,14 @@ std::size_t utf8Length(const std::string& s, std::size_t i) {
   return n;
 }
 
+/// Whether s[i] starts a control character: C0 (below 0x20), DEL, or a C1
+/// control U+0080..U+009F (the bytes 0xc2 0x80..0x9f).
+bool isControlAt(const std::string& s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  if (byte(i) < 0x20 || byte(i) == 0x7f) return true;
+  return byte(i) == 0xc2 && i + 1 < s.size() && byte(i + 1) >= 0x80 && byte(i + 1) <= 0x9f;
+}
+
 bool isUtf8(const std::string& s) {
   for (std::size_t i = 0; i < s.size();) {
     const std::size_t n = utf8Length(s, i);
@@ -376,9 +384,9 @@ std::string printable(const std::string& in, std::size_t max) {
     if (c == '\n') out += "\\n";
     else if (c == '\t') out += "\\t";
     else if (c == '\r') out += "\\r";
-    else if (n == 0 || c < 0x20 || c == 0x7f) out += hex(c);
-    else if (c == 0xc2 && static_cast<unsigned char>(in[i + 1]) < 0xa0)  // C1 controls
-      out += hex(c) + hex(static_cast<unsigned char>(in[i + 1]));
+    else if (n == 0 || isControlAt(in, i))
+      for (std::size_t k = 0; k < std::max<std::size_t>(n, 1); ++k)
+        out += hex(static_cast<unsigned char>(in[i + k]));
     else out.append(in, i, n);
     i += std::max<std::size_t>(n, 1);
     ends.push_back(out.size());
@@ -566,6 +574,29 @@ std::string anchorPath(std::size_t i) { return "robot.anchors[" + std::to_string
 
 /// "anchor 1" for index 0, as anchorPath.
 std::string anchorName(std::size_t i) { return "anchor " + std::to_string(i + 1); }
+
+/// The longest name: a folder name has at most 255 bytes on the usual file
+/// systems, and `cddr workspace` writes out/<name>_workspace.
+constexpr std::size_t kMaxNameBytes = 255 - std::char_traits<char>::length("_workspace");
+
+/// Why `name` cannot be the output folder out/<name> ("" if it can): it must
+/// be one path component (no separator, not `.` or `..`), printable, not
+/// read as a command-line option and short enough for a folder name.
+std::string folderNameProblem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name == "." || name == "..") return "must not be `.` or `..`";
+  if (name.find_first_of("/\\") != std::string::npos)
+    return "must not contain a path separator (`/` or `\\`)";
+  if (name[0] == '-')
+    return "must not start with `-` (commands would read the folder's name as an option)";
+  for (std::size_t i = 0; i < name.size(); ++i)
+    if (isControlAt(name, i)) return "must not contain control characters";
+  if (!isUtf8(name)) return "must be UTF-8 text (the bytes shown as \\xNN are not)";
+  if (name.size() > kMaxNameBytes)
+    return "must be at most " + std::to_string(kMaxNameBytes) + " bytes long (it has " +
+           std::to_string(name.size()) + ")";
+  return "";
+}
 
 std::string fileStem(const std::string& origin) {
   std::string stem = std::filesystem::path(origin).stem().string();
@@ -916,21 +947,23 @@ class Loader {
     error(path, e->key.Mark(), "expected `true` or `false`, found " + kindOf(n), render(n));
   }
 
-  void readString(const std::string& path, std::string& out) {
+  /// False when the key is given but is not a string (the error is reported).
+  bool readString(const std::string& path, std::string& out) {
     auto e = lookup(path);
-    if (!e) return;
+    if (!e) return true;
     if (!e->value.IsScalar()) {
       error(path, e->key.Mark(), "expected a string, found " + kindOf(e->value), render(e->value));
-      return;
+      return false;
     }
     // toYaml could not write other bytes back (yaml-cpp's emitter replaces
     // them), and the name becomes a folder and a JSON string
     if (!isUtf8(e->value.Scalar())) {
       error(path, e->key.Mark(),
             "must be UTF-8 text (the bytes shown as \\xNN are not)", render(e->value));
-      return;
+      return false;
     }
     out = e->value.Scalar();
+    return true;
   }
 
   void readEnum(const std::string& path, std::string& out, const std::vector<std::string>& allowed) {
@@ -1028,8 +1061,14 @@ class Loader {
     s.source_file = source_;
     if (!fileStem(source_).empty()) s.name = fileStem(source_);
 
-    readString("name", s.name);
-    if (has("name") && s.name.empty()) valueError("name", "must not be empty", "");
+    if (readString("name", s.name)) {  // given or the file's stem: it must name a folder
+      const std::string problem = folderNameProblem(s.name);
+      if (!problem.empty())
+        valueError("name",
+                   problem + "; it names the run's output folder out/<name>" +
+                       (has("name") ? "" : " (the default is the file's stem: set `name:`)"),
+                   s.name);
+    }
     readString("description", s.description);
 
     RobotConfig& r = s.robot;

@@ -129,7 +129,10 @@ struct OutputConfig {
 };
 
 struct Scenario {
-  std::string name = "scenario";  ///< file stem unless `name:` is given; "scenario" for text
+  std::string name = "scenario";  ///< file stem unless `name:` is given; "scenario" for text;
+                                  ///< the output folder out/<name>, so one path
+                                  ///< component (no / or \, not . or .., no leading
+                                  ///< -, no control characters, <= 245 bytes)
   std::string description;        ///< free text from `description:` ("" if absent)
   std::string source_file;        ///< path it was loaded from ("" for defaults;
                                   ///< parseScenario: its `origin`)
