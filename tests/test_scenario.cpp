@@ -110,6 +110,7 @@ void expectSame(const Scenario& a, const Scenario& b) {
   CDDR_SAME(controller.feedforward);
   CDDR_SAME(controller.virtual_input);
   CDDR_SAME(controller.rate_hz);
+  CDDR_SAME(controller.gravity_compensation);
   CDDR_SAME(allocator.method);
   CDDR_SAME(allocator.min_tension);
   CDDR_SAME(allocator.max_tension);
@@ -171,6 +172,7 @@ controller:
   feedforward: false
   virtual_input: torque
   rate_hz: 500
+  gravity_compensation: false
 allocator:
   method: exact
   min_tension: 0.5
@@ -216,6 +218,7 @@ TEST(ScenarioDefaults, EmptyTextGivesEveryDocumentedDefault) {
   EXPECT_TRUE(s.controller.feedforward);
   EXPECT_EQ(s.controller.virtual_input, "force");
   EXPECT_EQ(s.controller.rate_hz, 0.0);
+  EXPECT_FALSE(s.controller.gravity_compensation);  // no gravity, no external force
   EXPECT_EQ(s.allocator.method, "ipopt");
   EXPECT_EQ(s.allocator.min_tension, 1.0);
   EXPECT_EQ(s.allocator.max_tension, kInf);
@@ -223,6 +226,7 @@ TEST(ScenarioDefaults, EmptyTextGivesEveryDocumentedDefault) {
   EXPECT_EQ(s.simulation.duration, 1.0);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-7);
   EXPECT_EQ(s.output.sample_hz, 1000.0);
+  EXPECT_TRUE(s.notes.empty());
 }
 
 TEST(ScenarioDefaults, EmptyEquivalentsAreAllDefaults) {
@@ -301,6 +305,8 @@ TEST(ScenarioParse, OneOfEverything) {
   EXPECT_FALSE(s.controller.feedforward);
   EXPECT_EQ(s.controller.virtual_input, "torque");
   EXPECT_EQ(s.controller.rate_hz, 500.0);
+  EXPECT_FALSE(s.controller.gravity_compensation);  // the default would be true (gravity is set)
+  EXPECT_TRUE(s.notes.empty());
   EXPECT_EQ(s.allocator.method, "exact");
   EXPECT_EQ(s.allocator.min_tension, 0.5);
   EXPECT_EQ(s.allocator.max_tension, 50.0);
@@ -391,6 +397,54 @@ TEST(ScenarioParse, LoadScenarioFromFile) {
   std::filesystem::remove(path);
 }
 
+TEST(ScenarioParse, GravityCompensationDefaultsToWhetherThereIsALoad) {
+  // absent: on exactly when robot.gravity or robot.external_force is non-zero,
+  // and then a note says so
+  Scenario s = parseOk("");
+  EXPECT_FALSE(s.controller.gravity_compensation);
+  EXPECT_TRUE(s.notes.empty());
+
+  const std::string means =
+      " (the controller adds -m g - F_ext to the cable wrench the allocator must produce; set it "
+      "to false to leave the load to the PD term)";
+  s = parseOk("robot: {gravity: [0, -9.81]}\n");
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(
+                           "case.yaml: controller.gravity_compensation: true by default because "
+                           "robot.gravity is [0, -9.81]" + means));
+  s = parseOk("robot: {external_force: [0, -5]}\n");
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(HasSubstr("because robot.external_force is [0, -5] (")));
+  s = parseOk("robot: {gravity: [0, -9.81], external_force: [1, 0]}\n");
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(HasSubstr(
+                           "because robot.gravity is [0, -9.81] and robot.external_force is [1, 0] (")));
+  s = parseOk("", {"robot.gravity=[0, -1]"});
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_EQ(s.notes.size(), 1u);
+  // replacing the controller section by an override: the note names it
+  s = parseOk("robot: {gravity: [0, -1]}\n", {"controller={kp: 100}"});
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(::testing::StartsWith(
+                           "--set controller={kp: 100}: controller.gravity_compensation: true by default")));
+
+  // given: as given, and no note
+  s = parseOk("robot: {gravity: [0, -9.81]}\ncontroller: {gravity_compensation: false}\n");
+  EXPECT_FALSE(s.controller.gravity_compensation);
+  EXPECT_TRUE(s.notes.empty());
+  s = parseOk("controller: {gravity_compensation: true}\n");
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_TRUE(s.notes.empty());
+  expectError("controller:\n  gravity_compensation: yes\n",
+              {"case.yaml:2: controller.gravity_compensation: expected `true` or `false`", "(found `yes`)"});
+
+  // the resolved scenario writes the resolved value: no note the second time
+  s = parseOk("robot: {external_force: [0, -5]}\n");
+  const std::string text = toYaml(s);
+  EXPECT_THAT(text, HasSubstr("  gravity_compensation: true\n"));
+  const Scenario back = parseOk(text);
+  EXPECT_TRUE(back.controller.gravity_compensation);
+  EXPECT_TRUE(back.notes.empty());
+}
+
 // =============================================================== round trip
 
 void expectRoundTrip(const std::string& yaml) {
@@ -429,7 +483,7 @@ TEST(ScenarioRoundTrip, ToYamlWritesEveryKey) {
         "pulley:", "radius:", "inertia:", "damping:", "cable:", "model:", "stiffness_EA:",
         "initial_position:", "trajectory:", "type:", "center:", "period:", "profile:",
         "start_angle_deg:", "revolutions:", "controller:", "law:", "kp:", "kd:", "feedforward:",
-        "virtual_input:", "rate_hz:", "allocator:", "method:", "min_tension:", "max_tension:",
+        "virtual_input:", "rate_hz:", "gravity_compensation:", "allocator:", "method:", "min_tension:", "max_tension:",
         "simulation:", "duration:", "accuracy:", "output:", "sample_hz:"})
     EXPECT_THAT(text, HasSubstr(key));
   EXPECT_THAT(text, HasSubstr("max_tension: .inf"));

@@ -105,7 +105,8 @@ const Key& schema() {
             {"encoder_counts", {}},
             {"encoder_noise", {}},
             {"noise_seed", {}},
-            {"rate_measurement", {}}}},
+            {"rate_measurement", {}},
+            {"gravity_compensation", {}}}},
           {"allocator",
            {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}, {"ipopt_seed_from_exact", {}}}},
           {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
@@ -1056,6 +1057,25 @@ class Loader {
   void positive(const std::string& path, double v) { require(v > 0, path, v, "must be > 0"); }
   void nonNegative(const std::string& path, double v) { require(v >= 0, path, v, "must be >= 0"); }
 
+  /// controller.gravity_compensation when the key is absent: on when there
+  /// is a constant load to compensate, with a note saying so (a robot that
+  /// sags under gravity with the paper's controller surprises nobody who
+  /// asked for it, but everybody who did not).
+  bool defaultGravityCompensation(Scenario& s) const {
+    const auto nonZero = [](const Point& p) { return p[0] != 0.0 || p[1] != 0.0; };
+    std::vector<std::string> set;
+    if (nonZero(s.robot.gravity)) set.push_back("robot.gravity is " + shortPoint(s.robot.gravity));
+    if (nonZero(s.robot.external_force))
+      set.push_back("robot.external_force is " + shortPoint(s.robot.external_force));
+    if (set.empty()) return false;
+    s.notes.push_back(where("controller.gravity_compensation", YAML::Mark::null_mark()) +
+                      "controller.gravity_compensation: true by default because " +
+                      (set.size() == 2 ? set[0] + " and " + set[1] : set[0]) +
+                      " (the controller adds -m g - F_ext to the cable wrench the allocator must "
+                      "produce; set it to false to leave the load to the PD term)");
+    return true;
+  }
+
   Scenario readValues() {
     Scenario s;
     s.source_file = source_;
@@ -1111,6 +1131,10 @@ class Loader {
     readDouble("controller.encoder_noise", c.encoder_noise);
     readInt("controller.noise_seed", c.noise_seed);
     readEnum("controller.rate_measurement", c.rate_measurement, {"exact", "differenced"});
+    if (has("controller.gravity_compensation"))
+      readBool("controller.gravity_compensation", c.gravity_compensation);
+    else
+      c.gravity_compensation = defaultGravityCompensation(s);
 
     AllocatorConfig& a = s.allocator;
     readEnum("allocator.method", a.method, {"ipopt", "exact"});
@@ -1506,6 +1530,7 @@ std::string toYaml(const Scenario& s) {
   o << "  encoder_noise: " << num(c.encoder_noise) << "\n";
   o << "  noise_seed: " << c.noise_seed << "\n";
   o << "  rate_measurement: " << word(c.rate_measurement) << "\n";
+  o << "  gravity_compensation: " << (c.gravity_compensation ? "true" : "false") << "\n";
   const AllocatorConfig& a = s.allocator;
   o << "allocator:\n";
   o << "  method: " << word(a.method) << "\n";

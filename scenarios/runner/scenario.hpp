@@ -97,6 +97,10 @@ struct ControllerConfig {
   int noise_seed = 1;             ///< >= 0; same seed, same run
   std::string rate_measurement = "exact";  ///< exact (ideal tachometer) | differenced
                                   ///< (backward difference of encoder readings; rate_hz > 0)
+  bool gravity_compensation = false;  ///< add -m g - F_ext to the cable wrench the
+                                  ///< allocator must produce; when the key is absent
+                                  ///< the loader resolves it to true if robot.gravity
+                                  ///< or robot.external_force is non-zero (with a note)
 };
 
 struct AllocatorConfig {
@@ -142,6 +146,10 @@ struct Scenario {
   AllocatorConfig allocator;
   SimulationConfig simulation;
   OutputConfig output;
+  std::vector<std::string> notes; ///< what the loader decided for the user that
+                                  ///< they may not expect (e.g. a default that
+                                  ///< depends on other keys), one line each, in
+                                  ///< the messages' form; not errors, not in toYaml
 };
 
 /// Load and validate a scenario file. `overrides` are "key.path=value" strings
