@@ -117,6 +117,7 @@ void expectSame(const Scenario& a, const Scenario& b) {
   CDDR_SAME(simulation.model);
   CDDR_SAME(simulation.duration);
   CDDR_SAME(simulation.accuracy);
+  CDDR_SAME(simulation.stop_outside);
   CDDR_SAME(output.sample_hz);
 #undef CDDR_SAME
 }
@@ -181,6 +182,7 @@ simulation:
   model: reduced
   duration: 3.0
   accuracy: 1.0e-5
+  stop_outside: true
 output:
   sample_hz: 250
 )";
@@ -225,6 +227,7 @@ TEST(ScenarioDefaults, EmptyTextGivesEveryDocumentedDefault) {
   EXPECT_EQ(s.simulation.model, "simbody");
   EXPECT_EQ(s.simulation.duration, 1.0);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-7);
+  EXPECT_FALSE(s.simulation.stop_outside);
   EXPECT_EQ(s.output.sample_hz, 1000.0);
   EXPECT_TRUE(s.notes.empty());
 }
@@ -313,6 +316,7 @@ TEST(ScenarioParse, OneOfEverything) {
   EXPECT_EQ(s.simulation.model, "reduced");
   EXPECT_EQ(s.simulation.duration, 3.0);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-5);
+  EXPECT_TRUE(s.simulation.stop_outside);
   EXPECT_EQ(s.output.sample_hz, 250.0);
 }
 
@@ -484,7 +488,7 @@ TEST(ScenarioRoundTrip, ToYamlWritesEveryKey) {
         "initial_position:", "trajectory:", "type:", "center:", "period:", "profile:",
         "start_angle_deg:", "revolutions:", "controller:", "law:", "kp:", "kd:", "feedforward:",
         "virtual_input:", "rate_hz:", "gravity_compensation:", "allocator:", "method:", "min_tension:", "max_tension:",
-        "simulation:", "duration:", "accuracy:", "output:", "sample_hz:"})
+        "simulation:", "duration:", "accuracy:", "stop_outside:", "output:", "sample_hz:"})
     EXPECT_THAT(text, HasSubstr(key));
   EXPECT_THAT(text, HasSubstr("max_tension: .inf"));
   EXPECT_THAT(text, HasSubstr("anchors: ~"));
@@ -688,6 +692,12 @@ TEST(ScenarioReject, NonBooleanFeedforward) {
               {"case.yaml:2:", "controller.feedforward", "expected `true` or `false`", "`1`"});
   expectError("controller:\n  feedforward: yes\n",
               {"case.yaml:2:", "controller.feedforward", "`yes`"});
+}
+
+TEST(ScenarioReject, NonBooleanStopOutside) {
+  expectError("simulation:\n  stop_outside: 1\n",
+              {"case.yaml:2:", "simulation.stop_outside", "expected `true` or `false`", "`1`"});
+  EXPECT_TRUE(parseOk("", {"simulation.stop_outside=true"}).simulation.stop_outside);
 }
 
 TEST(ScenarioReject, NonStringName) {

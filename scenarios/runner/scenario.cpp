@@ -109,7 +109,7 @@ const Key& schema() {
             {"gravity_compensation", {}}}},
           {"allocator",
            {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}, {"ipopt_seed_from_exact", {}}}},
-          {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
+          {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}, {"stop_outside", {}}}},
           {"output",
            {{"sample_hz", {}},
             {"video", {{"enabled", {}}, {"fps", {}}, {"width", {}}, {"height", {}}}}}},
@@ -1146,6 +1146,7 @@ class Loader {
     readEnum("simulation.model", m.model, {"simbody", "reduced"});
     readDouble("simulation.duration", m.duration);
     readDouble("simulation.accuracy", m.accuracy);
+    readBool("simulation.stop_outside", m.stop_outside);
 
     readDouble("output.sample_hz", s.output.sample_hz);
     VideoConfig& v = s.output.video;
@@ -1542,6 +1543,7 @@ std::string toYaml(const Scenario& s) {
   o << "  model: " << word(m.model) << "\n";
   o << "  duration: " << num(m.duration) << "\n";
   o << "  accuracy: " << num(m.accuracy) << "\n";
+  o << "  stop_outside: " << (m.stop_outside ? "true" : "false") << "\n";
   o << "output:\n";
   o << "  sample_hz: " << num(s.output.sample_hz) << "\n";
   o << "  video:\n";

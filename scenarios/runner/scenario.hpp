@@ -116,6 +116,8 @@ struct SimulationConfig {
   std::string model = "simbody";  ///< simbody | reduced
   double duration = 1.0;          ///< s (> 0)
   double accuracy = 1.0e-7;       ///< integrator relative accuracy (0, 1e-2]
+  bool stop_outside = false;      ///< end the run (failure_kind "left_workspace")
+                                  ///< when the end effector leaves the anchors' polygon
 };
 
 struct VideoConfig {
