@@ -17,6 +17,7 @@
 #include <sstream>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -1586,9 +1587,76 @@ void collectKeys(const YAML::Node& node, const std::string& prefix, std::vector<
   }
 }
 
-TEST(ScenarioDocs, EveryKeyIsInTheScenariosReadme) {
+/// A table row of the key reference: its line and the text of its first cell.
+struct ReferenceRow {
+  int line;
+  std::string first;  // the first cell, trimmed (a key row: "`key`")
+};
+
+/// The rows of the Markdown tables in `markdown` whose first cell holds a
+/// backtick (the key rows; headers and separators have none).
+std::vector<ReferenceRow> keyRows(const std::string& markdown) {
+  std::vector<ReferenceRow> rows;
+  std::istringstream in(markdown);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] != '|') continue;
+    std::size_t end = 1;
+    while (end < line.size() && !(line[end] == '|' && line[end - 1] != '\\')) ++end;
+    std::string cell = line.substr(1, end - 1);
+    cell.erase(0, cell.find_first_not_of(' '));
+    cell.erase(cell.find_last_not_of(' ') + 1);
+    if (cell.find('`') != std::string::npos) rows.push_back({n, cell});
+  }
+  return rows;
+}
+
+/// What the key reference `markdown` gets wrong about `keys` ("" if nothing):
+/// every key must have exactly one row whose first cell is the key, and
+/// every key row must name a key.
+std::string keyReferenceProblems(const std::vector<std::string>& keys, const std::string& markdown) {
+  std::string problems;
+  std::map<std::string, int> count;
+  for (const ReferenceRow& r : keyRows(markdown)) {
+    const bool one = r.first.size() > 2 && r.first.front() == '`' && r.first.back() == '`' &&
+                     r.first.find('`', 1) == r.first.size() - 1;
+    const std::string key = one ? r.first.substr(1, r.first.size() - 2) : "";
+    if (!one)
+      problems += "line " + std::to_string(r.line) + ": the first cell \"" + r.first + "\" is not one key\n";
+    else if (std::find(keys.begin(), keys.end(), key) == keys.end())
+      problems += "line " + std::to_string(r.line) + ": a row for `" + key + "`, which the loader does not know\n";
+    else
+      ++count[key];
+  }
+  for (const std::string& key : keys) {
+    if (count[key] == 0) problems += "no row for `" + key + "`\n";
+    if (count[key] > 1) problems += std::to_string(count[key]) + " rows for `" + key + "`\n";
+  }
+  return problems;
+}
+
+TEST(ScenarioDocs, TestPremiseTheReferenceCheckIsExact) {
+  const std::vector<std::string> keys{"robot.mass", "robot.pulley.radius"};
+  const std::string head = "| key | meaning |\n|---|---|\n";
+  const std::string good = head + "| `robot.mass` | m \\| kg |\n| `robot.pulley.radius` | r |\n";
+  EXPECT_EQ(keyReferenceProblems(keys, good), "");
+  // named in the text, or in another row, is not a row of its own
+  EXPECT_EQ(keyReferenceProblems(keys, head + "| `robot.mass` | see `robot.pulley.radius` |\n"),
+            "no row for `robot.pulley.radius`\n");
+  // a stale row, a section for a key, a row twice, a key with extra words
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.pulley.radis` | old |\n"),
+            "line 5: a row for `robot.pulley.radis`, which the loader does not know\n");
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.pulley` | r |\n"),
+            "line 5: a row for `robot.pulley`, which the loader does not know\n");
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.mass` | again |\n"), "2 rows for `robot.mass`\n");
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.mass` (kg) | m |\n"),
+            "line 5: the first cell \"`robot.mass` (kg)\" is not one key\n");
+}
+
+TEST(ScenarioDocs, EveryKeyHasExactlyOneRowInTheScenariosReadme) {
   // toYaml writes every key the loader knows (the resolved scenario); each
-  // must have its row in scenarios/README.md, the users' key reference.
+  // must have exactly one row in scenarios/README.md, the users' key
+  // reference, and every row there must be a key the loader knows
   std::vector<std::string> keys;
   collectKeys(YAML::Load(toYaml(parseScenario("", "defaults.yaml"))), "", keys);
   ASSERT_GT(keys.size(), 30u) << "premise: toYaml lists every key";
@@ -1596,11 +1664,7 @@ TEST(ScenarioDocs, EveryKeyIsInTheScenariosReadme) {
   ASSERT_TRUE(in) << "scenarios/README.md not found (CDDR_SOURCE_DIR = " << sourceDir() << ")";
   std::stringstream text;
   text << in.rdbuf();
-  std::string missing;
-  for (const auto& key : keys)
-    if (key != "name" && key != "description" && text.str().find("`" + key + "`") == std::string::npos)
-      missing += " " + key;
-  EXPECT_EQ(missing, "") << "keys without a row in scenarios/README.md";
+  EXPECT_EQ(keyReferenceProblems(keys, text.str()), "") << "scenarios/README.md against the loader's keys";
 }
 
 }  // namespace
