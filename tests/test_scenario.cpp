@@ -1667,4 +1667,20 @@ TEST(ScenarioDocs, EveryKeyHasExactlyOneRowInTheScenariosReadme) {
   EXPECT_EQ(keyReferenceProblems(keys, text.str()), "") << "scenarios/README.md against the loader's keys";
 }
 
+std::string readmeRow(const std::string& key) {
+  std::ifstream in(std::filesystem::path(sourceDir()) / "scenarios" / "README.md");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("| `" + key + "` |", 0) == 0) return line;
+  return "<no row for " + key + ">";
+}
+
+TEST(ScenarioDocs, PeriodIsTheTimeOfOneRevolution) {
+  // trajectory.period is the time of ONE revolution (issue 9: plugin/ is
+  // brought to agree); the reference must say so where a user looks it up
+  EXPECT_THAT(readmeRow("trajectory.period"),
+              HasSubstr("time for one revolution; the whole motion takes `period` × `revolutions`"));
+  EXPECT_THAT(readmeRow("trajectory.revolutions"), HasSubstr("`period` × `revolutions`"));
+}
+
 }  // namespace

@@ -74,10 +74,11 @@ struct TrajectoryConfig {
   std::string type = "circle";    ///< circle | hold
   Point center{0.0, 0.0};         ///< m (circle centre, or the held point)
   double radius = 0.2165;         ///< m (> 0, circle)
-  double period = 1.0;            ///< s (> 0): time for one revolution
+  double period = 1.0;            ///< s (> 0): time for ONE revolution; the whole
+                                  ///< motion takes period x revolutions
   std::string profile = "bang_bang";  ///< bang_bang (paper) | smooth | constant
   double start_angle_deg = 0.0;   ///< phi(0), degrees
-  double revolutions = 1.0;       ///< > 0
+  double revolutions = 1.0;       ///< > 0 (need not be an integer)
 };
 
 struct ControllerConfig {
