@@ -1216,6 +1216,37 @@ TEST(ScenarioOverrides, LoadScenarioAppliesThem) {
 
 // ------------------------------------------- robustness (tests/fuzz corpus)
 
+/// Whether s is well-formed UTF-8 with no control characters but the
+/// newlines between messages; *why says what is wrong and where. Decodes each
+/// code point (independently of the loader's check) and rejects overlong
+/// forms, surrogates and code points above U+10FFFF.
+bool isCleanUtf8(const std::string& s, std::string* why = nullptr) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto fail = [&](const std::string& what) {
+      if (why) *why = what + " at byte " + std::to_string(i);
+      return false;
+    };
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (n == 0) return fail("a byte that starts no character");
+    if (i + n > s.size()) return fail("a truncated sequence");
+    unsigned cp = n == 1 ? c : c & (0x7fu >> n);
+    for (int k = 1; k < n; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if ((b & 0xc0) != 0x80) return fail("a missing continuation byte");
+      cp = (cp << 6) | (b & 0x3fu);
+    }
+    static const unsigned kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kLeast[n]) return fail("an overlong encoding");
+    if (cp >= 0xd800 && cp <= 0xdfff) return fail("a surrogate");
+    if (cp > 0x10ffff) return fail("a code point above U+10FFFF");
+    if ((cp < 0x20 && cp != '\n') || (cp >= 0x7f && cp < 0xa0)) return fail("a control character");
+    i += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+
 std::string sourceDir() {
   const char* dir = std::getenv("CDDR_SOURCE_DIR");
   return dir ? dir : ".";
@@ -1250,6 +1281,8 @@ void expectParsesOrScenarioError(const std::string& text, const std::vector<std:
   } catch (const ScenarioError& e) {
     EXPECT_STRNE(e.what(), "") << what;
     EXPECT_THAT(e.what(), Not(::testing::StartsWith("corpus.yaml: internal error"))) << what;
+    std::string why;
+    EXPECT_TRUE(isCleanUtf8(e.what(), &why)) << what << ": " << why << " in the message\n" << e.what();
   } catch (const std::exception& e) {
     ADD_FAILURE() << what << ": a " << typeid(e).name() << " escaped: " << e.what();
   } catch (...) {
@@ -1332,36 +1365,6 @@ TEST(ScenarioRobustness, MessagesEscapeControlCharactersAndSayStringNotNumber) {
   const std::string m = errorOf(std::string("robot: {si\x01" "de: 1}"));
   EXPECT_THAT(m, HasSubstr("unknown key `robot.si\\x01de`"));
   EXPECT_THAT(errorOf("", {"robot.mass=\"a\tb\""}), HasSubstr("--set robot.mass=\"a\\tb\""));
-}
-
-/// Whether s is well-formed UTF-8 with no control characters but the
-/// newlines between messages; *why says what is wrong and where. Decodes each
-/// code point (independently of the loader's check) and rejects overlong
-/// forms, surrogates and code points above U+10FFFF.
-bool isCleanUtf8(const std::string& s, std::string* why = nullptr) {
-  for (std::size_t i = 0; i < s.size();) {
-    const auto fail = [&](const std::string& what) {
-      if (why) *why = what + " at byte " + std::to_string(i);
-      return false;
-    };
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    const int n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
-    if (n == 0) return fail("a byte that starts no character");
-    if (i + n > s.size()) return fail("a truncated sequence");
-    unsigned cp = n == 1 ? c : c & (0x7fu >> n);
-    for (int k = 1; k < n; ++k) {
-      const unsigned char b = static_cast<unsigned char>(s[i + k]);
-      if ((b & 0xc0) != 0x80) return fail("a missing continuation byte");
-      cp = (cp << 6) | (b & 0x3fu);
-    }
-    static const unsigned kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
-    if (cp < kLeast[n]) return fail("an overlong encoding");
-    if (cp >= 0xd800 && cp <= 0xdfff) return fail("a surrogate");
-    if (cp > 0x10ffff) return fail("a code point above U+10FFFF");
-    if ((cp < 0x20 && cp != '\n') || (cp >= 0x7f && cp < 0xa0)) return fail("a control character");
-    i += static_cast<std::size_t>(n);
-  }
-  return true;
 }
 
 std::string hexDump(const std::string& s) {
