@@ -17,6 +17,8 @@
 #include <sstream>
 #include <initializer_list>
 #include <limits>
+#include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -109,12 +111,14 @@ void expectSame(const Scenario& a, const Scenario& b) {
   CDDR_SAME(controller.feedforward);
   CDDR_SAME(controller.virtual_input);
   CDDR_SAME(controller.rate_hz);
+  CDDR_SAME(controller.gravity_compensation);
   CDDR_SAME(allocator.method);
   CDDR_SAME(allocator.min_tension);
   CDDR_SAME(allocator.max_tension);
   CDDR_SAME(simulation.model);
   CDDR_SAME(simulation.duration);
   CDDR_SAME(simulation.accuracy);
+  CDDR_SAME(simulation.stop_outside);
   CDDR_SAME(output.sample_hz);
 #undef CDDR_SAME
 }
@@ -170,6 +174,7 @@ controller:
   feedforward: false
   virtual_input: torque
   rate_hz: 500
+  gravity_compensation: false
 allocator:
   method: exact
   min_tension: 0.5
@@ -178,6 +183,7 @@ simulation:
   model: reduced
   duration: 3.0
   accuracy: 1.0e-5
+  stop_outside: true
 output:
   sample_hz: 250
 )";
@@ -215,13 +221,16 @@ TEST(ScenarioDefaults, EmptyTextGivesEveryDocumentedDefault) {
   EXPECT_TRUE(s.controller.feedforward);
   EXPECT_EQ(s.controller.virtual_input, "force");
   EXPECT_EQ(s.controller.rate_hz, 0.0);
+  EXPECT_FALSE(s.controller.gravity_compensation);  // no gravity, no external force
   EXPECT_EQ(s.allocator.method, "ipopt");
   EXPECT_EQ(s.allocator.min_tension, 1.0);
   EXPECT_EQ(s.allocator.max_tension, kInf);
   EXPECT_EQ(s.simulation.model, "simbody");
   EXPECT_EQ(s.simulation.duration, 1.0);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-7);
+  EXPECT_FALSE(s.simulation.stop_outside);
   EXPECT_EQ(s.output.sample_hz, 1000.0);
+  EXPECT_TRUE(s.notes.empty());
 }
 
 TEST(ScenarioDefaults, EmptyEquivalentsAreAllDefaults) {
@@ -300,12 +309,15 @@ TEST(ScenarioParse, OneOfEverything) {
   EXPECT_FALSE(s.controller.feedforward);
   EXPECT_EQ(s.controller.virtual_input, "torque");
   EXPECT_EQ(s.controller.rate_hz, 500.0);
+  EXPECT_FALSE(s.controller.gravity_compensation);  // the default would be true (gravity is set)
+  EXPECT_TRUE(s.notes.empty());
   EXPECT_EQ(s.allocator.method, "exact");
   EXPECT_EQ(s.allocator.min_tension, 0.5);
   EXPECT_EQ(s.allocator.max_tension, 50.0);
   EXPECT_EQ(s.simulation.model, "reduced");
   EXPECT_EQ(s.simulation.duration, 3.0);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-5);
+  EXPECT_TRUE(s.simulation.stop_outside);
   EXPECT_EQ(s.output.sample_hz, 250.0);
 }
 
@@ -390,6 +402,54 @@ TEST(ScenarioParse, LoadScenarioFromFile) {
   std::filesystem::remove(path);
 }
 
+TEST(ScenarioParse, GravityCompensationDefaultsToWhetherThereIsALoad) {
+  // absent: on exactly when robot.gravity or robot.external_force is non-zero,
+  // and then a note says so
+  Scenario s = parseOk("");
+  EXPECT_FALSE(s.controller.gravity_compensation);
+  EXPECT_TRUE(s.notes.empty());
+
+  const std::string means =
+      " (the controller adds -m g - F_ext to the cable wrench the allocator must produce; set it "
+      "to false to leave the load to the PD term)";
+  s = parseOk("robot: {gravity: [0, -9.81]}\n");
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(
+                           "case.yaml: controller.gravity_compensation: true by default because "
+                           "robot.gravity is [0, -9.81]" + means));
+  s = parseOk("robot: {external_force: [0, -5]}\n");
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(HasSubstr("because robot.external_force is [0, -5] (")));
+  s = parseOk("robot: {gravity: [0, -9.81], external_force: [1, 0]}\n");
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(HasSubstr(
+                           "because robot.gravity is [0, -9.81] and robot.external_force is [1, 0] (")));
+  s = parseOk("", {"robot.gravity=[0, -1]"});
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_EQ(s.notes.size(), 1u);
+  // replacing the controller section by an override: the note names it
+  s = parseOk("robot: {gravity: [0, -1]}\n", {"controller={kp: 100}"});
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(::testing::StartsWith(
+                           "--set controller={kp: 100}: controller.gravity_compensation: true by default")));
+
+  // given: as given, and no note
+  s = parseOk("robot: {gravity: [0, -9.81]}\ncontroller: {gravity_compensation: false}\n");
+  EXPECT_FALSE(s.controller.gravity_compensation);
+  EXPECT_TRUE(s.notes.empty());
+  s = parseOk("controller: {gravity_compensation: true}\n");
+  EXPECT_TRUE(s.controller.gravity_compensation);
+  EXPECT_TRUE(s.notes.empty());
+  expectError("controller:\n  gravity_compensation: yes\n",
+              {"case.yaml:2: controller.gravity_compensation: expected `true` or `false`", "(found `yes`)"});
+
+  // the resolved scenario writes the resolved value: no note the second time
+  s = parseOk("robot: {external_force: [0, -5]}\n");
+  const std::string text = toYaml(s);
+  EXPECT_THAT(text, HasSubstr("  gravity_compensation: true\n"));
+  const Scenario back = parseOk(text);
+  EXPECT_TRUE(back.controller.gravity_compensation);
+  EXPECT_TRUE(back.notes.empty());
+}
+
 // =============================================================== round trip
 
 void expectRoundTrip(const std::string& yaml) {
@@ -415,8 +475,8 @@ TEST(ScenarioRoundTrip, NumbersThatNeedAllTheirDigits) {
 
 TEST(ScenarioRoundTrip, AwkwardStrings) {
   expectRoundTrip(
-      "name: \"a: b # c, [d] 'e' \\\"f\\\" \\\\ g\"\n"
-      "description: \"tab\\there, newline\\nthere, unicode \\u00e9, trailing space \"\n");
+      "name: \"a: b # c, [d] 'e' \\\"f\\\" g\"\n"  // a name cannot hold a `\\` (a folder)
+      "description: \"tab\\there, newline\\nthere, unicode \\u00e9, \\\\, trailing space \"\n");
   expectRoundTrip("name: 'true'\ndescription: '123'\n");
   expectRoundTrip("description: ''\n");
 }
@@ -428,8 +488,8 @@ TEST(ScenarioRoundTrip, ToYamlWritesEveryKey) {
         "pulley:", "radius:", "inertia:", "damping:", "cable:", "model:", "stiffness_EA:",
         "initial_position:", "trajectory:", "type:", "center:", "period:", "profile:",
         "start_angle_deg:", "revolutions:", "controller:", "law:", "kp:", "kd:", "feedforward:",
-        "virtual_input:", "rate_hz:", "allocator:", "method:", "min_tension:", "max_tension:",
-        "simulation:", "duration:", "accuracy:", "output:", "sample_hz:"})
+        "virtual_input:", "rate_hz:", "gravity_compensation:", "allocator:", "method:", "min_tension:", "max_tension:",
+        "simulation:", "duration:", "accuracy:", "stop_outside:", "output:", "sample_hz:"})
     EXPECT_THAT(text, HasSubstr(key));
   EXPECT_THAT(text, HasSubstr("max_tension: .inf"));
   EXPECT_THAT(text, HasSubstr("anchors: ~"));
@@ -635,10 +695,54 @@ TEST(ScenarioReject, NonBooleanFeedforward) {
               {"case.yaml:2:", "controller.feedforward", "`yes`"});
 }
 
+TEST(ScenarioReject, NonBooleanStopOutside) {
+  expectError("simulation:\n  stop_outside: 1\n",
+              {"case.yaml:2:", "simulation.stop_outside", "expected `true` or `false`", "`1`"});
+  EXPECT_TRUE(parseOk("", {"simulation.stop_outside=true"}).simulation.stop_outside);
+}
+
 TEST(ScenarioReject, NonStringName) {
   expectError("name: [a, b]\n", {"case.yaml:1:", "name", "expected a string", "`[a, b]`"});
   expectError("description: {a: 1}\n", {"case.yaml:1:", "description", "expected a string"});
   expectError("name: ''\n", {"case.yaml:1:", "name", "must not be empty"});
+}
+
+TEST(ScenarioReject, NameMustBeAnOutputFolderName) {
+  // the run writes to out/<name>
+  struct BadName {
+    std::string yaml;
+    std::string found;
+    std::string problem;
+  };
+  for (const BadName& b : std::vector<BadName>{
+           {"name: runs/a\n", "`runs/a`", "must not contain a path separator (`/` or `\\`)"},
+           {"name: ../../etc\n", "`../../etc`", "must not contain a path separator"},
+           {"name: /tmp/x\n", "`/tmp/x`", "must not contain a path separator"},
+           {"name: 'a\\b'\n", "`\"a\\\\b\"`", "must not contain a path separator"},
+           {"name: .\n", "`.`", "must not be `.` or `..`"},
+           {"name: '..'\n", "`\"..\"`", "must not be `.` or `..`"},
+           {"name: ''\n", "`\"\"`", "must not be empty"},
+           {"name: -rf\n", "`-rf`", "must not start with `-`"},
+           {"name: \"a\\tb\"\n", "`\"a\\tb\"`", "must not contain control characters"},
+           {"name: \"a\\x1bb\"\n", "`\"a\\x1bb\"`", "must not contain control characters"},
+           {"name: \"a\\u009bb\"\n", "`\"a\\xc2\\x9bb\"`", "must not contain control characters"},
+           {"name: " + std::string(246, 'n') + "\n", "`\"nnn", "must be at most 245 bytes long (it has 246)"},
+       }) {
+    SCOPED_TRACE(b.yaml);
+    expectError(b.yaml, {"case.yaml:1: name: " + b.problem, "out/<name>", "(found " + b.found});
+  }
+  // an override is checked the same way
+  EXPECT_THAT(errorOf("", {"name=a/b"}), HasSubstr("--set name=a/b: name: must not contain a path separator"));
+  // and so is the default, the file's stem
+  EXPECT_THAT(errorOf("", {}, "runs/-x.yaml"),
+              HasSubstr("runs/-x.yaml: name: must not start with `-` (commands would read the folder's "
+                        "name as an option); it names the run's output folder out/<name> (the default is "
+                        "the file's stem: set `name:`) (found `-x`, the default)"));
+  EXPECT_EQ(parseOk("name: good\n", {}, "runs/-x.yaml").name, "good");
+  // what a folder may be called
+  for (const char* ok : {"fig 5, take 2", "caf\xc3\xa9", "..a", ".hidden", "a.b", "x-", "name_with-dash"})
+    EXPECT_EQ(parseOk(std::string("name: \"") + ok + "\"\n").name, ok);
+  EXPECT_EQ(parseOk("name: " + std::string(245, 'n') + "\n").name.size(), 245u);
 }
 
 TEST(ScenarioReject, MultipleDocuments) {
@@ -764,7 +868,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"trajectory:\n  center: [.NaN, 0]\n", "case.yaml:2:", "trajectory.center",
             "`[.NaN, 0]`", "NaN"},
         Bad{"robot:\n  anchors: [[0, 0], [1, 0], [.nan, 1]]\n", "case.yaml:2:",
-            "robot.anchors[2]", "`[.nan, 1]`", "NaN"},
+            "robot.anchors[3]", "`[.nan, 1]`", "NaN"},
         Bad{"controller:\n  kp: .nan\n", "case.yaml:2:", "controller.kp", "`.nan`", "NaN"},
         Bad{"allocator:\n  max_tension: .nan\n", "case.yaml:2:", "allocator.max_tension",
             "`.nan`", "NaN"},
@@ -841,7 +945,7 @@ TEST(ScenarioReject, AnchorsNotConvex) {
   expectError(
       "robot:\n  anchors:\n    - [-1, -1]\n    - [1, -1]\n    - [0, -0.5]\n    - [1, 1]\n"
       "    - [-1, 1]\n",
-      {"case.yaml:5:", "robot.anchors[2]", "`[0, -0.5]`", "convex"});
+      {"case.yaml:5:", "robot.anchors[3]", "`[0, -0.5]`", "convex"});
 }
 
 TEST(ScenarioReject, AnchorsSelfIntersecting) {
@@ -860,7 +964,7 @@ TEST(ScenarioReject, AnchorsSelfIntersecting) {
 
 TEST(ScenarioReject, AnchorsDuplicateOrCollinear) {
   expectError("robot:\n  anchors: [[-1, -1], [1, -1], [1, -1], [0, 1]]\n",
-              {"case.yaml:2:", "robot.anchors[2]", "coincides with robot.anchors[1]"});
+              {"case.yaml:2:", "robot.anchors[3]", "coincides with robot.anchors[2]"});
   expectError("robot:\n  anchors: [[0, 0], [1, 0], [2, 0]]\n",
               {"case.yaml:2:", "robot.anchors", "collinear"});
 }
@@ -869,7 +973,22 @@ TEST(ScenarioReject, AnchorsNotAList) {
   expectError("robot:\n  anchors: {a: [0, 0]}\n",
               {"case.yaml:2:", "robot.anchors", "expected a list of points", "found a map"});
   expectError("robot:\n  anchors: [[0, 0], [1, 0], [0, 1, 2]]\n",
-              {"case.yaml:2:", "robot.anchors[2]", "found a list of 3", "`[0, 1, 2]`"});
+              {"case.yaml:2:", "robot.anchors[3]", "found a list of 3", "`[0, 1, 2]`"});
+}
+
+TEST(ScenarioReject, AnchorsAreNumberedFromOneAsInTheVideoCsvAndSummary) {
+  // cable i (t<i>_N in timeseries.csv, "cable i" in the summary) is
+  // robot.anchors[i]: the first anchor is robot.anchors[1]
+  const std::string first = errorOf("robot:\n  anchors: [[.nan, 0], [1, 0], [0, 1]]\n");
+  EXPECT_THAT(first, HasSubstr("robot.anchors[1]: NaN is not allowed"));
+  EXPECT_THAT(first, Not(HasSubstr("robot.anchors[0]")));
+  // the edges of the default triangle: the bottom one, and the closing one
+  EXPECT_THAT(errorOf("trajectory: {type: hold, center: [0, -0.5]}\n"),
+              HasSubstr("beyond the edge from anchor 1 [-0.5, -0.288675] to anchor 2 "
+                        "[0.5, -0.288675]"));
+  EXPECT_THAT(errorOf("trajectory: {type: hold, center: [-0.5, 0.3]}\n"),
+              HasSubstr("beyond the edge from anchor 3 [0, 0.57735] to anchor 1 "
+                        "[-0.5, -0.288675]"));
 }
 
 // ---- the trajectory must lie inside the anchors' polygon
@@ -935,6 +1054,42 @@ TEST(ScenarioReject, SeveralErrorsAreReportedTogether) {
   EXPECT_THAT(msg, HasSubstr("case.yaml:2: robot.mass"));
   EXPECT_THAT(msg, HasSubstr("case.yaml:3: robot.side"));
   EXPECT_THAT(msg, HasSubstr("case.yaml:4: output.sample_hz"));
+}
+
+TEST(ScenarioReject, StructureAndValueErrorsAreReportedInOnePass) {
+  // an unknown key, a duplicate key, a bad enum value and a NaN: fixing the
+  // first two must not reveal the other two
+  const std::string msg = errorOf(
+      "robot:\n"
+      "  mass: 1\n"
+      "  mass: 2\n"
+      "  pully: {radius: 0.05}\n"
+      "trajectory: {type: square}\n"
+      "controller: {kp: .nan}\n");
+  EXPECT_THAT(msg, HasSubstr("case.yaml:3: robot.mass: duplicate key (first given on line 2)"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:4: unknown key `robot.pully` (did you mean `robot.pulley`?)"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:5: trajectory.type: unknown value; allowed: circle, hold"));
+  EXPECT_THAT(msg, HasSubstr("case.yaml:6: controller.kp: NaN is not allowed (found `.nan`)"));
+  // structure first, then values
+  EXPECT_LT(msg.find("unknown key"), msg.find("trajectory.type"));
+  // an override's mistake and the file's, together
+  const std::string both = errorOf("robot: {mass: -1, sid: 1}\n", {"robot.mas=2"});
+  EXPECT_THAT(both, HasSubstr("--set robot.mas=2: unknown key `robot.mas`"));
+  EXPECT_THAT(both, HasSubstr("unknown key `robot.sid`"));
+  EXPECT_THAT(both, HasSubstr("case.yaml:1: robot.mass: must be > 0 (found `-1`)"));
+  // a section that is not a map beside a value error
+  const std::string section = errorOf("robot: 3\nsimulation: {duration: 0}\n");
+  EXPECT_THAT(section, HasSubstr("case.yaml:1: robot: expected a map"));
+  EXPECT_THAT(section, HasSubstr("case.yaml:2: simulation.duration: must be > 0"));
+}
+
+TEST(ScenarioReject, RelationChecksWaitForTheSingleValuesToBeValid) {
+  // the circle is too large for the triangle, but that is said only once
+  // the mass is fixed (the relations assume valid single values)
+  const std::string msg = errorOf("robot: {mass: 0}\ntrajectory: {radius: 0.5}\n");
+  EXPECT_THAT(msg, HasSubstr("robot.mass: must be > 0"));
+  EXPECT_THAT(msg, Not(HasSubstr("trajectory.radius")));
+  EXPECT_THAT(errorOf("trajectory: {radius: 0.5}\n"), HasSubstr("trajectory.radius: the circle"));
 }
 
 // =============================================================== overrides
@@ -1061,6 +1216,37 @@ TEST(ScenarioOverrides, LoadScenarioAppliesThem) {
 
 // ------------------------------------------- robustness (tests/fuzz corpus)
 
+/// Whether s is well-formed UTF-8 with no control characters but the
+/// newlines between messages; *why says what is wrong and where. Decodes each
+/// code point (independently of the loader's check) and rejects overlong
+/// forms, surrogates and code points above U+10FFFF.
+bool isCleanUtf8(const std::string& s, std::string* why = nullptr) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto fail = [&](const std::string& what) {
+      if (why) *why = what + " at byte " + std::to_string(i);
+      return false;
+    };
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (n == 0) return fail("a byte that starts no character");
+    if (i + n > s.size()) return fail("a truncated sequence");
+    unsigned cp = n == 1 ? c : c & (0x7fu >> n);
+    for (int k = 1; k < n; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if ((b & 0xc0) != 0x80) return fail("a missing continuation byte");
+      cp = (cp << 6) | (b & 0x3fu);
+    }
+    static const unsigned kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kLeast[n]) return fail("an overlong encoding");
+    if (cp >= 0xd800 && cp <= 0xdfff) return fail("a surrogate");
+    if (cp > 0x10ffff) return fail("a code point above U+10FFFF");
+    if ((cp < 0x20 && cp != '\n') || (cp >= 0x7f && cp < 0xa0)) return fail("a control character");
+    i += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+
 std::string sourceDir() {
   const char* dir = std::getenv("CDDR_SOURCE_DIR");
   return dir ? dir : ".";
@@ -1095,6 +1281,8 @@ void expectParsesOrScenarioError(const std::string& text, const std::vector<std:
   } catch (const ScenarioError& e) {
     EXPECT_STRNE(e.what(), "") << what;
     EXPECT_THAT(e.what(), Not(::testing::StartsWith("corpus.yaml: internal error"))) << what;
+    std::string why;
+    EXPECT_TRUE(isCleanUtf8(e.what(), &why)) << what << ": " << why << " in the message\n" << e.what();
   } catch (const std::exception& e) {
     ADD_FAILURE() << what << ": a " << typeid(e).name() << " escaped: " << e.what();
   } catch (...) {
@@ -1179,6 +1367,146 @@ TEST(ScenarioRobustness, MessagesEscapeControlCharactersAndSayStringNotNumber) {
   EXPECT_THAT(errorOf("", {"robot.mass=\"a\tb\""}), HasSubstr("--set robot.mass=\"a\\tb\""));
 }
 
+std::string hexDump(const std::string& s) {
+  std::string out;
+  char buf[4];
+  for (char c : s) {
+    std::snprintf(buf, sizeof buf, "%02x", static_cast<unsigned char>(c));
+    out += buf;
+  }
+  return out;
+}
+
+void expectCleanMessage(const std::string& msg, const std::string& input) {
+  std::string why;
+  EXPECT_TRUE(isCleanUtf8(msg, &why)) << why << " in the message\n" << msg << "\nfor the input (hex) "
+                                      << hexDump(input);
+}
+
+TEST(ScenarioRobustness, TestPremiseTheUtf8CheckerRejectsWhatItShould) {
+  EXPECT_TRUE(isCleanUtf8("plain, caf\xc3\xa9, \xe6\x97\xa5, \xf0\x9f\x98\x80\nnext line"));
+  for (const char* bad : {"\x80", "\xc3", "\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80",
+                          "\xff", "\x1b[31m", "\xc2\x9b"})
+    EXPECT_FALSE(isCleanUtf8(bad)) << hexDump(bad);
+}
+
+TEST(ScenarioRobustness, InvalidUtf8IsEscapedInEveryMessage) {
+  struct Case {
+    std::string bytes;  // inside a key, a value, an override, a file name
+    std::string shown;  // as every message must show them
+  };
+  const std::vector<Case> cases = {
+      {"\x80", "\\x80"},                                      // a lone continuation byte
+      {"\xbf\xbf", "\\xbf\\xbf"},                             // two of them
+      {"\xc3", "\\xc3"},                                      // truncated: half of an e-acute
+      {"\xe6\x97", "\\xe6\\x97"},                             // truncated 3-byte character
+      {"\xf0\x9f\x98", "\\xf0\\x9f\\x98"},                    // truncated 4-byte character
+      {"\xc0\xaf", "\\xc0\\xaf"},                             // overlong `/` in 2 bytes
+      {"\xe0\x80\xaf", "\\xe0\\x80\\xaf"},                    // overlong `/` in 3 bytes
+      {"\xf0\x80\x80\xaf", "\\xf0\\x80\\x80\\xaf"},           // overlong `/` in 4 bytes
+      {"\xed\xa0\x80", "\\xed\\xa0\\x80"},                    // a UTF-16 surrogate
+      {"\xf4\x90\x80\x80", "\\xf4\\x90\\x80\\x80"},           // above U+10FFFF
+      {"\xfe", "\\xfe"},
+      {"\xe9", "\\xe9"},                                      // Latin-1 e-acute
+      {"\xc2\x9b", "\\xc2\\x9b"},                             // U+009B, a C1 control (CSI)
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE("bytes (hex) " + hexDump(c.bytes));
+    const std::string key = "robot: {ma" + c.bytes + "ss: 1}\n";
+    std::string m = errorOf(key);
+    EXPECT_THAT(m, HasSubstr("case.yaml:1: unknown key `robot.ma" + c.shown + "ss`"));
+    expectCleanMessage(m, key);
+
+    const std::string value = "robot: {mass: h" + c.bytes + "eavy}\n";
+    m = errorOf(value);
+    EXPECT_THAT(m, HasSubstr("robot.mass: expected a number, found a string (found `h" + c.shown + "eavy`)"));
+    expectCleanMessage(m, value);
+
+    const std::string point = "trajectory: {center: [0, n" + c.bytes + "]}\n";
+    m = errorOf(point);
+    EXPECT_THAT(m, HasSubstr("trajectory.center: expected a number as y"));
+    EXPECT_THAT(m, HasSubstr(c.shown));
+    expectCleanMessage(m, point);
+
+    m = errorOf("", {"robot.ma" + c.bytes + "ss=1"});
+    EXPECT_THAT(m, HasSubstr("--set robot.ma" + c.shown + "ss=1: unknown key `robot.ma" + c.shown + "ss`"));
+    expectCleanMessage(m, c.bytes);
+    m = errorOf("", {"robot..ma" + c.bytes + "ss=1"});
+    EXPECT_THAT(m, HasSubstr("empty component in key path `robot..ma" + c.shown + "ss`"));
+    expectCleanMessage(m, c.bytes);
+    m = errorOf("", {"robot.mass=" + c.bytes});
+    expectCleanMessage(m, c.bytes);
+
+    m = errorOf("robot: {mass: 0}\n", {}, "dir/" + c.bytes + ".yaml");
+    EXPECT_THAT(m, HasSubstr("dir/" + c.shown + ".yaml:1: robot.mass: must be > 0"));
+    expectCleanMessage(m, c.bytes);
+  }
+}
+
+TEST(ScenarioRobustness, TextThatIsNotUtf8IsRejected) {
+  // toYaml could not write it back (yaml-cpp writes U+FFFD instead)
+  expectError("description: \"caf\xe9\"\n",
+              {"case.yaml:1: description: must be UTF-8 text", "(found `\"caf\\xe9\"`)"});
+  expectError("name: run\xc0\xaf\n", {"case.yaml:1: name: must be UTF-8 text", "(found `run\\xc0\\xaf`)"});
+  EXPECT_EQ(parseOk("description: caf\xc3\xa9\n").description, "caf\xc3\xa9");
+}
+
+TEST(ScenarioRobustness, ValidUtf8IsShownAsItIsAndCutBetweenCharacters) {
+  EXPECT_THAT(errorOf("robot: {m\xc3\xa4sse: 1}\n"), HasSubstr("unknown key `robot.m\xc3\xa4sse`"));
+  EXPECT_THAT(errorOf("robot: {mass: \xe6\x97\xa5\xe6\x9c\xac \xf0\x9f\x98\x80}\n"),
+              HasSubstr("(found `\xe6\x97\xa5\xe6\x9c\xac \xf0\x9f\x98\x80`)"));
+  // a long value is cut to one line: never in the middle of a character
+  for (const std::string& ch : {std::string("\xc3\xa9"), std::string("\xe6\x97\xa5"),
+                                std::string("\xf0\x9f\x98\x80")}) {
+    for (std::size_t pad = 0; pad < 4; ++pad) {
+      std::string v = std::string(pad, 'x');
+      for (int i = 0; i < 60; ++i) v += ch;
+      const std::string text = "robot: {mass: " + v + "}\n";
+      const std::string m = errorOf(text);
+      EXPECT_THAT(m, HasSubstr("...`)"));
+      expectCleanMessage(m, text);
+    }
+  }
+}
+
+TEST(ScenarioRobustness, RandomBytesGiveCleanMessages) {
+  // a file of random bytes, and random bytes inside keys, values and
+  // overrides: every message must be clean UTF-8 (or the text parses)
+  std::mt19937 rng(20240609);
+  std::uniform_int_distribution<int> byte(0, 255), length(1, 200);
+  auto randomBytes = [&] {
+    std::string s(static_cast<std::size_t>(length(rng)), '\0');
+    for (char& c : s) c = static_cast<char>(byte(rng));
+    return s;
+  };
+  auto check = [&](const std::string& text, const std::vector<std::string>& overrides) {
+    try {
+      parseScenario(text, "random.yaml", overrides);
+    } catch (const ScenarioError& e) {
+      expectCleanMessage(e.what(), text + (overrides.empty() ? "" : " --set " + overrides[0]));
+    }
+  };
+  for (int i = 0; i < 500; ++i) {
+    const std::string r = randomBytes();
+    check(r, {});
+    check("robot:\n  " + r + ": 1\n", {});
+    check("robot: {mass: " + r + "}\n", {});
+    check("description: \"" + r + "\"\nname: '" + r + "'\n", {});
+    check("", {"robot.mass=" + r});
+    check("", {r + "=1"});
+  }
+  const std::string path = ::testing::TempDir() + "/cddr_random_bytes.yaml";
+  {
+    std::ofstream(path, std::ios::binary) << randomBytes() << randomBytes();
+  }
+  try {
+    loadScenario(path);
+  } catch (const ScenarioError& e) {
+    expectCleanMessage(e.what(), "the file " + path);
+  }
+  std::filesystem::remove(path);
+}
+
 // ------------------------------------------------------- numerical faults
 
 TEST(ScenarioFaults, TrajectoryLeavingTheWorkspaceIsRejected) {
@@ -1201,6 +1529,24 @@ TEST(ScenarioFaults, ZeroOrNegativeDurationIsRejected) {
   EXPECT_THAT(errorOf("simulation: {duration: 0}"), HasSubstr("case.yaml:1: simulation.duration: must be > 0 (found `0`)"));
   EXPECT_THAT(errorOf("", {"simulation.duration=-1"}),
               HasSubstr("--set simulation.duration=-1: simulation.duration: must be > 0"));
+}
+
+TEST(ScenarioFaults, SampleRateMustGiveTwoSamplesOnTheGrid) {
+  // samples at k / sample_hz from t = 0: sample_hz * duration >= 1
+  EXPECT_THAT(errorOf("simulation: {duration: 2}\noutput: {sample_hz: 0.4}\n"),
+              HasSubstr("case.yaml:2: output.sample_hz: must be >= 0.5 Hz (1 / simulation.duration, 2 s) "
+                        "so that the output grid k / sample_hz holds at least 2 samples within the run "
+                        "(found `0.4`)"));
+  EXPECT_THAT(errorOf("", {"output.sample_hz=0.5"}),
+              HasSubstr("--set output.sample_hz=0.5: output.sample_hz: must be >= 1 Hz"));
+  EXPECT_THAT(errorOf("simulation: {duration: 1.0e-4}\n"),
+              HasSubstr("case.yaml: output.sample_hz: must be >= 10000 Hz (1 / simulation.duration, "
+                        "0.0001 s)"));
+  EXPECT_THAT(errorOf("simulation: {duration: 1.0e-4}\n"), HasSubstr("(found `1000.0`, the default)"));
+  // exactly 2 samples (t = 0 and t = duration) is enough, also after round-off
+  EXPECT_EQ(parseOk("simulation: {duration: 2}\noutput: {sample_hz: 0.5}\n").output.sample_hz, 0.5);
+  parseOk("simulation: {duration: 0.3}\noutput: {sample_hz: 3.3333333333333333}\n");
+  parseOk("simulation: {duration: 0.1}\noutput: {sample_hz: 10}\n");
 }
 
 TEST(ScenarioFaults, ExtremeGainsAreAccepted) {
@@ -1244,9 +1590,76 @@ void collectKeys(const YAML::Node& node, const std::string& prefix, std::vector<
   }
 }
 
-TEST(ScenarioDocs, EveryKeyIsInTheScenariosReadme) {
+/// A table row of the key reference: its line and the text of its first cell.
+struct ReferenceRow {
+  int line;
+  std::string first;  // the first cell, trimmed (a key row: "`key`")
+};
+
+/// The rows of the Markdown tables in `markdown` whose first cell holds a
+/// backtick (the key rows; headers and separators have none).
+std::vector<ReferenceRow> keyRows(const std::string& markdown) {
+  std::vector<ReferenceRow> rows;
+  std::istringstream in(markdown);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] != '|') continue;
+    std::size_t end = 1;
+    while (end < line.size() && !(line[end] == '|' && line[end - 1] != '\\')) ++end;
+    std::string cell = line.substr(1, end - 1);
+    cell.erase(0, cell.find_first_not_of(' '));
+    cell.erase(cell.find_last_not_of(' ') + 1);
+    if (cell.find('`') != std::string::npos) rows.push_back({n, cell});
+  }
+  return rows;
+}
+
+/// What the key reference `markdown` gets wrong about `keys` ("" if nothing):
+/// every key must have exactly one row whose first cell is the key, and
+/// every key row must name a key.
+std::string keyReferenceProblems(const std::vector<std::string>& keys, const std::string& markdown) {
+  std::string problems;
+  std::map<std::string, int> count;
+  for (const ReferenceRow& r : keyRows(markdown)) {
+    const bool one = r.first.size() > 2 && r.first.front() == '`' && r.first.back() == '`' &&
+                     r.first.find('`', 1) == r.first.size() - 1;
+    const std::string key = one ? r.first.substr(1, r.first.size() - 2) : "";
+    if (!one)
+      problems += "line " + std::to_string(r.line) + ": the first cell \"" + r.first + "\" is not one key\n";
+    else if (std::find(keys.begin(), keys.end(), key) == keys.end())
+      problems += "line " + std::to_string(r.line) + ": a row for `" + key + "`, which the loader does not know\n";
+    else
+      ++count[key];
+  }
+  for (const std::string& key : keys) {
+    if (count[key] == 0) problems += "no row for `" + key + "`\n";
+    if (count[key] > 1) problems += std::to_string(count[key]) + " rows for `" + key + "`\n";
+  }
+  return problems;
+}
+
+TEST(ScenarioDocs, TestPremiseTheReferenceCheckIsExact) {
+  const std::vector<std::string> keys{"robot.mass", "robot.pulley.radius"};
+  const std::string head = "| key | meaning |\n|---|---|\n";
+  const std::string good = head + "| `robot.mass` | m \\| kg |\n| `robot.pulley.radius` | r |\n";
+  EXPECT_EQ(keyReferenceProblems(keys, good), "");
+  // named in the text, or in another row, is not a row of its own
+  EXPECT_EQ(keyReferenceProblems(keys, head + "| `robot.mass` | see `robot.pulley.radius` |\n"),
+            "no row for `robot.pulley.radius`\n");
+  // a stale row, a section for a key, a row twice, a key with extra words
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.pulley.radis` | old |\n"),
+            "line 5: a row for `robot.pulley.radis`, which the loader does not know\n");
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.pulley` | r |\n"),
+            "line 5: a row for `robot.pulley`, which the loader does not know\n");
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.mass` | again |\n"), "2 rows for `robot.mass`\n");
+  EXPECT_EQ(keyReferenceProblems(keys, good + "| `robot.mass` (kg) | m |\n"),
+            "line 5: the first cell \"`robot.mass` (kg)\" is not one key\n");
+}
+
+TEST(ScenarioDocs, EveryKeyHasExactlyOneRowInTheScenariosReadme) {
   // toYaml writes every key the loader knows (the resolved scenario); each
-  // must have its row in scenarios/README.md, the users' key reference.
+  // must have exactly one row in scenarios/README.md, the users' key
+  // reference, and every row there must be a key the loader knows
   std::vector<std::string> keys;
   collectKeys(YAML::Load(toYaml(parseScenario("", "defaults.yaml"))), "", keys);
   ASSERT_GT(keys.size(), 30u) << "premise: toYaml lists every key";
@@ -1254,11 +1667,23 @@ TEST(ScenarioDocs, EveryKeyIsInTheScenariosReadme) {
   ASSERT_TRUE(in) << "scenarios/README.md not found (CDDR_SOURCE_DIR = " << sourceDir() << ")";
   std::stringstream text;
   text << in.rdbuf();
-  std::string missing;
-  for (const auto& key : keys)
-    if (key != "name" && key != "description" && text.str().find("`" + key + "`") == std::string::npos)
-      missing += " " + key;
-  EXPECT_EQ(missing, "") << "keys without a row in scenarios/README.md";
+  EXPECT_EQ(keyReferenceProblems(keys, text.str()), "") << "scenarios/README.md against the loader's keys";
+}
+
+std::string readmeRow(const std::string& key) {
+  std::ifstream in(std::filesystem::path(sourceDir()) / "scenarios" / "README.md");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("| `" + key + "` |", 0) == 0) return line;
+  return "<no row for " + key + ">";
+}
+
+TEST(ScenarioDocs, PeriodIsTheTimeOfOneRevolution) {
+  // trajectory.period is the time of ONE revolution (issue 9: plugin/ is
+  // brought to agree); the reference must say so where a user looks it up
+  EXPECT_THAT(readmeRow("trajectory.period"),
+              HasSubstr("time for one revolution; the whole motion takes `period` × `revolutions`"));
+  EXPECT_THAT(readmeRow("trajectory.revolutions"), HasSubstr("`period` × `revolutions`"));
 }
 
 }  // namespace

@@ -1,14 +1,20 @@
 // Strict loading of scenario files (see scenario.hpp and scenarios/README.md).
 //
-// Loading runs in phases; each phase collects every error it finds and, if
-// there is any, throws one ScenarioError listing them (one per line):
-//   0. parse the YAML text; apply the --set overrides to the tree;
+// Loading runs in phases:
+//   0. parse the YAML text (a text that is not YAML, or holds several
+//      documents, is rejected at once); apply the --set overrides to the tree;
 //   1. structure: every map key known (with a suggestion when not), no
 //      duplicates, sections are maps;
-//   2. values: types, NaN/infinity, enum strings, ranges of single keys;
+//   2. values: types, NaN/infinity, enum strings, ranges of single keys (read
+//      from the tree as it is: the first of duplicate keys, unknown keys
+//      skipped, a section that is not a map gives its defaults);
 //   3. relations: anchors vs cables, anchor polygon convex and
-//      counter-clockwise, min vs max tension, trajectory and initial position
-//      inside the anchors' polygon.
+//      counter-clockwise, min vs max tension, output grid vs duration,
+//      trajectory and initial position inside the anchors' polygon.
+// The override, structure and value errors are collected together and thrown
+// as one ScenarioError (one per line), so a user fixes them in one round.
+// Phase 3 runs only when there were none: its checks take every single value
+// as valid (a polygon test on an anchor that is NaN would say nothing useful).
 // Every message reads "<origin>:<line>: <key.path>: <problem> (found `<v>`)",
 // or "--set <override>: ..." for a value that came from an override.
 #include "scenario.hpp"
@@ -43,6 +49,10 @@ constexpr int kMaxCables = 1000;
 constexpr double kMarginFraction = 1.0e-3;
 constexpr double kMaxAccuracy = 1.0e-2;
 constexpr std::size_t kMaxErrors = 25;
+/// A file path in a message is shown whole (but printable) up to this length.
+constexpr std::size_t kMaxShownPath = 4096;
+
+std::string printable(const std::string& in, std::size_t max = 80);
 
 // ------------------------------------------------------------------ schema
 
@@ -95,10 +105,11 @@ const Key& schema() {
             {"encoder_counts", {}},
             {"encoder_noise", {}},
             {"noise_seed", {}},
-            {"rate_measurement", {}}}},
+            {"rate_measurement", {}},
+            {"gravity_compensation", {}}}},
           {"allocator",
            {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}, {"ipopt_seed_from_exact", {}}}},
-          {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}}},
+          {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}, {"stop_outside", {}}}},
           {"output",
            {{"sample_hz", {}},
             {"video", {{"enabled", {}}, {"fps", {}}, {"width", {}}, {"height", {}}}}}},
@@ -244,6 +255,61 @@ std::string formatPoints(const std::vector<Point>& ps) {
   return s + "]";
 }
 
+/// The length (1 to 4) of the well-formed UTF-8 sequence that starts at
+/// s[i], or 0 if the bytes there are not one: a lone continuation byte, a
+/// truncated sequence, an overlong encoding, a surrogate (U+D800..U+DFFF) or
+/// a code point above U+10FFFF (the table of well-formed sequences in the
+/// Unicode standard, section 3.9).
+std::size_t utf8Length(const std::string& s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char lead = byte(i);
+  if (lead < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xbf;  // the range of the second byte
+  if (lead >= 0xc2 && lead <= 0xdf) n = 2;
+  else if (lead == 0xe0) n = 3, lo = 0xa0;          // no overlong 3-byte forms
+  else if (lead == 0xed) n = 3, hi = 0x9f;          // no surrogates
+  else if (lead >= 0xe1 && lead <= 0xef) n = 3;
+  else if (lead == 0xf0) n = 4, lo = 0x90;          // no overlong 4-byte forms
+  else if (lead >= 0xf1 && lead <= 0xf3) n = 4;
+  else if (lead == 0xf4) n = 4, hi = 0x8f;          // nothing above U+10FFFF
+  else return 0;  // 0x80..0xc1 (continuation, overlong 2-byte lead), 0xf5..0xff
+  if (i + n > s.size() || byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xbf) return 0;
+  return n;
+}
+
+/// Whether s[i] starts a control character: C0 (below 0x20), DEL, or a C1
+/// control U+0080..U+009F (the bytes 0xc2 0x80..0x9f).
+bool isControlAt(const std::string& s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  if (byte(i) < 0x20 || byte(i) == 0x7f) return true;
+  return byte(i) == 0xc2 && i + 1 < s.size() && byte(i + 1) >= 0x80 && byte(i + 1) <= 0x9f;
+}
+
+bool isUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = utf8Length(s, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+/// s in double quotes with `"` and `\` escaped and every other byte as it
+/// is, for messages (printable() then escapes what a message cannot show):
+/// unlike quoted(), it keeps the bytes that are not UTF-8, where yaml-cpp's
+/// emitter writes U+FFFD.
+std::string quotedAsIs(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string quoted(const std::string& s) {
   YAML::Emitter e;
   e << YAML::DoubleQuoted << s;
@@ -289,30 +355,49 @@ void flowText(const YAML::Node& n, std::string& s, int depth) {
     s += "~";
     return;
   }
-  const std::string& v = n.Scalar();
+  const std::string v = n.Scalar().substr(0, 100);
+  if (!isUtf8(v)) {
+    s += quotedAsIs(v);  // the emitter would replace the bytes
+    return;
+  }
   YAML::Emitter e;
   if (n.Tag() == "!") e << YAML::DoubleQuoted;
-  e << YAML::Flow << (v.size() > 100 ? v.substr(0, 100) : v);
+  e << YAML::Flow << v;
   s += e.c_str();
 }
 
-/// Text from the input as it may appear in a one-line message: control
-/// characters escaped (\n, \t, \xNN), at most `max` characters.
-std::string printable(const std::string& in, std::size_t max = 80) {
+/// Text from the input as it may appear in a one-line message: valid UTF-8
+/// with no control characters, at most `max` bytes (cut at a character, with
+/// "..."). Control characters become \n, \t, \r or \xNN, and so does every
+/// byte that is not part of well-formed UTF-8 (a binary file, a Latin-1
+/// name), so a message never carries a raw invalid byte to the terminal.
+std::string printable(const std::string& in, std::size_t max) {
+  auto hex = [](unsigned char c) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "\\x%02x", c);
+    return std::string(buf);
+  };
   std::string out;
-  for (char ch : in) {
-    const unsigned char c = static_cast<unsigned char>(ch);
+  std::vector<std::size_t> ends;  // where each character of `out` ends
+  for (std::size_t i = 0; i < in.size() && out.size() <= max;) {
+    const unsigned char c = static_cast<unsigned char>(in[i]);
+    const std::size_t n = utf8Length(in, i);
     if (c == '\n') out += "\\n";
     else if (c == '\t') out += "\\t";
     else if (c == '\r') out += "\\r";
-    else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else out += ch;
-    if (out.size() > max + 8) break;
+    else if (n == 0 || isControlAt(in, i))
+      for (std::size_t k = 0; k < std::max<std::size_t>(n, 1); ++k)
+        out += hex(static_cast<unsigned char>(in[i + k]));
+    else out.append(in, i, n);
+    i += std::max<std::size_t>(n, 1);
+    ends.push_back(out.size());
   }
-  if (out.size() > max) out = out.substr(0, max - 3) + "...";
+  if (out.size() > max) {
+    std::size_t keep = 0;
+    for (std::size_t e : ends)
+      if (e + 3 <= max) keep = e;
+    out = out.substr(0, keep) + "...";
+  }
   return out;
 }
 
@@ -323,7 +408,7 @@ std::string render(const YAML::Node& n) {
     s = "null";
   } else if (n.IsScalar()) {
     s = n.Scalar();
-    if (n.Tag() == "!" || s.size() > 200) s = quoted(s.size() > 200 ? s.substr(0, 200) : s);
+    if (n.Tag() == "!" || s.size() > 200) s = quotedAsIs(s.substr(0, 200));
   } else {
     // Only as much as is shown: aliases can make a small file a huge tree.
     flowText(n, s, 0);
@@ -458,7 +543,7 @@ YamlText readYaml(const std::string& text) {
       if (counter.stuck) {
         const std::size_t pos = static_cast<std::size_t>(std::max(0, counter.last.pos));
         const char c = pos < text.size() ? text[pos] : '?';
-        out.problem = std::string("unexpected `") + c +
+        out.problem = "unexpected `" + printable(std::string(1, c)) +
                       "` outside a [list] or {map} (quote the value if it is text)";
         out.mark = counter.last;
         return out;
@@ -483,6 +568,37 @@ YamlText readYaml(const std::string& text) {
   return out;
 }
 
+/// The path of the i-th anchor (0-based index) in messages: anchors and
+/// cables are numbered from 1 everywhere the user looks (the video, the
+/// CSV's t1_N..., the summary's "cable 1"), so robot.anchors[1] is the first.
+std::string anchorPath(std::size_t i) { return "robot.anchors[" + std::to_string(i + 1) + "]"; }
+
+/// "anchor 1" for index 0, as anchorPath.
+std::string anchorName(std::size_t i) { return "anchor " + std::to_string(i + 1); }
+
+/// The longest name: a folder name has at most 255 bytes on the usual file
+/// systems, and `cddr workspace` writes out/<name>_workspace.
+constexpr std::size_t kMaxNameBytes = 255 - std::char_traits<char>::length("_workspace");
+
+/// Why `name` cannot be the output folder out/<name> ("" if it can): it must
+/// be one path component (no separator, not `.` or `..`), printable, not
+/// read as a command-line option and short enough for a folder name.
+std::string folderNameProblem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name == "." || name == "..") return "must not be `.` or `..`";
+  if (name.find_first_of("/\\") != std::string::npos)
+    return "must not contain a path separator (`/` or `\\`)";
+  if (name[0] == '-')
+    return "must not start with `-` (commands would read the folder's name as an option)";
+  for (std::size_t i = 0; i < name.size(); ++i)
+    if (isControlAt(name, i)) return "must not contain control characters";
+  if (!isUtf8(name)) return "must be UTF-8 text (the bytes shown as \\xNN are not)";
+  if (name.size() > kMaxNameBytes)
+    return "must be at most " + std::to_string(kMaxNameBytes) + " bytes long (it has " +
+           std::to_string(name.size()) + ")";
+  return "";
+}
+
 std::string fileStem(const std::string& origin) {
   std::string stem = std::filesystem::path(origin).stem().string();
   return stem.empty() ? std::string("scenario") : stem;
@@ -497,22 +613,19 @@ double norm(const Point& a) { return std::hypot(a[0], a[1]); }
 class Loader {
  public:
   explicit Loader(std::string origin)
-      : source_(origin), origin_(origin.empty() ? std::string("<scenario text>") : origin) {}
+      : source_(origin),
+        origin_(origin.empty() ? std::string("<scenario text>") : printable(origin, kMaxShownPath)) {}
 
   Scenario run(const std::string& text, const std::vector<std::string>& overrides) {
     parse(text);
     for (const std::string& o : overrides) applyOverride(o);
-    flush();
-    if (root_.IsDefined() && !root_.IsNull() && !root_.IsMap()) {
+    if (root_.IsDefined() && !root_.IsNull() && !root_.IsMap())
       error("", root_.Mark(),
             "the top level must be a map of sections (" + plainList(childNames(schema())) + ")",
             render(root_));
-      flush();
-    }
     checkStructure(root_, schema(), "");
-    flush();
     Scenario s = readValues();
-    flush();
+    flush();  // every override, structure and value error, in one message
     checkRelations(s);
     flush();
     return s;
@@ -561,7 +674,7 @@ class Loader {
       error(path, e->key.Mark(), problem, render(e->value));
     } else {
       std::string m = where(path, YAML::Mark::null_mark()) + path + ": " + problem +
-                      " (found `" + fallback + "`, the default)";
+                      " (found `" + printable(fallback) + "`, the default)";
       errors_.push_back(std::move(m));
     }
   }
@@ -628,7 +741,7 @@ class Loader {
     }
     for (const std::string& p : parts)
       if (p.empty()) {
-        bad("malformed override: empty component in key path `" + key + "`");
+        bad("malformed override: empty component in key path `" + printable(key) + "`");
         return;
       }
     // the path must exist in the schema
@@ -636,7 +749,7 @@ class Loader {
     std::string path;
     for (std::size_t i = 0; i < parts.size(); ++i) {
       if (!k->isSection()) {
-        bad("`" + path + "` is a value, not a section, so `" + key + "` is not a key");
+        bad("`" + path + "` is a value, not a section, so `" + printable(key) + "` is not a key");
         return;
       }
       const Key* c = k->child(parts[i]);
@@ -835,14 +948,23 @@ class Loader {
     error(path, e->key.Mark(), "expected `true` or `false`, found " + kindOf(n), render(n));
   }
 
-  void readString(const std::string& path, std::string& out) {
+  /// False when the key is given but is not a string (the error is reported).
+  bool readString(const std::string& path, std::string& out) {
     auto e = lookup(path);
-    if (!e) return;
+    if (!e) return true;
     if (!e->value.IsScalar()) {
       error(path, e->key.Mark(), "expected a string, found " + kindOf(e->value), render(e->value));
-      return;
+      return false;
+    }
+    // toYaml could not write other bytes back (yaml-cpp's emitter replaces
+    // them), and the name becomes a folder and a JSON string
+    if (!isUtf8(e->value.Scalar())) {
+      error(path, e->key.Mark(),
+            "must be UTF-8 text (the bytes shown as \\xNN are not)", render(e->value));
+      return false;
     }
     out = e->value.Scalar();
+    return true;
   }
 
   void readEnum(const std::string& path, std::string& out, const std::vector<std::string>& allowed) {
@@ -911,7 +1033,7 @@ class Loader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       Point p{};
       const YAML::Mark m = n[i].Mark().line >= 0 ? n[i].Mark() : e->key.Mark();
-      if (point(path + "[" + std::to_string(i) + "]", n[i], m, p)) ps.push_back(p);
+      if (point(anchorPath(i), n[i], m, p)) ps.push_back(p);
       else ok = false;
     }
     if (!ok) return;
@@ -935,13 +1057,38 @@ class Loader {
   void positive(const std::string& path, double v) { require(v > 0, path, v, "must be > 0"); }
   void nonNegative(const std::string& path, double v) { require(v >= 0, path, v, "must be >= 0"); }
 
+  /// controller.gravity_compensation when the key is absent: on when there
+  /// is a constant load to compensate, with a note saying so (a robot that
+  /// sags under gravity with the paper's controller surprises nobody who
+  /// asked for it, but everybody who did not).
+  bool defaultGravityCompensation(Scenario& s) const {
+    const auto nonZero = [](const Point& p) { return p[0] != 0.0 || p[1] != 0.0; };
+    std::vector<std::string> set;
+    if (nonZero(s.robot.gravity)) set.push_back("robot.gravity is " + shortPoint(s.robot.gravity));
+    if (nonZero(s.robot.external_force))
+      set.push_back("robot.external_force is " + shortPoint(s.robot.external_force));
+    if (set.empty()) return false;
+    s.notes.push_back(where("controller.gravity_compensation", YAML::Mark::null_mark()) +
+                      "controller.gravity_compensation: true by default because " +
+                      (set.size() == 2 ? set[0] + " and " + set[1] : set[0]) +
+                      " (the controller adds -m g - F_ext to the cable wrench the allocator must "
+                      "produce; set it to false to leave the load to the PD term)");
+    return true;
+  }
+
   Scenario readValues() {
     Scenario s;
     s.source_file = source_;
     if (!fileStem(source_).empty()) s.name = fileStem(source_);
 
-    readString("name", s.name);
-    if (has("name") && s.name.empty()) valueError("name", "must not be empty", "");
+    if (readString("name", s.name)) {  // given or the file's stem: it must name a folder
+      const std::string problem = folderNameProblem(s.name);
+      if (!problem.empty())
+        valueError("name",
+                   problem + "; it names the run's output folder out/<name>" +
+                       (has("name") ? "" : " (the default is the file's stem: set `name:`)"),
+                   s.name);
+    }
     readString("description", s.description);
 
     RobotConfig& r = s.robot;
@@ -984,6 +1131,10 @@ class Loader {
     readDouble("controller.encoder_noise", c.encoder_noise);
     readInt("controller.noise_seed", c.noise_seed);
     readEnum("controller.rate_measurement", c.rate_measurement, {"exact", "differenced"});
+    if (has("controller.gravity_compensation"))
+      readBool("controller.gravity_compensation", c.gravity_compensation);
+    else
+      c.gravity_compensation = defaultGravityCompensation(s);
 
     AllocatorConfig& a = s.allocator;
     readEnum("allocator.method", a.method, {"ipopt", "exact"});
@@ -995,6 +1146,7 @@ class Loader {
     readEnum("simulation.model", m.model, {"simbody", "reduced"});
     readDouble("simulation.duration", m.duration);
     readDouble("simulation.accuracy", m.accuracy);
+    readBool("simulation.stop_outside", m.stop_outside);
 
     readDouble("output.sample_hz", s.output.sample_hz);
     VideoConfig& v = s.output.video;
@@ -1073,7 +1225,7 @@ class Loader {
   }
 
   void anchorError(std::size_t i, const std::string& problem, const Point& p) {
-    const std::string path = "robot.anchors[" + std::to_string(i) + "]";
+    const std::string path = anchorPath(i);
     auto e = lookup("robot.anchors");
     const bool written = e && e->value.IsSequence() && i < e->value.size();
     error(path, anchorMark(i), problem, written ? render(e->value[i]) : formatPoint(p));
@@ -1087,7 +1239,7 @@ class Loader {
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t j = (i + 1) % n;
       if (norm(sub(A[j], A[i])) <= 1e-12 * scale) {
-        anchorError(j, "coincides with robot.anchors[" + std::to_string(i) + "] " +
+        anchorError(j, "coincides with " + anchorPath(i) + " " +
                            shortPoint(A[i]) + "; the anchors must be distinct",
                     A[j]);
         return false;
@@ -1187,14 +1339,25 @@ class Loader {
                    formatNumber(a.min_tension));
     }
 
+    // The plants sample at t_k = k / sample_hz for k = 0 .. floor(duration *
+    // sample_hz + 1e-9) (and always at t = duration): the grid needs t_1.
+    const double hz = s.output.sample_hz, duration = s.simulation.duration;
+    if (hz * duration + 1e-9 < 1.0)
+      valueError("output.sample_hz",
+                 "must be >= " + shortNumber(1.0 / duration) + " Hz (1 / simulation.duration, " +
+                     shortNumber(duration) + " s) so that the output grid k / sample_hz holds at "
+                     "least 2 samples within the run",
+                 formatNumber(hz));
+
     const std::vector<Point> A = anchorPositions(r);
     double longest = 0;
     for (std::size_t i = 0; i < A.size(); ++i)
       longest = std::max(longest, norm(sub(A[(i + 1) % A.size()], A[i])));
     const double margin = kMarginFraction * longest;
     auto edgeName = [&](std::size_t i) {
-      return "the edge from anchor " + std::to_string(i) + " " + shortPoint(A[i]) + " to anchor " +
-             std::to_string((i + 1) % A.size()) + " " + shortPoint(A[(i + 1) % A.size()]);
+      const std::size_t j = (i + 1) % A.size();
+      return "the edge from " + anchorName(i) + " " + shortPoint(A[i]) + " to " + anchorName(j) +
+             " " + shortPoint(A[j]);
     };
     auto pointInside = [&](const std::string& path, const Point& p, const std::string& what) {
       const auto [d, edge] = insideDistance(A, p);
@@ -1238,18 +1401,19 @@ class Loader {
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
+  const std::string shown = printable(path, kMaxShownPath);
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st))
-    throw ScenarioError(path + ": cannot read the scenario file: it does not exist");
+    throw ScenarioError(shown + ": cannot read the scenario file: it does not exist");
   if (fs::is_directory(st))
-    throw ScenarioError(path + ": cannot read the scenario file: it is a directory");
+    throw ScenarioError(shown + ": cannot read the scenario file: it is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw ScenarioError(path + ": cannot read the scenario file: " + std::strerror(errno));
+    throw ScenarioError(shown + ": cannot read the scenario file: " + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file: read error");
+  if (in.bad()) throw ScenarioError(shown + ": cannot read the scenario file: read error");
   return parseScenario(text.str(), path, overrides);
 }
 
@@ -1259,7 +1423,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin,
   // keeps the promise for anything it does not (a yaml-cpp exception from a
   // tree shape not foreseen, std::bad_alloc). The fuzz targets treat
   // "internal error" as a bug.
-  const std::string shown = origin.empty() ? std::string("<scenario text>") : origin;
+  const std::string shown =
+      origin.empty() ? std::string("<scenario text>") : printable(origin, kMaxShownPath);
   try {
     return Loader(origin).run(yaml_text, overrides);
   } catch (const ScenarioError&) {
@@ -1304,11 +1469,8 @@ std::string toYaml(const Scenario& s) {
   const RobotConfig& r = s.robot;
   std::ostringstream o;
   o << "# cddr scenario, fully resolved: every key, defaults filled in (SI units).\n";
-  if (!s.source_file.empty()) {
-    std::string src = s.source_file;
-    std::replace(src.begin(), src.end(), '\n', ' ');
-    o << "# loaded from: " << src << "\n";
-  }
+  if (!s.source_file.empty())  // one comment line, whatever bytes the path holds
+    o << "# loaded from: " << printable(s.source_file, kMaxShownPath) << "\n";
   o << "name: " << quoted(s.name) << "\n";
   o << "description: " << quoted(s.description) << "\n";
   o << "robot:\n";
@@ -1369,6 +1531,7 @@ std::string toYaml(const Scenario& s) {
   o << "  encoder_noise: " << num(c.encoder_noise) << "\n";
   o << "  noise_seed: " << c.noise_seed << "\n";
   o << "  rate_measurement: " << word(c.rate_measurement) << "\n";
+  o << "  gravity_compensation: " << (c.gravity_compensation ? "true" : "false") << "\n";
   const AllocatorConfig& a = s.allocator;
   o << "allocator:\n";
   o << "  method: " << word(a.method) << "\n";
@@ -1380,6 +1543,7 @@ std::string toYaml(const Scenario& s) {
   o << "  model: " << word(m.model) << "\n";
   o << "  duration: " << num(m.duration) << "\n";
   o << "  accuracy: " << num(m.accuracy) << "\n";
+  o << "  stop_outside: " << (m.stop_outside ? "true" : "false") << "\n";
   o << "output:\n";
   o << "  sample_hz: " << num(s.output.sample_hz) << "\n";
   o << "  video:\n";

@@ -56,7 +56,9 @@ struct RobotConfig {
   int cables = 3;                 ///< n >= 3; with `side`, a regular polygon
   double side = 1.0;              ///< L_B, m (> 0): regular polygon side length
   std::vector<Point> anchors;     ///< explicit anchors A_i, m; when given they
-                                  ///< override cables/side (n = anchors.size())
+                                  ///< override cables/side (n = anchors.size());
+                                  ///< anchors[0] is anchor (and cable) 1, named
+                                  ///< robot.anchors[1] in messages
   double mass = 1.0;              ///< m, kg (> 0)
   Point gravity{0.0, 0.0};        ///< m/s^2, in the plane (paper: zero)
   Point external_force{0.0, 0.0}; ///< N, constant force of the environment on
@@ -72,10 +74,11 @@ struct TrajectoryConfig {
   std::string type = "circle";    ///< circle | hold
   Point center{0.0, 0.0};         ///< m (circle centre, or the held point)
   double radius = 0.2165;         ///< m (> 0, circle)
-  double period = 1.0;            ///< s (> 0): time for one revolution
+  double period = 1.0;            ///< s (> 0): time for ONE revolution; the whole
+                                  ///< motion takes period x revolutions
   std::string profile = "bang_bang";  ///< bang_bang (paper) | smooth | constant
   double start_angle_deg = 0.0;   ///< phi(0), degrees
-  double revolutions = 1.0;       ///< > 0
+  double revolutions = 1.0;       ///< > 0 (need not be an integer)
 };
 
 struct ControllerConfig {
@@ -95,6 +98,10 @@ struct ControllerConfig {
   int noise_seed = 1;             ///< >= 0; same seed, same run
   std::string rate_measurement = "exact";  ///< exact (ideal tachometer) | differenced
                                   ///< (backward difference of encoder readings; rate_hz > 0)
+  bool gravity_compensation = false;  ///< add -m g - F_ext to the cable wrench the
+                                  ///< allocator must produce; when the key is absent
+                                  ///< the loader resolves it to true if robot.gravity
+                                  ///< or robot.external_force is non-zero (with a note)
 };
 
 struct AllocatorConfig {
@@ -110,6 +117,8 @@ struct SimulationConfig {
   std::string model = "simbody";  ///< simbody | reduced
   double duration = 1.0;          ///< s (> 0)
   double accuracy = 1.0e-7;       ///< integrator relative accuracy (0, 1e-2]
+  bool stop_outside = false;      ///< end the run (failure_kind "left_workspace")
+                                  ///< when the end effector leaves the anchors' polygon
 };
 
 struct VideoConfig {
@@ -120,12 +129,17 @@ struct VideoConfig {
 };
 
 struct OutputConfig {
-  double sample_hz = 1000.0;      ///< rows per second in timeseries.csv (> 0)
+  double sample_hz = 1000.0;      ///< rows per second in timeseries.csv, at
+                                  ///< t = k / sample_hz (and t = duration);
+                                  ///< >= 1 / simulation.duration
   VideoConfig video;
 };
 
 struct Scenario {
-  std::string name = "scenario";  ///< file stem unless `name:` is given; "scenario" for text
+  std::string name = "scenario";  ///< file stem unless `name:` is given; "scenario" for text;
+                                  ///< the output folder out/<name>, so one path
+                                  ///< component (no / or \, not . or .., no leading
+                                  ///< -, no control characters, <= 245 bytes)
   std::string description;        ///< free text from `description:` ("" if absent)
   std::string source_file;        ///< path it was loaded from ("" for defaults;
                                   ///< parseScenario: its `origin`)
@@ -135,6 +149,10 @@ struct Scenario {
   AllocatorConfig allocator;
   SimulationConfig simulation;
   OutputConfig output;
+  std::vector<std::string> notes; ///< what the loader decided for the user that
+                                  ///< they may not expect (e.g. a default that
+                                  ///< depends on other keys), one line each, in
+                                  ///< the messages' form; not errors, not in toYaml
 };
 
 /// Load and validate a scenario file. `overrides` are "key.path=value" strings
