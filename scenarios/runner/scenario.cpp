@@ -52,8 +52,6 @@ constexpr std::size_t kMaxErrors = 25;
 /// A file path in a message is shown whole (but printable) up to this length.
 constexpr std::size_t kMaxShownPath = 4096;
 
-std::string printable(const std::string& in, std::size_t max = 80);
-
 // ------------------------------------------------------------------ schema
 
 struct Key {
@@ -371,7 +369,7 @@ void flowText(const YAML::Node& n, std::string& s, int depth) {
 /// "..."). Control characters become \n, \t, \r or \xNN, and so does every
 /// byte that is not part of well-formed UTF-8 (a binary file, a Latin-1
 /// name), so a message never carries a raw invalid byte to the terminal.
-std::string printable(const std::string& in, std::size_t max) {
+std::string printable(const std::string& in, std::size_t max = 80) {
   auto hex = [](unsigned char c) {
     char buf[8];
     std::snprintf(buf, sizeof buf, "\\x%02x", c);
@@ -1057,10 +1055,10 @@ class Loader {
   void positive(const std::string& path, double v) { require(v > 0, path, v, "must be > 0"); }
   void nonNegative(const std::string& path, double v) { require(v >= 0, path, v, "must be >= 0"); }
 
-  /// controller.gravity_compensation when the key is absent: on when there
-  /// is a constant load to compensate, with a note saying so (a robot that
-  /// sags under gravity with the paper's controller surprises nobody who
-  /// asked for it, but everybody who did not).
+  /// controller.gravity_compensation when the key is absent: on when there is
+  /// a constant load (robot.gravity or robot.external_force non-zero), with a
+  /// note saying so; off, the paper's controller leaves the load to the PD
+  /// term, which holds it only with a steady tracking error.
   bool defaultGravityCompensation(Scenario& s) const {
     const auto nonZero = [](const Point& p) { return p[0] != 0.0 || p[1] != 0.0; };
     std::vector<std::string> set;
