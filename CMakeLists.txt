@@ -39,7 +39,7 @@ cddr_simbody_sources(plugin/src/simbody_plant.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
 # ------------------------------------------------- scenarios and the runner
-add_library(cddr_scenario scenarios/runner/scenario.cpp)
+add_library(cddr_scenario scenarios/runner/scenario.cpp scenarios/runner/run_files.cpp)
 target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_scenario PUBLIC yaml-cpp)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)

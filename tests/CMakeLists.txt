@@ -25,7 +25,7 @@ cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
 cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
 cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
-cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner nlohmann_json::nlohmann_json GTest::gmock)
+cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner cddr_render nlohmann_json::nlohmann_json GTest::gmock)
 # The CLI tests run the program itself.
 target_compile_definitions(test_runner PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
   CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
@@ -42,3 +42,9 @@ cddr_test(test_workspace_map SOURCES test_workspace_map.cpp LIBS cddr_runner cdd
 if(CDDR_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Every shipped scenario, run end to end by the program with rendering.
+cddr_test(test_shipped SOURCES test_shipped.cpp LIBS cddr_scenario)
+target_compile_definitions(test_shipped PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
+  CDDR_SOURCE_DIR_AT_BUILD="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_shipped cddr cddr_render_module)

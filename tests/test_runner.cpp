@@ -3,6 +3,10 @@
 // determinism, and exit codes with messages for rejected input.
 #include "run.hpp"
 
+#include <cddr/render/timeseries.hpp>
+#include <cddr/robot.hpp>
+#include <cddr/trajectory.hpp>
+
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +20,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -254,8 +259,13 @@ TEST(Cli, WithoutTheRenderingModuleOnlyRenderingFailsAndSaysWhereItLooked) {
   EXPECT_EQ(runCommand(run + (dir / "data").string() + " --no-render", out), 0) << out;
   EXPECT_TRUE(fs::is_regular_file(dir / "data" / "summary.json"));
 
-  EXPECT_EQ(runCommand(run + (dir / "rendered").string() + " --set output.video.enabled=false", out), 1) << out;
+  // Exit 3: the run completed, its rendering failed; summary.json says so.
+  EXPECT_EQ(runCommand(run + (dir / "rendered").string() + " --set output.video.enabled=false", out), 3) << out;
   EXPECT_THAT(out, HasSubstr("cannot load the rendering module"));
+  const auto summary = nlohmann::json::parse(readFile(dir / "rendered" / "summary.json"));
+  EXPECT_TRUE(summary["completed"].get<bool>());
+  ASSERT_TRUE(summary.contains("rendering")) << summary.dump(2);
+  EXPECT_THAT(summary["rendering"].get<std::string>(), HasSubstr("failed: cannot load the rendering module"));
   EXPECT_THAT(out, HasSubstr((dir / "bin" / CDDR_RENDER_MODULE_FILE).string() + ": no such file"));
   EXPECT_THAT(out, HasSubstr((dir / "lib" / "cddr" / CDDR_RENDER_MODULE_FILE).string() + ": no such file"));
   EXPECT_TRUE(fs::is_regular_file(dir / "rendered" / "summary.json")) << "the run's data comes before rendering";
@@ -439,6 +449,341 @@ void expectInterruptedBy(int sig, const char* name) {
 
 TEST(Cli, SigintStopsTheRunAndKeepsItsOutputs) { expectInterruptedBy(SIGINT, "SIGINT"); }
 TEST(Cli, SigtermStopsTheRunAndKeepsItsOutputs) { expectInterruptedBy(SIGTERM, "SIGTERM"); }
+
+
+// ----------------------------------------- the run-output contract, end to end
+
+/// A row whose every value is distinct, so a column read from the wrong
+/// place cannot pass.
+PlantSample distinctRow(int n, double t) {
+  PlantSample r;
+  r.t_s = t;
+  double v = 1.0;
+  auto next = [&] { return v += 0.125; };
+  r.X = Vec2(next(), next());
+  r.Xd = Vec2(next(), next());
+  r.ref.X = Vec2(next(), next());
+  r.ref.Xd = Vec2(next(), next());
+  r.ref.Xdd = Vec2(next(), next());
+  r.control.t_s = next();
+  r.control.X_hat = Vec2(next(), next());
+  r.control.ref.X = Vec2(next(), next());
+  r.control.error = Vec2(next(), next());
+  r.control.F_V = Vec2(next(), next());
+  r.control.acceleration_shortfall_mps2 = next();
+  r.control.saturated = true;
+  r.control.status = AllocationStatus::Optimal;
+  r.tension_N = r.control.tension_cmd_N = r.control.tau_Nm = r.beta_rad = r.betad_radps = VecN(n);
+  for (int i = 0; i < n; ++i) {
+    r.control.tension_cmd_N[i] = next();
+    r.tension_N[i] = next();
+    r.control.tau_Nm[i] = next();
+    r.beta_rad[i] = next();
+    r.betad_radps[i] = next();
+  }
+  r.slack.assign(n, 0);
+  r.slack[1] = 1;
+  return r;
+}
+
+/// What the writer must have put in column c of `row`, derived here from the
+/// row's fields (not through the writer's own mapping).
+double expectedValue(const runfiles::ColumnRef& c, const PlantSample& r) {
+  using Col = runfiles::Column;
+  using Cab = runfiles::CableColumn;
+  if (c.per_cable) {
+    const int i = c.cable - 1;
+    const std::map<Cab, double> cable = {{Cab::TensionCmd, r.control.tension_cmd_N[i]},
+                                         {Cab::Tension, r.tension_N[i]},
+                                         {Cab::Torque, r.control.tau_Nm[i]},
+                                         {Cab::Angle, r.beta_rad[i]},
+                                         {Cab::Rate, r.betad_radps[i]},
+                                         {Cab::Slack, double(r.slack[i])}};
+    return cable.at(c.cable_column);
+  }
+  const std::map<Col, double> scalar = {
+      {Col::Time, r.t_s}, {Col::X, r.X.x()}, {Col::Y, r.X.y()}, {Col::Vx, r.Xd.x()}, {Col::Vy, r.Xd.y()},
+      {Col::XR, r.ref.X.x()}, {Col::YR, r.ref.X.y()}, {Col::VxR, r.ref.Xd.x()}, {Col::VyR, r.ref.Xd.y()},
+      {Col::Ex, r.ref.X.x() - r.X.x()}, {Col::Ey, r.ref.X.y() - r.X.y()}, {Col::XRdd, r.ref.Xdd.x()},
+      {Col::YRdd, r.ref.Xdd.y()}, {Col::FVx, r.control.F_V.x()}, {Col::FVy, r.control.F_V.y()},
+      {Col::CtrlTime, r.control.t_s}, {Col::XHat, r.control.X_hat.x()}, {Col::YHat, r.control.X_hat.y()},
+      {Col::CtrlXR, r.control.ref.X.x()}, {Col::CtrlYR, r.control.ref.X.y()},
+      {Col::CtrlEx, r.control.error.x()}, {Col::CtrlEy, r.control.error.y()}, {Col::AllocOk, 1.0},
+      {Col::Saturated, 1.0}, {Col::AccelShortfall, r.control.acceleration_shortfall_mps2}};
+  return scalar.at(c.column);
+}
+
+TEST(Outputs, EveryColumnGoesFromTheWriterToTheReader) {
+  // The runner's writer and the renderer's reader share the contract of
+  // run_files.hpp; every column of it, under both readings of F_V, must come
+  // back with its value. %.10g keeps 10 significant digits: 1e-9 relative.
+  for (const char* reading : {"force", "torque"}) {
+    for (int n : {3, 5}) {
+      const auto s = scenario::parseScenario("", "contract",
+                                             {"robot.cables=" + std::to_string(n), std::string("controller.virtual_input=") + reading});
+      const fs::path dir = freshDir(std::string("contract_") + reading);
+      runner::RunOutput run;
+      run.scenario = s;
+      run.result.samples = {distinctRow(n, 0.0), distinctRow(n, 0.5)};
+      run.summary.end_time_s = 0.5;
+      runner::writeOutputs(dir.string(), run);
+      const auto ts = render::TimeSeries::load((dir / runfiles::kTimeSeries).string());
+      EXPECT_EQ(ts.numCables(), n);
+      EXPECT_EQ(ts.torqueReading(), std::string(reading) == "torque");
+      const auto columns = runfiles::layout(n);
+      EXPECT_EQ(ts.columnNames().size(), columns.size()) << "no column outside the contract";
+      for (const auto& c : columns) {
+        const std::string name = runfiles::columnName(c, ts.torqueReading());
+        ASSERT_TRUE(ts.hasColumn(name)) << name;
+        for (size_t k = 0; k < 2; ++k) {
+          const double expected = expectedValue(c, run.result.samples[k]);
+          EXPECT_NEAR(ts.column(name)[k], expected, 1e-9 * std::abs(expected))
+              << reading << ", " << n << " cables, column " << name << ", row " << k;
+        }
+      }
+      fs::remove_all(dir);
+    }
+  }
+}
+
+TEST(Outputs, AStreamedRunWritesWhatAKeptRunWrites) {
+  // RunOptions::writer streams the rows to disk and keeps none; the files
+  // and the summary are those of the run that kept its rows.
+  const auto s = shortPaperScenario(0.2);
+  const fs::path kept = freshDir("kept"), streamed = freshDir("streamed");
+  const auto a = runner::runScenario(s);
+  runner::writeOutputs(kept.string(), a);
+  runner::RunWriter writer(streamed.string(), s);
+  runner::RunOptions options;
+  options.writer = &writer;
+  const auto b = runner::runScenario(s, options);
+  writer.finish(b);
+  EXPECT_TRUE(b.result.samples.empty()) << "a streamed run keeps no rows";
+  EXPECT_EQ(readFile(kept / runfiles::kTimeSeries), readFile(streamed / runfiles::kTimeSeries));
+  EXPECT_EQ(summaryWithoutWallTime(kept / runfiles::kSummary), summaryWithoutWallTime(streamed / runfiles::kSummary));
+  fs::remove_all(kept);
+  fs::remove_all(streamed);
+}
+
+TEST(Outputs, ANewRunRemovesWhatAnEarlierRunLeft) {
+  // An earlier run's report, video, plots and frames would describe another
+  // run beside the new CSV; the user's own files stay.
+  const fs::path dir = freshDir("stale");
+  fs::create_directories(dir / runfiles::kPlots);
+  fs::create_directories(dir / runfiles::kFrames);
+  for (const fs::path& f : {dir / runfiles::kReport, dir / runfiles::kVideo, dir / runfiles::kPlots / "old.png",
+                           dir / runfiles::kFrames / "frame_000.png", dir / "notes.txt"})
+    std::ofstream(f) << "old";
+  runner::writeOutputs(dir.string(), runner::runScenario(shortPaperScenario(0.01)));
+  for (const std::string& gone : {runfiles::kReport, runfiles::kVideo, runfiles::kPlots, runfiles::kFrames})
+    EXPECT_FALSE(fs::exists(dir / gone)) << gone << " of the earlier run is still there";
+  EXPECT_TRUE(fs::is_regular_file(dir / "notes.txt")) << "a file that is not a run output must stay";
+  EXPECT_TRUE(fs::is_regular_file(dir / runfiles::kTimeSeries));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ANoRenderRunIntoARenderedFolderLeavesNoOldReport) {
+  const fs::path dir = freshDir("cli_stale");
+  const std::string run = "run " + sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml --out " + dir.string() +
+                          " --set allocator.method=exact --set simulation.duration=0.05 --quiet";
+  std::string out;
+  ASSERT_EQ(runCli(run + " --no-video --set controller.kp=2000", out), 0) << out;
+  ASSERT_TRUE(fs::is_regular_file(dir / runfiles::kReport)) << out;
+  ASSERT_EQ(runCli(run + " --no-render --set controller.kp=500", out), 0) << out;
+  EXPECT_FALSE(fs::exists(dir / runfiles::kReport)) << "the old report (K_P = 2000) survived the new run";
+  EXPECT_FALSE(fs::exists(dir / runfiles::kPlots));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, AnUnusableOutIsRejectedBeforeSimulating) {
+  // --out naming a file, or a folder under a file: exit 2 and no simulation
+  // (no summary line); before, the run simulated first and lost its results.
+  const fs::path file = freshDir("out_is_a_file");
+  std::ofstream(file) << "not a folder";
+  for (const fs::path& out : {file, file / "sub"}) {
+    std::string text;
+    const int rc = runCli("run " + sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml --out " + out.string() +
+                              " --set allocator.method=exact --quiet",
+                          text);
+    EXPECT_EQ(rc, 2) << text;
+    EXPECT_THAT(text, HasSubstr("--out " + out.string()));
+    EXPECT_THAT(text, ::testing::Not(HasSubstr("peak error"))) << "it simulated before checking --out";
+  }
+  fs::remove(file);
+}
+
+TEST(Cli, WrongArgumentsExit2) {
+  std::string out;
+  EXPECT_EQ(runCli("run", out), 2) << out;  // no scenario
+  EXPECT_EQ(runCli("run x.yaml --no-such-flag", out), 2) << out;
+  EXPECT_EQ(runCli("frobnicate", out), 2) << out;
+  EXPECT_EQ(runCli("", out), 2) << out;
+  EXPECT_EQ(runCli("--help", out), 0) << out;
+}
+
+TEST(Cli, ProgressLinesWithAnEtaWhenNotATerminal) {
+  const fs::path dir = freshDir("progress");
+  std::string out;
+  ASSERT_EQ(runCli("run " + sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml --out " + dir.string() +
+                       " --set allocator.method=exact --set simulation.duration=0.5 --no-render --progress-every 0.01",
+                   out),
+            0)
+      << out;
+  EXPECT_THAT(out, HasSubstr("s left"));
+  EXPECT_THAT(out, ::testing::ContainsRegex("t = 0\\.[0-9]+ / 0\\.500 s \\([0-9]+ %\\)"));
+  fs::remove_all(dir);
+}
+
+// ------------------------------------------ figures that must not mislead
+
+TEST(Summary, SampledRunsReportTheTrueTrackingError) {
+  // Under sampled control every row holds the controller output of the last
+  // tick, with that tick's X_R; the summary's errors must be X_R(t) - X(t) at
+  // the row's own time. Recomputed here from the CSV's positions and an
+  // independent evaluation of the paper's circle (same as the scenario's).
+  // 1e-9 m: the CSV keeps 10 significant digits of ~0.2 m positions.
+  constexpr double kTol_m = 1e-9;
+  const auto circle = makeCircle(CircleParams{});
+  for (const char* rate : {"100", "250", "333"}) {
+    for (const char* plant : {"simbody", "reduced"}) {
+      const auto s = scenario::loadScenario(
+          sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
+          {"allocator.method=exact", std::string("controller.rate_hz=") + rate, std::string("simulation.model=") + plant});
+      const fs::path dir = freshDir(std::string("true_error_") + rate + plant);
+      const auto out = runner::runScenario(s);
+      ASSERT_TRUE(out.summary.completed) << out.summary.failure;
+      runner::writeOutputs(dir.string(), out);
+      const auto ts = render::TimeSeries::load((dir / runfiles::kTimeSeries).string());
+      double peak = 0, sumSq = 0, sumSqHeld = 0;
+      for (size_t k = 0; k < ts.numRows(); ++k) {
+        const double t = ts.time_s()[k];
+        const Vec2 X(ts.column(runfiles::Column::X)[k], ts.column(runfiles::Column::Y)[k]);
+        const Vec2 e = circle->at(t).X - X;
+        peak = std::max(peak, e.norm());
+        sumSq += e.squaredNorm();
+        const Vec2 held(ts.column(runfiles::Column::CtrlXR)[k], ts.column(runfiles::Column::CtrlYR)[k]);
+        sumSqHeld += (held - X).squaredNorm();
+      }
+      const double rms = std::sqrt(sumSq / ts.numRows());
+      const std::string what = std::string(plant) + " at " + rate + " Hz";
+      EXPECT_NEAR(out.summary.peak_error_m, peak, kTol_m) << what;
+      EXPECT_NEAR(out.summary.rms_error_m, rms, kTol_m) << what;
+      // The premise: pairing X with the held reference gives another figure
+      // (the peak may fall on a tick, where the two agree; the RMS cannot).
+      const double rmsHeld = std::sqrt(sumSqHeld / ts.numRows());
+      EXPECT_GT(std::abs(rmsHeld - rms), 0.02 * rms) << what << ": the held reference should differ";
+      fs::remove_all(dir);
+    }
+  }
+}
+
+TEST(Summary, ACableThatStartsSlackIsCountedAsTheTimeSeriesShowsIt) {
+  // A vertical robot with no gravity compensation and min_tension 0: the
+  // allocator asks nothing of the lower cables, the mass falls towards them,
+  // and they start slack. The events must say so at t = 0 and the summary's
+  // slack figures must be what the CSV's slack columns show (to one sample
+  // interval per event for the time).
+  const auto s = scenario::loadScenario(
+      sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
+      {"allocator.method=exact", "robot.gravity=[0, -9.81]", "controller.gravity_compensation=false",
+       "allocator.min_tension=0", "trajectory.type=hold", "simulation.duration=0.3"});
+  const auto out = runner::runScenario(s);
+  ASSERT_TRUE(out.summary.completed) << out.summary.failure;
+  ASSERT_FALSE(out.result.events.empty());
+  int atStart = 0;
+  for (const CableEvent& e : out.result.events)
+    if (e.t_s == 0.0) {
+      EXPECT_EQ(e.kind, CableEventKind::Slack) << "an event at t = 0 can only be a cable starting slack";
+      ++atStart;
+    }
+  EXPECT_GT(atStart, 0) << "premise: some cable starts slack";
+  // Never a taut event without a slack event before it.
+  std::map<int, bool> slack;
+  for (const CableEvent& e : out.result.events) {
+    if (e.kind == CableEventKind::Taut) {
+      EXPECT_TRUE(slack[e.cable]) << "taut at " << e.t_s << " without slack first";
+    }
+    slack[e.cable] = e.kind == CableEventKind::Slack;
+  }
+  const fs::path dir = freshDir("start_slack");
+  runner::writeOutputs(dir.string(), out);
+  const auto ts = render::TimeSeries::load((dir / runfiles::kTimeSeries).string());
+  int transitions = 0;
+  double slackTime = 0;
+  for (int i = 1; i <= ts.numCables(); ++i) {
+    const auto& flag = ts.column(runfiles::CableColumn::Slack, i);
+    for (size_t k = 0; k < flag.size(); ++k) {
+      if (flag[k] > 0.5 && (k == 0 || flag[k - 1] < 0.5)) ++transitions;
+      if (flag[k] > 0.5 && k + 1 < flag.size()) slackTime += ts.time_s()[k + 1] - ts.time_s()[k];
+    }
+  }
+  EXPECT_EQ(out.summary.slack_events, transitions);
+  EXPECT_NEAR(out.summary.slack_time_s, slackTime, 2.0 * out.summary.slack_events / s.output.sample_hz);
+  fs::remove_all(dir);
+}
+
+/// A fast circle that overshoots the triangle's lower edge: radius 0.27 m
+/// (the edge is 0.289 m below the centre) in 0.4 s.
+std::vector<std::string> overshootingCircle() {
+  return {"allocator.method=exact", "trajectory.radius=0.27", "trajectory.period=0.4", "trajectory.start_angle_deg=-90",
+          "simulation.duration=0.6", "simulation.model=reduced"};
+}
+
+TEST(Summary, TimeOutsideTheFrameIsMeasuredAndCanStopTheRun) {
+  const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", overshootingCircle());
+  const auto out = runner::runScenario(s);
+  ASSERT_TRUE(out.summary.completed) << out.summary.failure;
+  // Recomputed from the rows with the robot's own polygon test.
+  std::vector<Vec2> A;
+  for (const auto& a : scenario::anchorPositions(s.robot)) A.emplace_back(a[0], a[1]);
+  double beyond = 0, time = 0;
+  for (size_t k = 0; k < out.result.samples.size(); ++k) {
+    const double d = insideDistance(A, out.result.samples[k].X);
+    beyond = std::max(beyond, -d);
+    if (d < 0 && k + 1 < out.result.samples.size()) time += out.result.samples[k + 1].t_s - out.result.samples[k].t_s;
+  }
+  ASSERT_GT(beyond, 1e-3) << "premise: the mass must leave the triangle";
+  EXPECT_DOUBLE_EQ(out.summary.max_outside_m, beyond);
+  EXPECT_NEAR(out.summary.outside_time_s, time, 1e-12);
+  EXPECT_GT(out.summary.outside_time_s, 0.0);
+
+  auto stop = overshootingCircle();
+  stop.push_back("simulation.stop_outside=true");
+  const auto stopped =
+      runner::runScenario(scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", stop));
+  EXPECT_FALSE(stopped.summary.completed);
+  EXPECT_EQ(stopped.summary.failure_kind, "left_workspace");
+  EXPECT_THAT(stopped.summary.failure, HasSubstr("left the anchors' polygon"));
+  ASSERT_FALSE(stopped.result.samples.empty());
+  EXPECT_LT(insideDistance(A, stopped.result.samples.back().X), 0.0) << "it stops at the first row outside";
+  EXPECT_GE(insideDistance(A, stopped.result.samples[stopped.result.samples.size() - 2].X), 0.0);
+}
+
+TEST(Cli, LeavingTheFrameIsAWarning) {
+  const fs::path dir = freshDir("outside");
+  std::string args = "run " + sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml --quiet --no-render --out " + dir.string();
+  for (const auto& o : overshootingCircle()) args += " --set " + o;
+  std::string out;
+  EXPECT_EQ(runCli(args, out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("warning: the end effector left the anchors' polygon"));
+  const auto j = nlohmann::json::parse(readFile(dir / runfiles::kSummary));
+  EXPECT_GT(j["outside_time_s"].get<double>(), 0.0);
+  EXPECT_GT(j["max_outside_m"].get<double>(), 1e-3);
+  fs::remove_all(dir);
+}
+
+TEST(Summary, OutputSamplingCannotShortenARun) {
+  // 0.7 samples/s over 2 s: rows at 0 and 1/0.7 s, and always the end, 2 s
+  // (the run used to stop at 1.43 s and report "completed").
+  const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
+                                        {"allocator.method=exact", "simulation.duration=2", "output.sample_hz=0.7"});
+  const auto out = runner::runScenario(s);
+  ASSERT_TRUE(out.summary.completed) << out.summary.failure;
+  ASSERT_EQ(out.result.samples.size(), 3u);
+  EXPECT_DOUBLE_EQ(out.result.samples[1].t_s, 1 / 0.7);
+  EXPECT_EQ(out.result.samples.back().t_s, 2.0);
+  EXPECT_EQ(out.summary.end_time_s, 2.0);
+}
 
 }  // namespace
 }  // namespace cddr

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -193,16 +194,19 @@ Vec2 Robot::velocityFromRates(const Vec2& X, const VecN& betad) const {
   return (D.transpose() * D).ldlt().solve(D.transpose() * betad);
 }
 
-bool Robot::isInside(const Vec2& X, double margin_m) const {
-  const auto& A = m_params.anchors_m;
-  const int n = numCables();
-  for (int i = 0; i < n; ++i) {
+double insideDistance(const std::vector<Vec2>& A, const Vec2& X) {
+  const size_t n = A.size();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) {
     const Vec2& a = A[i];
     const Vec2& b = A[(i + 1) % n];
-    const double distance = cross(a, b, X) / (b - a).norm();  // > 0 inside (CCW)
-    if (!(distance > margin_m)) return false;
+    nearest = std::min(nearest, cross(a, b, X) / (b - a).norm());  // > 0 inside (CCW)
   }
-  return true;
+  return nearest;
+}
+
+bool Robot::isInside(const Vec2& X, double margin_m) const {
+  return insideDistance(m_params.anchors_m, X) > margin_m;
 }
 
 }  // namespace cddr

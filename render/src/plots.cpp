@@ -17,6 +17,9 @@
 namespace fs = std::filesystem;
 
 namespace cddr::render {
+
+using Col = runfiles::Column;
+using Cab = runfiles::CableColumn;
 namespace {
 
 // One colour per cable (and per run in overlays), the same in every plot.
@@ -82,7 +85,7 @@ struct Interval { double t0, t1; };
 /// Slack intervals of cable i from its slack column (gaps under 2 ms merged,
 /// so a chattering cable does not add hundreds of rectangles).
 std::vector<Interval> slackIntervals(const TimeSeries& ts, int cable) {
-  const auto& s = ts.cableColumn("slack", cable, "");
+  const auto& s = ts.column(Cab::Slack, cable);
   const auto& t = ts.time_s();
   std::vector<Interval> out;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -105,18 +108,19 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
   {
     std::ofstream d(fs::path(plots_dir) / "plots.dat");
     if (!d) throw std::runtime_error("cannot write '" + (fs::path(plots_dir) / "plots.dat").string() + "'");
-    d << "# t_s xr_m yr_m xrdd_mps2 yrdd_mps2 ex_mm ey_mm fvx_N fvy_N x_m y_m";
-    for (const char* p : {"t", "tcmd"})
-      for (int i = 1; i <= n; ++i) d << " " << p << i << "_N";
-    for (int i = 1; i <= n; ++i) d << " tau" << i << "_Nm";
+    d << "# t_s xr_m yr_m xrdd_mps2 yrdd_mps2 ex_mm ey_mm " << runfiles::columnName(Col::FVx, ts.torqueReading()) << " "
+      << runfiles::columnName(Col::FVy, ts.torqueReading()) << " x_m y_m";
+    for (Cab p : {Cab::Tension, Cab::TensionCmd})
+      for (int i = 1; i <= n; ++i) d << " " << runfiles::columnName(p, i);
+    for (int i = 1; i <= n; ++i) d << " " << runfiles::columnName(Cab::Torque, i);
     d << "\n";
     std::vector<const std::vector<double>*> cols = {
-        &ts.column("t_s"), &ts.column("xr_m"), &ts.column("yr_m"), &ts.column("xrdd_mps2"),
-        &ts.column("yrdd_mps2"), &ts.column("ex_m"), &ts.column("ey_m"), &ts.column("fvx_N"),
-        &ts.column("fvy_N"), &ts.column("x_m"), &ts.column("y_m")};
-    for (int i = 1; i <= n; ++i) cols.push_back(&ts.cableColumn("t", i, "_N"));
-    for (int i = 1; i <= n; ++i) cols.push_back(&ts.cableColumn("tcmd", i, "_N"));
-    for (int i = 1; i <= n; ++i) cols.push_back(&ts.cableColumn("tau", i, "_Nm"));
+        &ts.column(Col::Time), &ts.column(Col::XR), &ts.column(Col::YR), &ts.column(Col::XRdd),
+        &ts.column(Col::YRdd), &ts.column(Col::Ex), &ts.column(Col::Ey), &ts.column(Col::FVx),
+        &ts.column(Col::FVy), &ts.column(Col::X), &ts.column(Col::Y)};
+    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(Cab::Tension, i));
+    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(Cab::TensionCmd, i));
+    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(Cab::Torque, i));
     char buf[32];
     for (std::size_t r = 0; r < ts.numRows(); ++r) {
       for (std::size_t c = 0; c < cols.size(); ++c) {
@@ -177,7 +181,8 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
     << shade_keys.str() << "\n"
     << "unset arrow 1\nunset label 1\n" << unshade;
 
-  out("virtual_force.png", "Virtual Cartesian force input F_V  (" + figs + "b)", "force (N)");
+  out("virtual_force.png", "Virtual Cartesian force input F_V  (" + figs + "b)",
+      ts.torqueReading() ? "F_V = S tau (N m, torque reading)" : "force (N)");
   g << "plot 'plots.dat' u 1:8 w l lw 2 lc rgb '" << colorOf(0) << "' t 'F_{Vx}', "
     << "'' u 1:9 w l lw 2 dt (12,6) lc rgb '" << colorOf(1) << "' t 'F_{Vy}'\n";
 
@@ -267,17 +272,17 @@ void writeOverlayPlot(const std::string& png_path, OverlayQuantity q, const std:
       for (std::size_t r = 0; r < ts.numRows(); ++r) {
         double v = 0;
         switch (q) {
-          case OverlayQuantity::ErrorX_mm: v = 1000 * ts.column("ex_m")[r]; break;
-          case OverlayQuantity::ErrorY_mm: v = 1000 * ts.column("ey_m")[r]; break;
+          case OverlayQuantity::ErrorX_mm: v = 1000 * ts.column(Col::Ex)[r]; break;
+          case OverlayQuantity::ErrorY_mm: v = 1000 * ts.column(Col::Ey)[r]; break;
           case OverlayQuantity::ErrorNorm_mm:
-            v = 1000 * std::hypot(ts.column("ex_m")[r], ts.column("ey_m")[r]);
+            v = 1000 * std::hypot(ts.column(Col::Ex)[r], ts.column(Col::Ey)[r]);
             break;
           case OverlayQuantity::MinTension_N:
           case OverlayQuantity::MinTorque_Nm:
             v = 1e300;
             for (int i = 1; i <= ts.numCables(); ++i)
-              v = std::min(v, q == OverlayQuantity::MinTension_N ? ts.cableColumn("t", i, "_N")[r]
-                                                                 : ts.cableColumn("tau", i, "_Nm")[r]);
+              v = std::min(v, q == OverlayQuantity::MinTension_N ? ts.column(Cab::Tension, i)[r]
+                                                                 : ts.column(Cab::Torque, i)[r]);
             break;
         }
         char buf[64];

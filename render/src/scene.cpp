@@ -8,6 +8,9 @@
 
 namespace cddr::render {
 
+using Col = runfiles::Column;
+using Cab = runfiles::CableColumn;
+
 Color tensionColor(double tension_N, double max_N) {
   // A compact "viridis-like" ramp with a red top, so the most loaded cable
   // stands out: dark blue (0) -> teal -> green-yellow -> orange -> red (max).
@@ -53,16 +56,16 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
   c.pulley_radius_m = sc.robot.pulley.radius;
   c.title = sc.name;
   // Reference path (Figs. 5, 6) from the xr/yr columns, at most ~2000 points.
-  const auto& xr = ts.column("xr_m");
-  const auto& yr = ts.column("yr_m");
+  const auto& xr = ts.column(Col::XR);
+  const auto& yr = ts.column(Col::YR);
   std::size_t step = std::max<std::size_t>(1, xr.size() / 2000);
   for (std::size_t i = 0; i < xr.size(); i += step) c.reference_path_m.push_back({xr[i], yr[i]});
   c.reference_path_m.push_back({xr.back(), yr.back()});
   // Colour-map top: the largest actual or commanded tension of the run.
   double tmax = 1.0;
   for (int i = 1; i <= ts.numCables(); ++i)
-    for (const char* p : {"t", "tcmd"})
-      for (double v : ts.cableColumn(p, i, "_N"))
+    for (Cab p : {Cab::Tension, Cab::TensionCmd})
+      for (double v : ts.column(p, i))
         if (std::isfinite(v)) tmax = std::max(tmax, v);
   c.tension_scale_N = tmax;
   // View: the anchors plus their pulleys, the mass path, with a margin.
@@ -72,8 +75,8 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
     x1 = std::max(x1, x + r); y1 = std::max(y1, y + r);
   };
   for (const auto& a : c.anchors_m) grow(a[0], a[1], c.pulley_radius_m);
-  const auto& x = ts.column("x_m");
-  const auto& y = ts.column("y_m");
+  const auto& x = ts.column(Col::X);
+  const auto& y = ts.column(Col::Y);
   for (std::size_t i = 0; i < x.size(); ++i)
     if (std::isfinite(x[i]) && std::isfinite(y[i])) grow(x[i], y[i], 0.03);
   const double margin = 0.08 * std::max(x1 - x0, y1 - y0);
@@ -96,32 +99,32 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
   auto lerp = [&](const std::vector<double>& col) { return col[row] + f * (col[row + 1] - col[row]); };
   const std::size_t nearest = f < 0.5 ? row : row + 1;
 
-  s.mass_m = {lerp(ts.column("x_m")), lerp(ts.column("y_m"))};
-  s.reference_m = {lerp(ts.column("xr_m")), lerp(ts.column("yr_m"))};
-  s.error_m = {lerp(ts.column("ex_m")), lerp(ts.column("ey_m"))};
+  s.mass_m = {lerp(ts.column(Col::X)), lerp(ts.column(Col::Y))};
+  s.reference_m = {lerp(ts.column(Col::XR)), lerp(ts.column(Col::YR))};
+  s.error_m = {lerp(ts.column(Col::Ex)), lerp(ts.column(Col::Ey))};
 
   for (int i = 1; i <= ts.numCables(); ++i) {
     const Vec2& a = c.anchors_m[i - 1];
     ScenePulley p;
     p.center_m = a;
     p.radius_m = c.pulley_radius_m;
-    p.angle_rad = lerp(ts.cableColumn("beta", i, "_rad"));
+    p.angle_rad = lerp(ts.column(Cab::Angle, i));
     s.pulleys.push_back(p);
 
     SceneCable cab;
     cab.anchor_m = a;
     cab.end_m = s.mass_m;
-    cab.tension_N = lerp(ts.cableColumn("t", i, "_N"));
-    cab.commanded_N = lerp(ts.cableColumn("tcmd", i, "_N"));
+    cab.tension_N = lerp(ts.column(Cab::Tension, i));
+    cab.commanded_N = lerp(ts.column(Cab::TensionCmd, i));
     // Slack: the plant's flag, or a non-positive tension (the reduced plant
     // reports negative tensions instead of going slack, Fig. 9c).
-    cab.slack = ts.cableColumn("slack", i, "")[nearest] > 0.5 || cab.tension_N <= 0;
+    cab.slack = ts.column(Cab::Slack, i)[nearest] > 0.5 || cab.tension_N <= 0;
     cab.color = cab.slack ? Color{0.55f, 0.55f, 0.55f, 1} : tensionColor(cab.tension_N, c.tension_scale_N);
     s.cables.push_back(cab);
   }
 
-  const auto& x = ts.column("x_m");
-  const auto& y = ts.column("y_m");
+  const auto& x = ts.column(Col::X);
+  const auto& y = ts.column(Col::Y);
   for (std::size_t i = 0; i <= row && i < x.size(); ++i) s.traced_path_m.push_back({x[i], y[i]});
   s.traced_path_m.push_back(s.mass_m);
   return s;

@@ -58,23 +58,17 @@ TimeSeries TimeSeries::parse(const std::string& text, const std::string& origin)
   }
   ts.m_columns.assign(ts.m_names.size(), {});
 
-  // Required columns: the frame (Fig. 5/6 drawing) and the plots (Figs. 7-11).
-  const char* required[] = {"t_s", "x_m", "y_m", "xr_m", "yr_m", "ex_m", "ey_m",
-                            "xrdd_mps2", "yrdd_mps2", "fvx_N", "fvy_N"};
-  for (const char* name : required)
-    if (!ts.m_index.count(name))
-      throw std::runtime_error(origin + ": line 1: missing column '" + name + "'");
-  while (ts.m_index.count("t" + std::to_string(ts.m_num_cables + 1) + "_N")) ++ts.m_num_cables;
+  // Every column of the run-output contract must be there.
+  try {
+    const runfiles::HeaderInfo info = runfiles::checkHeader(ts.m_names);
+    ts.m_num_cables = info.cables;
+    ts.m_torque_reading = info.torque_reading;
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(origin + ": line 1: " + e.what());
+  }
   if (ts.m_num_cables < 3)
     throw std::runtime_error(origin + ": line 1: expected columns t1_N .. t<n>_N with n >= 3, found n = " +
                              std::to_string(ts.m_num_cables));
-  for (int i = 1; i <= ts.m_num_cables; ++i)
-    for (const char* pat : {"tcmd%d_N", "tau%d_Nm", "beta%d_rad", "slack%d"}) {
-      char name[32];
-      std::snprintf(name, sizeof name, pat, i);
-      if (!ts.m_index.count(name))
-        throw std::runtime_error(origin + ": line 1: missing column '" + name + "'");
-    }
 
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
@@ -101,7 +95,7 @@ TimeSeries TimeSeries::parse(const std::string& text, const std::string& origin)
       ts.m_columns[c].push_back(v);
     }
   }
-  ts.m_time_s = ts.m_columns[ts.m_index.at("t_s")];
+  ts.m_time_s = ts.m_columns[ts.m_index.at(runfiles::columnName(runfiles::Column::Time))];
   if (ts.m_time_s.size() < 2)
     throw std::runtime_error(origin + ": need at least 2 data rows, found " +
                              std::to_string(ts.m_time_s.size()));
@@ -120,9 +114,12 @@ const std::vector<double>& TimeSeries::column(const std::string& name) const {
   return m_columns[it->second];
 }
 
-const std::vector<double>& TimeSeries::cableColumn(const std::string& prefix, int cable,
-                                                   const std::string& suffix) const {
-  return column(prefix + std::to_string(cable) + suffix);
+const std::vector<double>& TimeSeries::column(runfiles::Column c) const {
+  return column(runfiles::columnName(c, m_torque_reading));
+}
+
+const std::vector<double>& TimeSeries::column(runfiles::CableColumn c, int cable) const {
+  return column(runfiles::columnName(c, cable));
 }
 
 void TimeSeries::locate(double t_s, std::size_t& row, double& fraction) const {
@@ -132,6 +129,10 @@ void TimeSeries::locate(double t_s, std::size_t& row, double& fraction) const {
   auto it = std::upper_bound(t.begin(), t.end(), t_s);   // first > t_s
   row = std::size_t(it - t.begin()) - 1;
   fraction = (t_s - t[row]) / (t[row + 1] - t[row]);
+}
+
+double TimeSeries::interpolate(runfiles::Column c, double t_s) const {
+  return interpolate(runfiles::columnName(c, m_torque_reading), t_s);
 }
 
 double TimeSeries::interpolate(const std::string& name, double t_s) const {

@@ -1,12 +1,14 @@
 // build/cddr: run scenarios of the planar CDDR simulator.
 //
-//   cddr run FILE.yaml [--out DIR] [--set key.path=value ...] [--quiet]
+//   cddr run FILE.yaml [--out DIR] [--set key.path=value ...] [--quiet] [--progress-every S]
 //            [--frames] [--no-video] [--no-render]
 //   cddr report DIR1 DIR2 ... [--out DIR]
 //   cddr workspace FILE.yaml [--out DIR] [--force N] [--directions K] [--grid N]
 //
 // Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
-// failure are still written); 2 the input was rejected.
+// failure are still written); 2 the input was rejected (a bad scenario, bad
+// arguments, an unusable --out); 3 the run completed but rendering failed
+// (summary.json says so under "rendering").
 #include "render_module.hpp"
 #include "run.hpp"
 #include "workspace_map.hpp"
@@ -17,6 +19,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
+#include <memory>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -58,6 +62,10 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "Override a scenario value, e.g. --set controller.kp=1000")
       ->allow_extra_args(false);
   run->add_flag("--quiet,-q", quiet, "No progress line");
+  double progressEvery = -1;
+  run->add_option("--progress-every", progressEvery,
+                  "Seconds of wall time between progress lines (default 0.1 on a terminal, else 5)")
+      ->check(CLI::NonNegativeNumber);
   bool keepFrames = false, noVideo = false, noRender = false;
   run->add_flag("--frames", keepFrames, "Also keep the video frames as PNG files in DIR/frames/");
   run->add_flag("--no-video", noVideo, "Do not write DIR/video.mp4 (plots and report still made)");
@@ -80,7 +88,18 @@ int main(int argc, char** argv) {
   workspace->add_option("--force", wsRequest.force_N, "Magnitude of each force, N (default 10)");
   workspace->add_option("--directions", wsRequest.directions, "Number of force directions (default 8)");
   workspace->add_option("--grid", wsRequest.grid, "Grid points per axis (default 101)");
-  CLI11_PARSE(app, argc, argv);
+  // Bad arguments exit 2, as a rejected scenario does (CLI11's own codes
+  // are 100 and up); --help exits 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return e.get_exit_code() == 0 ? 0 : 2;
+  }
 
   if (workspace->parsed()) {
     try {
@@ -120,20 +139,57 @@ int main(int argc, char** argv) {
     std::cerr << "cddr: " << e.what() << "\n";
     return 2;
   }
+  for (const std::string& note : s.notes) std::cerr << "cddr: note: " << note << "\n";
   if (outDir.empty()) outDir = "out/" + s.name;
+  const double csvBytes = runner::estimatedCsvBytes(s);
+  if (csvBytes > 1e9)
+    std::fprintf(stderr,
+                 "cddr: warning: timeseries.csv will take about %.1f GB (%.0f s at %g samples/s); "
+                 "lower output.sample_hz to shrink it\n",
+                 csvBytes / 1e9, s.simulation.duration, s.output.sample_hz);
 
+  // The output folder is checked (and an earlier run's outputs removed)
+  // before anything is simulated, so an unwritable --out loses no work.
+  std::unique_ptr<runner::RunWriter> writer;
+  try {
+    writer = std::make_unique<runner::RunWriter>(outDir, s);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr: --out " << outDir << ": " << e.what() << "\n";
+    return 2;
+  }
+
+  // Progress: on a terminal a line rewritten in place; otherwise (a log, a
+  // batch job) a plain line every 5 s of wall time. Both with an ETA from
+  // the simulated-time rate so far.
   const bool tty = !quiet && isatty(STDERR_FILENO);
   const double duration = s.simulation.duration;
-  long rows = 0;
+  const auto started = std::chrono::steady_clock::now();
+  auto lastReport = started;
   auto progress = [&](const PlantSample& row) {
-    if (tty && (++rows % 50 == 0)) std::fprintf(stderr, "\r  %s: t = %.3f / %.3f s", s.name.c_str(), row.t_s, duration);
+    if (!quiet) {
+      const auto now = std::chrono::steady_clock::now();
+      const double since = std::chrono::duration<double>(now - lastReport).count();
+      if (since >= (progressEvery >= 0 ? progressEvery : tty ? 0.1 : 5.0)) {
+        lastReport = now;
+        const double wall = std::chrono::duration<double>(now - started).count();
+        const double eta = row.t_s > 0 ? wall * (duration - row.t_s) / row.t_s : 0.0;
+        if (tty)
+          std::fprintf(stderr, "\r  %s: t = %.3f / %.3f s, %.0f s left   ", s.name.c_str(), row.t_s, duration, eta);
+        else
+          std::fprintf(stderr, "cddr: %s: t = %.3f / %.3f s (%.0f %%), %.0f s elapsed, about %.0f s left\n",
+                       s.name.c_str(), row.t_s, duration, 100 * row.t_s / duration, wall, eta);
+      }
+    }
     return g_stop_signal.load() == 0;
   };
 
   installStopHandlers();
   runner::RunOutput out;
+  runner::RunOptions options;
+  options.on_sample = progress;
+  options.writer = writer.get();
   try {
-    out = runner::runScenario(s, progress);
+    out = runner::runScenario(s, options);
   } catch (const std::invalid_argument& e) {
     std::cerr << "cddr: " << file << ": " << e.what() << "\n";
     return 2;
@@ -150,10 +206,9 @@ int main(int argc, char** argv) {
     out.summary.failure = buf;
     out.summary.failure_kind = "interrupted";
   }
-  if (tty) std::fprintf(stderr, "\r%60s\r", "");
-  std::vector<std::string> written;
+  if (tty) std::fprintf(stderr, "\r%70s\r", "");
   try {
-    written = runner::writeOutputs(outDir, out);
+    writer->finish(out);
   } catch (const std::exception& e) {
     std::cerr << "cddr: cannot write outputs to " << outDir << ": " << e.what() << "\n";
     return 1;
@@ -169,10 +224,15 @@ int main(int argc, char** argv) {
     std::printf("  motor torque at a limit in %d samples; acceleration cut back by the limits in %d samples "
                 "(up to %.3g m/s^2)\n",
                 m.saturated_samples, m.limited_samples, m.max_acceleration_shortfall_mps2);
+  if (m.max_outside_m > 0)
+    std::fprintf(stderr,
+                 "cddr: warning: the end effector left the anchors' polygon: %.3f s outside, up to %.2f mm beyond "
+                 "an edge (outside_time_s, max_outside_m in summary.json)\n",
+                 m.outside_time_s, 1e3 * m.max_outside_m);
   std::printf("  wall time %.3f s (%.1fx real time)\n", m.wall_time_s, m.realtime_factor);
   std::printf("  results in %s/ (timeseries.csv, summary.json, scenario.yaml)\n", outDir.c_str());
   // An interrupted run writes its data but does not start rendering.
-  if (!noRender && !interrupted && !out.result.samples.empty()) {
+  if (!noRender && !interrupted && out.summary.end_time_s > 0) {
     cddr::render::RenderOptions ro;
     ro.video = !noVideo;
     ro.keep_frames = keepFrames;
@@ -189,7 +249,13 @@ int main(int argc, char** argv) {
       if (!r.report_path.empty()) std::printf("  report %s (plots in %s/plots/)\n", r.report_path.c_str(), outDir.c_str());
     } catch (const std::exception& e) {
       std::cerr << "\ncddr: rendering failed: " << e.what() << "\n";
-      return 1;
+      out.summary.rendering = std::string("failed: ") + e.what();
+      try {
+        runner::writeSummary(outDir, out);
+      } catch (const std::exception& w) {
+        std::cerr << "cddr: cannot record the rendering failure in " << outDir << "/summary.json: " << w.what() << "\n";
+      }
+      if (m.completed) return 3;
     }
   }
   if (!m.completed) {

@@ -1,13 +1,15 @@
-// timeseries.csv, summary.json and the resolved scenario, each written under
-// a temporary name and renamed when complete (no half-written outputs).
+// A run's output folder (run_files.hpp): timeseries.csv streamed row by
+// row, summary.json and the resolved scenario, each written under a
+// temporary name and renamed when complete (no half-written outputs).
 #include "run.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace cddr::runner {
@@ -26,13 +28,55 @@ void writeAtomically(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-// %.10g keeps the files byte-identical across runs and readable.
-void put(std::string& line, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, ",%.10g", v);
-  line += buf;
+/// The value of one column of the contract in one row.
+double columnValue(const runfiles::ColumnRef& c, const PlantSample& row) {
+  using Col = runfiles::Column;
+  using Cab = runfiles::CableColumn;
+  if (c.per_cable) {
+    const int i = c.cable - 1;
+    switch (c.cable_column) {
+      case Cab::TensionCmd: return row.control.tension_cmd_N[i];
+      case Cab::Tension: return row.tension_N[i];
+      case Cab::Torque: return row.control.tau_Nm[i];
+      case Cab::Angle: return row.beta_rad[i];
+      case Cab::Rate: return row.betad_radps[i];
+      case Cab::Slack: return row.slack[i] ? 1 : 0;
+    }
+  }
+  const ControlOutput& u = row.control;
+  switch (c.column) {
+    case Col::Time: return row.t_s;
+    case Col::X: return row.X.x();
+    case Col::Y: return row.X.y();
+    case Col::Vx: return row.Xd.x();
+    case Col::Vy: return row.Xd.y();
+    case Col::XR: return row.ref.X.x();
+    case Col::YR: return row.ref.X.y();
+    case Col::VxR: return row.ref.Xd.x();
+    case Col::VyR: return row.ref.Xd.y();
+    case Col::Ex: return row.ref.X.x() - row.X.x();
+    case Col::Ey: return row.ref.X.y() - row.X.y();
+    case Col::XRdd: return row.ref.Xdd.x();
+    case Col::YRdd: return row.ref.Xdd.y();
+    case Col::FVx: return u.F_V.x();
+    case Col::FVy: return u.F_V.y();
+    case Col::CtrlTime: return u.t_s;
+    case Col::XHat: return u.X_hat.x();
+    case Col::YHat: return u.X_hat.y();
+    case Col::CtrlXR: return u.ref.X.x();
+    case Col::CtrlYR: return u.ref.X.y();
+    case Col::CtrlEx: return u.error.x();
+    case Col::CtrlEy: return u.error.y();
+    case Col::AllocOk: return u.status == AllocationStatus::Optimal ? 1 : 0;
+    case Col::Saturated: return u.saturated ? 1 : 0;
+    case Col::AccelShortfall: return u.acceleration_shortfall_mps2;
+  }
+  throw std::logic_error("timeseries.csv: a column without a value");
 }
 
+std::string failedTo(const std::string& what, const fs::path& p, const std::error_code& ec) {
+  return "cannot " + what + " " + p.string() + ": " + ec.message();
+}
 
 }  // namespace
 
@@ -47,7 +91,8 @@ std::string summaryJson(const RunOutput& run) {
     j["failure_kind"] = s.failure_kind;
     j["failure_time_s"] = s.failure_time_s;
   }
-  j["duration_s"] = run.result.samples.empty() ? 0.0 : run.result.samples.back().t_s;
+  if (!s.rendering.empty()) j["rendering"] = s.rendering;
+  j["duration_s"] = s.end_time_s;
   j["peak_error_x_m"] = s.peak_error_x_m;
   j["peak_error_y_m"] = s.peak_error_y_m;
   j["peak_error_m"] = s.peak_error_m;
@@ -62,6 +107,8 @@ std::string summaryJson(const RunOutput& run) {
   j["max_torque_Nm"] = s.max_torque_Nm;
   j["slack_events"] = s.slack_events;
   j["slack_time_s"] = s.slack_time_s;
+  j["outside_time_s"] = s.outside_time_s;
+  j["max_outside_m"] = s.max_outside_m;
   j["allocator_failures"] = s.allocator_failures;
   j["saturated_samples"] = s.saturated_samples;
   j["limited_samples"] = s.limited_samples;
@@ -82,57 +129,72 @@ std::string summaryJson(const RunOutput& run) {
   return j.dump(2) + "\n";
 }
 
-std::vector<std::string> writeOutputs(const std::string& dirName, const RunOutput& run) {
+RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s) : m_dir(dirName) {
   const fs::path dir(dirName);
-  fs::create_directories(dir);
-  const auto& samples = run.result.samples;
-  const int n = samples.empty() ? 0 : static_cast<int>(samples.front().tension_N.size());
-  const bool torque = run.scenario.controller.virtual_input == "torque";
-  const char* fvUnit = torque ? "Nm" : "N";
-
-  std::string csv;
-  csv.reserve(samples.size() * (40 + 12 * 7 * n));
-  csv += "t_s,x_m,y_m,xr_m,yr_m,ex_m,ey_m,xrdd_mps2,yrdd_mps2";
-  csv += std::string(",fvx_") + fvUnit + ",fvy_" + fvUnit;
-  auto cols = [&](const char* stem, const char* unit) {
-    for (int i = 1; i <= n; ++i) csv += "," + std::string(stem) + std::to_string(i) + "_" + unit;
-  };
-  cols("tcmd", "N");
-  cols("t", "N");
-  cols("tau", "Nm");
-  cols("beta", "rad");
-  cols("betad", "radps");
-  for (int i = 1; i <= n; ++i) csv += ",slack" + std::to_string(i);
-  // saturated: a motor torque at a limit; accel_shortfall: dynamic allocation
-  // at its limits, |delivered - commanded acceleration|.
-  csv += ",alloc_ok,saturated,accel_shortfall_mps2\n";
-  for (const PlantSample& row : samples) {
-    std::string line;
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", row.t_s);
-    line += buf;
-    const Reference& ref = row.ref;
-    for (double v : {row.X.x(), row.X.y(), ref.X.x(), ref.X.y(), ref.X.x() - row.X.x(), ref.X.y() - row.X.y(),
-                     ref.Xdd.x(), ref.Xdd.y(), row.control.F_V.x(), row.control.F_V.y()})
-      put(line, v);
-    for (int i = 0; i < n; ++i) put(line, row.control.tension_cmd_N[i]);
-    for (int i = 0; i < n; ++i) put(line, row.tension_N[i]);
-    for (int i = 0; i < n; ++i) put(line, row.control.tau_Nm[i]);
-    for (int i = 0; i < n; ++i) put(line, row.beta_rad[i]);
-    for (int i = 0; i < n; ++i) put(line, row.betad_radps[i]);
-    for (int i = 0; i < n; ++i) line += row.slack[i] ? ",1" : ",0";
-    line += row.control.status == AllocationStatus::Optimal ? ",1" : ",0";
-    line += row.control.saturated ? ",1" : ",0";
-    put(line, row.control.acceleration_shortfall_mps2);
-    line += "\n";
-    csv += line;
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw std::runtime_error(dir.string() + " exists and is not a folder");
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(failedTo("create the folder", dir, ec));
+  // What an earlier run left here would sit beside the new results and
+  // describe another run (an old report.html, video.mp4, plots/).
+  for (const std::string& name : runfiles::runOutputs()) {
+    fs::remove_all(dir / name, ec);
+    if (ec) throw std::runtime_error(failedTo("remove the earlier run's", dir / name, ec));
+    fs::remove(dir / (name + ".part"), ec);
   }
-  std::vector<std::string> written;
-  const fs::path ts = dir / "timeseries.csv", sj = dir / "summary.json", sc = dir / "scenario.yaml";
-  writeAtomically(ts, csv);
+  m_csvPart = (dir / (runfiles::kTimeSeries + ".part")).string();
+  m_csv = std::fopen(m_csvPart.c_str(), "wb");
+  if (!m_csv) throw std::runtime_error("cannot write in " + dir.string() + ": " + std::strerror(errno));
+  m_torque = s.controller.virtual_input == "torque";
+  m_layout = runfiles::layout(static_cast<int>(scenario::anchorPositions(s.robot).size()));
+  std::string header;
+  for (const runfiles::ColumnRef& c : m_layout) header += (header.empty() ? "" : ",") + runfiles::columnName(c, m_torque);
+  header += "\n";
+  if (std::fputs(header.c_str(), m_csv) < 0)
+    throw std::runtime_error("cannot write " + m_csvPart + ": " + std::strerror(errno));
+}
+
+RunWriter::~RunWriter() {
+  if (m_csv) std::fclose(m_csv);
+}
+
+void RunWriter::add(const PlantSample& row) {
+  // %.10g keeps the files byte-identical across runs and readable.
+  m_line.clear();
+  char buf[32];
+  for (size_t c = 0; c < m_layout.size(); ++c) {
+    std::snprintf(buf, sizeof buf, c ? ",%.10g" : "%.10g", columnValue(m_layout[c], row));
+    m_line += buf;
+  }
+  m_line += '\n';
+  if (m_csv && std::fwrite(m_line.data(), 1, m_line.size(), m_csv) != m_line.size())
+    throw std::runtime_error("cannot write " + m_csvPart + ": " + std::strerror(errno));
+}
+
+std::vector<std::string> RunWriter::finish(const RunOutput& run) {
+  const fs::path dir(m_dir);
+  const fs::path ts = dir / runfiles::kTimeSeries, sj = dir / runfiles::kSummary, sc = dir / runfiles::kScenario;
+  if (m_csv) {
+    const bool ok = std::fflush(m_csv) == 0;
+    std::fclose(m_csv);
+    m_csv = nullptr;
+    if (!ok) throw std::runtime_error("write failed: " + m_csvPart);
+    fs::rename(m_csvPart, ts);
+  }
   writeAtomically(sj, summaryJson(run));
   writeAtomically(sc, scenario::toYaml(run.scenario));
   return {ts.string(), sj.string(), sc.string()};
+}
+
+void writeSummary(const std::string& dir, const RunOutput& run) {
+  writeAtomically(fs::path(dir) / runfiles::kSummary, summaryJson(run));
+}
+
+std::vector<std::string> writeOutputs(const std::string& dir, const RunOutput& run) {
+  RunWriter writer(dir, run.scenario);
+  for (const PlantSample& row : run.result.samples) writer.add(row);
+  return writer.finish(run);
 }
 
 }  // namespace cddr::runner

@@ -63,6 +63,7 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   cp.noise_seed = static_cast<std::uint64_t>(s.controller.noise_seed);
   cp.rate_measurement =
       s.controller.rate_measurement == "differenced" ? RateMeasurement::Differenced : RateMeasurement::Exact;
+  cp.gravity_compensation = s.controller.gravity_compensation;
   return std::make_shared<const CartesianController>(robot, trajectory, allocator, cp);
 }
 
@@ -75,49 +76,73 @@ std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<co
   return std::make_unique<SimbodyPlant>(controller, options);
 }
 
-Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double wall) {
-  Summary sum;
+SummaryAccumulator::SummaryAccumulator(const scenario::Scenario& s) {
+  for (const auto& a : scenario::anchorPositions(s.robot)) m_polygon.emplace_back(a[0], a[1]);
+  const double inf = std::numeric_limits<double>::infinity();
+  m_sum.min_tension_N = m_sum.min_cmd_tension_N = m_sum.min_torque_Nm = inf;
+  m_sum.max_tension_N = m_sum.max_cmd_tension_N = m_sum.max_torque_Nm = -inf;
+}
+
+void SummaryAccumulator::add(const PlantSample& row) {
+  Summary& sum = m_sum;
+  const Vec2 e = row.ref.X - row.X;  // the reference at the row's own time
+  sum.peak_error_x_m = std::max(sum.peak_error_x_m, std::abs(e.x()));
+  sum.peak_error_y_m = std::max(sum.peak_error_y_m, std::abs(e.y()));
+  if (e.norm() > sum.peak_error_m) {
+    sum.peak_error_m = e.norm();
+    sum.t_peak_s = row.t_s;
+  }
+  m_sumSq += e.squaredNorm();
+  m_lastError = e;
+  sum.min_tension_N = std::min(sum.min_tension_N, row.tension_N.minCoeff());
+  sum.max_tension_N = std::max(sum.max_tension_N, row.tension_N.maxCoeff());
+  sum.min_cmd_tension_N = std::min(sum.min_cmd_tension_N, row.control.tension_cmd_N.minCoeff());
+  sum.max_cmd_tension_N = std::max(sum.max_cmd_tension_N, row.control.tension_cmd_N.maxCoeff());
+  sum.min_torque_Nm = std::min(sum.min_torque_Nm, row.control.tau_Nm.minCoeff());
+  sum.max_torque_Nm = std::max(sum.max_torque_Nm, row.control.tau_Nm.maxCoeff());
+  if (row.control.status != AllocationStatus::Optimal) ++sum.allocator_failures;
+  if (row.control.saturated) ++sum.saturated_samples;
+  // Counted above round-off of the delivered acceleration (m/s^2).
+  if (row.control.acceleration_shortfall_mps2 > 1e-9) ++sum.limited_samples;
+  sum.max_acceleration_shortfall_mps2 =
+      std::max(sum.max_acceleration_shortfall_mps2, row.control.acceleration_shortfall_mps2);
+  // Outside the frame: the interval from a row outside to the next counts.
+  const double inside = insideDistance(m_polygon, row.X);
+  if (m_rows > 0 && m_lastInside < 0) sum.outside_time_s += row.t_s - m_lastT;
+  if (inside < 0) sum.max_outside_m = std::max(sum.max_outside_m, -inside);
+  // Slack from the sampled flags (used when the plant logs no events:
+  // elastic cables): a cable slack at the first row, or becoming slack,
+  // is an event; the interval from a slack row to the next is slack time.
+  m_lastSlack.resize(row.slack.size(), 0);
+  for (size_t i = 0; i < row.slack.size(); ++i) {
+    if (m_rows > 0 && m_lastSlack[i]) m_slackTimeFromFlags += row.t_s - m_lastT;
+    if (row.slack[i] && (m_rows == 0 || !m_lastSlack[i])) ++m_slackEventsFromFlags;
+    m_lastSlack[i] = row.slack[i];
+  }
+  if (m_rows == 0) m_firstT = row.t_s;
+  m_lastT = row.t_s;
+  m_lastInside = inside;
+  ++m_rows;
+}
+
+Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const {
+  Summary sum = m_sum;
   sum.completed = r.completed;
   sum.failure = r.failure;
   sum.control_evaluations = r.control_evaluations;
   sum.wall_time_s = wall;
-  const double inf = std::numeric_limits<double>::infinity();
-  sum.min_tension_N = sum.min_cmd_tension_N = sum.min_torque_Nm = inf;
-  sum.max_tension_N = sum.max_cmd_tension_N = sum.max_torque_Nm = -inf;
-  double sumSq = 0;
-  for (const PlantSample& row : r.samples) {
-    const Vec2 e = row.ref.X - row.X;
-    sum.peak_error_x_m = std::max(sum.peak_error_x_m, std::abs(e.x()));
-    sum.peak_error_y_m = std::max(sum.peak_error_y_m, std::abs(e.y()));
-    if (e.norm() > sum.peak_error_m) {
-      sum.peak_error_m = e.norm();
-      sum.t_peak_s = row.t_s;
-    }
-    sumSq += e.squaredNorm();
-    sum.min_tension_N = std::min(sum.min_tension_N, row.tension_N.minCoeff());
-    sum.max_tension_N = std::max(sum.max_tension_N, row.tension_N.maxCoeff());
-    sum.min_cmd_tension_N = std::min(sum.min_cmd_tension_N, row.control.tension_cmd_N.minCoeff());
-    sum.max_cmd_tension_N = std::max(sum.max_cmd_tension_N, row.control.tension_cmd_N.maxCoeff());
-    sum.min_torque_Nm = std::min(sum.min_torque_Nm, row.control.tau_Nm.minCoeff());
-    sum.max_torque_Nm = std::max(sum.max_torque_Nm, row.control.tau_Nm.maxCoeff());
-    if (row.control.status != AllocationStatus::Optimal) ++sum.allocator_failures;
-    if (row.control.saturated) ++sum.saturated_samples;
-    // Counted above round-off of the delivered acceleration (m/s^2).
-    if (row.control.acceleration_shortfall_mps2 > 1e-9) ++sum.limited_samples;
-    sum.max_acceleration_shortfall_mps2 =
-        std::max(sum.max_acceleration_shortfall_mps2, row.control.acceleration_shortfall_mps2);
-  }
-  if (!r.samples.empty()) {
-    sum.rms_error_m = std::sqrt(sumSq / r.samples.size());
-    const auto& last = r.samples.back();
-    sum.final_error_m = (last.ref.X - last.X).norm();
+  sum.end_time_s = m_rows > 0 ? m_lastT : 0.0;
+  if (m_rows > 0) {
+    sum.rms_error_m = std::sqrt(m_sumSq / m_rows);
+    sum.final_error_m = m_lastError.norm();
   }
   // Slack: from the events where the plant reports them (rigid cables, exact
-  // times), else from the sampled flags (elastic cables).
-  const double tEnd = r.samples.empty() ? 0.0 : r.samples.back().t_s;
+  // times; a cable slack from the start has its event at t = 0), else from
+  // the sampled flags (elastic cables).
   if (!r.events.empty()) {
-    std::vector<double> since(r.samples.empty() ? 0 : r.samples.front().tension_N.size(), -1.0);
+    std::vector<double> since;
     for (const CableEvent& e : r.events) {
+      if (static_cast<size_t>(e.cable) >= since.size()) since.resize(e.cable + 1, -1.0);
       if (e.kind == CableEventKind::Slack) {
         ++sum.slack_events;
         since[e.cable] = e.t_s;
@@ -127,17 +152,25 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
       }
     }
     for (double t0 : since)
-      if (t0 >= 0) sum.slack_time_s += tEnd - t0;
-  } else if (r.samples.size() > 1) {
-    const double dt = 1.0 / s.output.sample_hz;
-    for (size_t k = 0; k < r.samples.size(); ++k)
-      for (size_t i = 0; i < r.samples[k].slack.size(); ++i) {
-        if (r.samples[k].slack[i]) sum.slack_time_s += (k + 1 < r.samples.size()) ? dt : 0.0;
-        if (k > 0 && r.samples[k].slack[i] && !r.samples[k - 1].slack[i]) ++sum.slack_events;
-      }
+      if (t0 >= 0) sum.slack_time_s += sum.end_time_s - t0;
+  } else {
+    sum.slack_events = m_slackEventsFromFlags;
+    sum.slack_time_s = m_slackTimeFromFlags;
   }
-  sum.realtime_factor = wall > 0 ? tEnd / wall : 0.0;
+  sum.realtime_factor = wall > 0 ? (sum.end_time_s - m_firstT) / wall : 0.0;
   return sum;
+}
+
+Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double wall) {
+  SummaryAccumulator acc(s);
+  for (const PlantSample& row : r.samples) acc.add(row);
+  return acc.finish(r, wall);
+}
+
+double estimatedCsvBytes(const scenario::Scenario& s) {
+  const double rows = s.simulation.duration * s.output.sample_hz + 2;
+  const double columns = static_cast<double>(runfiles::layout(static_cast<int>(scenario::anchorPositions(s.robot).size())).size());
+  return rows * columns * 14.0;
 }
 
 namespace {
@@ -158,6 +191,12 @@ std::string at(double t) {
 }  // namespace
 
 RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const PlantSample&)> on_sample) {
+  RunOptions options;
+  options.on_sample = std::move(on_sample);
+  return runScenario(s, options);
+}
+
+RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {
   RunOutput out;
   out.scenario = s;
   auto controller = makeController(s);
@@ -166,18 +205,19 @@ RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const Plan
   opt.duration_s = s.simulation.duration;
   opt.sample_hz = s.output.sample_hz;
   opt.accuracy = s.simulation.accuracy;
+  opt.keep_samples = options.writer == nullptr;
   if (std::isfinite(s.robot.initial_position[0]))
     opt.initial_position_m = Vec2(s.robot.initial_position[0], s.robot.initial_position[1]);
 
-  // Our own checks on every sample, before the caller's. The rows are also
-  // kept here so that an exception out of the plant does not lose them.
+  // Our own checks on every sample, before the caller's.
+  SummaryAccumulator summary(s);
   std::string failure, kind;
   double failureTime = 0;
   int notOptimal = 0;
   double notOptimalSince = 0;
-  std::vector<PlantSample> rows;
   opt.on_sample = [&](const PlantSample& row) {
-    rows.push_back(row);
+    if (options.writer) options.writer->add(row);
+    summary.add(row);
     if (!finiteSample(row)) {
       kind = "non_finite";
       failure = "non-finite value (NaN or infinity) in the state or the commands" + at(row.t_s);
@@ -197,7 +237,16 @@ RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const Plan
     } else {
       notOptimal = 0;
     }
-    if (on_sample && !on_sample(row)) {
+    if (s.simulation.stop_outside && summary.lastInsideDistance() < 0) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "the end effector left the anchors' polygon (X = (%.4g, %.4g) m, %.3g mm beyond an edge)",
+                    row.X.x(), row.X.y(), -1e3 * summary.lastInsideDistance());
+      kind = "left_workspace";
+      failure = buf + at(row.t_s);
+      failureTime = row.t_s;
+      return false;
+    }
+    if (options.on_sample && !options.on_sample(row)) {
       kind = "stopped";
       failure = "stopped by the caller" + at(row.t_s);
       failureTime = row.t_s;
@@ -209,25 +258,23 @@ RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const Plan
   try {
     out.result = plant->simulate(opt);
   } catch (const std::exception& e) {
+    // The plants catch what happens while they run; this is a failure to
+    // start (building the model, the first evaluation).
     out.result = SimulationResult{};
-    out.result.samples = std::move(rows);
     out.result.completed = false;
     kind = "exception";
-    failureTime = out.result.samples.empty() ? 0.0 : out.result.samples.back().t_s;
-    failure = std::string(plant->name()) + " failed: " + e.what() + at(failureTime);
+    failure = std::string(plant->name()) + " failed: " + e.what() + at(0.0);
   }
-  rows.clear();
-  rows.shrink_to_fit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!kind.empty()) {
     out.result.completed = false;
     out.result.failure = failure;
   }
-  out.summary = summarize(s, out.result, wall);
+  out.summary = summary.finish(out.result, wall);
   if (!out.summary.completed) {
     if (kind.empty()) {
       kind = "integrator";
-      failureTime = out.result.samples.empty() ? 0.0 : out.result.samples.back().t_s;
+      failureTime = out.summary.end_time_s;
     }
     out.summary.failure_kind = kind;
     out.summary.failure_time_s = failureTime;

@@ -7,6 +7,7 @@
 // `completed = false` writes the failure fields of an unfinished run.
 #pragma once
 
+#include "run_files.hpp"
 #include "scenario.hpp"
 
 #include <cmath>
@@ -62,31 +63,57 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
   std::ofstream(dir / "scenario.yaml") << cddr::scenario::toYaml(sc);
 
   const int n = p.cables;
-  std::ofstream csv(dir / "timeseries.csv");
-  csv << "t_s,x_m,y_m,xr_m,yr_m,ex_m,ey_m,xrdd_mps2,yrdd_mps2,fvx_N,fvy_N";
-  for (const char* pre : {"tcmd", "t"})
-    for (int i = 1; i <= n; ++i) csv << "," << pre << i << "_N";
-  for (int i = 1; i <= n; ++i) csv << ",tau" << i << "_Nm";
-  for (int i = 1; i <= n; ++i) csv << ",beta" << i << "_rad";
-  for (int i = 1; i <= n; ++i) csv << ",betad" << i << "_radps";
-  for (int i = 1; i <= n; ++i) csv << ",slack" << i;
-  csv << ",alloc_ok\n";
+  // Every column of the run-output contract, in its order.
+  const bool torque = sc.controller.virtual_input == "torque";
+  const auto columns = runfiles::layout(n);
+  std::ofstream csv(dir / runfiles::kTimeSeries);
+  const auto names = runfiles::header(n, torque);
+  for (size_t c = 0; c < names.size(); ++c) csv << (c ? "," : "") << names[c];
+  csv << "\n";
   const int rows = int(std::lround(p.duration_s * p.sample_hz)) + 1;
   csv.precision(10);
+  using Col = runfiles::Column;
+  using Cab = runfiles::CableColumn;
   for (int k = 0; k < rows; ++k) {
     const double t = k / p.sample_hz, w = 2 * M_PI / p.duration_s, ph = w * t;
     const double xr = 0.2 * std::cos(ph), yr = 0.2 * std::sin(ph);
     const double ex = p.error_scale_m * std::sin(ph), ey = -p.error_scale_m * std::sin(2 * ph);
-    csv << t << "," << xr - ex << "," << yr - ey << "," << xr << "," << yr << "," << ex << "," << ey << ","
-        << -w * w * xr << "," << -w * w * yr << "," << 10 * std::sin(ph) << "," << 10 * std::cos(ph);
     const bool slack2 = t >= 0.10 && t < 0.15;
-    for (int i = 1; i <= n; ++i) csv << "," << 5 + 3 * std::sin(ph + i);                       // tcmd
-    for (int i = 1; i <= n; ++i) csv << "," << (i == 2 && slack2 ? -0.5 : 5 + 3 * std::sin(ph + i));  // t
-    for (int i = 1; i <= n; ++i) csv << "," << 0.05 * (5 + 3 * std::sin(ph + i));              // tau
-    for (int i = 1; i <= n; ++i) csv << "," << 0.5 * i * std::sin(ph);                          // beta
-    for (int i = 1; i <= n; ++i) csv << "," << 0.5 * i * w * std::cos(ph);                      // betad
-    for (int i = 1; i <= n; ++i) csv << "," << (i == 2 && slack2 ? 1 : 0);
-    csv << ",1\n";
+    auto cableValue = [&](Cab c, int i) -> double {
+      switch (c) {
+        case Cab::TensionCmd: return 5 + 3 * std::sin(ph + i);
+        case Cab::Tension: return i == 2 && slack2 ? -0.5 : 5 + 3 * std::sin(ph + i);
+        case Cab::Torque: return 0.05 * (5 + 3 * std::sin(ph + i));
+        case Cab::Angle: return 0.5 * i * std::sin(ph);
+        case Cab::Rate: return 0.5 * i * w * std::cos(ph);
+        case Cab::Slack: return i == 2 && slack2 ? 1 : 0;
+      }
+      return 0;
+    };
+    auto value = [&](Col c) -> double {
+      switch (c) {
+        case Col::Time: case Col::CtrlTime: return t;
+        case Col::X: case Col::XHat: return xr - ex;
+        case Col::Y: case Col::YHat: return yr - ey;
+        case Col::Vx: case Col::VxR: return -w * yr;
+        case Col::Vy: case Col::VyR: return w * xr;
+        case Col::XR: case Col::CtrlXR: return xr;
+        case Col::YR: case Col::CtrlYR: return yr;
+        case Col::Ex: case Col::CtrlEx: return ex;
+        case Col::Ey: case Col::CtrlEy: return ey;
+        case Col::XRdd: return -w * w * xr;
+        case Col::YRdd: return -w * w * yr;
+        case Col::FVx: return 10 * std::sin(ph) * (torque ? 0.05 : 1.0);
+        case Col::FVy: return 10 * std::cos(ph) * (torque ? 0.05 : 1.0);
+        case Col::AllocOk: return 1;
+        case Col::Saturated: case Col::AccelShortfall: return 0;
+      }
+      return 0;
+    };
+    for (size_t c = 0; c < columns.size(); ++c)
+      csv << (c ? "," : "") << (columns[c].per_cable ? cableValue(columns[c].cable_column, columns[c].cable)
+                                                       : value(columns[c].column));
+    csv << "\n";
   }
   std::ofstream json(dir / "summary.json");
   json << "{\"scenario\": \"" << p.name << "\", \"plant\": \"reduced\", \"completed\": " << (p.completed ? "true," : "false,");

@@ -170,11 +170,13 @@ TEST(ComparisonPage, KpJustOutsideTheToleranceIsNotThePaper) {
 }
 
 TEST(ComparisonPage, DifferingParametersTableListsExactlyTheKeysThatDiffer) {
-  // Same name and setup; B has kp 500, C has gravity and a kd that differs
-  // from 10 by 1e-11 relative (the same value within the page's 1e-9).
+  // Same name and setup; B has kp 500, C has gravity (with gravity
+  // compensation off, as in the others, which gravity would otherwise turn
+  // on) and a kd that differs from 10 by 1e-11 relative (the same value
+  // within the page's 1e-9).
   t::SyntheticRun a = t::paperCase(3, true, "same"), b = a, c = a;
   b.overrides = {"controller.kp=500"};
-  c.overrides = {"robot.gravity=[0, -9.81]", "controller.kd=10.0000000001"};
+  c.overrides = {"robot.gravity=[0, -9.81]", "controller.gravity_compensation=false", "controller.kd=10.0000000001"};
   const std::string html = comparisonPage("cmpx_diff", {a, b, c});
   const std::set<std::string> expected = {"controller.kp", "robot.gravity"};
   EXPECT_EQ(listedKeys(html), expected) << "expected " << join(expected) << ", found " << join(listedKeys(html));

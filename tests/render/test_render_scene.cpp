@@ -8,21 +8,34 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <sstream>
 
 using namespace cddr::render;
 
 namespace {
 
-const std::string kHeader3 =
-    "t_s,x_m,y_m,xr_m,yr_m,ex_m,ey_m,xrdd_mps2,yrdd_mps2,fvx_N,fvy_N,tcmd1_N,tcmd2_N,tcmd3_N,t1_N,t2_N,t3_N,"
-    "tau1_Nm,tau2_Nm,tau3_Nm,beta1_rad,beta2_rad,beta3_rad,betad1_radps,betad2_radps,betad3_radps,"
-    "slack1,slack2,slack3,alloc_ok\n";
+// A 3-cable time series in the run-output contract's columns; row() sets
+// t, x, t2 (cable 2's tension), beta1 and slack2 and leaves the rest zero.
+const std::vector<std::string> kColumns3 = cddr::runfiles::header(3, false);
+
+std::string joined(const std::vector<std::string>& cells) {
+  std::string line;
+  for (size_t c = 0; c < cells.size(); ++c) line += (c ? "," : "") + cells[c];
+  return line + "\n";
+}
+const std::string kHeader3 = joined(kColumns3);
 
 std::string row(double t, double x, double t2, int slack2) {
-  std::ostringstream s;
-  s << t << "," << x << ",0,0,0,0,0,0,0,0,0,1,1,1,1," << t2 << ",1,0,0,0," << 2 * t << ",0,0,0,0,0,0," << slack2
-    << ",0,1\n";
-  return s.str();
+  const std::map<std::string, double> v = {{"t_s", t}, {"x_m", x}, {"t2_N", t2}, {"beta1_rad", 2 * t},
+                                           {"slack2", double(slack2)}, {"alloc_ok", 1}};
+  std::vector<std::string> cells;
+  for (const std::string& name : kColumns3) {
+    std::ostringstream s;
+    s << (v.count(name) ? v.at(name) : 0.0);
+    cells.push_back(s.str());
+  }
+  return joined(cells);
 }
 
 // Linear interpolation of exactly representable values: exact up to

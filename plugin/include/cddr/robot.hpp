@@ -79,6 +79,13 @@ struct RobotParams {
   Vec2 external_force_N = Vec2::Zero();
 };
 
+/// Signed distance of X from the edge lines of the convex polygon A (vertices
+/// counter-clockwise), m: the smallest of the signed distances to the edge
+/// lines, > 0 inside. Outside it is minus the largest distance beyond an edge
+/// line, which is at most the distance to the polygon (equal beside an edge,
+/// smaller beyond a vertex).
+double insideDistance(const std::vector<Vec2>& polygon_ccw, const Vec2& X);
+
 /// Regular polygon of side L (m), centroid at the origin, vertices
 /// counter-clockwise from the lower left, first edge horizontal.
 std::vector<Vec2> regularPolygonAnchors(int n, double side_m);
