@@ -60,5 +60,21 @@ TEST(ElasticCable, ConvergesToTheRigidCableAsStiffnessGrows) {
   EXPECT_LT(diffs.back(), 1e-4) << "EA = 1e6 N: " << diffs.back() << " m from the rigid run, tolerance 1e-4 m";
 }
 
+TEST(ElasticCable, StartsStretchedToTheFirstAllocatedTensions) {
+  // At t = 0 an elastic cable carries the tension the controller first
+  // allocates (the plant winds in delta = T l / (EA + T)), not zero: no cable
+  // is slack at the start and the first row's tensions are the commanded
+  // ones. The stretch is exact at rest (round-off of one division, 1e-9 N);
+  // the damper adds nothing at rest.
+  const auto elastic = runWith({"robot.cable.model=elastic", "robot.cable.stiffness_EA=1.0e5"});
+  ASSERT_TRUE(elastic.summary.completed) << elastic.summary.failure;
+  const PlantSample& first = elastic.result.samples.front();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(first.slack[i], 0) << "cable " << i + 1 << " is slack at t = 0";
+    EXPECT_NEAR(first.tension_N[i], first.control.tension_cmd_N[i], 1e-9) << "cable " << i + 1;
+  }
+  EXPECT_EQ(elastic.summary.slack_events, 0);
+}
+
 }  // namespace
 }  // namespace cddr

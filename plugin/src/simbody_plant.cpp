@@ -566,8 +566,31 @@ class SimbodyRun final : public detail::SteppedPlant {
     m_X0 = opt.initial_position_m;
     if (!m_X0.allFinite()) m_X0 = controller ? controller->trajectory().at(0).X : Vec2::Zero();
     m_b->model.mass.setQToFitTranslation(state, toVec3(m_X0));
-    const VecN beta0 = robot.pulleyAngles(m_X0);
+    VecN beta0 = robot.pulleyAngles(m_X0);
     for (int i = 0; i < robot.numCables(); ++i) m_b->model.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
+    // Elastic cables start stretched to the tensions the controller
+    // allocates at t = 0 (at rest, so T = EA delta / (l - delta) with
+    // l = |X0 - A_i| the free length before winding in delta:
+    // delta = T l / (EA + T)), rather than at zero tension, flagged slack.
+    // The encoders see the wound-in pulleys, which moves the controller's
+    // estimate and so its tensions a little: a few fixed-point passes
+    // (each shrinks the change by ~T / EA) make the two agree.
+    if (controller && plantOptions.cable.model == CableModel::Elastic) {
+      const VecN L = robot.cableLengths(m_X0);
+      const VecN betaRigid = beta0;
+      VecN T = VecN::Zero(robot.numCables());
+      for (int pass = 0; pass < 8; ++pass) {
+        m_b->system.realize(state, Stage::Velocity);
+        const VecN next = m_b->motors->evaluate(state).tension_cmd_N.cwiseMax(0.0);
+        const bool settled = (next - T).cwiseAbs().maxCoeff() < 1e-12 * (1.0 + next.cwiseAbs().maxCoeff());
+        T = next;
+        for (int i = 0; i < robot.numCables(); ++i) {
+          beta0[i] = betaRigid[i] + T[i] * L[i] / (plantOptions.cable.stiffness_EA_N + T[i]) / robot.radii()[i];
+          m_b->model.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
+        }
+        if (settled) break;
+      }
+    }
     if (sampled()) {
       m_b->system.realize(state, Stage::Velocity);
       m_b->motors->updHeld(state) = m_b->motors->evaluate(state);
