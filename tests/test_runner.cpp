@@ -785,5 +785,22 @@ TEST(Summary, OutputSamplingCannotShortenARun) {
   EXPECT_EQ(out.summary.end_time_s, 2.0);
 }
 
+
+TEST(Outputs, TheSizeEstimateMatchesWhatIsWritten) {
+  // The CLI warns above 1 GB from estimatedCsvBytes; it must be the size a
+  // real run writes, within 30 % (values vary in length), and scale with the
+  // duration: a 12 h run at 1 kHz is far over 1 GB.
+  const auto s = shortPaperScenario(0.5);
+  const fs::path dir = freshDir("size");
+  runner::writeOutputs(dir.string(), runner::runScenario(s));
+  const double written = static_cast<double>(fs::file_size(dir / runfiles::kTimeSeries));
+  const double estimate = runner::estimatedCsvBytes(s);
+  EXPECT_NEAR(estimate, written, 0.3 * written) << "estimate " << estimate << " B, written " << written << " B";
+  auto longRun = s;
+  longRun.simulation.duration = 12 * 3600;
+  EXPECT_GT(runner::estimatedCsvBytes(longRun), 1e9);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace cddr
