@@ -39,8 +39,8 @@ cddr_simbody_sources(plugin/src/simbody_plant.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
 # ------------------------------------------------- scenarios and the runner
-add_library(cddr_scenario scenarios/runner/scenario.cpp scenarios/runner/run_files.cpp)
-target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
+add_library(cddr_scenario scenarios/loader/scenario.cpp scenarios/loader/run_files.cpp)
+target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
 target_link_libraries(cddr_scenario PUBLIC yaml-cpp)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
 # Position-independent: cddr_render_module (render/) takes in a copy.

@@ -24,8 +24,8 @@ if(CDDR_FUZZ)
     message(FATAL_ERROR "CDDR_FUZZ needs clang (CXX=clang++)")
   endif()
   # The loader itself, instrumented for coverage, address and UB checks.
-  add_library(cddr_scenario_fuzz STATIC ${CDDR_ROOT}/scenarios/runner/scenario.cpp)
-  target_include_directories(cddr_scenario_fuzz PUBLIC ${CDDR_ROOT}/scenarios/runner)
+  add_library(cddr_scenario_fuzz STATIC ${CDDR_ROOT}/scenarios/loader/scenario.cpp)
+  target_include_directories(cddr_scenario_fuzz PUBLIC ${CDDR_ROOT}/scenarios/loader)
   target_link_libraries(cddr_scenario_fuzz PUBLIC yaml-cpp)
   target_compile_options(cddr_scenario_fuzz PUBLIC -g -O1 -fsanitize=fuzzer-no-link,address,undefined
                          -fno-sanitize-recover=undefined)

@@ -12,7 +12,7 @@
 namespace cddr::render {
 
 /// timeseries.csv, column-major. Its columns are those of the run-output
-/// contract (scenarios/runner/run_files.hpp), found by their contract names.
+/// contract (scenarios/loader/run_files.hpp), found by their contract names.
 class TimeSeries {
  public:
   /// Parse a CSV file. Throws std::runtime_error naming the file, the line
