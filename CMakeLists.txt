@@ -39,9 +39,14 @@ cddr_simbody_sources(plugin/src/simbody_plant.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
 # ------------------------------------------------- scenarios and the runner
-add_library(cddr_scenario scenarios/loader/scenario.cpp scenarios/loader/run_files.cpp)
-target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
-target_link_libraries(cddr_scenario PUBLIC yaml-cpp)
+add_library(cddr_scenario scenarios/loader/scenario.cpp scenarios/loader/scenario_schema.cpp
+  scenarios/loader/scenario_text.cpp scenarios/loader/run_files.cpp)
+# The scenario's defaults and choices come from the plugin's headers (plain
+# structs and enums): their include path, not the library, so the renderer
+# that takes in this library does not take in Simbody or Ipopt.
+target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader
+  ${CMAKE_CURRENT_SOURCE_DIR}/plugin/include)
+target_link_libraries(cddr_scenario PUBLIC yaml-cpp Eigen3::Eigen)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
 # Position-independent: cddr_render_module (render/) takes in a copy.
 set_target_properties(cddr_scenario PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -66,6 +71,11 @@ target_compile_definitions(cddr PRIVATE CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_N
 add_dependencies(cddr cddr_render_module)
 # The program is build/cddr, whatever the generator.
 set_target_properties(cddr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Regenerates the key tables of scenarios/README.md from the schema.
+add_executable(cddr_scenario_reference tools/scenario_reference.cpp)
+target_link_libraries(cddr_scenario_reference PRIVATE cddr_scenario)
+set_target_properties(cddr_scenario_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 install(TARGETS cddr_plugin EXPORT cddrTargets LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 install(DIRECTORY plugin/include/cddr DESTINATION include)

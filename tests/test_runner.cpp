@@ -2,6 +2,7 @@
 // summary's figures from a known time series, the files a run writes,
 // determinism, and exit codes with messages for rejected input.
 #include "run.hpp"
+#include "scenario_schema.hpp"
 
 #include <cddr/render/timeseries.hpp>
 #include <cddr/robot.hpp>
@@ -800,6 +801,23 @@ TEST(Outputs, TheSizeEstimateMatchesWhatIsWritten) {
   longRun.simulation.duration = 12 * 3600;
   EXPECT_GT(runner::estimatedCsvBytes(longRun), 1e9);
   fs::remove_all(dir);
+}
+
+
+TEST(Runner, EveryChoiceOfEveryKeyBuildsTheRun) {
+  // The runner maps each choice name to the library's value through the
+  // table of choices.hpp; a name without a value would throw ChoiceError.
+  // Every name of every choice key must build the controller and the plant.
+  for (const scenario::schema::Field& f : scenario::schema::fields()) {
+    if (f.kind != scenario::schema::Kind::Choice) continue;
+    for (const std::string& name : f.choices) {
+      const auto s = scenario::parseScenario("", "choices.yaml", {f.path + "=" + name, "controller.rate_hz=100"});
+      EXPECT_NO_THROW({
+        auto controller = runner::makeController(s);
+        runner::makePlant(s, controller);
+      }) << f.path << " = " << name;
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Scenario loading: defaults, every key, round trip, strict rejections (each
 // message must name origin, line, key and value), anchor polygons, overrides.
 #include "scenario.hpp"
+#include "scenario_schema.hpp"
 
 #include "fuzz/overrides_input.hpp"
 
@@ -1687,3 +1688,60 @@ TEST(ScenarioDocs, PeriodIsTheTimeOfOneRevolution) {
 }
 
 }  // namespace
+
+namespace cddr::scenario {
+namespace {
+
+std::string readmeText() {
+  std::ifstream in(std::filesystem::path(sourceDir()) / "scenarios" / "README.md", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(ScenarioDocs, KeyTablesAreTheOnesGeneratedFromTheSchema) {
+  // scenarios/README.md's key tables come from the declared schema
+  // (build/cddr_scenario_reference scenarios/README.md rewrites them).
+  const std::string readme = readmeText();
+  ASSERT_FALSE(readme.empty());
+  const std::string generated = schema::withReferenceTables(readme);
+  EXPECT_EQ(generated, readme) << "the key tables of scenarios/README.md differ from the schema; run "
+                                  "build/cddr_scenario_reference scenarios/README.md";
+}
+
+TEST(ScenarioDocs, TestPremiseAStaleTableIsNoticed) {
+  // A table with a changed default, or a section without its block, must not
+  // pass the check above.
+  const std::string readme = readmeText();
+  std::string stale = readme;
+  const std::string row = "| `robot.mass` |";
+  ASSERT_NE(stale.find(row), std::string::npos);
+  stale.replace(stale.find(row), row.size(), "| `robot.massive` |");
+  EXPECT_NE(schema::withReferenceTables(stale), stale);
+  std::string missing = readme;
+  const std::string block = "<!-- keys: output -->";
+  ASSERT_NE(missing.find(block), std::string::npos);
+  missing.replace(missing.find(block), block.size(), "<!-- the output keys -->");
+  EXPECT_THROW(schema::withReferenceTables(missing), std::runtime_error);
+}
+
+TEST(ScenarioSchema, EveryChoiceNameHasALibraryValueAndEveryDefaultIsAChoice) {
+  // The names the loader accepts for a choice key are those of its table in
+  // choices.hpp, and the default is one of them.
+  const Scenario defaults;
+  for (const schema::Field& f : schema::fields()) {
+    if (f.kind != schema::Kind::Choice) continue;
+    EXPECT_FALSE(f.choices.empty()) << f.path;
+    const std::string def = f.text(const_cast<Scenario&>(defaults));
+    EXPECT_NE(std::find(f.choices.begin(), f.choices.end(), def), f.choices.end())
+        << f.path << ": the default `" << def << "` is not one of its choices";
+    for (const std::string& name : f.choices) {
+      const Scenario s = parseScenario("", "choice.yaml",
+                                       {f.path + "=" + name, "controller.rate_hz=100"});  // differenced needs a rate
+      EXPECT_EQ(f.text(const_cast<Scenario&>(s)), name) << f.path;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cddr::scenario

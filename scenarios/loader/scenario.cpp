@@ -19,6 +19,9 @@
 // or "--set <override>: ..." for a value that came from an override.
 #include "scenario.hpp"
 
+#include "scenario_schema.hpp"
+#include "scenario_text.hpp"
+
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
@@ -40,14 +43,14 @@
 namespace cddr::scenario {
 namespace {
 
+using namespace text;
+
 constexpr double kPi = 3.14159265358979323846;
-/// Upper bound on robot.cables: far beyond any planar robot, it only stops a
-/// typo from allocating a gigantic polygon.
-constexpr int kMaxCables = 1000;
+using schema::kMaxAccuracy;
+using schema::kMaxCables;
 /// The trajectory must keep this distance from every edge of the anchors'
 /// polygon, as a fraction of the polygon's longest edge (1 mm for a 1 m frame).
 constexpr double kMarginFraction = 1.0e-3;
-constexpr double kMaxAccuracy = 1.0e-2;
 constexpr std::size_t kMaxErrors = 25;
 /// A file path in a message is shown whole (but printable) up to this length.
 constexpr std::size_t kMaxShownPath = 4096;
@@ -65,53 +68,30 @@ struct Key {
   }
 };
 
+/// The tree of keys, built from the declared fields (scenario_schema.hpp).
 const Key& schema() {
-  static const Key root{
-      "",
-      {
-          {"name", {}},
-          {"description", {}},
-          {"robot",
-           {{"cables", {}},
-            {"side", {}},
-            {"anchors", {}},
-            {"mass", {}},
-            {"gravity", {}},
-            {"external_force", {}},
-            {"pulley",
-             {{"radius", {}}, {"inertia", {}}, {"damping", {}}, {"coulomb", {}}, {"coulomb_speed", {}}}},
-            {"cable", {{"model", {}}, {"stiffness_EA", {}}, {"damping", {}}}},
-            {"initial_position", {}}}},
-          {"trajectory",
-           {{"type", {}},
-            {"center", {}},
-            {"radius", {}},
-            {"period", {}},
-            {"profile", {}},
-            {"start_angle_deg", {}},
-            {"revolutions", {}}}},
-          {"controller",
-           {{"law", {}},
-            {"kp", {}},
-            {"kd", {}},
-            {"feedforward", {}},
-            {"virtual_input", {}},
-            {"rate_hz", {}},
-            {"allocation", {}},
-            {"tau_min", {}},
-            {"tau_max", {}},
-            {"encoder_counts", {}},
-            {"encoder_noise", {}},
-            {"noise_seed", {}},
-            {"rate_measurement", {}},
-            {"gravity_compensation", {}}}},
-          {"allocator",
-           {{"method", {}}, {"min_tension", {}}, {"max_tension", {}}, {"ipopt_seed_from_exact", {}}}},
-          {"simulation", {{"model", {}}, {"duration", {}}, {"accuracy", {}}, {"stop_outside", {}}}},
-          {"output",
-           {{"sample_hz", {}},
-            {"video", {{"enabled", {}}, {"fps", {}}, {"width", {}}, {"height", {}}}}}},
-      }};
+  static const Key root = [] {
+    Key r;
+    for (const schema::Field& f : schema::fields()) {
+      Key* at = &r;
+      std::size_t start = 0;
+      while (true) {
+        const std::size_t dot = f.path.find('.', start);
+        const std::string part = f.path.substr(start, dot - start);
+        Key* next = nullptr;
+        for (Key& k : at->sub)
+          if (k.name == part) next = &k;
+        if (!next) {
+          at->sub.push_back(Key{part, {}});
+          next = &at->sub.back();
+        }
+        at = next;
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+      }
+    }
+    return r;
+  }();
   return root;
 }
 
@@ -213,46 +193,6 @@ std::vector<std::string> childNames(const Key& k) {
 
 // -------------------------------------------------------- text of values
 
-std::string formatNumber(double v) {
-  if (std::isnan(v)) return ".nan";
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  char buf[64];
-  if (v == std::floor(v) && std::fabs(v) < 1e15) {
-    std::snprintf(buf, sizeof buf, "%.0f.0", v);
-    return buf;
-  }
-  // the shortest %g-style text that reads back to exactly v (locale-independent)
-  for (int precision = 1; precision <= 17; ++precision) {
-    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
-    double back = 0;
-    std::from_chars(buf, r.ptr, back);
-    if (back == v || precision == 17) return std::string(buf, r.ptr);
-  }
-  return "";  // not reached
-}
-
-/// For messages: 6 significant digits.
-std::string shortNumber(double v) {
-  if (!std::isfinite(v)) return formatNumber(v);
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
-  return std::string(buf, r.ptr);
-}
-
-std::string shortPoint(const Point& p) {
-  return "[" + shortNumber(p[0]) + ", " + shortNumber(p[1]) + "]";
-}
-
-std::string formatPoint(const Point& p) {
-  return "[" + formatNumber(p[0]) + ", " + formatNumber(p[1]) + "]";
-}
-
-std::string formatPoints(const std::vector<Point>& ps) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < ps.size(); ++i) s += (i ? ", " : "") + formatPoint(ps[i]);
-  return s + "]";
-}
-
 /// The length (1 to 4) of the well-formed UTF-8 sequence that starts at
 /// s[i], or 0 if the bytes there are not one: a lone continuation byte, a
 /// truncated sequence, an overlong encoding, a surrogate (U+D800..U+DFFF) or
@@ -306,21 +246,6 @@ std::string quotedAsIs(const std::string& s) {
     out += c;
   }
   return out + "\"";
-}
-
-std::string quoted(const std::string& s) {
-  YAML::Emitter e;
-  e << YAML::DoubleQuoted << s;
-  return e.c_str();
-}
-
-bool isPlainWord(const std::string& s) {
-  if (s.empty()) return false;
-  for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  return std::isalpha(static_cast<unsigned char>(s[0])) && s != "true" && s != "false" &&
-         s != "null" && s != "yes" && s != "no" && s != "on" && s != "off" && s != "y" &&
-         s != "n";
 }
 
 /// Appends n as compact flow YAML to s, stopping once s is long enough to be
@@ -1055,23 +980,34 @@ class Loader {
   void positive(const std::string& path, double v) { require(v > 0, path, v, "must be > 0"); }
   void nonNegative(const std::string& path, double v) { require(v >= 0, path, v, "must be >= 0"); }
 
-  /// controller.gravity_compensation when the key is absent: on when there is
-  /// a constant load (robot.gravity or robot.external_force non-zero), with a
-  /// note saying so; off, the paper's controller leaves the load to the PD
-  /// term, which holds it only with a steady tracking error.
-  bool defaultGravityCompensation(Scenario& s) const {
-    const auto nonZero = [](const Point& p) { return p[0] != 0.0 || p[1] != 0.0; };
-    std::vector<std::string> set;
-    if (nonZero(s.robot.gravity)) set.push_back("robot.gravity is " + shortPoint(s.robot.gravity));
-    if (nonZero(s.robot.external_force))
-      set.push_back("robot.external_force is " + shortPoint(s.robot.external_force));
-    if (set.empty()) return false;
-    s.notes.push_back(where("controller.gravity_compensation", YAML::Mark::null_mark()) +
-                      "controller.gravity_compensation: true by default because " +
-                      (set.size() == 2 ? set[0] + " and " + set[1] : set[0]) +
-                      " (the controller adds -m g - F_ext to the cable wrench the allocator must "
-                      "produce; set it to false to leave the load to the PD term)");
-    return true;
+  /// Reads the value of one declared field into `s`, reporting what is wrong.
+  void readField(const schema::Field& f, Scenario& s) {
+    using schema::Kind;
+    switch (f.kind) {
+      case Kind::Text:
+        readString(f.path, f.text(s));
+        return;
+      case Kind::Choice: readEnum(f.path, f.text(s), f.choices); return;
+      case Kind::Number: readDouble(f.path, f.number(s), f.allow_infinity); return;
+      case Kind::Integer: readInt(f.path, f.integer(s)); return;
+      case Kind::Bool: readBool(f.path, f.boolean(s)); return;
+      case Kind::Point: readPoint(f.path, f.point(s)); return;
+      case Kind::OptionalPoint: readPoint(f.path, f.point(s), /*allowNull=*/true); return;
+      case Kind::Points: readAnchors(f.path, f.points(s)); return;
+    }
+  }
+
+  /// The declared single-value check of a field, on the value read (or its
+  /// default, which must pass too).
+  void checkField(const schema::Field& f, Scenario& s) {
+    if (!f.check) return;
+    if (f.kind == schema::Kind::Number) {
+      const std::string problem = f.check(f.number(s));
+      if (!problem.empty()) valueError(f.path, problem, formatNumber(f.number(s)));
+    } else if (f.kind == schema::Kind::Integer) {
+      const std::string problem = f.check(f.integer(s));
+      if (!problem.empty()) valueError(f.path, problem, std::to_string(f.integer(s)));
+    }
   }
 
   Scenario readValues() {
@@ -1079,7 +1015,17 @@ class Loader {
     s.source_file = source_;
     if (!fileStem(source_).empty()) s.name = fileStem(source_);
 
-    if (readString("name", s.name)) {  // given or the file's stem: it must name a folder
+    // Every declared key, in order, then every single-value check.
+    bool nameRead = true;
+    for (const schema::Field& f : schema::fields()) {
+      if (f.resolve_absent && !has(f.path)) {
+        if (auto note = f.resolve_absent(s)) s.notes.push_back(where(f.path, YAML::Mark::null_mark()) + *note);
+        continue;
+      }
+      if (f.path == "name") nameRead = readString(f.path, s.name);
+      else readField(f, s);
+    }
+    if (nameRead) {  // given or the file's stem: it must name a folder
       const std::string problem = folderNameProblem(s.name);
       if (!problem.empty())
         valueError("name",
@@ -1087,118 +1033,19 @@ class Loader {
                        (has("name") ? "" : " (the default is the file's stem: set `name:`)"),
                    s.name);
     }
-    readString("description", s.description);
-
-    RobotConfig& r = s.robot;
-    readInt("robot.cables", r.cables);
-    readDouble("robot.side", r.side);
-    readAnchors("robot.anchors", r.anchors);
-    readDouble("robot.mass", r.mass);
-    readPoint("robot.gravity", r.gravity);
-    readPoint("robot.external_force", r.external_force);
-    readDouble("robot.pulley.radius", r.pulley.radius);
-    readDouble("robot.pulley.inertia", r.pulley.inertia);
-    readDouble("robot.pulley.damping", r.pulley.damping);
-    readDouble("robot.pulley.coulomb", r.pulley.coulomb);
-    readDouble("robot.pulley.coulomb_speed", r.pulley.coulomb_speed);
-    readEnum("robot.cable.model", r.cable.model, {"rigid", "elastic"});
-    readDouble("robot.cable.stiffness_EA", r.cable.stiffness_EA);
-    readDouble("robot.cable.damping", r.cable.damping);
-    readPoint("robot.initial_position", r.initial_position, /*allowNull=*/true);
-
-    TrajectoryConfig& t = s.trajectory;
-    readEnum("trajectory.type", t.type, {"circle", "hold"});
-    readPoint("trajectory.center", t.center);
-    readDouble("trajectory.radius", t.radius);
-    readDouble("trajectory.period", t.period);
-    readEnum("trajectory.profile", t.profile, {"bang_bang", "smooth", "constant"});
-    readDouble("trajectory.start_angle_deg", t.start_angle_deg);
-    readDouble("trajectory.revolutions", t.revolutions);
-
-    ControllerConfig& c = s.controller;
-    readEnum("controller.law", c.law, {"pd_feedforward", "computed_torque"});
-    readDouble("controller.kp", c.kp);
-    readDouble("controller.kd", c.kd);
-    readBool("controller.feedforward", c.feedforward);
-    readEnum("controller.virtual_input", c.virtual_input, {"force", "torque"});
-    readDouble("controller.rate_hz", c.rate_hz);
-    readEnum("controller.allocation", c.allocation, {"static", "dynamic"});
-    readDouble("controller.tau_min", c.tau_min, /*allowInf=*/true);
-    readDouble("controller.tau_max", c.tau_max, /*allowInf=*/true);
-    readInt("controller.encoder_counts", c.encoder_counts);
-    readDouble("controller.encoder_noise", c.encoder_noise);
-    readInt("controller.noise_seed", c.noise_seed);
-    readEnum("controller.rate_measurement", c.rate_measurement, {"exact", "differenced"});
-    if (has("controller.gravity_compensation"))
-      readBool("controller.gravity_compensation", c.gravity_compensation);
-    else
-      c.gravity_compensation = defaultGravityCompensation(s);
-
-    AllocatorConfig& a = s.allocator;
-    readEnum("allocator.method", a.method, {"ipopt", "exact"});
-    readDouble("allocator.min_tension", a.min_tension);
-    readDouble("allocator.max_tension", a.max_tension, /*allowInf=*/true);
-    readBool("allocator.ipopt_seed_from_exact", a.ipopt_seed_from_exact);
-
-    SimulationConfig& m = s.simulation;
-    readEnum("simulation.model", m.model, {"simbody", "reduced"});
-    readDouble("simulation.duration", m.duration);
-    readDouble("simulation.accuracy", m.accuracy);
-    readBool("simulation.stop_outside", m.stop_outside);
-
-    readDouble("output.sample_hz", s.output.sample_hz);
-    VideoConfig& v = s.output.video;
-    readBool("output.video.enabled", v.enabled);
-    readDouble("output.video.fps", v.fps);
-    readInt("output.video.width", v.width);
-    readInt("output.video.height", v.height);
-
-    // ranges of single keys
-    if (r.cables < 3)
-      valueError("robot.cables", "must be >= 3 (a planar robot needs at least 3 cables)",
-                 std::to_string(r.cables));
-    else if (r.cables > kMaxCables)
-      valueError("robot.cables", "must be <= " + std::to_string(kMaxCables),
-                 std::to_string(r.cables));
-    positive("robot.side", r.side);
-    positive("robot.mass", r.mass);
-    positive("robot.pulley.radius", r.pulley.radius);
-    positive("robot.pulley.inertia", r.pulley.inertia);
-    nonNegative("robot.pulley.damping", r.pulley.damping);
-    nonNegative("robot.pulley.coulomb", r.pulley.coulomb);
-    positive("robot.pulley.coulomb_speed", r.pulley.coulomb_speed);
-    positive("robot.cable.stiffness_EA", r.cable.stiffness_EA);
-    nonNegative("robot.cable.damping", r.cable.damping);
-    positive("trajectory.radius", t.radius);
-    positive("trajectory.period", t.period);
-    positive("trajectory.revolutions", t.revolutions);
-    nonNegative("controller.kp", c.kp);
-    nonNegative("controller.kd", c.kd);
-    nonNegative("controller.rate_hz", c.rate_hz);
-    require(c.tau_max > c.tau_min, "controller.tau_max", c.tau_max, "must be > controller.tau_min");
-    if (c.encoder_counts < 0)
-      valueError("controller.encoder_counts", "must be >= 0 (0 = ideal encoder)",
-                 std::to_string(c.encoder_counts));
-    nonNegative("controller.encoder_noise", c.encoder_noise);
-    if (c.noise_seed < 0)
-      valueError("controller.noise_seed", "must be >= 0", std::to_string(c.noise_seed));
-    if (c.rate_measurement == "differenced" && !(c.rate_hz > 0))
-      valueError("controller.rate_measurement",
-                 "`differenced` needs a sampled controller: set controller.rate_hz > 0",
-                 c.rate_measurement);
-    nonNegative("allocator.min_tension", a.min_tension);
-    positive("simulation.duration", m.duration);
-    require(m.accuracy > 0 && m.accuracy <= kMaxAccuracy, "simulation.accuracy", m.accuracy,
-            "must be in (0, 1e-2]");
-    positive("output.sample_hz", s.output.sample_hz);
-    require(v.fps > 0 && v.fps <= 240, "output.video.fps", v.fps, "must be in (0, 240]");
-    // H.264 with 4:2:0 chroma needs even sizes.
-    if (v.width < 64 || v.width > 3840 || v.width % 2 != 0)
-      valueError("output.video.width", "must be an even number of pixels in [64, 3840]",
-                 std::to_string(v.width));
-    if (v.height < 64 || v.height > 2160 || v.height % 2 != 0)
-      valueError("output.video.height", "must be an even number of pixels in [64, 2160]",
-                 std::to_string(v.height));
+    for (const schema::Field& f : schema::fields()) {
+      checkField(f, s);
+      // Two keys read together, reported with the single values (they need
+      // nothing else to be valid).
+      if (f.path == "controller.tau_max")
+        require(s.controller.tau_max > s.controller.tau_min, "controller.tau_max", s.controller.tau_max,
+                "must be > controller.tau_min");
+      if (f.path == "controller.rate_measurement" && s.controller.rate_measurement == "differenced" &&
+          !(s.controller.rate_hz > 0))
+        valueError("controller.rate_measurement",
+                   "`differenced` needs a sampled controller: set controller.rate_hz > 0",
+                   s.controller.rate_measurement);
+    }
     return s;
   }
 
@@ -1458,97 +1305,32 @@ std::vector<Point> anchorPositions(const RobotConfig& robot) {
   return A;
 }
 
-std::string toYaml(const Scenario& s) {
-  auto word = [](const std::string& v) { return isPlainWord(v) ? v : quoted(v); };
-  auto num = formatNumber;
-  auto pt = [](const Point& p) {
-    return (std::isnan(p[0]) || std::isnan(p[1])) ? std::string("~") : formatPoint(p);
-  };
-  const RobotConfig& r = s.robot;
+std::string toYaml(const Scenario& scenario) {
+  // Written from the declared fields, in their order, each section once.
+  const Scenario& s = scenario;
   std::ostringstream o;
   o << "# cddr scenario, fully resolved: every key, defaults filled in (SI units).\n";
   if (!s.source_file.empty())  // one comment line, whatever bytes the path holds
     o << "# loaded from: " << printable(s.source_file, kMaxShownPath) << "\n";
-  o << "name: " << quoted(s.name) << "\n";
-  o << "description: " << quoted(s.description) << "\n";
-  o << "robot:\n";
-  o << "  cables: " << (r.anchors.empty() ? r.cables : static_cast<int>(r.anchors.size()))
-    << "\n";
-  o << "  side: " << num(r.side) << "\n";
-  if (r.anchors.empty()) {
-    o << "  anchors: ~  # the regular polygon of `cables` and `side`";
-    try {
-      std::string list;
-      for (const Point& p : anchorPositions(r)) list += (list.empty() ? "" : ", ") + shortPoint(p);
-      o << ": [" << list << "]";
-    } catch (const ScenarioError&) {
+  std::vector<std::string> open;  // the sections written so far, outermost first
+  for (const schema::Field& f : schema::fields()) {
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+      const std::size_t dot = f.path.find('.', start);
+      parts.push_back(f.path.substr(start, dot - start));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
     }
+    std::size_t common = 0;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
+    open.resize(common);
+    for (std::size_t d = common; d + 1 < parts.size(); ++d) {
+      o << std::string(2 * d, ' ') << parts[d] << ":\n";
+      open.push_back(parts[d]);
+    }
+    o << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << schema::yamlValue(f, s);
     o << "\n";
-  } else {
-    o << "  anchors: " << formatPoints(r.anchors) << "\n";
   }
-  o << "  mass: " << num(r.mass) << "\n";
-  o << "  gravity: " << pt(r.gravity) << "\n";
-  o << "  external_force: " << pt(r.external_force) << "\n";
-  o << "  pulley:\n";
-  o << "    radius: " << num(r.pulley.radius) << "\n";
-  o << "    inertia: " << num(r.pulley.inertia) << "\n";
-  o << "    damping: " << num(r.pulley.damping) << "\n";
-  o << "    coulomb: " << num(r.pulley.coulomb) << "\n";
-  o << "    coulomb_speed: " << num(r.pulley.coulomb_speed) << "\n";
-  o << "  cable:\n";
-  o << "    model: " << word(r.cable.model) << "\n";
-  o << "    stiffness_EA: " << num(r.cable.stiffness_EA) << "\n";
-  o << "    damping: " << num(r.cable.damping) << "\n";
-  o << "  initial_position: " << pt(r.initial_position)
-    << (std::isnan(r.initial_position[0]) || std::isnan(r.initial_position[1])
-            ? "  # the trajectory's start"
-            : "")
-    << "\n";
-  const TrajectoryConfig& t = s.trajectory;
-  o << "trajectory:\n";
-  o << "  type: " << word(t.type) << "\n";
-  o << "  center: " << pt(t.center) << "\n";
-  o << "  radius: " << num(t.radius) << "\n";
-  o << "  period: " << num(t.period) << "\n";
-  o << "  profile: " << word(t.profile) << "\n";
-  o << "  start_angle_deg: " << num(t.start_angle_deg) << "\n";
-  o << "  revolutions: " << num(t.revolutions) << "\n";
-  const ControllerConfig& c = s.controller;
-  o << "controller:\n";
-  o << "  law: " << word(c.law) << "\n";
-  o << "  kp: " << num(c.kp) << "\n";
-  o << "  kd: " << num(c.kd) << "\n";
-  o << "  feedforward: " << (c.feedforward ? "true" : "false") << "\n";
-  o << "  virtual_input: " << word(c.virtual_input) << "\n";
-  o << "  rate_hz: " << num(c.rate_hz) << "\n";
-  o << "  allocation: " << word(c.allocation) << "\n";
-  o << "  tau_min: " << num(c.tau_min) << "\n";
-  o << "  tau_max: " << num(c.tau_max) << "\n";
-  o << "  encoder_counts: " << c.encoder_counts << "\n";
-  o << "  encoder_noise: " << num(c.encoder_noise) << "\n";
-  o << "  noise_seed: " << c.noise_seed << "\n";
-  o << "  rate_measurement: " << word(c.rate_measurement) << "\n";
-  o << "  gravity_compensation: " << (c.gravity_compensation ? "true" : "false") << "\n";
-  const AllocatorConfig& a = s.allocator;
-  o << "allocator:\n";
-  o << "  method: " << word(a.method) << "\n";
-  o << "  min_tension: " << num(a.min_tension) << "\n";
-  o << "  max_tension: " << num(a.max_tension) << "\n";
-  o << "  ipopt_seed_from_exact: " << (a.ipopt_seed_from_exact ? "true" : "false") << "\n";
-  const SimulationConfig& m = s.simulation;
-  o << "simulation:\n";
-  o << "  model: " << word(m.model) << "\n";
-  o << "  duration: " << num(m.duration) << "\n";
-  o << "  accuracy: " << num(m.accuracy) << "\n";
-  o << "  stop_outside: " << (m.stop_outside ? "true" : "false") << "\n";
-  o << "output:\n";
-  o << "  sample_hz: " << num(s.output.sample_hz) << "\n";
-  o << "  video:\n";
-  o << "    enabled: " << (s.output.video.enabled ? "true" : "false") << "\n";
-  o << "    fps: " << num(s.output.video.fps) << "\n";
-  o << "    width: " << s.output.video.width << "\n";
-  o << "    height: " << s.output.video.height << "\n";
   return o.str();
 }
 

@@ -17,7 +17,18 @@
 //
 // Loading is strict: an unknown key, a wrong type, a missing file or a
 // non-physical value throws ScenarioError with file, line, key and value.
+//
+// Defaults: where the library has the same parameter, the default is the
+// library's (Pulley{}, ControllerParams{}, CircleParams{}, ...), so the two
+// cannot disagree; the scenario's own keys (the regular polygon, the video)
+// have theirs here. Choice keys hold the names of choices.hpp.
 #pragma once
+
+#include "choices.hpp"
+
+#include <cddr/allocator.hpp>
+#include <cddr/plant.hpp>
+#include <cddr/robot.hpp>
 
 #include <array>
 #include <limits>
@@ -37,19 +48,19 @@ class ScenarioError : public std::runtime_error {
 using Point = std::array<double, 2>;
 
 struct PulleyConfig {
-  double radius = 0.05;      ///< r_i, m (> 0)
-  double inertia = 0.0008;   ///< J_i, kg m^2 (> 0)
-  double damping = 0.01;     ///< c_i, N m s (>= 0)
-  double coulomb = 0.0;      ///< Coulomb friction torque tau_c, N m (>= 0):
+  double radius = Pulley{}.radius_m;        ///< r_i, m (> 0)
+  double inertia = Pulley{}.inertia_kgm2;   ///< J_i, kg m^2 (> 0)
+  double damping = Pulley{}.damping_Nms;    ///< c_i, N m s (>= 0)
+  double coulomb = Pulley{}.coulomb_Nm;     ///< Coulomb friction torque tau_c, N m (>= 0):
                              ///< tau_f = -tau_c tanh(betad / coulomb_speed)
-  double coulomb_speed = 1e-3;  ///< regularisation speed w_s, rad/s (> 0)
+  double coulomb_speed = Pulley{}.coulomb_speed_radps;  ///< regularisation speed w_s, rad/s (> 0)
 };
 
 struct CableConfig {
-  std::string model = "rigid";   ///< rigid | elastic
-  double stiffness_EA = 1.0e5;   ///< N, axial stiffness EA (elastic only, > 0);
+  std::string model = choiceName(cableModels(), "robot.cable.model", CableParams{}.model);  ///< rigid | elastic
+  double stiffness_EA = CableParams{}.stiffness_EA_N;  ///< N, axial stiffness EA (elastic only, > 0);
                                  ///< spring rate is EA / free length
-  double damping = 10.0;         ///< N s/m, axial damping (elastic only, >= 0)
+  double damping = CableParams{}.damping_Nspm;  ///< N s/m, axial damping (elastic only, >= 0)
 };
 
 struct RobotConfig {
@@ -59,9 +70,10 @@ struct RobotConfig {
                                   ///< override cables/side (n = anchors.size());
                                   ///< anchors[0] is anchor (and cable) 1, named
                                   ///< robot.anchors[1] in messages
-  double mass = 1.0;              ///< m, kg (> 0)
-  Point gravity{0.0, 0.0};        ///< m/s^2, in the plane (paper: zero)
-  Point external_force{0.0, 0.0}; ///< N, constant force of the environment on
+  double mass = RobotParams{}.mass_kg;  ///< m, kg (> 0)
+  Point gravity{RobotParams{}.gravity_mps2.x(), RobotParams{}.gravity_mps2.y()};  ///< m/s^2, in the plane (paper: zero)
+  Point external_force{RobotParams{}.external_force_N.x(), RobotParams{}.external_force_N.y()};
+                                  ///< N, constant force of the environment on
                                   ///< the end effector, -F_R (paper: zero)
   PulleyConfig pulley;            ///< the same for every cable
   CableConfig cable;
@@ -71,52 +83,61 @@ struct RobotConfig {
 };
 
 struct TrajectoryConfig {
-  std::string type = "circle";    ///< circle | hold
+  std::string type = "circle";    ///< circle | hold (trajectoryTypes())
   Point center{0.0, 0.0};         ///< m (circle centre, or the held point)
-  double radius = 0.2165;         ///< m (> 0, circle)
-  double period = 1.0;            ///< s (> 0): time for ONE revolution; the whole
+  double radius = CircleParams{}.radius_m;  ///< m (> 0, circle)
+  double period = CircleParams{}.period_s;  ///< s (> 0): time for ONE revolution; the whole
                                   ///< motion takes period x revolutions
-  std::string profile = "bang_bang";  ///< bang_bang (paper) | smooth | constant
-  double start_angle_deg = 0.0;   ///< phi(0), degrees
-  double revolutions = 1.0;       ///< > 0 (need not be an integer)
+  std::string profile = choiceName(circleProfiles(), "trajectory.profile", CircleParams{}.profile);
+                                  ///< bang_bang (paper) | smooth | constant
+  double start_angle_deg = CircleParams{}.start_angle_rad * 180.0 / 3.14159265358979323846;  ///< phi(0), degrees
+  double revolutions = CircleParams{}.revolutions;  ///< > 0 (need not be an integer)
 };
 
 struct ControllerConfig {
-  std::string law = "pd_feedforward";   ///< pd_feedforward (eq. 14) | computed_torque
-  double kp = 2000.0;             ///< K_P (N/m under `force`, N m/m under `torque`)
-  double kd = 10.0;               ///< K_D (N s/m, or N m s/m)
-  bool feedforward = true;        ///< include M_eq(X_R) Xdd_R of eq. (14)
-  std::string virtual_input = "force";  ///< force | torque (see README)
-  double rate_hz = 0.0;           ///< 0 = continuous, else sample-and-hold rate
-  std::string allocation = "static";  ///< static (paper: tau = r T) | dynamic
+  std::string law = choiceName(controlLaws(), "controller.law", ControllerParams{}.law);
+                                  ///< pd_feedforward (eq. 14) | computed_torque
+  double kp = ControllerParams{}.kp;  ///< K_P (N/m under `force`, N m/m under `torque`)
+  double kd = ControllerParams{}.kd;  ///< K_D (N s/m, or N m s/m)
+  bool feedforward = ControllerParams{}.feedforward;  ///< include M_eq(X_R) Xdd_R of eq. (14)
+  std::string virtual_input = choiceName(virtualInputs(), "controller.virtual_input", ControllerParams{}.virtual_input);
+                                  ///< force | torque (see README)
+  double rate_hz = ControllerParams{}.rate_hz;  ///< 0 = continuous, else sample-and-hold rate
+  std::string allocation = choiceName(allocations(), "controller.allocation", ControllerParams{}.allocation);
+                                  ///< static (paper: tau = r T) | dynamic
                                   ///< (T for the commanded acceleration, plus
                                   ///< J betadd_cmd + C betad)
-  double tau_min = -std::numeric_limits<double>::infinity();  ///< N m, every motor
-  double tau_max = std::numeric_limits<double>::infinity();   ///< N m (> tau_min)
-  int encoder_counts = 0;         ///< counts per pulley revolution, 0 = ideal
-  double encoder_noise = 0.0;     ///< rad, std of Gaussian noise on each angle
-  int noise_seed = 1;             ///< >= 0; same seed, same run
-  std::string rate_measurement = "exact";  ///< exact (ideal tachometer) | differenced
+  double tau_min = ControllerParams{}.tau_min_Nm;  ///< N m, every motor
+  double tau_max = ControllerParams{}.tau_max_Nm;  ///< N m (> tau_min)
+  int encoder_counts = static_cast<int>(ControllerParams{}.encoder_counts_per_rev);  ///< per revolution, 0 = ideal
+  double encoder_noise = ControllerParams{}.encoder_noise_rad;  ///< rad, std of Gaussian noise on each angle
+  int noise_seed = static_cast<int>(ControllerParams{}.noise_seed);  ///< >= 0; same seed, same run
+  std::string rate_measurement = choiceName(rateMeasurements(), "controller.rate_measurement", ControllerParams{}.rate_measurement);
+                                  ///< exact (ideal tachometer) | differenced
                                   ///< (backward difference of encoder readings; rate_hz > 0)
-  bool gravity_compensation = false;  ///< add -m g - F_ext to the cable wrench the
+  bool gravity_compensation = false;
+                                  ///< add -m g - F_ext to the cable wrench the
                                   ///< allocator must produce; when the key is absent
                                   ///< the loader resolves it to true if robot.gravity
-                                  ///< or robot.external_force is non-zero (with a note)
+                                  ///< or robot.external_force is non-zero (with a note).
+                                  ///< Not the library's default (true): a default
+                                  ///< Scenario has no load, so it resolves to false,
+                                  ///< and either value has the same effect there
 };
 
 struct AllocatorConfig {
-  std::string method = "ipopt";   ///< ipopt | exact
-  double min_tension = 1.0;       ///< N (>= 0)
-  double max_tension = std::numeric_limits<double>::infinity();  ///< N (> min)
+  std::string method = "ipopt";   ///< ipopt | exact (allocatorMethods())
+  double min_tension = TensionLimits{}.min_N;  ///< N (>= 0)
+  double max_tension = TensionLimits{}.max_N;  ///< N (> min)
   bool ipopt_seed_from_exact = true;  ///< ipopt only: start Ipopt at the exact
                                   ///< solver's optimum (about 0.3 ms a call)
                                   ///< instead of a cold start (about 7.5 ms)
 };
 
 struct SimulationConfig {
-  std::string model = "simbody";  ///< simbody | reduced
-  double duration = 1.0;          ///< s (> 0)
-  double accuracy = 1.0e-7;       ///< integrator relative accuracy (0, 1e-2]
+  std::string model = "simbody";  ///< simbody | reduced (plantModels())
+  double duration = SimulationOptions{}.duration_s;  ///< s (> 0)
+  double accuracy = SimulationOptions{}.accuracy;  ///< integrator relative accuracy (0, 1e-2]
   bool stop_outside = false;      ///< end the run (failure_kind "left_workspace")
                                   ///< when the end effector leaves the anchors' polygon
 };
@@ -129,7 +150,7 @@ struct VideoConfig {
 };
 
 struct OutputConfig {
-  double sample_hz = 1000.0;      ///< rows per second in timeseries.csv, at
+  double sample_hz = SimulationOptions{}.sample_hz;  ///< rows per second in timeseries.csv, at
                                   ///< t = k / sample_hz (and t = duration);
                                   ///< >= 1 / simulation.duration
   VideoConfig video;

@@ -12,6 +12,17 @@
 
 namespace cddr::runner {
 
+namespace {
+
+// A choice key's library value, through the one table of choices.hpp (a
+// name without a value throws ChoiceError: never a silent default).
+template <class E>
+E chosen(const scenario::Choices<E>& table, const char* key, const std::string& name) {
+  return scenario::choiceValue(table, key, name);
+}
+
+}  // namespace
+
 std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s) {
   RobotParams rp;
   for (const auto& a : scenario::anchorPositions(s.robot)) rp.anchors_m.emplace_back(a[0], a[1]);
@@ -27,50 +38,61 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
 
   std::shared_ptr<const Trajectory> trajectory;
   const auto& t = s.trajectory;
-  if (t.type == "circle") {
-    CircleParams cp;
-    cp.center_m = Vec2(t.center[0], t.center[1]);
-    cp.radius_m = t.radius;
-    cp.period_s = t.period;
-    cp.revolutions = t.revolutions;
-    cp.start_angle_rad = t.start_angle_deg * M_PI / 180.0;
-    cp.profile = t.profile == "smooth"     ? CircleProfile::Smooth
-                 : t.profile == "constant" ? CircleProfile::Constant
-                                           : CircleProfile::BangBang;
-    trajectory = makeCircle(cp);
-  } else {
-    trajectory = makeHold(Vec2(t.center[0], t.center[1]), s.simulation.duration);
+  switch (chosen(scenario::trajectoryTypes(), "trajectory.type", t.type)) {
+    case scenario::TrajectoryType::Circle: {
+      CircleParams cp;
+      cp.center_m = Vec2(t.center[0], t.center[1]);
+      cp.radius_m = t.radius;
+      cp.period_s = t.period;
+      cp.revolutions = t.revolutions;
+      cp.start_angle_rad = t.start_angle_deg * M_PI / 180.0;
+      cp.profile = chosen(scenario::circleProfiles(), "trajectory.profile", t.profile);
+      trajectory = makeCircle(cp);
+      break;
+    }
+    case scenario::TrajectoryType::Hold:
+      trajectory = makeHold(Vec2(t.center[0], t.center[1]), s.simulation.duration);
+      break;
   }
 
   const TensionLimits limits{s.allocator.min_tension, s.allocator.max_tension};
-  IpoptSettings ipopt;
-  ipopt.seed_from_exact = s.allocator.ipopt_seed_from_exact;
-  std::shared_ptr<const TensionAllocator> allocator =
-      s.allocator.method == "exact" ? makeExactAllocator(limits) : makeIpoptAllocator(limits, ipopt);
+  std::shared_ptr<const TensionAllocator> allocator;
+  switch (chosen(scenario::allocatorMethods(), "allocator.method", s.allocator.method)) {
+    case scenario::AllocatorMethod::Exact: allocator = makeExactAllocator(limits); break;
+    case scenario::AllocatorMethod::Ipopt: {
+      IpoptSettings ipopt;
+      ipopt.seed_from_exact = s.allocator.ipopt_seed_from_exact;
+      allocator = makeIpoptAllocator(limits, ipopt);
+      break;
+    }
+  }
 
   ControllerParams cp;
   cp.kp = s.controller.kp;
   cp.kd = s.controller.kd;
   cp.feedforward = s.controller.feedforward;
-  cp.virtual_input = s.controller.virtual_input == "torque" ? VirtualInput::Torque : VirtualInput::Force;
+  cp.virtual_input = chosen(scenario::virtualInputs(), "controller.virtual_input", s.controller.virtual_input);
   cp.rate_hz = s.controller.rate_hz;
-  cp.law = s.controller.law == "computed_torque" ? ControlLaw::ComputedTorque : ControlLaw::PdFeedforward;
-  cp.allocation = s.controller.allocation == "dynamic" ? Allocation::Dynamic : Allocation::Static;
+  cp.law = chosen(scenario::controlLaws(), "controller.law", s.controller.law);
+  cp.allocation = chosen(scenario::allocations(), "controller.allocation", s.controller.allocation);
   cp.tau_min_Nm = s.controller.tau_min;
   cp.tau_max_Nm = s.controller.tau_max;
   cp.encoder_counts_per_rev = s.controller.encoder_counts;
   cp.encoder_noise_rad = s.controller.encoder_noise;
   cp.noise_seed = static_cast<std::uint64_t>(s.controller.noise_seed);
   cp.rate_measurement =
-      s.controller.rate_measurement == "differenced" ? RateMeasurement::Differenced : RateMeasurement::Exact;
+      chosen(scenario::rateMeasurements(), "controller.rate_measurement", s.controller.rate_measurement);
   cp.gravity_compensation = s.controller.gravity_compensation;
   return std::make_shared<const CartesianController>(robot, trajectory, allocator, cp);
 }
 
 std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<const CartesianController> controller) {
-  if (s.simulation.model == "reduced") return std::make_unique<ReducedPlant>(controller);
+  switch (chosen(scenario::plantModels(), "simulation.model", s.simulation.model)) {
+    case scenario::PlantModel::Reduced: return std::make_unique<ReducedPlant>(controller);
+    case scenario::PlantModel::Simbody: break;
+  }
   SimbodyPlantOptions options;
-  options.cable.model = s.robot.cable.model == "elastic" ? CableModel::Elastic : CableModel::Rigid;
+  options.cable.model = chosen(scenario::cableModels(), "robot.cable.model", s.robot.cable.model);
   options.cable.stiffness_EA_N = s.robot.cable.stiffness_EA;
   options.cable.damping_Nspm = s.robot.cable.damping;
   return std::make_unique<SimbodyPlant>(controller, options);

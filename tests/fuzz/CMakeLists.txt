@@ -1,7 +1,7 @@
 # libFuzzer targets for the scenario loader (clang only; off by default).
 # Either from the project (tests/CMakeLists.txt: if(CDDR_FUZZ) add_subdirectory(fuzz) endif()):
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCDDR_FUZZ=ON
-# or on its own (needs only yaml-cpp, not Simbody):
+# or on its own (needs only yaml-cpp and Eigen's headers, not Simbody):
 #   CC=clang CXX=clang++ cmake -S tests/fuzz -B build-fuzz -DCDDR_FUZZ=ON
 # then
 #   cmake --build build-fuzz --target fuzz_scenario fuzz_overrides
@@ -14,6 +14,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   set(CMAKE_CXX_STANDARD 17)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   find_package(yaml-cpp REQUIRED)
+  find_package(Eigen3 REQUIRED NO_MODULE)
   set(CDDR_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 else()
   set(CDDR_ROOT ${PROJECT_SOURCE_DIR})
@@ -24,9 +25,10 @@ if(CDDR_FUZZ)
     message(FATAL_ERROR "CDDR_FUZZ needs clang (CXX=clang++)")
   endif()
   # The loader itself, instrumented for coverage, address and UB checks.
-  add_library(cddr_scenario_fuzz STATIC ${CDDR_ROOT}/scenarios/loader/scenario.cpp)
-  target_include_directories(cddr_scenario_fuzz PUBLIC ${CDDR_ROOT}/scenarios/loader)
-  target_link_libraries(cddr_scenario_fuzz PUBLIC yaml-cpp)
+  add_library(cddr_scenario_fuzz STATIC ${CDDR_ROOT}/scenarios/loader/scenario.cpp
+    ${CDDR_ROOT}/scenarios/loader/scenario_schema.cpp ${CDDR_ROOT}/scenarios/loader/scenario_text.cpp)
+  target_include_directories(cddr_scenario_fuzz PUBLIC ${CDDR_ROOT}/scenarios/loader ${CDDR_ROOT}/plugin/include)
+  target_link_libraries(cddr_scenario_fuzz PUBLIC yaml-cpp Eigen3::Eigen)
   target_compile_options(cddr_scenario_fuzz PUBLIC -g -O1 -fsanitize=fuzzer-no-link,address,undefined
                          -fno-sanitize-recover=undefined)
   foreach(t fuzz_scenario fuzz_overrides)

@@ -1,0 +1,108 @@
+// The names a scenario gives to the choices of its keys, declared once. The
+// loader accepts exactly these names and the key reference lists them with
+// their meaning; the runner maps a name to the library's value through the
+// same table, so a name without a value, or a value without a name, is an
+// error (ChoiceError) rather than a silent default.
+#pragma once
+
+#include <cddr/controller.hpp>
+#include <cddr/simbody_plant.hpp>
+#include <cddr/trajectory.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cddr::scenario {
+
+/// Thrown when a name or a value is not in its table.
+class ChoiceError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+template <class E>
+struct Choice {
+  std::string name;  ///< as written in a scenario
+  E value;           ///< the library's value
+  std::string doc;   ///< a few words for the key reference ("" = none)
+};
+
+template <class E>
+using Choices = std::vector<Choice<E>>;
+
+template <class E>
+std::vector<std::string> choiceNames(const Choices<E>& table) {
+  std::vector<std::string> names;
+  for (const Choice<E>& c : table) names.push_back(c.name);
+  return names;
+}
+
+/// The value of `name` for key `key`.
+template <class E>
+E choiceValue(const Choices<E>& table, const std::string& key, const std::string& name) {
+  for (const Choice<E>& c : table)
+    if (c.name == name) return c.value;
+  throw ChoiceError(key + ": `" + name + "` has no value in the table of its choices");
+}
+
+/// The name of `value` for key `key`.
+template <class E>
+std::string choiceName(const Choices<E>& table, const std::string& key, E value) {
+  for (const Choice<E>& c : table)
+    if (c.value == value) return c.name;
+  throw ChoiceError(key + ": a value of the library has no name in the table of its choices");
+}
+
+// Choices that are the scenario's own (what to build), not a library enum.
+enum class TrajectoryType { Circle, Hold };
+enum class AllocatorMethod { Ipopt, Exact };
+enum class PlantModel { Simbody, Reduced };
+
+inline const Choices<CableModel>& cableModels() {
+  static const Choices<CableModel> c{{"rigid", CableModel::Rigid, ""}, {"elastic", CableModel::Elastic, ""}};
+  return c;
+}
+inline const Choices<TrajectoryType>& trajectoryTypes() {
+  static const Choices<TrajectoryType> c{{"circle", TrajectoryType::Circle, ""},
+                                         {"hold", TrajectoryType::Hold, "stay at `center`"}};
+  return c;
+}
+inline const Choices<CircleProfile>& circleProfiles() {
+  static const Choices<CircleProfile> c{{"bang_bang", CircleProfile::BangBang, "the paper"},
+                                        {"smooth", CircleProfile::Smooth, ""},
+                                        {"constant", CircleProfile::Constant, ""}};
+  return c;
+}
+inline const Choices<ControlLaw>& controlLaws() {
+  static const Choices<ControlLaw> c{
+      {"pd_feedforward", ControlLaw::PdFeedforward, "eq. 14 of the paper"},
+      {"computed_torque", ControlLaw::ComputedTorque,
+       "M_eq(X)(Ẍ_R + (K_P e + K_D ė)/m) + N(X, Ẋ) at the measured state"}};
+  return c;
+}
+inline const Choices<VirtualInput>& virtualInputs() {
+  static const Choices<VirtualInput> c{{"force", VirtualInput::Force, ""}, {"torque", VirtualInput::Torque, ""}};
+  return c;
+}
+inline const Choices<Allocation>& allocations() {
+  static const Choices<Allocation> c{{"static", Allocation::Static, ""}, {"dynamic", Allocation::Dynamic, ""}};
+  return c;
+}
+inline const Choices<RateMeasurement>& rateMeasurements() {
+  static const Choices<RateMeasurement> c{{"exact", RateMeasurement::Exact, ""},
+                                          {"differenced", RateMeasurement::Differenced, "needs `rate_hz` > 0"}};
+  return c;
+}
+inline const Choices<AllocatorMethod>& allocatorMethods() {
+  static const Choices<AllocatorMethod> c{{"ipopt", AllocatorMethod::Ipopt, "optimisation with IPOPT"},
+                                          {"exact", AllocatorMethod::Exact, ""}};
+  return c;
+}
+inline const Choices<PlantModel>& plantModels() {
+  static const Choices<PlantModel> c{{"simbody", PlantModel::Simbody, "Simbody multibody plant"},
+                                     {"reduced", PlantModel::Reduced, "reduced-order plant"}};
+  return c;
+}
+
+}  // namespace cddr::scenario

@@ -1,0 +1,428 @@
+// The table of scenario_schema.hpp: every key of a scenario, once.
+#include "scenario_schema.hpp"
+
+#include "scenario_text.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace cddr::scenario::schema {
+namespace {
+
+using text::formatNumber;
+using text::formatPoints;
+using text::shortPoint;
+
+// ---- checks of single values: the problem, or "" when the value is fine
+std::function<std::string(double)> positive() {
+  return [](double v) { return v > 0 ? std::string() : "must be > 0"; };
+}
+std::function<std::string(double)> nonNegative(const std::string& why = "") {
+  return [why](double v) { return v >= 0 ? std::string() : "must be >= 0" + why; };
+}
+/// lo < v <= hi.
+std::function<std::string(double)> leftOpen(double lo, double hi, const std::string& shown) {
+  return [=](double v) { return v > lo && v <= hi ? std::string() : "must be in " + shown; };
+}
+/// An even number of pixels in [lo, hi] (H.264 with 4:2:0 chroma needs even sizes).
+std::function<std::string(double)> evenPixels(int lo, int hi) {
+  return [=](double v) {
+    return v >= lo && v <= hi && std::fmod(v, 2.0) == 0
+               ? std::string()
+               : "must be an even number of pixels in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  };
+}
+
+template <class E>
+Field choice(const std::string& path, const Choices<E>& table, std::string& (*member)(Scenario&),
+             const std::string& meaning, const std::string& allowed = "") {
+  Field f;
+  f.path = path;
+  f.kind = Kind::Choice;
+  f.meaning = meaning;
+  f.allowed = allowed;
+  for (const Choice<E>& c : table) {
+    f.choices.push_back(c.name);
+    f.choice_docs.push_back(c.doc);
+  }
+  f.text = member;
+  return f;
+}
+
+Field number(const std::string& path, double& (*member)(Scenario&), const std::string& unit,
+             const std::string& meaning, const std::string& allowed,
+             std::function<std::string(double)> check = {}) {
+  Field f;
+  f.path = path;
+  f.kind = Kind::Number;
+  f.unit = unit;
+  f.meaning = meaning;
+  f.allowed = allowed;
+  f.check = std::move(check);
+  f.number = member;
+  return f;
+}
+
+Field infinite(Field f, const std::string& note = "") {
+  f.allow_infinity = true;
+  f.default_note = note;
+  return f;
+}
+
+Field integer(const std::string& path, int& (*member)(Scenario&), const std::string& meaning,
+              const std::string& allowed, std::function<std::string(double)> check,
+              const std::string& unit = "") {
+  Field f;
+  f.path = path;
+  f.kind = Kind::Integer;
+  f.unit = unit;
+  f.meaning = meaning;
+  f.allowed = allowed;
+  f.check = std::move(check);
+  f.integer = member;
+  return f;
+}
+
+Field boolean(const std::string& path, bool& (*member)(Scenario&), const std::string& meaning) {
+  Field f;
+  f.path = path;
+  f.kind = Kind::Bool;
+  f.meaning = meaning;
+  f.allowed = "`true`, `false`";
+  f.boolean = member;
+  return f;
+}
+
+Field point(const std::string& path, Point& (*member)(Scenario&), const std::string& unit,
+            const std::string& meaning, const std::string& allowed, bool optional = false) {
+  Field f;
+  f.path = path;
+  f.kind = optional ? Kind::OptionalPoint : Kind::Point;
+  f.unit = unit;
+  f.meaning = meaning;
+  f.allowed = allowed;
+  f.point = member;
+  return f;
+}
+
+Field textField(const std::string& path, std::string& (*member)(Scenario&), const std::string& meaning,
+                const std::string& default_doc, const std::string& allowed) {
+  Field f;
+  f.path = path;
+  f.kind = Kind::Text;
+  f.meaning = meaning;
+  f.default_doc = default_doc;
+  f.allowed = allowed;
+  f.text = member;
+  return f;
+}
+
+#define CDDR_MEMBER(T, expr) +[](Scenario& s) -> T& { return s.expr; }
+
+// controller.gravity_compensation when the key is absent: on when there is a
+// constant load (robot.gravity or robot.external_force non-zero), with a note
+// saying so; off, the paper's controller leaves the load to the PD term,
+// which holds it only with a steady tracking error.
+std::optional<std::string> gravityCompensationDefault(Scenario& s) {
+  const auto nonZero = [](const Point& p) { return p[0] != 0.0 || p[1] != 0.0; };
+  std::vector<std::string> set;
+  if (nonZero(s.robot.gravity)) set.push_back("robot.gravity is " + shortPoint(s.robot.gravity));
+  if (nonZero(s.robot.external_force)) set.push_back("robot.external_force is " + shortPoint(s.robot.external_force));
+  s.controller.gravity_compensation = !set.empty();
+  if (set.empty()) return std::nullopt;
+  return "controller.gravity_compensation: true by default because " +
+         (set.size() == 2 ? set[0] + " and " + set[1] : set[0]) +
+         " (the controller adds -m g - F_ext to the cable wrench the allocator must "
+         "produce; set it to false to leave the load to the PD term)";
+}
+
+std::vector<Field> table() {
+  std::vector<Field> t;
+  // ------------------------------------------------------------- top level
+  t.push_back(textField("name", CDDR_MEMBER(std::string, name),
+                        "name of the run (for the report) and of its output folder `out/<name>`",
+                        "the file's stem (`fig5.yaml` → `fig5`)",
+                        "one folder name: not empty, not `.` or `..`, no `/` or `\\`, not starting with `-`, no "
+                        "control characters, UTF-8, at most 245 bytes; the file's stem is checked the same way "
+                        "when there is no `name`"));
+  t.push_back(textField("description", CDDR_MEMBER(std::string, description), "free text for the report", "`\"\"`",
+                        "a string (block scalars `\\|` welcome)"));
+
+  // ----------------------------------------------------------------- robot
+  {
+    Field f = integer("robot.cables", CDDR_MEMBER(int, robot.cables),
+                      "number of cables `n` (= pulleys = anchors) of the regular polygon frame",
+                      "integer, 3 ≤ n ≤ 1000", [](double v) {
+                        if (v < 3) return std::string("must be >= 3 (a planar robot needs at least 3 cables)");
+                        if (v > kMaxCables) return "must be <= " + std::to_string(kMaxCables);
+                        return std::string();
+                      });
+    // With explicit anchors, their count (checkRelations makes them agree).
+    f.yaml = [](const Scenario& s) {
+      return std::to_string(s.robot.anchors.empty() ? s.robot.cables : static_cast<int>(s.robot.anchors.size()));
+    };
+    t.push_back(f);
+  }
+  t.push_back(number("robot.side", CDDR_MEMBER(double, robot.side), "m", "side length `L_B` of the regular polygon frame",
+                     "> 0", positive()));
+  {
+    Field f;
+    f.path = "robot.anchors";
+    f.kind = Kind::Points;
+    f.unit = "m";
+    f.meaning = "explicit anchor points `A_i`, one per cable";
+    f.default_doc = "`~` (none: the regular polygon of `cables` and `side`)";
+    f.allowed = "a list of ≥ 3 points forming a convex polygon, counter-clockwise; or `~`";
+    f.points = CDDR_MEMBER(std::vector<Point>, robot.anchors);
+    f.yaml = [](const Scenario& s) {
+      if (!s.robot.anchors.empty()) return formatPoints(s.robot.anchors);
+      std::string out = "~  # the regular polygon of `cables` and `side`";
+      try {
+        std::string list;
+        for (const Point& p : anchorPositions(s.robot)) list += (list.empty() ? "" : ", ") + shortPoint(p);
+        out += ": [" + list + "]";
+      } catch (const ScenarioError&) {
+      }
+      return out;
+    };
+    t.push_back(f);
+  }
+  t.push_back(number("robot.mass", CDDR_MEMBER(double, robot.mass), "kg", "end-effector mass `m`", "> 0", positive()));
+  t.push_back(point("robot.gravity", CDDR_MEMBER(Point, robot.gravity), "m/s²",
+                    "gravitational acceleration in the plane (the paper: zero, a horizontal robot)", "a point"));
+  t.push_back(point("robot.external_force", CDDR_MEMBER(Point, robot.external_force), "N",
+                    "constant force of the environment on the end effector, F_ext = −F_R (the companion paper's "
+                    "F_R; zero in this paper)",
+                    "a point"));
+  t.push_back(number("robot.pulley.radius", CDDR_MEMBER(double, robot.pulley.radius), "m", "pulley (drum) radius `r_i`",
+                     "> 0", positive()));
+  t.push_back(number("robot.pulley.inertia", CDDR_MEMBER(double, robot.pulley.inertia), "kg m²",
+                     "pulley + motor rotor inertia `J_i`", "> 0", positive()));
+  t.push_back(number("robot.pulley.damping", CDDR_MEMBER(double, robot.pulley.damping), "N m s",
+                     "pulley viscous friction `c_i`", "≥ 0", nonNegative()));
+  t.push_back(number("robot.pulley.coulomb", CDDR_MEMBER(double, robot.pulley.coulomb), "N m",
+                     "pulley Coulomb friction level `τ_c`: τ_f = −τ_c tanh(β̇ / w_s)", "≥ 0", nonNegative()));
+  t.push_back(number("robot.pulley.coulomb_speed", CDDR_MEMBER(double, robot.pulley.coulomb_speed), "rad/s",
+                     "regularisation speed `w_s` of the Coulomb friction (below it the friction acts as a viscous "
+                     "law of slope τ_c / w_s)",
+                     "> 0", positive()));
+  t.push_back(choice("robot.cable.model", cableModels(), CDDR_MEMBER(std::string, robot.cable.model), "cable model"));
+  t.push_back(number("robot.cable.stiffness_EA", CDDR_MEMBER(double, robot.cable.stiffness_EA), "N",
+                     "axial stiffness `EA` (elastic cables); spring rate = EA / free length",
+                     "> 0 (checked even for rigid cables)", positive()));
+  t.push_back(number("robot.cable.damping", CDDR_MEMBER(double, robot.cable.damping), "N s/m",
+                     "axial damping (elastic cables)", "≥ 0", nonNegative()));
+  {
+    Field f = point("robot.initial_position", CDDR_MEMBER(Point, robot.initial_position), "m",
+                    "end-effector position `X(0)`", "a point strictly inside the anchors' polygon, or `~`", true);
+    f.default_doc = "`~` (the trajectory's start)";
+    f.yaml = [](const Scenario& s) {
+      const Point& p = s.robot.initial_position;
+      return std::isnan(p[0]) || std::isnan(p[1]) ? std::string("~  # the trajectory's start") : text::formatPoint(p);
+    };
+    t.push_back(f);
+  }
+
+  // ------------------------------------------------------------ trajectory
+  t.push_back(choice("trajectory.type", trajectoryTypes(), CDDR_MEMBER(std::string, trajectory.type), "reference path"));
+  t.push_back(point("trajectory.center", CDDR_MEMBER(Point, trajectory.center), "m", "circle centre, or the held point",
+                    "a point strictly inside the anchors' polygon"));
+  t.push_back(number("trajectory.radius", CDDR_MEMBER(double, trajectory.radius), "m", "circle radius",
+                     "> 0, and the circle inside the polygon (below)", positive()));
+  t.push_back(number("trajectory.period", CDDR_MEMBER(double, trajectory.period), "s",
+                     "time for one revolution; the whole motion takes `period` × `revolutions`", "> 0", positive()));
+  t.push_back(choice("trajectory.profile", circleProfiles(), CDDR_MEMBER(std::string, trajectory.profile),
+                     "angle-versus-time profile"));
+  t.push_back(number("trajectory.start_angle_deg", CDDR_MEMBER(double, trajectory.start_angle_deg), "deg",
+                     "angle `φ(0)` of the start point on the circle", "any finite number"));
+  t.push_back(number("trajectory.revolutions", CDDR_MEMBER(double, trajectory.revolutions), "",
+                     "number of revolutions (the whole motion takes `period` × `revolutions`)",
+                     "> 0 (need not be an integer)", positive()));
+
+  // ------------------------------------------------------------ controller
+  t.push_back(choice("controller.law", controlLaws(), CDDR_MEMBER(std::string, controller.law), "control law"));
+  t.push_back(number("controller.kp", CDDR_MEMBER(double, controller.kp), "N/m (`force`), N m/m (`torque`)",
+                     "proportional gain `K_P`", "≥ 0", nonNegative()));
+  t.push_back(number("controller.kd", CDDR_MEMBER(double, controller.kd), "N s/m (`force`), N m s/m (`torque`)",
+                     "derivative gain `K_D`", "≥ 0", nonNegative()));
+  t.push_back(boolean("controller.feedforward", CDDR_MEMBER(bool, controller.feedforward),
+                      "include the `M_eq(X_R) Ẍ_R` term of eq. 14"));
+  t.push_back(choice("controller.virtual_input", virtualInputs(), CDDR_MEMBER(std::string, controller.virtual_input),
+                     "the space the PD term acts in: `force` = a Cartesian force on the end effector, `torque` = "
+                     "motor torques (hence the gains' units)"));
+  t.push_back(number("controller.rate_hz", CDDR_MEMBER(double, controller.rate_hz), "Hz",
+                     "controller rate: `0` = continuous, else sample-and-hold at this rate", "≥ 0", nonNegative()));
+  t.push_back(choice("controller.allocation", allocations(), CDDR_MEMBER(std::string, controller.allocation),
+                     "how F_V becomes torques: `static` = the paper (S T = F_V, τ = r T); `dynamic` = T for the "
+                     "commanded acceleration, τ = r T + J β̈_cmd + C β̇ − τ_f, with the torque limits as constraints "
+                     "and the closest feasible acceleration when they bind"));
+  t.push_back(infinite(number("controller.tau_min", CDDR_MEMBER(double, controller.tau_min), "N m",
+                              "lowest motor torque, every motor (`static`: τ is clipped; `dynamic`: a constraint)",
+                              "< `tau_max`; `-.inf` allowed")));
+  t.push_back(infinite(number("controller.tau_max", CDDR_MEMBER(double, controller.tau_max), "N m",
+                              "highest motor torque, every motor", "> `tau_min`; `.inf` allowed")));
+  {
+    Field f = integer("controller.encoder_counts", CDDR_MEMBER(int, controller.encoder_counts),
+                      "encoder counts per pulley revolution; angles are rounded to the nearest count", "integer ≥ 0",
+                      nonNegative(" (0 = ideal encoder)"));
+    f.default_note = "(ideal)";
+    t.push_back(f);
+  }
+  t.push_back(number("controller.encoder_noise", CDDR_MEMBER(double, controller.encoder_noise), "rad",
+                     "standard deviation of Gaussian noise on each measured angle (before rounding)", "≥ 0, finite",
+                     nonNegative()));
+  t.push_back(integer("controller.noise_seed", CDDR_MEMBER(int, controller.noise_seed),
+                      "seed of the noise; the same seed gives the same run", "integer ≥ 0", nonNegative()));
+  t.push_back(choice("controller.rate_measurement", rateMeasurements(),
+                     CDDR_MEMBER(std::string, controller.rate_measurement),
+                     "pulley rates fed back: `exact` (an ideal tachometer, the paper) or `differenced` (backward "
+                     "difference of successive encoder readings)"));
+  {
+    Field f = boolean("controller.gravity_compensation", CDDR_MEMBER(bool, controller.gravity_compensation),
+                      "add `−m g − F_ext` (`robot.gravity`, `robot.external_force`) to the cable wrench the "
+                      "allocator must produce, so the cables hold the constant load and the PD term is left with "
+                      "the tracking");
+    f.default_doc = "`true` if `robot.gravity` or `robot.external_force` is non-zero, else `false` (a note says so "
+                    "when it is `true` by default)";
+    f.resolve_absent = gravityCompensationDefault;
+    t.push_back(f);
+  }
+
+  // ------------------------------------------------------------- allocator
+  t.push_back(choice("allocator.method", allocatorMethods(), CDDR_MEMBER(std::string, allocator.method),
+                     "tension distribution (allocation) algorithm"));
+  t.push_back(number("allocator.min_tension", CDDR_MEMBER(double, allocator.min_tension), "N",
+                     "lower tension bound (cables must stay taut)", "≥ 0, finite", nonNegative()));
+  t.push_back(infinite(number("allocator.max_tension", CDDR_MEMBER(double, allocator.max_tension), "N",
+                              "upper tension bound", "> `min_tension`; `.inf` allowed"),
+                       "(unbounded)"));
+  t.push_back(boolean("allocator.ipopt_seed_from_exact", CDDR_MEMBER(bool, allocator.ipopt_seed_from_exact),
+                      "`ipopt` only: start Ipopt at the exact solver's optimum (nudged inside the bounds); Ipopt "
+                      "then verifies it and iterates on if it is not optimal. `false` = an independent cold start "
+                      "(~25x slower, see the README's benchmarks)"));
+
+  // ------------------------------------------------------------ simulation
+  t.push_back(choice("simulation.model", plantModels(), CDDR_MEMBER(std::string, simulation.model), "plant"));
+  t.push_back(number("simulation.duration", CDDR_MEMBER(double, simulation.duration), "s", "simulated time", "> 0",
+                     positive()));
+  t.push_back(number("simulation.accuracy", CDDR_MEMBER(double, simulation.accuracy), "",
+                     "integrator relative accuracy", "in (0, 1e-2]", leftOpen(0, kMaxAccuracy, "(0, 1e-2]")));
+  t.push_back(boolean("simulation.stop_outside", CDDR_MEMBER(bool, simulation.stop_outside),
+                      "end the run when the end effector leaves the anchors' polygon (where the cables can no "
+                      "longer hold it); the run then counts as failed part-way, with `failure_kind` "
+                      "`left_workspace` in the summary. `false`: the run goes on outside"));
+
+  // ---------------------------------------------------------------- output
+  t.push_back(number("output.sample_hz", CDDR_MEMBER(double, output.sample_hz), "Hz",
+                     "rows per second of `timeseries.csv`: a row at every t = k / `sample_hz` from 0 up to "
+                     "`duration`, and one at t = `duration`",
+                     "≥ 1 / `simulation.duration` (at least 2 rows on the grid)", positive()));
+  t.push_back(boolean("output.video.enabled", CDDR_MEMBER(bool, output.video.enabled), "write `video.mp4` (H.264)"));
+  t.push_back(number("output.video.fps", CDDR_MEMBER(double, output.video.fps), "Hz",
+                     "video frames per second of simulated time", "(0, 240]", leftOpen(0, 240, "(0, 240]")));
+  t.push_back(integer("output.video.width", CDDR_MEMBER(int, output.video.width), "video width", "even, 64..3840",
+                      evenPixels(64, 3840), "px"));
+  t.push_back(integer("output.video.height", CDDR_MEMBER(int, output.video.height), "video height", "even, 64..2160",
+                      evenPixels(64, 2160), "px"));
+  return t;
+}
+
+#undef CDDR_MEMBER
+
+}  // namespace
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> t = table();
+  return t;
+}
+
+const Field* find(const std::string& path) {
+  static const std::map<std::string, const Field*> index = [] {
+    std::map<std::string, const Field*> m;
+    for (const Field& f : fields()) m[f.path] = &f;
+    return m;
+  }();
+  const auto it = index.find(path);
+  return it == index.end() ? nullptr : it->second;
+}
+
+std::string yamlValue(const Field& f, const Scenario& scenario) {
+  if (f.yaml) return f.yaml(scenario);
+  Scenario& s = const_cast<Scenario&>(scenario);  // the member accessors only read here
+  switch (f.kind) {
+    case Kind::Text: return text::quoted(f.text(s));
+    case Kind::Choice: return text::isPlainWord(f.text(s)) ? f.text(s) : text::quoted(f.text(s));
+    case Kind::Number: return formatNumber(f.number(s));
+    case Kind::Integer: return std::to_string(f.integer(s));
+    case Kind::Bool: return f.boolean(s) ? "true" : "false";
+    case Kind::Point:
+    case Kind::OptionalPoint: {
+      const Point& p = f.point(s);
+      return std::isnan(p[0]) || std::isnan(p[1]) ? std::string("~") : text::formatPoint(p);
+    }
+    case Kind::Points: return f.points(s).empty() ? std::string("~") : formatPoints(f.points(s));
+  }
+  return "";
+}
+
+std::vector<std::string> referenceSections() {
+  std::vector<std::string> sections;
+  for (const Field& f : fields()) {
+    const std::size_t dot = f.path.find('.');
+    const std::string section = dot == std::string::npos ? "" : f.path.substr(0, dot);
+    if (std::find(sections.begin(), sections.end(), section) == sections.end()) sections.push_back(section);
+  }
+  return sections;
+}
+
+std::string referenceTable(const std::string& section) {
+  const Scenario defaults;
+  std::string out = "| key | meaning | unit | default | allowed |\n|---|---|---|---|---|\n";
+  for (const Field& f : fields()) {
+    const std::size_t dot = f.path.find('.');
+    if ((dot == std::string::npos ? "" : f.path.substr(0, dot)) != section) continue;
+    std::string def = f.default_doc.empty() ? "`" + yamlValue(f, defaults) + "`" : f.default_doc;
+    if (!f.default_note.empty()) def += " " + f.default_note;
+    std::string allowed = f.allowed;
+    if (allowed.empty())
+      for (size_t i = 0; i < f.choices.size(); ++i)
+        allowed += (i ? ", `" : "`") + f.choices[i] + "`" +
+                   (f.choice_docs[i].empty() ? "" : " (" + f.choice_docs[i] + ")");
+    out += "| `" + f.path + "` | " + f.meaning + " | " + (f.unit.empty() ? "—" : f.unit) + " | " + def + " | " +
+           allowed + " |\n";
+  }
+  return out;
+}
+
+std::string withReferenceTables(const std::string& readme) {
+  const std::string open = "<!-- keys: ", close = "<!-- /keys -->";
+  std::string out;
+  std::vector<std::string> seen;
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t begin = readme.find(open, at);
+    if (begin == std::string::npos) break;
+    const std::size_t nameEnd = readme.find(" -->", begin);
+    const std::size_t end = readme.find(close, begin);
+    if (nameEnd == std::string::npos || end == std::string::npos)
+      throw std::runtime_error("a `" + open + "...` block is not closed by `" + close + "`");
+    const std::string name = readme.substr(begin + open.size(), nameEnd - begin - open.size());
+    const std::string section = name == "top" ? "" : name;
+    const auto sections = referenceSections();
+    if (std::find(sections.begin(), sections.end(), section) == sections.end())
+      throw std::runtime_error("`" + open + name + " -->` names no section of the scenario");
+    seen.push_back(section);
+    out += readme.substr(at, nameEnd + 4 - at) + "\n" + referenceTable(section);
+    at = end;
+  }
+  out += readme.substr(at);
+  for (const std::string& section : referenceSections())
+    if (std::find(seen.begin(), seen.end(), section) == seen.end())
+      throw std::runtime_error("no `" + open + (section.empty() ? "top" : section) + " -->` block for its keys");
+  return out;
+}
+
+}  // namespace cddr::scenario::schema

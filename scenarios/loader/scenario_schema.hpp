@@ -1,0 +1,94 @@
+// The declared schema of a scenario: every key once, in file order, with the
+// member it fills, its unit, meaning, allowed values and its check. The
+// loader (reading, single-value checks, the key tree for unknown keys and
+// suggestions), toYaml and the key reference of scenarios/README.md are all
+// driven by this table (scenario_schema.cpp). Checks that relate several keys
+// stay hand-written, in scenario.cpp's relation phase.
+//
+// Adding a key: a member in scenario.hpp (its default from the library's
+// struct when the library has the parameter), one entry in the table, the
+// code that uses the value, and a test.
+#pragma once
+
+#include "scenario.hpp"
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cddr::scenario::schema {
+
+/// Upper bound on robot.cables (and on the anchors listed): far beyond any
+/// planar robot, it only stops a typo from allocating a gigantic polygon.
+constexpr int kMaxCables = 1000;
+/// Loosest integrator accuracy accepted.
+constexpr double kMaxAccuracy = 1.0e-2;
+
+enum class Kind {
+  Text,           ///< a UTF-8 string
+  Choice,         ///< one of `choices`
+  Number,         ///< a double (finite unless allow_infinity)
+  Integer,        ///< an int, written without a fraction
+  Bool,           ///< true / false
+  Point,          ///< [x, y]
+  OptionalPoint,  ///< [x, y] or ~ (NaN, NaN)
+  Points,         ///< [[x, y], ...] or ~ (empty)
+};
+
+struct Field {
+  std::string path;     ///< "robot.pulley.radius"
+  Kind kind = Kind::Number;
+  std::string unit;     ///< "" when dimensionless or not a number
+  std::string meaning;  ///< one line for the key reference
+  std::string allowed;  ///< what the key accepts, for the key reference ("" = from `choices`)
+  /// The default as the key reference shows it; "" = the value of a
+  /// default-constructed Scenario as toYaml writes it.
+  std::string default_doc;
+  /// Appended to the default in the key reference ("(unbounded)").
+  std::string default_note;
+
+  bool allow_infinity = false;        ///< Number
+  std::vector<std::string> choices;   ///< Choice: the names of choices.hpp
+  std::vector<std::string> choice_docs;  ///< Choice: a few words per name ("" = none)
+  /// Number and Integer: the problem with a value ("" = fine), e.g. "must be > 0".
+  std::function<std::string(double)> check;
+
+  // The member it fills; exactly the one of its kind is set.
+  double& (*number)(Scenario&) = nullptr;
+  int& (*integer)(Scenario&) = nullptr;
+  bool& (*boolean)(Scenario&) = nullptr;
+  std::string& (*text)(Scenario&) = nullptr;
+  cddr::scenario::Point& (*point)(Scenario&) = nullptr;
+  std::vector<cddr::scenario::Point>& (*points)(Scenario&) = nullptr;
+
+  /// Optional: the default when the key is absent, decided from the other
+  /// keys; returns the note that tells the user (nullopt = no note).
+  std::optional<std::string> (*resolve_absent)(Scenario&) = nullptr;
+  /// Optional: the value as toYaml writes it, when not the plain value (with
+  /// a comment, or derived from other keys).
+  std::string (*yaml)(const Scenario&) = nullptr;
+};
+
+/// Every key, in file order (the order of toYaml and of the key reference).
+const std::vector<Field>& fields();
+
+/// The field of a key path, or nullptr.
+const Field* find(const std::string& path);
+
+/// The value of `f` in `s` as the resolved scenario writes it (after "key: ").
+std::string yamlValue(const Field& f, const Scenario& s);
+
+/// The key reference of scenarios/README.md: the markdown table of the keys
+/// of one top-level section ("" for the top-level keys), generated from the
+/// fields: key, meaning, unit, default (of a default Scenario), allowed.
+std::string referenceTable(const std::string& section);
+/// The sections of the reference, in order ("" first).
+std::vector<std::string> referenceSections();
+/// `readme` with every table between `<!-- keys: SECTION -->` and
+/// `<!-- /keys -->` (SECTION `top` for the top-level keys) replaced by
+/// referenceTable(SECTION). Throws std::runtime_error when a section has no
+/// such block, or a block names no section.
+std::string withReferenceTables(const std::string& readme);
+
+}  // namespace cddr::scenario::schema
