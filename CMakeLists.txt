@@ -46,7 +46,7 @@ add_library(cddr_scenario scenarios/loader/scenario.cpp scenarios/loader/scenari
 # that takes in this library does not take in Simbody or Ipopt.
 target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin/include)
-target_link_libraries(cddr_scenario PUBLIC yaml-cpp Eigen3::Eigen)
+target_link_libraries(cddr_scenario PUBLIC yaml-cpp Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
 # Position-independent: cddr_render_module (render/) takes in a copy.
 set_target_properties(cddr_scenario PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -44,7 +44,7 @@ if(CDDR_FUZZ)
 endif()
 
 # Every shipped scenario, run end to end by the program with rendering.
-cddr_test(test_shipped SOURCES test_shipped.cpp LIBS cddr_scenario)
+cddr_test(test_shipped SOURCES test_shipped.cpp LIBS cddr_scenario cddr_render)
 target_compile_definitions(test_shipped PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
   CDDR_SOURCE_DIR_AT_BUILD="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_shipped cddr cddr_render_module)

@@ -820,5 +820,40 @@ TEST(Runner, EveryChoiceOfEveryKeyBuildsTheRun) {
   }
 }
 
+
+TEST(Outputs, EverySummaryFieldGoesFromTheWriterToTheReader) {
+  // Every number of the contract with a distinct value, the strings and the
+  // events: parseSummary(summaryJson(s)) gives s back, and writes the same text.
+  runfiles::Summary s;
+  s.scenario = "named";
+  s.plant = "reduced";
+  s.completed = false;
+  s.failure = "why";
+  s.failure_kind = "integrator";
+  s.failure_time_s = 0.25;
+  s.rendering = "failed: no module";
+  double v = 0.5;
+  for (const auto& n : runfiles::summaryNumbers()) {
+    v += 1.0;
+    if (n.real) s.*n.real = v + 0.125;
+    else if (n.count) s.*n.count = static_cast<int>(v);
+    else s.*n.large = static_cast<long>(v);
+  }
+  s.cable_events = {{0.1, 2, "slack", 0.0}, {0.2, 2, "taut", 0.3}};
+  const std::string text = runfiles::summaryJson(s);
+  const auto back = runfiles::parseSummary(text, "mem");
+  for (const auto& n : runfiles::summaryNumbers())
+    EXPECT_EQ(n.value(back), n.value(s)) << n.key;
+  EXPECT_EQ(back.scenario, s.scenario);
+  EXPECT_EQ(back.failure, s.failure);
+  EXPECT_EQ(back.failure_kind, s.failure_kind);
+  EXPECT_EQ(back.failure_time_s, s.failure_time_s);
+  EXPECT_EQ(back.rendering, s.rendering);
+  ASSERT_EQ(back.cable_events.size(), 2u);
+  EXPECT_EQ(back.cable_events[1].impact_speed_mps, 0.3);
+  EXPECT_EQ(runfiles::summaryJson(back), text);
+  EXPECT_THROW(runfiles::parseSummary("{\"scenario\": \"x\"}", "mem"), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace cddr

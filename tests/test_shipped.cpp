@@ -4,6 +4,8 @@
 // catches a shipped scenario whose outputs the renderer cannot read.
 #include "run_files.hpp"
 
+#include <cddr/render/timeseries.hpp>
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -12,6 +14,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -50,6 +54,14 @@ TEST_P(ShippedScenario, RunsAndRendersEndToEnd) {
                                cddr::runfiles::kVideo, cddr::runfiles::kReport})
     EXPECT_TRUE(fs::is_regular_file(dir / f)) << f << " missing\n" << out;
   EXPECT_TRUE(fs::is_directory(dir / cddr::runfiles::kPlots)) << out;
+  // The run-output contract both ways on this run: every column read back
+  // by its contract name, and summary.json read and written to the same text.
+  const auto ts = cddr::render::TimeSeries::load((dir / cddr::runfiles::kTimeSeries).string());
+  EXPECT_EQ(ts.columnNames(), cddr::runfiles::header(ts.numCables(), ts.torqueReading()));
+  std::ifstream in(dir / cddr::runfiles::kSummary, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(cddr::runfiles::summaryJson(cddr::runfiles::parseSummary(text.str(), "summary.json")), text.str());
   fs::remove_all(dir);
 }
 

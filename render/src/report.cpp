@@ -118,32 +118,34 @@ std::string parametersTable(const scenario::Scenario& s) {
   return h.str();
 }
 
+/// A row of the summary table: a number of summary.json (by its key in the
+/// run-output contract), shown scaled.
 struct SummaryRow {
-  std::string label, unit;
-  double RunSummary::*field;
+  std::string label, unit, key;
   double scale;
   const char* fmt;
 };
 const SummaryRow kSummaryRows[] = {
-    {"peak |e<sub>x</sub>|", "mm", &RunSummary::peak_error_x_m, 1000, "%.2f"},
-    {"peak |e<sub>y</sub>|", "mm", &RunSummary::peak_error_y_m, 1000, "%.2f"},
-    {"peak |e|", "mm", &RunSummary::peak_error_m, 1000, "%.2f"},
-    {"time of peak |e|", "s", &RunSummary::t_peak_s, 1, "%.3f"},
-    {"rms |e|", "mm", &RunSummary::rms_error_m, 1000, "%.2f"},
-    {"final |e|", "mm", &RunSummary::final_error_m, 1000, "%.2f"},
-    {"min tension", "N", &RunSummary::min_tension_N, 1, "%.2f"},
-    {"max tension", "N", &RunSummary::max_tension_N, 1, "%.2f"},
-    {"min torque", "N m", &RunSummary::min_torque_Nm, 1, "%.3f"},
-    {"max torque", "N m", &RunSummary::max_torque_Nm, 1, "%.3f"},
-    {"slack events", "", &RunSummary::slack_events, 1, "%.0f"},
-    {"slack time (all cables)", "ms", &RunSummary::slack_time_s, 1000, "%.1f"},
-    {"allocator failures", "", &RunSummary::allocator_failures, 1, "%.0f"},
-    {"wall time", "s", &RunSummary::wall_time_s, 1, "%.3f"},
-    {"real-time factor", "&times;", &RunSummary::realtime_factor, 1, "%.1f"},
+    {"peak |e<sub>x</sub>|", "mm", "peak_error_x_m", 1000, "%.2f"},
+    {"peak |e<sub>y</sub>|", "mm", "peak_error_y_m", 1000, "%.2f"},
+    {"peak |e|", "mm", "peak_error_m", 1000, "%.2f"},
+    {"time of peak |e|", "s", "t_peak_s", 1, "%.3f"},
+    {"rms |e|", "mm", "rms_error_m", 1000, "%.2f"},
+    {"final |e|", "mm", "final_error_m", 1000, "%.2f"},
+    {"min tension", "N", "min_tension_N", 1, "%.2f"},
+    {"max tension", "N", "max_tension_N", 1, "%.2f"},
+    {"min torque", "N m", "min_torque_Nm", 1, "%.3f"},
+    {"max torque", "N m", "max_torque_Nm", 1, "%.3f"},
+    {"slack events", "", "slack_events", 1, "%.0f"},
+    {"slack time (all cables)", "ms", "slack_time_s", 1000, "%.1f"},
+    {"time outside the frame", "ms", "outside_time_s", 1000, "%.1f"},
+    {"allocator failures", "", "allocator_failures", 1, "%.0f"},
+    {"wall time", "s", "wall_time_s", 1, "%.3f"},
+    {"real-time factor", "&times;", "realtime_factor", 1, "%.1f"},
 };
 
 std::string scaled(const RunSummary& s, const SummaryRow& r) {
-  const double v = s.*(r.field);
+  const double v = runfiles::summaryNumber(r.key).value(s);
   return std::isfinite(v) ? num(v * r.scale, r.fmt) : num(v);
 }
 
@@ -162,23 +164,13 @@ struct Run {
   double peak_m() const { return std::max(sum.peak_error_x_m, sum.peak_error_y_m); }
 };
 
-/// summary.json's failure_kind and failure as one line (the run summary
-/// keeps numbers only). Empty for a completed run.
-std::string failureText(const fs::path& json_path, const RunSummary& sum) {
+/// summary.json's failure_kind and failure as one line. Empty for a
+/// completed run.
+std::string failureText(const RunSummary& sum) {
   if (sum.completed) return "";
-  std::string kind, what;
-  try {
-    std::ifstream in(json_path);
-    const auto j = nlohmann::json::parse(in);
-    if (!j.contains("completed")) return "summary.json has no 'completed' key";
-    if (j.contains("failure_kind") && j["failure_kind"].is_string()) kind = j["failure_kind"];
-    if (j.contains("failure") && j["failure"].is_string()) what = j["failure"];
-  } catch (const nlohmann::json::exception&) {
-    // loadSummary has read it already; a second read cannot fail but for a race.
-  }
   // The runner's failure texts say when (failure_time_s), so that is not repeated.
-  return (kind.empty() ? std::string("failed") : kind) + ": " +
-         (what.empty() ? std::string("summary.json gives no failure text") : what);
+  return (sum.failure_kind.empty() ? std::string("failed") : sum.failure_kind) + ": " +
+         (sum.failure.empty() ? std::string("summary.json gives no failure text") : sum.failure);
 }
 
 /// The run folder's three files. With `allow_partial`, a run that did not
@@ -191,7 +183,7 @@ Run loadRun(const std::string& dir, bool allow_partial = false) {
   r.dir = dir;
   r.sc = scenario::loadScenario((d / "scenario.yaml").string());
   r.sum = loadSummary((d / "summary.json").string());
-  r.failure = failureText(d / "summary.json", r.sum);
+  r.failure = failureText(r.sum);
   try {
     r.ts = TimeSeries::load((d / "timeseries.csv").string());
   } catch (const std::runtime_error& e) {

@@ -1,6 +1,5 @@
 #include "cddr/render/timeseries.hpp"
 
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -141,61 +140,6 @@ double TimeSeries::interpolate(const std::string& name, double t_s) const {
   double f;
   locate(t_s, i, f);
   return c[i] + f * (c[i + 1] - c[i]);
-}
-
-RunSummary::RunSummary() {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  peak_error_x_m = peak_error_y_m = peak_error_m = t_peak_s = nan;
-  rms_error_m = final_error_m = nan;
-  min_tension_N = max_tension_N = min_torque_Nm = max_torque_Nm = nan;
-  slack_events = slack_time_s = allocator_failures = nan;
-  wall_time_s = realtime_factor = nan;
-}
-
-RunSummary loadSummary(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readFile(path, "summary"));
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": invalid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw std::runtime_error(path + ": expected a JSON object");
-  RunSummary s;
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (it->is_number()) s.numbers[it.key()] = it->get<double>();
-  auto num = [&](const char* key, double& out) {
-    auto it = s.numbers.find(key);
-    if (it != s.numbers.end()) out = it->second;
-  };
-  num("peak_error_x_m", s.peak_error_x_m);
-  num("peak_error_y_m", s.peak_error_y_m);
-  num("peak_error_m", s.peak_error_m);
-  num("t_peak_s", s.t_peak_s);
-  num("rms_error_m", s.rms_error_m);
-  num("final_error_m", s.final_error_m);
-  num("min_tension_N", s.min_tension_N);
-  num("max_tension_N", s.max_tension_N);
-  num("min_torque_Nm", s.min_torque_Nm);
-  num("max_torque_Nm", s.max_torque_Nm);
-  num("slack_events", s.slack_events);
-  num("slack_time_s", s.slack_time_s);
-  num("allocator_failures", s.allocator_failures);
-  num("wall_time_s", s.wall_time_s);
-  num("realtime_factor", s.realtime_factor);
-  if (j.contains("scenario") && j["scenario"].is_string()) s.scenario = j["scenario"];
-  if (j.contains("plant") && j["plant"].is_string()) s.plant = j["plant"];
-  if (j.contains("completed") && j["completed"].is_boolean()) s.completed = j["completed"];
-  if (j.contains("cable_events") && j["cable_events"].is_array())
-    for (const auto& e : j["cable_events"]) {
-      CableEvent ev;
-      if (e.contains("t_s") && e["t_s"].is_number()) ev.t_s = e["t_s"];
-      if (e.contains("cable") && e["cable"].is_number()) ev.cable = e["cable"];
-      if (e.contains("kind") && e["kind"].is_string()) ev.kind = e["kind"];
-      if (e.contains("impact_speed_mps") && e["impact_speed_mps"].is_number())
-        ev.impact_speed_mps = e["impact_speed_mps"];
-      s.cable_events.push_back(ev);
-    }
-  return s;
 }
 
 }  // namespace cddr::render

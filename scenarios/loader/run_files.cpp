@@ -1,6 +1,11 @@
 #include "run_files.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <limits>
 #include <stdexcept>
 
 namespace cddr::runfiles {
@@ -86,6 +91,161 @@ HeaderInfo checkHeader(const std::vector<std::string>& names) {
   for (const std::string& n : header(info.cables, info.torque_reading))
     if (!has(n)) throw std::runtime_error("missing column '" + n + "'");
   return info;
+}
+
+double SummaryNumber::value(const Summary& s) const {
+  if (real) return s.*real;
+  if (count) return s.*count;
+  return static_cast<double>(s.*large);
+}
+
+const std::vector<SummaryNumber>& summaryNumbers() {
+  static const std::vector<SummaryNumber> numbers = [] {
+    std::vector<SummaryNumber> n;
+    auto real = [&](const char* key, const char* unit, const char* meaning, double Summary::*m) {
+      n.push_back({key, unit, meaning, m, nullptr, nullptr});
+    };
+    auto count = [&](const char* key, const char* meaning, int Summary::*m) {
+      n.push_back({key, "", meaning, nullptr, m, nullptr});
+    };
+    real("duration_s", "s", "time of the last sample", &Summary::end_time_s);
+    real("peak_error_x_m", "m", "peak |e_x|", &Summary::peak_error_x_m);
+    real("peak_error_y_m", "m", "peak |e_y|", &Summary::peak_error_y_m);
+    real("peak_error_m", "m", "peak |e|", &Summary::peak_error_m);
+    real("t_peak_s", "s", "time of the peak |e|", &Summary::t_peak_s);
+    real("rms_error_m", "m", "RMS of |e| over the samples", &Summary::rms_error_m);
+    real("final_error_m", "m", "|e| at the last sample", &Summary::final_error_m);
+    real("min_tension_N", "N", "lowest plant tension", &Summary::min_tension_N);
+    real("max_tension_N", "N", "highest plant tension", &Summary::max_tension_N);
+    real("min_cmd_tension_N", "N", "lowest allocated tension", &Summary::min_cmd_tension_N);
+    real("max_cmd_tension_N", "N", "highest allocated tension", &Summary::max_cmd_tension_N);
+    real("min_torque_Nm", "N m", "lowest motor torque", &Summary::min_torque_Nm);
+    real("max_torque_Nm", "N m", "highest motor torque", &Summary::max_torque_Nm);
+    count("slack_events", "taut-to-slack transitions, cables slack at t = 0 included", &Summary::slack_events);
+    real("slack_time_s", "s", "slack time summed over the cables", &Summary::slack_time_s);
+    real("outside_time_s", "s", "time outside the anchors' polygon", &Summary::outside_time_s);
+    real("max_outside_m", "m", "largest distance beyond an edge of the anchors' polygon", &Summary::max_outside_m);
+    count("allocator_failures", "samples whose allocation was not Optimal", &Summary::allocator_failures);
+    count("saturated_samples", "samples with a motor torque at a limit", &Summary::saturated_samples);
+    count("limited_samples", "samples whose commanded acceleration the limits cut back", &Summary::limited_samples);
+    real("max_acceleration_shortfall_mps2", "m/s^2", "largest acceleration cut back by the limits",
+         &Summary::max_acceleration_shortfall_mps2);
+    n.push_back({"control_evaluations", "", "controller evaluations", nullptr, nullptr, &Summary::control_evaluations});
+    real("wall_time_s", "s", "wall time of the simulation", &Summary::wall_time_s);
+    real("realtime_factor", "", "simulated seconds per wall second", &Summary::realtime_factor);
+    return n;
+  }();
+  return numbers;
+}
+
+const SummaryNumber& summaryNumber(const std::string& key) {
+  for (const SummaryNumber& n : summaryNumbers())
+    if (n.key == key) return n;
+  throw std::logic_error("summary.json has no number '" + key + "'");
+}
+
+namespace {
+/// The wall-clock numbers, written after the cable events.
+bool isWallTime(const SummaryNumber& n) { return n.key == "wall_time_s" || n.key == "realtime_factor"; }
+
+void put(nlohmann::ordered_json& j, const SummaryNumber& n, const Summary& s) {
+  if (n.real) j[n.key] = s.*n.real;
+  else if (n.count) j[n.key] = s.*n.count;
+  else j[n.key] = s.*n.large;
+}
+}  // namespace
+
+std::string summaryJson(const Summary& s) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.scenario;
+  j["plant"] = s.plant;
+  j["completed"] = s.completed;
+  if (!s.completed) {
+    j["failure"] = s.failure;
+    j["failure_kind"] = s.failure_kind;
+    j["failure_time_s"] = s.failure_time_s;
+  }
+  if (!s.rendering.empty()) j["rendering"] = s.rendering;
+  for (const SummaryNumber& n : summaryNumbers())
+    if (!isWallTime(n)) put(j, n, s);
+  auto& events = j["cable_events"] = nlohmann::ordered_json::array();
+  for (const SummaryEvent& e : s.cable_events) {
+    nlohmann::ordered_json ev;
+    ev["t_s"] = e.t_s;
+    ev["cable"] = e.cable;
+    ev["kind"] = e.kind;
+    if (e.kind == "taut") ev["impact_speed_mps"] = e.impact_speed_mps;
+    events.push_back(ev);
+  }
+  // Wall-time fields last: everything above is deterministic.
+  for (const SummaryNumber& n : summaryNumbers())
+    if (isWallTime(n)) put(j, n, s);
+  return j.dump(2) + "\n";
+}
+
+Summary parseSummary(const std::string& text, const std::string& origin) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(origin + ": invalid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error(origin + ": expected a JSON object");
+  auto need = [&](const char* key) -> const nlohmann::json& {
+    if (!j.contains(key)) throw std::runtime_error(origin + ": missing key '" + key + "'");
+    return j[key];
+  };
+  auto string = [&](const char* key) {
+    const auto& v = need(key);
+    if (!v.is_string()) throw std::runtime_error(origin + ": '" + key + "' is not a string");
+    return v.get<std::string>();
+  };
+  // A number; null is how JSON writes a non-finite double (the minimum of
+  // no samples), read back as NaN.
+  auto number = [&](const std::string& key) {
+    const auto& v = need(key.c_str());
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!v.is_number()) throw std::runtime_error(origin + ": '" + key + "' is not a number");
+    return v.get<double>();
+  };
+  Summary s;
+  s.scenario = string("scenario");
+  s.plant = string("plant");
+  if (!need("completed").is_boolean()) throw std::runtime_error(origin + ": 'completed' is not true or false");
+  s.completed = j["completed"].get<bool>();
+  if (!s.completed) {
+    s.failure = string("failure");
+    s.failure_kind = string("failure_kind");
+    s.failure_time_s = number("failure_time_s");
+  }
+  if (j.contains("rendering")) s.rendering = string("rendering");
+  for (const SummaryNumber& n : summaryNumbers()) {
+    const double v = number(n.key);
+    if (n.real) s.*n.real = v;
+    else if (n.count) s.*n.count = static_cast<int>(v);
+    else s.*n.large = static_cast<long>(v);
+  }
+  const auto& events = need("cable_events");
+  if (!events.is_array()) throw std::runtime_error(origin + ": 'cable_events' is not a list");
+  for (const auto& e : events) {
+    SummaryEvent ev;
+    if (!e.is_object() || !e.contains("t_s") || !e.contains("cable") || !e.contains("kind"))
+      throw std::runtime_error(origin + ": a cable event without t_s, cable and kind");
+    ev.t_s = e["t_s"].get<double>();
+    ev.cable = e["cable"].get<int>();
+    ev.kind = e["kind"].get<std::string>();
+    if (e.contains("impact_speed_mps")) ev.impact_speed_mps = e["impact_speed_mps"].get<double>();
+    s.cable_events.push_back(ev);
+  }
+  return s;
+}
+
+Summary loadSummary(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open summary '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseSummary(text.str(), path);
 }
 
 }  // namespace cddr::runfiles

@@ -6,6 +6,9 @@
 // timeseries.csv: one row per output sample, comma-separated, a header line
 // of column names. Scalar columns first, then one group per cable (numbered
 // from 1), then the allocation flags. Units are in the names.
+//
+// summary.json: the run's figures (Summary below); its numbers are listed
+// once, with their units and meanings, in summaryNumbers().
 #pragma once
 
 #include <string>
@@ -87,5 +90,82 @@ struct HeaderInfo {
   bool torque_reading = false;
 };
 HeaderInfo checkHeader(const std::vector<std::string>& names);
+
+// ---------------------------------------------------------------- summary.json
+
+/// One entry of summary.json's cable_events.
+struct SummaryEvent {
+  double t_s = 0;
+  int cable = 0;                 ///< 1-based
+  std::string kind;              ///< "slack" or "taut"
+  double impact_speed_mps = 0;   ///< closing speed taken up at re-tightening ("taut")
+};
+
+/// summary.json. A peak is the largest absolute value over the run's samples,
+/// the error is e = X_R(t) - X(t) at each sample's own time with X the true
+/// end-effector position, tensions are the plant's.
+struct Summary {
+  std::string scenario;          ///< the scenario's name
+  std::string plant;             ///< simulation.model
+  bool completed = false;
+  std::string failure;           ///< what stopped the run, when !completed
+  /// A word for the failure, for scripts: "integrator" (the plant gave up),
+  /// "non_finite" (NaN or infinity in the state or the commands),
+  /// "allocator_infeasible" (too many consecutive samples not Optimal),
+  /// "interrupted" (SIGINT/SIGTERM), "stopped" (the caller's on_sample said
+  /// stop), "left_workspace" (simulation.stop_outside and the end effector
+  /// left the anchors' polygon), "exception" (an error thrown during the
+  /// run); "" when completed.
+  std::string failure_kind;
+  double failure_time_s = 0;     ///< simulated time of the failure (the last sample's)
+  /// "" when the run was not rendered or rendering succeeded; else
+  /// "failed: <why>" (the simulation's results stand).
+  std::string rendering;
+  double end_time_s = 0;         ///< time of the last sample, s (duration_s in summary.json)
+  double peak_error_x_m = 0, peak_error_y_m = 0, peak_error_m = 0, t_peak_s = 0;
+  double rms_error_m = 0, final_error_m = 0;
+  double min_tension_N = 0, max_tension_N = 0;        ///< plant tensions
+  double min_cmd_tension_N = 0, max_cmd_tension_N = 0;///< allocator's tensions
+  double min_torque_Nm = 0, max_torque_Nm = 0;
+  int slack_events = 0;          ///< taut -> slack transitions, and cables slack at t = 0
+  double slack_time_s = 0;       ///< summed over cables
+  /// Time the end effector spent outside the anchors' polygon (sum of the
+  /// sample intervals that start outside), s, and its largest distance beyond
+  /// an edge, m (0 when it never left).
+  double outside_time_s = 0, max_outside_m = 0;
+  int allocator_failures = 0;    ///< samples whose allocation was not Optimal
+  int saturated_samples = 0;     ///< samples where a motor torque hit a limit
+  /// Dynamic allocation: samples whose commanded acceleration the limits
+  /// could not deliver (the closest one was; shortfall > 1e-9 m/s^2), and
+  /// the largest shortfall.
+  int limited_samples = 0;
+  double max_acceleration_shortfall_mps2 = 0;
+  long control_evaluations = 0;
+  std::vector<SummaryEvent> cable_events;
+  double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
+};
+
+/// One number of summary.json: its key, unit, meaning and member.
+struct SummaryNumber {
+  std::string key, unit, meaning;
+  double Summary::*real = nullptr;  ///< one of the three is set
+  int Summary::*count = nullptr;
+  long Summary::*large = nullptr;
+  double value(const Summary& s) const;
+};
+
+/// The numbers of summary.json in file order (failure_time_s, written only
+/// for a failed run, is not among them).
+const std::vector<SummaryNumber>& summaryNumbers();
+/// The number of `key`; throws std::logic_error for a key that is not one.
+const SummaryNumber& summaryNumber(const std::string& key);
+
+/// summary.json's text. Everything but wall_time_s and realtime_factor (last)
+/// is a function of the run, so repeated runs give the same text up to them.
+std::string summaryJson(const Summary& s);
+/// Reads summary.json's text back; throws std::runtime_error naming `origin`
+/// and the key on bad JSON, a missing key or a value of the wrong type.
+Summary parseSummary(const std::string& json_text, const std::string& origin);
+Summary loadSummary(const std::string& path);
 
 }  // namespace cddr::runfiles

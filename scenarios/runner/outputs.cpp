@@ -3,8 +3,6 @@
 // temporary name and renamed when complete (no half-written outputs).
 #include "run.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -80,54 +78,7 @@ std::string failedTo(const std::string& what, const fs::path& p, const std::erro
 
 }  // namespace
 
-std::string summaryJson(const RunOutput& run) {
-  const Summary& s = run.summary;
-  nlohmann::ordered_json j;
-  j["scenario"] = run.scenario.name;
-  j["plant"] = run.scenario.simulation.model;
-  j["completed"] = s.completed;
-  if (!s.completed) {
-    j["failure"] = s.failure;
-    j["failure_kind"] = s.failure_kind;
-    j["failure_time_s"] = s.failure_time_s;
-  }
-  if (!s.rendering.empty()) j["rendering"] = s.rendering;
-  j["duration_s"] = s.end_time_s;
-  j["peak_error_x_m"] = s.peak_error_x_m;
-  j["peak_error_y_m"] = s.peak_error_y_m;
-  j["peak_error_m"] = s.peak_error_m;
-  j["t_peak_s"] = s.t_peak_s;
-  j["rms_error_m"] = s.rms_error_m;
-  j["final_error_m"] = s.final_error_m;
-  j["min_tension_N"] = s.min_tension_N;
-  j["max_tension_N"] = s.max_tension_N;
-  j["min_cmd_tension_N"] = s.min_cmd_tension_N;
-  j["max_cmd_tension_N"] = s.max_cmd_tension_N;
-  j["min_torque_Nm"] = s.min_torque_Nm;
-  j["max_torque_Nm"] = s.max_torque_Nm;
-  j["slack_events"] = s.slack_events;
-  j["slack_time_s"] = s.slack_time_s;
-  j["outside_time_s"] = s.outside_time_s;
-  j["max_outside_m"] = s.max_outside_m;
-  j["allocator_failures"] = s.allocator_failures;
-  j["saturated_samples"] = s.saturated_samples;
-  j["limited_samples"] = s.limited_samples;
-  j["max_acceleration_shortfall_mps2"] = s.max_acceleration_shortfall_mps2;
-  j["control_evaluations"] = s.control_evaluations;
-  auto& events = j["cable_events"] = nlohmann::ordered_json::array();
-  for (const CableEvent& e : run.result.events) {
-    nlohmann::ordered_json ev;
-    ev["t_s"] = e.t_s;
-    ev["cable"] = e.cable + 1;
-    ev["kind"] = e.kind == CableEventKind::Slack ? "slack" : "taut";
-    if (e.kind == CableEventKind::Taut) ev["impact_speed_mps"] = e.impact_speed_mps;
-    events.push_back(ev);
-  }
-  // Wall-time fields last: everything above is deterministic.
-  j["wall_time_s"] = s.wall_time_s;
-  j["realtime_factor"] = s.realtime_factor;
-  return j.dump(2) + "\n";
-}
+std::string summaryJson(const RunOutput& run) { return runfiles::summaryJson(run.summary); }
 
 RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s) : m_dir(dirName) {
   const fs::path dir(dirName);

@@ -99,6 +99,8 @@ std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<co
 }
 
 SummaryAccumulator::SummaryAccumulator(const scenario::Scenario& s) {
+  m_sum.scenario = s.name;
+  m_sum.plant = s.simulation.model;
   for (const auto& a : scenario::anchorPositions(s.robot)) m_polygon.emplace_back(a[0], a[1]);
   const double inf = std::numeric_limits<double>::infinity();
   m_sum.min_tension_N = m_sum.min_cmd_tension_N = m_sum.min_torque_Nm = inf;
@@ -149,6 +151,9 @@ void SummaryAccumulator::add(const PlantSample& row) {
 
 Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const {
   Summary sum = m_sum;
+  for (const CableEvent& e : r.events)
+    sum.cable_events.push_back(
+        {e.t_s, e.cable + 1, e.kind == CableEventKind::Slack ? "slack" : "taut", e.impact_speed_mps});
   sum.completed = r.completed;
   sum.failure = r.failure;
   sum.control_evaluations = r.control_evaluations;

@@ -14,47 +14,8 @@
 
 namespace cddr::runner {
 
-/// The figures of summary.json. A peak is the largest absolute value over the
-/// run's samples (output.sample_hz), the error is e = X_R(t) - X(t) at each
-/// sample's own time t with X the true end-effector position, tensions are
-/// the plant's.
-struct Summary {
-  double peak_error_x_m = 0, peak_error_y_m = 0, peak_error_m = 0, t_peak_s = 0;
-  double rms_error_m = 0, final_error_m = 0;
-  double min_tension_N = 0, max_tension_N = 0;        ///< plant tensions
-  double min_cmd_tension_N = 0, max_cmd_tension_N = 0;///< allocator's tensions
-  double min_torque_Nm = 0, max_torque_Nm = 0;
-  int slack_events = 0;          ///< taut -> slack transitions, and cables slack at t = 0
-  double slack_time_s = 0;       ///< summed over cables
-  int allocator_failures = 0;    ///< samples whose allocation was not Optimal
-  int saturated_samples = 0;     ///< samples where a motor torque hit a limit
-  /// Dynamic allocation: samples whose commanded acceleration the limits
-  /// could not deliver (the closest one was; shortfall > 1e-9 m/s^2), and
-  /// the largest shortfall.
-  int limited_samples = 0;
-  double max_acceleration_shortfall_mps2 = 0;
-  /// Time the end effector spent outside the anchors' polygon (sum of the
-  /// sample intervals that start outside), s, and its largest distance beyond
-  /// an edge, m (0 when it never left).
-  double outside_time_s = 0, max_outside_m = 0;
-  double end_time_s = 0;         ///< time of the last sample, s (duration_s in summary.json)
-  double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
-  bool completed = false;
-  std::string failure;           ///< what stopped the run, when !completed
-  /// A word for the failure, for scripts: "integrator" (the plant gave up),
-  /// "non_finite" (NaN or infinity in the state or the commands),
-  /// "allocator_infeasible" (too many consecutive samples not Optimal),
-  /// "interrupted" (SIGINT/SIGTERM), "stopped" (the caller's on_sample said
-  /// stop), "left_workspace" (simulation.stop_outside and the end effector
-  /// left the anchors' polygon), "exception" (an error thrown during the
-  /// run); "" when completed.
-  std::string failure_kind;
-  double failure_time_s = 0;     ///< simulated time of the failure (the last sample's)
-  long control_evaluations = 0;
-  /// "" when the run was not rendered or rendering succeeded; else
-  /// "failed: <why>" (the simulation's results stand).
-  std::string rendering;
-};
+/// The figures of summary.json (the run-output contract, run_files.hpp).
+using Summary = runfiles::Summary;
 
 /// The summary built one row at a time, so that a run need not keep its rows.
 class SummaryAccumulator {

@@ -115,18 +115,32 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
                                                        : value(columns[c].column));
     csv << "\n";
   }
-  std::ofstream json(dir / "summary.json");
-  json << "{\"scenario\": \"" << p.name << "\", \"plant\": \"reduced\", \"completed\": " << (p.completed ? "true," : "false,");
-  if (!p.completed)
-    json << " \"failure\": \"" << p.failure << "\", \"failure_kind\": \"" << p.failure_kind
-         << "\", \"failure_time_s\": " << p.failure_time_s << ",";
-  json << " \"peak_error_x_m\": " << p.error_scale_m << ", \"peak_error_y_m\": " << p.error_scale_m
-      << ", \"peak_error_m\": " << 1.3 * p.error_scale_m << ", \"t_peak_s\": " << 0.6 * p.duration_s
-      << ", \"rms_error_m\": " << 0.7 * p.error_scale_m << ", \"final_error_m\": 0.0001,"
-      << " \"min_tension_N\": -0.5, \"max_tension_N\": 8, \"min_torque_Nm\": 0.1, \"max_torque_Nm\": 0.4,"
-      << " \"slack_events\": 1, \"slack_time_s\": 0.05, \"allocator_failures\": 0, \"wall_time_s\": 0.01,"
-      << " \"realtime_factor\": 50, \"cable_events\": [{\"t_s\": 0.1, \"cable\": 2, \"kind\": \"slack\","
-      << " \"impact_speed_mps\": 0}]}\n";
+  // summary.json through the contract's writer.
+  runfiles::Summary sum;
+  sum.scenario = p.name;
+  sum.plant = "reduced";
+  sum.completed = p.completed;
+  if (!p.completed) {
+    sum.failure = p.failure;
+    sum.failure_kind = p.failure_kind;
+    sum.failure_time_s = p.failure_time_s;
+  }
+  sum.end_time_s = p.duration_s;
+  sum.peak_error_x_m = sum.peak_error_y_m = p.error_scale_m;
+  sum.peak_error_m = 1.3 * p.error_scale_m;
+  sum.t_peak_s = 0.6 * p.duration_s;
+  sum.rms_error_m = 0.7 * p.error_scale_m;
+  sum.final_error_m = 0.0001;
+  sum.min_tension_N = -0.5;
+  sum.max_tension_N = 8;
+  sum.min_torque_Nm = 0.1;
+  sum.max_torque_Nm = 0.4;
+  sum.slack_events = 1;
+  sum.slack_time_s = 0.05;
+  sum.wall_time_s = 0.01;
+  sum.realtime_factor = 50;
+  sum.cable_events = {{0.1, 2, "slack", 0.0}};
+  std::ofstream(dir / runfiles::kSummary) << runfiles::summaryJson(sum);
   return dir.string();
 }
 

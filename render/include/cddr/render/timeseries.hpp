@@ -1,5 +1,6 @@
 // A run's stored outputs, read back for rendering: DIR/timeseries.csv (one
-// row per sample at output.sample_hz) and DIR/summary.json. The renderer never
+// row per sample at output.sample_hz) and DIR/summary.json, through the
+// run-output contract (scenarios/loader/run_files.hpp). The renderer never
 // touches the simulation; everything it draws comes from these files.
 #pragma once
 
@@ -57,30 +58,8 @@ class TimeSeries {
   bool m_torque_reading = false;
 };
 
-/// One entry of summary.json's cable_events.
-struct CableEvent {
-  double t_s = 0;
-  int cable = 0;
-  std::string kind;
-  double impact_speed_mps = 0;
-};
-
-/// summary.json. Numbers missing from the file stay NaN (shown as "n/a").
-struct RunSummary {
-  std::string scenario, plant;
-  bool completed = false;
-  double peak_error_x_m, peak_error_y_m, peak_error_m, t_peak_s;
-  double rms_error_m, final_error_m;
-  double min_tension_N, max_tension_N, min_torque_Nm, max_torque_Nm;
-  double slack_events, slack_time_s, allocator_failures;
-  double wall_time_s, realtime_factor;
-  std::vector<CableEvent> cable_events;
-  /// Every numeric top-level key, by name (for the report's table).
-  std::map<std::string, double> numbers;
-  RunSummary();
-};
-
-/// Throws std::runtime_error naming the file on a missing file or bad JSON.
-RunSummary loadSummary(const std::string& json_path);
+/// summary.json, as the run-output contract defines it (run_files.hpp).
+using RunSummary = runfiles::Summary;
+using runfiles::loadSummary;
 
 }  // namespace cddr::render
