@@ -1,10 +1,18 @@
-// Whole runs of the paper's 3-cable circle (1 s, with feedforward): the
-// simulated seconds per wall second that a user sees, for each plant,
+// Whole runs of the paper's circle (1 s, with feedforward, 3 or 4 cables):
+// the simulated seconds per wall second that a user sees, for each plant,
 // allocator and controller rate. Counter "realtime" = simulated s / wall s.
+//
+// The shipped paper scenarios run the Simbody plant with the Ipopt allocator
+// and continuous control (the controller, and so one Ipopt solve, at every
+// integrator stage: counter control_evals). Goal: those runs at >= 2x real
+// time. The machine is shared and its load varies, so read an Ipopt row
+// against the exact-allocator row of the same plant, rate and cable count
+// from the same run: they differ only in the allocator.
 #include "run.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <string>
 
@@ -27,8 +35,11 @@ void BM_PaperRun(benchmark::State& state) {
       file, {std::string("simulation.model=") + plant, std::string("allocator.method=") + method,
              "controller.rate_hz=" + std::to_string(rate)});
   long evaluations = 0;
+  double wall_s = 0;
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     const auto out = cddr::runner::runScenario(s);
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!out.summary.completed) state.SkipWithError(out.summary.failure.c_str());
     evaluations = out.summary.control_evaluations;
     benchmark::DoNotOptimize(out.summary.peak_error_m);
@@ -38,6 +49,11 @@ void BM_PaperRun(benchmark::State& state) {
   state.counters["realtime"] = benchmark::Counter(
       s.simulation.duration * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["control_evals"] = static_cast<double>(evaluations);
+  // Wall time of the whole run per controller evaluation: an Ipopt row minus
+  // the exact row of the same case is what one Ipopt solve costs inside a
+  // run (caches shared with the plant), as opposed to BM_IpoptAllocator*.
+  if (evaluations > 0 && state.iterations() > 0)
+    state.counters["us_per_eval"] = 1e6 * wall_s / (static_cast<double>(state.iterations()) * evaluations);
 }
 BENCHMARK(BM_PaperRun)
     ->ArgNames({"simbody", "ipopt", "rate_hz", "cables"})
@@ -48,6 +64,8 @@ BENCHMARK(BM_PaperRun)
     ->Args({1, 1, 0, 3})
     ->Args({1, 1, 1000, 3})
     ->Args({1, 0, 1000, 4})
+    ->Args({1, 0, 0, 4})
+    ->Args({1, 1, 0, 4})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
