@@ -815,6 +815,73 @@ TEST(IpoptAllocator, SeedFromExactAgreesAndIsHistoryFree) {
   }
 }
 
+// Ipopt's algorithm objects are built on the first solve of a structure and
+// reused for later solves of it (allocator_ipopt.cpp). Whatever came before,
+// every answer must be the one a fresh allocator gives for that problem
+// alone, bit for bit (status, iterations, tensions): feasible and infeasible
+// wrenches, 3 and 4 cables, per-cable boxes with and without upper bounds
+// and with a fixed cable (each a different structure), cold and seeded, and
+// with an iteration limit that some solves hit.
+TEST(IpoptAllocator, ReusedSolverAnswersAsAFreshOneBitForBit) {
+  struct Case {
+    int n;
+    Vec2 X;
+    Vec2 W;
+    int box;  // 0: the limits; 1: per-cable, upper finite; 2: upper inf; 3: cable 0 fixed
+  };
+  std::mt19937 rng(97);
+  std::uniform_real_distribution<double> inside(-0.15, 0.15), w(-40, 40), unit(0, 1);
+  // Runs of six problems of one structure (the reuse path), then another
+  // box, then the other n: 3 cables for the first half, 4 for the second.
+  std::vector<Case> cases;
+  const int count = scaledCases(48);
+  for (int c = 0; c < count; ++c) {
+    const bool outside = c % 5 == 4;  // infeasible: X outside the polygon
+    const Vec2 X = outside ? Vec2(1.2 + unit(rng), 0.3 * unit(rng)) : Vec2(inside(rng), inside(rng));
+    cases.push_back({c < count / 2 ? 3 : 4, X, Vec2(w(rng), w(rng)), (c / 6) % 4});
+  }
+  const TensionLimits limits{1.0, 60.0};
+  auto solve = [&](const TensionAllocator& alloc, const Case& k) {
+    const StructureMatrix S = structureMatrix(regularPolygon(k.n, 0.5), k.X);
+    if (k.box == 0) return alloc.allocate(S, k.W);
+    Eigen::VectorXd lo = Eigen::VectorXd::Constant(k.n, 1.0);
+    Eigen::VectorXd hi = Eigen::VectorXd::Constant(k.n, k.box == 2 ? kInf : 45.0);
+    if (k.box == 3) lo[0] = hi[0] = 5.0;
+    return alloc.allocate(S, k.W, lo, hi);
+  };
+  for (const bool seeded : {false, true}) {
+    for (const int max_iterations : {200, 8}) {
+      IpoptSettings settings;
+      settings.seed_from_exact = seeded;
+      settings.max_iterations = max_iterations;
+      const auto reused = cddr::makeIpoptAllocator(limits, settings);
+      int count[3] = {0, 0, 0};  // Optimal, Infeasible, SolverFailed
+      for (size_t c = 0; c < cases.size(); ++c) {
+        const auto a = solve(*reused, cases[c]);
+        const auto b = solve(*cddr::makeIpoptAllocator(limits, settings), cases[c]);
+        ++count[static_cast<int>(a.status)];
+        const std::string context = "case " + std::to_string(c) + (seeded ? ", seeded" : ", cold") +
+                                    ", max_iter " + std::to_string(max_iterations);
+        EXPECT_EQ(a.status, b.status) << context;
+        EXPECT_EQ(a.iterations, b.iterations) << context;
+        EXPECT_TRUE(a.tensions_N.size() == b.tensions_N.size() &&
+                    (a.tensions_N.array() == b.tensions_N.array()).all())
+            << context << ": reused " << vec(a.tensions_N) << ", fresh " << vec(b.tensions_N);
+      }
+      std::cout << "[ info     ] " << (seeded ? "seeded" : "cold") << ", max_iter " << max_iterations
+                << ": " << count[0] << " optimal, " << count[1] << " infeasible, " << count[2]
+                << " solver failed\n";
+      // For the sequence to test anything, solves must end in different
+      // ways: optimal and infeasible, or (at 8 iterations, where Ipopt's
+      // infeasibility detection does not finish) optimal and at the limit.
+      if (scaledCases(48) == 48) {
+        EXPECT_GT(count[0], 0);
+        EXPECT_GT(count[max_iterations == 8 ? 2 : 1], 0);
+      }
+    }
+  }
+}
+
 // ------------------------------------------------- per-call, per-cable bounds
 // allocate(S, W, lower, upper): the box of the dynamic allocation (motor
 // torque limits mapped to tensions). Same tolerances as above.

@@ -17,11 +17,27 @@
 // they come from the exact solver's lexicographic fallback (ExactAllocator),
 // which computes exactly that point. The status stays Ipopt's verdict.
 //
-// Per-call cost and state: the IpoptApplication (options, journalist) and
-// the TNLP object are created once per allocator and reused. Every
-// OptimizeTNLP() call builds a fresh algorithm object and starts from the same
-// input-derived point (no warm start), so results do not depend on call
-// history. Because allocate() is const, those members are `mutable`; a mutex
+// Per-call cost and state. The controller allocates at every integrator
+// stage (~4400 solves per simulated second of the paper's cases), so Ipopt's
+// fixed cost per solve is what matters; a solve seeded at the exact optimum
+// mostly converges at its starting point (iteration 0, no factorisation). Measured
+// with callgrind (3 cables, seeded, per solve): 1.17 M instructions with a
+// fresh OptimizeTNLP each call, of which building the algorithm objects and
+// MUMPS's initialise/terminate calls ~0.46 M and reading the options ~0.4 M.
+// Hence:
+//   * The IpoptApplications (options, journalist) and the TNLP object are
+//     created once per allocator. The first solve of a structure (n and the
+//     bound pattern, see boundPattern()) builds Ipopt's algorithm objects
+//     with OptimizeTNLP; later solves of that structure reuse them with
+//     ReOptimizeTNLP, as Ipopt documents for repeated solves of one
+//     structure. ReOptimizeTNLP re-initialises every strategy object from
+//     the options and, with warm_start_same_structure left at "no", rebuilds
+//     the NLP's spaces, caches and the linear solver's structure, so each
+//     solve still starts from the same input-derived point (no warm start
+//     from earlier calls) and results do not depend on call history
+//     (tests/test_allocator.cpp checks them bitwise against fresh objects).
+// That leaves ~0.71 M instructions, most of them option reads.
+// Because allocate() is const, the reused members are `mutable`; a mutex
 // shared by all IpoptAllocator objects serialises the solves (the members are
 // written during a solve, and the sequential MUMPS that Ipopt uses is not
 // known to be re-entrant), so one allocator may be shared between threads.
@@ -42,6 +58,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cddr {
@@ -246,8 +263,8 @@ class IpoptAllocator final : public TensionAllocator {
     if (settings.max_iterations < 1)
       throw std::invalid_argument("allocator: ipopt max_iterations = " +
                                   std::to_string(settings.max_iterations) + " must be >= 1");
-    m_app = makeApplication(/*seeded=*/false);
-    if (settings.seed_from_exact) m_seeded_app = makeApplication(/*seeded=*/true);
+    m_cold.app = makeApplication(/*seeded=*/false);
+    if (settings.seed_from_exact) m_seeded.app = makeApplication(/*seeded=*/true);
     m_qp = new TensionQp();
   }
 
@@ -286,6 +303,40 @@ class IpoptAllocator final : public TensionAllocator {
   std::string name() const override { return "ipopt"; }
 
  private:
+  /// The structure of a problem beyond n as Ipopt sees it, one character
+  /// per cable: which bounds exist ('l' lower only, 'b' both) and which
+  /// cables are fixed ('f': lower == upper, removed from Ipopt's variables).
+  static std::string boundPattern(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    std::string pattern(static_cast<size_t>(lower.size()), 'l');
+    for (Eigen::Index i = 0; i < lower.size(); ++i)
+      if (lower[i] == upper[i]) pattern[static_cast<size_t>(i)] = 'f';
+      else if (std::isfinite(upper[i])) pattern[static_cast<size_t>(i)] = 'b';
+    return pattern;
+  }
+
+  /// True when Ipopt's algorithm ran to one of its own stopping tests
+  /// (converged, infeasible, iteration limit, step failure, ...), so its
+  /// objects are in the state any solve leaves them in; false for the
+  /// aborts (invalid problem or option, exceptions, out of memory).
+  static bool endedInAStoppingTest(Ipopt::ApplicationReturnStatus status) {
+    switch (status) {
+      case Ipopt::Solve_Succeeded:
+      case Ipopt::Solved_To_Acceptable_Level:
+      case Ipopt::Infeasible_Problem_Detected:
+      case Ipopt::Search_Direction_Becomes_Too_Small:
+      case Ipopt::Diverging_Iterates:
+      case Ipopt::User_Requested_Stop:
+      case Ipopt::Feasible_Point_Found:
+      case Ipopt::Maximum_Iterations_Exceeded:
+      case Ipopt::Restoration_Failed:
+      case Ipopt::Error_In_Step_Computation:
+      case Ipopt::Maximum_CpuTime_Exceeded:
+        return true;
+      default:
+        return false;
+    }
+  }
+
   /// One Ipopt solve over the box [lower, upper]. per_call selects the
   /// exact solver's per-bound overload for the seed and the infeasible
   /// fallback (false: its two-argument form, the original code path).
@@ -310,13 +361,20 @@ class IpoptAllocator final : public TensionAllocator {
       std::lock_guard<std::mutex> lock(ipoptMutex());
       m_qp->setProblem(&S, W, lower, upper);
       m_qp->setSeed(seeded ? &seed : nullptr);
-      Ipopt::IpoptApplication& app = seeded ? *m_seeded_app : *m_app;
+      Solver& solver = seeded ? m_seeded : m_cold;
+      // Reuse the algorithm objects of the last solve if it was the same
+      // structure (see the file comment), else build them afresh.
+      std::string pattern = boundPattern(lower, upper);
+      const bool reuse = !solver.built_for.empty() && solver.built_for == pattern;
       try {
-        ipopt_status = app.OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(m_qp)));
+        const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(GetRawPtr(m_qp));
+        ipopt_status = reuse ? solver.app->ReOptimizeTNLP(tnlp) : solver.app->OptimizeTNLP(tnlp);
       } catch (...) {
         ipopt_status = Ipopt::NonIpopt_Exception_Thrown;
       }
       m_qp->setSeed(nullptr);
+      solver.built_for = endedInAStoppingTest(ipopt_status) && !m_qp->error() ? std::move(pattern)
+                                                                               : std::string();
       if (m_qp->error()) std::rethrow_exception(m_qp->error());
       result.iterations = m_qp->iterations();
       result.tensions_N = m_qp->tensions();  // T_min if Ipopt gave no point
@@ -499,9 +557,19 @@ class IpoptAllocator final : public TensionAllocator {
   std::unique_ptr<TensionAllocator> m_exact;  ///< Infeasible fallback and seed
   TensionLimits m_limits;
   IpoptSettings m_settings;
+  /// One configured IpoptApplication and the structure its algorithm
+  /// objects were last built for.
+  struct Solver {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+    /// boundPattern() of the last solve if its objects may be reused by
+    /// ReOptimizeTNLP; empty before the first solve and after a solve that
+    /// Ipopt aborted (exception, invalid problem or option, out of memory):
+    /// the next one then rebuilds everything with OptimizeTNLP.
+    std::string built_for;
+  };
   // Reused across calls; written only under ipoptMutex().
-  mutable Ipopt::SmartPtr<Ipopt::IpoptApplication> m_app;         // cold start
-  mutable Ipopt::SmartPtr<Ipopt::IpoptApplication> m_seeded_app;  // seed_from_exact
+  mutable Solver m_cold;    // cold start
+  mutable Solver m_seeded;  // seed_from_exact
   mutable Ipopt::SmartPtr<TensionQp> m_qp;
 };
 
