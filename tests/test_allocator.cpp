@@ -815,6 +815,63 @@ TEST(IpoptAllocator, SeedFromExactAgreesAndIsHistoryFree) {
   }
 }
 
+// The paper's circle as the Simbody runs see it (and as
+// tests/benchmarks/bench_allocator.cpp times it): the triangle and the
+// square of side 1 m, X around the circle of radius 0.2165 m, wrenches of
+// 10..40 N turning with it.
+struct CircleProblem {
+  StructureMatrix S;
+  Vec2 W;
+};
+std::vector<CircleProblem> circleProblems(int n, int poses) {
+  const std::vector<Vec2> anchors =
+      n == 3 ? paperTriangle()
+             : std::vector<Vec2>{Vec2(-0.5, -0.5), Vec2(0.5, -0.5), Vec2(0.5, 0.5), Vec2(-0.5, 0.5)};
+  std::vector<CircleProblem> problems;
+  for (int k = 0; k < poses; ++k) {
+    const double phi = 2 * kPi * k / poses;
+    const Vec2 radial(std::cos(phi), std::sin(phi)), tangent(-std::sin(phi), std::cos(phi));
+    const double magnitude = 25 + 15 * std::sin(3 * phi);
+    problems.push_back({structureMatrix(anchors, 0.2165 * radial),
+                        magnitude * (0.8 * tangent - 0.6 * std::cos(5 * phi) * radial).normalized()});
+  }
+  return problems;
+}
+
+// Seeded, Ipopt must find its convergence test met at the seed itself
+// (iteration 0): any iteration costs a MUMPS analysis, factorisation and
+// solve, ~10x a converged check, and the paper runs allocate ~4400 times per
+// simulated second. Cables that are free but within ~0.01-0.07 N of T_min
+// used to need one iteration (their barrier multiplier mu/gap exceeded tol
+// in the dual infeasibility; 7 of these 720 problems). Exact iteration
+// count, no tolerance: it is a count.
+TEST(IpoptAllocator, SeedFromExactIsConfirmedAtIterationZeroOnThePaperCircle) {
+  IpoptSettings settings;
+  settings.seed_from_exact = true;
+  for (const TensionLimits limits : {TensionLimits{1.0, 150.0}, TensionLimits{1.0, kInf}}) {
+    for (const int n : {3, 4}) {
+      const auto ex = exact(limits);
+      const auto ip = cddr::makeIpoptAllocator(limits, settings);
+      int iterated = 0;
+      double worst_N = 0;
+      for (const auto& p : circleProblems(n, 360)) {
+        const auto a = ex->allocate(p.S, p.W);
+        const auto b = ip->allocate(p.S, p.W);
+        ASSERT_EQ(a.status, AllocationStatus::Optimal) << describe(p.S, p.W, limits);
+        ASSERT_EQ(b.status, AllocationStatus::Optimal) << describe(p.S, p.W, limits);
+        if (b.iterations != 0) ++iterated;
+        EXPECT_EQ(b.iterations, 0) << "expected 0 iterations, found " << b.iterations << "\n"
+                                   << describe(p.S, p.W, limits) << "\nexact " << vec(a.tensions_N);
+        worst_N = std::max(worst_N, (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff());
+      }
+      EXPECT_LE(worst_N, kIpoptVsExactTol_N);
+      std::cout << "[ info     ] " << n << " cables, T_max " << limits.max_N << " N: " << iterated
+                << " of 360 seeded solves iterated (expected 0); worst |T_ipopt - T_exact| = "
+                << worst_N << " N (tolerance " << kIpoptVsExactTol_N << " N)\n";
+    }
+  }
+}
+
 // Ipopt's algorithm objects are built on the first solve of a structure and
 // reused for later solves of it (allocator_ipopt.cpp). Whatever came before,
 // every answer must be the one a fresh allocator gives for that problem

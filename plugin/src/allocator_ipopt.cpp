@@ -20,7 +20,7 @@
 // Per-call cost and state. The controller allocates at every integrator
 // stage (~4400 solves per simulated second of the paper's cases), so Ipopt's
 // fixed cost per solve is what matters; a solve seeded at the exact optimum
-// mostly converges at its starting point (iteration 0, no factorisation). Measured
+// converges at its starting point (iteration 0, no factorisation). Measured
 // with callgrind (3 cables, seeded, per solve): 1.17 M instructions with a
 // fresh OptimizeTNLP each call, of which building the algorithm objects and
 // MUMPS's initialise/terminate calls ~0.46 M and reading the options ~0.4 M.
@@ -474,7 +474,7 @@ class IpoptAllocator final : public TensionAllocator {
     if (m_settings.seed_from_exact) {
       const AllocationResult exact_result = exact();
       seeded = exact_result.status == AllocationStatus::Optimal &&
-               makeSeed(S, exact_result.tensions_N, lower, upper, seed);
+               makeSeed(S, W, exact_result.tensions_N, lower, upper, seed);
     }
 
     Ipopt::ApplicationReturnStatus ipopt_status;
@@ -600,10 +600,12 @@ class IpoptAllocator final : public TensionAllocator {
 
   /// Seed from the exact optimum T: multipliers of the KKT conditions
   /// T + S^T lambda - z_L + z_U = 0 (Ipopt's sign convention), then every
-  /// pair (slack, z) moved onto the central path s z = kSeedMu. False when
-  /// the seed is not usable (non-finite); the caller then starts cold.
-  bool makeSeed(const StructureMatrix& S, const Eigen::VectorXd& T, const Eigen::VectorXd& lower,
-                const Eigen::VectorXd& upper, TensionQp::Seed& seed) const {
+  /// pair (slack, z) moved onto the central path s z = kSeedMu, and the
+  /// KKT conditions restored for that point (refineSeed). False when the
+  /// seed is not usable (non-finite); the caller then starts cold.
+  bool makeSeed(const StructureMatrix& S, const Eigen::Vector2d& W, const Eigen::VectorXd& T,
+                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                TensionQp::Seed& seed) const {
     const int n = static_cast<int>(T.size());
     // Per-cable bounds: lo, hi, has_hi and their tolerances for cable i.
 #define CDDR_SEED_BOUNDS(i)                                       \
@@ -678,9 +680,55 @@ class IpoptAllocator final : public TensionAllocator {
                     : has_hi                        ? kSeedMu / (hi - seed.x[i])
                                                     : 0.0;
     }
+    if (cod.rank() == 2) refineSeed(S, W, lower, upper, free, seed);
 #undef CDDR_SEED_BOUNDS
     return seed.x.allFinite() && seed.z_L.allFinite() && seed.z_U.allFinite() &&
            seed.lambda.allFinite();
+  }
+
+  /// The seed above is exact for the QP but not for Ipopt's check: a free
+  /// cable near a bound carries z = kSeedMu/gap (8e-10 N at a 0.013 N gap,
+  /// above tol in the dual infeasibility), and the cables moved kSeedMu/z
+  /// inside their bounds leave S x - W of that size. Either costs Ipopt an
+  /// iteration (a MUMPS analysis, factorisation and solve: ~10x the cost of
+  /// a converged check). With the free cables F spanning the plane, solve
+  /// their part of the KKT conditions with those z exactly:
+  ///     x_F + S_F^T lambda = z_F (z_L - z_U),   S_F x_F = W - S_A x_A,
+  /// i.e. lambda = (S_F S_F^T)^-1 (S_F z_F - W + S_A x_A), and take the
+  /// bound cables' z from the new lambda. x_F moves by ~z_F (< 1e-8 N). The
+  /// seed is left as it was if the result is not strictly inside the box.
+  static void refineSeed(const StructureMatrix& S, const Eigen::Vector2d& W,
+                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                         const std::vector<int>& free, TensionQp::Seed& seed) {
+    const int n = static_cast<int>(S.cols());
+    std::vector<bool> is_free(n, false);
+    for (int i : free) is_free[i] = true;
+    Eigen::Vector2d W_F = W;
+    for (int i = 0; i < n; ++i)
+      if (!is_free[i]) W_F -= S.col(i) * seed.x[i];
+    Eigen::Matrix2d G = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = -W_F;
+    for (int i : free) {
+      G += S.col(i) * S.col(i).transpose();
+      rhs += S.col(i) * (seed.z_L[i] - seed.z_U[i]);
+    }
+    const Eigen::LLT<Eigen::Matrix2d> llt(G);
+    if (llt.info() != Eigen::Success) return;
+    const Eigen::Vector2d lambda = llt.solve(rhs);
+    Eigen::VectorXd x = seed.x;
+    for (int i : free) {
+      x[i] = seed.z_L[i] - seed.z_U[i] - S.col(i).dot(lambda);
+      if (!(x[i] > lower[i] && x[i] < upper[i])) return;
+    }
+    seed.x = x;
+    seed.lambda = lambda;
+    const double z_floor = std::sqrt(kSeedMu);
+    for (int i = 0; i < n; ++i) {
+      if (is_free[i]) continue;
+      const double r = x[i] + S.col(i).dot(lambda);  // must equal z_L - z_U
+      if (x[i] - lower[i] <= upper[i] - x[i]) seed.z_L[i] = std::max(r + seed.z_U[i], z_floor);
+      else seed.z_U[i] = std::max(seed.z_L[i] - r, z_floor);  // at T_max
+    }
   }
 
   std::unique_ptr<TensionAllocator> m_exact;  ///< Infeasible fallback and seed

@@ -95,9 +95,11 @@ struct IpoptSettings {
   /// Start Ipopt from the exact solver's optimum (pushed onto Ipopt's central
   /// path for a small barrier parameter, with matching multipliers) instead
   /// of the clamped least-norm point. Ipopt then only has to confirm the
-  /// KKT conditions to `tolerance`, in 1-2 iterations instead of ~8; it still
-  /// iterates to the true optimum if that seed is wrong. The seed is a
-  /// function of (S, W) only, so results still do not depend on call history.
+  /// KKT conditions to `tolerance`, which on the paper's cases it does at
+  /// the seed itself (iteration 0, no factorisation) instead of in ~8
+  /// iterations; it still iterates to the true optimum if that seed is
+  /// wrong. The seed is a function of (S, W) and the bounds only, so results
+  /// still do not depend on call history.
   /// Off by default: the cold start keeps Ipopt independent of the exact solver.
   bool seed_from_exact = false;
 };
