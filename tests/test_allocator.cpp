@@ -815,6 +815,130 @@ TEST(IpoptAllocator, SeedFromExactAgreesAndIsHistoryFree) {
   }
 }
 
+// The paper's circle as the Simbody runs see it (and as
+// tests/benchmarks/bench_allocator.cpp times it): the triangle and the
+// square of side 1 m, X around the circle of radius 0.2165 m, wrenches of
+// 10..40 N turning with it.
+struct CircleProblem {
+  StructureMatrix S;
+  Vec2 W;
+};
+std::vector<CircleProblem> circleProblems(int n, int poses) {
+  const std::vector<Vec2> anchors =
+      n == 3 ? paperTriangle()
+             : std::vector<Vec2>{Vec2(-0.5, -0.5), Vec2(0.5, -0.5), Vec2(0.5, 0.5), Vec2(-0.5, 0.5)};
+  std::vector<CircleProblem> problems;
+  for (int k = 0; k < poses; ++k) {
+    const double phi = 2 * kPi * k / poses;
+    const Vec2 radial(std::cos(phi), std::sin(phi)), tangent(-std::sin(phi), std::cos(phi));
+    const double magnitude = 25 + 15 * std::sin(3 * phi);
+    problems.push_back({structureMatrix(anchors, 0.2165 * radial),
+                        magnitude * (0.8 * tangent - 0.6 * std::cos(5 * phi) * radial).normalized()});
+  }
+  return problems;
+}
+
+// Seeded, Ipopt must find its convergence test met at the seed itself
+// (iteration 0): any iteration costs a MUMPS analysis, factorisation and
+// solve, ~10x a converged check, and the paper runs allocate ~4400 times per
+// simulated second. Cables that are free but within ~0.01-0.07 N of T_min
+// used to need one iteration (their barrier multiplier mu/gap exceeded tol
+// in the dual infeasibility; 7 of these 720 problems). Exact iteration
+// count, no tolerance: it is a count.
+TEST(IpoptAllocator, SeedFromExactIsConfirmedAtIterationZeroOnThePaperCircle) {
+  IpoptSettings settings;
+  settings.seed_from_exact = true;
+  for (const TensionLimits limits : {TensionLimits{1.0, 150.0}, TensionLimits{1.0, kInf}}) {
+    for (const int n : {3, 4}) {
+      const auto ex = exact(limits);
+      const auto ip = cddr::makeIpoptAllocator(limits, settings);
+      int iterated = 0;
+      double worst_N = 0;
+      for (const auto& p : circleProblems(n, 360)) {
+        const auto a = ex->allocate(p.S, p.W);
+        const auto b = ip->allocate(p.S, p.W);
+        ASSERT_EQ(a.status, AllocationStatus::Optimal) << describe(p.S, p.W, limits);
+        ASSERT_EQ(b.status, AllocationStatus::Optimal) << describe(p.S, p.W, limits);
+        if (b.iterations != 0) ++iterated;
+        EXPECT_EQ(b.iterations, 0) << "expected 0 iterations, found " << b.iterations << "\n"
+                                   << describe(p.S, p.W, limits) << "\nexact " << vec(a.tensions_N);
+        worst_N = std::max(worst_N, (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff());
+      }
+      EXPECT_LE(worst_N, kIpoptVsExactTol_N);
+      std::cout << "[ info     ] " << n << " cables, T_max " << limits.max_N << " N: " << iterated
+                << " of 360 seeded solves iterated (expected 0); worst |T_ipopt - T_exact| = "
+                << worst_N << " N (tolerance " << kIpoptVsExactTol_N << " N)\n";
+    }
+  }
+}
+
+// Ipopt's algorithm objects are built on the first solve of a structure and
+// reused for later solves of it (allocator_ipopt.cpp). Whatever came before,
+// every answer must be the one a fresh allocator gives for that problem
+// alone, bit for bit (status, iterations, tensions): feasible and infeasible
+// wrenches, 3 and 4 cables, per-cable boxes with and without upper bounds
+// and with a fixed cable (each a different structure), cold and seeded, and
+// with an iteration limit that some solves hit.
+TEST(IpoptAllocator, ReusedSolverAnswersAsAFreshOneBitForBit) {
+  struct Case {
+    int n;
+    Vec2 X;
+    Vec2 W;
+    int box;  // 0: the limits; 1: per-cable, upper finite; 2: upper inf; 3: cable 0 fixed
+  };
+  std::mt19937 rng(97);
+  std::uniform_real_distribution<double> inside(-0.15, 0.15), w(-40, 40), unit(0, 1);
+  // Runs of six problems of one structure (the reuse path), then another
+  // box, then the other n: 3 cables for the first half, 4 for the second.
+  std::vector<Case> cases;
+  const int count = scaledCases(48);
+  for (int c = 0; c < count; ++c) {
+    const bool outside = c % 5 == 4;  // infeasible: X outside the polygon
+    const Vec2 X = outside ? Vec2(1.2 + unit(rng), 0.3 * unit(rng)) : Vec2(inside(rng), inside(rng));
+    cases.push_back({c < count / 2 ? 3 : 4, X, Vec2(w(rng), w(rng)), (c / 6) % 4});
+  }
+  const TensionLimits limits{1.0, 60.0};
+  auto solve = [&](const TensionAllocator& alloc, const Case& k) {
+    const StructureMatrix S = structureMatrix(regularPolygon(k.n, 0.5), k.X);
+    if (k.box == 0) return alloc.allocate(S, k.W);
+    Eigen::VectorXd lo = Eigen::VectorXd::Constant(k.n, 1.0);
+    Eigen::VectorXd hi = Eigen::VectorXd::Constant(k.n, k.box == 2 ? kInf : 45.0);
+    if (k.box == 3) lo[0] = hi[0] = 5.0;
+    return alloc.allocate(S, k.W, lo, hi);
+  };
+  for (const bool seeded : {false, true}) {
+    for (const int max_iterations : {200, 8}) {
+      IpoptSettings settings;
+      settings.seed_from_exact = seeded;
+      settings.max_iterations = max_iterations;
+      const auto reused = cddr::makeIpoptAllocator(limits, settings);
+      int count[3] = {0, 0, 0};  // Optimal, Infeasible, SolverFailed
+      for (size_t c = 0; c < cases.size(); ++c) {
+        const auto a = solve(*reused, cases[c]);
+        const auto b = solve(*cddr::makeIpoptAllocator(limits, settings), cases[c]);
+        ++count[static_cast<int>(a.status)];
+        const std::string context = "case " + std::to_string(c) + (seeded ? ", seeded" : ", cold") +
+                                    ", max_iter " + std::to_string(max_iterations);
+        EXPECT_EQ(a.status, b.status) << context;
+        EXPECT_EQ(a.iterations, b.iterations) << context;
+        EXPECT_TRUE(a.tensions_N.size() == b.tensions_N.size() &&
+                    (a.tensions_N.array() == b.tensions_N.array()).all())
+            << context << ": reused " << vec(a.tensions_N) << ", fresh " << vec(b.tensions_N);
+      }
+      std::cout << "[ info     ] " << (seeded ? "seeded" : "cold") << ", max_iter " << max_iterations
+                << ": " << count[0] << " optimal, " << count[1] << " infeasible, " << count[2]
+                << " solver failed\n";
+      // For the sequence to test anything, solves must end in different
+      // ways: optimal and infeasible, or (at 8 iterations, where Ipopt's
+      // infeasibility detection does not finish) optimal and at the limit.
+      if (scaledCases(48) == 48) {
+        EXPECT_GT(count[0], 0);
+        EXPECT_GT(count[max_iterations == 8 ? 2 : 1], 0);
+      }
+    }
+  }
+}
+
 // ------------------------------------------------- per-call, per-cable bounds
 // allocate(S, W, lower, upper): the box of the dynamic allocation (motor
 // torque limits mapped to tensions). Same tolerances as above.

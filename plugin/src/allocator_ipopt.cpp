@@ -17,11 +17,30 @@
 // they come from the exact solver's lexicographic fallback (ExactAllocator),
 // which computes exactly that point. The status stays Ipopt's verdict.
 //
-// Per-call cost and state: the IpoptApplication (options, journalist) and
-// the TNLP object are created once per allocator and reused. Every
-// OptimizeTNLP() call builds a fresh algorithm object and starts from the same
-// input-derived point (no warm start), so results do not depend on call
-// history. Because allocate() is const, those members are `mutable`; a mutex
+// Per-call cost and state. The controller allocates at every integrator
+// stage (~4400 solves per simulated second of the paper's cases), so Ipopt's
+// fixed cost per solve is what matters; a solve seeded at the exact optimum
+// converges at its starting point (iteration 0, no factorisation). Measured
+// with callgrind (3 cables, seeded, per solve): 1.17 M instructions with a
+// fresh OptimizeTNLP each call, of which building the algorithm objects and
+// MUMPS's initialise/terminate calls ~0.46 M and reading the options ~0.4 M.
+// Hence:
+//   * The IpoptApplications (options, journalist) and the TNLP object are
+//     created once per allocator. The first solve of a structure (n and the
+//     bound pattern, see boundPattern()) builds Ipopt's algorithm objects
+//     with OptimizeTNLP; later solves of that structure reuse them with
+//     ReOptimizeTNLP, as Ipopt documents for repeated solves of one
+//     structure. ReOptimizeTNLP re-initialises every strategy object from
+//     the options and, with warm_start_same_structure left at "no", rebuilds
+//     the NLP's spaces, caches and the linear solver's structure, so each
+//     solve still starts from the same input-derived point (no warm start
+//     from earlier calls) and results do not depend on call history
+//     (tests/test_allocator.cpp checks them bitwise against fresh objects).
+//   * Ipopt's options are read through MemoOptionsList (below), which keeps
+//     the answers: they do not change after construction.
+// That leaves ~0.33 M instructions and 36 getrusage system calls (Ipopt
+// times every evaluation and phase; this cannot be switched off in 3.11).
+// Because allocate() is const, the reused members are `mutable`; a mutex
 // shared by all IpoptAllocator objects serialises the solves (the members are
 // written during a solve, and the sequential MUMPS that Ipopt uses is not
 // known to be re-entrant), so one allocator may be shared between threads.
@@ -31,6 +50,9 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
+#include <IpJournalist.hpp>
+#include <IpOptionsList.hpp>
+#include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
 
 #include <Eigen/Dense>
@@ -42,6 +64,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace cddr {
@@ -222,6 +246,120 @@ class TensionQp final : public Ipopt::TNLP {
   const Seed* m_seed = nullptr;  // owned by the caller of allocate()
 };
 
+/// Ipopt's OptionsList with every answer of its Get*Value methods kept.
+/// Ipopt reads ~190 options at the start of every solve, ReOptimizeTNLP
+/// included (each strategy object's InitializeImpl); each read costs ~2k
+/// instructions (a lower-case copy of the name, a lookup in the registered
+/// options and one in the user's options, string copies), ~0.4 M of the
+/// ~0.7 M instructions of a solve that converges at its starting point.
+/// Our options only change before the first solve, so a read is answered
+/// from the memo after the first time; any Set*/clear/assignment drops the
+/// memo. The base class stays the source of every answer (found flag, value
+/// or default, exceptions for unknown or mistyped options, which are never
+/// kept). The only difference: Ipopt's per-option "times used" counter
+/// (printed by print_user_options) counts the first read only.
+class MemoOptionsList final : public Ipopt::OptionsList {
+ public:
+  bool SetStringValue(const std::string& tag, const std::string& value, bool allow_clobber,
+                      bool dont_print) override {
+    forget();
+    return OptionsList::SetStringValue(tag, value, allow_clobber, dont_print);
+  }
+  bool SetNumericValue(const std::string& tag, Number value, bool allow_clobber,
+                       bool dont_print) override {
+    forget();
+    return OptionsList::SetNumericValue(tag, value, allow_clobber, dont_print);
+  }
+  bool SetIntegerValue(const std::string& tag, Index value, bool allow_clobber,
+                       bool dont_print) override {
+    forget();
+    return OptionsList::SetIntegerValue(tag, value, allow_clobber, dont_print);
+  }
+  void clear() override {
+    forget();
+    OptionsList::clear();
+  }
+  void operator=(const OptionsList& source) override {
+    forget();
+    OptionsList::operator=(source);
+  }
+  void SetRegisteredOptions(const Ipopt::SmartPtr<Ipopt::RegisteredOptions> reg_options) override {
+    forget();
+    OptionsList::SetRegisteredOptions(reg_options);
+  }
+
+  bool GetStringValue(const std::string& tag, std::string& value,
+                      const std::string& prefix) const override {
+    return answer(slotFor(tag, prefix).text, value,
+                  [&](std::string& v) { return OptionsList::GetStringValue(tag, v, prefix); });
+  }
+  bool GetEnumValue(const std::string& tag, Index& value, const std::string& prefix) const override {
+    return answer(slotFor(tag, prefix).enumeration, value,
+                  [&](Index& v) { return OptionsList::GetEnumValue(tag, v, prefix); });
+  }
+  bool GetBoolValue(const std::string& tag, bool& value, const std::string& prefix) const override {
+    // The base class parses the answer of GetStringValue (memoised too).
+    return answer(slotFor(tag, prefix).boolean, value,
+                  [&](bool& v) { return OptionsList::GetBoolValue(tag, v, prefix); });
+  }
+  bool GetNumericValue(const std::string& tag, Number& value,
+                       const std::string& prefix) const override {
+    return answer(slotFor(tag, prefix).number, value,
+                  [&](Number& v) { return OptionsList::GetNumericValue(tag, v, prefix); });
+  }
+  bool GetIntegerValue(const std::string& tag, Index& value,
+                       const std::string& prefix) const override {
+    return answer(slotFor(tag, prefix).integer, value,
+                  [&](Index& v) { return OptionsList::GetIntegerValue(tag, v, prefix); });
+  }
+
+ private:
+  /// One kept answer: the base class's return value (found) and value.
+  template <class T>
+  struct Memo {
+    bool known = false;
+    bool found = false;
+    T value{};
+  };
+  /// Everything kept for one (prefix, tag), per Get* kind: Ipopt may read
+  /// an option both as a string and as a bool.
+  struct Slot {
+    Memo<std::string> text;
+    Memo<Index> enumeration, integer;
+    Memo<Number> number;
+    Memo<bool> boolean;
+  };
+
+  /// The kept answer, or the base class's (read) kept first. If read
+  /// throws, nothing is kept and the next call asks the base class again.
+  template <class T, class Read>
+  static bool answer(Memo<T>& memo, T& value, Read&& read) {
+    if (!memo.known) {
+      memo.found = read(memo.value);
+      memo.known = true;
+    }
+    value = memo.value;
+    return memo.found;
+  }
+
+  /// Nearly every read has an empty prefix (the restoration phase reads
+  /// with "resto."): those are found by the tag alone, without building a
+  /// key. References stay valid while slots are added (unordered_map nodes
+  /// do not move; the base GetBoolValue adds or reads a slot while
+  /// answer() holds one); only forget() invalidates them.
+  Slot& slotFor(const std::string& tag, const std::string& prefix) const {
+    if (prefix.empty()) return m_plain[tag];
+    return m_prefixed[prefix + '\n' + tag];
+  }
+  void forget() {
+    m_plain.clear();
+    m_prefixed.clear();
+  }
+
+  mutable std::unordered_map<std::string, Slot> m_plain;     // prefix ""
+  mutable std::unordered_map<std::string, Slot> m_prefixed;  // prefix + '\n' + tag
+};
+
 /// Serialises every Ipopt solve in the process (see file comment).
 std::mutex& ipoptMutex() {
   static std::mutex mutex;
@@ -246,8 +384,8 @@ class IpoptAllocator final : public TensionAllocator {
     if (settings.max_iterations < 1)
       throw std::invalid_argument("allocator: ipopt max_iterations = " +
                                   std::to_string(settings.max_iterations) + " must be >= 1");
-    m_app = makeApplication(/*seeded=*/false);
-    if (settings.seed_from_exact) m_seeded_app = makeApplication(/*seeded=*/true);
+    m_cold.app = makeApplication(/*seeded=*/false);
+    if (settings.seed_from_exact) m_seeded.app = makeApplication(/*seeded=*/true);
     m_qp = new TensionQp();
   }
 
@@ -286,6 +424,40 @@ class IpoptAllocator final : public TensionAllocator {
   std::string name() const override { return "ipopt"; }
 
  private:
+  /// The structure of a problem beyond n as Ipopt sees it, one character
+  /// per cable: which bounds exist ('l' lower only, 'b' both) and which
+  /// cables are fixed ('f': lower == upper, removed from Ipopt's variables).
+  static std::string boundPattern(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    std::string pattern(static_cast<size_t>(lower.size()), 'l');
+    for (Eigen::Index i = 0; i < lower.size(); ++i)
+      if (lower[i] == upper[i]) pattern[static_cast<size_t>(i)] = 'f';
+      else if (std::isfinite(upper[i])) pattern[static_cast<size_t>(i)] = 'b';
+    return pattern;
+  }
+
+  /// True when Ipopt's algorithm ran to one of its own stopping tests
+  /// (converged, infeasible, iteration limit, step failure, ...), so its
+  /// objects are in the state any solve leaves them in; false for the
+  /// aborts (invalid problem or option, exceptions, out of memory).
+  static bool endedInAStoppingTest(Ipopt::ApplicationReturnStatus status) {
+    switch (status) {
+      case Ipopt::Solve_Succeeded:
+      case Ipopt::Solved_To_Acceptable_Level:
+      case Ipopt::Infeasible_Problem_Detected:
+      case Ipopt::Search_Direction_Becomes_Too_Small:
+      case Ipopt::Diverging_Iterates:
+      case Ipopt::User_Requested_Stop:
+      case Ipopt::Feasible_Point_Found:
+      case Ipopt::Maximum_Iterations_Exceeded:
+      case Ipopt::Restoration_Failed:
+      case Ipopt::Error_In_Step_Computation:
+      case Ipopt::Maximum_CpuTime_Exceeded:
+        return true;
+      default:
+        return false;
+    }
+  }
+
   /// One Ipopt solve over the box [lower, upper]. per_call selects the
   /// exact solver's per-bound overload for the seed and the infeasible
   /// fallback (false: its two-argument form, the original code path).
@@ -302,7 +474,7 @@ class IpoptAllocator final : public TensionAllocator {
     if (m_settings.seed_from_exact) {
       const AllocationResult exact_result = exact();
       seeded = exact_result.status == AllocationStatus::Optimal &&
-               makeSeed(S, exact_result.tensions_N, lower, upper, seed);
+               makeSeed(S, W, exact_result.tensions_N, lower, upper, seed);
     }
 
     Ipopt::ApplicationReturnStatus ipopt_status;
@@ -310,13 +482,20 @@ class IpoptAllocator final : public TensionAllocator {
       std::lock_guard<std::mutex> lock(ipoptMutex());
       m_qp->setProblem(&S, W, lower, upper);
       m_qp->setSeed(seeded ? &seed : nullptr);
-      Ipopt::IpoptApplication& app = seeded ? *m_seeded_app : *m_app;
+      Solver& solver = seeded ? m_seeded : m_cold;
+      // Reuse the algorithm objects of the last solve if it was the same
+      // structure (see the file comment), else build them afresh.
+      std::string pattern = boundPattern(lower, upper);
+      const bool reuse = !solver.built_for.empty() && solver.built_for == pattern;
       try {
-        ipopt_status = app.OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(m_qp)));
+        const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(GetRawPtr(m_qp));
+        ipopt_status = reuse ? solver.app->ReOptimizeTNLP(tnlp) : solver.app->OptimizeTNLP(tnlp);
       } catch (...) {
         ipopt_status = Ipopt::NonIpopt_Exception_Thrown;
       }
       m_qp->setSeed(nullptr);
+      solver.built_for = endedInAStoppingTest(ipopt_status) && !m_qp->error() ? std::move(pattern)
+                                                                               : std::string();
       if (m_qp->error()) std::rethrow_exception(m_qp->error());
       result.iterations = m_qp->iterations();
       result.tensions_N = m_qp->tensions();  // T_min if Ipopt gave no point
@@ -372,9 +551,17 @@ class IpoptAllocator final : public TensionAllocator {
   /// cost roughly in proportion to the number of MUMPS calls.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> makeApplication(bool seeded) const {
     // No console journal at all, plus print_level 0 and the undocumented
-    // "sb" option that suppresses the banner.
+    // "sb" option that suppresses the banner. The parts are assembled here
+    // as IpoptApplication(/*create_console_out=*/false) would, so that the
+    // options list is a MemoOptionsList.
+    Ipopt::SmartPtr<Ipopt::RegisteredOptions> registered = new Ipopt::RegisteredOptions();
+    Ipopt::IpoptApplication::RegisterAllIpoptOptions(registered);
+    Ipopt::SmartPtr<Ipopt::Journalist> journalist = new Ipopt::Journalist();  // no journals
+    Ipopt::SmartPtr<Ipopt::OptionsList> options = new MemoOptionsList();
+    options->SetJournalist(journalist);
+    options->SetRegisteredOptions(registered);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-        new Ipopt::IpoptApplication(/*create_console_out=*/false);
+        new Ipopt::IpoptApplication(registered, options, journalist);
     app->RethrowNonIpoptException(false);
     auto opts = app->Options();
     bool ok = true;
@@ -413,10 +600,12 @@ class IpoptAllocator final : public TensionAllocator {
 
   /// Seed from the exact optimum T: multipliers of the KKT conditions
   /// T + S^T lambda - z_L + z_U = 0 (Ipopt's sign convention), then every
-  /// pair (slack, z) moved onto the central path s z = kSeedMu. False when
-  /// the seed is not usable (non-finite); the caller then starts cold.
-  bool makeSeed(const StructureMatrix& S, const Eigen::VectorXd& T, const Eigen::VectorXd& lower,
-                const Eigen::VectorXd& upper, TensionQp::Seed& seed) const {
+  /// pair (slack, z) moved onto the central path s z = kSeedMu, and the
+  /// KKT conditions restored for that point (refineSeed). False when the
+  /// seed is not usable (non-finite); the caller then starts cold.
+  bool makeSeed(const StructureMatrix& S, const Eigen::Vector2d& W, const Eigen::VectorXd& T,
+                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                TensionQp::Seed& seed) const {
     const int n = static_cast<int>(T.size());
     // Per-cable bounds: lo, hi, has_hi and their tolerances for cable i.
 #define CDDR_SEED_BOUNDS(i)                                       \
@@ -491,17 +680,73 @@ class IpoptAllocator final : public TensionAllocator {
                     : has_hi                        ? kSeedMu / (hi - seed.x[i])
                                                     : 0.0;
     }
+    if (cod.rank() == 2) refineSeed(S, W, lower, upper, free, seed);
 #undef CDDR_SEED_BOUNDS
     return seed.x.allFinite() && seed.z_L.allFinite() && seed.z_U.allFinite() &&
            seed.lambda.allFinite();
   }
 
+  /// The seed above is exact for the QP but not for Ipopt's check: a free
+  /// cable near a bound carries z = kSeedMu/gap (8e-10 N at a 0.013 N gap,
+  /// above tol in the dual infeasibility), and the cables moved kSeedMu/z
+  /// inside their bounds leave S x - W of that size. Either costs Ipopt an
+  /// iteration (a MUMPS analysis, factorisation and solve: ~10x the cost of
+  /// a converged check). With the free cables F spanning the plane, solve
+  /// their part of the KKT conditions with those z exactly:
+  ///     x_F + S_F^T lambda = z_F (z_L - z_U),   S_F x_F = W - S_A x_A,
+  /// i.e. lambda = (S_F S_F^T)^-1 (S_F z_F - W + S_A x_A), and take the
+  /// bound cables' z from the new lambda. x_F moves by ~z_F (< 1e-8 N). The
+  /// seed is left as it was if the result is not strictly inside the box.
+  static void refineSeed(const StructureMatrix& S, const Eigen::Vector2d& W,
+                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                         const std::vector<int>& free, TensionQp::Seed& seed) {
+    const int n = static_cast<int>(S.cols());
+    std::vector<bool> is_free(n, false);
+    for (int i : free) is_free[i] = true;
+    Eigen::Vector2d W_F = W;
+    for (int i = 0; i < n; ++i)
+      if (!is_free[i]) W_F -= S.col(i) * seed.x[i];
+    Eigen::Matrix2d G = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = -W_F;
+    for (int i : free) {
+      G += S.col(i) * S.col(i).transpose();
+      rhs += S.col(i) * (seed.z_L[i] - seed.z_U[i]);
+    }
+    const Eigen::LLT<Eigen::Matrix2d> llt(G);
+    if (llt.info() != Eigen::Success) return;
+    const Eigen::Vector2d lambda = llt.solve(rhs);
+    Eigen::VectorXd x = seed.x;
+    for (int i : free) {
+      x[i] = seed.z_L[i] - seed.z_U[i] - S.col(i).dot(lambda);
+      if (!(x[i] > lower[i] && x[i] < upper[i])) return;
+    }
+    seed.x = x;
+    seed.lambda = lambda;
+    const double z_floor = std::sqrt(kSeedMu);
+    for (int i = 0; i < n; ++i) {
+      if (is_free[i]) continue;
+      const double r = x[i] + S.col(i).dot(lambda);  // must equal z_L - z_U
+      if (x[i] - lower[i] <= upper[i] - x[i]) seed.z_L[i] = std::max(r + seed.z_U[i], z_floor);
+      else seed.z_U[i] = std::max(seed.z_L[i] - r, z_floor);  // at T_max
+    }
+  }
+
   std::unique_ptr<TensionAllocator> m_exact;  ///< Infeasible fallback and seed
   TensionLimits m_limits;
   IpoptSettings m_settings;
+  /// One configured IpoptApplication and the structure its algorithm
+  /// objects were last built for.
+  struct Solver {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+    /// boundPattern() of the last solve if its objects may be reused by
+    /// ReOptimizeTNLP; empty before the first solve and after a solve that
+    /// Ipopt aborted (exception, invalid problem or option, out of memory):
+    /// the next one then rebuilds everything with OptimizeTNLP.
+    std::string built_for;
+  };
   // Reused across calls; written only under ipoptMutex().
-  mutable Ipopt::SmartPtr<Ipopt::IpoptApplication> m_app;         // cold start
-  mutable Ipopt::SmartPtr<Ipopt::IpoptApplication> m_seeded_app;  // seed_from_exact
+  mutable Solver m_cold;    // cold start
+  mutable Solver m_seeded;  // seed_from_exact
   mutable Ipopt::SmartPtr<TensionQp> m_qp;
 };
 
