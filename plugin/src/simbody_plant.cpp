@@ -196,6 +196,7 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
 
   void realizeTopology(State& s) const override {
     m_heldIndex = m_forces.allocateDiscreteVariable(s, Stage::Dynamics, new SimTK::Value<ControlOutput>());
+    m_outputIndex = m_forces.allocateLazyCacheEntry(s, Stage::Velocity, new SimTK::Value<ControlOutput>());
   }
   bool sampled() const { return m_controller && m_controller->params().rate_hz > 0; }
   const ControlOutput& held(const State& s) const {
@@ -210,9 +211,23 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
     ++m_evaluations;
     return m_controller->compute(s.getTime(), m_model.angles(s), m_model.rates(s), previous);
   }
+  /// Continuous control: the output at this state (time, angles, rates),
+  /// computed once and kept in the State's cache until the state changes, so
+  /// the force and the sample of one state share one evaluation.
+  const ControlOutput& continuousOutput(const State& s) const {
+    auto& cached = SimTK::Value<ControlOutput>::updDowncast(m_forces.updCacheEntry(s, m_outputIndex));
+    if (!m_forces.isCacheValueRealized(s, m_outputIndex)) {
+      cached.upd() = evaluate(s);
+      m_forces.markCacheValueRealized(s, m_outputIndex);
+    }
+    return cached.get();
+  }
+  /// What the motors apply at `s`: the held output under sampled control,
+  /// else the output at this state.
+  const ControlOutput& output(const State& s) const { return sampled() ? held(s) : continuousOutput(s); }
   VecN torques(const State& s) const {
     if (!m_controller) return m_constantTau;
-    return sampled() ? held(s).tau_Nm : evaluate(s).tau_Nm;
+    return output(s).tau_Nm;
   }
   void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobilityForces) const override {
@@ -231,6 +246,7 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
   VecN m_constantTau;
   SimTK::GeneralForceSubsystem& m_forces;
   mutable SimTK::DiscreteVariableIndex m_heldIndex;  // set once in realizeTopology
+  mutable SimTK::CacheEntryIndex m_outputIndex;      // set once in realizeTopology
   mutable long m_evaluations = 0;                     // a counter for the summary, not state
 };
 
@@ -547,7 +563,7 @@ PlantSample sampleOf(const Built& b, const State& s, const CartesianController* 
       row.slack[i] = row.tension_N[i] > 0 ? 0 : 1;
     }
   }
-  if (controller) row.control = controller->params().rate_hz > 0 ? b.motors->held(s) : b.motors->evaluate(s);
+  if (controller) row.control = b.motors->output(s);
   return row;
 }
 
