@@ -47,99 +47,69 @@ void installStopHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"cddr: planar cable-direct-driven robot simulator (Simbody plugin)"};
-  app.require_subcommand(1);
-
-  auto* run = app.add_subcommand("run", "Run a scenario file and write its results");
-  std::string file, outDir;
+struct RunArgs {
+  std::string file, out_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
-  run->add_option("scenario", file, "Scenario YAML file")->required();
-  run->add_option("--out,-o", outDir, "Output folder (default: out/<scenario name>)");
-  run->add_option("--set", overrides, "Override a scenario value, e.g. --set controller.kp=1000")
-      ->allow_extra_args(false);
-  run->add_flag("--quiet,-q", quiet, "No progress line");
-  double progressEvery = -1;
-  run->add_option("--progress-every", progressEvery,
-                  "Seconds of wall time between progress lines (default 0.1 on a terminal, else 5)")
-      ->check(CLI::NonNegativeNumber);
-  bool keepFrames = false, noVideo = false, noRender = false;
-  run->add_flag("--frames", keepFrames, "Also keep the video frames as PNG files in DIR/frames/");
-  run->add_flag("--no-video", noVideo, "Do not write DIR/video.mp4 (plots and report still made)");
-  run->add_flag("--no-render", noRender, "Only the time series and summary: no video, plots or report");
+  double progress_every = -1;  ///< s; < 0: 0.1 on a terminal, else 5
+  bool keep_frames = false, no_video = false, no_render = false;
+};
 
-  auto* report = app.add_subcommand("report", "Build one comparison page across run folders");
-  std::vector<std::string> reportDirs;
-  std::string reportOut = "report";
-  report->add_option("runs", reportDirs, "Run folders written by `cddr run`")->required();
-  report->add_option("--out,-o", reportOut, "Folder of the comparison page (default: report)");
+struct ReportArgs {
+  std::vector<std::string> dirs;
+  std::string out = "report";
+};
 
-  auto* workspace = app.add_subcommand(
-      "workspace", "Map where a set of forces can be produced with the allocator's tension limits");
-  std::string wsFile, wsOut;
-  std::vector<std::string> wsOverrides;
-  cddr::runner::WorkspaceRequest wsRequest;
-  workspace->add_option("scenario", wsFile, "Scenario YAML file (robot and allocator limits)")->required();
-  workspace->add_option("--out,-o", wsOut, "Output folder (default: out/<scenario name>_workspace)");
-  workspace->add_option("--set", wsOverrides, "Override a scenario value")->allow_extra_args(false);
-  workspace->add_option("--force", wsRequest.force_N, "Magnitude of each force, N (default 10)");
-  workspace->add_option("--directions", wsRequest.directions, "Number of force directions (default 8)");
-  workspace->add_option("--grid", wsRequest.grid, "Grid points per axis (default 101)");
-  // Bad arguments exit 2, as a rejected scenario does (CLI11's own codes
-  // are 100 and up); --help exits 0.
+struct WorkspaceArgs {
+  std::string file, out_dir;
+  std::vector<std::string> overrides;
+  cddr::runner::WorkspaceRequest request;
+};
+
+/// `cddr workspace`: the wrench-feasible map of a scenario's robot.
+int runWorkspace(WorkspaceArgs a) {
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return e.get_exit_code() == 0 ? 0 : 2;
+    const auto s = cddr::scenario::loadScenario(a.file, a.overrides);
+    if (a.out_dir.empty()) a.out_dir = "out/" + s.name + "_workspace";
+    const auto r = cddr::runner::writeWorkspaceMap(s, a.request, a.out_dir);
+    std::ostringstream title;
+    title << s.name << ": " << a.request.force_N << " N in " << a.request.directions << " directions, T in ["
+          << s.allocator.min_tension << ", " << s.allocator.max_tension << "] N";
+    const auto png = cddr::runner::renderModule().write_workspace_plot(
+        a.out_dir, cddr::scenario::anchorPositions(s.robot), title.str(), cddr::render::PlotOptions{});
+    std::printf("%s: %d of %d grid points inside the base polygon are feasible (%.1f %%)\n  %s\n  %s\n",
+                s.name.c_str(), r.feasible, r.inside, 100 * r.fraction, r.csv_path.c_str(), png.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "cddr workspace: " << e.what() << "\n";
+    return 2;
   }
+}
 
-  if (workspace->parsed()) {
-    try {
-      const auto s = cddr::scenario::loadScenario(wsFile, wsOverrides);
-      if (wsOut.empty()) wsOut = "out/" + s.name + "_workspace";
-      const auto r = cddr::runner::writeWorkspaceMap(s, wsRequest, wsOut);
-      std::ostringstream title;
-      title << s.name << ": " << wsRequest.force_N << " N in " << wsRequest.directions
-            << " directions, T in [" << s.allocator.min_tension << ", " << s.allocator.max_tension << "] N";
-      const auto png = cddr::runner::renderModule().write_workspace_plot(
-          wsOut, cddr::scenario::anchorPositions(s.robot), title.str(), cddr::render::PlotOptions{});
-      std::printf("%s: %d of %d grid points inside the base polygon are feasible (%.1f %%)\n  %s\n  %s\n",
-                  s.name.c_str(), r.feasible, r.inside, 100 * r.fraction, r.csv_path.c_str(), png.c_str());
-      return 0;
-    } catch (const std::exception& e) {
-      std::cerr << "cddr workspace: " << e.what() << "\n";
-      return 2;
-    }
+/// `cddr report`: one comparison page across run folders.
+int runReport(const ReportArgs& a) {
+  try {
+    const auto files = cddr::runner::renderModule().write_comparison_report(a.out, a.dirs);
+    std::printf("comparison of %zu runs: %s\n", a.dirs.size(), files.front().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "cddr report: " << e.what() << "\n";
+    return 2;
   }
+}
 
-  if (report->parsed()) {
-    try {
-      const auto files = cddr::runner::renderModule().write_comparison_report(reportOut, reportDirs);
-      std::printf("comparison of %zu runs: %s\n", reportDirs.size(), files.front().c_str());
-      return 0;
-    } catch (const std::exception& e) {
-      std::cerr << "cddr report: " << e.what() << "\n";
-      return 2;
-    }
-  }
-
+/// `cddr run`: load, simulate (streaming the outputs), summarise, render.
+int runScenarioCommand(RunArgs a) {
   using namespace cddr;
   scenario::Scenario s;
   try {
-    s = scenario::loadScenario(file, overrides);
+    s = scenario::loadScenario(a.file, a.overrides);
   } catch (const std::exception& e) {
     std::cerr << "cddr: " << e.what() << "\n";
     return 2;
   }
   for (const std::string& note : s.notes) std::cerr << "cddr: note: " << note << "\n";
+  std::string& outDir = a.out_dir;
   if (outDir.empty()) outDir = "out/" + s.name;
   const double csvBytes = runner::estimatedCsvBytes(s);
   if (csvBytes > 1e9)
@@ -161,15 +131,15 @@ int main(int argc, char** argv) {
   // Progress: on a terminal a line rewritten in place; otherwise (a log, a
   // batch job) a plain line every 5 s of wall time. Both with an ETA from
   // the simulated-time rate so far.
-  const bool tty = !quiet && isatty(STDERR_FILENO);
+  const bool tty = !a.quiet && isatty(STDERR_FILENO);
   const double duration = s.simulation.duration;
   const auto started = std::chrono::steady_clock::now();
   auto lastReport = started;
   auto progress = [&](const PlantSample& row) {
-    if (!quiet) {
+    if (!a.quiet) {
       const auto now = std::chrono::steady_clock::now();
       const double since = std::chrono::duration<double>(now - lastReport).count();
-      if (since >= (progressEvery >= 0 ? progressEvery : tty ? 0.1 : 5.0)) {
+      if (since >= (a.progress_every >= 0 ? a.progress_every : tty ? 0.1 : 5.0)) {
         lastReport = now;
         const double wall = std::chrono::duration<double>(now - started).count();
         const double eta = row.t_s > 0 ? wall * (duration - row.t_s) / row.t_s : 0.0;
@@ -191,10 +161,10 @@ int main(int argc, char** argv) {
   try {
     out = runner::runScenario(s, options);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "cddr: " << file << ": " << e.what() << "\n";
+    std::cerr << "cddr: " << a.file << ": " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "cddr: " << file << ": cannot set up the run: " << e.what() << "\n";
+    std::cerr << "cddr: " << a.file << ": cannot set up the run: " << e.what() << "\n";
     return 2;
   }
   const bool interrupted = g_stop_signal.load() != 0;
@@ -232,10 +202,10 @@ int main(int argc, char** argv) {
   std::printf("  wall time %.3f s (%.1fx real time)\n", m.wall_time_s, m.realtime_factor);
   std::printf("  results in %s/ (timeseries.csv, summary.json, scenario.yaml)\n", outDir.c_str());
   // An interrupted run writes its data but does not start rendering.
-  if (!noRender && !interrupted && out.summary.end_time_s > 0) {
+  if (!a.no_render && !interrupted && out.summary.end_time_s > 0) {
     cddr::render::RenderOptions ro;
-    ro.video = !noVideo;
-    ro.keep_frames = keepFrames;
+    ro.video = !a.no_video;
+    ro.keep_frames = a.keep_frames;
     if (tty)
       ro.progress = [](const std::string& stage, double f) {
         std::fprintf(stderr, "\r  rendering %s: %3.0f %%", stage.c_str(), 100 * f);
@@ -264,4 +234,56 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cddr: planar cable-direct-driven robot simulator (Simbody plugin)"};
+  app.require_subcommand(1);
+
+  RunArgs runArgs;
+  auto* run = app.add_subcommand("run", "Run a scenario file and write its results");
+  run->add_option("scenario", runArgs.file, "Scenario YAML file")->required();
+  run->add_option("--out,-o", runArgs.out_dir, "Output folder (default: out/<scenario name>)");
+  run->add_option("--set", runArgs.overrides, "Override a scenario value, e.g. --set controller.kp=1000")
+      ->allow_extra_args(false);
+  run->add_flag("--quiet,-q", runArgs.quiet, "No progress line");
+  run->add_option("--progress-every", runArgs.progress_every,
+                  "Seconds of wall time between progress lines (default 0.1 on a terminal, else 5)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_flag("--frames", runArgs.keep_frames, "Also keep the video frames as PNG files in DIR/frames/");
+  run->add_flag("--no-video", runArgs.no_video, "Do not write DIR/video.mp4 (plots and report still made)");
+  run->add_flag("--no-render", runArgs.no_render, "Only the time series and summary: no video, plots or report");
+
+  ReportArgs reportArgs;
+  auto* report = app.add_subcommand("report", "Build one comparison page across run folders");
+  report->add_option("runs", reportArgs.dirs, "Run folders written by `cddr run`")->required();
+  report->add_option("--out,-o", reportArgs.out, "Folder of the comparison page (default: report)");
+
+  WorkspaceArgs wsArgs;
+  auto* workspace = app.add_subcommand(
+      "workspace", "Map where a set of forces can be produced with the allocator's tension limits");
+  workspace->add_option("scenario", wsArgs.file, "Scenario YAML file (robot and allocator limits)")->required();
+  workspace->add_option("--out,-o", wsArgs.out_dir, "Output folder (default: out/<scenario name>_workspace)");
+  workspace->add_option("--set", wsArgs.overrides, "Override a scenario value")->allow_extra_args(false);
+  workspace->add_option("--force", wsArgs.request.force_N, "Magnitude of each force, N (default 10)");
+  workspace->add_option("--directions", wsArgs.request.directions, "Number of force directions (default 8)");
+  workspace->add_option("--grid", wsArgs.request.grid, "Grid points per axis (default 101)");
+
+  // Bad arguments exit 2, as a rejected scenario does (CLI11's own codes
+  // are 100 and up); --help exits 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return e.get_exit_code() == 0 ? 0 : 2;
+  }
+  if (workspace->parsed()) return runWorkspace(wsArgs);
+  if (report->parsed()) return runReport(reportArgs);
+  return runScenarioCommand(runArgs);
 }
