@@ -32,14 +32,4 @@ bool boundsUsable(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   return true;
 }
 
-AllocationResult TensionAllocator::allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
-                                            const Eigen::Vector2d& W, const Eigen::VectorXd& lower,
-                                            const Eigen::VectorXd& upper) const {
-  const TensionLimits& lim = limits();
-  if ((lower.array() == lim.min_N).all() && (upper.array() == lim.max_N).all() &&
-      lower.size() == S.cols() && upper.size() == S.cols())
-    return allocate(S, W);
-  throw std::logic_error("allocator " + name() + ": per-cable tension bounds are not supported");
-}
-
 }  // namespace cddr

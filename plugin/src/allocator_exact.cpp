@@ -619,21 +619,16 @@ class ExactAllocator final : public TensionAllocator {
   TensionLimits m_limits;
 };
 
-std::string format(double value) {
-  std::ostringstream os;
-  os << value;
-  return os.str();
-}
 
 }  // namespace
 
 std::unique_ptr<TensionAllocator> makeExactAllocator(const TensionLimits& limits) {
   if (!(limits.min_N >= 0) || !std::isfinite(limits.min_N))
-    throw std::invalid_argument("allocator: min_tension = " + format(limits.min_N) +
+    throw std::invalid_argument("allocator: min_tension = " + detail::formatValue(limits.min_N) +
                                 " N must be finite and >= 0");
   if (!(limits.max_N > limits.min_N))
-    throw std::invalid_argument("allocator: max_tension = " + format(limits.max_N) +
-                                " N must be > min_tension = " + format(limits.min_N) +
+    throw std::invalid_argument("allocator: max_tension = " + detail::formatValue(limits.max_N) +
+                                " N must be > min_tension = " + detail::formatValue(limits.min_N) +
                                 " N (use infinity for no upper limit)");
   return std::make_unique<ExactAllocator>(limits);
 }

@@ -366,11 +366,6 @@ std::mutex& ipoptMutex() {
   return mutex;
 }
 
-std::string format(double value) {
-  std::ostringstream os;
-  os << value;
-  return os.str();
-}
 
 class IpoptAllocator final : public TensionAllocator {
  public:
@@ -379,7 +374,7 @@ class IpoptAllocator final : public TensionAllocator {
         m_limits(limits),
         m_settings(settings) {
     if (!(settings.tolerance > 0) || !std::isfinite(settings.tolerance))
-      throw std::invalid_argument("allocator: ipopt tolerance = " + format(settings.tolerance) +
+      throw std::invalid_argument("allocator: ipopt tolerance = " + detail::formatValue(settings.tolerance) +
                                   " must be finite and > 0");
     if (settings.max_iterations < 1)
       throw std::invalid_argument("allocator: ipopt max_iterations = " +

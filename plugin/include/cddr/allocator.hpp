@@ -73,13 +73,10 @@ class TensionAllocator {
   /// controller, where motor torque limits map to tension bounds.
   /// Requirements: sizes n (else std::invalid_argument); lower finite,
   /// upper > -inf (may be +inf), lower_i <= upper_i; otherwise status
-  /// SolverFailed (T = lower where finite). The base implementation only
-  /// handles bounds equal to limits() (forwarding to the two-argument form)
-  /// and throws std::logic_error otherwise; both allocators of this header
-  /// override it.
+  /// SolverFailed (T = lower where finite).
   virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
                                     const Eigen::Vector2d& W, const Eigen::VectorXd& lower,
-                                    const Eigen::VectorXd& upper) const;
+                                    const Eigen::VectorXd& upper) const = 0;
   virtual const TensionLimits& limits() const = 0;
   virtual std::string name() const = 0;
 };
