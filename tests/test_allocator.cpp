@@ -279,8 +279,11 @@ Eigen::VectorXd closestFeasibleReference(const StructureMatrix& S, const Vec2& W
 std::unique_ptr<TensionAllocator> exact(const TensionLimits& limits) {
   return cddr::makeExactAllocator(limits);
 }
+/// Ipopt from its own cold start, independent of the exact solver.
 std::unique_ptr<TensionAllocator> ipopt(const TensionLimits& limits) {
-  return cddr::makeIpoptAllocator(limits);
+  cddr::IpoptSettings cold;
+  cold.seed_from_exact = false;
+  return cddr::makeIpoptAllocator(limits, cold);
 }
 
 // ------------------------------------------------------------------- tests
@@ -743,6 +746,7 @@ TEST(IpoptAllocator, IterationLimitGivesSolverFailed) {
   const TensionLimits limits{1.0, kInf};
   IpoptSettings settings;
   settings.max_iterations = 1;
+  settings.seed_from_exact = false;  // a cold start needs more than one iteration
   const auto alloc = cddr::makeIpoptAllocator(limits, settings);
   const StructureMatrix S = structureMatrix(paperTriangle(), Vec2(0.1, 0.1));
   const auto res = alloc->allocate(S, Vec2(-20, -15));

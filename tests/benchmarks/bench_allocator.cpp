@@ -91,7 +91,9 @@ void BM_ExactAllocator(benchmark::State& state) {
 }
 
 void BM_IpoptAllocator(benchmark::State& state) {
-  const auto alloc = cddr::makeIpoptAllocator(kLimits);
+  cddr::IpoptSettings cold;
+  cold.seed_from_exact = false;
+  const auto alloc = cddr::makeIpoptAllocator(kLimits, cold);
   runAllocator(state, *alloc);
 }
 

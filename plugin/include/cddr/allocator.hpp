@@ -97,8 +97,10 @@ struct IpoptSettings {
   /// iterations; it still iterates to the true optimum if that seed is
   /// wrong. The seed is a function of (S, W) and the bounds only, so results
   /// still do not depend on call history.
-  /// Off by default: the cold start keeps Ipopt independent of the exact solver.
-  bool seed_from_exact = false;
+  /// On by default (the scenario key allocator.ipopt_seed_from_exact takes
+  /// this default): the same answers ~60x faster. Off, Ipopt starts cold and
+  /// is independent of the exact solver (the cross-check of test_allocator).
+  bool seed_from_exact = true;
 };
 
 /// Throws std::invalid_argument on bad limits or settings.
