@@ -359,7 +359,6 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
     }
   }
   out.Xdd_cmd = chosen.Xdd;
-  out.bounds_conflict = chosen.conflict;
   out.wrench_N = chosen.W;
   out.status = chosen.status;
   out.tension_cmd_N = chosen.T;

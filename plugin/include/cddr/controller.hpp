@@ -115,8 +115,6 @@ struct ControlOutput {
                                  ///< (computed for Dynamic allocation and ComputedTorque; else zero)
   bool saturated = false;        ///< some tau_i was clipped (Static) or sits on a torque limit (Dynamic)
   int saturated_motors = 0;      ///< how many
-  bool bounds_conflict = false;  ///< Dynamic: torque limits left no tension in [T_min, T_max] for
-                                 ///< some cable; the torque limit won
   /// Dynamic: |Xdd_cmd - the law's acceleration|, m/s^2; > 0 when the tension and
   /// torque limits cannot deliver the law's acceleration and Xdd_cmd is the closest they can.
   double acceleration_shortfall_mps2 = 0;
