@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -158,6 +159,131 @@ TEST(Dynamics, EqualRadiiMassMatrixIsEquation11aOverR) {
   EXPECT_NEAR(M0(0, 0), 1.48, 1e-12);
   EXPECT_NEAR(M0(1, 1), 1.48, 1e-12);
   EXPECT_NEAR(M0(0, 1), 0.0, 1e-12);
+}
+
+/// The paper's robot with what eq. (11') can carry beyond the paper: gravity,
+/// an environment force and Coulomb friction at every pulley.
+Robot loadedRobot(int n) {
+  RobotParams p = paperRobot(n).params();
+  p.gravity_mps2 = Vec2(0.5, -9.81);
+  p.external_force_N = Vec2(3.0, -4.0);
+  for (Pulley& pulley : p.pulleys) pulley.coulomb_Nm = 0.02, pulley.coulomb_speed_radps = 0.5;
+  return Robot(p);
+}
+
+TEST(Dynamics, KnownForceIsWeightPlusEnvironmentForce) {
+  // m g + F_ext; m = 1 kg: (0.5 + 3, -9.81 - 4) N to round-off.
+  const Robot robot = loadedRobot(3);
+  EXPECT_LT((robot.knownForce() - Vec2(3.5, -13.81)).norm(), 1e-14) << robot.knownForce().transpose();
+  EXPECT_EQ(paperRobot(3).knownForce(), Vec2::Zero()) << "the paper has neither";
+}
+
+TEST(Dynamics, TensionsFromTorquesAndTorquesFromTensionsRoundTrip) {
+  // eq. (4), T = R^-1 (tau + tau_f - J betadd - C betad), and its inverse
+  // tau = R T + J betadd + C betad - tau_f, with and without friction, for
+  // tensions of either sign. The two differ only by the order of rounding:
+  // kTol_N = 1e-12 N, a few ulp of the pulley torques (~0.1-10 N m) over r.
+  constexpr double kTol_N = 1e-12;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> tension(-5, 60), rate(-40, 40), accel(-800, 800);
+  for (const Robot& robot : {paperRobot(4), loadedRobot(4)}) {
+    const int n = robot.numCables();
+    for (int trial = 0; trial < 100; ++trial) {
+      VecN T(n), betad(n), betadd(n);
+      for (int i = 0; i < n; ++i) T[i] = tension(rng), betad[i] = rate(rng), betadd[i] = accel(rng);
+      const VecN tau = robot.torquesFromTensions(T, betad, betadd);
+      const VecN back = robot.tensionsFromTorques(tau, betad, betadd);
+      ASSERT_LT((back - T).cwiseAbs().maxCoeff(), kTol_N)
+          << "friction " << robot.hasFriction() << "\nT = " << T.transpose() << "\nback = " << back.transpose();
+      // The torque that moves the unloaded pulleys leaves no tension.
+      const VecN zero = robot.tensionsFromTorques(robot.pulleyTorques(betad, betadd), betad, betadd);
+      ASSERT_LT(zero.cwiseAbs().maxCoeff(), kTol_N) << zero.transpose();
+    }
+  }
+}
+
+/// A random state X (m), Xd (up to 3 m/s per axis) and motor torques tau in
+/// [0, 3] N m (the paper's runs stay below 3.4 N m) for n cables.
+struct DrivenState {
+  Vec2 X, Xd;
+  VecN tau;
+};
+DrivenState randomDrivenState(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> v(-3, 3), torque(0.0, 3.0);
+  DrivenState s{randomPoint(rng), Vec2::Zero(), VecN(n)};
+  s.Xd = Vec2(v(rng), v(rng));
+  for (int i = 0; i < n; ++i) s.tau[i] = torque(rng);
+  return s;
+}
+
+/// Pulley rates (rad/s) and accelerations (rad/s^2) along the motion
+/// X(t) = X + Xd t + Xdd t^2 / 2 by central differences (step h, s) of
+/// eq. (7) alone, independent of eq. (8)-(9).
+struct PulleyMotion {
+  VecN betad, betadd;
+};
+PulleyMotion finiteDifferencePulleyMotion(const Robot& robot, const Vec2& X, const Vec2& Xd, const Vec2& Xdd,
+                                          double h) {
+  auto beta = [&](double t) { return robot.pulleyAngles(X + Xd * t + 0.5 * Xdd * t * t); };
+  const VecN plus = beta(h), zero = beta(0), minus = beta(-h);
+  return {(plus - minus) / (2 * h), (plus - 2 * zero + minus) / (h * h)};
+}
+
+TEST(Dynamics, AccelerationOfEquation11MovesTheComponentModelsConsistently) {
+  // Forward, with gravity, an environment force and friction: for motor
+  // torques tau, Xdd from eq. (11') solved; along that motion the pulleys
+  // turn as eq. (7) says (finite differences), eq. (4) gives the tensions
+  // they leave, and the point mass (eq. 1 and 5) must then have
+  // m Xdd = S T + m g + F_ext. FD step and error budget of
+  // MassMatrixAndNonlinearTermsReproduceTheComponentModels: betadd to
+  // ~5e-5 rad/s^2 at these accelerations (up to ~100 m/s^2), through J / r =
+  // 0.016 kg m below 1e-6 N per cable, checked at kTol_N = 1e-5 N.
+  constexpr double h = 3e-5;
+  constexpr double kTol_N = 1e-5;
+  std::mt19937 rng(6);
+  for (int n : {3, 4}) {
+    const Robot robot = loadedRobot(n);
+    for (int trial = 0; trial < 50; ++trial) {
+      const auto [X, Xd, tau] = randomDrivenState(rng, n);
+      const Vec2 Xdd = robot.accelerationFromTorques(X, Xd, tau);
+      const PulleyMotion fd = finiteDifferencePulleyMotion(robot, X, Xd, Xdd, h);
+      const VecN T = robot.tensionsFromTorques(tau, fd.betad, fd.betadd);
+      const Vec2 residual = robot.structureMatrix(X) * T + robot.knownForce() - robot.params().mass_kg * Xdd;
+      ASSERT_LT(residual.norm(), kTol_N) << "n = " << n << ", Xdd = " << Xdd.transpose() << " m/s^2, T = "
+                                         << T.transpose() << " N: S T + m g + F_ext - m Xdd = " << residual.transpose();
+      // The torque form is the force form with F = S R^-1 tau (to round-off).
+      const Vec2 viaForce = robot.acceleration(X, Xd, robot.structureMatrix(X) * tau.cwiseQuotient(robot.radii()));
+      ASSERT_LT((viaForce - Xdd).norm(), 1e-12 * Xdd.norm()) << viaForce.transpose() << " vs " << Xdd.transpose();
+    }
+  }
+}
+
+TEST(Dynamics, AccelerationBalancesThePower) {
+  // Energy, exactly (no finite differences): with Xdd from eq. (11') and
+  // betad, betadd from eq. (8), the rate of kinetic energy of mass and
+  // pulleys, m Xd.Xdd + betad.J betadd, equals the power of the motors, the
+  // damping, the friction and the known forces,
+  //   tau.betad - betad.C betad + tau_f.betad + (m g + F_ext).Xd,
+  // since the cables' power on the mass (Xd.S T) and on the pulleys
+  // (-betad.R T) cancel. Round-off only: kRelTol = 1e-11 of the largest term.
+  constexpr double kRelTol = 1e-11;
+  std::mt19937 rng(7);
+  for (int n : {3, 4, 5}) {
+    const Robot robot = loadedRobot(n);
+    for (int trial = 0; trial < 50; ++trial) {
+      const auto [X, Xd, tau] = randomDrivenState(rng, n);
+      const Vec2 Xdd = robot.accelerationFromTorques(X, Xd, tau);
+      const VecN betad = robot.dBetadX(X) * Xd;
+      const VecN betadd = robot.dBetadXDot(X, Xd) * Xd + robot.dBetadX(X) * Xdd;
+      const double kinetic = robot.params().mass_kg * Xd.dot(Xdd) + betad.dot(robot.inertias().cwiseProduct(betadd));
+      const double motors = tau.dot(betad), damping = -betad.dot(robot.dampings().cwiseProduct(betad));
+      const double friction = robot.frictionTorques(betad).dot(betad), known = robot.knownForce().dot(Xd);
+      const double scale = std::max({std::abs(kinetic), std::abs(motors), std::abs(damping), std::abs(known)});
+      ASSERT_LT(std::abs(kinetic - (motors + damping + friction + known)), kRelTol * scale)
+          << "n = " << n << ": dKE/dt = " << kinetic << " W, motors " << motors << ", damping " << damping
+          << ", friction " << friction << ", known forces " << known << " W";
+    }
+  }
 }
 
 TEST(Robot, RejectsNonPhysicalParametersNamingThem) {

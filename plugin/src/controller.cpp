@@ -23,9 +23,10 @@ std::uint64_t splitmix64(std::uint64_t x) {
 // For a Cartesian acceleration a (m/s^2):
 //   the cable force the point mass needs (eq. 1 and 5): S T = m a - m g - F_ext;
 //   the pulley torque that accelerates, damps and overcomes the friction of
-//   the pulleys, eq. (2) with eq. (8): b(a) = J betadd(a) + C betad - tau_f(betad),
-//   betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd (betad: the measured rates);
-//   motor torques tau = R T + b(a);
+//   the pulleys, eq. (2) with eq. (8): b(a) = J betadd(a) + C betad - tau_f(betad)
+//   (Robot::pulleyTorques), betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd
+//   (betad: the measured rates);
+//   motor torques tau = R T + b(a) (eq. 4 inverted, Robot::torquesFromTensions);
 //   limits T_min <= T_i <= T_max and tau_min <= tau_i <= tau_max.
 class DynamicAllocation {
  public:
@@ -42,10 +43,10 @@ class DynamicAllocation {
                     const Mat2N& S, const Vec2& X, const Vec2& Xd, const VecN& betad)
       : m_robot(robot), m_params(params), m_limits(limits), m_S(S), m_n(robot.numCables()),
         m_mass(robot.params().mass_kg),
-        m_known(m_mass * robot.params().gravity_mps2 + robot.params().external_force_N),
+        m_known(robot.knownForce()),
         m_dBeta(robot.dBetadX(X)),
         m_betaddVelocity(robot.dBetadXDot(X, Xd) * Xd),
-        m_bVelocity(robot.dampings().cwiseProduct(betad) - robot.frictionTorques(betad)) {}
+        m_betad(betad) {}
 
   /// Minimum-norm tensions for acceleration a: the torque limits become
   /// per-cable tension bounds (tau_lim - b_i(a)) / r_i.
@@ -70,7 +71,7 @@ class DynamicAllocation {
     const AllocationResult alloc = allocator.allocate(m_S, sol.W, lower, upper);
     sol.status = alloc.status;
     sol.T = alloc.tensions_N;
-    sol.tau = m_robot.radii().cwiseProduct(sol.T) + b;
+    sol.tau = m_robot.torquesFromTensions(sol.T, m_betad, betadd(a));
     return sol;
   }
 
@@ -139,7 +140,7 @@ class DynamicAllocation {
     sol.T = qp.x;
     sol.W = m_S * sol.T;
     sol.Xdd = (sol.W + m_known) / m_mass;
-    sol.tau = R.cwiseProduct(sol.T) + pulleyTorque(sol.Xdd);
+    sol.tau = m_robot.torquesFromTensions(sol.T, m_betad, betadd(sol.Xdd));
     if (!qp.optimal) sol.status = AllocationStatus::SolverFailed;
     return sol;
   }
@@ -182,9 +183,10 @@ class DynamicAllocation {
     return qp.optimal;
   }
 
-  VecN pulleyTorque(const Vec2& a) const {
-    return m_robot.inertias().cwiseProduct(m_dBeta * a + m_betaddVelocity) + m_bVelocity;
-  }
+  /// eq. (8): betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd, rad/s^2.
+  VecN betadd(const Vec2& a) const { return m_dBeta * a + m_betaddVelocity; }
+  /// b(a) = J betadd(a) + C betad - tau_f(betad), N m.
+  VecN pulleyTorque(const Vec2& a) const { return m_robot.pulleyTorques(m_betad, betadd(a)); }
 
   const Robot& m_robot;
   const ControllerParams& m_params;
@@ -195,7 +197,7 @@ class DynamicAllocation {
   Vec2 m_known;          ///< m g + F_ext, N
   MatN2 m_dBeta;         ///< dbeta/dX, rad/m
   VecN m_betaddVelocity; ///< d/dt(dbeta/dX) Xd, rad/s^2
-  VecN m_bVelocity;      ///< C betad - tau_f(betad), N m
+  const VecN& m_betad;   ///< the measured rates, rad/s
 };
 
 }  // namespace
@@ -289,10 +291,9 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
   const bool torque = m_params.virtual_input == VirtualInput::Torque;
   const double r = robot.radii()[0];
   const double m = robot.params().mass_kg;
-  // Known non-cable forces on the point mass, N: m g + F_ext (zero in the paper).
-  const Vec2 known_N = m * robot.params().gravity_mps2 + robot.params().external_force_N;
-  // What the cables must add to hold them, N (gravity compensation).
-  const Vec2 compensation_N = m_params.gravity_compensation ? Vec2(-known_N) : Vec2::Zero();
+  // What the cables must add to hold the known forces m g + F_ext, N
+  // (gravity compensation; zero in the paper).
+  const Vec2 compensation_N = m_params.gravity_compensation ? Vec2(-robot.knownForce()) : Vec2::Zero();
   if (m_params.law == ControlLaw::PdFeedforward) {
     out.F_V = m_params.kp * out.error + m_params.kd * out.error_rate;
     if (m_params.feedforward) {
@@ -316,11 +317,7 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
   const int n = robot.numCables();
   // The acceleration that the cable force W commands on eq. (11'),
   // M^-1 (W - N + m g + F_ext), at the measured state.
-  auto commandedAcceleration = [&] {
-    return Vec2(robot.massMatrix(out.X_hat)
-                    .partialPivLu()
-                    .solve(out.wrench_N - robot.nonlinearForce(out.X_hat, out.Xd_hat) + known_N));
-  };
+  auto commandedAcceleration = [&] { return robot.acceleration(out.X_hat, out.Xd_hat, out.wrench_N); };
 
   if (m_params.allocation == Allocation::Static) {
     const AllocationResult alloc = m_allocator->allocate(S, out.wrench_N);

@@ -25,30 +25,23 @@ Measured measure(const Robot& robot, const State& y) {
   return {robot.pulleyAngles(X), robot.dBetadX(X) * Xd};
 }
 
-// eq. (11'): M(X) Xdd + N(X, Xd) = S R^-1 tau (+ m g + F_ext, both zero in
-// the paper; F_ext = -F_R, the environment's force on the end effector).
-// N includes the pulley friction -S R^-1 tau_f(betad) (Robot::nonlinearForce).
+// eq. (11'): M(X) Xdd + N(X, Xd) = S R^-1 tau + m g + F_ext (both zero in
+// the paper; F_ext = -F_R, the environment's force on the end effector),
+// solved for Xdd (Robot::accelerationFromTorques). N includes the pulley
+// friction -S R^-1 tau_f(betad) (Robot::nonlinearForce).
 Vec2 acceleration(const Robot& robot, const State& y, const VecN& tau) {
-  const Vec2 X = y.head<2>(), Xd = y.tail<2>();
-  const Mat2N SRinv = robot.structureMatrix(X) * robot.radii().cwiseInverse().asDiagonal();
-  const Vec2 rhs = SRinv * tau - robot.nonlinearForce(X, Xd) +
-                   robot.params().mass_kg * robot.params().gravity_mps2 + robot.params().external_force_N;
-  return robot.massMatrix(X).partialPivLu().solve(rhs);
+  return robot.accelerationFromTorques(y.head<2>(), y.tail<2>(), tau);
 }
 
-// eq. (4) with eq. (8): T = R^-1 (tau + tau_f - J betadd - C betad); may be
-// negative. tau_f is the pulley friction (robot.hpp), zero when tau_c = 0.
+// eq. (4) with eq. (8) (Robot::tensionsFromTorques): T = R^-1 (tau + tau_f -
+// J betadd - C betad); may be negative. tau_f is the pulley friction
+// (robot.hpp), zero when tau_c = 0.
 VecN tensions(const Robot& robot, const State& y, const VecN& tau) {
   const Vec2 X = y.head<2>(), Xd = y.tail<2>();
   const Vec2 Xdd = acceleration(robot, y, tau);
   const VecN betad = robot.dBetadX(X) * Xd;
   const VecN betadd = robot.dBetadXDot(X, Xd) * Xd + robot.dBetadX(X) * Xdd;
-  if (robot.hasFriction())
-    return (tau + robot.frictionTorques(betad) - robot.inertias().cwiseProduct(betadd) -
-            robot.dampings().cwiseProduct(betad))
-        .cwiseQuotient(robot.radii());
-  return (tau - robot.inertias().cwiseProduct(betadd) - robot.dampings().cwiseProduct(betad))
-      .cwiseQuotient(robot.radii());
+  return robot.tensionsFromTorques(tau, betad, betadd);
 }
 
 // Dormand-Prince 5(4) coefficients.

@@ -152,6 +152,33 @@ Vec2 Robot::nonlinearForce(const Vec2& X, const Vec2& Xd) const {
   return SRinv * (m_J.cwiseProduct(betadd_velocity) + m_c.cwiseProduct(betad) - frictionTorques(betad));
 }
 
+Vec2 Robot::knownForce() const { return m_params.mass_kg * m_params.gravity_mps2 + m_params.external_force_N; }
+
+Vec2 Robot::acceleration(const Vec2& X, const Vec2& Xd, const Vec2& F) const {
+  return massMatrix(X).partialPivLu().solve(F - nonlinearForce(X, Xd) + knownForce());
+}
+
+Vec2 Robot::accelerationFromTorques(const Vec2& X, const Vec2& Xd, const VecN& tau) const {
+  const Mat2N SRinv = structureMatrix(X) * m_r.cwiseInverse().asDiagonal();
+  return acceleration(X, Xd, SRinv * tau);
+}
+
+VecN Robot::pulleyTorques(const VecN& betad, const VecN& betadd) const {
+  if (!m_hasFriction) return m_J.cwiseProduct(betadd) + m_c.cwiseProduct(betad);
+  return m_J.cwiseProduct(betadd) + (m_c.cwiseProduct(betad) - frictionTorques(betad));
+}
+
+VecN Robot::tensionsFromTorques(const VecN& tau, const VecN& betad, const VecN& betadd) const {
+  // Term by term as eq. (4) is written. R^-1 (tau - pulleyTorques) is the
+  // same to round-off, but the reduced plant's logged tensions are these.
+  if (!m_hasFriction) return (tau - m_J.cwiseProduct(betadd) - m_c.cwiseProduct(betad)).cwiseQuotient(m_r);
+  return (tau + frictionTorques(betad) - m_J.cwiseProduct(betadd) - m_c.cwiseProduct(betad)).cwiseQuotient(m_r);
+}
+
+VecN Robot::torquesFromTensions(const VecN& T, const VecN& betad, const VecN& betadd) const {
+  return m_r.cwiseProduct(T) + pulleyTorques(betad, betadd);
+}
+
 VecN Robot::frictionTorques(const VecN& betad) const {
   const int n = numCables();
   VecN tf = VecN::Zero(n);

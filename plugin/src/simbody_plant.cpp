@@ -684,9 +684,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     m_audit->motor_work_J = m_tau.dot(m_b->model.angles(s) - m_betaStart);  // constant tau
     m_audit->damping_loss_J = m_dampingLoss;
     m_audit->friction_loss_J = m_frictionLoss;
-    m_audit->gravity_work_J =
-        (m_robot.params().mass_kg * m_robot.params().gravity_mps2 + m_robot.params().external_force_N)
-            .dot(m_b->model.position(s) - m_X0);
+    m_audit->gravity_work_J = m_robot.knownForce().dot(m_b->model.position(s) - m_X0);
   }
 
  private:

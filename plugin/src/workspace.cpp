@@ -27,9 +27,7 @@ int countFeasible(const Robot& robot, const TensionAllocator& allocator, const V
 }
 }  // namespace
 
-Vec2 staticLoad(const Robot& robot) {
-  return -(robot.params().mass_kg * robot.params().gravity_mps2 + robot.params().external_force_N);
-}
+Vec2 staticLoad(const Robot& robot) { return -robot.knownForce(); }
 
 bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
                     const std::vector<Vec2>& forces_N, const Vec2& static_load_N) {

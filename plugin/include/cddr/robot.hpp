@@ -125,6 +125,31 @@ class Robot {
   Mat2 massMatrix(const Vec2& X) const;                ///< M, eq. (11a'), kg
   Vec2 nonlinearForce(const Vec2& X, const Vec2& Xd) const;  ///< N, eq. (11b'), N
 
+  /// m g + F_ext, N: the known forces on the point mass other than the
+  /// cables' (weight and environment force; zero in the paper, Sec. 5), so
+  /// that m Xdd = S T + m g + F_ext (eq. 1 and 5).
+  Vec2 knownForce() const;
+  /// eq. (11') solved for the acceleration, m/s^2:
+  ///   Xdd = M(X)^-1 (F - N(X, Xd) + m g + F_ext),
+  /// where F = S R^-1 tau, N, is the motor torques as a Cartesian force
+  /// (eq. 12 divided by r; F = S T when tau = R T).
+  Vec2 acceleration(const Vec2& X, const Vec2& Xd, const Vec2& F_N) const;
+  /// The same for motor torques tau, N m: F = S(X) R^-1 tau.
+  Vec2 accelerationFromTorques(const Vec2& X, const Vec2& Xd, const VecN& tau_Nm) const;
+
+  /// The motor torque that moves the pulleys with no cable load, eq. (2)
+  /// with T = 0: J betadd + C betad - tau_f(betad), N m, for pulley rates
+  /// betad (rad/s) and accelerations betadd (rad/s^2).
+  VecN pulleyTorques(const VecN& betad_radps, const VecN& betadd_radps2) const;
+  /// eq. (4): the tensions that motor torques tau (N m) leave at pulley rates
+  /// betad (rad/s) and accelerations betadd (rad/s^2),
+  ///   T = R^-1 (tau + tau_f(betad) - J betadd - C betad), N.
+  /// Negative where the cable would have to push (no pos() of eq. 3).
+  VecN tensionsFromTorques(const VecN& tau_Nm, const VecN& betad_radps, const VecN& betadd_radps2) const;
+  /// The inverse of eq. (4): tau = R T + J betadd + C betad - tau_f(betad),
+  /// N m, for tensions T (N).
+  VecN torquesFromTensions(const VecN& T_N, const VecN& betad_radps, const VecN& betadd_radps2) const;
+
   /// Forward kinematics from cable lengths (Williams and Gallina, 2001):
   /// least squares over all n cables, min sum (|X - A_i| - L_i)^2, started
   /// from the closed-form linear solution and refined by Gauss-Newton.

@@ -50,7 +50,7 @@ bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const
                     const std::vector<Vec2>& forces_N, const Vec2& static_load_N = Vec2::Zero());
 
 /// The static load of a robot: what the cables must add to hold its weight
-/// and the environment's force, -m g - F_ext, N.
+/// and the environment's force, -(m g + F_ext) = -Robot::knownForce(), N.
 Vec2 staticLoad(const Robot& robot);
 
 /// Throws std::invalid_argument on nx, ny < 2 or an empty force set.
