@@ -24,6 +24,7 @@ add_library(cddr_plugin
   plugin/src/robot.cpp
   plugin/src/trajectory.cpp
   plugin/src/controller.cpp
+  plugin/src/controller_stages.cpp
   plugin/src/reduced_plant.cpp
   plugin/src/run_clock.cpp
   plugin/src/simbody_plant.cpp

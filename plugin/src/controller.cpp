@@ -1,224 +1,12 @@
 #include "cddr/controller.hpp"
 
-#include "dense_qp.hpp"
-
-#include <Eigen/Dense>
+#include "controller_stages.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace cddr {
-namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-// The dynamic allocation at one instant (ControllerParams::Allocation::Dynamic).
-// For a Cartesian acceleration a (m/s^2):
-//   the cable force the point mass needs (eq. 1 and 5): S T = m a - m g - F_ext;
-//   the pulley torque that accelerates, damps and overcomes the friction of
-//   the pulleys, eq. (2) with eq. (8): b(a) = J betadd(a) + C betad - tau_f(betad)
-//   (Robot::pulleyTorques), betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd
-//   (betad: the measured rates);
-//   motor torques tau = R T + b(a) (eq. 4 inverted, Robot::torquesFromTensions);
-//   limits T_min <= T_i <= T_max and tau_min <= tau_i <= tau_max.
-class DynamicAllocation {
- public:
-  struct Solution {
-    Vec2 Xdd = Vec2::Zero();  ///< the acceleration delivered, m/s^2
-    Vec2 W = Vec2::Zero();    ///< S T, N
-    VecN T, tau;              ///< N, N m
-    AllocationStatus status = AllocationStatus::SolverFailed;
-    bool conflict = false;    ///< some cable had no tension within both limits
-    bool ok() const { return status == AllocationStatus::Optimal && !conflict; }
-  };
-
-  DynamicAllocation(const Robot& robot, const ControllerParams& params, const TensionLimits& limits,
-                    const Mat2N& S, const Vec2& X, const Vec2& Xd, const VecN& betad)
-      : m_robot(robot), m_params(params), m_limits(limits), m_S(S), m_n(robot.numCables()),
-        m_mass(robot.params().mass_kg),
-        m_known(robot.knownForce()),
-        m_dBeta(robot.dBetadX(X)),
-        m_betaddVelocity(robot.dBetadXDot(X, Xd) * Xd),
-        m_betad(betad) {}
-
-  /// Minimum-norm tensions for acceleration a: the torque limits become
-  /// per-cable tension bounds (tau_lim - b_i(a)) / r_i.
-  Solution forAcceleration(const TensionAllocator& allocator, const Vec2& a) const {
-    Solution sol;
-    sol.Xdd = a;
-    sol.W = m_mass * a - m_known;
-    const VecN b = pulleyTorque(a);
-    VecN lower = VecN::Constant(m_n, m_limits.min_N), upper = VecN::Constant(m_n, m_limits.max_N);
-    for (int i = 0; i < m_n; ++i) {
-      const double ri = m_robot.radii()[i];
-      lower[i] = std::max(lower[i], (m_params.tau_min_Nm - b[i]) / ri);  // -inf when tau_min = -inf
-      upper[i] = std::min(upper[i], (m_params.tau_max_Nm - b[i]) / ri);  // +inf when tau_max = +inf
-      if (lower[i] > upper[i]) {
-        // No tension in [T_min, T_max] is reachable within the torque limits:
-        // the motor limit is physical, so take the reachable tension closest
-        // to the tension range.
-        sol.conflict = true;
-        lower[i] = upper[i] = upper[i] < m_limits.min_N ? upper[i] : lower[i];
-      }
-    }
-    const AllocationResult alloc = allocator.allocate(m_S, sol.W, lower, upper);
-    sol.status = alloc.status;
-    sol.T = alloc.tensions_N;
-    sol.tau = m_robot.torquesFromTensions(sol.T, m_betad, betadd(a));
-    return sol;
-  }
-
-  /// The acceleration closest to a_law that the limits can deliver. In the
-  /// tensions T the acceleration is a(T) = (S T + m g + F_ext) / m, so the
-  /// torques are affine in T, tau(T) = (R + B) T + b0, and the problem is
-  ///   minimise 1/2 ||S T - W_law||^2 + eps/2 ||T||^2
-  ///   subject to T_min <= T <= T_max, tau_min <= tau(T) <= tau_max,
-  /// a strictly convex QP (eps breaks ties towards least tension), solved
-  /// exactly from a feasible start: the tensions of a = 0 when the limits
-  /// allow it, else the end of a phase-1 QP that minimises the violation.
-  /// Status Infeasible when no tensions satisfy all the limits (the caller
-  /// then keeps its own result).
-  Solution closestFeasible(const TensionAllocator& allocator, const Vec2& a_law) const {
-    const VecN R = m_robot.radii();
-    const Eigen::MatrixXd B = m_robot.inertias().asDiagonal() * m_dBeta * m_S / m_mass;  // db/dT, m
-    const Eigen::MatrixXd RB = Eigen::MatrixXd(R.asDiagonal()) + B;
-    // b(a(T)) = b(0) + B T + J dbeta/dX (m g + F_ext) / m = B T + b0
-    const VecN b0 = pulleyTorque(Vec2::Zero()) + m_robot.inertias().cwiseProduct(m_dBeta * m_known) / m_mass;
-    // Rows A T >= lo: the tension limits first, then the torque limits.
-    std::vector<Eigen::RowVectorXd> rows;
-    std::vector<double> rhs;
-    for (int i = 0; i < m_n; ++i) {
-      const Eigen::RowVectorXd e = Eigen::RowVectorXd::Unit(m_n, i);
-      rows.push_back(e), rhs.push_back(m_limits.min_N);
-      if (std::isfinite(m_limits.max_N)) rows.push_back(-e), rhs.push_back(-m_limits.max_N);
-    }
-    const Eigen::Index tensionRows = static_cast<Eigen::Index>(rows.size());
-    for (int i = 0; i < m_n; ++i) {
-      if (std::isfinite(m_params.tau_min_Nm))
-        rows.push_back(RB.row(i)), rhs.push_back(m_params.tau_min_Nm - b0[i]);
-      if (std::isfinite(m_params.tau_max_Nm))
-        rows.push_back(-RB.row(i)), rhs.push_back(b0[i] - m_params.tau_max_Nm);
-    }
-    Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), m_n);
-    Eigen::VectorXd lo(static_cast<Eigen::Index>(rows.size()));
-    for (size_t k = 0; k < rows.size(); ++k) A.row(k) = rows[k], lo[k] = rhs[k];
-
-    Solution sol;
-    sol.status = AllocationStatus::Optimal;
-    VecN T0;
-    const Solution rest = forAcceleration(allocator, Vec2::Zero());
-    if (rest.ok()) {
-      T0 = rest.T;
-    } else {
-      // No a = 0 within the limits: start from the least violation of the
-      // tension limits that the (physical) torque limits allow. When that
-      // violation is not zero, no tensions meet every limit: the tension
-      // limits are relaxed by it (the cables stay as close to taut within
-      // [T_min, T_max] as the motors allow) and the status says so.
-      VecN violation;
-      if (!leastTensionViolation(A, lo, tensionRows, RB, b0, T0, violation)) {
-        sol.status = AllocationStatus::SolverFailed;
-        return sol;
-      }
-      if (violation.maxCoeff() > kViolationTol_N) {
-        lo.head(tensionRows) -= violation;
-        sol.status = AllocationStatus::Infeasible;
-      }
-    }
-    const Vec2 W_law = m_mass * a_law - m_known;
-    const Eigen::MatrixXd StS = m_S.transpose() * m_S;
-    const double eps = 1e-9 * std::max(1.0, StS.trace());  // tie-break weight, dimensionless
-    const Eigen::MatrixXd H = StS + eps * Eigen::MatrixXd::Identity(m_n, m_n);
-    const detail::DenseQpResult qp = detail::solveDenseQp(H, -m_S.transpose() * W_law, A, lo, T0);
-    sol.T = qp.x;
-    sol.W = m_S * sol.T;
-    sol.Xdd = (sol.W + m_known) / m_mass;
-    sol.tau = m_robot.torquesFromTensions(sol.T, m_betad, betadd(sol.Xdd));
-    if (!qp.optimal) sol.status = AllocationStatus::SolverFailed;
-    return sol;
-  }
-
- private:
-  /// Round-off below which a tension limit counts as met, N.
-  static constexpr double kViolationTol_N = 1e-9;
-
-  /// Phase 1: T meeting the torque rows of A T >= lo (rows from tensionRows
-  /// on) exactly, with the least violation v >= 0 of the tension rows:
-  ///   minimise 1/2 ||v||^2 + eps/2 ||T||^2
-  ///   subject to A_tension T + v >= lo_tension, A_torque T >= lo_torque, v >= 0,
-  /// from the torques in the middle of their limits (or 1 N m inside a
-  /// one-sided limit), T0 = (R + B)^-1 (tau0 - b0), v0 = the violation there.
-  /// T receives the tensions and v the violation; false when the QP did not
-  /// converge.
-  bool leastTensionViolation(const Eigen::MatrixXd& A, const Eigen::VectorXd& lo, Eigen::Index tensionRows,
-                             const Eigen::MatrixXd& RB, const VecN& b0, VecN& T, VecN& v) const {
-    const Eigen::Index m = A.rows(), n = A.cols(), k = tensionRows;
-    const double lo_tau = m_params.tau_min_Nm, hi_tau = m_params.tau_max_Nm;
-    const double tau0 = std::isfinite(lo_tau) && std::isfinite(hi_tau) ? 0.5 * (lo_tau + hi_tau)
-                        : std::isfinite(lo_tau)                         ? lo_tau + 1.0
-                        : std::isfinite(hi_tau)                         ? hi_tau - 1.0
-                                                                        : 0.0;
-    Eigen::VectorXd z0(n + k);
-    z0.head(n) = RB.partialPivLu().solve(VecN::Constant(n, tau0) - b0);
-    z0.tail(k) = (lo.head(k) - A.topRows(k) * z0.head(n)).cwiseMax(0.0);
-    Eigen::MatrixXd H = Eigen::MatrixXd::Identity(n + k, n + k);
-    H.topLeftCorner(n, n) *= 1e-12;  // tie-break; biases v by ~1e-12 T, far below kViolationTol_N
-    Eigen::MatrixXd A1 = Eigen::MatrixXd::Zero(m + k, n + k);
-    A1.topLeftCorner(m, n) = A;
-    A1.topRightCorner(k, k).setIdentity();
-    A1.bottomRightCorner(k, k).setIdentity();
-    Eigen::VectorXd lo1 = Eigen::VectorXd::Zero(m + k);
-    lo1.head(m) = lo;
-    const detail::DenseQpResult qp = detail::solveDenseQp(H, Eigen::VectorXd::Zero(n + k), A1, lo1, z0);
-    T = qp.x.head(n);
-    // Margin of round-off so that T is feasible for the relaxed rows.
-    v = (lo.head(k) - A.topRows(k) * T).cwiseMax(0.0).array() + (qp.x.tail(k).maxCoeff() > 0 ? 1e-12 : 0.0);
-    return qp.optimal;
-  }
-
-  /// eq. (8): betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd, rad/s^2.
-  VecN betadd(const Vec2& a) const { return m_dBeta * a + m_betaddVelocity; }
-  /// b(a) = J betadd(a) + C betad - tau_f(betad), N m.
-  VecN pulleyTorque(const Vec2& a) const { return m_robot.pulleyTorques(m_betad, betadd(a)); }
-
-  const Robot& m_robot;
-  const ControllerParams& m_params;
-  const TensionLimits& m_limits;
-  const Mat2N& m_S;
-  int m_n;
-  double m_mass;
-  Vec2 m_known;          ///< m g + F_ext, N
-  MatN2 m_dBeta;         ///< dbeta/dX, rad/m
-  VecN m_betaddVelocity; ///< d/dt(dbeta/dX) Xd, rad/s^2
-  const VecN& m_betad;   ///< the measured rates, rad/s
-};
-
-}  // namespace
-
-double quantizeAngle(double beta, long counts) {
-  if (counts <= 0) return beta;
-  const double per_count = 2.0 * M_PI / static_cast<double>(counts);  // rad
-  return std::round(beta / per_count) * per_count;
-}
-
-double hashedGaussian(std::uint64_t seed, double t, int index) {
-  std::uint64_t bits = 0;
-  const double t_clean = t == 0.0 ? 0.0 : t;  // -0 and +0 give the same reading
-  std::memcpy(&bits, &t_clean, sizeof bits);
-  const std::uint64_t h =
-      splitmix64(splitmix64(seed) ^ splitmix64(bits) ^ splitmix64(0xC0FFEEull + static_cast<std::uint64_t>(index)));
-  const std::uint64_t h2 = splitmix64(h);
-  const double u1 = (static_cast<double>(h >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
-  const double u2 = static_cast<double>(h2 >> 11) * 0x1.0p-53;         // [0, 1)
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
 
 CartesianController::CartesianController(std::shared_ptr<const Robot> robot,
                                          std::shared_ptr<const Trajectory> trajectory,
@@ -247,128 +35,32 @@ CartesianController::CartesianController(std::shared_ptr<const Robot> robot,
     throw std::invalid_argument(
         "controller: differenced rate measurement needs a sampled controller (rate_hz > 0), got rate_hz = " +
         std::to_string(m_params.rate_hz));
-  if (m_params.virtual_input == VirtualInput::Torque && !m_robot->equalRadii())
-    throw std::invalid_argument(
-        "controller: virtual_input torque reads eq. (11)-(14) with one pulley radius r; "
-        "the pulley radii differ, use virtual_input force");
+  // Last: the torque reading's check on the radii (VirtualInputScale).
+  m_stages = std::make_shared<const detail::ControllerStages>(*m_robot, m_params);
 }
 
 VecN CartesianController::measureAngles(double t, const VecN& beta) const {
-  VecN measured = beta;
-  for (Eigen::Index i = 0; i < measured.size(); ++i) {
-    if (m_params.encoder_noise_rad > 0)
-      measured[i] += m_params.encoder_noise_rad * hashedGaussian(m_params.noise_seed, t, static_cast<int>(i));
-    measured[i] = quantizeAngle(measured[i], m_params.encoder_counts_per_rev);
-  }
-  return measured;
+  return m_stages->sensing.angles(t, beta);
 }
 
+// Fig. 4, one stage per line (controller_stages.hpp).
 ControlOutput CartesianController::compute(double t, const VecN& beta_true, const VecN& betad_true,
                                            const ControlOutput* previous) const {
+  const detail::ControllerStages& stage = *m_stages;
   const Robot& robot = *m_robot;
   ControlOutput out;
   out.t_s = t;
-  const bool ideal_encoder = m_params.encoder_counts_per_rev == 0 && m_params.encoder_noise_rad == 0;
-  out.beta_measured_rad = ideal_encoder ? beta_true : measureAngles(t, beta_true);
-  const VecN& beta = out.beta_measured_rad;
-  if (m_params.rate_measurement == RateMeasurement::Exact) {
-    out.betad_measured_radps = betad_true;
-  } else if (previous && t > previous->t_s && previous->beta_measured_rad.size() == beta.size()) {
-    out.betad_measured_radps = (beta - previous->beta_measured_rad) / (t - previous->t_s);
-  } else {
-    out.betad_measured_radps = VecN::Zero(beta.size());
-  }
-  const VecN& betad = out.betad_measured_radps;
-  // Feedback (Sec. 4): encoder angles -> cable lengths -> forward kinematics.
-  out.X_hat = robot.forwardKinematics(robot.lengthsFromAngles(beta));
-  out.Xd_hat = robot.velocityFromRates(out.X_hat, betad);
-  out.ref = m_trajectory->at(t);
-  out.error = out.ref.X - out.X_hat;
-  out.error_rate = out.ref.Xd - out.Xd_hat;
-
-  // eq. (14): F_V = M_eq(X_R) Xdd_R + K_P e + K_D edot. robot.massMatrix is
-  // eq. (11a) divided by r (newtons); under the torque reading M_eq = r M.
-  const bool torque = m_params.virtual_input == VirtualInput::Torque;
-  const double r = robot.radii()[0];
-  const double m = robot.params().mass_kg;
-  // What the cables must add to hold the known forces m g + F_ext, N
-  // (gravity compensation; zero in the paper).
-  const Vec2 compensation_N = m_params.gravity_compensation ? Vec2(-robot.knownForce()) : Vec2::Zero();
-  if (m_params.law == ControlLaw::PdFeedforward) {
-    out.F_V = m_params.kp * out.error + m_params.kd * out.error_rate;
-    if (m_params.feedforward) {
-      const Mat2 M_eq = torque ? Mat2(r * robot.massMatrix(out.ref.X)) : robot.massMatrix(out.ref.X);
-      out.F_V += M_eq * out.ref.Xdd;
-    }
-    // Allocation: S T = W with W the cable force in N (F_V = S tau = r S T
-    // under the torque reading, so W = F_V / r there), then tau = R T.
-    out.wrench_N = (torque ? Vec2(out.F_V / r) : out.F_V) + compensation_N;
-  } else {
-    // Computed torque on eq. (11'): M a + N - (m g + F_ext), at the measured state.
-    const double gain_scale = torque ? r * m : m;  // gains / (m) in N, / (r m) in N m
-    Vec2 a = (m_params.kp * out.error + m_params.kd * out.error_rate) / gain_scale;
-    if (m_params.feedforward) a += out.ref.Xdd;
-    const Vec2 F = robot.massMatrix(out.X_hat) * a + robot.nonlinearForce(out.X_hat, out.Xd_hat) + compensation_N;
-    out.F_V = torque ? Vec2(r * F) : F;
-    out.wrench_N = F;
-  }
-  const Mat2N S = robot.structureMatrix(out.X_hat);
-  const bool has_torque_limits = std::isfinite(m_params.tau_min_Nm) || std::isfinite(m_params.tau_max_Nm);
-  const int n = robot.numCables();
-  // The acceleration that the cable force W commands on eq. (11'),
-  // M^-1 (W - N + m g + F_ext), at the measured state.
-  auto commandedAcceleration = [&] { return robot.acceleration(out.X_hat, out.Xd_hat, out.wrench_N); };
-
-  if (m_params.allocation == Allocation::Static) {
-    const AllocationResult alloc = m_allocator->allocate(S, out.wrench_N);
-    out.status = alloc.status;
-    out.tension_cmd_N = alloc.tensions_N;
-    out.tau_Nm = robot.radii().cwiseProduct(alloc.tensions_N);
-    if (m_params.law == ControlLaw::ComputedTorque) out.Xdd_cmd = commandedAcceleration();
-    if (has_torque_limits) {
-      for (int i = 0; i < n; ++i) {
-        const double clipped = std::min(std::max(out.tau_Nm[i], m_params.tau_min_Nm), m_params.tau_max_Nm);
-        if (clipped != out.tau_Nm[i]) ++out.saturated_motors;
-        out.tau_Nm[i] = clipped;
-      }
-      out.saturated = out.saturated_motors > 0;
-    }
-    return out;
-  }
-
-  // Dynamic allocation, for the acceleration that F_V commands:
-  const Vec2 Xdd_law = commandedAcceleration();
-  const DynamicAllocation problem(robot, m_params, m_allocator->limits(), S, out.X_hat, out.Xd_hat, betad);
-  DynamicAllocation::Solution chosen = problem.forAcceleration(*m_allocator, Xdd_law);
-  if (!chosen.ok()) {
-    // The limits cannot deliver the law's acceleration: deliver the closest
-    // one they can, keeping the cables taut while the motors saturate (and,
-    // when no tensions meet every limit, the tension limits relaxed as
-    // little as the torque limits allow; status Infeasible).
-    DynamicAllocation::Solution limited = problem.closestFeasible(*m_allocator, Xdd_law);
-    if (limited.status != AllocationStatus::SolverFailed) {
-      out.acceleration_shortfall_mps2 = (limited.Xdd - Xdd_law).norm();
-      chosen = std::move(limited);
-    } else {
-      // Kept for want of better, but its torques assume the law's
-      // acceleration, which its tensions do not give: not an answer.
-      chosen.status = AllocationStatus::SolverFailed;
-    }
-  }
-  out.Xdd_cmd = chosen.Xdd;
-  out.wrench_N = chosen.W;
-  out.status = chosen.status;
-  out.tension_cmd_N = chosen.T;
-  out.tau_Nm = chosen.tau;
-  if (has_torque_limits) {
-    for (int i = 0; i < n; ++i) {
-      const double tol = 1e-9 * (1.0 + std::abs(out.tau_Nm[i]));  // round-off of r T + b
-      if (out.tau_Nm[i] >= m_params.tau_max_Nm - tol || out.tau_Nm[i] <= m_params.tau_min_Nm + tol)
-        ++out.saturated_motors;
-      out.tau_Nm[i] = std::min(std::max(out.tau_Nm[i], m_params.tau_min_Nm), m_params.tau_max_Nm);
-    }
-    out.saturated = out.saturated_motors > 0;
-  }
+  stage.sensing.read(t, beta_true, betad_true, previous, out);  // encoders: beta, betad
+  detail::estimateState(robot, out);                            // forward kinematics: X^, Xd^
+  detail::trackReference(m_trajectory->at(t), out);             // e = X_R - X^, edot
+  stage.law->apply(robot, out);                                 // F_V, and W for the allocator
+  if (stage.commandsAcceleration)                               // eq. (11') solved for Xdd
+    out.Xdd_cmd = robot.acceleration(out.X_hat, out.Xd_hat, out.wrench_N);
+  if (stage.allocation == Allocation::Static)                   // W -> T, tau
+    detail::allocateStatic(robot, *m_allocator, out);
+  else
+    detail::allocateDynamic(robot, *m_allocator, m_params, out);
+  stage.limits.apply(out);                                      // motor torque limits
   return out;
 }
 

@@ -13,6 +13,10 @@
 
 namespace cddr {
 
+namespace detail {
+struct ControllerStages;  // controller_stages.hpp
+}
+
 /// Units of the virtual input F_V of eq. (12)-(14).
 enum class VirtualInput {
   Force,   ///< F_V in N: eq. (11) divided by r; gains in N/m and N s/m. The
@@ -156,6 +160,10 @@ class CartesianController {
   std::shared_ptr<const Trajectory> m_trajectory;
   std::shared_ptr<const TensionAllocator> m_allocator;
   ControllerParams m_params;
+  /// The stages of compute (sensing, the law with the units of F_V, the
+  /// allocation, the torque limits), built once from m_params
+  /// (plugin/src/controller_stages.hpp).
+  std::shared_ptr<const detail::ControllerStages> m_stages;
 };
 
 }  // namespace cddr

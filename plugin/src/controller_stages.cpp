@@ -1,0 +1,234 @@
+#include "controller_stages.hpp"
+
+#include "dynamic_allocation.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace cddr {
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+double quantizeAngle(double beta, long counts) {
+  if (counts <= 0) return beta;
+  const double per_count = 2.0 * M_PI / static_cast<double>(counts);  // rad
+  return std::round(beta / per_count) * per_count;
+}
+
+double hashedGaussian(std::uint64_t seed, double t, int index) {
+  std::uint64_t bits = 0;
+  const double t_clean = t == 0.0 ? 0.0 : t;  // -0 and +0 give the same reading
+  std::memcpy(&bits, &t_clean, sizeof bits);
+  const std::uint64_t h =
+      splitmix64(splitmix64(seed) ^ splitmix64(bits) ^ splitmix64(0xC0FFEEull + static_cast<std::uint64_t>(index)));
+  const std::uint64_t h2 = splitmix64(h);
+  const double u1 = (static_cast<double>(h >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
+  const double u2 = static_cast<double>(h2 >> 11) * 0x1.0p-53;         // [0, 1)
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+namespace detail {
+
+// ------------------------------------------------------------------ sensing
+
+Encoders::Encoders(const ControllerParams& p)
+    : m_counts(p.encoder_counts_per_rev), m_noise_rad(p.encoder_noise_rad), m_seed(p.noise_seed),
+      m_rates(p.rate_measurement) {}
+
+VecN Encoders::angles(double t, const VecN& beta) const {
+  VecN measured = beta;
+  for (Eigen::Index i = 0; i < measured.size(); ++i) {
+    if (m_noise_rad > 0) measured[i] += m_noise_rad * hashedGaussian(m_seed, t, static_cast<int>(i));
+    measured[i] = quantizeAngle(measured[i], m_counts);
+  }
+  return measured;
+}
+
+void Encoders::read(double t, const VecN& beta_true, const VecN& betad_true, const ControlOutput* previous,
+                    ControlOutput& out) const {
+  const bool ideal = m_counts == 0 && m_noise_rad == 0;
+  out.beta_measured_rad = ideal ? beta_true : angles(t, beta_true);
+  const VecN& beta = out.beta_measured_rad;
+  if (m_rates == RateMeasurement::Exact) {
+    out.betad_measured_radps = betad_true;
+  } else if (previous && t > previous->t_s && previous->beta_measured_rad.size() == beta.size()) {
+    out.betad_measured_radps = (beta - previous->beta_measured_rad) / (t - previous->t_s);
+  } else {
+    out.betad_measured_radps = VecN::Zero(beta.size());
+  }
+}
+
+// --------------------------------------------------------------- estimation
+
+void estimateState(const Robot& robot, ControlOutput& out) {
+  // Sec. 4: encoder angles -> cable lengths -> forward kinematics.
+  out.X_hat = robot.forwardKinematics(robot.lengthsFromAngles(out.beta_measured_rad));
+  out.Xd_hat = robot.velocityFromRates(out.X_hat, out.betad_measured_radps);
+}
+
+void trackReference(const Reference& ref, ControlOutput& out) {
+  out.ref = ref;
+  out.error = out.ref.X - out.X_hat;
+  out.error_rate = out.ref.Xd - out.Xd_hat;
+}
+
+// -------------------------------------------------------------------- laws
+
+VirtualInputScale::VirtualInputScale(VirtualInput input, const Robot& robot) : m_s(1.0) {
+  if (input == VirtualInput::Force) return;
+  if (!robot.equalRadii())
+    throw std::invalid_argument(
+        "controller: virtual_input torque reads eq. (11)-(14) with one pulley radius r; "
+        "the pulley radii differ, use virtual_input force");
+  m_s = robot.radii()[0];
+}
+
+namespace {
+
+/// What both laws share: the gains, the feedforward switch, the units of
+/// F_V, and the gravity compensation.
+class LawBase : public Law {
+ public:
+  LawBase(const Robot& robot, const ControllerParams& p)
+      : m_kp(p.kp), m_kd(p.kd), m_feedforward(p.feedforward), m_scale(p.virtual_input, robot),
+        m_compensate(p.gravity_compensation) {}
+
+ protected:
+  /// K_P e + K_D edot, in the units of F_V.
+  Vec2 pd(const ControlOutput& out) const { return m_kp * out.error + m_kd * out.error_rate; }
+  /// What the cables must add to hold the known forces, -(m g + F_ext), N
+  /// (gravity compensation), or zero.
+  Vec2 compensation(const Robot& robot) const {
+    return m_compensate ? Vec2(-robot.knownForce()) : Vec2::Zero();
+  }
+
+  double m_kp, m_kd;
+  bool m_feedforward;
+  VirtualInputScale m_scale;
+
+ private:
+  bool m_compensate;
+};
+
+/// eq. (14): F_V = M_eq(X_R) Xdd_R + K_P e + K_D edot, with M_eq = s M
+/// (M of eq. 11a', kg; under Torque M_eq of eq. 11a). The allocator produces
+/// W = F_V / s - m g - F_ext (the last two with gravity compensation), N.
+class PdFeedforwardLaw final : public LawBase {
+ public:
+  using LawBase::LawBase;
+  void apply(const Robot& robot, ControlOutput& out) const override {
+    out.F_V = pd(out);
+    if (m_feedforward) out.F_V += m_scale.toVirtual(robot.massMatrix(out.ref.X)) * out.ref.Xdd;
+    out.wrench_N = m_scale.toNewtons(out.F_V) + compensation(robot);
+  }
+  bool commandsAcceleration() const override { return false; }
+};
+
+/// Computed torque on eq. (11') at the estimate: W = M(X^) a + N(X^, Xd^)
+/// - m g - F_ext (the last two with gravity compensation), N, with
+/// a = Xdd_R + (K_P e + K_D edot) / (s m), m/s^2 (the PD term in N over the
+/// mass), and F_V = s W.
+class ComputedTorqueLaw final : public LawBase {
+ public:
+  using LawBase::LawBase;
+  void apply(const Robot& robot, ControlOutput& out) const override {
+    const double m = robot.params().mass_kg;
+    Vec2 a = m_scale.accelerationOf(pd(out), m);
+    if (m_feedforward) a += out.ref.Xdd;
+    const Vec2 W = robot.massMatrix(out.X_hat) * a + robot.nonlinearForce(out.X_hat, out.Xd_hat) + compensation(robot);
+    out.F_V = m_scale.toVirtual(W);
+    out.wrench_N = W;
+  }
+  bool commandsAcceleration() const override { return true; }
+};
+
+}  // namespace
+
+std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& params) {
+  switch (params.law) {
+    case ControlLaw::PdFeedforward: return std::make_unique<PdFeedforwardLaw>(robot, params);
+    case ControlLaw::ComputedTorque: return std::make_unique<ComputedTorqueLaw>(robot, params);
+  }
+  throw std::invalid_argument("controller: unknown control law");
+}
+
+// --------------------------------------------------------------- allocation
+
+void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out) {
+  AllocationResult alloc = allocator.allocate(robot.structureMatrix(out.X_hat), out.wrench_N);
+  out.status = alloc.status;
+  out.tau_Nm = robot.radii().cwiseProduct(alloc.tensions_N);
+  out.tension_cmd_N = std::move(alloc.tensions_N);
+}
+
+void allocateDynamic(const Robot& robot, const TensionAllocator& allocator, const ControllerParams& params,
+                     ControlOutput& out) {
+  const Vec2 Xdd_law = out.Xdd_cmd;  // what the law's W commands on eq. (11')
+  const Mat2N S = robot.structureMatrix(out.X_hat);
+  const DynamicAllocation problem(robot, params, allocator.limits(), S, out.X_hat, out.Xd_hat,
+                                  out.betad_measured_radps);
+  DynamicAllocation::Solution chosen = problem.forAcceleration(allocator, Xdd_law);
+  if (!chosen.ok()) {
+    // The limits cannot deliver the law's acceleration: deliver the closest
+    // one they can, keeping the cables taut while the motors saturate (and,
+    // when no tensions meet every limit, the tension limits relaxed as
+    // little as the torque limits allow; status Infeasible).
+    DynamicAllocation::Solution limited = problem.closestFeasible(allocator, Xdd_law);
+    if (limited.status != AllocationStatus::SolverFailed) {
+      out.acceleration_shortfall_mps2 = (limited.Xdd - Xdd_law).norm();
+      chosen = std::move(limited);
+    } else {
+      // Kept for want of better, but its torques assume the law's
+      // acceleration, which its tensions do not give: not an answer.
+      chosen.status = AllocationStatus::SolverFailed;
+    }
+  }
+  out.Xdd_cmd = chosen.Xdd;
+  out.wrench_N = chosen.W;
+  out.status = chosen.status;
+  out.tension_cmd_N = std::move(chosen.T);
+  out.tau_Nm = std::move(chosen.tau);
+}
+
+// ------------------------------------------------------------------- limits
+
+TorqueLimits::TorqueLimits(const ControllerParams& p)
+    : m_min_Nm(p.tau_min_Nm), m_max_Nm(p.tau_max_Nm), m_constraints(p.allocation == Allocation::Dynamic) {}
+
+bool TorqueLimits::onLimit(double tau) const {
+  const double tol = 1e-9 * (1.0 + std::abs(tau));  // round-off of r T + b, N m
+  return tau >= m_max_Nm - tol || tau <= m_min_Nm + tol;
+}
+
+void TorqueLimits::apply(ControlOutput& out) const {
+  if (!std::isfinite(m_min_Nm) && !std::isfinite(m_max_Nm)) return;
+  for (Eigen::Index i = 0; i < out.tau_Nm.size(); ++i) {
+    double& tau = out.tau_Nm[i];
+    const double clipped = std::min(std::max(tau, m_min_Nm), m_max_Nm);
+    if (m_constraints ? onLimit(tau) : clipped != tau) ++out.saturated_motors;
+    tau = clipped;
+  }
+  out.saturated = out.saturated_motors > 0;
+}
+
+// ---------------------------------------------------------------- together
+
+ControllerStages::ControllerStages(const Robot& robot, const ControllerParams& params)
+    : sensing(params), law(makeLaw(robot, params)),
+      commandsAcceleration(law->commandsAcceleration() || params.allocation == Allocation::Dynamic),
+      allocation(params.allocation), limits(params) {}
+
+}  // namespace detail
+}  // namespace cddr
