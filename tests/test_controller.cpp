@@ -729,6 +729,66 @@ TEST(Controller, WithoutGravityCompensationEquation14SagsByMgOverKp) {
   std::printf("[ metrics  ] sag %.4f mm (m g / K_P = %.4f mm)\n", 1e3 * (point.y() - X.y()), 1e3 * sag);
 }
 
+TEST(Controller, TorqueReadingIsTheForceReadingWithGainsTimesR) {
+  // Under the torque reading F_V = S tau = r W (eq. 12, equal radii) and the
+  // gains act in N m: with K_P, K_D multiplied by r the cable force W, the
+  // tensions and the torques are those of the force reading, and F_V is r
+  // times the force reading's, for both laws. Round-off of the factor r:
+  // kRelTol = 1e-12.
+  constexpr double kRelTol = 1e-12;
+  const double r = 0.05;
+  const auto robot = triangle();
+  const Vec2 X(0.05, -0.03), Xd(0.4, 0.2);
+  const VecN beta = robot->pulleyAngles(X), betad = robot->dBetadX(X) * Xd;
+  for (ControlLaw law : {ControlLaw::PdFeedforward, ControlLaw::ComputedTorque}) {
+    ControllerParams force;
+    force.law = law;
+    ControllerParams torque = force;
+    torque.virtual_input = VirtualInput::Torque;
+    torque.kp = r * force.kp;
+    torque.kd = r * force.kd;
+    const ControlOutput f = paperController(force, robot)->compute(0.3, beta, betad);
+    const ControlOutput t = paperController(torque, robot)->compute(0.3, beta, betad);
+    const char* name = law == ControlLaw::PdFeedforward ? "PD + feedforward" : "computed torque";
+    EXPECT_LT((t.F_V - r * f.F_V).norm(), kRelTol * t.F_V.norm()) << name << ": F_V " << t.F_V.transpose()
+                                                                   << " N m, r F_V(force) " << (r * f.F_V).transpose();
+    EXPECT_LT((t.wrench_N - f.wrench_N).norm(), kRelTol * f.wrench_N.norm()) << name;
+    EXPECT_LT((t.tau_Nm - f.tau_Nm).norm(), kRelTol * f.tau_Nm.norm()) << name;
+  }
+}
+
+TEST(Controller, CommandedAccelerationIsEquation11SolvedForTheCableForce) {
+  // Computed torque reports Xdd_cmd = M^-1 (W - N + m g + F_ext) at the
+  // estimate: Robot::acceleration of the wrench it asks for (the same
+  // function on the same numbers: ==). Dynamic allocation delivers it through
+  // the pulley dynamics: on a robot with gravity, an environment force and
+  // friction, with exact feedback, eq. (11') for the allocated torques gives
+  // back Xdd_cmd and eq. (4) the allocated tensions (round-off of r T + b
+  // and of the 2 x 2 solve: kTol = 1e-9 m/s^2, N).
+  constexpr double kTol = 1e-9;
+  RobotParams p = triangle(Vec2(3.0, -4.0))->params();
+  p.gravity_mps2 = Vec2(0.5, -9.81);
+  for (auto& pulley : p.pulleys) pulley.coulomb_Nm = 0.02, pulley.coulomb_speed_radps = 0.5;
+  const auto robot = std::make_shared<const Robot>(p);
+  const Vec2 X(0.05, -0.03), Xd(0.4, 0.2);
+  const VecN beta = robot->pulleyAngles(X), betad = robot->dBetadX(X) * Xd;
+
+  ControllerParams ct;
+  ct.law = ControlLaw::ComputedTorque;
+  const ControlOutput c = paperController(ct, robot)->compute(0.3, beta, betad);
+  EXPECT_EQ(c.Xdd_cmd, robot->acceleration(c.X_hat, c.Xd_hat, c.wrench_N));
+
+  const ControlOutput d = paperController(dynamicParams(), robot)->compute(0.3, beta, betad);
+  ASSERT_EQ(d.status, AllocationStatus::Optimal);
+  const Vec2 Xdd = robot->accelerationFromTorques(X, Xd, d.tau_Nm);
+  EXPECT_LT((Xdd - d.Xdd_cmd).norm(), kTol) << "eq. (11'): " << Xdd.transpose() << ", commanded "
+                                            << d.Xdd_cmd.transpose();
+  const VecN betadd = robot->dBetadXDot(X, Xd) * Xd + robot->dBetadX(X) * d.Xdd_cmd;
+  const VecN T = robot->tensionsFromTorques(d.tau_Nm, betad, betadd);
+  EXPECT_LT((T - d.tension_cmd_N).cwiseAbs().maxCoeff(), kTol) << "eq. (4): " << T.transpose() << ", allocated "
+                                                               << d.tension_cmd_N.transpose();
+}
+
 TEST(Controller, RejectsBadNewParameters) {
   ControllerParams cp;
   cp.tau_min_Nm = 1.0;
