@@ -13,6 +13,10 @@
 
 namespace cddr {
 
+namespace detail {
+struct ControllerStages;  // controller_stages.hpp
+}
+
 /// Units of the virtual input F_V of eq. (12)-(14).
 enum class VirtualInput {
   Force,   ///< F_V in N: eq. (11) divided by r; gains in N/m and N s/m. The
@@ -115,8 +119,6 @@ struct ControlOutput {
                                  ///< (computed for Dynamic allocation and ComputedTorque; else zero)
   bool saturated = false;        ///< some tau_i was clipped (Static) or sits on a torque limit (Dynamic)
   int saturated_motors = 0;      ///< how many
-  bool bounds_conflict = false;  ///< Dynamic: torque limits left no tension in [T_min, T_max] for
-                                 ///< some cable; the torque limit won
   /// Dynamic: |Xdd_cmd - the law's acceleration|, m/s^2; > 0 when the tension and
   /// torque limits cannot deliver the law's acceleration and Xdd_cmd is the closest they can.
   double acceleration_shortfall_mps2 = 0;
@@ -158,6 +160,10 @@ class CartesianController {
   std::shared_ptr<const Trajectory> m_trajectory;
   std::shared_ptr<const TensionAllocator> m_allocator;
   ControllerParams m_params;
+  /// The stages of compute (sensing, the law with the units of F_V, the
+  /// allocation, the torque limits), built once from m_params
+  /// (plugin/src/controller_stages.hpp).
+  std::shared_ptr<const detail::ControllerStages> m_stages;
 };
 
 }  // namespace cddr
