@@ -17,6 +17,17 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CddrDependencies)
 
 # ---------------------------------------------------------------- the plugin
+# Plane geometry of the anchors (Eigen only), shared with the scenario loader.
+add_library(cddr_geometry plugin/src/geometry.cpp)
+add_library(cddr::geometry ALIAS cddr_geometry)
+target_include_directories(cddr_geometry PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(cddr_geometry PUBLIC cxx_std_17)
+target_link_libraries(cddr_geometry PUBLIC Eigen3::Eigen)
+target_compile_options(cddr_geometry PRIVATE -Wall -Wextra)
+set_target_properties(cddr_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(cddr_plugin
   plugin/src/allocator.cpp
   plugin/src/allocator_exact.cpp
@@ -35,7 +46,7 @@ target_include_directories(cddr_plugin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(cddr_plugin PUBLIC cxx_std_17)
-target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:cddr::simbody> $<BUILD_INTERFACE:cddr::ipopt>)
+target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry PRIVATE $<BUILD_INTERFACE:cddr::simbody> $<BUILD_INTERFACE:cddr::ipopt>)
 cddr_simbody_sources(plugin/src/simbody_plant.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
@@ -47,7 +58,7 @@ add_library(cddr_scenario scenarios/loader/scenario.cpp scenarios/loader/scenari
 # that takes in this library does not take in Simbody or Ipopt.
 target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin/include)
-target_link_libraries(cddr_scenario PUBLIC yaml-cpp Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(cddr_scenario PUBLIC yaml-cpp Eigen3::Eigen cddr_geometry PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
 # Position-independent: cddr_render_module (render/) takes in a copy.
 set_target_properties(cddr_scenario PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -78,7 +89,7 @@ add_executable(cddr_scenario_reference tools/scenario_reference.cpp)
 target_link_libraries(cddr_scenario_reference PRIVATE cddr_scenario)
 set_target_properties(cddr_scenario_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-install(TARGETS cddr_plugin EXPORT cddrTargets LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+install(TARGETS cddr_geometry cddr_plugin EXPORT cddrTargets LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 install(DIRECTORY plugin/include/cddr DESTINATION include)
 install(EXPORT cddrTargets NAMESPACE cddr:: DESTINATION lib/cmake/cddr)
 install(TARGETS cddr RUNTIME DESTINATION bin)

@@ -315,3 +315,53 @@ TEST(Robot, InsideTestUsesEdgeDistance) {
 
 }  // namespace
 }  // namespace cddr
+
+namespace cddr {
+namespace {
+
+TEST(Geometry, ConvexPolygonCheckNamesWhatIsWrong) {
+  using P = PolygonCheck::Problem;
+  const std::vector<Vec2> square = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  EXPECT_TRUE(checkConvexPolygon(square).ok());
+  // A pulley in the middle of a side: three consecutive collinear vertices
+  // are a convex polygon (the loader documents it; the robot accepted only
+  // strictly convex lists before).
+  EXPECT_TRUE(checkConvexPolygon({{-1, -1}, {0, -1}, {1, -1}, {1, 1}, {-1, 1}}).ok());
+  EXPECT_EQ(checkConvexPolygon({{-1, -1}, {-1, 1}, {1, 1}, {1, -1}}).problem, P::Clockwise);
+  const auto dent = checkConvexPolygon({{-1, -1}, {1, -1}, {0, -0.5}, {1, 1}, {-1, 1}});
+  EXPECT_EQ(dent.problem, P::NotConvex);
+  EXPECT_EQ(dent.vertex, 2) << "the boundary turns clockwise at the dent";
+  const auto twice = checkConvexPolygon({{-1, -1}, {-1, -1}, {1, 1}, {-1, 1}});
+  EXPECT_EQ(twice.problem, P::Coincident);
+  EXPECT_EQ(twice.vertex, 1);
+  EXPECT_EQ(twice.other, 0);
+  EXPECT_EQ(checkConvexPolygon({{0, 0}, {1, 1}, {2, 2}}).problem, P::Collinear);
+  // A pentagram: every turn counter-clockwise, twice around.
+  std::vector<Vec2> star;
+  for (int k = 0; k < 5; ++k) star.emplace_back(std::cos(4 * M_PI * k / 5), std::sin(4 * M_PI * k / 5));
+  const auto s = checkConvexPolygon(star);
+  EXPECT_EQ(s.problem, P::SelfIntersecting);
+  EXPECT_EQ(s.windings, 2);
+}
+
+TEST(Geometry, ARobotWithAPulleyMidSideIsBuilt) {
+  RobotParams p;
+  p.anchors_m = {{-0.5, -0.5}, {0, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
+  p.pulleys.assign(5, Pulley{});
+  EXPECT_NO_THROW(Robot{p});
+  p.anchors_m = {{-0.5, -0.5}, {0.5, -0.5}, {0, -0.25}, {0.5, 0.5}, {-0.5, 0.5}};
+  EXPECT_THROW(Robot{p}, std::invalid_argument) << "a dent is not convex";
+}
+
+TEST(Geometry, RegularPolygonHasExactZerosAndItsInsideDistanceIsTheInradius) {
+  const auto A = regularPolygonAnchors(3, 1.0);
+  EXPECT_EQ(A[2].x(), 0.0) << "the top vertex sits exactly on the y axis";
+  int edge = -1;
+  // At the centroid every edge is at the inradius 1 / (2 sqrt 3); round-off only.
+  EXPECT_NEAR(insideDistance(A, Vec2::Zero(), &edge), 1 / (2 * std::sqrt(3.0)), 1e-15);
+  EXPECT_NEAR(insideDistance(A, Vec2(0, -0.4), &edge), -(0.4 - 1 / (2 * std::sqrt(3.0))), 1e-15);
+  EXPECT_EQ(edge, 0) << "below the bottom edge (anchor 1 to anchor 2)";
+}
+
+}  // namespace
+}  // namespace cddr

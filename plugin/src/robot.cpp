@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -20,24 +21,7 @@ std::string str(double v) {
   return os.str();
 }
 
-// z component of (b - a) x (c - a): > 0 when a, b, c turn counter-clockwise.
-double cross(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
-
 }  // namespace
-
-std::vector<Vec2> regularPolygonAnchors(int n, double side_m) {
-  if (n < 3) reject("a regular polygon needs n >= 3 vertices, got " + std::to_string(n));
-  if (!(side_m > 0) || !std::isfinite(side_m)) reject("side = " + str(side_m) + " m must be > 0");
-  const double R = side_m / (2.0 * std::sin(M_PI / n));  // circumradius, m
-  std::vector<Vec2> anchors;
-  for (int k = 0; k < n; ++k) {
-    const double angle = -M_PI / 2 - M_PI / n + 2.0 * M_PI * k / n;
-    anchors.emplace_back(R * std::cos(angle), R * std::sin(angle));
-  }
-  return anchors;
-}
 
 Robot::Robot(RobotParams params) : m_params(std::move(params)) {
   const auto& A = m_params.anchors_m;
@@ -67,10 +51,9 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
       reject("pulley " + std::to_string(i + 1) + " coulomb_speed_radps = " + str(p.coulomb_speed_radps) +
              " rad/s (friction regularisation speed) must be > 0");
   }
-  for (int i = 0; i < n; ++i)
-    if (cross(A[i], A[(i + 1) % n], A[(i + 2) % n]) <= 0)
-      reject("anchors must form a convex polygon in counter-clockwise order (vertex " +
-             std::to_string((i + 1) % n + 1) + " breaks it)");
+  if (const PolygonCheck polygon = checkConvexPolygon(A); !polygon.ok())
+    reject("anchors must form a convex polygon in counter-clockwise order" +
+           (polygon.vertex >= 0 ? " (vertex " + std::to_string(polygon.vertex + 1) + " breaks it)" : std::string()));
   if (!isInside(Vec2::Zero()))
     reject("the origin of frame {0} (where beta = 0) must lie inside the anchor polygon");
 
@@ -219,17 +202,6 @@ VecN Robot::lengthsFromAngles(const VecN& beta) const { return m_L0 - m_r.cwiseP
 Vec2 Robot::velocityFromRates(const Vec2& X, const VecN& betad) const {
   const MatN2 D = dBetadX(X);
   return (D.transpose() * D).ldlt().solve(D.transpose() * betad);
-}
-
-double insideDistance(const std::vector<Vec2>& A, const Vec2& X) {
-  const size_t n = A.size();
-  double nearest = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec2& a = A[i];
-    const Vec2& b = A[(i + 1) % n];
-    nearest = std::min(nearest, cross(a, b, X) / (b - a).norm());  // > 0 inside (CCW)
-  }
-  return nearest;
 }
 
 bool Robot::isInside(const Vec2& X, double margin_m) const {

@@ -527,7 +527,11 @@ std::string fileStem(const std::string& origin) {
   return stem.empty() ? std::string("scenario") : stem;
 }
 
-double cross(const Point& a, const Point& b) { return a[0] * b[1] - a[1] * b[0]; }
+std::vector<Vec2> toVec2(const std::vector<Point>& ps) {
+  std::vector<Vec2> v;
+  for (const Point& p : ps) v.emplace_back(p[0], p[1]);
+  return v;
+}
 Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1]}; }
 double norm(const Point& a) { return std::hypot(a[0], a[1]); }
 
@@ -1077,82 +1081,51 @@ class Loader {
   }
 
   /// The explicit anchors must be a convex polygon listed counter-clockwise.
+  /// The explicit anchors must be a convex polygon listed counter-clockwise
+  /// (the plugin's checkConvexPolygon decides; this says it in the file's terms).
   bool checkAnchorPolygon(const std::vector<Point>& A) {
-    const std::size_t n = A.size();
-    double scale = 0;
-    for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, norm(sub(A[(i + 1) % n], A[i])));
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t j = (i + 1) % n;
-      if (norm(sub(A[j], A[i])) <= 1e-12 * scale) {
-        anchorError(j, "coincides with " + anchorPath(i) + " " +
-                           shortPoint(A[i]) + "; the anchors must be distinct",
-                    A[j]);
+    using Problem = PolygonCheck::Problem;
+    const PolygonCheck c = checkConvexPolygon(toVec2(A));
+    switch (c.problem) {
+      case Problem::None: return true;
+      case Problem::Coincident:
+        anchorError(c.vertex, "coincides with " + anchorPath(c.other) + " " + shortPoint(A[c.other]) +
+                                  "; the anchors must be distinct",
+                    A[c.vertex]);
         return false;
-      }
+      case Problem::Collinear:
+        error("robot.anchors", markOf("robot.anchors"), "the anchors are collinear (their polygon has no area)",
+              anchorsFound(A));
+        return false;
+      case Problem::Clockwise:
+        error("robot.anchors", markOf("robot.anchors"),
+              "the anchors are listed clockwise; list them counter-clockwise (reverse the list)", anchorsFound(A));
+        return false;
+      case Problem::NotConvex:
+        anchorError(c.vertex,
+                    "the anchors do not form a convex polygon listed counter-clockwise: the "
+                    "boundary turns clockwise at this anchor" +
+                        std::string(c.clockwise_overall ? " (the list looks clockwise overall)" : "") +
+                        "; list the vertices of a convex polygon counter-clockwise",
+                    A[c.vertex]);
+        return false;
+      case Problem::SelfIntersecting:
+        error("robot.anchors", markOf("robot.anchors"),
+              "the anchor polygon winds " + std::to_string(c.windings) +
+                  " times around (it intersects itself); list the anchors once around, "
+                  "counter-clockwise",
+              anchorsFound(A));
+        return false;
     }
-    double area2 = 0;
-    for (std::size_t i = 0; i < n; ++i) area2 += cross(A[i], A[(i + 1) % n]);
-    std::size_t far = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (norm(sub(A[i], A[0])) > norm(sub(A[far], A[0]))) far = i;
-    bool collinear = true;
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::fabs(cross(sub(A[far], A[0]), sub(A[i], A[0]))) > 1e-12 * scale * scale)
-        collinear = false;
-    if (collinear) {
-      error("robot.anchors", markOf("robot.anchors"),
-            "the anchors are collinear (their polygon has no area)", anchorsFound(A));
-      return false;
-    }
-    // turn at vertex j between edges (i -> j) and (j -> k)
-    double turning = 0;
-    std::vector<std::size_t> clockwiseTurns;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t j = (i + 1) % n, k = (i + 2) % n;
-      const Point e1 = sub(A[j], A[i]), e2 = sub(A[k], A[j]);
-      const double c = cross(e1, e2);
-      const double d = e1[0] * e2[0] + e1[1] * e2[1];
-      if (c < -1e-12 * norm(e1) * norm(e2)) clockwiseTurns.push_back(j);
-      turning += std::atan2(c, d);
-    }
-    if (area2 < 0 && clockwiseTurns.size() == n) {
-      error("robot.anchors", markOf("robot.anchors"),
-            "the anchors are listed clockwise; list them counter-clockwise (reverse the list)",
-            anchorsFound(A));
-      return false;
-    }
-    if (!clockwiseTurns.empty()) {
-      const std::size_t j = clockwiseTurns.front();
-      anchorError(j,
-                  "the anchors do not form a convex polygon listed counter-clockwise: the "
-                  "boundary turns clockwise at this anchor" +
-                      std::string(area2 < 0 ? " (the list looks clockwise overall)" : "") +
-                      "; list the vertices of a convex polygon counter-clockwise",
-                  A[j]);
-      return false;
-    }
-    if (turning > 2 * kPi + 1e-6) {
-      error("robot.anchors", markOf("robot.anchors"),
-            "the anchor polygon winds " + std::to_string(static_cast<int>(std::lround(turning / (2 * kPi)))) +
-                " times around (it intersects itself); list the anchors once around, "
-                "counter-clockwise",
-            anchorsFound(A));
-      return false;
-    }
-    return true;
+    return false;
   }
 
   /// Smallest distance from p to the edge lines of the CCW convex polygon A
-  /// (positive inside), and the edge's first vertex.
-  static std::pair<double, std::size_t> insideDistance(const std::vector<Point>& A, const Point& p) {
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t edge = 0;
-    for (std::size_t i = 0; i < A.size(); ++i) {
-      const Point e = sub(A[(i + 1) % A.size()], A[i]);
-      const double d = cross(e, sub(p, A[i])) / norm(e);
-      if (d < best) best = d, edge = i;
-    }
-    return {best, edge};
+  /// (positive inside), and the edge's first vertex (the plugin's insideDistance).
+  static std::pair<double, std::size_t> insideDistanceOf(const std::vector<Point>& A, const Point& p) {
+    int edge = 0;
+    const double d = insideDistance(toVec2(A), Vec2(p[0], p[1]), &edge);
+    return {d, static_cast<std::size_t>(edge)};
   }
 
   void checkRelations(Scenario& s) {
@@ -1205,7 +1178,7 @@ class Loader {
              " " + shortPoint(A[j]);
     };
     auto pointInside = [&](const std::string& path, const Point& p, const std::string& what) {
-      const auto [d, edge] = insideDistance(A, p);
+      const auto [d, edge] = insideDistanceOf(A, p);
       if (d >= margin) return true;
       std::ostringstream m;
       m << what << " " << shortPoint(p) << " must lie strictly inside " << polygon
@@ -1220,7 +1193,7 @@ class Loader {
     if (t.type == "hold") {
       pointInside("trajectory.center", t.center, "the held point");
     } else if (pointInside("trajectory.center", t.center, "the circle's centre")) {
-      const auto [d, edge] = insideDistance(A, t.center);
+      const auto [d, edge] = insideDistanceOf(A, t.center);
       if (d - t.radius < margin) {
         std::ostringstream m;
         m << "the circle (centre " << shortPoint(t.center) << ", radius " << shortNumber(t.radius)
@@ -1292,16 +1265,8 @@ std::vector<Point> anchorPositions(const RobotConfig& robot) {
   if (!(robot.side > 0) || !std::isfinite(robot.side))
     throw ScenarioError("robot.side: must be > 0 and finite (found `" +
                         formatNumber(robot.side) + "`)");
-  const double L = robot.side;
-  const double R = L / (2.0 * std::sin(kPi / n));  // circumradius
-  std::vector<Point> A(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    const double th = -kPi / 2 - kPi / n + 2 * kPi * k / n;
-    Point p{R * std::cos(th), R * std::sin(th)};
-    for (double& x : p)
-      if (std::fabs(x) < 1e-14 * R) x = 0.0;  // round-off of cos/sin at +-90 deg etc.
-    A[static_cast<std::size_t>(k)] = p;
-  }
+  std::vector<Point> A;
+  for (const Vec2& a : regularPolygonAnchors(n, robot.side)) A.push_back({a.x(), a.y()});
   return A;
 }
 

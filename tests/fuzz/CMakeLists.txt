@@ -26,7 +26,8 @@ if(CDDR_FUZZ)
   endif()
   # The loader itself, instrumented for coverage, address and UB checks.
   add_library(cddr_scenario_fuzz STATIC ${CDDR_ROOT}/scenarios/loader/scenario.cpp
-    ${CDDR_ROOT}/scenarios/loader/scenario_schema.cpp ${CDDR_ROOT}/scenarios/loader/scenario_text.cpp)
+    ${CDDR_ROOT}/scenarios/loader/scenario_schema.cpp ${CDDR_ROOT}/scenarios/loader/scenario_text.cpp
+    ${CDDR_ROOT}/plugin/src/geometry.cpp)
   target_include_directories(cddr_scenario_fuzz PUBLIC ${CDDR_ROOT}/scenarios/loader ${CDDR_ROOT}/plugin/include)
   target_link_libraries(cddr_scenario_fuzz PUBLIC yaml-cpp Eigen3::Eigen)
   target_compile_options(cddr_scenario_fuzz PUBLIC -g -O1 -fsanitize=fuzzer-no-link,address,undefined

@@ -44,17 +44,13 @@
 // For equal radii, eq. (11a) is r M and eq. (11b) is r N.
 #pragma once
 
+#include "cddr/geometry.hpp"
+
 #include <Eigen/Core>
 
 #include <vector>
 
 namespace cddr {
-
-using Vec2 = Eigen::Vector2d;
-using Mat2 = Eigen::Matrix2d;
-using VecN = Eigen::VectorXd;
-using Mat2N = Eigen::Matrix<double, 2, Eigen::Dynamic>;  ///< 2 x n
-using MatN2 = Eigen::Matrix<double, Eigen::Dynamic, 2>;  ///< n x 2
 
 struct Pulley {
   double radius_m = 0.05;          ///< r_i > 0
@@ -78,17 +74,6 @@ struct RobotParams {
   /// environment, so F_ext = -F_R. Zero in Part II (Sec. 5: F_R = 0).
   Vec2 external_force_N = Vec2::Zero();
 };
-
-/// Signed distance of X from the edge lines of the convex polygon A (vertices
-/// counter-clockwise), m: the smallest of the signed distances to the edge
-/// lines, > 0 inside. Outside it is minus the largest distance beyond an edge
-/// line, which is at most the distance to the polygon (equal beside an edge,
-/// smaller beyond a vertex).
-double insideDistance(const std::vector<Vec2>& polygon_ccw, const Vec2& X);
-
-/// Regular polygon of side L (m), centroid at the origin, vertices
-/// counter-clockwise from the lower left, first edge horizontal.
-std::vector<Vec2> regularPolygonAnchors(int n, double side_m);
 
 /// Kinematics and dynamics terms of one robot. Immutable after construction;
 /// every method is a pure function of its arguments.
