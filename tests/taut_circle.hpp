@@ -60,22 +60,57 @@ inline TautCircleRuns runTautCircle(const Robot& robot) {
   return r;
 }
 
+/// The energy of a constant-torque run, from its rows alone (SI units, J):
+/// kinetic energy of the mass and the pulleys, 1/2 m |Xd|^2 + 1/2 sum J betad^2;
+/// work of the constant torques, tau . (beta_end - beta_start); work of the
+/// constant load m g + F_ext, (m g + F_ext) . (X_end - X_start); and the
+/// damping and friction losses, the trapezoidal rule on c betad^2 and on the
+/// friction power sum tau_c tanh(betad / w_s) betad over the rows. Rigid taut
+/// cables do no net work, so kinetic_change = motor_work + load_work -
+/// damping_loss - friction_loss.
+struct EnergyAudit {
+  double kinetic_change_J = 0, motor_work_J = 0, load_work_J = 0, damping_loss_J = 0, friction_loss_J = 0;
+};
+
+inline EnergyAudit energyAudit(const Robot& robot, const VecN& tau, const SimulationResult& r) {
+  EnergyAudit a;
+  if (r.samples.size() < 2) return a;
+  const auto kinetic = [&](const PlantSample& row) {
+    return 0.5 * robot.params().mass_kg * row.Xd.squaredNorm() +
+           0.5 * robot.inertias().dot(row.betad_radps.cwiseProduct(row.betad_radps));
+  };
+  const auto damping = [&](const PlantSample& row) {
+    return robot.dampings().dot(row.betad_radps.cwiseProduct(row.betad_radps));
+  };
+  const PlantSample &first = r.samples.front(), &last = r.samples.back();
+  a.kinetic_change_J = kinetic(last) - kinetic(first);
+  a.motor_work_J = tau.dot(last.beta_rad - first.beta_rad);
+  a.load_work_J = robot.knownForce().dot(last.X - first.X);
+  for (size_t k = 1; k < r.samples.size(); ++k) {
+    const PlantSample &p = r.samples[k - 1], &q = r.samples[k];
+    const double h = q.t_s - p.t_s;
+    a.damping_loss_J += 0.5 * h * (damping(p) + damping(q));
+    a.friction_loss_J += 0.5 * h * (robot.frictionPower(p.betad_radps) + robot.frictionPower(q.betad_radps));
+  }
+  return a;
+}
+
 /// The energy-balance case shared by test_simbody and test_friction: no
 /// controller, the constant unequal torques tau = (0.30, 0.10, 0.12) N m for
 /// 0.15 s at accuracy 1e-9, sampled at 20 kHz (dense samples for the
 /// trapezoidal loss integrals). Checks the premise with gtest failures: the
 /// run completes, every cable stays taut, the mass moves (dKE > 1e-3 J).
-inline SimbodyPlant::EnergyAudit runConstantTorqueAudit(const SimbodyPlant& plant) {
+inline EnergyAudit runConstantTorqueAudit(const Robot& robot) {
   SimulationOptions opt;
   opt.duration_s = 0.15;
   opt.sample_hz = 20000;
   opt.accuracy = 1e-9;
-  SimbodyPlant::EnergyAudit audit;
   const VecN tau = (VecN(3) << 0.30, 0.10, 0.12).finished();
-  const auto result = plant.simulateOpenLoop(tau, opt, &audit);
+  const auto result = SimbodyPlant::simulateConstantTorques(robot, tau, opt);
   EXPECT_TRUE(result.completed) << result.failure;
   for (const auto& row : result.samples)
     for (int i = 0; i < 3; ++i) EXPECT_EQ(row.slack[i], 0) << "cable " << i + 1 << " went slack at " << row.t_s;
+  const EnergyAudit audit = energyAudit(robot, tau, result);
   EXPECT_GT(audit.kinetic_change_J, 1e-3) << "the mass must actually move";
   return audit;
 }

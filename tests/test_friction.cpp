@@ -30,12 +30,6 @@ Robot frictionTriangle(double tauc_Nm, double ws_radps) {
   return Robot(p);
 }
 
-std::shared_ptr<const CartesianController> holdController(const Robot& robot) {
-  auto r = std::make_shared<const Robot>(robot);
-  return std::make_shared<CartesianController>(r, makeHold(Vec2::Zero(), 1.0),
-                                               makeExactAllocator(TensionLimits{1.0, 1e9}), ControllerParams{});
-}
-
 TEST(Friction, ParametersAreValidatedWithFieldAndValue) {
   auto message = [](double tauc, double ws) -> std::string {
     try {
@@ -71,7 +65,7 @@ Motion heldWithExtraTorque(const Robot& robot, double delta_Nm, double duration_
   opt.duration_s = duration_s;
   opt.sample_hz = 200;
   opt.accuracy = 1e-9;
-  const auto result = SimbodyPlant(holdController(robot)).simulateOpenLoop(tau, opt);
+  const auto result = SimbodyPlant::simulateConstantTorques(robot, tau, opt);
   EXPECT_TRUE(result.completed) << result.failure;
   Motion m;
   const double beta10 = result.samples.front().beta_rad[0];
@@ -150,7 +144,7 @@ TEST(Friction, EnergyBalancesWithFrictionOn) {
   // tau_c = 0.02 N m (w_s = 1e-3 rad/s): the mass accelerates, every cable
   // stays taut, and dKE = motor work - damping loss - friction loss.
   const Robot robot = frictionTriangle(0.02, 1e-3);
-  const auto audit = testing::runConstantTorqueAudit(SimbodyPlant(holdController(robot)));
+  const auto audit = testing::runConstantTorqueAudit(robot);
   if (::testing::Test::HasFailure()) return;  // the premise failed
   ASSERT_GT(audit.friction_loss_J, 1e-2 * audit.motor_work_J) << "friction must take a visible share";
   // Tolerance: as in test_simbody (trapezoid h = 5e-5 s on smooth powers,

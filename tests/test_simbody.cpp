@@ -27,12 +27,6 @@ Robot paperTriangle(Vec2 gravity = Vec2::Zero()) {
   return Robot(p);
 }
 
-std::shared_ptr<const CartesianController> controllerFor(const Robot& robot, ControllerParams cp = {}) {
-  auto r = std::make_shared<const Robot>(robot);
-  return std::make_shared<CartesianController>(r, makeHold(Vec2::Zero(), 1.0),
-                                               makeExactAllocator(TensionLimits{1.0, 1e9}), cp);
-}
-
 /// Statics, eq. (5): the tensions T with S T = -F (F the constant force on
 /// the mass: gravity m g plus F_ext) at the centroid, lifted so the smallest
 /// is 2 N (the null space of S there is (1, 1, 1)).
@@ -53,7 +47,7 @@ SimulationResult expectStaticHold(const Robot& robot, const VecN& T) {
   SimulationOptions opt;
   opt.duration_s = 0.5;
   opt.sample_hz = 100;
-  const auto result = SimbodyPlant(controllerFor(robot)).simulateOpenLoop(robot.radii().cwiseProduct(T), opt);
+  const auto result = SimbodyPlant::simulateConstantTorques(robot, robot.radii().cwiseProduct(T), opt);
   EXPECT_TRUE(result.completed) << result.failure;
   for (const auto& row : result.samples) {
     EXPECT_LT(row.X.norm(), kPosTol_m) << "t = " << row.t_s << " X = " << row.X.transpose();
@@ -84,7 +78,7 @@ TEST(SimbodyPlant, ExternalForceIsHeldByTheTensionsThatBalanceIt) {
   SimulationOptions opt;
   opt.duration_s = 0.5;
   opt.sample_hz = 100;
-  const auto free = SimbodyPlant(controllerFor(base)).simulateOpenLoop(base.radii().cwiseProduct(T), opt);
+  const auto free = SimbodyPlant::simulateConstantTorques(base, base.radii().cwiseProduct(T), opt);
   EXPECT_GT(free.samples.back().X.norm(), 1e-3);
 }
 
@@ -93,7 +87,7 @@ TEST(SimbodyPlant, EnergyBalancesUnderConstantTorques) {
   // cables stay taut (checked). Rigid taut cables do no net work, so
   // delta KE = motor work - damping loss.
   const Robot robot = paperTriangle();
-  const auto audit = testing::runConstantTorqueAudit(SimbodyPlant(controllerFor(robot)));
+  const auto audit = testing::runConstantTorqueAudit(robot);
   if (::testing::Test::HasFailure()) return;  // the premise failed
   // Trapezoid error on the damping integral (h = 5e-5 s) is ~1e-9 J; the
   // integrator at accuracy 1e-9 adds relative errors ~1e-8. 1e-6 relative.
@@ -109,11 +103,10 @@ TEST(SimbodyPlant, ACableWithoutTorqueThatIsPulledGoesSlackAtOnce) {
   // tau_3 < 0 unwinds pulley 3: the cable cannot push, so it must be slack
   // (and carry no tension) from the start.
   const Robot robot = paperTriangle();
-  SimbodyPlant plant(controllerFor(robot));
   SimulationOptions opt;
   opt.duration_s = 0.05;
   opt.sample_hz = 1000;
-  const auto result = plant.simulateOpenLoop((VecN(3) << 0.1, 0.1, -0.05).finished(), opt);
+  const auto result = SimbodyPlant::simulateConstantTorques(robot, (VecN(3) << 0.1, 0.1, -0.05).finished(), opt);
   ASSERT_TRUE(result.completed) << result.failure;
   // It starts slack, and the event log says so at t = 0.
   ASSERT_FALSE(result.events.empty()) << "no event for the cable that starts slack";

@@ -101,8 +101,10 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
   SimTK::ConstrainedBodyIndex m_ground, m_mass, m_pulley;
 };
 
-// Geometry of the model shared by the force elements and event handlers.
-struct Model {
+// The robot in one Simbody system: its mobilized bodies (the mass, one pulley
+// per cable) and rigid cable constraints, with readers of the state in the
+// paper's terms. Shared by the force elements and event handlers of the run.
+struct RobotBodies {
   const Robot* robot = nullptr;
   SimTK::SimbodyMatterSubsystem* matter = nullptr;
   MobilizedBody mass;
@@ -152,9 +154,9 @@ struct Model {
 // Tension-only elastic cable: T = max(0, EA / l (d - L0) + c_a d'), d > L0.
 class ElasticCableForce final : public SimTK::Force::Custom::Implementation {
  public:
-  ElasticCableForce(const Model& model, int cable, const CableParams& p)
+  ElasticCableForce(const RobotBodies& model, int cable, const CableParams& p)
       : m_model(model), m_i(cable), m_p(p) {}
-  static double tension(const Model& m, const CableParams& p, int i, const State& s) {
+  static double tension(const RobotBodies& m, const CableParams& p, int i, const State& s) {
     const double L0 = m.robot->initialLengths()[i];
     const double stretch = m.pathLength(s, i) - L0;
     if (stretch <= 0) return 0.0;
@@ -181,7 +183,7 @@ class ElasticCableForce final : public SimTK::Force::Custom::Implementation {
   }
 
  private:
-  const Model& m_model;
+  const RobotBodies& m_model;
   int m_i;
   CableParams m_p;
 };
@@ -190,7 +192,7 @@ class ElasticCableForce final : public SimTK::Force::Custom::Implementation {
 // The held controller output (sample-and-hold) is a discrete state variable.
 class MotorTorques final : public SimTK::Force::Custom::Implementation {
  public:
-  MotorTorques(const Model& model, const CartesianController* controller, const VecN& constantTau,
+  MotorTorques(const RobotBodies& model, const CartesianController* controller, const VecN& constantTau,
                SimTK::GeneralForceSubsystem& forces)
       : m_model(model), m_controller(controller), m_constantTau(constantTau), m_forces(forces) {}
 
@@ -241,7 +243,7 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
   long evaluations() const { return m_evaluations; }
 
  private:
-  const Model& m_model;
+  const RobotBodies& m_model;
   const CartesianController* m_controller;
   VecN m_constantTau;
   SimTK::GeneralForceSubsystem& m_forces;
@@ -256,7 +258,7 @@ class MotorTorques final : public SimTK::Force::Custom::Implementation {
 // without friction are unchanged bit for bit.
 class PulleyFriction final : public SimTK::Force::Custom::Implementation {
  public:
-  explicit PulleyFriction(const Model& model) : m_model(model) {}
+  explicit PulleyFriction(const RobotBodies& model) : m_model(model) {}
   void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobilityForces) const override {
     const VecN tf = m_model.robot->frictionTorques(m_model.rates(s));
@@ -267,7 +269,7 @@ class PulleyFriction final : public SimTK::Force::Custom::Implementation {
   bool dependsOnlyOnPositions() const override { return false; }
 
  private:
-  const Model& m_model;
+  const RobotBodies& m_model;
 };
 
 // ------------------------------------------------------- slack and impacts
@@ -303,7 +305,7 @@ struct EventLog {
 // Simbody's own velocity projection is not mass-weighted, hence step 1.
 class CableResolver {
  public:
-  CableResolver(const SimTK::MultibodySystem& system, const Model& model, double captureSpeed,
+  CableResolver(const SimTK::MultibodySystem& system, const RobotBodies& model, double captureSpeed,
                 double touchGap, EventLog& log)
       : m_system(system), m_model(model), m_capture(captureSpeed), m_touch(touchGap), m_log(log) {}
 
@@ -441,7 +443,7 @@ class CableResolver {
   }
 
   const SimTK::MultibodySystem& m_system;
-  const Model& m_model;
+  const RobotBodies& m_model;
   double m_capture, m_touch;
   EventLog& m_log;
 };
@@ -450,7 +452,7 @@ class CableResolver {
 // Both fall through zero when the cable changes state.
 class CableWitness final : public SimTK::TriggeredEventHandler {
  public:
-  CableWitness(const Model& model, int cable, double touchGap, const CableResolver& resolver)
+  CableWitness(const RobotBodies& model, int cable, double touchGap, const CableResolver& resolver)
       : TriggeredEventHandler(Stage::Acceleration), m_model(model), m_i(cable), m_touch(touchGap),
         m_resolver(resolver) {
     getTriggerInfo().setTriggerOnRisingSignTransition(false);
@@ -466,19 +468,20 @@ class CableWitness final : public SimTK::TriggeredEventHandler {
   }
 
  private:
-  const Model& m_model;
+  const RobotBodies& m_model;
   int m_i;
   double m_touch;
   const CableResolver& m_resolver;
 };
 
 // ---------------------------------------------------------------- the run
-// Everything a run builds; lives for one simulate() call.
-struct Built {
+// The Simbody system of one run (subsystems, the robot's bodies, the force
+// elements and event handlers); lives for one simulate() call.
+struct RunSystem {
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
-  Model model;
+  RobotBodies model;
   EventLog log;
   MotorTorques* motors = nullptr;  // owned by the Force::Custom handle
   std::unique_ptr<CableResolver> resolver;
@@ -490,9 +493,9 @@ struct Built {
 // above the constraint projection tolerance used below (1e-10 m).
 constexpr double kTouchGap_m = 1e-9;
 
-std::unique_ptr<Built> build(const Robot& robot, const CartesianController* controller, const VecN& tau,
+std::unique_ptr<RunSystem> build(const Robot& robot, const CartesianController* controller, const VecN& tau,
                              const SimbodyPlantOptions& options) {
-  auto b = std::make_unique<Built>();
+  auto b = std::make_unique<RunSystem>();
   b->cable = options.cable;
   b->model.robot = &robot;
   b->model.matter = &b->matter;
@@ -543,8 +546,8 @@ std::unique_ptr<Built> build(const Robot& robot, const CartesianController* cont
   return b;
 }
 
-PlantSample sampleOf(const Built& b, const State& s, const CartesianController* controller) {
-  const Model& m = b.model;
+PlantSample sampleOf(const RunSystem& b, const State& s, const CartesianController* controller) {
+  const RobotBodies& m = b.model;
   const int n = m.robot->numCables();
   PlantSample row;
   row.t_s = s.getTime();
@@ -573,9 +576,8 @@ PlantSample sampleOf(const Built& b, const State& s, const CartesianController* 
 class SimbodyRun final : public detail::SteppedPlant {
  public:
   SimbodyRun(const Robot& robot, const CartesianController* controller, const VecN& tau,
-             const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt,
-             SimbodyPlant::EnergyAudit* audit)
-      : m_robot(robot), m_controller(controller), m_tau(tau), m_audit(audit),
+             const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
+      : m_robot(robot), m_controller(controller), m_tau(tau),
         m_b(build(robot, controller, tau, plantOptions)), m_integ(m_b->system) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
@@ -623,12 +625,6 @@ class SimbodyRun final : public detail::SteppedPlant {
     m_integ.setReturnEveryInternalStep(false);
     m_integ.initialize(state);
 
-    m_E0 = m_b->system.calcKineticEnergy(m_integ.getState());
-    m_betaStart = m_b->model.angles(m_integ.getState());
-    if (m_audit) {
-      m_lastPower = dampingPower(m_integ.getState());
-      m_lastFrictionPower = frictionPower(m_integ.getState());
-    }
   }
 
   double time() const override { return m_integ.getTime(); }
@@ -676,31 +672,12 @@ class SimbodyRun final : public detail::SteppedPlant {
   PlantSample sample() override {
     const State& s = m_integ.getState();
     m_b->system.realize(s, Stage::Acceleration);
-    if (m_audit) {  // trapezoidal rule on the damping power c betad^2 and the friction power (W)
-      const double dt = s.getTime() - m_lastT;
-      const double P = dampingPower(s);
-      m_dampingLoss += 0.5 * (P + m_lastPower) * dt;
-      m_lastPower = P;
-      if (m_robot.hasFriction()) {
-        const double Pf = frictionPower(s);
-        m_frictionLoss += 0.5 * (Pf + m_lastFrictionPower) * dt;
-        m_lastFrictionPower = Pf;
-      }
-      m_lastT = s.getTime();
-    }
     return sampleOf(*m_b, s, m_controller);
   }
 
   void finish(SimulationResult& result) const {
     result.events = m_b->log.events;
     result.control_evaluations = m_b->motors->evaluations();
-    if (!m_audit) return;
-    const State& s = m_integ.getState();
-    m_audit->kinetic_change_J = m_b->system.calcKineticEnergy(s) - m_E0;
-    m_audit->motor_work_J = m_tau.dot(m_b->model.angles(s) - m_betaStart);  // constant tau
-    m_audit->damping_loss_J = m_dampingLoss;
-    m_audit->friction_loss_J = m_frictionLoss;
-    m_audit->gravity_work_J = m_robot.knownForce().dot(m_b->model.position(s) - m_X0);
   }
 
  private:
@@ -713,32 +690,19 @@ class SimbodyRun final : public detail::SteppedPlant {
     m_integ.reinitialize(results.getLowestModifiedStage(),
                          results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
   }
-  double dampingPower(const State& s) const {
-    const VecN w = m_b->model.rates(s);
-    return m_robot.dampings().dot(w.cwiseProduct(w));
-  }
-  // sum tau_c tanh(betad / w_s) betad, W (zero without friction).
-  double frictionPower(const State& s) const { return m_robot.frictionPower(m_b->model.rates(s)); }
-
   const Robot& m_robot;
   const CartesianController* m_controller;
   VecN m_tau;
-  SimbodyPlant::EnergyAudit* m_audit;
-  std::unique_ptr<Built> m_b;
+  std::unique_ptr<RunSystem> m_b;
   SimTK::RungeKuttaMersonIntegrator m_integ;
   Vec2 m_X0 = Vec2::Zero();
-  double m_E0 = 0;
-  VecN m_betaStart;
-  double m_dampingLoss = 0, m_lastPower = 0, m_lastT = 0;
-  double m_frictionLoss = 0, m_lastFrictionPower = 0;
 };
 
 SimulationResult run(const Robot& robot, const CartesianController* controller, const VecN& tau,
-                     const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt,
-                     SimbodyPlant::EnergyAudit* audit) {
+                     const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt) {
   const detail::RunClock clock(opt.duration_s, opt.sample_hz, controller ? controller->params().rate_hz : 0.0);
   SimulationResult result;
-  SimbodyRun plant(robot, controller, tau, plantOptions, opt, audit);
+  SimbodyRun plant(robot, controller, tau, plantOptions, opt);
   detail::driveRun(plant, clock, controller ? &controller->trajectory() : nullptr, opt, "simbody", result);
   plant.finish(result);
   return result;
@@ -746,26 +710,35 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
 
 }  // namespace
 
-SimbodyPlant::SimbodyPlant(std::shared_ptr<const CartesianController> controller, SimbodyPlantOptions options)
-    : m_controller(std::move(controller)), m_options(options) {
-  if (!m_controller) throw std::invalid_argument("simbody plant: a controller is required");
+namespace {
+void requireValid(const SimbodyPlantOptions& options) {
   if (options.cable.model == CableModel::Elastic && !(options.cable.stiffness_EA_N > 0))
     throw std::invalid_argument("simbody plant: cable stiffness EA must be > 0 N");
   if (!(options.cable.damping_Nspm >= 0)) throw std::invalid_argument("simbody plant: cable damping must be >= 0");
   if (!(options.capture_speed_mps >= 0)) throw std::invalid_argument("simbody plant: capture speed must be >= 0");
 }
+}  // namespace
+
+SimbodyPlant::SimbodyPlant(std::shared_ptr<const CartesianController> controller, SimbodyPlantOptions options)
+    : m_controller(std::move(controller)), m_options(options) {
+  if (!m_controller) throw std::invalid_argument("simbody plant: a controller is required");
+  requireValid(options);
+}
 
 SimbodyPlant::~SimbodyPlant() = default;
 
 SimulationResult SimbodyPlant::simulate(const SimulationOptions& options) const {
-  return run(m_controller->robot(), m_controller.get(), VecN(), m_options, options, nullptr);
+  return run(m_controller->robot(), m_controller.get(), VecN(), m_options, options);
 }
 
-SimulationResult SimbodyPlant::simulateOpenLoop(const VecN& tau, const SimulationOptions& options,
-                                                EnergyAudit* audit) const {
-  const Robot& robot = m_controller->robot();
-  if (tau.size() != robot.numCables()) throw std::invalid_argument("simbody plant: one torque per cable");
-  return run(robot, nullptr, tau, m_options, options, audit);
+SimulationResult SimbodyPlant::simulateConstantTorques(const Robot& robot, const VecN& tau,
+                                                       const SimulationOptions& options,
+                                                       SimbodyPlantOptions plantOptions) {
+  if (tau.size() != robot.numCables())
+    throw std::invalid_argument("simbody plant: " + std::to_string(tau.size()) + " torques for " +
+                                std::to_string(robot.numCables()) + " cables");
+  requireValid(plantOptions);
+  return run(robot, nullptr, tau, plantOptions, options);
 }
 
 }  // namespace cddr

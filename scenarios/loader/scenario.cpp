@@ -325,7 +325,7 @@ std::string printable(const std::string& in, std::size_t max = 80) {
 }
 
 /// The value as written (scalars) or as compact flow YAML, one line, short.
-std::string render(const YAML::Node& n) {
+std::string shownValue(const YAML::Node& n) {
   std::string s;
   if (!n.IsDefined() || n.IsNull()) {
     s = "null";
@@ -549,7 +549,7 @@ class Loader {
     if (root_.IsDefined() && !root_.IsNull() && !root_.IsMap())
       error("", root_.Mark(),
             "the top level must be a map of sections (" + plainList(childNames(schema())) + ")",
-            render(root_));
+            shownValue(root_));
     checkStructure(root_, schema(), "");
     Scenario s = readValues();
     flush();  // every override, structure and value error, in one message
@@ -598,7 +598,7 @@ class Loader {
   void valueError(const std::string& path, const std::string& problem,
                   const std::string& fallback) {
     if (auto e = lookup(path)) {
-      error(path, e->key.Mark(), problem, render(e->value));
+      error(path, e->key.Mark(), problem, shownValue(e->value));
     } else {
       std::string m = where(path, YAML::Mark::null_mark()) + path + ": " + problem +
                       " (found `" + printable(fallback) + "`, the default)";
@@ -728,7 +728,7 @@ class Loader {
         error(path, node.Mark(),
               "expected a map (with keys " + plainList(childNames(spec)) + "), found " +
                   kindOf(node),
-              render(node));
+              shownValue(node));
       return;
     }
     std::map<std::string, int> seen;
@@ -736,7 +736,7 @@ class Loader {
       const YAML::Node k = it->first;
       const YAML::Node v = it->second;
       if (!k.IsScalar()) {
-        error(path, k.Mark(), "keys must be plain names, found " + kindOf(k), render(k));
+        error(path, k.Mark(), "keys must be plain names, found " + kindOf(k), shownValue(k));
         continue;
       }
       const std::string name = k.Scalar();
@@ -799,15 +799,15 @@ class Loader {
   bool number(const std::string& path, const YAML::Node& value, const YAML::Mark& mark,
               bool allowInf, double& out, const std::string& role = "",
               const std::string& whole = "") {
-    const std::string shown = whole.empty() ? render(value) : whole;
+    const std::string shown = whole.empty() ? shownValue(value) : whole;
     const std::string as = role.empty() ? "" : " as " + role;
-    const std::string part = role.empty() ? "" : " (" + role + " = " + render(value) + ")";
+    const std::string part = role.empty() ? "" : " (" + role + " = " + shownValue(value) + ")";
     double v = 0;
     switch (scalarToDouble(value, v)) {
       case NumStatus::kNotNumber:
         error(path, mark,
               "expected a number" + as + ", found " + kindOf(value) +
-                  (role.empty() ? "" : " `" + render(value) + "`"),
+                  (role.empty() ? "" : " `" + shownValue(value) + "`"),
               shown);
         return false;
       case NumStatus::kRange:
@@ -846,12 +846,12 @@ class Loader {
       auto r = std::from_chars(b, s.data() + s.size(), v);
       ok = r.ec == std::errc() && r.ptr == s.data() + s.size();
       if (r.ec == std::errc::result_out_of_range || v > 1000000000LL || v < -1000000000LL) {
-        error(path, e->key.Mark(), "integer out of range", render(n));
+        error(path, e->key.Mark(), "integer out of range", shownValue(n));
         return;
       }
     }
     if (!ok) {
-      error(path, e->key.Mark(), "expected an integer, found " + kindOf(n), render(n));
+      error(path, e->key.Mark(), "expected an integer, found " + kindOf(n), shownValue(n));
       return;
     }
     out = static_cast<int>(v);
@@ -872,7 +872,7 @@ class Loader {
         return;
       }
     }
-    error(path, e->key.Mark(), "expected `true` or `false`, found " + kindOf(n), render(n));
+    error(path, e->key.Mark(), "expected `true` or `false`, found " + kindOf(n), shownValue(n));
   }
 
   /// False when the key is given but is not a string (the error is reported).
@@ -880,14 +880,14 @@ class Loader {
     auto e = lookup(path);
     if (!e) return true;
     if (!e->value.IsScalar()) {
-      error(path, e->key.Mark(), "expected a string, found " + kindOf(e->value), render(e->value));
+      error(path, e->key.Mark(), "expected a string, found " + kindOf(e->value), shownValue(e->value));
       return false;
     }
     // toYaml could not write other bytes back (yaml-cpp's emitter replaces
     // them), and the name becomes a folder and a JSON string
     if (!isUtf8(e->value.Scalar())) {
       error(path, e->key.Mark(),
-            "must be UTF-8 text (the bytes shown as \\xNN are not)", render(e->value));
+            "must be UTF-8 text (the bytes shown as \\xNN are not)", shownValue(e->value));
       return false;
     }
     out = e->value.Scalar();
@@ -916,18 +916,18 @@ class Loader {
     error(path, e->key.Mark(),
           (n.IsScalar() ? std::string("unknown value") : "expected one of the names, found " + kindOf(n)) +
               "; allowed: " + plainList(allowed) + hint,
-          render(n));
+          shownValue(n));
   }
 
   bool point(const std::string& path, const YAML::Node& n, const YAML::Mark& mark, Point& out) {
     if (!n.IsSequence() || n.size() != 2) {
       error(path, mark, "expected a point [x, y] (a list of 2 numbers), found " + kindOf(n),
-            render(n));
+            shownValue(n));
       return false;
     }
     Point p{};
     for (std::size_t i = 0; i < 2; ++i)
-      if (!number(path, n[i], mark, false, p[i], i == 0 ? "x" : "y", render(n))) return false;
+      if (!number(path, n[i], mark, false, p[i], i == 0 ? "x" : "y", shownValue(n))) return false;
     out = p;
     return true;
   }
@@ -952,7 +952,7 @@ class Loader {
       error(path, e->key.Mark(),
             "expected a list of points [[x, y], ...] (or null for the regular polygon), found " +
                 kindOf(n),
-            render(n));
+            shownValue(n));
       return;
     }
     std::vector<Point> ps;
@@ -968,7 +968,7 @@ class Loader {
       error(path, e->key.Mark(),
             "at least 3 anchors are needed (a planar robot needs n >= 3 cables); the list "
             "has " + std::to_string(ps.size()),
-            render(n));
+            shownValue(n));
       return;
     }
     if (ps.size() > static_cast<std::size_t>(kMaxCables)) {
@@ -1070,14 +1070,14 @@ class Loader {
 
   std::string anchorsFound(const std::vector<Point>& A) const {
     auto e = lookup("robot.anchors");
-    return e ? render(e->value) : formatPoints(A);
+    return e ? shownValue(e->value) : formatPoints(A);
   }
 
   void anchorError(std::size_t i, const std::string& problem, const Point& p) {
     const std::string path = anchorPath(i);
     auto e = lookup("robot.anchors");
     const bool written = e && e->value.IsSequence() && i < e->value.size();
-    error(path, anchorMark(i), problem, written ? render(e->value[i]) : formatPoint(p));
+    error(path, anchorMark(i), problem, written ? shownValue(e->value[i]) : formatPoint(p));
   }
 
   /// The explicit anchors must be a convex polygon listed counter-clockwise.

@@ -66,20 +66,12 @@ class SimbodyPlant final : public Plant {
   SimulationResult simulate(const SimulationOptions& options) const override;
   std::string name() const override { return "simbody"; }
 
-  /// Open-loop run for tests: constant motor torques (no controller).
-  /// Returns the samples and, in energy_*, the kinetic energy change, motor
-  /// work, damping loss and friction loss integrated over the run (J):
-  /// kinetic_change = motor_work + gravity_work - damping_loss - friction_loss
-  /// (rigid taut cables do no net work).
-  struct EnergyAudit {
-    double kinetic_change_J = 0, motor_work_J = 0, damping_loss_J = 0;
-    /// Pulley friction loss, integral of sum tau_c tanh(betad / w_s) betad dt
-    /// (trapezoidal rule on the samples, like damping_loss); 0 when tau_c = 0.
-    double friction_loss_J = 0;
-    double gravity_work_J = 0;  ///< work of gravity and of the external force F_ext
-  };
-  SimulationResult simulateOpenLoop(const VecN& tau_Nm, const SimulationOptions& options,
-                                    EnergyAudit* audit = nullptr) const;
+  /// A run with constant motor torques tau (N m, one per cable) and no
+  /// controller, from rest at `options.initial_position_m` (NaN: the origin).
+  /// Rows carry no reference and no controller output.
+  static SimulationResult simulateConstantTorques(const Robot& robot, const VecN& tau_Nm,
+                                                  const SimulationOptions& options,
+                                                  SimbodyPlantOptions plant_options = {});
 
  private:
   std::shared_ptr<const CartesianController> m_controller;
