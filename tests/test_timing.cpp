@@ -188,5 +188,51 @@ TEST(Timing, RowsCarryTheReferenceAtTheirOwnTime) {
   EXPECT_GT(stale, 1e-3) << "the held output's reference should be older than the row";
 }
 
+
+TEST(FailurePolicy, IsThePlantsOwnInBothPlants) {
+  // SimulationOptions' policy, applied by the run driver whatever the plant:
+  // a streak of allocations that are not Optimal, leaving the polygon, and
+  // the caller's stop, each ending the run at the row that decides it, with
+  // that row kept.
+  for (const bool simbody : {false, true}) {
+    const std::string plant = simbody ? "simbody" : "reduced";
+    auto run = [&](std::shared_ptr<const CartesianController> ctrl, const SimulationOptions& opt) {
+      return simbody ? SimbodyPlant(ctrl).simulate(opt) : ReducedPlant(ctrl).simulate(opt);
+    };
+    // T_max below what the circle needs: no allocation is Optimal.
+    auto tight = std::make_shared<CartesianController>(std::make_shared<const Robot>(paperTriangle()),
+                                                       makeCircle(CircleParams{}),
+                                                       makeExactAllocator(TensionLimits{1.0, 1.2}), ControllerParams{});
+    SimulationOptions opt;
+    opt.max_consecutive_allocator_failures = 5;
+    auto r = run(tight, opt);
+    EXPECT_FALSE(r.completed) << plant;
+    EXPECT_EQ(r.failure_kind, "allocator_infeasible") << plant << ": " << r.failure;
+    EXPECT_EQ(r.samples.size(), 6u) << plant << ": the run ends at the sixth row not Optimal";
+    EXPECT_DOUBLE_EQ(r.failure_time_s, r.samples.back().t_s);
+
+    // A circle too big for the triangle: the mass leaves it.
+    CircleParams big;
+    big.radius_m = 0.27;
+    big.period_s = 0.4;
+    big.start_angle_rad = -M_PI / 2;
+    auto outside = std::make_shared<CartesianController>(std::make_shared<const Robot>(paperTriangle()), makeCircle(big),
+                                                         makeExactAllocator(TensionLimits{1.0, 1e9}), ControllerParams{});
+    SimulationOptions stop;
+    stop.duration_s = 0.6;
+    stop.stop_outside = true;
+    r = run(outside, stop);
+    EXPECT_EQ(r.failure_kind, "left_workspace") << plant << ": " << r.failure;
+    ASSERT_FALSE(r.samples.empty());
+    EXPECT_LT(insideDistance(paperTriangle().params().anchors_m, r.samples.back().X), 0.0) << plant;
+
+    SimulationOptions caller;
+    caller.on_sample = [](const PlantSample& row) { return row.t_s < 0.1 - 1e-12; };
+    r = run(tautCircleAt(0), caller);
+    EXPECT_EQ(r.failure_kind, "stopped") << plant;
+    EXPECT_DOUBLE_EQ(r.samples.back().t_s, 0.1) << plant;
+  }
+}
+
 }  // namespace
 }  // namespace cddr

@@ -156,7 +156,7 @@ SimulationResult ReducedPlant::simulate(const SimulationOptions& opt) const {
   const detail::RunClock clock(opt.duration_s, opt.sample_hz, m_controller->params().rate_hz);
   SimulationResult result;
   ReducedRun plant(*m_controller, opt, result.control_evaluations);
-  detail::driveRun(plant, clock, &m_controller->trajectory(), opt, "reduced model", result);
+  detail::driveRun(plant, clock, m_controller->robot(), &m_controller->trajectory(), opt, "reduced model", result);
   return result;
 }
 

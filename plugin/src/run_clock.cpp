@@ -15,24 +15,63 @@ std::string atTime(double t) {
 
 }  // namespace
 
-void driveRun(SteppedPlant& plant, const RunClock& clock, const Trajectory* trajectory,
+namespace {
+
+bool finiteRow(const PlantSample& row) {
+  return row.X.allFinite() && row.Xd.allFinite() && row.tension_N.allFinite() && row.beta_rad.allFinite() &&
+         row.betad_radps.allFinite() && row.control.tau_Nm.allFinite() && row.control.tension_cmd_N.allFinite() &&
+         row.control.F_V.allFinite();
+}
+
+}  // namespace
+
+void driveRun(SteppedPlant& plant, const RunClock& clock, const Robot& robot, const Trajectory* trajectory,
               const SimulationOptions& options, const std::string& name, SimulationResult& result) {
   result.samples.clear();
   if (options.keep_samples) result.samples.reserve(static_cast<size_t>(clock.numSamples()));
-  // The row's reference is X_R at the row's own time, not the one the held
-  // controller output was computed for (that stays in row.control.ref).
+  int notOptimal = 0;
+  double notOptimalSince = 0;
+  auto fail = [&](const char* kind, const std::string& why, double t) {
+    result.completed = false;
+    result.failure_kind = kind;
+    result.failure = why + atTime(t);
+    result.failure_time_s = t;
+    return false;
+  };
+  // One row: the reference at its own time (the held controller output keeps
+  // its own in row.control.ref), recorded, then the failure policy.
   auto emit = [&](PlantSample row) {
-    if (!row.X.allFinite()) throw std::runtime_error("non-finite end-effector position");
     if (trajectory) row.ref = trajectory->at(row.t_s);
     const bool go = options.on_sample ? options.on_sample(row) : true;
+    const double t = row.t_s;
+    const bool finite = finiteRow(row);
+    const AllocationStatus status = row.control.status;
+    const double inside = insideDistance(robot.params().anchors_m, row.X);
+    const Vec2 X = row.X;
     if (options.keep_samples) result.samples.push_back(std::move(row));
-    return go;
+    if (!finite) return fail("non_finite", "non-finite value (NaN or infinity) in the state or the commands", t);
+    if (status != AllocationStatus::Optimal) {
+      if (notOptimal++ == 0) notOptimalSince = t;
+      if (options.max_consecutive_allocator_failures > 0 && notOptimal > options.max_consecutive_allocator_failures)
+        return fail("allocator_infeasible",
+                    "tension allocation not Optimal (" + toString(status) + ") for " + std::to_string(notOptimal) +
+                        " consecutive samples since t = " + std::to_string(notOptimalSince) + " s; stopped",
+                    t);
+    } else {
+      notOptimal = 0;
+    }
+    if (options.stop_outside && inside < 0) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "the end effector left the anchors' polygon (X = (%.4g, %.4g) m, %.3g mm beyond an edge)", X.x(),
+                    X.y(), -1e3 * inside);
+      return fail("left_workspace", buf, t);
+    }
+    if (!go) return fail("stopped", "stopped by the caller", t);
+    return true;
   };
   try {
-    if (!emit(plant.sample())) {
-      result.failure = "stopped at t = 0 s";
-      return;
-    }
+    if (!emit(plant.sample())) return;
     long tick = 1;
     for (long k = 1; k < clock.numSamples(); ++k) {
       double t = clock.sampleTime(k);
@@ -44,15 +83,11 @@ void driveRun(SteppedPlant& plant, const RunClock& clock, const Trajectory* traj
       }
       const double limit = tick <= clock.numTicks() ? clock.tickTime(tick) : clock.duration();
       plant.advanceTo(t, std::max(t, limit));
-      if (!emit(plant.sample())) {
-        result.failure = "stopped" + atTime(t);
-        return;
-      }
+      if (!emit(plant.sample())) return;
     }
     result.completed = true;
   } catch (const std::exception& e) {
-    result.completed = false;
-    result.failure = name + ": " + e.what() + atTime(plant.time());
+    fail("integrator", name + ": " + e.what(), plant.time());
   }
 }
 

@@ -85,9 +85,11 @@ class SteppedPlant {
 /// Runs `plant` through the instants of `clock`: every tick, every sample, in
 /// order. Rows get the reference at their own time from `trajectory` (when
 /// given), go to options.on_sample and, with options.keep_samples, into
-/// result.samples. Exceptions from the plant end the run with
+/// result.samples; then the failure policy of SimulationOptions decides
+/// whether the run goes on (`robot`: the anchors' polygon for stop_outside).
+/// Exceptions from the plant end the run with failure_kind "integrator" and
 /// result.failure = `name`: what().
-void driveRun(SteppedPlant& plant, const RunClock& clock, const Trajectory* trajectory,
+void driveRun(SteppedPlant& plant, const RunClock& clock, const Robot& robot, const Trajectory* trajectory,
               const SimulationOptions& options, const std::string& name, SimulationResult& result);
 
 }  // namespace cddr::detail

@@ -703,7 +703,7 @@ SimulationResult run(const Robot& robot, const CartesianController* controller, 
   const detail::RunClock clock(opt.duration_s, opt.sample_hz, controller ? controller->params().rate_hz : 0.0);
   SimulationResult result;
   SimbodyRun plant(robot, controller, tau, plantOptions, opt);
-  detail::driveRun(plant, clock, controller ? &controller->trajectory() : nullptr, opt, "simbody", result);
+  detail::driveRun(plant, clock, robot, controller ? &controller->trajectory() : nullptr, opt, "simbody", result);
   plant.finish(result);
   return result;
 }

@@ -117,7 +117,8 @@ struct Summary {
   /// left the anchors' polygon), "exception" (an error thrown during the
   /// run); "" when completed.
   std::string failure_kind;
-  double failure_time_s = 0;     ///< simulated time of the failure (the last sample's)
+  double failure_time_s = 0;     ///< simulated time of the failure: the failing row's, or the plant's
+                                 ///< when the plant itself gave up
   /// "" when the run was not rendered or rendering succeeded; else
   /// "failed: <why>" (the simulation's results stand).
   std::string rendering;

@@ -202,13 +202,6 @@ double estimatedCsvBytes(const scenario::Scenario& s) {
 
 namespace {
 
-bool finiteSample(const PlantSample& row) {
-  return row.X.allFinite() && row.Xd.allFinite() && row.tension_N.allFinite() &&
-         row.beta_rad.allFinite() && row.betad_radps.allFinite() &&
-         row.control.tau_Nm.allFinite() && row.control.tension_cmd_N.allFinite() &&
-         row.control.F_V.allFinite();
-}
-
 std::string at(double t) {
   char buf[64];
   std::snprintf(buf, sizeof buf, " at t = %.6g s", t);
@@ -236,51 +229,17 @@ RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {
   if (std::isfinite(s.robot.initial_position[0]))
     opt.initial_position_m = Vec2(s.robot.initial_position[0], s.robot.initial_position[1]);
 
-  // Our own checks on every sample, before the caller's.
+  // The failure policy is the plants' (SimulationOptions); here the rows go
+  // to the writer and the summary, then to the caller.
+  opt.max_consecutive_allocator_failures = kMaxConsecutiveAllocatorFailures;
+  opt.stop_outside = s.simulation.stop_outside;
   SummaryAccumulator summary(s);
-  std::string failure, kind;
-  double failureTime = 0;
-  int notOptimal = 0;
-  double notOptimalSince = 0;
   opt.on_sample = [&](const PlantSample& row) {
     if (options.writer) options.writer->add(row);
     summary.add(row);
-    if (!finiteSample(row)) {
-      kind = "non_finite";
-      failure = "non-finite value (NaN or infinity) in the state or the commands" + at(row.t_s);
-      failureTime = row.t_s;
-      return false;
-    }
-    if (row.control.status != AllocationStatus::Optimal) {
-      if (notOptimal++ == 0) notOptimalSince = row.t_s;
-      if (notOptimal > kMaxConsecutiveAllocatorFailures) {
-        kind = "allocator_infeasible";
-        failure = "tension allocation not Optimal (" + toString(row.control.status) + ") for " +
-                  std::to_string(notOptimal) + " consecutive samples since t = " +
-                  std::to_string(notOptimalSince) + " s; stopped" + at(row.t_s);
-        failureTime = row.t_s;
-        return false;
-      }
-    } else {
-      notOptimal = 0;
-    }
-    if (s.simulation.stop_outside && summary.lastInsideDistance() < 0) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "the end effector left the anchors' polygon (X = (%.4g, %.4g) m, %.3g mm beyond an edge)",
-                    row.X.x(), row.X.y(), -1e3 * summary.lastInsideDistance());
-      kind = "left_workspace";
-      failure = buf + at(row.t_s);
-      failureTime = row.t_s;
-      return false;
-    }
-    if (options.on_sample && !options.on_sample(row)) {
-      kind = "stopped";
-      failure = "stopped by the caller" + at(row.t_s);
-      failureTime = row.t_s;
-      return false;
-    }
-    return true;
+    return options.on_sample ? options.on_sample(row) : true;
   };
+  std::string failure, kind;
   const auto start = std::chrono::steady_clock::now();
   try {
     out.result = plant->simulate(opt);
@@ -296,16 +255,13 @@ RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {
   if (!kind.empty()) {
     out.result.completed = false;
     out.result.failure = failure;
+    out.result.failure_kind = kind;
   }
   out.summary = summary.finish(out.result, wall);
   if (!out.summary.completed) {
-    if (kind.empty()) {
-      kind = "integrator";
-      failureTime = out.summary.end_time_s;
-    }
-    out.summary.failure_kind = kind;
-    out.summary.failure_time_s = failureTime;
-    if (out.summary.failure.empty()) out.summary.failure = "the run stopped early" + at(failureTime);
+    out.summary.failure_kind = out.result.failure_kind.empty() ? "integrator" : out.result.failure_kind;
+    out.summary.failure_time_s = out.result.failure_kind.empty() ? out.summary.end_time_s : out.result.failure_time_s;
+    if (out.summary.failure.empty()) out.summary.failure = "the run stopped early" + at(out.summary.failure_time_s);
   }
   return out;
 }

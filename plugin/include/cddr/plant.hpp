@@ -54,6 +54,17 @@ struct SimulationOptions {
   /// Keep every row in SimulationResult::samples. A caller that streams the
   /// rows from on_sample sets it false, so memory does not grow with the run.
   bool keep_samples = true;
+
+  // The failure policy, the same in every plant: the run ends, keeping the
+  // rows so far (the failing one included), when
+  //   * a row holds NaN or infinity (failure_kind "non_finite");
+  //   * more than this many consecutive rows have an allocation that is not
+  //     Optimal ("allocator_infeasible"; 0 = never);
+  int max_consecutive_allocator_failures = 100;
+  //   * stop_outside and a row's end effector is outside the anchors' polygon
+  //     ("left_workspace");
+  bool stop_outside = false;
+  //   * on_sample returns false ("stopped").
 };
 
 struct SimulationResult {
@@ -61,6 +72,12 @@ struct SimulationResult {
   std::vector<CableEvent> events;
   bool completed = false;      ///< reached duration_s
   std::string failure;         ///< why not, when !completed
+  /// A word for the failure, for scripts: "integrator" (the plant gave up),
+  /// "non_finite" (NaN or infinity in a row), "allocator_infeasible" (too
+  /// many consecutive allocations not Optimal), "left_workspace" (stop_outside),
+  /// "stopped" (on_sample said stop); "" when completed.
+  std::string failure_kind;
+  double failure_time_s = 0;   ///< time of the row (or of the plant) where it failed
   long control_evaluations = 0;
 };
 
