@@ -138,7 +138,7 @@ struct SimulationConfig {
   std::string model = "simbody";  ///< simbody | reduced (plantModels())
   double duration = SimulationOptions{}.duration_s;  ///< s (> 0)
   double accuracy = SimulationOptions{}.accuracy;  ///< integrator relative accuracy (0, 1e-2]
-  bool stop_outside = false;      ///< end the run (failure_kind "left_workspace")
+  bool stop_outside = SimulationOptions{}.stop_outside;  ///< end the run (failure_kind "left_workspace")
                                   ///< when the end effector leaves the anchors' polygon
 };
 
