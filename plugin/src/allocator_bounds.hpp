@@ -1,9 +1,10 @@
 // Shared by the allocators (not a public header).
 #pragma once
 
+#include "format.hpp"
+
 #include <Eigen/Core>
 
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -15,13 +16,6 @@ inline void requireBoundSizes(Eigen::Index cables, const Eigen::VectorXd& lower,
     throw std::invalid_argument("allocator: per-cable bounds have sizes " + std::to_string(lower.size()) +
                                 " and " + std::to_string(upper.size()) + " for " + std::to_string(cables) +
                                 " cables");
-}
-
-/// A number in a message, as an ostream writes it (6 significant digits).
-inline std::string formatValue(double value) {
-  std::ostringstream os;
-  os << value;
-  return os.str();
 }
 
 }  // namespace cddr::detail

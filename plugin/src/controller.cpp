@@ -1,5 +1,7 @@
 #include "cddr/controller.hpp"
 
+#include "format.hpp"
+
 #include "controller_stages.hpp"
 
 #include <cmath>
@@ -18,23 +20,23 @@ CartesianController::CartesianController(std::shared_ptr<const Robot> robot,
       m_params(params) {
   if (!m_robot || !m_trajectory || !m_allocator)
     throw std::invalid_argument("controller: robot, trajectory and allocator are required");
-  if (!(m_params.kp >= 0)) throw std::invalid_argument("controller: kp = " + std::to_string(m_params.kp) + " must be >= 0");
-  if (!(m_params.kd >= 0)) throw std::invalid_argument("controller: kd = " + std::to_string(m_params.kd) + " must be >= 0");
+  if (!(m_params.kp >= 0)) throw std::invalid_argument("controller: kp = " + detail::formatValue(m_params.kp) + " must be >= 0");
+  if (!(m_params.kd >= 0)) throw std::invalid_argument("controller: kd = " + detail::formatValue(m_params.kd) + " must be >= 0");
   if (!(m_params.rate_hz >= 0))
-    throw std::invalid_argument("controller: rate_hz = " + std::to_string(m_params.rate_hz) + " must be >= 0");
+    throw std::invalid_argument("controller: rate_hz = " + detail::formatValue(m_params.rate_hz) + " must be >= 0");
   if (!(m_params.tau_min_Nm < m_params.tau_max_Nm))
-    throw std::invalid_argument("controller: tau_min = " + std::to_string(m_params.tau_min_Nm) +
-                                " N m must be < tau_max = " + std::to_string(m_params.tau_max_Nm) + " N m");
+    throw std::invalid_argument("controller: tau_min = " + detail::formatValue(m_params.tau_min_Nm) +
+                                " N m must be < tau_max = " + detail::formatValue(m_params.tau_max_Nm) + " N m");
   if (m_params.encoder_counts_per_rev < 0)
     throw std::invalid_argument("controller: encoder_counts_per_rev = " +
                                 std::to_string(m_params.encoder_counts_per_rev) + " must be >= 0");
   if (!(m_params.encoder_noise_rad >= 0) || !std::isfinite(m_params.encoder_noise_rad))
-    throw std::invalid_argument("controller: encoder_noise = " + std::to_string(m_params.encoder_noise_rad) +
+    throw std::invalid_argument("controller: encoder_noise = " + detail::formatValue(m_params.encoder_noise_rad) +
                                 " rad must be finite and >= 0");
   if (m_params.rate_measurement == RateMeasurement::Differenced && !(m_params.rate_hz > 0))
     throw std::invalid_argument(
         "controller: differenced rate measurement needs a sampled controller (rate_hz > 0), got rate_hz = " +
-        std::to_string(m_params.rate_hz));
+        detail::formatValue(m_params.rate_hz));
   // Last: the torque reading's check on the radii (VirtualInputScale).
   m_stages = std::make_shared<const detail::ControllerStages>(*m_robot, m_params);
 }

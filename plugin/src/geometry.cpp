@@ -1,5 +1,7 @@
 #include "cddr/geometry.hpp"
 
+#include "format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,7 +21,7 @@ double cross(const Vec2& a, const Vec2& b, const Vec2& c) {
 std::vector<Vec2> regularPolygonAnchors(int n, double side_m) {
   if (n < 3) throw std::invalid_argument("robot: a regular polygon needs n >= 3 vertices, got " + std::to_string(n));
   if (!(side_m > 0) || !std::isfinite(side_m))
-    throw std::invalid_argument("robot: side = " + std::to_string(side_m) + " m must be > 0");
+    throw std::invalid_argument("robot: side = " + detail::formatValue(side_m) + " m must be > 0");
   const double R = side_m / (2.0 * std::sin(M_PI / n));  // circumradius, m
   std::vector<Vec2> anchors;
   for (int k = 0; k < n; ++k) {

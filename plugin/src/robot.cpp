@@ -1,5 +1,7 @@
 #include "cddr/robot.hpp"
 
+#include "format.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -15,11 +17,7 @@ namespace {
   throw std::invalid_argument("robot: " + what);
 }
 
-std::string str(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+std::string str(double v) { return detail::formatValue(v); }
 
 }  // namespace
 

@@ -129,9 +129,10 @@ struct AllocatorConfig {
   std::string method = "ipopt";   ///< ipopt | exact (allocatorMethods())
   double min_tension = TensionLimits{}.min_N;  ///< N (>= 0)
   double max_tension = TensionLimits{}.max_N;  ///< N (> min)
-  bool ipopt_seed_from_exact = IpoptSettings{}.seed_from_exact;  ///< ipopt only: start Ipopt at the exact
-                                  ///< solver's optimum (about 0.3 ms a call)
-                                  ///< instead of a cold start (about 7.5 ms)
+  bool ipopt_seed_from_exact = IpoptSettings{}.seed_from_exact;
+                                  ///< ipopt only: start Ipopt at the exact
+                                  ///< solver's optimum instead of a cold start
+                                  ///< (see the README's benchmarks for the cost)
 };
 
 struct SimulationConfig {

@@ -302,7 +302,7 @@ std::vector<Field> table() {
   t.push_back(boolean("allocator.ipopt_seed_from_exact", CDDR_MEMBER(bool, allocator.ipopt_seed_from_exact),
                       "`ipopt` only: start Ipopt at the exact solver's optimum (nudged inside the bounds); Ipopt "
                       "then verifies it and iterates on if it is not optimal. `false` = an independent cold start "
-                      "(~25x slower, see the README's benchmarks)"));
+                      "(~60x slower, see the README's benchmarks)"));
 
   // ------------------------------------------------------------ simulation
   t.push_back(choice("simulation.model", plantModels(), CDDR_MEMBER(std::string, simulation.model), "plant"));
