@@ -36,14 +36,22 @@ std::function<std::string(double)> evenPixels(int lo, int hi) {
   };
 }
 
+/// What every field has: its path, kind and documentation.
+Field declared(const std::string& path, Kind kind, const std::string& unit, const std::string& meaning,
+               const std::string& allowed) {
+  Field f;
+  f.path = path;
+  f.kind = kind;
+  f.unit = unit;
+  f.meaning = meaning;
+  f.allowed = allowed;
+  return f;
+}
+
 template <class E>
 Field choice(const std::string& path, const Choices<E>& table, std::string& (*member)(Scenario&),
              const std::string& meaning, const std::string& allowed = "") {
-  Field f;
-  f.path = path;
-  f.kind = Kind::Choice;
-  f.meaning = meaning;
-  f.allowed = allowed;
+  Field f = declared(path, Kind::Choice, "", meaning, allowed);
   for (const Choice<E>& c : table) {
     f.choices.push_back(c.name);
     f.choice_docs.push_back(c.doc);
@@ -55,12 +63,7 @@ Field choice(const std::string& path, const Choices<E>& table, std::string& (*me
 Field number(const std::string& path, double& (*member)(Scenario&), const std::string& unit,
              const std::string& meaning, const std::string& allowed,
              std::function<std::string(double)> check = {}) {
-  Field f;
-  f.path = path;
-  f.kind = Kind::Number;
-  f.unit = unit;
-  f.meaning = meaning;
-  f.allowed = allowed;
+  Field f = declared(path, Kind::Number, unit, meaning, allowed);
   f.check = std::move(check);
   f.number = member;
   return f;
@@ -75,47 +78,29 @@ Field infinite(Field f, const std::string& note = "") {
 Field integer(const std::string& path, int& (*member)(Scenario&), const std::string& meaning,
               const std::string& allowed, std::function<std::string(double)> check,
               const std::string& unit = "") {
-  Field f;
-  f.path = path;
-  f.kind = Kind::Integer;
-  f.unit = unit;
-  f.meaning = meaning;
-  f.allowed = allowed;
+  Field f = declared(path, Kind::Integer, unit, meaning, allowed);
   f.check = std::move(check);
   f.integer = member;
   return f;
 }
 
 Field boolean(const std::string& path, bool& (*member)(Scenario&), const std::string& meaning) {
-  Field f;
-  f.path = path;
-  f.kind = Kind::Bool;
-  f.meaning = meaning;
-  f.allowed = "`true`, `false`";
+  Field f = declared(path, Kind::Bool, "", meaning, "`true`, `false`");
   f.boolean = member;
   return f;
 }
 
 Field point(const std::string& path, Point& (*member)(Scenario&), const std::string& unit,
             const std::string& meaning, const std::string& allowed, bool optional = false) {
-  Field f;
-  f.path = path;
-  f.kind = optional ? Kind::OptionalPoint : Kind::Point;
-  f.unit = unit;
-  f.meaning = meaning;
-  f.allowed = allowed;
+  Field f = declared(path, optional ? Kind::OptionalPoint : Kind::Point, unit, meaning, allowed);
   f.point = member;
   return f;
 }
 
 Field textField(const std::string& path, std::string& (*member)(Scenario&), const std::string& meaning,
                 const std::string& default_doc, const std::string& allowed) {
-  Field f;
-  f.path = path;
-  f.kind = Kind::Text;
-  f.meaning = meaning;
+  Field f = declared(path, Kind::Text, "", meaning, allowed);
   f.default_doc = default_doc;
-  f.allowed = allowed;
   f.text = member;
   return f;
 }
@@ -169,13 +154,9 @@ std::vector<Field> table() {
   t.push_back(number("robot.side", CDDR_MEMBER(double, robot.side), "m", "side length `L_B` of the regular polygon frame",
                      "> 0", positive()));
   {
-    Field f;
-    f.path = "robot.anchors";
-    f.kind = Kind::Points;
-    f.unit = "m";
-    f.meaning = "explicit anchor points `A_i`, one per cable";
+    Field f = declared("robot.anchors", Kind::Points, "m", "explicit anchor points `A_i`, one per cable",
+                       "a list of ≥ 3 points forming a convex polygon, counter-clockwise; or `~`");
     f.default_doc = "`~` (none: the regular polygon of `cables` and `side`)";
-    f.allowed = "a list of ≥ 3 points forming a convex polygon, counter-clockwise; or `~`";
     f.points = CDDR_MEMBER(std::vector<Point>, robot.anchors);
     f.yaml = [](const Scenario& s) {
       if (!s.robot.anchors.empty()) return formatPoints(s.robot.anchors);
