@@ -46,7 +46,7 @@ target_include_directories(cddr_plugin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(cddr_plugin PUBLIC cxx_std_17)
-target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry PRIVATE $<BUILD_INTERFACE:cddr::simbody> $<BUILD_INTERFACE:cddr::ipopt>)
+target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry PRIVATE cddr::simbody cddr::ipopt)
 cddr_simbody_sources(plugin/src/simbody_plant.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
@@ -89,10 +89,29 @@ add_executable(cddr_scenario_reference tools/scenario_reference.cpp)
 target_link_libraries(cddr_scenario_reference PRIVATE cddr_scenario)
 set_target_properties(cddr_scenario_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-install(TARGETS cddr_geometry cddr_plugin EXPORT cddrTargets LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+# ------------------------------------------------- the installed package
+# `cmake --install build --prefix P` gives P/include/cddr, the static
+# libraries cddr::plugin and cddr::geometry (static, as Simbody users link
+# one executable per model: nothing to deploy beside it), the CMake package
+# (find_package(cddr CONFIG), which finds Eigen, Simbody and Ipopt for the
+# plugin's private links), bin/cddr with lib/cddr/cddr_render_module.so,
+# and the shipped scenarios in share/cddr/scenarios.
+include(CMakePackageConfigHelpers)
+set_target_properties(cddr_plugin PROPERTIES EXPORT_NAME plugin)
+set_target_properties(cddr_geometry PROPERTIES EXPORT_NAME geometry)
+set_target_properties(cddr_simbody PROPERTIES EXPORT_NAME simbody)
+install(TARGETS cddr_geometry cddr_plugin cddr_simbody EXPORT cddrTargets
+  LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 install(DIRECTORY plugin/include/cddr DESTINATION include)
-install(EXPORT cddrTargets NAMESPACE cddr:: DESTINATION lib/cmake/cddr)
+install(EXPORT cddrTargets NAMESPACE cddr:: DESTINATION lib/cmake/cddr FILE cddrTargets.cmake)
+configure_package_config_file(cmake/cddrConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cddrConfig.cmake
+  INSTALL_DESTINATION lib/cmake/cddr)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cddrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.cmake
+  DESTINATION lib/cmake/cddr)
 install(TARGETS cddr RUNTIME DESTINATION bin)
+install(DIRECTORY scenarios/paper scenarios/beyond DESTINATION share/cddr/scenarios)
 
 if(CDDR_BUILD_TESTS)
   enable_testing()

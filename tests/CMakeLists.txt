@@ -48,3 +48,27 @@ cddr_test(test_shipped SOURCES test_shipped.cpp LIBS cddr_scenario cddr_render)
 target_compile_definitions(test_shipped PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
   CDDR_SOURCE_DIR_AT_BUILD="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_shipped cddr cddr_render_module)
+
+# The installed package, used by a project outside the tree.
+add_test(NAME Install.ADownstreamProjectBuildsAgainstThePackage
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/install_check "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
+set_tests_properties(Install.ADownstreamProjectBuildsAgainstThePackage PROPERTIES TIMEOUT 600)
+
+# Every public header of the plugin compiles on its own (one translation unit
+# each, the header included twice for its guard), with only the plugin's
+# public include path and Eigen: built with the rest, so a header that needs
+# another one it does not include breaks the build.
+file(GLOB CDDR_PUBLIC_HEADERS RELATIVE ${CMAKE_SOURCE_DIR}/plugin/include
+     ${CMAKE_SOURCE_DIR}/plugin/include/cddr/*.hpp)
+set(CDDR_HEADER_UNITS)
+foreach(header ${CDDR_PUBLIC_HEADERS})
+  string(MAKE_C_IDENTIFIER ${header} unit)
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/public_headers/${unit}.cpp)
+  file(CONFIGURE OUTPUT ${file} CONTENT "#include <${header}>\n#include <${header}>\n")
+  list(APPEND CDDR_HEADER_UNITS ${file})
+endforeach()
+add_library(cddr_public_headers OBJECT ${CDDR_HEADER_UNITS})
+target_include_directories(cddr_public_headers PRIVATE ${CMAKE_SOURCE_DIR}/plugin/include)
+target_link_libraries(cddr_public_headers PRIVATE Eigen3::Eigen)
+target_compile_options(cddr_public_headers PRIVATE -Wall -Wextra)

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the build into a fresh prefix, builds tests/install/consumer
+# against it as a separate CMake project (nothing of the source tree on its
+# include path) and checks that its run of the paper case equals the
+# installed `cddr run` of the same scenario: peak error to 1e-9 m, the same
+# slack events. Usage: check_install.sh BUILD_DIR SOURCE_DIR WORK_DIR [CXX_FLAGS [LINKER_FLAGS]]
+# (the flags of the build, e.g. the sanitizers of tools/sanitize.sh, which a
+# consumer of instrumented static libraries needs as well).
+set -euo pipefail
+build=$1 src=$2 work=$3 cxxflags=${4:-} ldflags=${5:-}
+rm -rf "$work"
+mkdir -p "$work"
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+test -f "$work/prefix/lib/cmake/cddr/cddrConfig.cmake"
+test -f "$work/prefix/share/cddr/scenarios/paper/three_cable_feedforward.yaml"
+cp -r "$src/tests/install/consumer" "$work/consumer"
+cmake -S "$work/consumer" -B "$work/consumer-build" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_EXE_LINKER_FLAGS="$ldflags" \
+  > "$work/configure.log"
+cmake --build "$work/consumer-build" -j2 > "$work/build.log"
+"$work/consumer-build/paper_circle" > "$work/consumer.txt"
+# The installed program, from the prefix, on the installed scenario.
+"$work/prefix/bin/cddr" run "$work/prefix/share/cddr/scenarios/paper/three_cable_feedforward.yaml" \
+  --set allocator.method=exact --no-render --quiet --out "$work/run" > /dev/null
+python3 - "$work/consumer.txt" "$work/run/summary.json" <<'PY'
+import json, sys
+got = dict(line.split() for line in open(sys.argv[1]))
+summary = json.load(open(sys.argv[2]))
+tol = 1e-9  # m: both runs are the same model and allocator; round-off only
+peak, expected = float(got["peak_error_m"]), summary["peak_error_m"]
+print(f"consumer peak {peak:.12g} m, cddr run {expected:.12g} m, tolerance {tol} m")
+print(f"consumer slack events {got['slack_events']}, cddr run {summary['slack_events']}")
+ok = abs(peak - expected) <= tol and int(got["slack_events"]) == summary["slack_events"]
+sys.exit(0 if ok else 1)
+PY
