@@ -40,7 +40,12 @@ TEST_P(ShippedScenario, RunsAndRendersEndToEnd) {
   std::replace(stem.begin(), stem.end(), '/', '_');
   const fs::path dir = fs::temp_directory_path() / ("cddr_shipped_" + stem + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const std::string cmd = std::string(CDDR_BINARY) + " run " + file.string() + " --out " + dir.string() +
+  // Under tools/sanitize.sh the program runs with ASan, but without its leak
+  // check: LeakSanitizer's tracer crashes now and then (signal 11, "Tracer
+  // caught signal") while Mesa's llvmpipe threads are alive at exit, failing
+  // a run that completed. The render tests check leaks in-process.
+  const std::string cmd = "ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" " + std::string(CDDR_BINARY) + " run " +
+                          file.string() + " --out " + dir.string() +
                           " --quiet --set output.video.width=160 --set output.video.height=120 2>&1";
   FILE* pipe = ::popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
