@@ -2,6 +2,7 @@
 // message must name origin, line, key and value), anchor polygons, overrides.
 #include "scenario.hpp"
 #include "scenario_schema.hpp"
+#include "run_files.hpp"
 
 #include "fuzz/overrides_input.hpp"
 
@@ -1741,6 +1742,18 @@ TEST(ScenarioSchema, EveryChoiceNameHasALibraryValueAndEveryDefaultIsAChoice) {
       EXPECT_EQ(f.text(const_cast<Scenario&>(s)), name) << f.path;
     }
   }
+}
+
+
+TEST(ScenarioDocs, OutputTablesOfTheReadmeAreTheContracts) {
+  // README.md lists every timeseries.csv column and summary.json number from
+  // run_files.hpp (build/cddr_scenario_reference README.md rewrites them).
+  std::ifstream in(std::filesystem::path(sourceDir()) / "README.md", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  ASSERT_FALSE(text.str().empty());
+  EXPECT_EQ(runfiles::withOutputTables(text.str()), text.str())
+      << "README.md's output tables differ from run_files.hpp; run build/cddr_scenario_reference README.md";
 }
 
 }  // namespace

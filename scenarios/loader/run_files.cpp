@@ -83,6 +83,80 @@ std::vector<std::string> header(int cables, bool torque) {
   return names;
 }
 
+std::string columnMeaning(Column c) {
+  switch (c) {
+    case Column::Time: return "sample time";
+    case Column::X: return "true end-effector position X, x";
+    case Column::Y: return "true end-effector position X, y";
+    case Column::Vx: return "true end-effector velocity, x";
+    case Column::Vy: return "true end-effector velocity, y";
+    case Column::XR: return "reference X_R at the row's time, x";
+    case Column::YR: return "reference X_R at the row's time, y";
+    case Column::VxR: return "reference velocity, x";
+    case Column::VyR: return "reference velocity, y";
+    case Column::Ex: return "tracking error e = X_R - X, x";
+    case Column::Ey: return "tracking error e = X_R - X, y";
+    case Column::XRdd: return "reference acceleration, x";
+    case Column::YRdd: return "reference acceleration, y";
+    case Column::FVx: return "virtual input F_V of eq. (14), x (N, or N m under the torque reading)";
+    case Column::FVy: return "virtual input F_V of eq. (14), y";
+    case Column::CtrlTime: return "time of the reading the applied controller output was computed from (the last tick)";
+    case Column::XHat: return "the controller's estimate X^ (forward kinematics), x";
+    case Column::YHat: return "the controller's estimate X^, y";
+    case Column::CtrlXR: return "the reference the controller used, x";
+    case Column::CtrlYR: return "the reference the controller used, y";
+    case Column::CtrlEx: return "the controller's error X_R - X^, x";
+    case Column::CtrlEy: return "the controller's error X_R - X^, y";
+    case Column::AllocOk: return "1 when the allocation was Optimal";
+    case Column::Saturated: return "1 when a motor torque sits at a limit";
+    case Column::AccelShortfall: return "dynamic allocation at its limits: |delivered - commanded acceleration|";
+  }
+  return "";
+}
+
+std::string columnMeaning(CableColumn c) {
+  switch (c) {
+    case CableColumn::TensionCmd: return "allocated tension of cable i";
+    case CableColumn::Tension: return "the plant's tension of cable i (Simbody multiplier, or eq. 4)";
+    case CableColumn::Torque: return "motor torque of cable i";
+    case CableColumn::Angle: return "pulley angle of cable i";
+    case CableColumn::Rate: return "pulley rate of cable i";
+    case CableColumn::Slack: return "1 when cable i is slack";
+  }
+  return "";
+}
+
+std::string columnsTable() {
+  std::string t = "| column | meaning |\n|---|---|\n";
+  for (const ColumnRef& c : layout(1)) {
+    std::string name = columnName(c);
+    if (c.per_cable) name.replace(name.find('1'), 1, "<i>");
+    t += "| `" + name + "` | " + (c.per_cable ? columnMeaning(c.cable_column) : columnMeaning(c.column)) + " |\n";
+  }
+  return t;
+}
+
+std::string summaryTable() {
+  std::string t = "| key | unit | meaning |\n|---|---|---|\n";
+  for (const SummaryNumber& n : summaryNumbers())
+    t += "| `" + n.key + "` | " + (n.unit.empty() ? "—" : n.unit) + " | " + n.meaning + " |\n";
+  return t;
+}
+
+std::string withOutputTables(const std::string& text) {
+  std::string out = text;
+  auto replace = [&](const std::string& name, const std::string& table) {
+    const std::string open = "<!-- " + name + " -->", close = "<!-- /" + name + " -->";
+    const std::size_t a = out.find(open), b = out.find(close);
+    if (a == std::string::npos || b == std::string::npos || b < a)
+      throw std::runtime_error("no `" + open + "` ... `" + close + "` block");
+    out = out.substr(0, a + open.size()) + "\n" + table + out.substr(b);
+  };
+  replace("timeseries.csv", columnsTable());
+  replace("summary.json", summaryTable());
+  return out;
+}
+
 HeaderInfo checkHeader(const std::vector<std::string>& names) {
   auto has = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
   HeaderInfo info;

@@ -82,6 +82,20 @@ std::vector<ColumnRef> layout(int cables);
 /// Their names, the header line's cells.
 std::vector<std::string> header(int cables, bool torque_reading);
 
+/// What a column holds, in a few words (units are in the name).
+std::string columnMeaning(Column c);
+std::string columnMeaning(CableColumn c);
+
+/// The reference of timeseries.csv and summary.json as markdown tables
+/// (columns with cable i written as <i>; the numbers of summary.json with
+/// unit and meaning), for the README.
+std::string columnsTable();
+std::string summaryTable();
+/// `text` with the tables between `<!-- timeseries.csv -->` and `<!-- /timeseries.csv -->`
+/// and between `<!-- summary.json -->` and `<!-- /summary.json -->` replaced by
+/// columnsTable() and summaryTable(); throws std::runtime_error when a block is missing.
+std::string withOutputTables(const std::string& text);
+
 /// Reading a header back: the number of cables (the t<i>_N columns) and
 /// whether F_V is in N m. Throws std::runtime_error naming the first column
 /// of the contract that is missing.
