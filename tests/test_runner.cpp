@@ -682,8 +682,9 @@ TEST(Summary, ACableThatStartsSlackIsCountedAsTheTimeSeriesShowsIt) {
   // A vertical robot with no gravity compensation and min_tension 0: the
   // allocator asks nothing of the lower cables, the mass falls towards them,
   // and they start slack. The events must say so at t = 0 and the summary's
-  // slack figures must be what the CSV's slack columns show (to one sample
-  // interval per event for the time).
+  // slack figures must be what the CSV's slack columns show: the same count,
+  // and the time to two sample intervals per event (the events' exact times
+  // against the sampled flags: one interval at its start, one at its end).
   const auto s = scenario::loadScenario(
       sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
       {"allocator.method=exact", "robot.gravity=[0, -9.81]", "controller.gravity_compensation=false",

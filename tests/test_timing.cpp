@@ -163,6 +163,8 @@ TEST(Timing, OutputSamplingDoesNotChangeThePhysics) {
       if (simbody) {
         ASSERT_EQ(r1000.events.size(), r137.events.size()) << what;
         for (size_t e = 0; e < r1000.events.size(); ++e)
+          // The witnesses localize each event within 1e-9 s on the same
+          // steps; 1e-6 s leaves room for the state differing by round-off.
           EXPECT_NEAR(r1000.events[e].t_s, r137.events[e].t_s, 1e-6) << what << ", event " << e;
       }
     }

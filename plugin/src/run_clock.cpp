@@ -46,7 +46,7 @@ void driveRun(SteppedPlant& plant, const RunClock& clock, const Robot& robot, co
     const double t = row.t_s;
     const bool finite = finiteRow(row);
     const AllocationStatus status = row.control.status;
-    const double inside = insideDistance(robot.params().anchors_m, row.X);
+    const double inside = options.stop_outside ? insideDistance(robot.params().anchors_m, row.X) : 0.0;
     const Vec2 X = row.X;
     if (options.keep_samples) result.samples.push_back(std::move(row));
     if (!finite) return fail("non_finite", "non-finite value (NaN or infinity) in the state or the commands", t);

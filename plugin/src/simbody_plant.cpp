@@ -577,14 +577,14 @@ class SimbodyRun final : public detail::SteppedPlant {
  public:
   SimbodyRun(const Robot& robot, const CartesianController* controller, const VecN& tau,
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
-      : m_robot(robot), m_controller(controller), m_tau(tau),
-        m_b(build(robot, controller, tau, plantOptions)), m_integ(m_b->system) {
+      : m_robot(robot), m_controller(controller), m_b(build(robot, controller, tau, plantOptions)),
+        m_integ(m_b->system) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
-    m_X0 = opt.initial_position_m;
-    if (!m_X0.allFinite()) m_X0 = controller ? controller->trajectory().at(0).X : Vec2::Zero();
-    m_b->model.mass.setQToFitTranslation(state, toVec3(m_X0));
-    VecN beta0 = robot.pulleyAngles(m_X0);
+    Vec2 X0 = opt.initial_position_m;
+    if (!X0.allFinite()) X0 = controller ? controller->trajectory().at(0).X : Vec2::Zero();
+    m_b->model.mass.setQToFitTranslation(state, toVec3(X0));
+    VecN beta0 = robot.pulleyAngles(X0);
     for (int i = 0; i < robot.numCables(); ++i) m_b->model.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
     // Elastic cables start stretched to the tensions the controller
     // allocates at t = 0 (at rest, so T = EA delta / (l - delta) with
@@ -594,7 +594,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     // estimate and so its tensions a little: a few fixed-point passes
     // (each shrinks the change by ~T / EA) make the two agree.
     if (controller && plantOptions.cable.model == CableModel::Elastic) {
-      const VecN L = robot.cableLengths(m_X0);
+      const VecN L = robot.cableLengths(X0);
       const VecN betaRigid = beta0;
       VecN T = VecN::Zero(robot.numCables());
       for (int pass = 0; pass < 8; ++pass) {
@@ -692,10 +692,8 @@ class SimbodyRun final : public detail::SteppedPlant {
   }
   const Robot& m_robot;
   const CartesianController* m_controller;
-  VecN m_tau;
   std::unique_ptr<RunSystem> m_b;
   SimTK::RungeKuttaMersonIntegrator m_integ;
-  Vec2 m_X0 = Vec2::Zero();
 };
 
 SimulationResult run(const Robot& robot, const CartesianController* controller, const VecN& tau,

@@ -1037,19 +1037,14 @@ class Loader {
                        (has("name") ? "" : " (the default is the file's stem: set `name:`)"),
                    s.name);
     }
-    for (const schema::Field& f : schema::fields()) {
-      checkField(f, s);
-      // Two keys read together, reported with the single values (they need
-      // nothing else to be valid).
-      if (f.path == "controller.tau_max")
-        require(s.controller.tau_max > s.controller.tau_min, "controller.tau_max", s.controller.tau_max,
-                "must be > controller.tau_min");
-      if (f.path == "controller.rate_measurement" && s.controller.rate_measurement == "differenced" &&
-          !(s.controller.rate_hz > 0))
-        valueError("controller.rate_measurement",
-                   "`differenced` needs a sampled controller: set controller.rate_hz > 0",
-                   s.controller.rate_measurement);
-    }
+    for (const schema::Field& f : schema::fields()) checkField(f, s);
+    // Two pairs of keys read together, reported with the single values
+    // (they need nothing else to be valid).
+    require(s.controller.tau_max > s.controller.tau_min, "controller.tau_max", s.controller.tau_max,
+            "must be > controller.tau_min");
+    if (s.controller.rate_measurement == "differenced" && !(s.controller.rate_hz > 0))
+      valueError("controller.rate_measurement", "`differenced` needs a sampled controller: set controller.rate_hz > 0",
+                 s.controller.rate_measurement);
     return s;
   }
 

@@ -97,10 +97,12 @@ RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s) : 
   m_csvPart = (dir / (runfiles::kTimeSeries + ".part")).string();
   m_csv = std::fopen(m_csvPart.c_str(), "wb");
   if (!m_csv) throw std::runtime_error("cannot write in " + dir.string() + ": " + std::strerror(errno));
-  m_torque = s.controller.virtual_input == "torque";
-  m_layout = runfiles::layout(static_cast<int>(scenario::anchorPositions(s.robot).size()));
+  const int cables = static_cast<int>(scenario::anchorPositions(s.robot).size());
+  const bool torque = scenario::choiceValue(scenario::virtualInputs(), "controller.virtual_input",
+                                            s.controller.virtual_input) == VirtualInput::Torque;
+  m_layout = runfiles::layout(cables);
   std::string header;
-  for (const runfiles::ColumnRef& c : m_layout) header += (header.empty() ? "" : ",") + runfiles::columnName(c, m_torque);
+  for (const std::string& name : runfiles::header(cables, torque)) header += (header.empty() ? "" : ",") + name;
   header += "\n";
   if (std::fputs(header.c_str(), m_csv) < 0)
     throw std::runtime_error("cannot write " + m_csvPart + ": " + std::strerror(errno));

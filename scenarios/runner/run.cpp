@@ -200,16 +200,6 @@ double estimatedCsvBytes(const scenario::Scenario& s) {
   return rows * columns * 14.0;
 }
 
-namespace {
-
-std::string at(double t) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, " at t = %.6g s", t);
-  return buf;
-}
-
-}  // namespace
-
 RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const PlantSample&)> on_sample) {
   RunOptions options;
   options.on_sample = std::move(on_sample);
@@ -249,7 +239,7 @@ RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {
     out.result = SimulationResult{};
     out.result.completed = false;
     kind = "exception";
-    failure = std::string(plant->name()) + " failed: " + e.what() + at(0.0);
+    failure = std::string(plant->name()) + " failed: " + e.what() + " at t = 0 s";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!kind.empty()) {
@@ -258,10 +248,9 @@ RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {
     out.result.failure_kind = kind;
   }
   out.summary = summary.finish(out.result, wall);
-  if (!out.summary.completed) {
-    out.summary.failure_kind = out.result.failure_kind.empty() ? "integrator" : out.result.failure_kind;
-    out.summary.failure_time_s = out.result.failure_kind.empty() ? out.summary.end_time_s : out.result.failure_time_s;
-    if (out.summary.failure.empty()) out.summary.failure = "the run stopped early" + at(out.summary.failure_time_s);
+  if (!out.summary.completed) {  // the driver (or the start-up above) says why
+    out.summary.failure_kind = out.result.failure_kind;
+    out.summary.failure_time_s = out.result.failure_time_s;
   }
   return out;
 }

@@ -72,7 +72,6 @@ class RunWriter {
  private:
   std::string m_dir, m_csvPart;
   std::FILE* m_csv = nullptr;
-  bool m_torque = false;
   std::vector<runfiles::ColumnRef> m_layout;
   std::string m_line;
 };
