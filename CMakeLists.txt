@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CDDR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CDDR_BUILD_BENCHMARKS "Build the Google Benchmark binary" ON)
+option(CDDR_BUILD_EXAMPLES "Build examples/ (cddr's Simbody components in models of their own)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CddrDependencies)
@@ -39,6 +40,9 @@ add_library(cddr_plugin
   plugin/src/reduced_plant.cpp
   plugin/src/run_clock.cpp
   plugin/src/simbody_plant.cpp
+  plugin/src/simbody/cable_set.cpp
+  plugin/src/simbody/controller_force.cpp
+  plugin/src/simbody/pulleys.cpp
   plugin/src/workspace.cpp
 )
 add_library(cddr::plugin ALIAS cddr_plugin)
@@ -46,8 +50,15 @@ target_include_directories(cddr_plugin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(cddr_plugin PUBLIC cxx_std_17)
-target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry PRIVATE cddr::simbody cddr::ipopt)
-cddr_simbody_sources(plugin/src/simbody_plant.cpp)
+# Simbody is public: the components under cddr/simbody/ are Simbody handle
+# classes. Debian's Simbody must be compiled without NDEBUG (see
+# cmake/CddrDependencies.cmake), so a consumer gets -UNDEBUG from the
+# plugin's interface; the plugin itself keeps NDEBUG (Eigen's asserts off in
+# the controller and the allocators) except in the files that include Simbody.
+target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry cddr::simbody PRIVATE cddr::ipopt)
+target_compile_options(cddr_plugin INTERFACE -UNDEBUG)
+cddr_simbody_sources(plugin/src/simbody_plant.cpp plugin/src/simbody/cable_set.cpp
+  plugin/src/simbody/controller_force.cpp plugin/src/simbody/pulleys.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
 # ------------------------------------------------- scenarios and the runner
@@ -113,6 +124,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cddrConfig.cmake ${CMAKE_CURRENT_BINAR
 install(TARGETS cddr RUNTIME DESTINATION bin)
 install(DIRECTORY scenarios/paper scenarios/beyond DESTINATION share/cddr/scenarios)
 
+if(CDDR_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 if(CDDR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -23,6 +23,7 @@ cddr_test(test_controller SOURCES test_controller.cpp LIBS cddr::plugin)
 cddr_test(test_workspace  SOURCES test_workspace.cpp  LIBS cddr::plugin)
 cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
 cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
+cddr_test(test_simbody_components SOURCES test_simbody_components.cpp LIBS cddr::plugin SIMBODY)
 cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
 cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner cddr_render nlohmann_json::nlohmann_json GTest::gmock)
@@ -57,9 +58,9 @@ set_tests_properties(Install.ADownstreamProjectBuildsAgainstThePackage PROPERTIE
 
 # Every public header of the plugin compiles on its own (one translation unit
 # each, the header included twice for its guard), with only the plugin's
-# public include path and Eigen: built with the rest, so a header that needs
+# public include path, Eigen and Simbody: built with the rest, so a header that needs
 # another one it does not include breaks the build.
-file(GLOB CDDR_PUBLIC_HEADERS RELATIVE ${CMAKE_SOURCE_DIR}/plugin/include
+file(GLOB_RECURSE CDDR_PUBLIC_HEADERS RELATIVE ${CMAKE_SOURCE_DIR}/plugin/include
      ${CMAKE_SOURCE_DIR}/plugin/include/cddr/*.hpp)
 set(CDDR_HEADER_UNITS)
 foreach(header ${CDDR_PUBLIC_HEADERS})
@@ -70,5 +71,8 @@ foreach(header ${CDDR_PUBLIC_HEADERS})
 endforeach()
 add_library(cddr_public_headers OBJECT ${CDDR_HEADER_UNITS})
 target_include_directories(cddr_public_headers PRIVATE ${CMAKE_SOURCE_DIR}/plugin/include)
-target_link_libraries(cddr_public_headers PRIVATE Eigen3::Eigen)
+# Simbody for the components under cddr/simbody/, compiled as a consumer is
+# (without NDEBUG, which cddr::plugin's interface also asks for).
+target_link_libraries(cddr_public_headers PRIVATE Eigen3::Eigen cddr::simbody)
+target_compile_options(cddr_public_headers PRIVATE -UNDEBUG)
 target_compile_options(cddr_public_headers PRIVATE -Wall -Wextra)

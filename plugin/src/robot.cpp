@@ -164,7 +164,7 @@ VecN Robot::frictionTorques(const VecN& betad) const {
   const int n = numCables();
   VecN tf = VecN::Zero(n);
   if (!m_hasFriction) return tf;
-  for (int i = 0; i < n; ++i) tf[i] = -m_tauc[i] * std::tanh(betad[i] / m_ws[i]);
+  for (int i = 0; i < n; ++i) tf[i] = coulombFrictionTorque(m_tauc[i], m_ws[i], betad[i]);
   return tf;
 }
 

@@ -3,7 +3,8 @@
 # against it as a separate CMake project (nothing of the source tree on its
 # include path) and checks that its run of the paper case equals the
 # installed `cddr run` of the same scenario: peak error to 1e-9 m, the same
-# slack events. Usage: check_install.sh BUILD_DIR SOURCE_DIR WORK_DIR [CXX_FLAGS [LINKER_FLAGS]]
+# slack events; then builds examples/ the same way and checks their numbers
+# (check_examples.py). Usage: check_install.sh BUILD_DIR SOURCE_DIR WORK_DIR [CXX_FLAGS [LINKER_FLAGS]]
 # (the flags of the build, e.g. the sanitizers of tools/sanitize.sh, which a
 # consumer of instrumented static libraries needs as well).
 set -euo pipefail
@@ -19,6 +20,14 @@ cmake -S "$work/consumer" -B "$work/consumer-build" -DCMAKE_BUILD_TYPE=Release \
   > "$work/configure.log"
 cmake --build "$work/consumer-build" -j2 > "$work/build.log"
 "$work/consumer-build/paper_circle" > "$work/consumer.txt"
+# The examples, as a project of their own against the prefix.
+cp -r "$src/examples" "$work/examples"
+cmake -S "$work/examples" -B "$work/examples-build" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_EXE_LINKER_FLAGS="$ldflags" \
+  > "$work/examples-configure.log"
+cmake --build "$work/examples-build" -j2 > "$work/examples-build.log"
+python3 "$src/tests/install/check_examples.py" "$work/examples-build" "$work/prefix/bin/cddr" \
+  "$work/prefix/share/cddr/scenarios" "$work"
 # The installed program, from the prefix, on the installed scenario.
 "$work/prefix/bin/cddr" run "$work/prefix/share/cddr/scenarios/paper/three_cable_feedforward.yaml" \
   --set allocator.method=exact --no-render --quiet --out "$work/run" > /dev/null

@@ -48,6 +48,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 #include <vector>
 
 namespace cddr {
@@ -74,6 +76,12 @@ struct RobotParams {
   /// environment, so F_ext = -F_R. Zero in Part II (Sec. 5: F_R = 0).
   Vec2 external_force_N = Vec2::Zero();
 };
+
+/// The smooth Coulomb friction torque of one pulley,
+/// tau_f = -tau_c tanh(betad / w_s), N m (tau_c N m, w_s rad/s, betad rad/s).
+inline double coulombFrictionTorque(double coulomb_Nm, double speed_radps, double betad_radps) {
+  return -coulomb_Nm * std::tanh(betad_radps / speed_radps);
+}
 
 /// Kinematics and dynamics terms of one robot. Immutable after construction;
 /// every method is a pure function of its arguments.

@@ -1,0 +1,92 @@
+// The paper's 3-cable robot (Williams, Part II, Sec. 5, Fig. 9: feedforward,
+// K_P = 2000 N/m, K_D = 10 N s/m, min tension 1 N, Ipopt) assembled by hand
+// from cddr's public Simbody components, and run with Simbody's own
+// TimeStepper. Prints the peak tracking error and the slack events, which
+// equal those of `cddr run scenarios/paper/three_cable_feedforward.yaml`.
+#include <cddr/simbody/cable_set.hpp>
+#include <cddr/simbody/controller_force.hpp>
+#include <cddr/simbody/pulleys.hpp>
+
+#include <Simbody.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+int main() {
+  // The robot as the controller knows it: anchors of an equilateral
+  // triangle of side 1 m, m = 1 kg, pulleys r = 0.05 m, J = 0.0008 kg m^2,
+  // c = 0.01 N m s.
+  cddr::RobotParams params;
+  params.anchors_m = cddr::regularPolygonAnchors(3, 1.0);
+  params.pulleys.assign(3, cddr::Pulley{0.05, 0.0008, 0.01});
+  params.mass_kg = 1.0;
+  auto robot = std::make_shared<const cddr::Robot>(params);
+  auto controller = std::make_shared<const cddr::CartesianController>(
+      robot, cddr::makeCircle(cddr::CircleParams{}),  // r = 0.2165 m, 1 s, bang-bang
+      cddr::makeIpoptAllocator(cddr::TensionLimits{1.0}), cddr::ControllerParams{});
+
+  // The Simbody model: a point mass in the plane, one pulley per anchor.
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  SimTK::Body::Rigid massBody(SimTK::MassProperties(params.mass_kg, SimTK::Vec3(0), SimTK::Inertia(0)));
+  SimTK::MobilizedBody::Translation mass(matter.Ground(), SimTK::Transform(), massBody, SimTK::Transform());
+  std::vector<SimTK::MobilizedBody::Pin> pulleys;
+  cddr::simbody::CableSet cables(system, matter, forces);  // rigid, tension-only
+  for (int i = 0; i < 3; ++i) {
+    const SimTK::Vec3 anchor(params.anchors_m[i].x(), params.anchors_m[i].y(), 0);
+    pulleys.push_back(cddr::simbody::addPulley(matter, forces, anchor, params.pulleys[i]));
+    cddr::simbody::Cable cable;
+    cable.anchor_G = anchor;
+    cable.body = mass;           // the cable pulls the mass's origin
+    cable.pulley = pulleys[i];
+    cable.radius_m = params.pulleys[i].radius_m;
+    cable.length_m = anchor.norm();  // taut with the mass at the origin and beta = 0
+    cables.addCable(cable);
+  }
+  cddr::simbody::Encoders encoders(pulleys);
+  cddr::simbody::ControllerForce motors(system, forces, controller, encoders, &cables);
+  system.realizeTopology();
+
+  // Start at rest on the reference, every cable at its length (eq. 7).
+  SimTK::State state = system.getDefaultState();
+  const cddr::Vec2 X0 = controller->trajectory().at(0).X;
+  mass.setQToFitTranslation(state, SimTK::Vec3(X0.x(), X0.y(), 0));
+  for (int i = 0; i < 3; ++i)
+    pulleys[i].setOneQ(state, 0, (cables.getCable(i).length_m - (params.anchors_m[i] - X0).norm()) /
+                                     params.pulleys[i].radius_m);
+  cables.resolve(state);  // cables that cannot start taut start slack
+
+  SimTK::RungeKuttaMersonIntegrator integ(system);
+  integ.setAccuracy(1e-7);
+  integ.setConstraintTolerance(1e-10);
+  integ.initialize(state);
+  double peak_m = 0, peak_t = 0;
+  for (int k = 0; k <= 1000; ++k) {  // samples at 1 kHz
+    // What SimTK::TimeStepper::stepTo does, with the end of the run (1 s)
+    // as the integrator's step limit, as in `cddr run`: the cable set's
+    // witnesses trigger events, which Simbody hands to the cable set.
+    while (integ.getTime() < k / 1000.0) {
+      const auto status = integ.stepTo(k / 1000.0, 1.0);
+      if (status == SimTK::Integrator::ReachedEventTrigger) {
+        SimTK::HandleEventsResults results;
+        system.handleEvents(integ.updAdvancedState(), SimTK::Event::Cause::Triggered, integ.getTriggeredEvents(),
+                            SimTK::HandleEventsOptions(integ.getConstraintToleranceInUse()), results);
+        integ.reinitialize(results.getLowestModifiedStage(), false);
+      }
+    }
+    const SimTK::State& s = integ.getState();
+    const SimTK::Vec3 X = mass.getBodyOriginLocation(s);
+    const double e = (controller->trajectory().at(s.getTime()).X - cddr::Vec2(X[0], X[1])).norm();
+    if (e > peak_m) peak_m = e, peak_t = s.getTime();
+  }
+  int slack = 0;
+  for (const cddr::CableEvent& e : cables.getEvents(integ.getState())) {
+    slack += e.kind == cddr::CableEventKind::Slack;
+    std::printf("event %d %s %.12g\n", e.cable + 1, e.kind == cddr::CableEventKind::Slack ? "slack" : "taut", e.t_s);
+  }
+  std::printf("peak_error_m %.12g\npeak_time_s %.4f\nslack_events %d\n", peak_m, peak_t, slack);
+  return 0;
+}

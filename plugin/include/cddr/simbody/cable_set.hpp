@@ -1,0 +1,100 @@
+// Unilateral (tension-only) cables for any Simbody model: the cable set of
+// cddr's Simbody plant, usable in a MultibodySystem of the user's own.
+//
+// Cable i runs from a fixed exit point A_i (the anchor, in Ground) to a
+// station p_i on any mobilized body, and is wound on a pulley: a Pin on
+// Ground, of the user's choosing, whose angle is beta_i (rad) and radius r_i.
+//   d_i = |p_i - A_i| + r_i beta_i          path length taken up, m
+//   taut:  d_i = L0_i (rigid: a holonomic constraint whose multiplier is the
+//          tension T_i >= 0, N; force -T_i u_i at p_i, u_i = (p_i - A_i)/|p_i - A_i|,
+//          and torque -r_i T_i about the pin axis);
+//   slack: d_i < L0_i, no force.
+//   taut -> slack when T_i would become negative (event witness T_i);
+//   slack -> taut when d_i reaches L0_i (witness L0_i - d_i), with a plastic,
+//          mass-weighted impact that removes the closing speed of every cable
+//          taut after it, then the taut set of the linear complementarity
+//          problem in the cable accelerations (a cable either carries T >= 0
+//          or opens).
+// The elastic model is the tension-only spring-damper
+//   T_i = max(0, EA / l_i (d_i - L0_i) + c_a d(d_i)/dt) while d_i > L0_i,
+// with l_i = L0_i - r_i beta_i the free length (stiffness EA / l_i).
+// Eq. (1)-(7) of the paper are the special case of a point mass with its
+// station at the origin and beta = 0 at L0 = |X_0 - A|.
+//
+// Everything that changes during a run lives in the State: which cables are
+// taut (the constraints' enabled flags) and the event log (a discrete
+// variable). The set registers its own event handlers with the System.
+#pragma once
+
+#include "cddr/cable_model.hpp"
+#include "cddr/plant.hpp"  // CableEvent
+
+#include <Simbody.h>
+
+#include <memory>
+#include <vector>
+
+namespace cddr::simbody {
+
+/// One cable of a CableSet.
+struct Cable {
+  SimTK::Vec3 anchor_G{0};           ///< exit point A on the frame, in Ground, m
+  SimTK::MobilizedBody body;         ///< the body the cable pulls (any mobilized body)
+  SimTK::Vec3 station_B{0};          ///< attachment point on `body`, in its frame, m
+  SimTK::MobilizedBody::Pin pulley;  ///< pulley pin, mounted on Ground; its angle is beta, rad
+  double radius_m = 0.05;            ///< r > 0, m
+  double length_m = 1.0;             ///< L0 > 0: taut when |p - A| + r beta = L0, m
+};
+
+/// A set of unilateral cables in one MultibodySystem. A handle: copies refer
+/// to the same set. Add the cables, then realizeTopology() the system.
+class CableSet {
+ public:
+  /// The set lives in `matter` (rigid cables are its constraints) and
+  /// `forces` (elastic cables are its force elements), and adds its event
+  /// handlers to `system`. Throws std::invalid_argument on bad options.
+  CableSet(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
+           SimTK::GeneralForceSubsystem& forces, const CableSetOptions& options = {});
+
+  /// Adds cable i = getNumCables() (before realizeTopology). Throws
+  /// std::invalid_argument naming the field when r, L0 or the anchor is not
+  /// usable, or the pulley is not a Pin on Ground.
+  int addCable(const Cable& cable);
+
+  int getNumCables() const;
+  const Cable& getCable(int i) const;
+  const CableSetOptions& getOptions() const;
+
+  /// d_i = |p_i - A_i| + r_i beta_i, m (Stage::Position).
+  double getPathLength(const SimTK::State& s, int i) const;
+  /// d(d_i)/dt, m/s (Stage::Velocity); zero while a rigid cable is taut.
+  double getPathRate(const SimTK::State& s, int i) const;
+  /// T_i, N: the multiplier of a taut rigid cable (Stage::Acceleration), the
+  /// spring-damper law of an elastic one (Stage::Velocity); 0 when slack.
+  double getTension(const SimTK::State& s, int i) const;
+  /// Rigid: the constraint is off. Elastic: T_i = 0.
+  bool isSlack(const SimTK::State& s, int i) const;
+  /// Every slack and taut event so far, in order (the log is in the State).
+  const std::vector<CableEvent>& getEvents(const SimTK::State& s) const;
+
+  /// Makes the taut set of `s` consistent (rigid cables): a cable that
+  /// touches and closes joins with a plastic impact, a cable whose tension
+  /// would be negative goes slack; changes are logged at s's time. Call it
+  /// once on the initial state (cables that cannot start taut start slack),
+  /// and after anything that changes the applied forces in a step (a
+  /// sample-and-hold torque update), which the tension witnesses cannot see.
+  /// Leaves `s` realized through Stage::Acceleration. Returns true when it
+  /// changed the state below Stage::Dynamics (the integrator must then be
+  /// reinitialised from Stage::Instance).
+  bool resolve(SimTK::State& s) const;
+  /// resolve() only if some taut rigid cable now pulls with T < 0 (the
+  /// check a torque step needs); false (and `s` unchanged) otherwise.
+  bool resolveIfPushing(SimTK::State& s) const;
+
+  class Impl;
+
+ private:
+  std::shared_ptr<Impl> m_impl;
+};
+
+}  // namespace cddr::simbody

@@ -1,0 +1,482 @@
+// The unilateral cable set; see cddr/simbody/cable_set.hpp for the model.
+//
+// This file deliberately does not say `using namespace SimTK`: Simbody's
+// catch-all comparison operator templates then capture Eigen expressions.
+#include "cddr/simbody/cable_set.hpp"
+
+#include "../cable_lcp.hpp"
+#include "../format.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace cddr::simbody {
+namespace {
+
+using SimTK::MobilizedBody;
+using SimTK::MobilizerQIndex;
+using SimTK::MobilizerUIndex;
+using SimTK::Real;
+using SimTK::Stage;
+using SimTK::State;
+using SimTK::Vec3;
+
+double dotProduct(const SimTK::Vector& a, const SimTK::Vector& b) {
+  double sum = 0;
+  for (int i = 0; i < a.size(); ++i) sum += a[i] * b[i];
+  return sum;
+}
+
+// Multipliers of a just-captured cable sit at round-off (~1e-12 N); a
+// negative value smaller than this does not make a cable slack.
+constexpr double kRoundoffTension_N = 1e-9;
+// A cable whose witness fired goes slack unless its tension is above this:
+// the crossing is localized within 1e-9 s, over which the tension moves by
+// |dT/dt| 1e-9 s < 1e-6 N for the |dT/dt| < 1e3 N/s seen in the paper runs.
+constexpr double kFallingTension_N = 1e-6;
+// A slack cable in contact counts as opening when d'' is below this, m/s^2:
+// the acceleration a tension of kFallingTension_N gives a 1 kg mass.
+constexpr double kOpeningAccel_mps2 = 1e-6;
+// Touch tolerance of the slack witness, m: a slack cable counts as touching
+// when its gap is below this. Far below any tracking error of interest and
+// above the constraint projection tolerance of the cddr plants (1e-10 m).
+constexpr double kTouchGap_m = 1e-9;
+
+// ------------------------------------------------------------ rigid cable
+// The rigid cable while taut: perr = |p - A| + r beta - L0 = 0 (holonomic).
+// Its multiplier is the tension: Simbody applies -G^T lambda, so the station
+// is pulled by -lambda u towards the anchor and the pulley feels -r lambda.
+//
+// The pulley enters as a constrained *body*, not a constrained mobilizer: its
+// Pin on Ground turns about the fixed axis a (unit, in Ground), so
+// beta' = a . w and the generalized force r lambda is the body torque
+// r lambda a. Same G, same multipliers, but Simbody then needs no q-to-u
+// force conversions (N^-T) and no qdot = N u products in every evaluation of
+// the multipliers, which in this Simbody build cost more than the rest of
+// the constraint.
+class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementation {
+ public:
+  RigidCableConstraint(SimTK::SimbodyMatterSubsystem& matter, const Cable& c, const Vec3& axis_G)
+      : Implementation(matter, 1, 0, 0), m_pulleyMobod(c.pulley), m_anchor(c.anchor_G),
+        m_station(c.station_B), m_axis(axis_G), m_r(c.radius_m), m_L0(c.length_m) {
+    // Ground is a constrained body so that the ancestor frame A is Ground.
+    m_ground = addConstrainedBody(matter.Ground());
+    m_body = addConstrainedBody(c.body);
+    m_pulley = addConstrainedBody(c.pulley);
+  }
+  Implementation* clone() const override { return new RigidCableConstraint(*this); }
+
+  void calcPositionErrors(const State& s, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
+                          const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
+                          SimTK::Array_<Real>& perr) const override {
+    const Vec3 d = findStationLocation(X_AB, m_body, m_station) - m_anchor;
+    perr[0] = d.norm() + m_r * m_pulleyMobod.getOneQ(s, MobilizerQIndex(0)) - m_L0;
+  }
+  void calcPositionDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
+                             const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
+                             SimTK::Array_<Real>& pverr) const override {
+    const Vec3 d = findStationLocationFromState(s, m_body, m_station) - m_anchor;
+    const Vec3 u = d / d.norm();
+    pverr[0] = SimTK::dot(u, findStationVelocity(s, V_AB, m_body, m_station)) +
+               m_r * SimTK::dot(m_axis, getBodyAngularVelocity(V_AB, m_pulley));
+  }
+  void calcPositionDotDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
+                                const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
+                                SimTK::Array_<Real>& paerr) const override {
+    const Vec3 d = findStationLocationFromState(s, m_body, m_station) - m_anchor;
+    const Real L = d.norm();
+    const Vec3 u = d / L;
+    const Vec3 v = findStationVelocityFromState(s, m_body, m_station);
+    const Real uv = SimTK::dot(u, v);
+    // d2/dt2 |d| = u.a + (|v|^2 - (u.v)^2) / L
+    paerr[0] = SimTK::dot(u, findStationAcceleration(s, A_AB, m_body, m_station)) + (v.normSqr() - uv * uv) / L +
+               m_r * SimTK::dot(m_axis, getBodyAngularAcceleration(A_AB, m_pulley));
+  }
+  void addInPositionConstraintForces(const State& s, const SimTK::Array_<Real>& multipliers,
+                                     SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& bodyForcesInA,
+                                     SimTK::Array_<Real, SimTK::ConstrainedQIndex>&) const override {
+    const Vec3 d = findStationLocationFromState(s, m_body, m_station) - m_anchor;
+    const Real lambda = multipliers[0];
+    addInStationForce(s, m_body, m_station, lambda * d / d.norm(), bodyForcesInA);  // G^T lambda
+    addInBodyTorque(s, m_pulley, lambda * m_r * m_axis, bodyForcesInA);
+  }
+
+ private:
+  MobilizedBody m_pulleyMobod;
+  Vec3 m_anchor, m_station, m_axis;
+  Real m_r, m_L0;
+  SimTK::ConstrainedBodyIndex m_ground, m_body, m_pulley;
+};
+
+}  // namespace
+
+// ------------------------------------------------------------------- state
+class CableSet::Impl {
+ public:
+  Impl(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
+       const CableSetOptions& options)
+      : system(system), matter(matter), forces(forces), options(options) {}
+
+  SimTK::MultibodySystem& system;
+  SimTK::SimbodyMatterSubsystem& matter;
+  SimTK::GeneralForceSubsystem& forces;
+  CableSetOptions options;
+  std::vector<Cable> cables;
+  std::vector<SimTK::Constraint> constraints;  // rigid model only
+  mutable SimTK::DiscreteVariableIndex logIndex;  // set once in realizeTopology
+
+  bool rigid() const { return options.cable.model == CableModel::Rigid; }
+  int n() const { return static_cast<int>(cables.size()); }
+
+  Vec3 station(const State& s, int i) const {
+    return cables[i].body.findStationLocationInGround(s, cables[i].station_B);
+  }
+  Vec3 stationVelocity(const State& s, int i) const {
+    return cables[i].body.findStationVelocityInGround(s, cables[i].station_B);
+  }
+  double beta(const State& s, int i) const { return cables[i].pulley.getOneQ(s, MobilizerQIndex(0)); }
+  double betaRate(const State& s, int i) const { return cables[i].pulley.getOneU(s, MobilizerUIndex(0)); }
+
+  // d_i = |p - A_i| + r_i beta_i and its rate.
+  double pathLength(const State& s, int i) const {
+    return (station(s, i) - cables[i].anchor_G).norm() + cables[i].radius_m * beta(s, i);
+  }
+  double pathRate(const State& s, int i) const {
+    const Vec3 d = station(s, i) - cables[i].anchor_G;
+    return SimTK::dot(d / d.norm(), stationVelocity(s, i)) + cables[i].radius_m * betaRate(s, i);
+  }
+  // dd_i/dt^2 = u.a + (|v|^2 - (u.v)^2) / L + r betadd (needs Acceleration).
+  double pathAcceleration(const State& s, int i) const {
+    const Vec3 d = station(s, i) - cables[i].anchor_G;
+    const double L = d.norm();
+    const Vec3 u = d / L, v = stationVelocity(s, i);
+    const double uv = SimTK::dot(u, v);
+    const Vec3 a = cables[i].body.findStationAccelerationInGround(s, cables[i].station_B);
+    return SimTK::dot(u, a) + (v.normSqr() - uv * uv) / L +
+           cables[i].radius_m * cables[i].pulley.getOneUDot(s, MobilizerUIndex(0));
+  }
+  // Tension from the constraint multiplier; the subsystem-index overload is
+  // the one that works inside an Acceleration-stage event witness.
+  double rigidTension(const State& s, int i) const {
+    if (constraints[i].isDisabled(s)) return 0.0;
+    SimTK::MultiplierIndex px0, vx0, ax0;
+    constraints[i].getIndexOfMultipliersInUse(s, px0, vx0, ax0);
+    return s.getMultipliers(matter.getMySubsystemIndex())[px0];
+  }
+  // Tension-only elastic cable: T = max(0, EA / l (d - L0) + c_a d'), d > L0.
+  double elasticTension(const State& s, int i) const {
+    const double stretch = pathLength(s, i) - cables[i].length_m;
+    if (stretch <= 0) return 0.0;
+    const double k = options.cable.stiffness_EA_N / std::max(freeLength(s, i), 1e-6);  // N/m
+    return std::max(0.0, k * stretch + options.cable.damping_Nspm * pathRate(s, i));
+  }
+  double freeLength(const State& s, int i) const { return cables[i].length_m - cables[i].radius_m * beta(s, i); }
+  bool taut(const State& s, int i) const { return !constraints[i].isDisabled(s); }
+
+  const std::vector<CableEvent>& log(const State& s) const {
+    return SimTK::Value<std::vector<CableEvent>>::downcast(forces.getDiscreteVariable(s, logIndex)).get();
+  }
+  std::vector<CableEvent>& updLog(State& s) const {
+    return SimTK::Value<std::vector<CableEvent>>::updDowncast(forces.updDiscreteVariable(s, logIndex)).upd();
+  }
+
+  bool resolve(State& s, int falling) const;
+
+ private:
+  void chooseTautSet(State& s, const std::vector<int>& contact, int falling) const;
+  SimTK::Vector gRow(const State& s, int i) const;
+  void applyImpulse(State& s, std::vector<int>& set) const;
+};
+
+namespace {
+
+// One force element for the whole set: the elastic cables' forces (none for
+// rigid cables, whose forces are constraint forces), and the event log's
+// discrete variable.
+class CableSetForce final : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit CableSetForce(std::shared_ptr<const CableSet::Impl> set) : m_set(std::move(set)) {}
+  void realizeTopology(State& s) const override {
+    m_set->logIndex =
+        m_set->forces.allocateDiscreteVariable(s, Stage::Report, new SimTK::Value<std::vector<CableEvent>>());
+  }
+  void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    if (m_set->rigid()) return;
+    for (int i = 0; i < m_set->n(); ++i) {
+      const double T = m_set->elasticTension(s, i);
+      if (T == 0.0) continue;
+      const Cable& c = m_set->cables[i];
+      const Vec3 d = m_set->station(s, i) - c.anchor_G;
+      c.body.applyForceToBodyPoint(s, c.station_B, -T * (d / d.norm()), bodyForces);
+      c.pulley.applyOneMobilityForce(s, MobilizerUIndex(0), -c.radius_m * T, mobilityForces);
+    }
+  }
+  Real calcPotentialEnergy(const State& s) const override {
+    // Spring energy of the stretched elastic cables, for energy audits.
+    if (m_set->rigid()) return 0;
+    Real energy = 0;
+    for (int i = 0; i < m_set->n(); ++i) {
+      const double stretch = m_set->pathLength(s, i) - m_set->cables[i].length_m;
+      if (stretch > 0)
+        energy += 0.5 * m_set->options.cable.stiffness_EA_N / std::max(m_set->freeLength(s, i), 1e-6) * stretch * stretch;
+    }
+    return energy;
+  }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  std::shared_ptr<const CableSet::Impl> m_set;
+};
+
+// Witness of rigid cable i: its tension while taut, L0 - d + touch while
+// slack. Both fall through zero when the cable changes state.
+class CableWitness final : public SimTK::TriggeredEventHandler {
+ public:
+  CableWitness(std::shared_ptr<const CableSet::Impl> set, int cable)
+      : TriggeredEventHandler(Stage::Acceleration), m_set(std::move(set)), m_i(cable) {
+    getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    getTriggerInfo().setTriggerOnFallingSignTransition(true);
+    getTriggerInfo().setRequiredLocalizationTimeWindow(1e-9);
+  }
+  Real getValue(const State& s) const override {
+    if (m_set->taut(s, m_i)) return m_set->rigidTension(s, m_i);
+    return m_set->cables[m_i].length_m - m_set->pathLength(s, m_i) + kTouchGap_m;
+  }
+  void handleEvent(State& s, Real, bool&) const override { m_set->resolve(s, m_set->taut(s, m_i) ? m_i : -1); }
+
+ private:
+  std::shared_ptr<const CableSet::Impl> m_set;
+  int m_i;
+};
+
+}  // namespace
+
+// ------------------------------------------------------- slack and impacts
+// Brings the cables to a consistent set:
+//  1. Impact: slack cables that touch (gap ~ 0) and close faster than
+//     -capture speed join the taut set; one plastic, mass-weighted impulse
+//     vector Lambda >= 0 removes the closing speed of every cable in the set:
+//       (G M^-1 G^T) Lambda = G u,   u+ = u - M^-1 G^T Lambda,
+//     and a cable whose impulse would be negative leaves the set.
+//  2. Tensions: every cable now in contact (taut, or touching with no
+//     closing speed) is either taut with T_i >= 0 or slack with the gap
+//     opening, d_i'' <= 0. That is a linear complementarity problem in the
+//     accelerations with the positive-definite matrix G M^-1 G^T, so exactly
+//     one split is consistent; it is found by block principal pivoting
+//     (cable_lcp.hpp), polynomial in the number of cables per iteration,
+//     starting from the cables taut before. Dropping only the most negative
+//     tension instead leaves cables whose gap closes again at once, and
+//     several cables then chatter in an endless chain of events.
+// Simbody's own velocity projection is not mass-weighted, hence step 1.
+// `falling`: the cable whose tension witness just crossed zero (-1 if none).
+// The witness localizes the crossing to a window, so its tension here is
+// within round-off of zero on either side; it goes slack unless it is
+// clearly positive.
+bool CableSet::Impl::resolve(State& s, int falling) const {
+  const int count = n();
+  std::vector<bool> before(count);
+  for (int i = 0; i < count; ++i) before[i] = taut(s, i);
+
+  system.realize(s, Stage::Velocity);
+  std::vector<int> set;
+  std::vector<double> closing(count, 0.0);
+  bool impact = false;
+  for (int i = 0; i < count; ++i) {
+    closing[i] = pathRate(s, i);
+    const double gap = cables[i].length_m - pathLength(s, i);
+    if (before[i]) set.push_back(i);
+    else if (gap <= kTouchGap_m && closing[i] > -options.capture_speed_mps) { set.push_back(i); impact = true; }
+  }
+  if (impact) applyImpulse(s, set);
+  for (int i = 0; i < count; ++i) {
+    const bool inSet = std::find(set.begin(), set.end(), i) != set.end();
+    if (inSet && !taut(s, i)) constraints[i].enable(s);
+    if (!inSet && taut(s, i)) constraints[i].disable(s);
+  }
+  chooseTautSet(s, set, falling);
+  bool changed = impact;
+  for (int i = 0; i < count; ++i) {
+    const bool after = taut(s, i);
+    if (after == before[i]) continue;
+    changed = true;
+    CableEvent e;
+    e.t_s = s.getTime();
+    e.cable = i;
+    e.kind = after ? CableEventKind::Taut : CableEventKind::Slack;
+    e.impact_speed_mps = after ? std::max(0.0, closing[i]) : 0.0;
+    updLog(s).push_back(e);
+  }
+  return changed;
+}
+
+// Step 2 above. `contact`: the cables that are taut or touching without
+// closing speed. With every contact cable released, a0_i = d_i'' and
+// A = G M^-1 G^T (one M^-1 product per cable); the LCP gives the taut set.
+// The falling cable (its witness localized T_i = 0 within a window) is
+// taut only with a tension clearly above zero, else slack and the rest
+// re-solved; a slack cable whose d_i'' is within kOpeningAccel_mps2 of
+// closing counts as opening.
+void CableSet::Impl::chooseTautSet(State& s, const std::vector<int>& contact, int falling) const {
+  const int k = static_cast<int>(contact.size());
+  if (k == 0) {
+    system.realize(s, Stage::Acceleration);
+    return;
+  }
+  std::vector<bool> guess(k);
+  for (int a = 0; a < k; ++a) {
+    guess[a] = taut(s, contact[a]);
+    if (guess[a]) constraints[contact[a]].disable(s);
+  }
+  system.realize(s, Stage::Acceleration);
+  Eigen::VectorXd a0(k);
+  std::vector<SimTK::Vector> G(k), MinvGt(k);
+  for (int a = 0; a < k; ++a) {
+    a0[a] = pathAcceleration(s, contact[a]);
+    G[a] = gRow(s, contact[a]);
+    matter.multiplyByMInv(s, G[a], MinvGt[a]);
+  }
+  Eigen::MatrixXd A(k, k);
+  for (int a = 0; a < k; ++a)
+    for (int c = 0; c < k; ++c) A(a, c) = dotProduct(G[a], MinvGt[c]);
+  A = 0.5 * (A + A.transpose()).eval();  // symmetric to round-off
+  if (std::none_of(guess.begin(), guess.end(), [](bool b) { return b; })) guess.assign(k, true);
+  detail::CableLcpResult lcp = detail::solveCableLcp(A, a0, kRoundoffTension_N, kOpeningAccel_mps2, {}, guess);
+  const auto fallingAt = std::find(contact.begin(), contact.end(), falling);
+  if (fallingAt != contact.end()) {
+    const auto f = static_cast<size_t>(fallingAt - contact.begin());
+    if (lcp.taut[f] && lcp.T[static_cast<Eigen::Index>(f)] < kFallingTension_N) {
+      std::vector<bool> forced(k, false);
+      forced[f] = true;
+      lcp = detail::solveCableLcp(A, a0, kRoundoffTension_N, kOpeningAccel_mps2, forced, lcp.taut);
+    }
+  }
+  // lcp.solved is false only if pivoting did not terminate, which Murty's
+  // rule excludes for a positive definite A; the set it ends with is used.
+  for (int a = 0; a < k; ++a)
+    if (lcp.taut[a]) constraints[contact[a]].enable(s);
+  system.realize(s, Stage::Acceleration);
+}
+
+// G row of cable i over all mobilities (dd_i/dt = G_i u): J_p^T u_i for the
+// station's Jacobian J_p, plus r_i on its pulley's mobility.
+SimTK::Vector CableSet::Impl::gRow(const State& s, int i) const {
+  SimTK::Vector g(s.getNU(), 0.0);
+  const Vec3 d = station(s, i) - cables[i].anchor_G;
+  matter.multiplyByStationJacobianTranspose(s, cables[i].body.getMobilizedBodyIndex(), cables[i].station_B,
+                                            d / d.norm(), g);
+  g[cables[i].pulley.getFirstUIndex(s)] += cables[i].radius_m;
+  return g;
+}
+
+void CableSet::Impl::applyImpulse(State& s, std::vector<int>& set) const {
+  for (int attempt = 0; attempt <= static_cast<int>(set.size()) && !set.empty(); ++attempt) {
+    const int k = static_cast<int>(set.size());
+    std::vector<SimTK::Vector> G(k), MinvGt(k);
+    for (int a = 0; a < k; ++a) {
+      G[a] = gRow(s, set[a]);
+      matter.multiplyByMInv(s, G[a], MinvGt[a]);
+    }
+    Eigen::MatrixXd A(k, k);
+    Eigen::VectorXd b(k);
+    const SimTK::Vector& u = s.getU();
+    for (int a = 0; a < k; ++a) {
+      b[a] = dotProduct(G[a], u);
+      for (int c = 0; c < k; ++c) A(a, c) = dotProduct(G[a], MinvGt[c]);
+    }
+    const Eigen::VectorXd Lambda = A.ldlt().solve(b);
+    int negative = -1;
+    // A negative impulse would pull a cable apart from its anchor side; it
+    // is dropped unless the separation it prevents is below the capture
+    // speed (Lambda_a A_aa is the speed change the impulse makes).
+    for (int a = 0; a < k; ++a)
+      if (Lambda[a] * A(a, a) < -options.capture_speed_mps && (negative < 0 || Lambda[a] < Lambda[negative]))
+        negative = a;
+    if (negative >= 0) {  // that cable would push: it leaves the set
+      set.erase(set.begin() + negative);
+      continue;
+    }
+    SimTK::Vector uNew = u;
+    for (int a = 0; a < k; ++a) uNew -= Lambda[a] * MinvGt[a];
+    s.updU() = uNew;
+    system.realize(s, Stage::Velocity);
+    return;
+  }
+}
+
+// --------------------------------------------------------------- the handle
+CableSet::CableSet(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
+                   SimTK::GeneralForceSubsystem& forces, const CableSetOptions& options) {
+  if (options.cable.model == CableModel::Elastic &&
+      !(options.cable.stiffness_EA_N > 0 && std::isfinite(options.cable.stiffness_EA_N)))
+    throw std::invalid_argument("cable set: stiffness EA = " + detail::formatValue(options.cable.stiffness_EA_N) +
+                                " N must be finite and > 0");
+  if (!(options.cable.damping_Nspm >= 0) || !std::isfinite(options.cable.damping_Nspm))
+    throw std::invalid_argument("cable set: damping = " + detail::formatValue(options.cable.damping_Nspm) +
+                                " N s/m must be finite and >= 0");
+  if (!(options.capture_speed_mps >= 0) || !std::isfinite(options.capture_speed_mps))
+    throw std::invalid_argument("cable set: capture speed = " + detail::formatValue(options.capture_speed_mps) +
+                                " m/s must be finite and >= 0");
+  m_impl = std::make_shared<Impl>(system, matter, forces, options);
+  SimTK::Force::Custom(forces, new CableSetForce(m_impl));
+}
+
+int CableSet::addCable(const Cable& c) {
+  const std::string name = "cable set: cable " + std::to_string(m_impl->n() + 1) + ": ";
+  if (!(c.radius_m > 0) || !std::isfinite(c.radius_m))
+    throw std::invalid_argument(name + "radius = " + detail::formatValue(c.radius_m) + " m must be finite and > 0");
+  if (!(c.length_m > 0) || !std::isfinite(c.length_m))
+    throw std::invalid_argument(name + "length = " + detail::formatValue(c.length_m) + " m must be finite and > 0");
+  if (!c.anchor_G.isFinite() || !c.station_B.isFinite())
+    throw std::invalid_argument(name + "anchor and station must be finite");
+  if (c.body.isEmptyHandle() || c.body.isGround())
+    throw std::invalid_argument(name + "the cable must pull a mobilized body other than Ground");
+  if (c.pulley.isEmptyHandle() || !c.pulley.getParentMobilizedBody().isGround())
+    throw std::invalid_argument(name + "the pulley must be a Pin mounted on Ground");
+  if (c.pulley.isSameMobilizedBody(c.body))
+    throw std::invalid_argument(name + "the cable cannot pull its own pulley");
+  const Vec3 axis_G = c.pulley.getDefaultInboardFrame().R().z().asVec3();
+  Impl& set = *m_impl;
+  set.cables.push_back(c);
+  const int i = set.n() - 1;
+  if (set.rigid()) {
+    set.constraints.push_back(SimTK::Constraint::Custom(new RigidCableConstraint(set.matter, c, axis_G)));
+    set.system.addEventHandler(new CableWitness(m_impl, i));
+  }
+  return i;
+}
+
+int CableSet::getNumCables() const { return m_impl->n(); }
+const Cable& CableSet::getCable(int i) const { return m_impl->cables.at(static_cast<size_t>(i)); }
+const CableSetOptions& CableSet::getOptions() const { return m_impl->options; }
+double CableSet::getPathLength(const State& s, int i) const { return m_impl->pathLength(s, i); }
+double CableSet::getPathRate(const State& s, int i) const { return m_impl->pathRate(s, i); }
+double CableSet::getTension(const State& s, int i) const {
+  return m_impl->rigid() ? m_impl->rigidTension(s, i) : m_impl->elasticTension(s, i);
+}
+bool CableSet::isSlack(const State& s, int i) const {
+  return m_impl->rigid() ? !m_impl->taut(s, i) : m_impl->elasticTension(s, i) <= 0;
+}
+const std::vector<CableEvent>& CableSet::getEvents(const State& s) const { return m_impl->log(s); }
+
+bool CableSet::resolve(State& s) const {
+  if (!m_impl->rigid()) return false;
+  return m_impl->resolve(s, -1);
+}
+
+bool CableSet::resolveIfPushing(State& s) const {
+  if (!m_impl->rigid()) return false;
+  m_impl->system.realize(s, Stage::Acceleration);
+  for (int i = 0; i < m_impl->n(); ++i)
+    if (m_impl->taut(s, i) && m_impl->rigidTension(s, i) < -kRoundoffTension_N) {
+      m_impl->resolve(s, -1);
+      return true;
+    }
+  return false;
+}
+
+}  // namespace cddr::simbody
