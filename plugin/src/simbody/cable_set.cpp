@@ -62,7 +62,8 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
  public:
   RigidCableConstraint(SimTK::SimbodyMatterSubsystem& matter, const Cable& c, const Vec3& axis_G)
       : Implementation(matter, 1, 0, 0), m_pulleyMobod(c.pulley), m_anchor(c.anchor_G),
-        m_station(c.station_B), m_axis(axis_G), m_r(c.radius_m), m_L0(c.length_m) {
+        m_station(c.station_B), m_axis(axis_G), m_r(c.radius_m), m_L0(c.length_m),
+        m_atOrigin(c.station_B == Vec3(0)) {
     // Ground is a constrained body so that the ancestor frame A is Ground.
     m_ground = addConstrainedBody(matter.Ground());
     m_body = addConstrainedBody(c.body);
@@ -70,36 +71,56 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
   }
   Implementation* clone() const override { return new RigidCableConstraint(*this); }
 
+  // The station p (in Ground, m), its velocity and acceleration. A station
+  // at the body origin (cddr's point mass) takes the origin's own values:
+  // the same numbers without the rotations, which the multiplier solve
+  // evaluates many times per step.
+  Vec3 p(const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB) const {
+    return m_atOrigin ? getBodyOriginLocation(X_AB, m_body) : findStationLocation(X_AB, m_body, m_station);
+  }
+  Vec3 p(const State& s) const {
+    return m_atOrigin ? getBodyOriginLocationFromState(s, m_body) : findStationLocationFromState(s, m_body, m_station);
+  }
+  Vec3 v(const State& s) const {
+    return m_atOrigin ? getBodyOriginVelocityFromState(s, m_body) : findStationVelocityFromState(s, m_body, m_station);
+  }
+  Vec3 v(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB) const {
+    return m_atOrigin ? getBodyOriginVelocity(V_AB, m_body) : findStationVelocity(s, V_AB, m_body, m_station);
+  }
+  Vec3 a(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB) const {
+    return m_atOrigin ? getBodyOriginAcceleration(A_AB, m_body) : findStationAcceleration(s, A_AB, m_body, m_station);
+  }
+
   void calcPositionErrors(const State& s, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
                           const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                           SimTK::Array_<Real>& perr) const override {
-    const Vec3 d = findStationLocation(X_AB, m_body, m_station) - m_anchor;
+    const Vec3 d = p(X_AB) - m_anchor;
     perr[0] = d.norm() + m_r * m_pulleyMobod.getOneQ(s, MobilizerQIndex(0)) - m_L0;
   }
   void calcPositionDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
                              const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                              SimTK::Array_<Real>& pverr) const override {
-    const Vec3 d = findStationLocationFromState(s, m_body, m_station) - m_anchor;
+    const Vec3 d = p(s) - m_anchor;
     const Vec3 u = d / d.norm();
-    pverr[0] = SimTK::dot(u, findStationVelocity(s, V_AB, m_body, m_station)) +
+    pverr[0] = SimTK::dot(u, v(s, V_AB)) +
                m_r * SimTK::dot(m_axis, getBodyAngularVelocity(V_AB, m_pulley));
   }
   void calcPositionDotDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
                                 const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                                 SimTK::Array_<Real>& paerr) const override {
-    const Vec3 d = findStationLocationFromState(s, m_body, m_station) - m_anchor;
+    const Vec3 d = p(s) - m_anchor;
     const Real L = d.norm();
     const Vec3 u = d / L;
-    const Vec3 v = findStationVelocityFromState(s, m_body, m_station);
-    const Real uv = SimTK::dot(u, v);
+    const Vec3 vp = v(s);
+    const Real uv = SimTK::dot(u, vp);
     // d2/dt2 |d| = u.a + (|v|^2 - (u.v)^2) / L
-    paerr[0] = SimTK::dot(u, findStationAcceleration(s, A_AB, m_body, m_station)) + (v.normSqr() - uv * uv) / L +
+    paerr[0] = SimTK::dot(u, a(s, A_AB)) + (vp.normSqr() - uv * uv) / L +
                m_r * SimTK::dot(m_axis, getBodyAngularAcceleration(A_AB, m_pulley));
   }
   void addInPositionConstraintForces(const State& s, const SimTK::Array_<Real>& multipliers,
                                      SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& bodyForcesInA,
                                      SimTK::Array_<Real, SimTK::ConstrainedQIndex>&) const override {
-    const Vec3 d = findStationLocationFromState(s, m_body, m_station) - m_anchor;
+    const Vec3 d = p(s) - m_anchor;
     const Real lambda = multipliers[0];
     addInStationForce(s, m_body, m_station, lambda * d / d.norm(), bodyForcesInA);  // G^T lambda
     addInBodyTorque(s, m_pulley, lambda * m_r * m_axis, bodyForcesInA);
@@ -109,6 +130,7 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
   MobilizedBody m_pulleyMobod;
   Vec3 m_anchor, m_station, m_axis;
   Real m_r, m_L0;
+  bool m_atOrigin;
   SimTK::ConstrainedBodyIndex m_ground, m_body, m_pulley;
 };
 
