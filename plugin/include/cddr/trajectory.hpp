@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace cddr {
 
@@ -21,6 +22,8 @@ class Trajectory {
   /// Valid for every t; before 0 and after duration() the end points are held.
   virtual Reference at(double t_s) const = 0;
   virtual double duration() const = 0;  ///< s
+  /// Points that plots and videos mark on the path (waypoints, corners), m.
+  virtual std::vector<Vec2> markers() const { return {}; }
 };
 
 /// How the polar angle phi(t) of a circle goes from phi0 to phi0 + 2 pi k.
