@@ -25,6 +25,7 @@ cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
 cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
 cddr_test(test_simbody_components SOURCES test_simbody_components.cpp LIBS cddr::plugin SIMBODY)
 cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
+cddr_test(test_preflight  SOURCES test_preflight.cpp  LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
 cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner cddr_render nlohmann_json::nlohmann_json GTest::gmock)
 # The CLI tests run the program itself.

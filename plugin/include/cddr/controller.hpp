@@ -150,6 +150,10 @@ class CartesianController {
   /// Identity with the default parameters.
   VecN measureAngles(double t_s, const VecN& beta_rad) const;
 
+  /// The same robot, trajectory and allocator with other parameters (the
+  /// pre-flight check evaluates ideal-sensing variants of a controller).
+  std::shared_ptr<const CartesianController> withParams(const ControllerParams& params) const;
+
   const ControllerParams& params() const { return m_params; }
   const Robot& robot() const { return *m_robot; }
   const Trajectory& trajectory() const { return *m_trajectory; }

@@ -1,0 +1,89 @@
+// The pre-flight check; see cddr/preflight.hpp.
+#include "cddr/preflight.hpp"
+
+#include "format.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace cddr {
+namespace {
+
+void record(PreflightCondition& c, bool failed, double t, const Vec2& X, double step) {
+  if (!failed) return;
+  ++c.failed_samples;
+  if (std::isnan(c.first_failure_s)) {
+    c.first_failure_s = t;
+    c.first_failure_point = X;
+  }
+  // A failing sample within one step (and a half, for the end sample) of the
+  // last one extends its stretch.
+  if (!c.intervals.empty() && t - c.intervals.back().second <= 1.5 * step) c.intervals.back().second = t;
+  else c.intervals.emplace_back(t, t);
+}
+
+}  // namespace
+
+const PreflightCondition* PreflightReport::firstFailure() const {
+  const PreflightCondition* first = nullptr;
+  for (const PreflightCondition* c : {&inside, &wrench, &torque})
+    if (c->failed_samples > 0 && (!first || c->first_failure_s < first->first_failure_s)) first = c;
+  return first;
+}
+
+PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s) {
+  if (!(duration_s > 0) || !std::isfinite(duration_s))
+    throw std::invalid_argument("preflight: duration = " + detail::formatValue(duration_s) + " s must be > 0");
+  if (!(step_s > 0) || !std::isfinite(step_s))
+    throw std::invalid_argument("preflight: step = " + detail::formatValue(step_s) + " s must be > 0");
+  // Ideal encoders (no noise or quantisation, the true rates): the check
+  // is of the reference, not of a sensor. (b) without the torque limits,
+  // (c) with them.
+  ControllerParams p = controller.params();
+  p.encoder_counts_per_rev = 0;
+  p.encoder_noise_rad = 0;
+  p.rate_measurement = RateMeasurement::Exact;
+  const auto ideal = controller.withParams(p);
+  PreflightReport report;
+  report.step_s = step_s;
+  report.torque.checked = std::isfinite(p.tau_min_Nm) || std::isfinite(p.tau_max_Nm);
+  p.tau_min_Nm = -std::numeric_limits<double>::infinity();
+  p.tau_max_Nm = std::numeric_limits<double>::infinity();
+  const auto unlimited = controller.withParams(p);
+  const Robot& robot = ideal->robot();
+  const bool dynamic = p.allocation == Allocation::Dynamic;
+  const long regular = static_cast<long>(std::floor(duration_s / step_s * (1 + 1e-12)));
+  for (long k = 0; k <= regular + 1; ++k) {
+    double t = k * step_s;
+    if (k == regular + 1) {
+      if (duration_s - regular * step_s <= 1e-12) break;  // the end is already a sample
+      t = duration_s;
+    }
+    const Reference ref = ideal->trajectory().at(t);
+    ++report.samples;
+    const bool outside = !robot.isInside(ref.X);
+    bool wrench = false, torque = false;
+    if (!outside) {
+      // Eq. (7) and (8): the pulley angles and rates of the reference state.
+      const VecN beta = robot.pulleyAngles(ref.X);
+      const VecN betad = robot.dBetadX(ref.X) * ref.Xd;
+      wrench = unlimited->compute(t, beta, betad).status != AllocationStatus::Optimal;
+      if (report.torque.checked) {
+        const ControlOutput out = ideal->compute(t, beta, betad);
+        // Static: a clipped torque. Dynamic: the limits are constraints of
+        // the allocation, and failing means the law's acceleration is not
+        // delivered (beyond the least-squares round-off, m/s^2).
+        torque = dynamic ? out.acceleration_shortfall_mps2 > 1e-9 || out.status != AllocationStatus::Optimal
+                         : out.saturated;
+      }
+    }
+    record(report.inside, outside, t, ref.X, step_s);
+    record(report.wrench, wrench, t, ref.X, step_s);
+    record(report.torque, torque, t, ref.X, step_s);
+    if (outside || wrench || torque) ++report.failed_samples;
+  }
+  return report;
+}
+
+}  // namespace cddr
