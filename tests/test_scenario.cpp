@@ -101,6 +101,19 @@ void expectSame(const Scenario& a, const Scenario& b) {
       << a.robot.initial_position[1] << "] vs [" << b.robot.initial_position[0] << ", "
       << b.robot.initial_position[1] << "]";
   CDDR_SAME(trajectory.type);
+  CDDR_SAME(trajectory.points);
+  CDDR_SAME(trajectory.times);
+  CDDR_SAME(trajectory.interpolation);
+  CDDR_SAME(trajectory.speed_profile);
+  CDDR_SAME(trajectory.max_speed);
+  CDDR_SAME(trajectory.max_acceleration);
+  CDDR_SAME(trajectory.max_jerk);
+  CDDR_SAME(trajectory.blend_radius);
+  CDDR_SAME(trajectory.amplitude);
+  CDDR_SAME(trajectory.frequency);
+  CDDR_SAME(trajectory.phase_deg);
+  CDDR_SAME(trajectory.ramp);
+  CDDR_SAME(trajectory.duration);
   CDDR_SAME(trajectory.center);
   CDDR_SAME(trajectory.radius);
   CDDR_SAME(trajectory.period);
@@ -1341,7 +1354,9 @@ TEST(ScenarioRobustness, AliasBombIsShownShortAndQuickly) {
   }
   const std::string m = errorOf("description: [" + items + "]\ntrajectory: *a29\n");
   EXPECT_THAT(m, HasSubstr("trajectory: expected a map"));
-  EXPECT_LT(m.size(), 400u);
+  // Two lines: the section's keys (20 for trajectory) and the value cut
+  // short, not 10^30 expanded nodes.
+  EXPECT_LT(m.size(), 700u);
   EXPECT_THAT(errorOf("description: [" + items + "]\nrobot: {gravity: *a29}\n"),
               HasSubstr("robot.gravity: expected a point"));
 }
@@ -1737,8 +1752,10 @@ TEST(ScenarioSchema, EveryChoiceNameHasALibraryValueAndEveryDefaultIsAChoice) {
     EXPECT_NE(std::find(f.choices.begin(), f.choices.end(), def), f.choices.end())
         << f.path << ": the default `" << def << "` is not one of its choices";
     for (const std::string& name : f.choices) {
+      // differenced needs a rate; waypoints and lines need points
       const Scenario s = parseScenario("", "choice.yaml",
-                                       {f.path + "=" + name, "controller.rate_hz=100"});  // differenced needs a rate
+                                       {f.path + "=" + name, "controller.rate_hz=100",
+                                        "trajectory.points=[[0, 0], [0.1, 0]]"});
       EXPECT_EQ(f.text(const_cast<Scenario&>(s)), name) << f.path;
     }
   }
@@ -1754,6 +1771,53 @@ TEST(ScenarioDocs, OutputTablesOfTheReadmeAreTheContracts) {
   ASSERT_FALSE(text.str().empty());
   EXPECT_EQ(runfiles::withOutputTables(text.str()), text.str())
       << "README.md's output tables differ from run_files.hpp; run build/cddr_scenario_reference README.md";
+}
+
+// ------------------------------------------------- trajectory types (issue 12)
+TEST(ScenarioPaths, WaypointsAndLinesParseAndRoundTrip) {
+  const std::string w =
+      "trajectory: {type: waypoints, points: [[0, 0], [0.1, 0.05], [-0.1, 0.1]], times: [0, 1, 2.5],\n"
+      "             interpolation: quintic_pass}\n";
+  const Scenario s = parseOk(w);
+  ASSERT_EQ(s.trajectory.points.size(), 3u);
+  EXPECT_EQ(s.trajectory.points[1], (Point{0.1, 0.05}));
+  EXPECT_EQ(s.trajectory.times, (std::vector<double>{0, 1, 2.5}));
+  EXPECT_EQ(s.trajectory.interpolation, "quintic_pass");
+  expectRoundTrip(w);
+  expectRoundTrip("trajectory: {type: lines, points: [[0, 0], [0.1, 0]], speed_profile: trapezoidal,\n"
+                  "             max_speed: 0.3, max_acceleration: 2, blend_radius: 0.01}\n");
+  expectRoundTrip("trajectory: {type: lissajous, center: [0, 0], amplitude: [0.1, 0.05], frequency: [2, 1],\n"
+                  "             phase_deg: 30, ramp: 0.2, duration: 3}\n");
+}
+
+TEST(ScenarioPaths, BadWaypointInputsAreNamed) {
+  expectError("trajectory: {type: waypoints, points: [[0, 0]]}\n", {"trajectory.points", "at least 2 points"});
+  expectError("trajectory: {type: waypoints}\n", {"trajectory.points", "at least 2 points"});
+  expectError("trajectory: {type: waypoints, points: [[0, 0], [0.1, 0]], times: [0, 1, 2]}\n",
+              {"trajectory.times", "one time per point: 2 points, 3 times"});
+  expectError("trajectory: {type: waypoints, points: [[0, 0], [0.1, 0], [0, 0.1]], times: [0, 1, 0.5]}\n",
+              {"trajectory.times", "strictly increasing", "times[3] = 0.5 s", "times[2] = 1 s"});
+  expectError("trajectory: {type: waypoints, points: [[0, 0], [0.1, 0]], times: [0.2, 1]}\n",
+              {"trajectory.times", "first time must be 0"});
+  expectError("trajectory: {type: waypoints, points: [[0, 0], [0.9, 0]]}\n",
+              {"trajectory.points[2]", "point 2"});
+  expectError("trajectory: {type: waypoints, points: [[0, 0], [0.1, x]]}\n", {"trajectory.points[2]"});
+  expectError("trajectory: {type: waypoints, points: [[0, 0], [0.1, 0]], times: [0, .nan]}\n",
+              {"trajectory.times[2]"});
+}
+
+TEST(ScenarioPaths, BadLinesAndLissajousInputsAreNamed) {
+  expectError("trajectory: {type: lines, points: [[0, 0], [0, 0], [0.1, 0]]}\n",
+              {"trajectory.points", "repeats the point before it"});
+  expectError("trajectory: {type: lines, points: [[0, 0], [0.1, 0]], blend_radius: 0.01}\n",
+              {"trajectory.blend_radius", "trapezoidal"});
+  expectError("trajectory: {type: lines, points: [[0, 0], [0.1, 0]], max_jerk: 0}\n",
+              {"trajectory.max_jerk", "must be > 0"});
+  expectError("trajectory: {type: lissajous, ramp: 2, duration: 1}\n",
+              {"trajectory.duration", "longer than trajectory.ramp"});
+  expectError("trajectory: {type: lissajous, amplitude: [0.4, 0.1]}\n",
+              {"trajectory.amplitude", "corner of the figure's box"});
+  expectError("trajectory: {type: lissajous, frequency: [0, 1]}\n", {"trajectory.frequency", "> 0 Hz"});
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cddr/controller.hpp>
+#include <cddr/paths.hpp>
 #include <cddr/simbody_plant.hpp>
 #include <cddr/trajectory.hpp>
 
@@ -55,7 +56,7 @@ std::string choiceName(const Choices<E>& table, const std::string& key, E value)
 }
 
 // Choices that are the scenario's own (what to build), not a library enum.
-enum class TrajectoryType { Circle, Hold };
+enum class TrajectoryType { Circle, Hold, Waypoints, Lines, Lissajous };
 enum class AllocatorMethod { Ipopt, Exact };
 enum class PlantModel { Simbody, Reduced };
 
@@ -64,8 +65,24 @@ inline const Choices<CableModel>& cableModels() {
   return c;
 }
 inline const Choices<TrajectoryType>& trajectoryTypes() {
-  static const Choices<TrajectoryType> c{{"circle", TrajectoryType::Circle, ""},
-                                         {"hold", TrajectoryType::Hold, "stay at `center`"}};
+  static const Choices<TrajectoryType> c{
+      {"circle", TrajectoryType::Circle, ""},
+      {"hold", TrajectoryType::Hold, "stay at `center`"},
+      {"waypoints", TrajectoryType::Waypoints, "through `points` at `times` (or timed from the limits)"},
+      {"lines", TrajectoryType::Lines, "the polyline `points` under the speed, acceleration and jerk limits"},
+      {"lissajous", TrajectoryType::Lissajous, "a Lissajous figure (a figure eight for frequency [2 f, f])"}};
+  return c;
+}
+inline const Choices<WaypointInterpolation>& waypointInterpolations() {
+  static const Choices<WaypointInterpolation> c{
+      {"cubic", WaypointInterpolation::Cubic, "C2 cubic spline, at rest at the ends"},
+      {"quintic_stop", WaypointInterpolation::QuinticStop, "minimum-jerk segments, at rest at every point"},
+      {"quintic_pass", WaypointInterpolation::QuinticPass, "quintic segments through the points, C2"}};
+  return c;
+}
+inline const Choices<SpeedProfile>& speedProfiles() {
+  static const Choices<SpeedProfile> c{{"trapezoidal", SpeedProfile::Trapezoidal, "acceleration-limited"},
+                                       {"s_curve", SpeedProfile::SCurve, "jerk-limited"}};
   return c;
 }
 inline const Choices<CircleProfile>& circleProfiles() {

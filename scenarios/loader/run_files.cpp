@@ -205,6 +205,10 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     real("max_acceleration_shortfall_mps2", "m/s^2", "largest acceleration cut back by the limits",
          &Summary::max_acceleration_shortfall_mps2);
     n.push_back({"control_evaluations", "", "controller evaluations", nullptr, nullptr, &Summary::control_evaluations});
+    real("preflight_failed_fraction", "", "fraction of the pre-flight's 1 ms reference samples that fail a condition",
+         &Summary::preflight_failed_fraction);
+    real("preflight_first_failure_s", "s", "first failing pre-flight sample (null when none fails)",
+         &Summary::preflight_first_failure_s);
     real("wall_time_s", "s", "wall time of the simulation", &Summary::wall_time_s);
     real("realtime_factor", "", "simulated seconds per wall second", &Summary::realtime_factor);
     return n;
@@ -242,6 +246,10 @@ std::string summaryJson(const Summary& s) {
   if (!s.rendering.empty()) j["rendering"] = s.rendering;
   for (const SummaryNumber& n : summaryNumbers())
     if (!isWallTime(n)) put(j, n, s);
+  j["preflight"] = s.preflight;
+  j["preflight_failure"] = s.preflight_failure;
+  auto& stretches = j["preflight_intervals"] = nlohmann::ordered_json::array();
+  for (const auto& [a, b] : s.preflight_intervals) stretches.push_back({a, b});
   auto& events = j["cable_events"] = nlohmann::ordered_json::array();
   for (const SummaryEvent& e : s.cable_events) {
     nlohmann::ordered_json ev;
@@ -298,6 +306,15 @@ Summary parseSummary(const std::string& text, const std::string& origin) {
     if (n.real) s.*n.real = v;
     else if (n.count) s.*n.count = static_cast<int>(v);
     else s.*n.large = static_cast<long>(v);
+  }
+  s.preflight = string("preflight");
+  s.preflight_failure = string("preflight_failure");
+  const auto& stretches = need("preflight_intervals");
+  if (!stretches.is_array()) throw std::runtime_error(origin + ": 'preflight_intervals' is not a list");
+  for (const auto& st : stretches) {
+    if (!st.is_array() || st.size() != 2 || !st[0].is_number() || !st[1].is_number())
+      throw std::runtime_error(origin + ": a 'preflight_intervals' item is not [t0, t1]");
+    s.preflight_intervals.emplace_back(st[0].get<double>(), st[1].get<double>());
   }
   const auto& events = need("cable_events");
   if (!events.is_array()) throw std::runtime_error(origin + ": 'cable_events' is not a list");

@@ -11,7 +11,9 @@
 // once, with their units and meanings, in summaryNumbers().
 #pragma once
 
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cddr::runfiles {
@@ -157,6 +159,16 @@ struct Summary {
   double max_acceleration_shortfall_mps2 = 0;
   long control_evaluations = 0;
   std::vector<SummaryEvent> cable_events;
+  /// The pre-flight check of the reference (cddr/preflight.hpp): "ok" or
+  /// "failed" ("" when it was not run); the first failure as text ("wrench
+  /// at t = 0.123 s, X_R = (0.1, 0.2) m"), the fraction of 1 ms samples that
+  /// fail any condition, the first failing time (NaN when ok), and the
+  /// failing stretches [t0, t1] in s (every condition), for the plots.
+  std::string preflight;
+  std::string preflight_failure;
+  double preflight_failed_fraction = 0;
+  double preflight_first_failure_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<double, double>> preflight_intervals;
   double wall_time_s = 0, realtime_factor = 0;  ///< simulated s per wall s
 };
 

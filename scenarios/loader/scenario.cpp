@@ -944,14 +944,17 @@ class Loader {
   }
 
   /// robot.anchors: a list of points, or null (= regular polygon).
-  void readAnchors(const std::string& path, std::vector<Point>& out) {
+  /// A list of points [[x, y], ...] of at least minItems (null: none). The
+  /// items are named path[i], 1-based (robot.anchors[2]).
+  void readPoints(const std::string& path, std::vector<Point>& out, int minItems) {
     auto e = lookup(path);
     if (!e || e->value.IsNull()) return;
     const YAML::Node& n = e->value;
+    const bool anchors = path == "robot.anchors";
     if (!n.IsSequence()) {
       error(path, e->key.Mark(),
-            "expected a list of points [[x, y], ...] (or null for the regular polygon), found " +
-                kindOf(n),
+            std::string("expected a list of points [[x, y], ...] (or null") +
+                (anchors ? " for the regular polygon" : "") + "), found " + kindOf(n),
             shownValue(n));
       return;
     }
@@ -960,22 +963,43 @@ class Loader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       Point p{};
       const YAML::Mark m = n[i].Mark().line >= 0 ? n[i].Mark() : e->key.Mark();
-      if (point(anchorPath(i), n[i], m, p)) ps.push_back(p);
+      if (point(path + "[" + std::to_string(i + 1) + "]", n[i], m, p)) ps.push_back(p);
       else ok = false;
     }
     if (!ok) return;
-    if (ps.size() < 3) {
+    if (ps.size() < static_cast<std::size_t>(minItems)) {
       error(path, e->key.Mark(),
-            "at least 3 anchors are needed (a planar robot needs n >= 3 cables); the list "
-            "has " + std::to_string(ps.size()),
+            "at least " + std::to_string(minItems) + (anchors ? " anchors are needed (a planar robot needs n >= 3 cables)"
+                                                              : " points are needed") +
+                "; the list has " + std::to_string(ps.size()),
             shownValue(n));
       return;
     }
-    if (ps.size() > static_cast<std::size_t>(kMaxCables)) {
+    if (ps.size() > static_cast<std::size_t>(kMaxCables) && anchors) {
       error(path, e->key.Mark(), "at most " + std::to_string(kMaxCables) + " anchors", "");
       return;
     }
     out = ps;
+  }
+
+  /// A list of finite numbers [a, b, ...] (null: none); items named path[i].
+  void readNumbers(const std::string& path, std::vector<double>& out) {
+    auto e = lookup(path);
+    if (!e || e->value.IsNull()) return;
+    const YAML::Node& n = e->value;
+    if (!n.IsSequence()) {
+      error(path, e->key.Mark(), "expected a list of numbers [a, b, ...] (or null), found " + kindOf(n), shownValue(n));
+      return;
+    }
+    std::vector<double> vs;
+    bool ok = true;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      double v = 0;
+      const YAML::Mark m = n[i].Mark().line >= 0 ? n[i].Mark() : e->key.Mark();
+      if (number(path + "[" + std::to_string(i + 1) + "]", n[i], m, false, v)) vs.push_back(v);
+      else ok = false;
+    }
+    if (ok) out = vs;
   }
 
   void require(bool ok, const std::string& path, double v, const std::string& problem) {
@@ -997,7 +1021,8 @@ class Loader {
       case Kind::Bool: readBool(f.path, f.boolean(s)); return;
       case Kind::Point: readPoint(f.path, f.point(s)); return;
       case Kind::OptionalPoint: readPoint(f.path, f.point(s), /*allowNull=*/true); return;
-      case Kind::Points: readAnchors(f.path, f.points(s)); return;
+      case Kind::Points: readPoints(f.path, f.points(s), f.min_items); return;
+      case Kind::Numbers: readNumbers(f.path, f.numbers(s)); return;
     }
   }
 
@@ -1185,7 +1210,58 @@ class Loader {
     };
 
     const TrajectoryConfig& t = s.trajectory;
-    if (t.type == "hold") {
+    if (t.type == "waypoints" || t.type == "lines") {
+      if (t.points.size() < 2)
+        valueError("trajectory.points", "a `" + t.type + "` trajectory needs a list of at least 2 points", "~");
+      for (std::size_t i = 0; i < t.points.size(); ++i) {
+        const std::string item = "trajectory.points[" + std::to_string(i + 1) + "]";
+        pointInside(item, t.points[i], "point " + std::to_string(i + 1));
+        if (t.type == "lines" && i > 0 && t.points[i] == t.points[i - 1])
+          valueError("trajectory.points", item + " " + shortPoint(t.points[i]) + " repeats the point before it",
+                     shortPoint(t.points[i]));
+      }
+      if (t.type == "waypoints" && !t.times.empty()) {
+        if (t.times.size() != t.points.size())
+          valueError("trajectory.times",
+                     "needs one time per point: " + std::to_string(t.points.size()) + " points, " +
+                         std::to_string(t.times.size()) + " times",
+                     "");
+        else if (t.times[0] != 0.0)
+          valueError("trajectory.times", "the first time must be 0 (the start), not " + shortNumber(t.times[0]) + " s",
+                     "");
+        for (std::size_t i = 1; i < t.times.size(); ++i)
+          if (!(t.times[i] > t.times[i - 1])) {
+            valueError("trajectory.times",
+                       "must be strictly increasing: times[" + std::to_string(i + 1) + "] = " +
+                           shortNumber(t.times[i]) + " s is not after times[" + std::to_string(i) +
+                           "] = " + shortNumber(t.times[i - 1]) + " s",
+                       "");
+            break;
+          }
+      }
+      if (t.type == "lines" && t.blend_radius > 0 && t.speed_profile != "trapezoidal")
+        valueError("trajectory.blend_radius",
+                   "needs trajectory.speed_profile: trapezoidal (a circular blend entered at speed steps the "
+                   "acceleration, which the jerk limit of s_curve forbids); use 0 to stop at every corner",
+                   formatNumber(t.blend_radius));
+    } else if (t.type == "lissajous") {
+      if (!(t.amplitude[0] >= 0 && t.amplitude[1] >= 0))
+        valueError("trajectory.amplitude", "must be >= 0 in x and y", shortPoint(t.amplitude));
+      if (!(t.frequency[0] > 0 && t.frequency[1] > 0))
+        valueError("trajectory.frequency", "must be > 0 Hz in x and y", shortPoint(t.frequency));
+      if (!(t.duration > t.ramp))
+        valueError("trajectory.duration", "must be longer than trajectory.ramp = " + shortNumber(t.ramp) + " s",
+                   formatNumber(t.duration));
+      // The figure lies in the box centre +- amplitude: its corners inside
+      // the (convex) polygon keep the whole figure inside.
+      if (pointInside("trajectory.center", t.center, "the figure's centre"))
+        for (int sx : {-1, 1})
+          for (int sy : {-1, 1})
+            if (!pointInside("trajectory.amplitude",
+                             Point{t.center[0] + sx * t.amplitude[0], t.center[1] + sy * t.amplitude[1]},
+                             "the corner of the figure's box"))
+              break;
+    } else if (t.type == "hold") {
       pointInside("trajectory.center", t.center, "the held point");
     } else if (pointInside("trajectory.center", t.center, "the circle's centre")) {
       const auto [d, edge] = insideDistanceOf(A, t.center);

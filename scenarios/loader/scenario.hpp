@@ -83,7 +83,7 @@ struct RobotConfig {
 };
 
 struct TrajectoryConfig {
-  std::string type = "circle";    ///< circle | hold (trajectoryTypes())
+  std::string type = "circle";    ///< circle | hold | waypoints | lines | lissajous (trajectoryTypes())
   Point center{0.0, 0.0};         ///< m (circle centre, or the held point)
   double radius = CircleParams{}.radius_m;  ///< m (> 0, circle)
   double period = CircleParams{}.period_s;  ///< s (> 0): time for ONE revolution; the whole
@@ -92,6 +92,23 @@ struct TrajectoryConfig {
                                   ///< bang_bang (paper) | smooth | constant
   double start_angle_deg = CircleParams{}.start_angle_rad * 180.0 / 3.14159265358979323846;  ///< phi(0), degrees
   double revolutions = CircleParams{}.revolutions;  ///< > 0 (need not be an integer)
+  // waypoints and lines
+  std::vector<Point> points;      ///< m, the waypoints or the polyline's corners
+  std::vector<double> times;      ///< s, waypoint arrival times (empty: from the limits)
+  std::string interpolation = choiceName(waypointInterpolations(), "trajectory.interpolation",
+                                         WaypointParams{}.interpolation);  ///< cubic | quintic_stop | quintic_pass
+  std::string speed_profile = choiceName(speedProfiles(), "trajectory.speed_profile", LinesParams{}.profile);
+                                  ///< trapezoidal | s_curve (lines)
+  double max_speed = 0.5;         ///< m/s (lines; waypoints without times)
+  double max_acceleration = 5.0;  ///< m/s^2
+  double max_jerk = 100.0;        ///< m/s^3 (s_curve)
+  double blend_radius = LinesParams{}.blend_radius_m;  ///< m (lines, trapezoidal): 0 = stop at corners
+  // lissajous
+  Point amplitude{LissajousParams{}.amplitude_m.x(), LissajousParams{}.amplitude_m.y()};  ///< m
+  Point frequency{LissajousParams{}.frequency_hz.x(), LissajousParams{}.frequency_hz.y()};  ///< Hz
+  double phase_deg = LissajousParams{}.phase_rad * 180.0 / 3.14159265358979323846;  ///< deg, of x
+  double ramp = LissajousParams{}.ramp_s;          ///< s, smooth start
+  double duration = LissajousParams{}.duration_s;  ///< s, of the figure (> ramp)
 };
 
 struct ControllerConfig {

@@ -156,6 +156,7 @@ std::vector<Field> table() {
   {
     Field f = declared("robot.anchors", Kind::Points, "m", "explicit anchor points `A_i`, one per cable",
                        "a list of ≥ 3 points forming a convex polygon, counter-clockwise; or `~`");
+    f.min_items = 3;
     f.default_doc = "`~` (none: the regular polygon of `cables` and `side`)";
     f.points = CDDR_MEMBER(std::vector<Point>, robot.anchors);
     f.yaml = [](const Scenario& s) {
@@ -222,6 +223,45 @@ std::vector<Field> table() {
   t.push_back(number("trajectory.revolutions", CDDR_MEMBER(double, trajectory.revolutions), "",
                      "number of revolutions (the whole motion takes `period` × `revolutions`)",
                      "> 0 (need not be an integer)", positive()));
+  {
+    Field f = declared("trajectory.points", Kind::Points, "m", "the waypoints (`waypoints`) or the polyline's corners (`lines`)",
+                       "a list of ≥ 2 points inside the anchors' polygon; `~` for the other types");
+    f.min_items = 2;
+    f.default_doc = "`~`";
+    f.points = CDDR_MEMBER(std::vector<Point>, trajectory.points);
+    t.push_back(f);
+  }
+  {
+    Field f = declared("trajectory.times", Kind::Numbers, "s", "arrival time at each waypoint (`waypoints`)",
+                       "one per point, strictly increasing, the first 0; or `~`: timed from `max_speed` and "
+                       "`max_acceleration`");
+    f.default_doc = "`~`";
+    f.numbers = CDDR_MEMBER(std::vector<double>, trajectory.times);
+    t.push_back(f);
+  }
+  t.push_back(choice("trajectory.interpolation", waypointInterpolations(),
+                     CDDR_MEMBER(std::string, trajectory.interpolation), "how `waypoints` joins its points"));
+  t.push_back(choice("trajectory.speed_profile", speedProfiles(), CDDR_MEMBER(std::string, trajectory.speed_profile),
+                     "speed along each piece of `lines`, from rest to rest"));
+  t.push_back(number("trajectory.max_speed", CDDR_MEMBER(double, trajectory.max_speed), "m/s",
+                     "speed limit (`lines`; `waypoints` without `times`)", "> 0", positive()));
+  t.push_back(number("trajectory.max_acceleration", CDDR_MEMBER(double, trajectory.max_acceleration), "m/s^2",
+                     "acceleration limit (as `max_speed`)", "> 0", positive()));
+  t.push_back(number("trajectory.max_jerk", CDDR_MEMBER(double, trajectory.max_jerk), "m/s^3",
+                     "jerk limit (`lines` with `s_curve`)", "> 0", positive()));
+  t.push_back(number("trajectory.blend_radius", CDDR_MEMBER(double, trajectory.blend_radius), "m",
+                     "corner blend radius of `lines` (needs `trapezoidal`): the path does not stop at corners",
+                     "≥ 0; 0 = stop at every corner", nonNegative()));
+  t.push_back(point("trajectory.amplitude", CDDR_MEMBER(Point, trajectory.amplitude), "m",
+                    "half-widths `[A_x, A_y]` of the Lissajous figure about `center`", "≥ 0 each, inside the polygon"));
+  t.push_back(point("trajectory.frequency", CDDR_MEMBER(Point, trajectory.frequency), "Hz",
+                    "frequencies `[f_x, f_y]` of the Lissajous figure", "> 0 each"));
+  t.push_back(number("trajectory.phase_deg", CDDR_MEMBER(double, trajectory.phase_deg), "deg",
+                     "phase of the x motion of the Lissajous figure", "any finite number"));
+  t.push_back(number("trajectory.ramp", CDDR_MEMBER(double, trajectory.ramp), "s",
+                     "smooth start of the Lissajous figure (its clock ramps up from rest)", "≥ 0", nonNegative()));
+  t.push_back(number("trajectory.duration", CDDR_MEMBER(double, trajectory.duration), "s",
+                     "how long the Lissajous figure runs (then holds its end point)", "> `ramp`", positive()));
 
   // ------------------------------------------------------------ controller
   t.push_back(choice("controller.law", controlLaws(), CDDR_MEMBER(std::string, controller.law), "control law"));
@@ -345,6 +385,12 @@ std::string yamlValue(const Field& f, const Scenario& scenario) {
       return std::isnan(p[0]) || std::isnan(p[1]) ? std::string("~") : text::formatPoint(p);
     }
     case Kind::Points: return f.points(s).empty() ? std::string("~") : formatPoints(f.points(s));
+    case Kind::Numbers: {
+      if (f.numbers(s).empty()) return "~";
+      std::string out;
+      for (double v : f.numbers(s)) out += (out.empty() ? "" : ", ") + formatNumber(v);
+      return "[" + out + "]";
+    }
   }
   return "";
 }

@@ -33,7 +33,8 @@ enum class Kind {
   Bool,           ///< true / false
   Point,          ///< [x, y]
   OptionalPoint,  ///< [x, y] or ~ (NaN, NaN)
-  Points,         ///< [[x, y], ...] or ~ (empty)
+  Points,         ///< [[x, y], ...] or ~ (empty), at least min_items
+  Numbers,        ///< [a, b, ...] or ~ (empty)
 };
 
 struct Field {
@@ -49,6 +50,7 @@ struct Field {
   std::string default_note;
 
   bool allow_infinity = false;        ///< Number
+  int min_items = 0;                  ///< Points: the fewest points a list may have
   std::vector<std::string> choices;   ///< Choice: the names of choices.hpp
   std::vector<std::string> choice_docs;  ///< Choice: a few words per name ("" = none)
   /// Number and Integer: the problem with a value ("" = fine), e.g. "must be > 0".
@@ -61,6 +63,7 @@ struct Field {
   std::string& (*text)(Scenario&) = nullptr;
   cddr::scenario::Point& (*point)(Scenario&) = nullptr;
   std::vector<cddr::scenario::Point>& (*points)(Scenario&) = nullptr;
+  std::vector<double>& (*numbers)(Scenario&) = nullptr;
 
   /// Optional: the default when the key is absent, decided from the other
   /// keys; returns the note that tells the user (nullopt = no note).

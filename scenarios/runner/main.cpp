@@ -53,7 +53,53 @@ struct RunArgs {
   bool quiet = false;
   double progress_every = -1;  ///< s; < 0: 0.1 on a terminal, else 5
   bool keep_frames = false, no_video = false, no_render = false;
+  bool strict_preflight = false;
 };
+
+struct CheckArgs {
+  std::string file;
+  std::vector<std::string> overrides;
+};
+
+/// Prints the pre-flight result; "cddr: warning: " or "cddr: " before a failure.
+void printPreflight(const cddr::PreflightReport& r, const char* lead, const char* hint) {
+  if (r.ok()) return;
+  std::fprintf(stderr, "%spre-flight: %s; %.1f %% of the %ld reference samples (every %g ms) fail%s\n", lead,
+               cddr::runner::preflightText(r).c_str(), 100 * r.failedFraction(), r.samples, 1e3 * r.step_s, hint);
+}
+
+/// `cddr check`: the loader and the pre-flight alone. Exit 0 when both pass,
+/// 1 when the pre-flight fails, 2 on a bad scenario.
+int runCheck(const CheckArgs& a) {
+  using namespace cddr;
+  scenario::Scenario s;
+  PreflightReport r;
+  try {
+    s = scenario::loadScenario(a.file, a.overrides);
+    for (const std::string& note : s.notes) std::cerr << "cddr: note: " << note << "\n";
+    r = runner::preflightScenario(s);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr: " << e.what() << "\n";
+    return 2;
+  }
+  if (r.ok()) {
+    std::printf("%s: scenario ok; pre-flight ok (%ld reference samples, every %g ms)\n", s.name.c_str(), r.samples,
+                1e3 * r.step_s);
+    return 0;
+  }
+  std::printf("%s: scenario ok; pre-flight failed\n", s.name.c_str());
+  for (const PreflightCondition* c : {&r.inside, &r.wrench, &r.torque}) {
+    if (!c->checked) continue;
+    std::printf("  %-6s %ld of %ld samples fail", c->name.c_str(), c->failed_samples, r.samples);
+    if (c->failed_samples > 0)
+      std::printf(", first at t = %.4g s, X_R = (%.4g, %.4g) m, %zu stretch%s", c->first_failure_s,
+                  c->first_failure_point.x(), c->first_failure_point.y(), c->intervals.size(),
+                  c->intervals.size() == 1 ? "" : "es");
+    std::printf("\n");
+  }
+  printPreflight(r, "cddr: ", "");
+  return 1;
+}
 
 struct ReportArgs {
   std::vector<std::string> dirs;
@@ -153,9 +199,24 @@ int runScenarioCommand(RunArgs a) {
     return g_stop_signal.load() == 0;
   };
 
+  // The pre-flight check of the reference, before anything is simulated.
+  PreflightReport pre;
+  try {
+    pre = runner::preflightScenario(s);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr: " << a.file << ": cannot set up the run: " << e.what() << "\n";
+    return 2;
+  }
+  if (a.strict_preflight && !pre.ok()) {
+    printPreflight(pre, "cddr: ", " (--strict-preflight)");
+    return 2;
+  }
+  printPreflight(pre, "cddr: warning: ", "; the run goes on (--strict-preflight stops it)");
+
   installStopHandlers();
   runner::RunOutput out;
   runner::RunOptions options;
+  options.preflight = &pre;
   options.on_sample = progress;
   options.writer = writer.get();
   try {
@@ -190,6 +251,8 @@ int runScenarioCommand(RunArgs a) {
   std::printf("  tensions %.2f .. %.2f N, torques %.3f .. %.3f N m, slack events %d (%.1f ms), allocator failures %d\n",
               m.min_tension_N, m.max_tension_N, m.min_torque_Nm, m.max_torque_Nm, m.slack_events,
               1e3 * m.slack_time_s, m.allocator_failures);
+  if (m.preflight == "ok") std::printf("  pre-flight ok\n");
+  else if (!m.preflight.empty()) std::printf("  pre-flight failed: %s\n", m.preflight_failure.c_str());
   if (m.saturated_samples > 0 || m.limited_samples > 0)
     std::printf("  motor torque at a limit in %d samples; acceleration cut back by the limits in %d samples "
                 "(up to %.3g m/s^2)\n",
@@ -255,6 +318,12 @@ int main(int argc, char** argv) {
   run->add_flag("--frames", runArgs.keep_frames, "Also keep the video frames as PNG files in DIR/frames/");
   run->add_flag("--no-video", runArgs.no_video, "Do not write DIR/video.mp4 (plots and report still made)");
   run->add_flag("--no-render", runArgs.no_render, "Only the time series and summary: no video, plots or report");
+  run->add_flag("--strict-preflight", runArgs.strict_preflight,
+                "A failing pre-flight check of the reference is an input error (exit 2) instead of a warning");
+  CheckArgs checkArgs;
+  auto* check = app.add_subcommand("check", "Load a scenario and run the pre-flight check of its reference alone");
+  check->add_option("scenario", checkArgs.file, "Scenario YAML file")->required();
+  check->add_option("--set", checkArgs.overrides, "Override a scenario value")->allow_extra_args(false);
 
   ReportArgs reportArgs;
   auto* report = app.add_subcommand("report", "Build one comparison page across run folders");
@@ -284,6 +353,7 @@ int main(int argc, char** argv) {
     return e.get_exit_code() == 0 ? 0 : 2;
   }
   if (workspace->parsed()) return runWorkspace(wsArgs);
+  if (check->parsed()) return runCheck(checkArgs);
   if (report->parsed()) return runReport(reportArgs);
   return runScenarioCommand(runArgs);
 }

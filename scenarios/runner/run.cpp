@@ -1,6 +1,9 @@
 #include "run.hpp"
 
+#include "scenario_text.hpp"
+
 #include <cddr/reduced_plant.hpp>
+#include <cddr/paths.hpp>
 #include <cddr/simbody_plant.hpp>
 
 #include <algorithm>
@@ -53,6 +56,36 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
     case scenario::TrajectoryType::Hold:
       trajectory = makeHold(Vec2(t.center[0], t.center[1]), s.simulation.duration);
       break;
+    case scenario::TrajectoryType::Waypoints: {
+      WaypointParams wp;
+      for (const auto& p : t.points) wp.points_m.emplace_back(p[0], p[1]);
+      wp.times_s = t.times;
+      wp.interpolation = chosen(scenario::waypointInterpolations(), "trajectory.interpolation", t.interpolation);
+      wp.max_speed_mps = t.max_speed;
+      wp.max_acceleration_mps2 = t.max_acceleration;
+      trajectory = makeWaypoints(wp);
+      break;
+    }
+    case scenario::TrajectoryType::Lines: {
+      LinesParams lp;
+      for (const auto& p : t.points) lp.points_m.emplace_back(p[0], p[1]);
+      lp.profile = chosen(scenario::speedProfiles(), "trajectory.speed_profile", t.speed_profile);
+      lp.limits = MotionLimits{t.max_speed, t.max_acceleration, t.max_jerk};
+      lp.blend_radius_m = t.blend_radius;
+      trajectory = makeLines(lp);
+      break;
+    }
+    case scenario::TrajectoryType::Lissajous: {
+      LissajousParams lp;
+      lp.center_m = Vec2(t.center[0], t.center[1]);
+      lp.amplitude_m = Vec2(t.amplitude[0], t.amplitude[1]);
+      lp.frequency_hz = Vec2(t.frequency[0], t.frequency[1]);
+      lp.phase_rad = t.phase_deg * M_PI / 180.0;
+      lp.ramp_s = t.ramp;
+      lp.duration_s = t.duration;
+      trajectory = makeLissajous(lp);
+      break;
+    }
   }
 
   const TensionLimits limits{s.allocator.min_tension, s.allocator.max_tension};
@@ -206,11 +239,46 @@ RunOutput runScenario(const scenario::Scenario& s, std::function<bool(const Plan
   return runScenario(s, options);
 }
 
+PreflightReport preflightScenario(const scenario::Scenario& s) {
+  return preflight(*makeController(s), s.simulation.duration);
+}
+
+std::string preflightText(const PreflightReport& r) {
+  const PreflightCondition* c = r.firstFailure();
+  if (!c) return "";
+  const char* what = c->name == "inside" ? "outside the frame"
+                     : c->name == "wrench" ? "wrench infeasible within the tension limits"
+                                            : "torque limits exceeded";
+  return c->name + " (" + what + ") at t = " + scenario::text::formatNumber(c->first_failure_s) + " s, X_R = (" +
+         scenario::text::formatNumber(c->first_failure_point.x()) + ", " +
+         scenario::text::formatNumber(c->first_failure_point.y()) + ") m";
+}
+
+void recordPreflight(const PreflightReport& r, Summary& sum) {
+  sum.preflight = r.ok() ? "ok" : "failed";
+  sum.preflight_failure = preflightText(r);
+  sum.preflight_failed_fraction = r.failedFraction();
+  const PreflightCondition* first = r.firstFailure();
+  sum.preflight_first_failure_s = first ? first->first_failure_s : std::numeric_limits<double>::quiet_NaN();
+  // Every condition's stretches, merged where they touch.
+  std::vector<std::pair<double, double>> all;
+  for (const PreflightCondition* c : {&r.inside, &r.wrench, &r.torque})
+    all.insert(all.end(), c->intervals.begin(), c->intervals.end());
+  std::sort(all.begin(), all.end());
+  sum.preflight_intervals.clear();
+  for (const auto& st : all) {
+    if (!sum.preflight_intervals.empty() && st.first <= sum.preflight_intervals.back().second + 1.5 * r.step_s)
+      sum.preflight_intervals.back().second = std::max(sum.preflight_intervals.back().second, st.second);
+    else sum.preflight_intervals.push_back(st);
+  }
+}
+
 RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {
   RunOutput out;
   out.scenario = s;
   auto controller = makeController(s);
   auto plant = makePlant(s, controller);
+  const PreflightReport pre = options.preflight ? *options.preflight : preflight(*controller, s.simulation.duration);
   SimulationOptions opt;
   opt.duration_s = s.simulation.duration;
   opt.sample_hz = s.output.sample_hz;
@@ -248,6 +316,7 @@ RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {
     out.result.failure_kind = kind;
   }
   out.summary = summary.finish(out.result, wall);
+  recordPreflight(pre, out.summary);
   if (!out.summary.completed) {  // the driver (or the start-up above) says why
     out.summary.failure_kind = out.result.failure_kind;
     out.summary.failure_time_s = out.result.failure_time_s;

@@ -6,6 +6,7 @@
 #include "scenario.hpp"
 
 #include <cddr/plant.hpp>
+#include <cddr/preflight.hpp>
 
 #include <cstdio>
 #include <functional>
@@ -89,6 +90,8 @@ struct RunOptions {
   /// When given, every row goes to it as it is made (RunWriter::add) and
   /// RunOutput::result.samples stays empty; the caller then calls finish().
   RunWriter* writer = nullptr;
+  /// The pre-flight check already made (preflightScenario); null: made here.
+  const PreflightReport* preflight = nullptr;
 };
 
 /// Build the robot, trajectory, allocator, controller and plant of a scenario.
@@ -96,6 +99,15 @@ struct RunOptions {
 std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s);
 std::unique_ptr<Plant> makePlant(const scenario::Scenario& s,
                                  std::shared_ptr<const CartesianController> controller);
+
+/// The pre-flight check of a scenario's reference (cddr/preflight.hpp),
+/// every 1 ms over simulation.duration, with the scenario's controller.
+PreflightReport preflightScenario(const scenario::Scenario& s);
+/// "wrench at t = 0.123 s, X_R = (0.1, 0.2) m" for the report's first
+/// failure ("" when it passes).
+std::string preflightText(const PreflightReport& r);
+/// The report's results into a summary's preflight fields.
+void recordPreflight(const PreflightReport& r, Summary& summary);
 
 /// Run a scenario (see RunOptions). The run also stops, keeping the samples
 /// so far, on a non-finite sample, on more than
