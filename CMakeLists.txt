@@ -64,7 +64,7 @@ target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
 # ------------------------------------------------- scenarios and the runner
 add_library(cddr_scenario scenarios/loader/scenario.cpp scenarios/loader/scenario_schema.cpp
-  scenarios/loader/scenario_text.cpp scenarios/loader/run_files.cpp)
+  scenarios/loader/scenario_text.cpp scenarios/loader/run_files.cpp scenarios/loader/path_files.cpp)
 # The scenario's defaults and choices come from the plugin's headers (plain
 # structs and enums): their include path, not the library, so the renderer
 # that takes in this library does not take in Simbody or Ipopt.

@@ -56,7 +56,7 @@ std::string choiceName(const Choices<E>& table, const std::string& key, E value)
 }
 
 // Choices that are the scenario's own (what to build), not a library enum.
-enum class TrajectoryType { Circle, Hold, Waypoints, Lines, Lissajous };
+enum class TrajectoryType { Circle, Hold, Waypoints, Lines, Lissajous, File, Gcode };
 enum class AllocatorMethod { Ipopt, Exact };
 enum class PlantModel { Simbody, Reduced };
 
@@ -70,7 +70,9 @@ inline const Choices<TrajectoryType>& trajectoryTypes() {
       {"hold", TrajectoryType::Hold, "stay at `center`"},
       {"waypoints", TrajectoryType::Waypoints, "through `points` at `times` (or timed from the limits)"},
       {"lines", TrajectoryType::Lines, "the polyline `points` under the speed, acceleration and jerk limits"},
-      {"lissajous", TrajectoryType::Lissajous, "a Lissajous figure (a figure eight for frequency [2 f, f])"}};
+      {"lissajous", TrajectoryType::Lissajous, "a Lissajous figure (a figure eight for frequency [2 f, f])"},
+      {"file", TrajectoryType::File, "the t, x, y rows of the CSV `file`, through a C2 cubic spline"},
+      {"gcode", TrajectoryType::Gcode, "the G-code program `file` (G0-G3, F, G90/G91, G20/G21), as `lines`"}};
   return c;
 }
 inline const Choices<WaypointInterpolation>& waypointInterpolations() {

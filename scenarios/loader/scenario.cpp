@@ -19,6 +19,8 @@
 // or "--set <override>: ..." for a value that came from an override.
 #include "scenario.hpp"
 
+#include "path_files.hpp"
+
 #include "scenario_schema.hpp"
 #include "scenario_text.hpp"
 
@@ -1244,6 +1246,44 @@ class Loader {
                    "needs trajectory.speed_profile: trapezoidal (a circular blend entered at speed steps the "
                    "acceleration, which the jerk limit of s_curve forbids); use 0 to stop at every corner",
                    formatNumber(t.blend_radius));
+    } else if (t.type == "file" || t.type == "gcode") {
+      TrajectoryConfig& tc = s.trajectory;
+      if (tc.file.empty()) {
+        valueError("trajectory.file", "a `" + t.type + "` trajectory needs the path of its file", "\"\"");
+      } else {
+        // Relative to the scenario file's folder; absolute from here on, so
+        // that the resolved scenario (written elsewhere) still finds it.
+        std::filesystem::path file(tc.file);
+        if (file.is_relative() && !s.source_file.empty())
+          file = std::filesystem::path(s.source_file).parent_path() / file;
+        std::error_code ec;
+        const auto absolute = std::filesystem::absolute(file, ec);
+        if (!ec) tc.file = absolute.lexically_normal().string();
+        try {
+          std::vector<Point> along;  // points of the path to check against the frame
+          if (t.type == "file") {
+            for (const Vec2& p : readPathCsv(tc.file).points_m) along.push_back({p.x(), p.y()});
+          } else {
+            for (const PathSegment& g : readGcode(tc.file, Vec2(t.center[0], t.center[1]))) {
+              along.push_back({g.end_m.x(), g.end_m.y()});
+              if (!g.arc) continue;
+              // An arc can bulge beyond its ends: 64 points along it.
+              const Vec2 a = g.start_m - g.center_m, b = g.end_m - g.center_m;
+              double sweep = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+              if (g.ccw && sweep <= 0) sweep += 2 * M_PI;
+              if (!g.ccw && sweep >= 0) sweep -= 2 * M_PI;
+              for (int k = 1; k < 64; ++k) {
+                const double phi = std::atan2(a.y(), a.x()) + sweep * k / 64.0;
+                along.push_back({g.center_m.x() + a.norm() * std::cos(phi), g.center_m.y() + a.norm() * std::sin(phi)});
+              }
+            }
+          }
+          for (const Point& p : along)
+            if (!pointInside("trajectory.file", p, "a point of the path " + shortPoint(p))) break;
+        } catch (const std::runtime_error& e) {
+          valueError("trajectory.file", e.what(), text::quoted(tc.file));
+        }
+      }
     } else if (t.type == "lissajous") {
       if (!(t.amplitude[0] >= 0 && t.amplitude[1] >= 0))
         valueError("trajectory.amplitude", "must be >= 0 in x and y", shortPoint(t.amplitude));

@@ -83,7 +83,7 @@ struct RobotConfig {
 };
 
 struct TrajectoryConfig {
-  std::string type = "circle";    ///< circle | hold | waypoints | lines | lissajous (trajectoryTypes())
+  std::string type = "circle";    ///< circle | hold | waypoints | lines | lissajous | file | gcode (trajectoryTypes())
   Point center{0.0, 0.0};         ///< m (circle centre, or the held point)
   double radius = CircleParams{}.radius_m;  ///< m (> 0, circle)
   double period = CircleParams{}.period_s;  ///< s (> 0): time for ONE revolution; the whole
@@ -109,6 +109,10 @@ struct TrajectoryConfig {
   double phase_deg = LissajousParams{}.phase_rad * 180.0 / 3.14159265358979323846;  ///< deg, of x
   double ramp = LissajousParams{}.ramp_s;          ///< s, smooth start
   double duration = LissajousParams{}.duration_s;  ///< s, of the figure (> ramp)
+  // file and gcode
+  std::string file;               ///< the CSV (t, x, y) or G-code program; relative paths are
+                                  ///< taken from the scenario file's folder and resolved
+                                  ///< (absolute) on loading
 };
 
 struct ControllerConfig {

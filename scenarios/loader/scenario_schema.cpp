@@ -262,6 +262,11 @@ std::vector<Field> table() {
                      "smooth start of the Lissajous figure (its clock ramps up from rest)", "≥ 0", nonNegative()));
   t.push_back(number("trajectory.duration", CDDR_MEMBER(double, trajectory.duration), "s",
                      "how long the Lissajous figure runs (then holds its end point)", "> `ramp`", positive()));
+  t.push_back(textField("trajectory.file", CDDR_MEMBER(std::string, trajectory.file),
+                        "the path file of `file` (CSV rows t, x, y in s and m) or `gcode` (a G-code program, "
+                        "placed with its origin at `center`)",
+                        "`\"\"`", "a readable file, relative to the scenario file's folder; resolved to an "
+                        "absolute path in the resolved scenario"));
 
   // ------------------------------------------------------------ controller
   t.push_back(choice("controller.law", controlLaws(), CDDR_MEMBER(std::string, controller.law), "control law"));

@@ -1,5 +1,6 @@
 #include "run.hpp"
 
+#include "path_files.hpp"
 #include "scenario_text.hpp"
 
 #include <cddr/reduced_plant.hpp>
@@ -73,6 +74,23 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
       lp.limits = MotionLimits{t.max_speed, t.max_acceleration, t.max_jerk};
       lp.blend_radius_m = t.blend_radius;
       trajectory = makeLines(lp);
+      break;
+    }
+    case scenario::TrajectoryType::File: {
+      const scenario::SampledPath path = scenario::readPathCsv(t.file);
+      WaypointParams wp;
+      wp.points_m = path.points_m;
+      wp.times_s = path.t_s;
+      wp.interpolation = WaypointInterpolation::Cubic;
+      trajectory = makeWaypoints(wp);
+      break;
+    }
+    case scenario::TrajectoryType::Gcode: {
+      PathParams pp;
+      pp.segments = scenario::readGcode(t.file, Vec2(t.center[0], t.center[1]));
+      pp.profile = chosen(scenario::speedProfiles(), "trajectory.speed_profile", t.speed_profile);
+      pp.limits = MotionLimits{t.max_speed, t.max_acceleration, t.max_jerk};
+      trajectory = makePath(pp);
       break;
     }
     case scenario::TrajectoryType::Lissajous: {
