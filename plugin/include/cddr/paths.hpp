@@ -17,6 +17,8 @@ namespace cddr {
 enum class WaypointInterpolation {
   Cubic,        ///< C2 cubic spline through every point; zero velocity at the
                 ///< first and last point (clamped ends); X, Xd, Xdd continuous
+                ///< between them (Xdd steps from 0 to the spline's end
+                ///< curvature at the first and last point)
   QuinticStop,  ///< minimum-jerk quintic per segment: at rest (zero velocity and
                 ///< acceleration) at every point
   QuinticPass   ///< quintic per segment through the points with continuous
@@ -28,9 +30,10 @@ struct WaypointParams {
   std::vector<Vec2> points_m;   ///< >= 2 points
   /// Arrival time at each point, s: strictly increasing, first 0, one per
   /// point. Empty: computed from the limits below, per segment of length d
-  /// T = max(1.875 d / v_max, sqrt(5.7735 d / a_max)) (the minimum-jerk
-  /// quintic's peak speed and acceleration), so QuinticStop keeps both
-  /// limits exactly; the other interpolations take the same times.
+  /// T = max(1.875 d / v_max, sqrt((10 / sqrt 3) d / a_max)) (the minimum-jerk
+  /// quintic's peak speed 15/8 d / T and acceleration 10/sqrt(3) d / T^2,
+  /// 10 / sqrt 3 = 5.7735...), so QuinticStop keeps both limits exactly;
+  /// the other interpolations take the same times.
   std::vector<double> times_s;
   WaypointInterpolation interpolation = WaypointInterpolation::Cubic;
   double max_speed_mps = 0;            ///< > 0 when times_s is empty
@@ -59,7 +62,7 @@ struct MotionLimits {
 /// One piece of a path: a straight line from start to end, or a circular
 /// arc about center from start to end (start and end at the same distance
 /// from center, to 1e-9 relative), counter-clockwise when ccw (G3) else
-/// clockwise (G2); start == end on an arc is a full circle.
+/// clockwise (G2); start == end (to 1e-9 m) on an arc is a full circle.
 struct PathSegment {
   Vec2 start_m = Vec2::Zero();
   Vec2 end_m = Vec2::Zero();
@@ -105,15 +108,17 @@ std::unique_ptr<Trajectory> makeLines(const LinesParams& params);
 
 // ------------------------------------------------------------- Lissajous
 /// X_R = center + (A_x sin(2 pi f_x tau + phase), A_y sin(2 pi f_y tau)) with
-/// the time tau(t) ramped in smoothly over ramp_s (tau' goes 0 -> 1 as the
-/// quintic 10 s^3 - 15 s^4 + 6 s^5 of s = t / ramp_s), so the path starts
-/// at rest. f_x = 2 f_y with phase 0 is a figure eight.
+/// the time tau(t) ramped in smoothly over the first ramp_s (tau' goes 0 -> 1
+/// as the quintic 10 s^3 - 15 s^4 + 6 s^5 of s = t / ramp_s) and out, the
+/// mirror image, over the last ramp_s, so the path starts and ends at rest
+/// (and can be followed in a sequence); tau = t - ramp_s / 2 between.
+/// f_x = 2 f_y with phase 0 is a figure eight.
 struct LissajousParams {
   Vec2 center_m = Vec2::Zero();
   Vec2 amplitude_m = Vec2(0.15, 0.1);
   Vec2 frequency_hz = Vec2(1.0, 0.5);
   double phase_rad = 0.0;
-  double duration_s = 4.0;  ///< > ramp_s
+  double duration_s = 4.0;  ///< > 0 and >= 2 ramp_s (a ramp in and a ramp out)
   double ramp_s = 0.5;      ///< >= 0
 };
 
@@ -123,7 +128,11 @@ std::unique_ptr<Trajectory> makeLissajous(const LissajousParams& params);
 /// The pieces one after another: piece k starts at the sum of the
 /// durations before it. Throws std::invalid_argument when a piece does not
 /// start where the one before ended (position, 1e-9 m) or with its
-/// velocity (1e-9 m/s), naming the join (1-based) and both values.
+/// velocity (1e-9 m/s), naming the join (1-based) and both values. The join
+/// compares the piece before at its duration() with the piece after at 0:
+/// the types here give their one-sided values there (held only strictly
+/// outside [0, duration()]), so a Lissajous without a ramp is refused
+/// after a rest.
 std::unique_ptr<Trajectory> makeSequence(std::vector<std::shared_ptr<const Trajectory>> pieces);
 
 }  // namespace cddr
