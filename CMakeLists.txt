@@ -35,6 +35,7 @@ add_library(cddr_plugin
   plugin/src/allocator_ipopt.cpp
   plugin/src/robot.cpp
   plugin/src/trajectory.cpp
+  plugin/src/paths.cpp
   plugin/src/controller.cpp
   plugin/src/controller_stages.cpp
   plugin/src/reduced_plant.cpp
