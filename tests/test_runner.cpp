@@ -812,7 +812,14 @@ TEST(Runner, EveryChoiceOfEveryKeyBuildsTheRun) {
   for (const scenario::schema::Field& f : scenario::schema::fields()) {
     if (f.kind != scenario::schema::Kind::Choice) continue;
     for (const std::string& name : f.choices) {
-      const auto s = scenario::parseScenario("", "choices.yaml", {f.path + "=" + name, "controller.rate_hz=100"});
+      // differenced needs a rate; waypoints and lines need points, file
+      // and gcode a file (the shipped ones)
+      std::vector<std::string> set{f.path + "=" + name, "controller.rate_hz=100",
+                                   "trajectory.points=[[0, 0], [0.1, 0]]"};
+      if (name == "file") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/spiral.csv");
+      if (name == "gcode") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/letter_d.gcode");
+      if (name == "file" || name == "gcode") set.push_back("robot.cables=4");
+      const auto s = scenario::parseScenario("", "choices.yaml", set);
       EXPECT_NO_THROW({
         auto controller = runner::makeController(s);
         runner::makePlant(s, controller);
@@ -841,6 +848,9 @@ TEST(Outputs, EverySummaryFieldGoesFromTheWriterToTheReader) {
     else s.*n.large = static_cast<long>(v);
   }
   s.cable_events = {{0.1, 2, "slack", 0.0}, {0.2, 2, "taut", 0.3}};
+  s.preflight = "failed";
+  s.preflight_failure = "wrench at t = 0.1 s";
+  s.preflight_intervals = {{0.1, 0.2}, {0.5, 0.75}};
   const std::string text = runfiles::summaryJson(s);
   const auto back = runfiles::parseSummary(text, "mem");
   for (const auto& n : runfiles::summaryNumbers())
@@ -852,6 +862,9 @@ TEST(Outputs, EverySummaryFieldGoesFromTheWriterToTheReader) {
   EXPECT_EQ(back.rendering, s.rendering);
   ASSERT_EQ(back.cable_events.size(), 2u);
   EXPECT_EQ(back.cable_events[1].impact_speed_mps, 0.3);
+  EXPECT_EQ(back.preflight, s.preflight);
+  EXPECT_EQ(back.preflight_failure, s.preflight_failure);
+  EXPECT_EQ(back.preflight_intervals, s.preflight_intervals);
   EXPECT_EQ(runfiles::summaryJson(back), text);
   EXPECT_THROW(runfiles::parseSummary("{\"scenario\": \"x\"}", "mem"), std::runtime_error);
 }

@@ -1752,10 +1752,14 @@ TEST(ScenarioSchema, EveryChoiceNameHasALibraryValueAndEveryDefaultIsAChoice) {
     EXPECT_NE(std::find(f.choices.begin(), f.choices.end(), def), f.choices.end())
         << f.path << ": the default `" << def << "` is not one of its choices";
     for (const std::string& name : f.choices) {
-      // differenced needs a rate; waypoints and lines need points
-      const Scenario s = parseScenario("", "choice.yaml",
-                                       {f.path + "=" + name, "controller.rate_hz=100",
-                                        "trajectory.points=[[0, 0], [0.1, 0]]"});
+      // differenced needs a rate; waypoints and lines need points, file
+      // and gcode a file (the shipped ones, on the 4-cable square)
+      std::vector<std::string> set{f.path + "=" + name, "controller.rate_hz=100",
+                                   "trajectory.points=[[0, 0], [0.1, 0]]"};
+      if (name == "file") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/spiral.csv");
+      if (name == "gcode") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/letter_d.gcode");
+      if (name == "file" || name == "gcode") set.push_back("robot.cables=4");
+      const Scenario s = parseScenario("", "choice.yaml", set);
       EXPECT_EQ(f.text(const_cast<Scenario&>(s)), name) << f.path;
     }
   }
@@ -1813,11 +1817,44 @@ TEST(ScenarioPaths, BadLinesAndLissajousInputsAreNamed) {
               {"trajectory.blend_radius", "trapezoidal"});
   expectError("trajectory: {type: lines, points: [[0, 0], [0.1, 0]], max_jerk: 0}\n",
               {"trajectory.max_jerk", "must be > 0"});
-  expectError("trajectory: {type: lissajous, ramp: 2, duration: 1}\n",
-              {"trajectory.duration", "longer than trajectory.ramp"});
+  expectError("trajectory: {type: lissajous, ramp: 2, duration: 3}\n",
+              {"trajectory.duration", "at least twice trajectory.ramp"});
   expectError("trajectory: {type: lissajous, amplitude: [0.4, 0.1]}\n",
               {"trajectory.amplitude", "corner of the figure's box"});
   expectError("trajectory: {type: lissajous, frequency: [0, 1]}\n", {"trajectory.frequency", "> 0 Hz"});
+}
+
+TEST(ScenarioPaths, PathFilesAreFoundBesideTheScenarioAndTheirErrorsNamed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "cddr_test_path_files";
+  fs::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+  };
+  write("ok.csv", "t,x,y\n0,0,0\n1,0.1,0\n2,0.1,0.1\n");
+  write("bad.gcode", "G0 X10\nG17\n");
+  write("far.gcode", "G1 X900 F600\n");
+  write("a.yaml", "robot: {cables: 4}\ntrajectory: {type: file, file: ok.csv}\n");
+  write("b.yaml", "robot: {cables: 4}\ntrajectory: {type: gcode, file: bad.gcode}\n");
+  write("c.yaml", "robot: {cables: 4}\ntrajectory: {type: gcode, file: far.gcode}\n");
+  write("d.yaml", "robot: {cables: 4}\ntrajectory: {type: gcode}\n");
+  // Relative to the scenario's folder, and absolute once loaded.
+  const Scenario a = loadScenario((dir / "a.yaml").string());
+  EXPECT_EQ(fs::path(a.trajectory.file), (dir / "ok.csv").lexically_normal());
+  auto loadError = [&](const std::string& name) {
+    try {
+      loadScenario((dir / name).string());
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << name << " loaded";
+    return std::string();
+  };
+  EXPECT_THAT(loadError("b.yaml"), HasSubstr("trajectory.file"));
+  EXPECT_THAT(loadError("b.yaml"), HasSubstr("bad.gcode:2: unsupported word G17"));
+  EXPECT_THAT(loadError("c.yaml"), HasSubstr("a point of the path [0.9, 0]"));
+  EXPECT_THAT(loadError("d.yaml"), HasSubstr("needs the path of its file"));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1289,8 +1289,10 @@ class Loader {
         valueError("trajectory.amplitude", "must be >= 0 in x and y", shortPoint(t.amplitude));
       if (!(t.frequency[0] > 0 && t.frequency[1] > 0))
         valueError("trajectory.frequency", "must be > 0 Hz in x and y", shortPoint(t.frequency));
-      if (!(t.duration > t.ramp))
-        valueError("trajectory.duration", "must be longer than trajectory.ramp = " + shortNumber(t.ramp) + " s",
+      if (!(t.duration >= 2 * t.ramp))
+        valueError("trajectory.duration",
+                   "must be at least twice trajectory.ramp = " + shortNumber(t.ramp) +
+                       " s (the figure ramps in and out)",
                    formatNumber(t.duration));
       // The figure lies in the box centre +- amplitude: its corners inside
       // the (convex) polygon keep the whole figure inside.

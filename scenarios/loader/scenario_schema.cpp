@@ -259,9 +259,9 @@ std::vector<Field> table() {
   t.push_back(number("trajectory.phase_deg", CDDR_MEMBER(double, trajectory.phase_deg), "deg",
                      "phase of the x motion of the Lissajous figure", "any finite number"));
   t.push_back(number("trajectory.ramp", CDDR_MEMBER(double, trajectory.ramp), "s",
-                     "smooth start of the Lissajous figure (its clock ramps up from rest)", "≥ 0", nonNegative()));
+                     "smooth start and end of the Lissajous figure (its clock ramps up from rest and back down)", "≥ 0", nonNegative()));
   t.push_back(number("trajectory.duration", CDDR_MEMBER(double, trajectory.duration), "s",
-                     "how long the Lissajous figure runs (then holds its end point)", "> `ramp`", positive()));
+                     "how long the Lissajous figure runs (then holds its end point)", "≥ 2 × `ramp`", positive()));
   t.push_back(textField("trajectory.file", CDDR_MEMBER(std::string, trajectory.file),
                         "the path file of `file` (CSV rows t, x, y in s and m) or `gcode` (a G-code program, "
                         "placed with its origin at `center`)",

@@ -14,7 +14,11 @@ trajectory:
   interpolation: quintic_stop
   max_speed: 0.6
   max_acceleration: 4.0
-controller: {kp: 2000, kd: 10, feedforward: true}
+# Dynamic allocation pays the pulleys' inertia, so the cables carry at least
+# min_tension throughout. With the paper's static allocation (tau = r T) the
+# lower-right cable goes slack for 1.2 s while the end effector moves
+# towards its anchor faster than the pulley winds in (README, known limits).
+controller: {kp: 2000, kd: 10, feedforward: true, allocation: dynamic}
 allocator: {method: exact, min_tension: 1.0}
 simulation: {model: simbody, duration: 4.0}
 output: {sample_hz: 500}

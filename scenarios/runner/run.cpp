@@ -267,9 +267,9 @@ std::string preflightText(const PreflightReport& r) {
   const char* what = c->name == "inside" ? "outside the frame"
                      : c->name == "wrench" ? "wrench infeasible within the tension limits"
                                             : "torque limits exceeded";
-  return c->name + " (" + what + ") at t = " + scenario::text::formatNumber(c->first_failure_s) + " s, X_R = (" +
-         scenario::text::formatNumber(c->first_failure_point.x()) + ", " +
-         scenario::text::formatNumber(c->first_failure_point.y()) + ") m";
+  return c->name + " (" + what + ") at t = " + scenario::text::shortNumber(c->first_failure_s) + " s, X_R = (" +
+         scenario::text::shortNumber(c->first_failure_point.x()) + ", " +
+         scenario::text::shortNumber(c->first_failure_point.y()) + ") m";
 }
 
 void recordPreflight(const PreflightReport& r, Summary& sum) {
