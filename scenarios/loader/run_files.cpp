@@ -225,6 +225,11 @@ const SummaryNumber& summaryNumber(const std::string& key) {
 namespace {
 /// The wall-clock numbers, written after the cable events.
 bool isWallTime(const SummaryNumber& n) { return n.key == "wall_time_s" || n.key == "realtime_factor"; }
+/// The pre-flight check's numbers, absent from a summary.json written
+/// before the check existed.
+bool isPreflight(const SummaryNumber& n) {
+  return n.real == &Summary::preflight_failed_fraction || n.real == &Summary::preflight_first_failure_s;
+}
 
 void put(nlohmann::ordered_json& j, const SummaryNumber& n, const Summary& s) {
   if (n.real) j[n.key] = s.*n.real;
@@ -301,20 +306,28 @@ Summary parseSummary(const std::string& text, const std::string& origin) {
     s.failure_time_s = number("failure_time_s");
   }
   if (j.contains("rendering")) s.rendering = string("rendering");
+  // A summary.json from before the pre-flight check has none of its keys:
+  // it reads as a run whose pre-flight was not run (preflight "", the
+  // Summary defaults). With "preflight" present, every pre-flight key is
+  // required.
+  const bool has_preflight = j.contains("preflight");
   for (const SummaryNumber& n : summaryNumbers()) {
+    if (!has_preflight && isPreflight(n)) continue;
     const double v = number(n.key);
     if (n.real) s.*n.real = v;
     else if (n.count) s.*n.count = static_cast<int>(v);
     else s.*n.large = static_cast<long>(v);
   }
-  s.preflight = string("preflight");
-  s.preflight_failure = string("preflight_failure");
-  const auto& stretches = need("preflight_intervals");
-  if (!stretches.is_array()) throw std::runtime_error(origin + ": 'preflight_intervals' is not a list");
-  for (const auto& st : stretches) {
-    if (!st.is_array() || st.size() != 2 || !st[0].is_number() || !st[1].is_number())
-      throw std::runtime_error(origin + ": a 'preflight_intervals' item is not [t0, t1]");
-    s.preflight_intervals.emplace_back(st[0].get<double>(), st[1].get<double>());
+  if (has_preflight) {
+    s.preflight = string("preflight");
+    s.preflight_failure = string("preflight_failure");
+    const auto& stretches = need("preflight_intervals");
+    if (!stretches.is_array()) throw std::runtime_error(origin + ": 'preflight_intervals' is not a list");
+    for (const auto& st : stretches) {
+      if (!st.is_array() || st.size() != 2 || !st[0].is_number() || !st[1].is_number())
+        throw std::runtime_error(origin + ": a 'preflight_intervals' item is not [t0, t1]");
+      s.preflight_intervals.emplace_back(st[0].get<double>(), st[1].get<double>());
+    }
   }
   const auto& events = need("cable_events");
   if (!events.is_array()) throw std::runtime_error(origin + ": 'cable_events' is not a list");
