@@ -145,6 +145,7 @@ constexpr Color kWhite{1, 1, 1, 1};
 constexpr Color kPulleyFill{0.80f, 0.81f, 0.84f, 1};
 constexpr Color kPulleyRim{0.25f, 0.27f, 0.32f, 1};
 constexpr Color kPulleyMark{0.75f, 0.10f, 0.10f, 1};
+constexpr Color kWaypoint = kWaypointColor;
 
 }  // namespace
 
@@ -201,6 +202,15 @@ static Mesh tessellate(const Scene& s, const Viewport& vp) {
     m.line(o, {o[0] + 0.92 * r * std::cos(p.angle_rad), o[1] - 0.92 * r * std::sin(p.angle_rad)},
            2.5 * u, kPulleyMark);
     m.disc(o, 3.0 * u, kPulleyRim);
+  }
+  // Waypoints (trajectory.points of `waypoints` and `lines`): a teal ring
+  // with a centre dot on a white disc, hollow so that it does not read as
+  // the mass; under the mass and the reference point, which pass over them.
+  for (const auto& w : s.waypoints_m) {
+    const auto o = vp.toPixel(w);
+    m.disc(o, 8.0 * u, kWhite);
+    m.ring(o, 6.0 * u, 2.5 * u, kWaypoint);
+    m.disc(o, 1.8 * u, kWaypoint);
   }
   // The point mass X(t): dark disc with a white rim.
   const auto mp = vp.toPixel(s.mass_m);

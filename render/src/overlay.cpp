@@ -164,6 +164,14 @@ void drawOverlay(Frame& f, const Scene& s, TextRenderer& text) {
     text.draw(f, label, int(q[0]) - text.measure(label, size) / 2, int(q[1]) + size / 3, size, kMuted);
   }
 
+  // Waypoint numbers, up and right of each marker (the backend draws the
+  // markers, 8 px in radius at 720 px). Points that coincide on screen (a
+  // waypoint path that comes back) share one label, "1, 4".
+  for (const auto& l : waypointLabels(s.waypoints_m, 1.0 / vp.scale_px_per_m)) {
+    const auto q = vp.toPixel(l.at_m);
+    text.draw(f, l.text, int(std::lround(q[0] + 9 * u)), int(std::lround(q[1] - 9 * u)), font(15), kWaypointColor);
+  }
+
   // Scale bar, 10 cm, bottom-left of the drawing area.
   {
     const int len = int(std::lround(0.1 * vp.scale_px_per_m));
@@ -233,13 +241,14 @@ void drawOverlay(Frame& f, const Scene& s, TextRenderer& text) {
 
   // Legend of the drawing.
   struct Item { Color c; const char* label; bool dashed; };
-  const Item items[] = {
+  std::vector<Item> items = {
       {Color{0.35f, 0.45f, 0.70f, 1}, "reference path X_R", true},
       {Color{0.60f, 0.10f, 0.55f, 1}, "path traced X", false},
       {Color{0.95f, 0.45f, 0.05f, 1}, "reference point X_R(t) (cross)", false},
       {kSlackGrey, "slack cable (dashed)", true},
       {Color{0.75f, 0.10f, 0.10f, 1}, "pulley angle \xCE\xB2_i mark", false},
   };
+  if (!s.waypoints_m.empty()) items.push_back({kWaypointColor, "waypoint i (numbered ring)", false});
   for (const auto& it : items) {
     if (it.dashed)
       for (int k = 0; k < 3; ++k) fillRect(f, left + k * px(11), y - px(6), left + k * px(11) + px(7), y - px(3), it.c);

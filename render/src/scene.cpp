@@ -46,6 +46,25 @@ Viewport fitViewport(const Scene& scene, int width_px, int height_px) {
   return v;
 }
 
+std::vector<Vec2> waypointMarkers(const scenario::Scenario& sc) {
+  std::vector<Vec2> out;
+  if (sc.trajectory.type == "waypoints" || sc.trajectory.type == "lines")
+    for (const auto& p : sc.trajectory.points) out.push_back({p[0], p[1]});
+  return out;
+}
+
+std::vector<WaypointLabel> waypointLabels(const std::vector<Vec2>& w, double same_m) {
+  std::vector<WaypointLabel> out;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    auto same = std::find_if(out.begin(), out.end(), [&](const WaypointLabel& l) {
+      return std::hypot(l.at_m[0] - w[i][0], l.at_m[1] - w[i][1]) < same_m;
+    });
+    if (same != out.end()) same->text += ", " + std::to_string(i + 1);
+    else out.push_back({w[i], std::to_string(i + 1)});
+  }
+  return out;
+}
+
 SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts) {
   SceneContext c;
   for (const auto& a : scenario::anchorPositions(sc.robot)) c.anchors_m.push_back({a[0], a[1]});
@@ -61,6 +80,7 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
   std::size_t step = std::max<std::size_t>(1, xr.size() / 2000);
   for (std::size_t i = 0; i < xr.size(); i += step) c.reference_path_m.push_back({xr[i], yr[i]});
   c.reference_path_m.push_back({xr.back(), yr.back()});
+  c.waypoints_m = waypointMarkers(sc);
   // Colour-map top: the largest actual or commanded tension of the run.
   double tmax = 1.0;
   for (int i = 1; i <= ts.numCables(); ++i)
@@ -79,6 +99,7 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
   const auto& y = ts.column(Col::Y);
   for (std::size_t i = 0; i < x.size(); ++i)
     if (std::isfinite(x[i]) && std::isfinite(y[i])) grow(x[i], y[i], 0.03);
+  for (const auto& p : c.waypoints_m) grow(p[0], p[1], 0.03);
   const double margin = 0.08 * std::max(x1 - x0, y1 - y0);
   c.view_m = {x0 - margin, y0 - margin, x1 + margin, y1 + margin};
   return c;
@@ -90,6 +111,7 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
   s.title = c.title;
   s.base_polygon_m = c.anchors_m;
   s.reference_path_m = c.reference_path_m;
+  s.waypoints_m = c.waypoints_m;
   s.tension_scale_N = c.tension_scale_N;
   s.view_m = c.view_m;
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
 
 using namespace cddr::render;
 
@@ -164,6 +165,41 @@ TEST_F(OSMesaFrame, MassIsWhereTheStatePutsIt) {
   EXPECT_NEAR(sy / n, expect[1], kCentroidTol_px) << "a wrong row flip would put it at y = " << kSize - expect[1];
   // And y up in the world is up in the frame: the top anchor is in the top half.
   EXPECT_LT(vp.toPixel(scene_->base_polygon_m[2])[1], kSize / 2);
+}
+
+TEST(OSMesaWaypoints, MarkersAreTealRingsWithACentreDotAtEachPoint) {
+  // The known scene plus two waypoints away from the cables, the mass and
+  // the reference point (knownScene keeps the golden image unchanged).
+  Scene scene = knownScene();
+  scene.waypoints_m = {{-0.30, 0.10}, {0.50, 0.20}};
+  auto backend = makeOSMesaBackend(kSize, kSize);
+  Frame f;
+  backend->draw(scene, f);
+  Frame without;
+  backend->draw(knownScene(), without);
+  const Viewport vp = fitViewport(scene, kSize, kSize);
+  const Sampler s{f, vp};
+  // At 720 px the marker is a ring of radius 6 px and width 2.5 px (opaque
+  // core 5.25 .. 6.75 px from the centre), a dot of radius 1.8 px (core
+  // 1.3 px), on a white disc of radius 8 px. A pixel at offset d from the
+  // centre is read from the pixel whose centre lies within 0.5 px of d
+  // (Sampler floors): the ring at |d| = 6 (5.5 .. 6.5 px), the dot at 0, the
+  // white gap at 3.3 (2.8 .. 3.8 px, beyond the dot's feather at 2.3 px and
+  // inside the ring's at 4.25 px).
+  for (const Vec2& w : scene.waypoints_m) {
+    const auto o = vp.toPixel(w);
+    for (const auto& [dx, dy] : {std::pair{6.0, 0.0}, std::pair{-6.0, 0.0}, std::pair{0.0, 6.0}, std::pair{0.0, -6.0}}) {
+      const auto* ring = s.at(o[0] + dx, o[1] + dy);
+      EXPECT_LE(channelDistance(ring, kWaypointColor), kCoreColourTol)
+          << "ring of the waypoint (" << w[0] << ", " << w[1] << ") at offset (" << dx << ", " << dy << "): " << rgb(ring);
+    }
+    const auto* dot = s.at(o[0], o[1]);
+    EXPECT_LE(channelDistance(dot, kWaypointColor), kCoreColourTol) << "centre dot: " << rgb(dot);
+    const auto* gap = s.at(o[0] + 3.3, o[1]);
+    EXPECT_LE(channelDistance(gap, Color{1, 1, 1, 1}), kCoreColourTol) << "white inside the ring: " << rgb(gap);
+    const auto* before = Sampler{without, vp}.at(o[0] + 6.0, o[1]);
+    EXPECT_GT(channelDistance(before, kWaypointColor), kLikeColourTol) << "no marker without waypoints";
+  }
 }
 
 TEST(OSMesaGolden, TinyFrameMatchesGolden) {

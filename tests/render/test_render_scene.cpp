@@ -4,12 +4,14 @@
 #include <cddr/render/render.hpp>
 #include <cddr/render/scene.hpp>
 #include <cddr/render/timeseries.hpp>
+#include <cddr/render/overlay.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <cstring>
 
 using namespace cddr::render;
 
@@ -129,4 +131,103 @@ TEST(Frames, CountIncludesBothEnds) {
   EXPECT_EQ(frameCount(0, 1, 60), 61);   // the 1 s paper case at 60 fps
   EXPECT_EQ(frameCount(0, 0.5, 30), 16);
   EXPECT_EQ(frameCount(0, 0.999, 60), 60);
+}
+
+namespace {
+namespace t = cddr::render::test;
+
+/// A synthetic run (its rows still go round the circle) whose scenario.yaml
+/// has the given trajectory keys.
+t::SyntheticRun withTrajectory(std::vector<std::string> keys) {
+  t::SyntheticRun p;
+  p.overrides = std::move(keys);
+  return p;
+}
+const std::vector<Vec2> kPoints = {{0.0, 0.0}, {0.1, 0.0}, {0.1, 0.1}, {0.0, 0.0}};
+const char* kPointsYaml = "trajectory.points=[[0, 0], [0.1, 0], [0.1, 0.1], [0, 0]]";
+}  // namespace
+
+TEST(Scene, WaypointsAndLinesMarkTheirPointsOtherTypesNone) {
+  struct Case { std::vector<std::string> keys; bool marked; };
+  const Case cases[] = {
+      {{"trajectory.type=waypoints", kPointsYaml}, true},
+      {{"trajectory.type=lines", "trajectory.points=[[0, 0], [0.1, 0], [0.1, 0.1]]"}, true},
+      {{}, false},   // circle
+  };
+  for (const auto& c : cases) {
+    const auto dir = t::makeRun(t::scratchDir("scene_waypoints"), withTrajectory(c.keys));
+    const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+    const auto ts = TimeSeries::load(dir + "/timeseries.csv");
+    const auto ctx = makeSceneContext(sc, ts);
+    const Scene s = buildScene(ctx, ts, 0.2);
+    if (!c.marked) {
+      EXPECT_TRUE(s.waypoints_m.empty()) << sc.trajectory.type;
+      continue;
+    }
+    ASSERT_EQ(s.waypoints_m.size(), sc.trajectory.points.size()) << sc.trajectory.type;
+    for (std::size_t i = 0; i < s.waypoints_m.size(); ++i) {
+      // The scenario's numbers, copied: exact.
+      EXPECT_EQ(s.waypoints_m[i][0], sc.trajectory.points[i][0]) << sc.trajectory.type << " point " << i + 1;
+      EXPECT_EQ(s.waypoints_m[i][1], sc.trajectory.points[i][1]) << sc.trajectory.type << " point " << i + 1;
+      EXPECT_GE(s.waypoints_m[i][0], s.view_m[0]);
+      EXPECT_LE(s.waypoints_m[i][0], s.view_m[2]);
+    }
+    EXPECT_FALSE(s.reference_path_m.empty()) << "the reference path is still drawn whole";
+  }
+}
+
+TEST(Scene, WaypointLabelsNumberFromOneAndJoinPointsThatComeBack) {
+  const auto labels = waypointLabels(kPoints, 1e-9);
+  ASSERT_EQ(labels.size(), 3u);
+  EXPECT_EQ(labels[0].text, "1, 4");
+  EXPECT_EQ(labels[1].text, "2");
+  EXPECT_EQ(labels[2].text, "3");
+  EXPECT_EQ(labels[2].at_m, kPoints[2]);
+}
+
+TEST(Overlay, NumbersEachWaypointBesideItsMarkerAndAddsALegendEntry) {
+  const auto dir = t::makeRun(t::scratchDir("overlay_waypoints"), withTrajectory({"trajectory.type=waypoints", kPointsYaml}));
+  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto ts = TimeSeries::load(dir + "/timeseries.csv");
+  const Scene with = buildScene(makeSceneContext(sc, ts), ts, 0.2);
+  Scene without = with;
+  without.waypoints_m.clear();
+  // 1280x720: the scale where the overlay's sizes are specified (u = 1).
+  constexpr int kW = 1280, kH = 720;
+  TextRenderer text;
+  auto draw = [&](const Scene& s) {
+    Frame f;
+    f.resize(kW, kH);
+    for (std::size_t i = 0; i < f.rgba.size(); ++i) f.rgba[i] = i % 4 == 3 ? 255 : kBackgroundRGB[i % 4];
+    drawOverlay(f, s, text);
+    return f;
+  };
+  const Frame a = draw(with), b = draw(without);
+  const Viewport vp = fitViewport(with, kW, kH);
+  // Label text starts 9 px right of and has its baseline 9 px above the
+  // marker centre; at 15 px a digit is within 12 px up from the baseline and
+  // "1, 4" within 30 px across: look in that box (plus 2 px for hinting).
+  auto labelPixels = [&](const Frame& f, const Vec2& w) {
+    const auto q = vp.toPixel(w);
+    int n = 0;
+    for (int y = int(q[1]) - 9 - 14; y <= int(q[1]) - 9 + 2; ++y)
+      for (int x = int(q[0]) + 9 - 2; x <= int(q[0]) + 9 + 32; ++x) {
+        const auto* p = f.pixel(x, y);
+        // Text in kWaypointColor: much darker red and green than blue-ish
+        // background; 40 levels from the background counts as ink.
+        if (std::abs(p[0] - kBackgroundRGB[0]) > 40) ++n;
+      }
+    return n;
+  };
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GT(labelPixels(a, kPoints[i]), 5) << "no number beside waypoint " << i + 1;
+    EXPECT_EQ(labelPixels(b, kPoints[i]), 0) << "ink beside waypoint " << i + 1 << " without waypoints";
+  }
+  // The legend gains one entry in the panel (x >= area width), nothing else
+  // in the panel changes.
+  int panel_diff = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = vp.area_width_px; x < kW; ++x)
+      panel_diff += std::memcmp(a.pixel(x, y), b.pixel(x, y), 3) != 0;
+  EXPECT_GT(panel_diff, 50) << "legend entry for the waypoints";
 }

@@ -6,7 +6,9 @@
 // a pulley at each anchor with a radial mark at its angle beta_i (Fig. 3),
 // each cable from A_i to the mass coloured by its tension t_i (slack cables
 // grey, thin and dashed), the reference circle (Figs. 5, 6), the path traced
-// so far, the reference point X_R(t) and the point mass X(t).
+// so far, the reference point X_R(t) and the point mass X(t); for the
+// `waypoints` and `lines` trajectories, a marker at each of trajectory.points
+// (numbered by the overlay).
 #pragma once
 
 #include "cddr/render/timeseries.hpp"
@@ -24,6 +26,10 @@ using Vec2 = std::array<double, 2>;
 struct Color {
   float r = 0, g = 0, b = 0, a = 1;   ///< each in [0, 1]
 };
+
+/// The waypoint markers' colour (the backend's rings, the overlay's numbers
+/// and legend).
+constexpr Color kWaypointColor{0.05f, 0.50f, 0.50f, 1};
 
 /// Tension colour map: perceptually ordered blue -> teal -> yellow -> red
 /// for t in [0, max_N]; values are clamped.
@@ -54,6 +60,9 @@ struct Scene {
   Vec2 reference_m{};
   std::vector<Vec2> reference_path_m;     ///< the whole reference path
   std::vector<Vec2> traced_path_m;        ///< actual path up to time_s
+  /// trajectory.points of a `waypoints` or `lines` trajectory, in order
+  /// (empty for the other types): a marker each, numbered from 1.
+  std::vector<Vec2> waypoints_m;
   Vec2 error_m{};                          ///< e = X_R - X
   double tension_scale_N = 1;             ///< colour-map top (max over the run)
   /// World rectangle to show (m): min x, min y, max x, max y.
@@ -81,12 +90,27 @@ struct SceneContext {
   double pulley_radius_m = 0.05;
   std::string title;
   std::vector<Vec2> reference_path_m;    ///< from the xr_m, yr_m columns
+  std::vector<Vec2> waypoints_m;         ///< waypointMarkers(scenario)
   double tension_scale_N = 1;            ///< max actual/commanded tension of the run
   std::array<double, 4> view_m{-1, -1, 1, 1};
 };
 
-/// Build the context from the scenario (anchors, pulley radius, name) and the
-/// series (reference path, tension scale). Throws if the anchor count differs
+/// The points to mark on the drawings of a run: trajectory.points when
+/// trajectory.type is `waypoints` or `lines`, else none. The frames and the
+/// XY path plot both use it.
+std::vector<Vec2> waypointMarkers(const scenario::Scenario& scenario);
+
+/// A marker's label: the 1-based numbers of the waypoints at that point.
+struct WaypointLabel {
+  Vec2 at_m{};
+  std::string text;   ///< "2", or "1, 4" for a path that comes back to a point
+};
+/// The waypoints numbered 1, 2, ... in order, those closer than `same_m` to
+/// an earlier one joining its label instead of getting their own.
+std::vector<WaypointLabel> waypointLabels(const std::vector<Vec2>& waypoints_m, double same_m);
+
+/// Build the context from the scenario (anchors, pulley radius, name,
+/// waypoint markers) and the series (reference path, tension scale). Throws if the anchor count differs
 /// from the number of t<i>_N columns.
 SceneContext makeSceneContext(const scenario::Scenario& scenario, const TimeSeries& series);
 
