@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 namespace fs = std::filesystem;
@@ -94,7 +95,13 @@ RenderResult renderRun(const std::string& run_dir, const RenderOptions& options)
   if (options.plots) {
     const auto t_start = std::chrono::steady_clock::now();
     progress("plots", 0);
-    for (auto& f : writeRunPlots((dir / "plots").string(), sc, ts)) result.files.push_back(f);
+    // summary.json, when there is one, for the pre-flight shading (read
+    // through the run-output contract; a plot-only render needs none).
+    const fs::path summary_path = dir / runfiles::kSummary;
+    std::optional<RunSummary> summary;
+    if (fs::exists(summary_path)) summary = loadSummary(summary_path.string());
+    for (auto& f : writeRunPlots((dir / "plots").string(), sc, ts, summary ? &*summary : nullptr))
+      result.files.push_back(f);
     progress("plots", 1);
     result.plots_seconds_wall = secondsSince(t_start);
   }

@@ -584,7 +584,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   // Each run's own plots, if missing.
   for (const auto& r : runs)
     if (r.has_ts && !fs::exists(fs::path(r.dir) / "plots" / "tracking_error.png"))
-      for (auto& f : writeRunPlots((fs::path(r.dir) / "plots").string(), r.sc, r.ts)) files.push_back(f);
+      for (auto& f : writeRunPlots((fs::path(r.dir) / "plots").string(), r.sc, r.ts, &r.sum)) files.push_back(f);
 
   // Overlay plots of the error (Figs. 8-11a) and of the sign checks.
   std::vector<OverlayRun> ov;

@@ -4,13 +4,20 @@
 // radius 0.2 m in `duration_s`; cable 2 is slack for t in [0.10, 0.15) s.
 // paperCase() gives the paper's setup (1 s circle of radius 0.2165 m, every
 // other key at the paper's value), `overrides` change any key after that, and
-// `completed = false` writes the failure fields of an unfinished run.
+// `completed = false` writes the failure fields of an unfinished run; the
+// preflight* fields go into summary.json as they are, and
+// `pre_preflight_summary` writes summary.json without the pre-flight keys,
+// as runs from before the pre-flight check have it.
 #pragma once
 
 #include "run_files.hpp"
 #include "scenario.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -33,6 +40,12 @@ struct SyntheticRun {
   std::string failure_kind = "non_finite";
   std::string failure = "state is not finite at t = 0.1 s";
   double failure_time_s = 0.1;
+  std::string preflight;         ///< "", "ok" or "failed"
+  std::string preflight_failure;
+  double preflight_failed_fraction = 0;
+  double preflight_first_failure_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<double, double>> preflight_intervals;
+  bool pre_preflight_summary = false;
 };
 
 /// The paper's 3- or 4-cable case of Section 5 (reduced plant, 1 s circle).
@@ -140,7 +153,20 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
   sum.wall_time_s = 0.01;
   sum.realtime_factor = 50;
   sum.cable_events = {{0.1, 2, "slack", 0.0}};
-  std::ofstream(dir / runfiles::kSummary) << runfiles::summaryJson(sum);
+  sum.preflight = p.preflight;
+  sum.preflight_failure = p.preflight_failure;
+  sum.preflight_failed_fraction = p.preflight_failed_fraction;
+  sum.preflight_first_failure_s = p.preflight_first_failure_s;
+  sum.preflight_intervals = p.preflight_intervals;
+  std::string json = runfiles::summaryJson(sum);
+  if (p.pre_preflight_summary) {
+    auto j = nlohmann::ordered_json::parse(json);
+    for (const char* key : {"preflight", "preflight_failure", "preflight_failed_fraction",
+                            "preflight_first_failure_s", "preflight_intervals"})
+      j.erase(key);
+    json = j.dump(2) + "\n";
+  }
+  std::ofstream(dir / runfiles::kSummary) << json;
   return dir.string();
 }
 

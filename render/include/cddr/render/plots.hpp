@@ -25,12 +25,24 @@ struct PlotOptions {
 ///   virtual_force.png           F_Vx, F_Vy                     (Figs. 9b, 11b)
 ///   cable_tensions.png          t_i actual, commanded dashed   (Figs. 9c, 11c)
 ///   motor_torques.png           tau_i                          (Figs. 9d, 11d)
-///   path.png                    X and X_R in the plane         (Figs. 5, 6)
-/// Returns the PNG paths in that order. Throws std::runtime_error if gnuplot
-/// fails (with its stderr) or a PNG is missing afterwards.
+///   path.png                    X and X_R in the plane         (Figs. 5, 6),
+///                               with trajectory.points marked for the
+///                               `waypoints` and `lines` types
+///   reference_limits.png        only for the types timed from the limits
+///                               (`lines`; `waypoints` without times):
+///                               |V_R| (vxr, vyr columns), |Xdd_R| (xrdd,
+///                               yrdd columns) and the jerk as the finite
+///                               difference of Xdd_R between rows, each
+///                               against trajectory.max_speed,
+///                               max_acceleration, max_jerk (s_curve only)
+/// Returns the PNG paths in that order. With `summary` saying the pre-flight
+/// check failed (preflight "failed"), its preflight_intervals are shaded in
+/// every plot over time. Throws std::runtime_error if gnuplot fails (with its
+/// stderr) or a PNG is missing afterwards.
 std::vector<std::string> writeRunPlots(const std::string& plots_dir,
                                        const scenario::Scenario& scenario,
                                        const TimeSeries& series,
+                                       const RunSummary* summary = nullptr,
                                        const PlotOptions& options = {});
 
 /// A quantity plotted from several runs on one plot.
