@@ -103,6 +103,32 @@ std::string parametersTable(const scenario::Scenario& s) {
     traj += ", radius " + num(s.trajectory.radius) + " m, period " + num(s.trajectory.period) + " s, profile " +
             esc(s.trajectory.profile) + ", start " + num(s.trajectory.start_angle_deg) + "&deg;, " +
             num(s.trajectory.revolutions) + " rev";
+  const auto& t = s.trajectory;
+  if (t.type == "waypoints" || t.type == "lines") {
+    traj = esc(t.type) + ", " + std::to_string(t.points.size()) + " points";
+    for (std::size_t i = 0; i < t.points.size(); ++i) traj += (i ? " " : ": ") + point(t.points[i]);
+    traj += " m";
+    const bool from_limits = t.type == "lines" || t.times.empty();
+    if (t.type == "waypoints") {
+      traj += ", " + esc(t.interpolation) + " interpolation";
+      if (!from_limits) {
+        traj += ", times";
+        for (std::size_t i = 0; i < t.times.size(); ++i) traj += (i ? " " : " ") + num(t.times[i]);
+        traj += " s";
+      }
+    } else {
+      traj += ", " + esc(t.speed_profile) + " profile";
+      if (t.blend_radius > 0) traj += ", blend radius " + num(t.blend_radius) + " m";
+    }
+    if (from_limits) {
+      traj += ", timed from the limits: speed " + num(t.max_speed) + " m/s, acceleration " + num(t.max_acceleration) +
+              " m/s&sup2;";
+      if (t.type == "lines" && t.speed_profile == "s_curve") traj += ", jerk " + num(t.max_jerk) + " m/s&sup3;";
+    }
+  } else if (t.type == "lissajous") {
+    traj += ", amplitude " + point(t.amplitude) + " m, frequency " + point(t.frequency) + " Hz, phase " +
+            num(t.phase_deg) + "&deg;, ramp " + num(t.ramp) + " s, duration " + num(t.duration) + " s";
+  }
   row(h, "trajectory", traj);
   row(h, "controller", esc(s.controller.law) + ", K<sub>P</sub> " + num(s.controller.kp) + ", K<sub>D</sub> " +
                            num(s.controller.kd) + ", feedforward " + (s.controller.feedforward ? "on" : "off") +
@@ -147,6 +173,34 @@ const SummaryRow kSummaryRows[] = {
 std::string scaled(const RunSummary& s, const SummaryRow& r) {
   const double v = runfiles::summaryNumber(r.key).value(s);
   return std::isfinite(v) ? num(v * r.scale, r.fmt) : num(v);
+}
+
+/// The pre-flight check's result (summary.json's preflight fields) as a
+/// paragraph of the summary section; `plotted`: the plots (which shade the
+/// failing stretches) are there.
+std::string preflightParagraph(const RunSummary& s, bool plotted) {
+  std::ostringstream h;
+  if (s.preflight == "failed") {
+    h << "<p class=\"preflight\"><span class=\"bad\">Pre-flight check failed:</span> "
+      << esc(s.preflight_failure.empty() ? std::string("summary.json gives no failure text") : s.preflight_failure)
+      << ". Failing fraction: " << num(100 * s.preflight_failed_fraction, "%.3g")
+      << "&nbsp;% of the 1&nbsp;ms reference samples fail a condition";
+    if (std::isfinite(s.preflight_first_failure_s))
+      h << ", the first at t = " << num(s.preflight_first_failure_s, "%.3f") << "&nbsp;s";
+    h << ".";
+    if (!s.preflight_intervals.empty() && plotted)
+      h << " The " << s.preflight_intervals.size() << " failing stretch"
+        << (s.preflight_intervals.size() == 1 ? " is" : "es are") << " shaded grey in the plots over time.";
+    h << "</p>\n";
+  } else if (s.preflight == "ok") {
+    h << "<p class=\"preflight\"><span class=\"ok\">Pre-flight check passed:</span> every 1&nbsp;ms sample of the "
+         "reference is inside the frame, within the tension limits and within any torque limits.</p>\n";
+  } else if (s.preflight.empty()) {
+    h << "<p class=\"preflight na\">Pre-flight check: not run (summary.json has no pre-flight result).</p>\n";
+  } else {
+    h << "<p class=\"preflight\">Pre-flight check: " << esc(s.preflight) << "</p>\n";
+  }
+  return h.str();
 }
 
 struct Run {
@@ -220,7 +274,7 @@ std::string writeRunReport(const std::string& run_dir) {
   h << "<h2>Summary</h2>\n<table>\n";
   for (const auto& sr : kSummaryRows)
     h << "<tr><th>" << sr.label << "</th><td class=\"n\">" << scaled(r.sum, sr) << "</td><td>" << sr.unit << "</td></tr>\n";
-  h << "</table>\n";
+  h << "</table>\n" << preflightParagraph(r.sum, fs::exists(d / "plots" / "tracking_error.png"));
 
   struct P { const char* file; const char* caption; };
   const P plots[] = {{"tracking_error.png", "Tracking error e = X<sub>R</sub> &minus; X (Figs. 8&ndash;11a)"},
@@ -229,7 +283,9 @@ std::string writeRunReport(const std::string& run_dir) {
                      {"virtual_force.png", "Virtual Cartesian force F<sub>V</sub> (Figs. 9b, 11b)"},
                      {"reference_position.png", "Reference position (Fig. 7a)"},
                      {"reference_acceleration.png", "Reference acceleration (Fig. 7b)"},
-                     {"path.png", "Path in the plane (Figs. 5, 6)"}};
+                     {"path.png", "Path in the plane (Figs. 5, 6)"},
+                     {"reference_limits.png", "Reference speed, acceleration and jerk (finite difference between "
+                                              "rows) against the trajectory's limits"}};
   bool any = false;
   for (const auto& p : plots)
     if (fs::exists(d / "plots" / p.file)) {
@@ -732,6 +788,15 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   for (const auto& pc : cases) h << paperCaseCell(pc);
   h << "<td></td></tr>\n<tr><th>cables / feedforward</th>";
   for (const auto& r : runs) h << cell(r) << r.cables() << " / " << (r.ff() ? "on" : "off") << "</td>";
+  h << "<td></td></tr>\n<tr><th>pre-flight check</th>";
+  for (const auto& r : runs)
+    h << cell(r) << (r.sum.preflight == "failed" ? "<span class=\"bad\">failed</span>, " +
+                                                      num(100 * r.sum.preflight_failed_fraction, "%.3g") +
+                                                      "&nbsp;% of the samples"
+                     : r.sum.preflight == "ok" ? std::string("<span class=\"ok\">ok</span>")
+                     : r.sum.preflight.empty() ? std::string("<span class=\"na\">not run</span>")
+                                               : esc(r.sum.preflight))
+      << "</td>";
   h << "<td></td></tr>\n";
   for (const auto& sr : kSummaryRows) {
     h << "<tr><th>" << sr.label << "</th>";

@@ -260,3 +260,35 @@ TEST(ComparisonPage, CompletedRunWithABadTimeSeriesIsStillAnError) {
   std::ofstream(fs::path(dir) / "timeseries.csv") << "t_s,x_m\n0,0\n";
   EXPECT_THROW(writeComparisonReport(t::scratchDir("cmpx_broken_out").string(), {dir}), std::runtime_error);
 }
+
+TEST(ComparisonPage, SummaryFiguresStateEachRunsPreflight) {
+  t::SyntheticRun a, b, c;
+  a.name = "pf_failed";
+  a.preflight = "failed";
+  a.preflight_failed_fraction = 0.125;
+  a.preflight_intervals = {{0.1, 0.2}};
+  b.name = "pf_ok";
+  b.preflight = "ok";
+  c.name = "pf_old";
+  c.pre_preflight_summary = true;
+  const auto da = t::makeRun(t::scratchDir("cmp_pf_a"), a), db = t::makeRun(t::scratchDir("cmp_pf_b"), b),
+             dc = t::makeRun(t::scratchDir("cmp_pf_c"), c);
+  const auto out = t::scratchDir("cmp_pf_out");
+  fs::remove_all(out);
+  const auto files = writeComparisonReport(out.string(), {da, db, dc});
+  std::ifstream in(files.at(0));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string html = ss.str();
+  const std::size_t row = html.find("<tr><th>pre-flight check</th>");
+  ASSERT_NE(row, std::string::npos);
+  const std::string cells = html.substr(row, html.find("</tr>", row) - row);
+  // One cell per run, in the runs' order.
+  const std::size_t f = cells.find("failed</span>, 12.5&nbsp;% of the samples"), o = cells.find(">ok<"),
+                    n = cells.find(">not run<");
+  ASSERT_NE(f, std::string::npos) << cells;
+  ASSERT_NE(o, std::string::npos) << cells;
+  ASSERT_NE(n, std::string::npos) << cells;
+  EXPECT_LT(f, o);
+  EXPECT_LT(o, n);
+}

@@ -218,3 +218,86 @@ TEST(Errors, MissingOrBadInputNamesTheFile) {
     EXPECT_NE(m.find("line 103"), std::string::npos) << m;   // header + 101 rows, then the bad one
   }
 }
+
+namespace {
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+/// Plots and report (NoOp backend, no video): the parts that read the
+/// pre-flight fields.
+RenderResult plotsAndReport(const std::string& dir) {
+  RenderOptions o;
+  o.backend = RenderOptions::Backend::NoOp;
+  o.video = false;
+  return renderRun(dir, o);
+}
+}  // namespace
+
+TEST(Reports, RunReportStatesTheFailedPreflightAndShowsTheLimitsPlot) {
+  t::SyntheticRun p;
+  p.duration_s = 0.2;
+  p.overrides = {"trajectory.type=lines", "trajectory.points=[[0, 0], [0.1, 0], [0.1, 0.1]]"};
+  p.preflight = "failed";
+  p.preflight_failure = "wrench at t = 0.123 s, X_R = (0.1, 0.2) m <tension 0.4 N>";
+  p.preflight_failed_fraction = 0.025;
+  p.preflight_first_failure_s = 0.123;
+  p.preflight_intervals = {{0.123, 0.15}, {0.17, 0.18}};
+  const auto dir = t::makeRun(t::scratchDir("report_preflight"), p);
+  const auto r = plotsAndReport(dir);
+  const std::string html = readText(r.report_path);
+  // In the summary section, with the failure text (HTML-escaped) and the
+  // fraction in percent.
+  const std::size_t summary = html.find("<h2>Summary</h2>"), plots = html.find("<h2>Plots</h2>");
+  const std::size_t stated = html.find("Pre-flight check failed:");
+  ASSERT_NE(stated, std::string::npos) << html;
+  EXPECT_GT(stated, summary);
+  EXPECT_LT(stated, plots) << "in the summary section, before the plots";
+  EXPECT_NE(html.find("wrench at t = 0.123 s, X_R = (0.1, 0.2) m &lt;tension 0.4 N&gt;"), std::string::npos);
+  EXPECT_NE(html.find("Failing fraction: 2.5&nbsp;%"), std::string::npos);
+  EXPECT_NE(html.find("the first at t = 0.123&nbsp;s"), std::string::npos);
+  EXPECT_NE(html.find("The 2 failing stretches are shaded grey"), std::string::npos);
+  EXPECT_NE(html.find("src=\"plots/reference_limits.png\""), std::string::npos) << "the limits plot is shown";
+  for (const auto& ref : references(r.report_path))
+    EXPECT_TRUE(fs::exists(fs::path(dir) / ref)) << "report.html references missing file " << ref;
+  EXPECT_NE(html.find("lines, 3 points"), std::string::npos) << "the parameters describe the trajectory";
+}
+
+TEST(Reports, PassedAndNotRunPreflightAreStatedAndOlderRunsStillRender) {
+  t::SyntheticRun ok;
+  ok.duration_s = 0.2;
+  ok.preflight = "ok";
+  const auto dir_ok = t::makeRun(t::scratchDir("report_preflight_ok"), ok);
+  const std::string html_ok = readText(plotsAndReport(dir_ok).report_path);
+  EXPECT_NE(html_ok.find("Pre-flight check passed"), std::string::npos);
+  EXPECT_EQ(html_ok.find("Pre-flight check failed"), std::string::npos);
+  EXPECT_EQ(html_ok.find("reference_limits.png"), std::string::npos) << "a circle has no limits plot";
+
+  // summary.json from before the pre-flight check: none of its keys.
+  t::SyntheticRun old;
+  old.duration_s = 0.2;
+  old.pre_preflight_summary = true;
+  const auto dir_old = t::makeRun(t::scratchDir("report_preflight_old"), old);
+  ASSERT_EQ(readText(dir_old + "/summary.json").find("preflight"), std::string::npos);
+  const auto sum = loadSummary(dir_old + "/summary.json");
+  EXPECT_EQ(sum.preflight, "");
+  EXPECT_TRUE(sum.preflight_intervals.empty());
+  EXPECT_TRUE(std::isnan(sum.preflight_first_failure_s));
+  const auto r = plotsAndReport(dir_old);
+  const std::string html_old = readText(r.report_path);
+  EXPECT_NE(html_old.find("Pre-flight check: not run"), std::string::npos);
+  for (const char* f : {"tracking_error.png", "path.png"}) expectNonEmpty(fs::path(dir_old) / "plots" / f);
+
+  // Only a summary without any pre-flight key is an older run: with
+  // `preflight` there, a missing pre-flight key is still an error.
+  auto partial = nlohmann::ordered_json::parse(readText(dir_ok + "/summary.json"));
+  partial.erase("preflight_intervals");
+  try {
+    cddr::runfiles::parseSummary(partial.dump(2), "partial.json");
+    FAIL() << "expected a missing-key error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing key 'preflight_intervals'"), std::string::npos) << e.what();
+  }
+}
