@@ -124,13 +124,13 @@ std::string shownNum(double v) {
 }
 
 /// The trajectory is timed from trajectory.max_speed, max_acceleration (and
-/// max_jerk): `lines`, and `waypoints` without times.
+/// max_jerk): `lines` and `gcode`, and `waypoints` without times.
 bool timedFromLimits(const scenario::TrajectoryConfig& t) {
-  return t.type == "lines" || (t.type == "waypoints" && t.times.empty());
+  return t.type == "lines" || t.type == "gcode" || (t.type == "waypoints" && t.times.empty());
 }
-/// The jerk limit applies: `lines` with the s_curve speed profile.
+/// The jerk limit applies: `lines` and `gcode` with the s_curve speed profile.
 bool jerkLimited(const scenario::TrajectoryConfig& t) {
-  return t.type == "lines" && t.speed_profile == "s_curve";
+  return (t.type == "lines" || t.type == "gcode") && t.speed_profile == "s_curve";
 }
 
 /// Pre-flight stretches shorter than this (a single failing sample gives
@@ -329,13 +329,13 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
              shownNum(value) + " " + unit + "\"";
     };
     const std::string what =
-        tr.type == "lines"
-            ? "lines, " + tr.speed_profile + " profile"
+        tr.type == "lines" || tr.type == "gcode"
+            ? tr.type + ", " + tr.speed_profile + " profile" + (tr.type == "gcode" ? " (feed rates may cap it lower)" : "")
             : "waypoints timed from the limits, " + tr.interpolation + " interpolation" +
                   (tr.interpolation == "quintic_stop" ? "" : " (only quintic_stop keeps them exactly)");
     g << "\n" << header(o, 2.0) << "set output 'reference_limits.png'\nset key outside right top\n"
-      << "set multiplot layout 3,1 title \"Reference speed, acceleration and jerk against the limits  ("
-      << gpText(what) << ")\\n{/*0.8 " << name << "}\" font 'DejaVu Sans,13'\n"
+      << "set multiplot layout 3,1 title \"Reference speed, acceleration and jerk against the limits\\n{/*0.8 "
+      << gpText(what) << ";  " << name << "}\" font 'DejaVu Sans,13'\n"
       << "set title font 'DejaVu Sans,11'\nunset xlabel\n"
       // Fixed margins, so the three time axes line up whatever the keys' widths.
       << "set lmargin at screen 0.10\nset rmargin at screen 0.66\n" << pre.str();
@@ -346,7 +346,7 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
       << "plot 'plots.dat' u 1:" << c_accel << " w l lw 2 lc rgb '" << colorOf(0) << "' t '|\u1E8C_R|'"
       << limitLine(tr.max_acceleration, "max_acceleration", "m/s^2") << pre_key.str() << "\n";
     g << "set title \"jerk |\u0394\u1E8C_R| / \u0394t: finite difference of \u1E8C_R between rows"
-      << (jerkLimited(tr) ? "" : tr.type == "lines" ? " (trapezoidal: no jerk limit)" : " (waypoints: no jerk limit)")
+      << (jerkLimited(tr) ? "" : tr.type == "waypoints" ? " (waypoints: no jerk limit)" : " (trapezoidal: no jerk limit)")
       << "\"\nset ylabel 'jerk (m/s^3)'\nset xlabel 'time t (s)'\n"
       << "plot 'plots.dat' u " << c_tmid << ":" << c_jerk << " w l lw 2 lc rgb '" << colorOf(0)
       << "' t 'finite difference'" << (jerkLimited(tr) ? limitLine(tr.max_jerk, "max_jerk", "m/s^3") : "")

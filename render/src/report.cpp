@@ -125,6 +125,12 @@ std::string parametersTable(const scenario::Scenario& s) {
               " m/s&sup2;";
       if (t.type == "lines" && t.speed_profile == "s_curve") traj += ", jerk " + num(t.max_jerk) + " m/s&sup3;";
     }
+  } else if (t.type == "file" || t.type == "gcode") {
+    traj = esc(t.type) + " " + esc(t.file);
+    if (t.type == "gcode")
+      traj += ", origin at " + point(t.center) + " m, " + esc(t.speed_profile) + " profile, limits: speed " +
+              num(t.max_speed) + " m/s, acceleration " + num(t.max_acceleration) + " m/s&sup2;" +
+              (t.speed_profile == "s_curve" ? ", jerk " + num(t.max_jerk) + " m/s&sup3;" : "");
   } else if (t.type == "lissajous") {
     traj += ", amplitude " + point(t.amplitude) + " m, frequency " + point(t.frequency) + " Hz, phase " +
             num(t.phase_deg) + "&deg;, ramp " + num(t.ramp) + " s, duration " + num(t.duration) + " s";
