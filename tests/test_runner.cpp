@@ -819,6 +819,7 @@ TEST(Runner, EveryChoiceOfEveryKeyBuildsTheRun) {
       if (name == "file") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/spiral.csv");
       if (name == "gcode") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/letter_d.gcode");
       if (name == "file" || name == "gcode") set.push_back("robot.cables=4");
+      if (name == "sequence") set.push_back("trajectory.segments=[{type: hold}]");
       const auto s = scenario::parseScenario("", "choices.yaml", set);
       EXPECT_NO_THROW({
         auto controller = runner::makeController(s);
@@ -867,6 +868,39 @@ TEST(Outputs, EverySummaryFieldGoesFromTheWriterToTheReader) {
   EXPECT_EQ(back.preflight_intervals, s.preflight_intervals);
   EXPECT_EQ(runfiles::summaryJson(back), text);
   EXPECT_THROW(runfiles::parseSummary("{\"scenario\": \"x\"}", "mem"), std::runtime_error);
+}
+
+TEST(Runner, ASequenceWhosePiecesDoNotMeetIsRefusedNamingTheJoin) {
+  const auto s = scenario::parseScenario(
+      "robot: {cables: 4}\ntrajectory:\n  type: sequence\n  segments:\n"
+      "    - {type: lines, points: [[0, 0], [0.2, 0]]}\n    - {type: hold, center: [0.25, 0], duration: 0.5}\n",
+      "seq.yaml");
+  try {
+    runner::makeController(s);
+    FAIL() << "a sequence with a gap was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("join 1")) << e.what();
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("(0.25, 0)")) << e.what();
+  }
+}
+
+TEST(Runner, ASequenceRunsItsPiecesOneAfterAnother) {
+  // The line (0, 0) -> (0.2, 0), then a 0.5 s hold there: the reference at
+  // the line's end and during the hold is (0.2, 0), at rest.
+  const auto s = scenario::parseScenario(
+      "robot: {cables: 4}\ntrajectory:\n  type: sequence\n  segments:\n"
+      "    - {type: lines, points: [[0, 0], [0.2, 0]], max_speed: 0.4, max_acceleration: 3, max_jerk: 60}\n"
+      "    - {type: hold, center: [0.2, 0], duration: 0.5}\n",
+      "seq.yaml");
+  const auto c = runner::makeController(s);
+  const double line = c->trajectory().duration() - 0.5;
+  ASSERT_GT(line, 0);
+  for (double t : {line, line + 0.25, line + 0.5}) {
+    const Reference r = c->trajectory().at(t);
+    EXPECT_LT((r.X - Vec2(0.2, 0)).norm(), 1e-12) << "t = " << t;
+    EXPECT_LT(r.Xd.norm(), 1e-12) << "t = " << t;
+  }
+  EXPECT_LT((c->trajectory().at(line / 2).X - Vec2(0.1, 0)).norm(), 1e-12) << "half way along the symmetric profile";
 }
 
 }  // namespace

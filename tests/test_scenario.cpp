@@ -1759,6 +1759,7 @@ TEST(ScenarioSchema, EveryChoiceNameHasALibraryValueAndEveryDefaultIsAChoice) {
       if (name == "file") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/spiral.csv");
       if (name == "gcode") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/letter_d.gcode");
       if (name == "file" || name == "gcode") set.push_back("robot.cables=4");
+      if (name == "sequence") set.push_back("trajectory.segments=[{type: hold}]");
       const Scenario s = parseScenario("", "choice.yaml", set);
       EXPECT_EQ(f.text(const_cast<Scenario&>(s)), name) << f.path;
     }
@@ -1855,6 +1856,35 @@ TEST(ScenarioPaths, PathFilesAreFoundBesideTheScenarioAndTheirErrorsNamed) {
   EXPECT_THAT(loadError("c.yaml"), HasSubstr("a point of the path [0.9, 0]"));
   EXPECT_THAT(loadError("d.yaml"), HasSubstr("needs the path of its file"));
   fs::remove_all(dir);
+}
+
+TEST(ScenarioPaths, SequencesReadTheirPiecesAsTrajectoriesAndNameThem) {
+  const std::string seq =
+      "robot: {cables: 4}\n"
+      "trajectory:\n"
+      "  type: sequence\n"
+      "  segments:\n"
+      "    - {type: lines, points: [[0, 0], [0.2, 0]]}\n"
+      "    - {type: hold, center: [0.2, 0], duration: 0.5}\n";
+  const Scenario s = parseOk(seq);
+  ASSERT_EQ(s.trajectory.segments.size(), 2u);
+  EXPECT_EQ(s.trajectory.segments[0].type, "lines");
+  EXPECT_EQ(s.trajectory.segments[0].points.size(), 2u);
+  EXPECT_EQ(s.trajectory.segments[1].duration, 0.5);
+  // The resolved scenario writes every key of every piece and reads back
+  // to the same text.
+  const std::string text = toYaml(s);
+  EXPECT_EQ(toYaml(parseOk(text)), text);
+  EXPECT_EQ(parseOk(text).trajectory.segments[1].center, (Point{0.2, 0}));
+  // Errors inside a piece name it, with the file's line.
+  expectError("robot: {cables: 4}\ntrajectory:\n  type: sequence\n  segments:\n    - {type: lines, points: [[0, 0], [0.9, 0]]}\n",
+              {"case.yaml:5: trajectory.segments[1].points[2]", "must lie strictly inside"});
+  expectError("trajectory:\n  type: sequence\n  segments:\n    - {type: sequence}\n",
+              {"case.yaml:4: trajectory.segments[1].type", "cannot be a sequence itself"});
+  expectError("trajectory:\n  type: sequence\n  segments:\n    - {type: hold, duraton: 1}\n",
+              {"trajectory.segments[1].duraton", "unknown key"});
+  expectError("trajectory: {type: sequence}\n", {"trajectory.segments", "at least one piece"});
+  expectError("trajectory: {type: sequence, segments: [1, 2]}\n", {"trajectory.segments[1]", "expected a map"});
 }
 
 }  // namespace

@@ -125,6 +125,9 @@ std::string parametersTable(const scenario::Scenario& s) {
               " m/s&sup2;";
       if (t.type == "lines" && t.speed_profile == "s_curve") traj += ", jerk " + num(t.max_jerk) + " m/s&sup3;";
     }
+  } else if (t.type == "sequence") {
+    traj = "sequence of " + std::to_string(t.segments.size()) + " pieces:";
+    for (std::size_t i = 0; i < t.segments.size(); ++i) traj += (i ? ", " : " ") + esc(t.segments[i].type);
   } else if (t.type == "file" || t.type == "gcode") {
     traj = esc(t.type) + " " + esc(t.file);
     if (t.type == "gcode")

@@ -46,10 +46,18 @@ Viewport fitViewport(const Scene& scene, int width_px, int height_px) {
   return v;
 }
 
+namespace {
+void addMarkers(const scenario::TrajectoryConfig& t, std::vector<Vec2>& out) {
+  if (t.type == "waypoints" || t.type == "lines")
+    for (const auto& p : t.points) out.push_back({p[0], p[1]});
+  if (t.type == "sequence")
+    for (const auto& piece : t.segments) addMarkers(piece, out);  // a piece's end is the next one's start
+}
+}  // namespace
+
 std::vector<Vec2> waypointMarkers(const scenario::Scenario& sc) {
   std::vector<Vec2> out;
-  if (sc.trajectory.type == "waypoints" || sc.trajectory.type == "lines")
-    for (const auto& p : sc.trajectory.points) out.push_back({p[0], p[1]});
+  addMarkers(sc.trajectory, out);
   return out;
 }
 

@@ -56,7 +56,7 @@ std::string choiceName(const Choices<E>& table, const std::string& key, E value)
 }
 
 // Choices that are the scenario's own (what to build), not a library enum.
-enum class TrajectoryType { Circle, Hold, Waypoints, Lines, Lissajous, File, Gcode };
+enum class TrajectoryType { Circle, Hold, Waypoints, Lines, Lissajous, File, Gcode, Sequence };
 enum class AllocatorMethod { Ipopt, Exact };
 enum class PlantModel { Simbody, Reduced };
 
@@ -72,7 +72,8 @@ inline const Choices<TrajectoryType>& trajectoryTypes() {
       {"lines", TrajectoryType::Lines, "the polyline `points` under the speed, acceleration and jerk limits"},
       {"lissajous", TrajectoryType::Lissajous, "a Lissajous figure (a figure eight for frequency [2 f, f])"},
       {"file", TrajectoryType::File, "the t, x, y rows of the CSV `file`, through a C2 cubic spline"},
-      {"gcode", TrajectoryType::Gcode, "the G-code program `file` (G0-G3, F, G90/G91, G20/G21), as `lines`"}};
+      {"gcode", TrajectoryType::Gcode, "the G-code program `file` (G0-G3, F, G90/G91, G20/G21), as `lines`"},
+      {"sequence", TrajectoryType::Sequence, "the `segments` one after another, joined with continuous position and velocity"}};
   return c;
 }
 inline const Choices<WaypointInterpolation>& waypointInterpolations() {

@@ -39,6 +39,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <regex>
 #include <sstream>
 #include <utility>
 
@@ -545,6 +546,18 @@ class Loader {
       : source_(origin),
         origin_(origin.empty() ? std::string("<scenario text>") : printable(origin, kMaxShownPath)) {}
 
+  /// The same checks on a tree already parsed (a piece of trajectory.segments
+  /// with the robot of its scenario).
+  Scenario runOn(const YAML::Node& root) {
+    root_ = root;
+    checkStructure(root_, schema(), "");
+    Scenario s = readValues();
+    flush();
+    checkRelations(s);
+    flush();
+    return s;
+  }
+
   Scenario run(const std::string& text, const std::vector<std::string>& overrides) {
     parse(text);
     for (const std::string& o : overrides) applyOverride(o);
@@ -601,6 +614,8 @@ class Loader {
                   const std::string& fallback) {
     if (auto e = lookup(path)) {
       error(path, e->key.Mark(), problem, shownValue(e->value));
+    } else if (auto item = lookupItem(path)) {  // path[k]: the k-th element of a list
+      error(path, item->Mark().line >= 0 ? item->Mark() : YAML::Mark::null_mark(), problem, shownValue(*item));
     } else {
       std::string m = where(path, YAML::Mark::null_mark()) + path + ": " + problem +
                       " (found `" + printable(fallback) + "`, the default)";
@@ -794,6 +809,18 @@ class Loader {
   }
 
   bool has(const std::string& path) const { return lookup(path).has_value(); }
+
+  /// The element of "list.path[k]" (1-based), if the list and element exist.
+  std::optional<YAML::Node> lookupItem(const std::string& path) const {
+    const std::size_t open = path.rfind('[');
+    if (open == std::string::npos || path.back() != ']') return std::nullopt;
+    auto e = lookup(path.substr(0, open));
+    if (!e || !e->value.IsSequence()) return std::nullopt;
+    std::size_t k = 0;
+    const auto r = std::from_chars(path.data() + open + 1, path.data() + path.size() - 1, k);
+    if (r.ec != std::errc() || k < 1 || k > e->value.size()) return std::nullopt;
+    return e->value[k - 1];
+  }
 
   /// A number at `value` (the node of `path`, or an element of it). The
   /// error, if any, is reported at `path`.
@@ -1004,6 +1031,52 @@ class Loader {
     if (ok) out = vs;
   }
 
+  /// trajectory.segments: each element is loaded as the trajectory of a
+  /// scenario with this scenario's robot (a second Loader over the same
+  /// nodes, so lines stay the file's), and its messages name the piece,
+  /// trajectory.segments[k].
+  void readSegments(const std::string& path, std::vector<TrajectoryConfig>& out) {
+    auto e = lookup(path);
+    if (!e || e->value.IsNull()) return;
+    const YAML::Node& n = e->value;
+    if (!n.IsSequence()) {
+      error(path, e->key.Mark(), "expected a list of trajectory maps [{type: ..., ...}, ...], found " + kindOf(n),
+            shownValue(n));
+      return;
+    }
+    if (n.size() == 0) {
+      error(path, e->key.Mark(), "a sequence needs at least one piece", shownValue(n));
+      return;
+    }
+    std::vector<TrajectoryConfig> pieces;
+    bool ok = true;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string piece = path + "[" + std::to_string(i + 1) + "]";
+      const YAML::Node item = n[i];
+      if (item.IsMap() && item["type"] && item["type"].IsScalar() && item["type"].Scalar() == "sequence") {
+        error(piece + ".type", item["type"].Mark(), "a piece of a sequence cannot be a sequence itself", "sequence");
+        ok = false;
+        continue;
+      }
+      YAML::Node tree(YAML::NodeType::Map);
+      if (auto r = lookup("robot")) tree["robot"] = r->value;
+      tree["trajectory"] = item;
+      try {
+        pieces.push_back(Loader(source_).runOn(tree).trajectory);
+      } catch (const ScenarioError& err) {
+        ok = false;
+        std::istringstream lines(err.what());
+        for (std::string line; std::getline(lines, line);) {
+          // Name the piece's keys (trajectory.x -> trajectory.segments[k].x).
+          static const std::regex key("\\btrajectory(?=[.:])");
+          line = std::regex_replace(line, key, piece);
+          errors_.push_back(line);
+        }
+      }
+    }
+    if (ok) out = pieces;
+  }
+
   void require(bool ok, const std::string& path, double v, const std::string& problem) {
     if (!ok) valueError(path, problem, formatNumber(v));
   }
@@ -1025,6 +1098,7 @@ class Loader {
       case Kind::OptionalPoint: readPoint(f.path, f.point(s), /*allowNull=*/true); return;
       case Kind::Points: readPoints(f.path, f.points(s), f.min_items); return;
       case Kind::Numbers: readNumbers(f.path, f.numbers(s)); return;
+      case Kind::Segments: readSegments(f.path, f.segments(s)); return;
     }
   }
 
@@ -1212,7 +1286,11 @@ class Loader {
     };
 
     const TrajectoryConfig& t = s.trajectory;
-    if (t.type == "waypoints" || t.type == "lines") {
+    if (t.type == "sequence") {
+      // Each piece was checked as it was read (readSegments).
+      if (t.segments.empty())
+        valueError("trajectory.segments", "a `sequence` trajectory needs a list of at least one piece", "~");
+    } else if (t.type == "waypoints" || t.type == "lines") {
       if (t.points.size() < 2)
         valueError("trajectory.points", "a `" + t.type + "` trajectory needs a list of at least 2 points", "~");
       for (std::size_t i = 0; i < t.points.size(); ++i) {

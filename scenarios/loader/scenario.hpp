@@ -83,7 +83,7 @@ struct RobotConfig {
 };
 
 struct TrajectoryConfig {
-  std::string type = "circle";    ///< circle | hold | waypoints | lines | lissajous | file | gcode (trajectoryTypes())
+  std::string type = "circle";    ///< circle | hold | waypoints | lines | lissajous | file | gcode | sequence (trajectoryTypes())
   Point center{0.0, 0.0};         ///< m (circle centre, or the held point)
   double radius = CircleParams{}.radius_m;  ///< m (> 0, circle)
   double period = CircleParams{}.period_s;  ///< s (> 0): time for ONE revolution; the whole
@@ -108,11 +108,13 @@ struct TrajectoryConfig {
   Point frequency{LissajousParams{}.frequency_hz.x(), LissajousParams{}.frequency_hz.y()};  ///< Hz
   double phase_deg = LissajousParams{}.phase_rad * 180.0 / 3.14159265358979323846;  ///< deg, of x
   double ramp = LissajousParams{}.ramp_s;          ///< s, smooth start
-  double duration = LissajousParams{}.duration_s;  ///< s, of the figure (> ramp)
+  double duration = LissajousParams{}.duration_s;  ///< s, of the figure (>= 2 ramp), or of a hold in a sequence
   // file and gcode
   std::string file;               ///< the CSV (t, x, y) or G-code program; relative paths are
                                   ///< taken from the scenario file's folder and resolved
                                   ///< (absolute) on loading
+  // sequence
+  std::vector<TrajectoryConfig> segments;  ///< the pieces, one after another (none nested)
 };
 
 struct ControllerConfig {

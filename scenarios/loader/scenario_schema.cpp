@@ -262,6 +262,17 @@ std::vector<Field> table() {
                      "smooth start and end of the Lissajous figure (its clock ramps up from rest and back down)", "≥ 0", nonNegative()));
   t.push_back(number("trajectory.duration", CDDR_MEMBER(double, trajectory.duration), "s",
                      "how long the Lissajous figure runs (then holds its end point)", "≥ 2 × `ramp`", positive()));
+  {
+    Field f = declared("trajectory.segments", Kind::Segments, "",
+                       "the pieces of a `sequence`, each a map of the trajectory keys above (`type` and its own "
+                       "keys; a `hold` lasts its `duration`)",
+                       "a list of ≥ 1 maps, none of type `sequence`; each piece starts where the one before "
+                       "ended, with its velocity (checked to 1e-9 m, 1e-9 m/s when the run is built); `~` for "
+                       "the other types");
+    f.default_doc = "`~`";
+    f.segments = CDDR_MEMBER(std::vector<TrajectoryConfig>, trajectory.segments);
+    t.push_back(f);
+  }
   t.push_back(textField("trajectory.file", CDDR_MEMBER(std::string, trajectory.file),
                         "the path file of `file` (CSV rows t, x, y in s and m) or `gcode` (a G-code program, "
                         "placed with its origin at `center`)",
@@ -390,6 +401,22 @@ std::string yamlValue(const Field& f, const Scenario& scenario) {
       return std::isnan(p[0]) || std::isnan(p[1]) ? std::string("~") : text::formatPoint(p);
     }
     case Kind::Points: return f.points(s).empty() ? std::string("~") : formatPoints(f.points(s));
+    case Kind::Segments: {
+      if (f.segments(s).empty()) return "~";
+      // A flow list of flow maps: each piece with every trajectory key.
+      std::string out;
+      for (const TrajectoryConfig& piece : f.segments(s)) {
+        Scenario one;
+        one.trajectory = piece;
+        std::string map;
+        for (const Field& g : fields()) {
+          if (g.path.rfind("trajectory.", 0) != 0 || g.kind == Kind::Segments) continue;
+          map += (map.empty() ? "" : ", ") + g.path.substr(11) + ": " + yamlValue(g, one);
+        }
+        out += (out.empty() ? "" : ",\n    ") + ("{" + map + "}");
+      }
+      return "[" + out + "]";
+    }
     case Kind::Numbers: {
       if (f.numbers(s).empty()) return "~";
       std::string out;

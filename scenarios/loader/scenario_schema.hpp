@@ -35,6 +35,7 @@ enum class Kind {
   OptionalPoint,  ///< [x, y] or ~ (NaN, NaN)
   Points,         ///< [[x, y], ...] or ~ (empty), at least min_items
   Numbers,        ///< [a, b, ...] or ~ (empty)
+  Segments,       ///< [{trajectory keys}, ...] or ~ (empty): trajectory.segments
 };
 
 struct Field {
@@ -64,6 +65,7 @@ struct Field {
   cddr::scenario::Point& (*point)(Scenario&) = nullptr;
   std::vector<cddr::scenario::Point>& (*points)(Scenario&) = nullptr;
   std::vector<double>& (*numbers)(Scenario&) = nullptr;
+  std::vector<TrajectoryConfig>& (*segments)(Scenario&) = nullptr;
 
   /// Optional: the default when the key is absent, decided from the other
   /// keys; returns the note that tells the user (nullopt = no note).

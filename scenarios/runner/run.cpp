@@ -27,21 +27,12 @@ E chosen(const scenario::Choices<E>& table, const char* key, const std::string& 
 
 }  // namespace
 
-std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s) {
-  RobotParams rp;
-  for (const auto& a : scenario::anchorPositions(s.robot)) rp.anchors_m.emplace_back(a[0], a[1]);
-  const int n = static_cast<int>(rp.anchors_m.size());
-  Pulley pulley{s.robot.pulley.radius, s.robot.pulley.inertia, s.robot.pulley.damping};
-  pulley.coulomb_Nm = s.robot.pulley.coulomb;
-  pulley.coulomb_speed_radps = s.robot.pulley.coulomb_speed;
-  rp.pulleys.assign(n, pulley);
-  rp.mass_kg = s.robot.mass;
-  rp.gravity_mps2 = Vec2(s.robot.gravity[0], s.robot.gravity[1]);
-  rp.external_force_N = Vec2(s.robot.external_force[0], s.robot.external_force[1]);
-  auto robot = std::make_shared<const Robot>(rp);
-
+namespace {
+/// The reference of a trajectory configuration; `hold_s` is how long a
+/// `hold` lasts (the run's duration at the top level).
+std::shared_ptr<const Trajectory> makeTrajectory(const scenario::TrajectoryConfig& t, double hold_s) {
   std::shared_ptr<const Trajectory> trajectory;
-  const auto& t = s.trajectory;
+
   switch (chosen(scenario::trajectoryTypes(), "trajectory.type", t.type)) {
     case scenario::TrajectoryType::Circle: {
       CircleParams cp;
@@ -55,7 +46,7 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
       break;
     }
     case scenario::TrajectoryType::Hold:
-      trajectory = makeHold(Vec2(t.center[0], t.center[1]), s.simulation.duration);
+      trajectory = makeHold(Vec2(t.center[0], t.center[1]), hold_s);
       break;
     case scenario::TrajectoryType::Waypoints: {
       WaypointParams wp;
@@ -93,6 +84,13 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
       trajectory = makePath(pp);
       break;
     }
+    case scenario::TrajectoryType::Sequence: {
+      // A hold inside a sequence lasts its own `duration`.
+      std::vector<std::shared_ptr<const Trajectory>> pieces;
+      for (const auto& piece : t.segments) pieces.push_back(makeTrajectory(piece, piece.duration));
+      trajectory = makeSequence(std::move(pieces));
+      break;
+    }
     case scenario::TrajectoryType::Lissajous: {
       LissajousParams lp;
       lp.center_m = Vec2(t.center[0], t.center[1]);
@@ -105,6 +103,25 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
       break;
     }
   }
+
+  return trajectory;
+}
+}  // namespace
+
+std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s) {
+  RobotParams rp;
+  for (const auto& a : scenario::anchorPositions(s.robot)) rp.anchors_m.emplace_back(a[0], a[1]);
+  const int n = static_cast<int>(rp.anchors_m.size());
+  Pulley pulley{s.robot.pulley.radius, s.robot.pulley.inertia, s.robot.pulley.damping};
+  pulley.coulomb_Nm = s.robot.pulley.coulomb;
+  pulley.coulomb_speed_radps = s.robot.pulley.coulomb_speed;
+  rp.pulleys.assign(n, pulley);
+  rp.mass_kg = s.robot.mass;
+  rp.gravity_mps2 = Vec2(s.robot.gravity[0], s.robot.gravity[1]);
+  rp.external_force_N = Vec2(s.robot.external_force[0], s.robot.external_force[1]);
+  auto robot = std::make_shared<const Robot>(rp);
+
+  const std::shared_ptr<const Trajectory> trajectory = makeTrajectory(s.trajectory, s.simulation.duration);
 
   const TensionLimits limits{s.allocator.min_tension, s.allocator.max_tension};
   std::shared_ptr<const TensionAllocator> allocator;
