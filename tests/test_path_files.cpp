@@ -99,6 +99,22 @@ TEST(Gcode, AnArcProgramReproducesItsCircle) {
   }
   EXPECT_GT(onArc, 100);
   EXPECT_LT(worst, 1e-9) << "largest distance from the bowl's circle, m (tolerance 1e-9)";
+  // The limits at every 1 ms sample: |Xd| <= v_max, |Xdd| <= a_max, and the
+  // jerk, as the difference of Xdd over 1 ms (an average of the jerk, so
+  // bounded by j_max too), within limit x (1 + 1e-9).
+  double v = 0, a = 0, j = 0;
+  Vec2 lastXdd = path->at(0).Xdd;
+  for (double t = 1e-3; t <= path->duration(); t += 1e-3) {
+    const Reference r = path->at(t);
+    v = std::max(v, r.Xd.norm());
+    a = std::max(a, r.Xdd.norm());
+    j = std::max(j, (r.Xdd - lastXdd).norm() / 1e-3);
+    lastXdd = r.Xdd;
+  }
+  EXPECT_LE(v, 0.3 * (1 + 1e-9)) << "peak speed, m/s";
+  EXPECT_LE(a, 3.0 * (1 + 1e-9)) << "peak acceleration, m/s^2";
+  EXPECT_LE(j, 60.0 * (1 + 1e-9)) << "peak jerk (1 ms differences), m/s^3";
+  EXPECT_GT(j, 0.9 * 60.0) << "the profile uses its jerk limit";
 }
 
 }  // namespace

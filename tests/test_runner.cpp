@@ -903,5 +903,34 @@ TEST(Runner, ASequenceRunsItsPiecesOneAfterAnother) {
   EXPECT_LT((c->trajectory().at(line / 2).X - Vec2(0.1, 0)).norm(), 1e-12) << "half way along the symmetric profile";
 }
 
+TEST(Runner, ThePreflightOfTheShippedInfeasiblePathFailsWhereTheAllocatorFirstDoes) {
+  // scenarios/paths/infeasible_fast_path.yaml: a line at up to 40 m/s^2 under
+  // a 25 N tension cap. Independent check: the exact allocator with the
+  // scenario's limits on S(X_R) T = M(X_R) Xdd_R (eq. 14 at zero error,
+  // eq. 11a'; no gravity) at the same 1 ms samples.
+  const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paths/infeasible_fast_path.yaml");
+  const PreflightReport r = runner::preflightScenario(s);
+  ASSERT_FALSE(r.ok());
+  const auto c = runner::makeController(s);
+  const auto exact = makeExactAllocator({s.allocator.min_tension, s.allocator.max_tension});
+  double first = NAN;
+  long failing = 0;
+  for (long k = 0; k <= 1000; ++k) {
+    const Reference ref = c->trajectory().at(k * 1e-3);
+    const Vec2 W = c->robot().massMatrix(ref.X) * ref.Xdd;
+    if (exact->allocate(c->robot().structureMatrix(ref.X), W).status != AllocationStatus::Optimal) {
+      ++failing;
+      if (std::isnan(first)) first = k * 1e-3;
+    }
+  }
+  EXPECT_DOUBLE_EQ(r.wrench.first_failure_s, first);
+  EXPECT_EQ(r.wrench.failed_samples, failing);
+  runfiles::Summary sum;
+  runner::recordPreflight(r, sum);
+  EXPECT_EQ(sum.preflight, "failed");
+  EXPECT_DOUBLE_EQ(sum.preflight_first_failure_s, first);
+  EXPECT_THAT(sum.preflight_failure, ::testing::HasSubstr("wrench"));
+}
+
 }  // namespace
 }  // namespace cddr
