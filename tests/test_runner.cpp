@@ -932,5 +932,49 @@ TEST(Runner, ThePreflightOfTheShippedInfeasiblePathFailsWhereTheAllocatorFirstDo
   EXPECT_THAT(sum.preflight_failure, ::testing::HasSubstr("wrench"));
 }
 
+TEST(Cli, CheckRunsTheLoaderAndThePreflightAlone) {
+  // Exit 0: both pass; 1: the pre-flight fails; 2: a bad scenario.
+  std::string out;
+  const std::string paths = sourceDir() + "/scenarios/paths/";
+  EXPECT_EQ(runCli("check " + paths + "letter_d.yaml", out), 0) << out;
+  EXPECT_THAT(out, ::testing::HasSubstr("pre-flight ok"));
+  EXPECT_EQ(runCli("check " + paths + "infeasible_fast_path.yaml", out), 1) << out;
+  EXPECT_THAT(out, ::testing::HasSubstr("wrench"));
+  EXPECT_THAT(out, ::testing::HasSubstr("first at t = 0.007 s"));
+  EXPECT_EQ(runCli("check " + paths + "letter_d.yaml --set trajectory.max_speed=-1", out), 2) << out;
+  EXPECT_THAT(out, ::testing::HasSubstr("trajectory.max_speed"));
+}
+
+TEST(Cli, StrictPreflightRefusesAFailingPathBeforeSimulating) {
+  const std::string dir = (fs::temp_directory_path() / "cddr_strict_preflight").string();
+  fs::remove_all(dir);
+  std::string out;
+  EXPECT_EQ(runCli("run " + sourceDir() + "/scenarios/paths/infeasible_fast_path.yaml --strict-preflight --no-render "
+                   "--quiet --out " + dir, out), 2) << out;
+  EXPECT_THAT(out, ::testing::HasSubstr("--strict-preflight"));
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "timeseries.csv")) << "nothing simulated";
+  // Without the flag the run goes on, with a warning, and records it.
+  EXPECT_EQ(runCli("run " + sourceDir() + "/scenarios/paths/infeasible_fast_path.yaml --no-render --quiet --out " + dir,
+                   out), 0) << out;
+  EXPECT_THAT(out, ::testing::HasSubstr("warning: pre-flight"));
+  const auto sum = runfiles::loadSummary(dir + "/summary.json");
+  EXPECT_EQ(sum.preflight, "failed");
+  EXPECT_FALSE(sum.preflight_intervals.empty());
+  fs::remove_all(dir);
+}
+
+TEST(Runner, EveryPathScenarioRunsOnTheReducedPlantToo) {
+  // The trajectory types of scenarios/paths/ in the paper's reduced model:
+  // each run completes and tracks its reference (peak error below 20 mm;
+  // the Simbody runs measured 1.6-17.8 mm, README).
+  for (const auto& e : fs::directory_iterator(sourceDir() + "/scenarios/paths")) {
+    if (e.path().extension() != ".yaml") continue;
+    const auto s = scenario::loadScenario(e.path().string(), {"simulation.model=reduced"});
+    const auto run = runner::runScenario(s);
+    EXPECT_TRUE(run.summary.completed) << e.path() << ": " << run.summary.failure;
+    EXPECT_LT(run.summary.peak_error_m, 0.020) << e.path();
+  }
+}
+
 }  // namespace
 }  // namespace cddr
