@@ -428,7 +428,10 @@ void expectInterruptedBy(int sig, const char* name) {
                               "--no-render", "--quiet"},
                              log);
   ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Signal once the run is writing rows (a fixed delay would race with the
+  // start-up and the pre-flight on a slow or instrumented build).
+  const fs::path part = dir / (runfiles::kTimeSeries + ".part");
+  for (int i = 0; i < 3000 && csvRows(part) < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ::kill(pid, sig);
   const int rc = waitCli(pid, 60);
   const std::string out = readFile(log);

@@ -41,8 +41,10 @@ CartesianController::CartesianController(std::shared_ptr<const Robot> robot,
   m_stages = std::make_shared<const detail::ControllerStages>(*m_robot, m_params);
 }
 
-std::shared_ptr<const CartesianController> CartesianController::withParams(const ControllerParams& params) const {
-  return std::make_shared<const CartesianController>(m_robot, m_trajectory, m_allocator, params);
+std::shared_ptr<const CartesianController> CartesianController::withParams(
+    const ControllerParams& params, std::shared_ptr<const TensionAllocator> allocator) const {
+  return std::make_shared<const CartesianController>(m_robot, m_trajectory, allocator ? allocator : m_allocator,
+                                                     params);
 }
 
 VecN CartesianController::measureAngles(double t, const VecN& beta) const {

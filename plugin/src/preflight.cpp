@@ -39,18 +39,21 @@ PreflightReport preflight(const CartesianController& controller, double duration
     throw std::invalid_argument("preflight: step = " + detail::formatValue(step_s) + " s must be > 0");
   // Ideal encoders (no noise or quantisation, the true rates): the check
   // is of the reference, not of a sensor. (b) without the torque limits,
-  // (c) with them.
+  // (c) with them. Feasibility is a property of the allocation problem, not
+  // of its solver: the exact solver answers it (Ipopt solves the same QP,
+  // at ~60x the cost per sample: 9.5 s against 0.14 s for a 100 s run).
   ControllerParams p = controller.params();
   p.encoder_counts_per_rev = 0;
   p.encoder_noise_rad = 0;
   p.rate_measurement = RateMeasurement::Exact;
-  const auto ideal = controller.withParams(p);
+  const std::shared_ptr<const TensionAllocator> exact = makeExactAllocator(controller.allocator().limits());
+  const auto ideal = controller.withParams(p, exact);
   PreflightReport report;
   report.step_s = step_s;
   report.torque.checked = std::isfinite(p.tau_min_Nm) || std::isfinite(p.tau_max_Nm);
   p.tau_min_Nm = -std::numeric_limits<double>::infinity();
   p.tau_max_Nm = std::numeric_limits<double>::infinity();
-  const auto unlimited = controller.withParams(p);
+  const auto unlimited = controller.withParams(p, exact);
   const Robot& robot = ideal->robot();
   const bool dynamic = p.allocation == Allocation::Dynamic;
   const long regular = static_cast<long>(std::floor(duration_s / step_s * (1 + 1e-12)));

@@ -199,6 +199,9 @@ int runScenarioCommand(RunArgs a) {
     return g_stop_signal.load() == 0;
   };
 
+  // A signal from here on stops the run and keeps what it has (one that
+  // comes during the pre-flight stops it at its first row).
+  installStopHandlers();
   // The pre-flight check of the reference, before anything is simulated.
   PreflightReport pre;
   try {
@@ -213,7 +216,6 @@ int runScenarioCommand(RunArgs a) {
   }
   printPreflight(pre, "cddr: warning: ", "; the run goes on (--strict-preflight stops it)");
 
-  installStopHandlers();
   runner::RunOutput out;
   runner::RunOptions options;
   options.preflight = &pre;

@@ -150,9 +150,11 @@ class CartesianController {
   /// Identity with the default parameters.
   VecN measureAngles(double t_s, const VecN& beta_rad) const;
 
-  /// The same robot, trajectory and allocator with other parameters (the
-  /// pre-flight check evaluates ideal-sensing variants of a controller).
-  std::shared_ptr<const CartesianController> withParams(const ControllerParams& params) const;
+  /// The same robot and trajectory with other parameters, and the same
+  /// allocator unless one is given (the pre-flight check evaluates
+  /// ideal-sensing variants of a controller with the exact allocator).
+  std::shared_ptr<const CartesianController> withParams(
+      const ControllerParams& params, std::shared_ptr<const TensionAllocator> allocator = nullptr) const;
 
   const ControllerParams& params() const { return m_params; }
   const Robot& robot() const { return *m_robot; }

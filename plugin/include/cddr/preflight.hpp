@@ -11,7 +11,9 @@
 //                law's acceleration is delivered, no shortfall).
 // The controller is evaluated at the reference state itself (pulley angles
 // and rates of X_R, Xd_R by eq. 7-8, ideal encoders), so the check uses the
-// same allocation the run will.
+// same allocation problem the run will, solved by the exact allocator
+// (whatever the run's allocator: feasibility is the problem's, not the
+// solver's).
 #pragma once
 
 #include "cddr/controller.hpp"
