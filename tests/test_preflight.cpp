@@ -84,6 +84,18 @@ TEST(Preflight, TorqueLimitsAreCheckedWhenSet) {
   EXPECT_EQ(r.wrench.failed_samples, 0) << "the tensions alone are feasible";
 }
 
+TEST(Preflight, FailingStretchesOfAllConditionsAreMerged) {
+  // Stretches of different conditions that touch (within 1.5 steps) are one.
+  PreflightReport r;
+  r.step_s = 1e-3;
+  r.inside.intervals = {{0.0, 0.1}, {0.5, 0.6}};
+  r.wrench.intervals = {{0.101, 0.2}};
+  r.torque.intervals = {{0.55, 0.7}, {0.9, 0.9}};
+  const auto merged = r.failingStretches();
+  const std::vector<std::pair<double, double>> expected{{0.0, 0.2}, {0.5, 0.7}, {0.9, 0.9}};
+  EXPECT_EQ(merged, expected);
+}
+
 TEST(Preflight, BadArgumentsAreNamed) {
   const auto c = circleController(1.0, TensionLimits{1.0});
   EXPECT_THROW(preflight(c, 0.0), std::invalid_argument);

@@ -9,6 +9,8 @@
 #include <cddr/trajectory.hpp>
 
 #include <gtest/gtest.h>
+
+#include "choice_overrides.hpp"
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 
@@ -815,14 +817,7 @@ TEST(Runner, EveryChoiceOfEveryKeyBuildsTheRun) {
   for (const scenario::schema::Field& f : scenario::schema::fields()) {
     if (f.kind != scenario::schema::Kind::Choice) continue;
     for (const std::string& name : f.choices) {
-      // differenced needs a rate; waypoints and lines need points, file
-      // and gcode a file (the shipped ones)
-      std::vector<std::string> set{f.path + "=" + name, "controller.rate_hz=100",
-                                   "trajectory.points=[[0, 0], [0.1, 0]]"};
-      if (name == "file") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/spiral.csv");
-      if (name == "gcode") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/letter_d.gcode");
-      if (name == "file" || name == "gcode") set.push_back("robot.cables=4");
-      if (name == "sequence") set.push_back("trajectory.segments=[{type: hold}]");
+      const auto set = cddr::test_support::overridesForChoice(f.path, name, sourceDir());
       const auto s = scenario::parseScenario("", "choices.yaml", set);
       EXPECT_NO_THROW({
         auto controller = runner::makeController(s);

@@ -8,6 +8,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "choice_overrides.hpp"
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -1752,14 +1754,7 @@ TEST(ScenarioSchema, EveryChoiceNameHasALibraryValueAndEveryDefaultIsAChoice) {
     EXPECT_NE(std::find(f.choices.begin(), f.choices.end(), def), f.choices.end())
         << f.path << ": the default `" << def << "` is not one of its choices";
     for (const std::string& name : f.choices) {
-      // differenced needs a rate; waypoints and lines need points, file
-      // and gcode a file (the shipped ones, on the 4-cable square)
-      std::vector<std::string> set{f.path + "=" + name, "controller.rate_hz=100",
-                                   "trajectory.points=[[0, 0], [0.1, 0]]"};
-      if (name == "file") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/spiral.csv");
-      if (name == "gcode") set.push_back("trajectory.file=" + sourceDir() + "/scenarios/paths/letter_d.gcode");
-      if (name == "file" || name == "gcode") set.push_back("robot.cables=4");
-      if (name == "sequence") set.push_back("trajectory.segments=[{type: hold}]");
+      const auto set = cddr::test_support::overridesForChoice(f.path, name, sourceDir());
       const Scenario s = parseScenario("", "choice.yaml", set);
       EXPECT_EQ(f.text(const_cast<Scenario&>(s)), name) << f.path;
     }

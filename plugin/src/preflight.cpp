@@ -3,12 +3,23 @@
 
 #include "format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 namespace cddr {
 namespace {
+
+/// Adds the failing stretch [a, b] (s) to `stretches`, kept in time order:
+/// one that starts within one step (and a half, for the end sample) of the
+/// last one's end extends it.
+void addStretch(std::vector<std::pair<double, double>>& stretches, double a, double b, double step) {
+  if (!stretches.empty() && a - stretches.back().second <= 1.5 * step)
+    stretches.back().second = std::max(stretches.back().second, b);
+  else
+    stretches.emplace_back(a, b);
+}
 
 void record(PreflightCondition& c, bool failed, double t, const Vec2& X, double step) {
   if (!failed) return;
@@ -17,10 +28,7 @@ void record(PreflightCondition& c, bool failed, double t, const Vec2& X, double 
     c.first_failure_s = t;
     c.first_failure_point = X;
   }
-  // A failing sample within one step (and a half, for the end sample) of the
-  // last one extends its stretch.
-  if (!c.intervals.empty() && t - c.intervals.back().second <= 1.5 * step) c.intervals.back().second = t;
-  else c.intervals.emplace_back(t, t);
+  addStretch(c.intervals, t, t, step);
 }
 
 }  // namespace
@@ -30,6 +38,16 @@ const PreflightCondition* PreflightReport::firstFailure() const {
   for (const PreflightCondition* c : {&inside, &wrench, &torque})
     if (c->failed_samples > 0 && (!first || c->first_failure_s < first->first_failure_s)) first = c;
   return first;
+}
+
+std::vector<std::pair<double, double>> PreflightReport::failingStretches() const {
+  std::vector<std::pair<double, double>> all;
+  for (const PreflightCondition* c : {&inside, &wrench, &torque})
+    all.insert(all.end(), c->intervals.begin(), c->intervals.end());
+  std::sort(all.begin(), all.end());
+  std::vector<std::pair<double, double>> merged;
+  for (const auto& [a, b] : all) addStretch(merged, a, b, step_s);
+  return merged;
 }
 
 PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s) {

@@ -227,19 +227,10 @@ SimulationResult run(const Robot& robot, const std::shared_ptr<const CartesianCo
 
 }  // namespace
 
-namespace {
-void requireValid(const SimbodyPlantOptions& options) {
-  if (options.cable.model == CableModel::Elastic && !(options.cable.stiffness_EA_N > 0))
-    throw std::invalid_argument("simbody plant: cable stiffness EA must be > 0 N");
-  if (!(options.cable.damping_Nspm >= 0)) throw std::invalid_argument("simbody plant: cable damping must be >= 0");
-  if (!(options.capture_speed_mps >= 0)) throw std::invalid_argument("simbody plant: capture speed must be >= 0");
-}
-}  // namespace
-
 SimbodyPlant::SimbodyPlant(std::shared_ptr<const CartesianController> controller, SimbodyPlantOptions options)
     : m_controller(std::move(controller)), m_options(options) {
   if (!m_controller) throw std::invalid_argument("simbody plant: a controller is required");
-  requireValid(options);
+  requireValid(options, "simbody plant");
 }
 
 SimbodyPlant::~SimbodyPlant() = default;
@@ -254,7 +245,7 @@ SimulationResult SimbodyPlant::simulateConstantTorques(const Robot& robot, const
   if (tau.size() != robot.numCables())
     throw std::invalid_argument("simbody plant: " + std::to_string(tau.size()) + " torques for " +
                                 std::to_string(robot.numCables()) + " cables");
-  requireValid(plantOptions);
+  requireValid(plantOptions, "simbody plant");
   return run(robot, nullptr, tau, plantOptions, options);
 }
 

@@ -1374,13 +1374,16 @@ class Loader {
                    formatNumber(t.duration));
       // The figure lies in the box centre +- amplitude: its corners inside
       // the (convex) polygon keep the whole figure inside.
-      if (pointInside("trajectory.center", t.center, "the figure's centre"))
+      // One message for the first corner outside.
+      if (pointInside("trajectory.center", t.center, "the figure's centre")) {
+        bool inside = true;
         for (int sx : {-1, 1})
           for (int sy : {-1, 1})
-            if (!pointInside("trajectory.amplitude",
-                             Point{t.center[0] + sx * t.amplitude[0], t.center[1] + sy * t.amplitude[1]},
-                             "the corner of the figure's box"))
-              break;
+            if (inside)
+              inside = pointInside("trajectory.amplitude",
+                                   Point{t.center[0] + sx * t.amplitude[0], t.center[1] + sy * t.amplitude[1]},
+                                   "the corner of the figure's box");
+      }
     } else if (t.type == "hold") {
       pointInside("trajectory.center", t.center, "the held point");
     } else if (pointInside("trajectory.center", t.center, "the circle's centre")) {

@@ -295,17 +295,7 @@ void recordPreflight(const PreflightReport& r, Summary& sum) {
   sum.preflight_failed_fraction = r.failedFraction();
   const PreflightCondition* first = r.firstFailure();
   sum.preflight_first_failure_s = first ? first->first_failure_s : std::numeric_limits<double>::quiet_NaN();
-  // Every condition's stretches, merged where they touch.
-  std::vector<std::pair<double, double>> all;
-  for (const PreflightCondition* c : {&r.inside, &r.wrench, &r.torque})
-    all.insert(all.end(), c->intervals.begin(), c->intervals.end());
-  std::sort(all.begin(), all.end());
-  sum.preflight_intervals.clear();
-  for (const auto& st : all) {
-    if (!sum.preflight_intervals.empty() && st.first <= sum.preflight_intervals.back().second + 1.5 * r.step_s)
-      sum.preflight_intervals.back().second = std::max(sum.preflight_intervals.back().second, st.second);
-    else sum.preflight_intervals.push_back(st);
-  }
+  sum.preflight_intervals = r.failingStretches();
 }
 
 RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options) {

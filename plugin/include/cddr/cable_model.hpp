@@ -3,6 +3,8 @@
 // taking in Simbody.
 #pragma once
 
+#include <string>
+
 namespace cddr {
 
 enum class CableModel {
@@ -28,5 +30,11 @@ struct CableSetOptions {
   /// The energy it can add per event is 1/2 m v^2 ~ 5e-7 J for 1 kg.
   double capture_speed_mps = 1e-3;
 };
+
+/// Throws std::invalid_argument, the message starting with `who` and naming
+/// the field and value, unless EA (elastic cables) is finite and > 0 N, the
+/// damping finite and >= 0 N s/m and the capture speed finite and >= 0 m/s.
+/// The check of simbody::CableSet and SimbodyPlant.
+void requireValid(const CableSetOptions& options, const std::string& who);
 
 }  // namespace cddr

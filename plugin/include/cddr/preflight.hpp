@@ -45,6 +45,8 @@ struct PreflightReport {
   double failedFraction() const { return samples > 0 ? static_cast<double>(failed_samples) / samples : 0.0; }
   /// The first failing condition by time (nullptr when ok()).
   const PreflightCondition* firstFailure() const;
+  /// The stretches where any condition fails, merged, s (for plots).
+  std::vector<std::pair<double, double>> failingStretches() const;
 };
 
 /// Samples t = k step_s for k = 0 .. floor(duration_s / step_s), and

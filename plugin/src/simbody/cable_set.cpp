@@ -430,19 +430,30 @@ void CableSet::Impl::applyImpulse(State& s, std::vector<int>& set) const {
   }
 }
 
+}  // namespace cddr::simbody
+
+// The options' check, shared with SimbodyPlant (cable_model.hpp).
+namespace cddr {
+void requireValid(const CableSetOptions& options, const std::string& who) {
+  if (options.cable.model == CableModel::Elastic &&
+      !(options.cable.stiffness_EA_N > 0 && std::isfinite(options.cable.stiffness_EA_N)))
+    throw std::invalid_argument(who + ": stiffness EA = " + detail::formatValue(options.cable.stiffness_EA_N) +
+                                " N must be finite and > 0");
+  if (!(options.cable.damping_Nspm >= 0) || !std::isfinite(options.cable.damping_Nspm))
+    throw std::invalid_argument(who + ": damping = " + detail::formatValue(options.cable.damping_Nspm) +
+                                " N s/m must be finite and >= 0");
+  if (!(options.capture_speed_mps >= 0) || !std::isfinite(options.capture_speed_mps))
+    throw std::invalid_argument(who + ": capture speed = " + detail::formatValue(options.capture_speed_mps) +
+                                " m/s must be finite and >= 0");
+}
+}  // namespace cddr
+
+namespace cddr::simbody {
+
 // --------------------------------------------------------------- the handle
 CableSet::CableSet(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
                    SimTK::GeneralForceSubsystem& forces, const CableSetOptions& options) {
-  if (options.cable.model == CableModel::Elastic &&
-      !(options.cable.stiffness_EA_N > 0 && std::isfinite(options.cable.stiffness_EA_N)))
-    throw std::invalid_argument("cable set: stiffness EA = " + detail::formatValue(options.cable.stiffness_EA_N) +
-                                " N must be finite and > 0");
-  if (!(options.cable.damping_Nspm >= 0) || !std::isfinite(options.cable.damping_Nspm))
-    throw std::invalid_argument("cable set: damping = " + detail::formatValue(options.cable.damping_Nspm) +
-                                " N s/m must be finite and >= 0");
-  if (!(options.capture_speed_mps >= 0) || !std::isfinite(options.capture_speed_mps))
-    throw std::invalid_argument("cable set: capture speed = " + detail::formatValue(options.capture_speed_mps) +
-                                " m/s must be finite and >= 0");
+  requireValid(options, "cable set");
   m_impl = std::make_shared<Impl>(system, matter, forces, options);
   SimTK::Force::Custom(forces, new CableSetForce(m_impl));
 }
