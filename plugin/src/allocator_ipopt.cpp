@@ -6,6 +6,10 @@
 //     subject to S T = W                          (eq. 5, F = S T; S from eq. 6)
 //                T_min <= T_i <= T_max            (N)
 //
+// with R = 2 equality rows (point end effector) or 3 (rigid platform: force
+// rows and moment row, W = (Fx, Fy, M)); one TNLP class templated on R, one
+// object per R, sharing the Ipopt applications below.
+//
 // Status mapping (Ipopt's ApplicationReturnStatus -> AllocationStatus):
 //   Solve_Succeeded, Solved_To_Acceptable_Level   -> Optimal
 //   Infeasible_Problem_Detected                   -> Infeasible
@@ -26,8 +30,8 @@
 // MUMPS's initialise/terminate calls ~0.46 M and reading the options ~0.4 M.
 // Hence:
 //   * The IpoptApplications (options, journalist) and the TNLP object are
-//     created once per allocator. The first solve of a structure (n and the
-//     bound pattern, see boundPattern()) builds Ipopt's algorithm objects
+//     created once per allocator. The first solve of a structure (R, n and
+//     the bound pattern, see boundPattern()) builds Ipopt's algorithm objects
 //     with OptimizeTNLP; later solves of that structure reuse them with
 //     ReOptimizeTNLP, as Ipopt documents for repeated solves of one
 //     structure. ReOptimizeTNLP re-initialises every strategy object from
@@ -71,20 +75,27 @@
 namespace cddr {
 namespace {
 
-using StructureMatrix = Eigen::Matrix<double, 2, Eigen::Dynamic>;
+/// R x n structure matrix: R = 2 (point, eq. 6) or 3 (platform).
+template <int R>
+using StructureMatrixR = Eigen::Matrix<double, R, Eigen::Dynamic>;
+template <int R>
+using VecR = Eigen::Matrix<double, R, 1>;
+template <int R>
+using MatR = Eigen::Matrix<double, R, R>;
 using Ipopt::Index;
 using Ipopt::Number;
 
 /// Ipopt treats bounds >= nlp_upper_bound_inf (default 1e19) as absent.
 constexpr double kIpoptInfinity = 2e19;
 
-/// The QP as an Ipopt TNLP. Problem data are set by setProblem() before each
-/// solve; the callbacks never throw (any exception is stored and rethrown by
-/// the caller after OptimizeTNLP returns).
+/// The QP as an Ipopt TNLP with R equality constraints S T = W. Problem data
+/// are set by setProblem() before each solve; the callbacks never throw (any
+/// exception is stored and rethrown by the caller after OptimizeTNLP returns).
+template <int R>
 class TensionQp final : public Ipopt::TNLP {
  public:
   /// Per-cable bounds lower_i <= T_i <= upper_i (N; upper may be +inf).
-  void setProblem(const StructureMatrix* S, const Eigen::Vector2d& W, const Eigen::VectorXd& lower,
+  void setProblem(const StructureMatrixR<R>* S, const VecR<R>& W, const Eigen::VectorXd& lower,
                   const Eigen::VectorXd& upper) {
     m_S = S;
     m_W = W;
@@ -101,7 +112,7 @@ class TensionQp final : public Ipopt::TNLP {
   /// x, bound multipliers z_L, z_U and constraint multipliers lambda.
   struct Seed {
     Eigen::VectorXd x, z_L, z_U;
-    Eigen::Vector2d lambda;
+    VecR<R> lambda;
   };
   void setSeed(const Seed* seed) { m_seed = seed; }
 
@@ -113,8 +124,8 @@ class TensionQp final : public Ipopt::TNLP {
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = static_cast<Index>(m_S->cols());
-    m = 2;
-    nnz_jac_g = 2 * n;  // S is dense
+    m = R;
+    nnz_jac_g = R * n;  // S is dense
     nnz_h_lag = n;      // Hessian of 1/2 ||T||^2 is the identity
     index_style = C_STYLE;
     return true;
@@ -149,9 +160,9 @@ class TensionQp final : public Ipopt::TNLP {
       // The unconstrained least-norm tensions S^T (S S^T)^+ W, clamped to the
       // box: a function of the input only (no warm start from earlier calls).
       if (!init_x) return;
-      const StructureMatrix& S = *m_S;
-      const Eigen::Matrix2d G = S * S.transpose();
-      const Eigen::Vector2d nu = G.completeOrthogonalDecomposition().solve(m_W);
+      const StructureMatrixR<R>& S = *m_S;
+      const MatR<R> G = S * S.transpose();
+      const VecR<R> nu = G.completeOrthogonalDecomposition().solve(m_W);
       for (Index i = 0; i < n; ++i) {
         const double t = S.col(i).dot(nu);
         x[i] = std::isfinite(t) ? std::min(std::max(t, m_lo[i]), m_hi[i]) : m_lo[i];
@@ -170,15 +181,15 @@ class TensionQp final : public Ipopt::TNLP {
   }
 
   bool eval_g(Index n, const Number* x, bool /*new_x*/, Index /*m*/, Number* g) override {
-    Eigen::Map<Eigen::Vector2d> g_map(g);
+    Eigen::Map<VecR<R>> g_map(g);
     g_map.noalias() = *m_S * Eigen::Map<const Eigen::VectorXd>(x, n);
     return true;
   }
 
   bool eval_jac_g(Index n, const Number* /*x*/, bool /*new_x*/, Index /*m*/, Index /*nele_jac*/,
                   Index* iRow, Index* jCol, Number* values) override {
-    // Row-major dense 2 x n Jacobian: dg_k/dT_i = S(k, i).
-    for (Index k = 0; k < 2; ++k) {
+    // Row-major dense R x n Jacobian: dg_k/dT_i = S(k, i).
+    for (Index k = 0; k < R; ++k) {
       for (Index i = 0; i < n; ++i) {
         const Index e = k * n + i;
         if (values == nullptr) {
@@ -235,8 +246,8 @@ class TensionQp final : public Ipopt::TNLP {
     }
   }
 
-  const StructureMatrix* m_S = nullptr;  // eq. (6); owned by the caller of allocate()
-  Eigen::Vector2d m_W = Eigen::Vector2d::Zero();  // N
+  const StructureMatrixR<R>* m_S = nullptr;  // eq. (6); owned by the caller of allocate()
+  VecR<R> m_W = VecR<R>::Zero();                  // N (N m for a moment row)
   Eigen::VectorXd m_lo;                           // N, per cable
   Eigen::VectorXd m_hi;                           // N, per cable, may be +inf
   Eigen::VectorXd m_T;                            // N, Ipopt's final iterate
@@ -367,7 +378,7 @@ std::mutex& ipoptMutex() {
 }
 
 
-class IpoptAllocator final : public TensionAllocator {
+class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator> {
  public:
   IpoptAllocator(const TensionLimits& limits, const IpoptSettings& settings)
       : m_exact(makeExactAllocator(limits)),  // validates the limits
@@ -381,53 +392,58 @@ class IpoptAllocator final : public TensionAllocator {
                                   std::to_string(settings.max_iterations) + " must be >= 1");
     m_cold.app = makeApplication(/*seeded=*/false);
     if (settings.seed_from_exact) m_seeded.app = makeApplication(/*seeded=*/true);
-    m_qp = new TensionQp();
-  }
-
-  using TensionAllocator::allocate;
-
-  AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W) const override {
-    const int n = static_cast<int>(S.cols());
-    if (!S.allFinite() || !W.allFinite() || n == 0) {
-      if (n == 0) return m_exact->allocate(S, W);  // nothing for Ipopt to solve
-      AllocationResult result;
-      result.status = AllocationStatus::SolverFailed;
-      result.tensions_N = Eigen::VectorXd::Constant(n, m_limits.min_N);
-      result.wrench_residual_N = std::numeric_limits<double>::quiet_NaN();
-      return result;
-    }
-    return solveBox(S, W, Eigen::VectorXd::Constant(n, m_limits.min_N),
-                    Eigen::VectorXd::Constant(n, m_limits.max_N), /*per_call=*/false);
-  }
-
-  AllocationResult allocate(const StructureMatrix& S, const Eigen::Vector2d& W,
-                            const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const override {
-    const int n = static_cast<int>(S.cols());
-    detail::requireBoundSizes(n, lower, upper);
-    if (!boundsUsable(lower, upper) || !S.allFinite() || !W.allFinite() || n == 0) {
-      if (n == 0) return m_exact->allocate(S, W, lower, upper);
-      AllocationResult result;
-      result.status = AllocationStatus::SolverFailed;
-      result.tensions_N = lower.array().isFinite().select(lower, m_limits.min_N);
-      result.wrench_residual_N = std::numeric_limits<double>::quiet_NaN();
-      return result;
-    }
-    return solveBox(S, W, lower, upper, /*per_call=*/true);
+    m_qp2 = new TensionQp<2>();
+    m_qp3 = new TensionQp<3>();
   }
 
   const TensionLimits& limits() const override { return m_limits; }
   std::string name() const override { return "ipopt"; }
 
  private:
-  /// The structure of a problem beyond n as Ipopt sees it, one character
-  /// per cable: which bounds exist ('l' lower only, 'b' both) and which
-  /// cables are fixed ('f': lower == upper, removed from Ipopt's variables).
-  static std::string boundPattern(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
-    std::string pattern(static_cast<size_t>(lower.size()), 'l');
+  friend detail::RowTemplatedAllocator<IpoptAllocator>;
+
+  template <int R>
+  AllocationResult allocateWithLimits(const StructureMatrixR<R>& S, const VecR<R>& W) const {
+    const int n = static_cast<int>(S.cols());
+    if (!S.allFinite() || !W.allFinite() || n == 0) {
+      if (n == 0) return m_exact->allocate(S, W);  // nothing for Ipopt to solve
+      return detail::solverFailed(Eigen::VectorXd::Constant(n, m_limits.min_N));
+    }
+    return solveBox(S, W, Eigen::VectorXd::Constant(n, m_limits.min_N),
+                    Eigen::VectorXd::Constant(n, m_limits.max_N), /*per_call=*/false);
+  }
+
+  template <int R>
+  AllocationResult allocateInBox(const StructureMatrixR<R>& S, const VecR<R>& W,
+                                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const {
+    const int n = static_cast<int>(S.cols());
+    detail::requireBoundSizes(n, lower, upper);
+    if (!boundsUsable(lower, upper) || !S.allFinite() || !W.allFinite() || n == 0) {
+      if (n == 0) return m_exact->allocate(S, W, lower, upper);
+      return detail::solverFailed(lower.array().isFinite().select(lower, m_limits.min_N));
+    }
+    return solveBox(S, W, lower, upper, /*per_call=*/true);
+  }
+
+  /// The structure of a problem beyond n as Ipopt sees it: the number of
+  /// equality rows R, then one character per cable: which bounds exist ('l'
+  /// lower only, 'b' both) and which cables are fixed ('f': lower == upper,
+  /// removed from Ipopt's variables). The 2- and 3-row problems are
+  /// different TNLP objects, so a change of R always rebuilds.
+  static std::string boundPattern(int rows, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    std::string pattern(static_cast<size_t>(lower.size()) + 1, 'l');
+    pattern[0] = static_cast<char>('0' + rows);
     for (Eigen::Index i = 0; i < lower.size(); ++i)
-      if (lower[i] == upper[i]) pattern[static_cast<size_t>(i)] = 'f';
-      else if (std::isfinite(upper[i])) pattern[static_cast<size_t>(i)] = 'b';
+      if (lower[i] == upper[i]) pattern[static_cast<size_t>(i) + 1] = 'f';
+      else if (std::isfinite(upper[i])) pattern[static_cast<size_t>(i) + 1] = 'b';
     return pattern;
+  }
+
+  /// The TNLP object of the R-row problem.
+  template <int R>
+  TensionQp<R>& qp() const {
+    if constexpr (R == 2) return *m_qp2;
+    else return *m_qp3;
   }
 
   /// True when Ipopt's algorithm ran to one of its own stopping tests
@@ -456,7 +472,8 @@ class IpoptAllocator final : public TensionAllocator {
   /// One Ipopt solve over the box [lower, upper]. per_call selects the
   /// exact solver's per-bound overload for the seed and the infeasible
   /// fallback (false: its two-argument form, the original code path).
-  AllocationResult solveBox(const StructureMatrix& S, const Eigen::Vector2d& W,
+  template <int R>
+  AllocationResult solveBox(const StructureMatrixR<R>& S, const VecR<R>& W,
                             const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                             bool per_call) const {
     AllocationResult result;
@@ -464,36 +481,37 @@ class IpoptAllocator final : public TensionAllocator {
 
     // Seeded solve only where the exact solver finds the problem feasible;
     // otherwise (and by default) the cold start of get_starting_point().
-    TensionQp::Seed seed;
+    typename TensionQp<R>::Seed seed;
     bool seeded = false;
     if (m_settings.seed_from_exact) {
       const AllocationResult exact_result = exact();
       seeded = exact_result.status == AllocationStatus::Optimal &&
-               makeSeed(S, W, exact_result.tensions_N, lower, upper, seed);
+               makeSeed<R>(S, W, exact_result.tensions_N, lower, upper, seed);
     }
 
     Ipopt::ApplicationReturnStatus ipopt_status;
     {
       std::lock_guard<std::mutex> lock(ipoptMutex());
-      m_qp->setProblem(&S, W, lower, upper);
-      m_qp->setSeed(seeded ? &seed : nullptr);
+      TensionQp<R>& qp_r = qp<R>();
+      qp_r.setProblem(&S, W, lower, upper);
+      qp_r.setSeed(seeded ? &seed : nullptr);
       Solver& solver = seeded ? m_seeded : m_cold;
       // Reuse the algorithm objects of the last solve if it was the same
       // structure (see the file comment), else build them afresh.
-      std::string pattern = boundPattern(lower, upper);
+      std::string pattern = boundPattern(R, lower, upper);
       const bool reuse = !solver.built_for.empty() && solver.built_for == pattern;
       try {
-        const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(GetRawPtr(m_qp));
+        const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(&qp_r);
         ipopt_status = reuse ? solver.app->ReOptimizeTNLP(tnlp) : solver.app->OptimizeTNLP(tnlp);
       } catch (...) {
         ipopt_status = Ipopt::NonIpopt_Exception_Thrown;
       }
-      m_qp->setSeed(nullptr);
-      solver.built_for = endedInAStoppingTest(ipopt_status) && !m_qp->error() ? std::move(pattern)
-                                                                               : std::string();
-      if (m_qp->error()) std::rethrow_exception(m_qp->error());
-      result.iterations = m_qp->iterations();
-      result.tensions_N = m_qp->tensions();  // T_min if Ipopt gave no point
+      qp_r.setSeed(nullptr);
+      solver.built_for = endedInAStoppingTest(ipopt_status) && !qp_r.error() ? std::move(pattern)
+                                                                              : std::string();
+      if (qp_r.error()) std::rethrow_exception(qp_r.error());
+      result.iterations = qp_r.iterations();
+      result.tensions_N = qp_r.tensions();  // T_min if Ipopt gave no point
     }
 
     switch (ipopt_status) {
@@ -597,10 +615,13 @@ class IpoptAllocator final : public TensionAllocator {
   /// T + S^T lambda - z_L + z_U = 0 (Ipopt's sign convention), then every
   /// pair (slack, z) moved onto the central path s z = kSeedMu, and the
   /// KKT conditions restored for that point (refineSeed). False when the
-  /// seed is not usable (non-finite); the caller then starts cold.
-  bool makeSeed(const StructureMatrix& S, const Eigen::Vector2d& W, const Eigen::VectorXd& T,
+  /// seed is not usable (non-finite, or lambda not pinned down: no free
+  /// cable, or with 3 rows free cables spanning less than a plane); the
+  /// caller then starts cold.
+  template <int R>
+  bool makeSeed(const StructureMatrixR<R>& S, const VecR<R>& W, const Eigen::VectorXd& T,
                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                TensionQp::Seed& seed) const {
+                typename TensionQp<R>::Seed& seed) const {
     const int n = static_cast<int>(T.size());
     // Per-cable bounds: lo, hi, has_hi and their tolerances for cable i.
 #define CDDR_SEED_BOUNDS(i)                                       \
@@ -619,7 +640,7 @@ class IpoptAllocator final : public TensionAllocator {
       }
     // All cables at a bound: lambda is not pinned down; start cold.
     if (free.empty()) return false;
-    Eigen::MatrixXd A(static_cast<int>(free.size()), 2);
+    Eigen::MatrixXd A(static_cast<int>(free.size()), R);
     Eigen::VectorXd b(static_cast<int>(free.size()));
     for (size_t k = 0; k < free.size(); ++k) {
       A.row(static_cast<int>(k)) = S.col(free[k]).transpose();
@@ -627,12 +648,26 @@ class IpoptAllocator final : public TensionAllocator {
     }
     const auto cod = A.completeOrthogonalDecomposition();
     seed.lambda = cod.solve(b);
-    if (cod.rank() < 2) {
+    if (cod.rank() < R) {
       // One free direction lambda0 + t v (v spans the null space of S_F^T,
       // degenerate vertex): choose t maximising the smallest bound
       // multiplier, z_i(t) = a_i + c_i t (a 1-D max-min over breakpoints).
-      const Eigen::Vector2d v = cod.rank() == 0 ? Eigen::Vector2d(1, 0)
-                                                : Eigen::Vector2d(-A(0, 1), A(0, 0)).normalized();
+      VecR<R> v;
+      if constexpr (R == 2) {
+        v = cod.rank() == 0 ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(-A(0, 1), A(0, 0)).normalized();
+      } else {
+        // 3 rows: a one-dimensional null space needs rank 2; v is the cross
+        // product of the two free columns that are furthest from parallel.
+        if (cod.rank() < 2) return false;
+        v.setZero();
+        for (Eigen::Index j = 0; j < A.rows(); ++j)
+          for (Eigen::Index k = j + 1; k < A.rows(); ++k) {
+            const Eigen::Vector3d s_j = A.row(j).transpose(), s_k = A.row(k).transpose();
+            const Eigen::Vector3d c = s_j.cross(s_k);
+            if (c.norm() > v.norm()) v = c;
+          }
+        v.normalize();
+      }
       std::vector<double> a, c;
       for (int i = 0; i < n; ++i) {
         CDDR_SEED_BOUNDS(i);
@@ -675,7 +710,7 @@ class IpoptAllocator final : public TensionAllocator {
                     : has_hi                        ? kSeedMu / (hi - seed.x[i])
                                                     : 0.0;
     }
-    if (cod.rank() == 2) refineSeed(S, W, lower, upper, free, seed);
+    if (cod.rank() == R) refineSeed<R>(S, W, lower, upper, free, seed);
 #undef CDDR_SEED_BOUNDS
     return seed.x.allFinite() && seed.z_L.allFinite() && seed.z_U.allFinite() &&
            seed.lambda.allFinite();
@@ -692,24 +727,25 @@ class IpoptAllocator final : public TensionAllocator {
   /// i.e. lambda = (S_F S_F^T)^-1 (S_F z_F - W + S_A x_A), and take the
   /// bound cables' z from the new lambda. x_F moves by ~z_F (< 1e-8 N). The
   /// seed is left as it was if the result is not strictly inside the box.
-  static void refineSeed(const StructureMatrix& S, const Eigen::Vector2d& W,
+  template <int R>
+  static void refineSeed(const StructureMatrixR<R>& S, const VecR<R>& W,
                          const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                         const std::vector<int>& free, TensionQp::Seed& seed) {
+                         const std::vector<int>& free, typename TensionQp<R>::Seed& seed) {
     const int n = static_cast<int>(S.cols());
     std::vector<bool> is_free(n, false);
     for (int i : free) is_free[i] = true;
-    Eigen::Vector2d W_F = W;
+    VecR<R> W_F = W;
     for (int i = 0; i < n; ++i)
       if (!is_free[i]) W_F -= S.col(i) * seed.x[i];
-    Eigen::Matrix2d G = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d rhs = -W_F;
+    MatR<R> G = MatR<R>::Zero();
+    VecR<R> rhs = -W_F;
     for (int i : free) {
       G += S.col(i) * S.col(i).transpose();
       rhs += S.col(i) * (seed.z_L[i] - seed.z_U[i]);
     }
-    const Eigen::LLT<Eigen::Matrix2d> llt(G);
+    const Eigen::LLT<MatR<R>> llt(G);
     if (llt.info() != Eigen::Success) return;
-    const Eigen::Vector2d lambda = llt.solve(rhs);
+    const VecR<R> lambda = llt.solve(rhs);
     Eigen::VectorXd x = seed.x;
     for (int i : free) {
       x[i] = seed.z_L[i] - seed.z_U[i] - S.col(i).dot(lambda);
@@ -742,7 +778,8 @@ class IpoptAllocator final : public TensionAllocator {
   // Reused across calls; written only under ipoptMutex().
   mutable Solver m_cold;    // cold start
   mutable Solver m_seeded;  // seed_from_exact
-  mutable Ipopt::SmartPtr<TensionQp> m_qp;
+  mutable Ipopt::SmartPtr<TensionQp<2>> m_qp2;  // the 2-row problem
+  mutable Ipopt::SmartPtr<TensionQp<3>> m_qp3;  // the 3-row problem
 };
 
 }  // namespace

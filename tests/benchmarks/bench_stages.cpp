@@ -76,6 +76,14 @@ class TimingAllocator final : public cddr::TensionAllocator {
     if (m_record) m_inputs.push_back({S, W, lower, upper});
     return r;
   }
+  // 3-row (platform) problems are not timed here; forwarded as they are.
+  cddr::AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W) const override {
+    return m_inner.allocate(S, W);
+  }
+  cddr::AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W, const Eigen::VectorXd& lower,
+                                  const Eigen::VectorXd& upper) const override {
+    return m_inner.allocate(S, W, lower, upper);
+  }
   const cddr::TensionLimits& limits() const override { return m_inner.limits(); }
   std::string name() const override { return m_inner.name(); }
 

@@ -9,6 +9,11 @@
 //
 // S is the 2 x n structure matrix of eq. (6), W the Cartesian force in N that
 // the cables must exert on the end effector, and T the cable tensions in N.
+// For a rigid platform (pose x, y, theta) S is 3 x n: column i is
+// (-u_i, (R b_i) x (-u_i)), the cable's force and its moment about the
+// platform's reference point (b_i the attachment in the platform frame, R the
+// rotation by theta), and W = (Fx, Fy, M) in N, N, N m. Both sizes are the
+// same QP with the same semantics; the row count picks the overload.
 // The motor torques are then tau = R T (R = diag(r_i)); that last step belongs
 // to the controller, not to the allocator.
 //
@@ -63,6 +68,9 @@ struct AllocationResult {
 /// one object may be shared by the plants and the controller.
 class TensionAllocator {
  public:
+  /// 3 x n: force rows and moment row, eq. (6) for a platform.
+  using StructureMatrix3 = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+
   virtual ~TensionAllocator() = default;
   /// S: 2 x n structure matrix (eq. 6), n >= 2; W: wrench in N.
   virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
@@ -77,6 +85,14 @@ class TensionAllocator {
   virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
                                     const Eigen::Vector2d& W, const Eigen::VectorXd& lower,
                                     const Eigen::VectorXd& upper) const = 0;
+  /// Rigid platform: S is 3 x n (force rows, moment row), W = (Fx, Fy, M)
+  /// in N, N, N m; otherwise as the 2-row versions above (statuses, the
+  /// Infeasible answer, bounds, exceptions). Overloads are chosen by the
+  /// fixed row count, so a Matrix<double, 2, Dynamic> still gets the 2-row
+  /// versions.
+  virtual AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W) const = 0;
+  virtual AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W,
+                                    const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const = 0;
   virtual const TensionLimits& limits() const = 0;
   virtual std::string name() const = 0;
 };
