@@ -19,6 +19,13 @@ inline std::vector<std::string> overridesForChoice(const std::string& path, cons
   if (name == "gcode") set.push_back("trajectory.file=" + source_dir + "/scenarios/paths/letter_d.gcode");
   if (name == "file" || name == "gcode") set.push_back("robot.cables=4");
   if (name == "sequence") set.push_back("trajectory.segments=[{type: hold}]");
+  // A platform's orientation needs a platform (4 cables, per-axis gains).
+  if (path.rfind("trajectory.orientation.", 0) == 0) {
+    for (const char* s : {"robot.cables=4", "robot.platform.attachments=[[-0.05, -0.05], [0.05, -0.05], [0.05, 0.05], "
+                                            "[-0.05, 0.05]]",
+                          "robot.platform.inertia=0.01", "controller.kp=[2000, 2000, 20]", "controller.kd=[10, 10, 0.5]"})
+      set.push_back(s);
+  }
   return set;
 }
 

@@ -5,6 +5,7 @@
 #include "controller_stages.hpp"
 
 #include <cmath>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +38,23 @@ CartesianController::CartesianController(std::shared_ptr<const Robot> robot,
     throw std::invalid_argument(
         "controller: differenced rate measurement needs a sampled controller (rate_hz > 0), got rate_hz = " +
         detail::formatValue(m_params.rate_hz));
+  const int d = m_robot->dofs();
+  for (const auto& [name, axes] : {std::pair{"kp", &m_params.kp_axes}, std::pair{"kd", &m_params.kd_axes}}) {
+    if (axes->empty() && m_robot->hasPlatform())
+      throw std::invalid_argument(std::string("controller: a platform needs per-axis gains ") + name +
+                                  " = [x, y, theta] (its theta gain has other units)");
+    if (!axes->empty() && static_cast<int>(axes->size()) != d)
+      throw std::invalid_argument(std::string("controller: ") + name + " has " + std::to_string(axes->size()) +
+                                  " gains for a pose of " + std::to_string(d) + " coordinates (x, y" +
+                                  (d == 3 ? ", theta)" : ")"));
+    for (size_t k = 0; k < axes->size(); ++k)
+      if (!((*axes)[k] >= 0) || !std::isfinite((*axes)[k]))
+        throw std::invalid_argument(std::string("controller: ") + name + "[" + std::to_string(k + 1) +
+                                    "] = " + detail::formatValue((*axes)[k]) + " must be finite and >= 0");
+  }
+  if (m_robot->hasPlatform() && m_params.allocation == Allocation::Dynamic)
+    throw std::invalid_argument(
+        "controller: allocation dynamic is not available for a platform yet; use allocation static");
   // Last: the torque reading's check on the radii (VirtualInputScale).
   m_stages = std::make_shared<const detail::ControllerStages>(*m_robot, m_params);
 }
@@ -58,12 +76,21 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
   const Robot& robot = *m_robot;
   ControlOutput out;
   out.t_s = t;
+  const Reference ref = m_trajectory->at(t);
   stage.sensing.read(t, beta_true, betad_true, previous, out);  // encoders: beta, betad
-  detail::estimateState(robot, out);                            // forward kinematics: X^, Xd^
-  detail::trackReference(m_trajectory->at(t), out);             // e = X_R - X^, edot
+  detail::estimateState(robot, ref, previous, out);             // forward kinematics: X^, Xd^
+  detail::trackReference(ref, out);                             // e = X_R - X^, edot
   stage.law->apply(robot, out);                                 // F_V, and W for the allocator
-  if (stage.commandsAcceleration)                               // eq. (11') solved for Xdd
-    out.Xdd_cmd = robot.acceleration(out.X_hat, out.Xd_hat, out.wrench_N);
+  if (stage.commandsAcceleration) {                             // eq. (11') solved for Xdd
+    if (robot.hasPlatform()) {
+      const VecQ qdd = robot.acceleration(detail::estimatedPose(robot, out), detail::estimatedRate(robot, out),
+                                          detail::requestedWrench(robot, out));
+      out.Xdd_cmd = qdd.head<2>();
+      out.thetadd_cmd = qdd[2];
+    } else {
+      out.Xdd_cmd = robot.acceleration(out.X_hat, out.Xd_hat, out.wrench_N);
+    }
+  }
   if (stage.allocation == Allocation::Static)                   // W -> T, tau
     detail::allocateStatic(robot, *m_allocator, out);
   else

@@ -72,17 +72,68 @@ void Encoders::read(double t, const VecN& beta_true, const VecN& betad_true, con
 
 // --------------------------------------------------------------- estimation
 
-void estimateState(const Robot& robot, ControlOutput& out) {
+void estimateState(const Robot& robot, const Reference& ref, const ControlOutput* previous, ControlOutput& out) {
   // Sec. 4: encoder angles -> cable lengths -> forward kinematics.
-  out.X_hat = robot.forwardKinematics(robot.lengthsFromAngles(out.beta_measured_rad));
-  out.Xd_hat = robot.velocityFromRates(out.X_hat, out.betad_measured_radps);
+  const VecN lengths = robot.lengthsFromAngles(out.beta_measured_rad);
+  if (!robot.hasPlatform()) {
+    out.X_hat = robot.forwardKinematics(lengths);
+    out.Xd_hat = robot.velocityFromRates(out.X_hat, out.betad_measured_radps);
+    return;
+  }
+  const VecQ fromReference = robot.pose(ref.X, ref.theta);
+  const bool hasPrevious = previous && previous->beta_measured_rad.size() == lengths.size();
+  PoseEstimate est = robot.estimatePose(
+      lengths, hasPrevious ? robot.pose(previous->X_hat, previous->theta_hat_rad) : fromReference);
+  if (est.status != PoseStatus::Ok && hasPrevious) est = robot.estimatePose(lengths, fromReference);
+  const VecQ qd = robot.velocityFromRates(est.q, out.betad_measured_radps);
+  out.X_hat = est.q.head<2>();
+  out.theta_hat_rad = est.q[2];
+  out.Xd_hat = qd.head<2>();
+  out.thetad_hat_radps = qd[2];
+  out.estimate = est.status;
 }
 
 void trackReference(const Reference& ref, ControlOutput& out) {
   out.ref = ref;
   out.error = out.ref.X - out.X_hat;
   out.error_rate = out.ref.Xd - out.Xd_hat;
+  out.theta_error_rad = ref.theta - out.theta_hat_rad;
+  out.thetad_error_radps = ref.thetad - out.thetad_hat_radps;
 }
+
+VecQ estimatedPose(const Robot& robot, const ControlOutput& out) { return robot.pose(out.X_hat, out.theta_hat_rad); }
+VecQ estimatedRate(const Robot& robot, const ControlOutput& out) {
+  return robot.pose(out.Xd_hat, out.thetad_hat_radps);
+}
+VecQ referencePose(const Robot& robot, const Reference& ref) { return robot.pose(ref.X, ref.theta); }
+VecQ referenceAcceleration(const Robot& robot, const Reference& ref) { return robot.pose(ref.Xdd, ref.thetadd); }
+VecQ requestedWrench(const Robot& robot, const ControlOutput& out) { return robot.pose(out.wrench_N, out.moment_N); }
+
+namespace {
+
+/// Stores F_V and W (pose vectors) in out's fields.
+void storeLawOutput(const VecQ& F_V, const VecQ& W, ControlOutput& out) {
+  out.F_V = F_V.head<2>();
+  out.wrench_N = W.head<2>();
+  if (F_V.size() == 3) {
+    out.moment_V = F_V[2];
+    out.moment_N = W[2];
+  }
+}
+
+/// The gains of one kind: diag(axes) when given, else the scalar on x and y
+/// (and zero on theta, which the controller's constructor does not allow).
+VecQ gainsOf(const Robot& robot, const std::vector<double>& axes, double scalar) {
+  VecQ k = VecQ::Zero(robot.dofs());
+  if (axes.empty()) {
+    k.head<2>().setConstant(scalar);
+  } else {
+    for (int i = 0; i < robot.dofs(); ++i) k[i] = axes[i];
+  }
+  return k;
+}
+
+}  // namespace
 
 // -------------------------------------------------------------------- laws
 
@@ -102,19 +153,22 @@ namespace {
 class LawBase : public Law {
  public:
   LawBase(const Robot& robot, const ControllerParams& p)
-      : m_kp(p.kp), m_kd(p.kd), m_feedforward(p.feedforward), m_scale(p.virtual_input, robot),
-        m_compensate(p.gravity_compensation) {}
+      : m_kp(gainsOf(robot, p.kp_axes, p.kp)), m_kd(gainsOf(robot, p.kd_axes, p.kd)), m_feedforward(p.feedforward),
+        m_scale(p.virtual_input, robot), m_compensate(p.gravity_compensation) {}
 
  protected:
-  /// K_P e + K_D edot, in the units of F_V.
-  Vec2 pd(const ControlOutput& out) const { return m_kp * out.error + m_kd * out.error_rate; }
-  /// What the cables must add to hold the known forces, -(m g + F_ext), N
+  /// K_P e + K_D edot, in the units of F_V (diagonal gains, per axis).
+  VecQ pd(const Robot& robot, const ControlOutput& out) const {
+    return m_kp.cwiseProduct(robot.pose(out.error, out.theta_error_rad)) +
+           m_kd.cwiseProduct(robot.pose(out.error_rate, out.thetad_error_radps));
+  }
+  /// What the cables must add to hold the known forces, -{m g + F_ext; 0}
   /// (gravity compensation), or zero.
-  Vec2 compensation(const Robot& robot) const {
-    return m_compensate ? Vec2(-robot.knownForce()) : Vec2::Zero();
+  VecQ compensation(const Robot& robot) const {
+    return m_compensate ? VecQ(-robot.knownWrench()) : VecQ(VecQ::Zero(robot.dofs()));
   }
 
-  double m_kp, m_kd;
+  VecQ m_kp, m_kd;
   bool m_feedforward;
   VirtualInputScale m_scale;
 
@@ -122,34 +176,34 @@ class LawBase : public Law {
   bool m_compensate;
 };
 
-/// eq. (14): F_V = M_eq(X_R) Xdd_R + K_P e + K_D edot, with M_eq = s M
+/// eq. (14): F_V = M_eq(q_R) qdd_R + K_P e + K_D edot, with M_eq = s M
 /// (M of eq. 11a', kg; under Torque M_eq of eq. 11a). The allocator produces
-/// W = F_V / s - m g - F_ext (the last two with gravity compensation), N.
+/// W = F_V / s - {m g + F_ext; 0} (the last with gravity compensation).
 class PdFeedforwardLaw final : public LawBase {
  public:
   using LawBase::LawBase;
   void apply(const Robot& robot, ControlOutput& out) const override {
-    out.F_V = pd(out);
-    if (m_feedforward) out.F_V += m_scale.toVirtual(robot.massMatrix(out.ref.X)) * out.ref.Xdd;
-    out.wrench_N = m_scale.toNewtons(out.F_V) + compensation(robot);
+    VecQ F_V = pd(robot, out);
+    if (m_feedforward)
+      F_V += m_scale.toVirtual(robot.massMatrix(referencePose(robot, out.ref))) * referenceAcceleration(robot, out.ref);
+    storeLawOutput(F_V, m_scale.toNewtons(F_V) + compensation(robot), out);
   }
   bool commandsAcceleration() const override { return false; }
 };
 
-/// Computed torque on eq. (11') at the estimate: W = M(X^) a + N(X^, Xd^)
-/// - m g - F_ext (the last two with gravity compensation), N, with
-/// a = Xdd_R + (K_P e + K_D edot) / (s m), m/s^2 (the PD term in N over the
-/// mass), and F_V = s W.
+/// Computed torque on eq. (11') at the estimate: W = M(q^) a + N(q^, qd^)
+/// - {m g + F_ext; 0} (the last with gravity compensation), with
+/// a = qdd_R + (K_P e + K_D edot) / (s m_k) per axis (m_k = m, m[, I_G]: the
+/// PD term over the rigid inertia), and F_V = s W.
 class ComputedTorqueLaw final : public LawBase {
  public:
   using LawBase::LawBase;
   void apply(const Robot& robot, ControlOutput& out) const override {
-    const double m = robot.params().mass_kg;
-    Vec2 a = m_scale.accelerationOf(pd(out), m);
-    if (m_feedforward) a += out.ref.Xdd;
-    const Vec2 W = robot.massMatrix(out.X_hat) * a + robot.nonlinearForce(out.X_hat, out.Xd_hat) + compensation(robot);
-    out.F_V = m_scale.toVirtual(W);
-    out.wrench_N = W;
+    VecQ a = m_scale.accelerationOf(pd(robot, out), robot.rigidInertia());
+    if (m_feedforward) a += referenceAcceleration(robot, out.ref);
+    const VecQ q = estimatedPose(robot, out);
+    const VecQ W = robot.massMatrix(q) * a + robot.nonlinearForce(q, estimatedRate(robot, out)) + compensation(robot);
+    storeLawOutput(m_scale.toVirtual(W), W, out);
   }
   bool commandsAcceleration() const override { return true; }
 };
@@ -167,7 +221,11 @@ std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& p
 // --------------------------------------------------------------- allocation
 
 void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out) {
-  AllocationResult alloc = allocator.allocate(robot.structureMatrix(out.X_hat), out.wrench_N);
+  AllocationResult alloc =
+      robot.hasPlatform()
+          ? allocator.allocate(Eigen::Matrix<double, 3, Eigen::Dynamic>(robot.structureMatrix(estimatedPose(robot, out))),
+                               Eigen::Vector3d(out.wrench_N.x(), out.wrench_N.y(), out.moment_N))
+          : allocator.allocate(robot.structureMatrix(out.X_hat), out.wrench_N);
   out.status = alloc.status;
   out.tau_Nm = robot.radii().cwiseProduct(alloc.tensions_N);
   out.tension_cmd_N = std::move(alloc.tensions_N);

@@ -50,12 +50,24 @@ class Encoders {
 // --------------------------------------------------------------- estimation
 
 /// X^ by forward kinematics of the measured angles (L = L0 - R beta), m, and
-/// Xd^ from the measured rates by least squares on eq. (8), m/s.
-void estimateState(const Robot& robot, ControlOutput& out);
+/// Xd^ from the measured rates by least squares on eq. (8), m/s. A
+/// platform's pose (X^, theta^) is Gauss-Newton's from the previous sample's
+/// estimate (sampled control) or else from the reference pose `ref`, and
+/// again from `ref` if that fails; out.estimate says how it ended.
+void estimateState(const Robot& robot, const Reference& ref, const ControlOutput* previous, ControlOutput& out);
 
 /// Stores the reference and the tracking error e = X_R - X^ (m), edot =
-/// Xd_R - Xd^ (m/s), the summing junction of Fig. 4.
+/// Xd_R - Xd^ (m/s), the summing junction of Fig. 4 (and theta's).
 void trackReference(const Reference& ref, ControlOutput& out);
+
+// The pose vectors (size robot.dofs(): x, y[, theta]) of a ControlOutput's
+// fields, for the laws and the allocation.
+VecQ estimatedPose(const Robot& robot, const ControlOutput& out);   ///< q^
+VecQ estimatedRate(const Robot& robot, const ControlOutput& out);   ///< qd^
+VecQ referencePose(const Robot& robot, const Reference& ref);        ///< q_R
+VecQ referenceAcceleration(const Robot& robot, const Reference& ref);  ///< qdd_R
+/// The wrench W = {F; M} asked of the allocator, N[, N m].
+VecQ requestedWrench(const Robot& robot, const ControlOutput& out);
 
 // -------------------------------------------------------------------- laws
 
@@ -68,15 +80,18 @@ class VirtualInputScale {
  public:
   /// Throws std::invalid_argument for the torque reading with unequal radii.
   VirtualInputScale(VirtualInput input, const Robot& robot);
-  /// W (N) -> F_V (N or N m).
-  Vec2 toVirtual(const Vec2& W_N) const { return m_s * W_N; }
-  /// The mass matrix of eq. (11') (kg) in the units of F_V per m/s^2:
-  /// M under Force, M_eq = r M of eq. (11a) under Torque (kg m).
-  Mat2 toVirtual(const Mat2& M_kg) const { return m_s * M_kg; }
-  /// F_V (N or N m) -> W (N).
-  Vec2 toNewtons(const Vec2& F_V) const { return F_V / m_s; }
-  /// The acceleration that F_V (N or N m) gives a mass m (kg): F_V / (s m), m/s^2.
-  Vec2 accelerationOf(const Vec2& F_V, double mass_kg) const { return F_V / (m_s * mass_kg); }
+  /// W (N[, N m]) -> F_V (N or N m[, N m or N m^2]).
+  VecQ toVirtual(const VecQ& W_N) const { return m_s * W_N; }
+  /// The mass matrix of eq. (11') (kg[, kg m^2]) in the units of F_V per
+  /// pose acceleration: M under Force, M_eq = r M of eq. (11a) under Torque.
+  MatQ toVirtual(const MatQ& M_kg) const { return m_s * M_kg; }
+  /// F_V -> W (N[, N m]).
+  VecQ toNewtons(const VecQ& F_V) const { return F_V / m_s; }
+  /// The acceleration that F_V gives the rigid inertia diag(m, m[, I_G]):
+  /// F_V_k / (s m_k), m/s^2[, rad/s^2].
+  VecQ accelerationOf(const VecQ& F_V, const VecQ& inertia) const {
+    return F_V.cwiseQuotient(m_s * inertia);
+  }
 
  private:
   double m_s;  ///< s: 1 (Force) or r in m (Torque)

@@ -12,35 +12,40 @@
 namespace cddr {
 namespace {
 
-using State = Eigen::Vector4d;  // {X, Xd}
+/// {q, qd}: 2 d entries (d = 2 for the point mass, 3 for a platform).
+using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+
+VecQ poseOf(const State& y) { return y.head(y.size() / 2); }
+VecQ rateOf(const State& y) { return y.tail(y.size() / 2); }
 
 struct Measured {
   VecN beta, betad;
 };
 
-// Encoders read the pulley angles, which in the reduced model follow X
+// Encoders read the pulley angles, which in the reduced model follow q
 // exactly: eq. (7) and (8).
 Measured measure(const Robot& robot, const State& y) {
-  const Vec2 X = y.head<2>(), Xd = y.tail<2>();
-  return {robot.pulleyAngles(X), robot.dBetadX(X) * Xd};
+  const VecQ q = poseOf(y);
+  return {robot.pulleyAngles(q), robot.dBetadq(q) * rateOf(y)};
 }
 
-// eq. (11'): M(X) Xdd + N(X, Xd) = S R^-1 tau + m g + F_ext (both zero in
-// the paper; F_ext = -F_R, the environment's force on the end effector),
-// solved for Xdd (Robot::accelerationFromTorques). N includes the pulley
+// eq. (11'): M(q) qdd + N(q, qd) = S R^-1 tau + {m g + F_ext; 0} (both zero
+// in the paper; F_ext = -F_R, the environment's force on the end effector),
+// solved for qdd (Robot::accelerationFromTorques). N includes the pulley
 // friction -S R^-1 tau_f(betad) (Robot::nonlinearForce).
-Vec2 acceleration(const Robot& robot, const State& y, const VecN& tau) {
-  return robot.accelerationFromTorques(y.head<2>(), y.tail<2>(), tau);
+VecQ acceleration(const Robot& robot, const State& y, const VecN& tau) {
+  return robot.accelerationFromTorques(poseOf(y), rateOf(y), tau);
 }
 
 // eq. (4) with eq. (8) (Robot::tensionsFromTorques): T = R^-1 (tau + tau_f -
 // J betadd - C betad); may be negative. tau_f is the pulley friction
 // (robot.hpp), zero when tau_c = 0.
 VecN tensions(const Robot& robot, const State& y, const VecN& tau) {
-  const Vec2 X = y.head<2>(), Xd = y.tail<2>();
-  const Vec2 Xdd = acceleration(robot, y, tau);
-  const VecN betad = robot.dBetadX(X) * Xd;
-  const VecN betadd = robot.dBetadXDot(X, Xd) * Xd + robot.dBetadX(X) * Xdd;
+  const VecQ q = poseOf(y), qd = rateOf(y);
+  const VecQ qdd = acceleration(robot, y, tau);
+  const MatNQ dBeta = robot.dBetadq(q);
+  const VecN betad = dBeta * qd;
+  const VecN betadd = robot.dBetadqDot(q, qd) * qd + dBeta * qdd;
   return robot.tensionsFromTorques(tau, betad, betadd);
 }
 
@@ -73,8 +78,12 @@ class ReducedRun final : public detail::SteppedPlant {
   ReducedRun(const CartesianController& ctrl, const SimulationOptions& opt, long& evaluations)
       : m_ctrl(ctrl), m_robot(ctrl.robot()), m_sampled(ctrl.params().rate_hz > 0), m_tol(opt.accuracy),
         m_evaluations(evaluations) {
-    const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : ctrl.trajectory().at(0).X;
-    m_y << X0, Vec2::Zero();
+    const Reference start = ctrl.trajectory().at(0);
+    const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : start.X;
+    const double theta0 = std::isfinite(opt.initial_theta_rad) ? opt.initial_theta_rad : start.theta;
+    const int d = m_robot.dofs();
+    m_y = State::Zero(2 * d);
+    m_y.head(d) = m_robot.pose(X0, theta0);
     m_held = control(0.0, m_y);
     m_k1 = f(m_t, m_y);
   }
@@ -93,7 +102,7 @@ class ReducedRun final : public detail::SteppedPlant {
       const State k7 = f(m_t + h, yNew);
       const State err = h * (e1 * m_k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
       double errNorm = 0;
-      for (int i = 0; i < 4; ++i)
+      for (Eigen::Index i = 0; i < m_y.size(); ++i)
         errNorm = std::max(errNorm, std::abs(err[i]) / (m_tol + m_tol * std::max(std::abs(m_y[i]), std::abs(yNew[i]))));
       if (!std::isfinite(errNorm)) throw std::runtime_error("non-finite state");
       if (errNorm <= 1.0) {
@@ -116,8 +125,13 @@ class ReducedRun final : public detail::SteppedPlant {
   PlantSample sample() override {
     PlantSample row;
     row.t_s = m_t;
+    const int d = m_robot.dofs();
     row.X = m_y.head<2>();
-    row.Xd = m_y.tail<2>();
+    row.Xd = m_y.segment<2>(d);
+    if (d == 3) {
+      row.theta_rad = m_y[2];
+      row.thetad_radps = m_y[5];
+    }
     const Measured m = measure(m_robot, m_y);
     row.beta_rad = m.beta;
     row.betad_radps = m.betad;
@@ -135,8 +149,8 @@ class ReducedRun final : public detail::SteppedPlant {
   }
   State f(double t, const State& s) const {
     const VecN tau = m_sampled ? m_held.tau_Nm : control(t, s).tau_Nm;
-    State dy;
-    dy << s.tail<2>(), acceleration(m_robot, s, tau);
+    State dy(s.size());
+    dy << rateOf(s), acceleration(m_robot, s, tau);
     return dy;
   }
 

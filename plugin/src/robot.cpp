@@ -19,7 +19,31 @@ namespace {
 
 std::string str(double v) { return detail::formatValue(v); }
 
+/// E b: b rotated by +90 degrees (d/dtheta of R(theta) b is E R(theta) b).
+Vec2 perp(const Vec2& b) { return Vec2(-b.y(), b.x()); }
+
+Vec2 rotate(double theta, const Vec2& b) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return Vec2(c * b.x() - s * b.y(), s * b.x() + c * b.y());
+}
+
 }  // namespace
+
+const char* toString(PoseStatus status) {
+  switch (status) {
+    case PoseStatus::Ok: return "ok";
+    case PoseStatus::NotConverged: return "not converged";
+    case PoseStatus::Singular: return "singular";
+  }
+  return "?";
+}
+
+void Robot::requirePointMass(const char* what) const {
+  // A momentless platform's cables see only X: the point-mass functions hold.
+  if (m_params.platform && !m_momentless)
+    throw std::logic_error(std::string("robot: ") + what +
+                           "(Vec2) is the point mass's; this robot has a platform (use the pose function)");
+}
 
 Robot::Robot(RobotParams params) : m_params(std::move(params)) {
   const auto& A = m_params.anchors_m;
@@ -55,6 +79,24 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
   if (!isInside(Vec2::Zero()))
     reject("the origin of frame {0} (where beta = 0) must lie inside the anchor polygon");
 
+  if (m_params.platform) {
+    const PlatformParams& pf = *m_params.platform;
+    if (!(pf.inertia_kgm2 > 0) || !std::isfinite(pf.inertia_kgm2))
+      reject("platform inertia = " + str(pf.inertia_kgm2) + " kg m^2 must be > 0");
+    if (static_cast<int>(pf.attachments_m.size()) != n)
+      reject("platform has " + std::to_string(pf.attachments_m.size()) + " attachments for " + std::to_string(n) +
+             " cables");
+    double reach = 0;  // the largest |b_i|, m
+    for (int i = 0; i < n; ++i) {
+      if (!pf.attachments_m[i].allFinite()) reject("platform attachment " + std::to_string(i + 1) + " is not finite");
+      reach = std::max(reach, pf.attachments_m[i].norm());
+      if (!isInside(pf.attachments_m[i]))
+        reject("platform attachment " + std::to_string(i + 1) + " at q = 0 (" + str(pf.attachments_m[i].x()) + ", " +
+               str(pf.attachments_m[i].y()) + ") m is not inside the anchor polygon");
+    }
+    m_momentless = reach == 0;
+  }
+
   m_r.resize(n); m_J.resize(n); m_c.resize(n); m_L0.resize(n); m_tauc.resize(n); m_ws.resize(n);
   for (int i = 0; i < n; ++i) {
     m_tauc[i] = m_params.pulleys[i].coulomb_Nm;
@@ -63,7 +105,8 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
     m_r[i] = m_params.pulleys[i].radius_m;
     m_J[i] = m_params.pulleys[i].inertia_kgm2;
     m_c[i] = m_params.pulleys[i].damping_Nms;
-    m_L0[i] = A[i].norm();
+    // beta = 0 at q = 0 (eq. 7): L0_i = |P_i(0) - A_i|, P_i(0) = b_i.
+    m_L0[i] = m_params.platform ? (m_params.platform->attachments_m[i] - A[i]).norm() : A[i].norm();
   }
   // Linear forward kinematics: subtracting L_1^2 = |X - A_1|^2 from
   // L_i^2 = |X - A_i|^2 gives 2 (A_i - A_1)^T X = L_1^2 - L_i^2 + |A_i|^2 - |A_1|^2.
@@ -77,6 +120,7 @@ bool Robot::equalRadii() const {
 }
 
 VecN Robot::cableLengths(const Vec2& X) const {
+  requirePointMass("cableLengths");
   const int n = numCables();
   VecN L(n);
   for (int i = 0; i < n; ++i) L[i] = (X - m_params.anchors_m[i]).norm();
@@ -84,6 +128,7 @@ VecN Robot::cableLengths(const Vec2& X) const {
 }
 
 MatN2 Robot::unitVectors(const Vec2& X) const {
+  requirePointMass("unitVectors");
   const int n = numCables();
   MatN2 U(n, 2);
   for (int i = 0; i < n; ++i) {
@@ -105,6 +150,7 @@ MatN2 Robot::dBetadX(const Vec2& X) const {
 }
 
 MatN2 Robot::dBetadXDot(const Vec2& X, const Vec2& Xd) const {
+  requirePointMass("dBetadXDot");
   // d/dt u_i = (I - u_i u_i^T) Xd / L_i, so d/dt dbeta_i/dX = -(1/r_i) (d/dt u_i)^T.
   const int n = numCables();
   MatN2 D(n, 2);
@@ -141,7 +187,7 @@ Vec2 Robot::acceleration(const Vec2& X, const Vec2& Xd, const Vec2& F) const {
 
 Vec2 Robot::accelerationFromTorques(const Vec2& X, const Vec2& Xd, const VecN& tau) const {
   const Mat2N SRinv = structureMatrix(X) * m_r.cwiseInverse().asDiagonal();
-  return acceleration(X, Xd, SRinv * tau);
+  return acceleration(X, Xd, Vec2(SRinv * tau));
 }
 
 VecN Robot::pulleyTorques(const VecN& betad, const VecN& betadd) const {
@@ -174,6 +220,7 @@ double Robot::frictionPower(const VecN& betad) const {
 }
 
 Vec2 Robot::forwardKinematics(const VecN& L) const {
+  requirePointMass("forwardKinematics");
   const auto& A = m_params.anchors_m;
   const int n = numCables();
   Eigen::VectorXd b(n - 1);
@@ -204,6 +251,198 @@ Vec2 Robot::velocityFromRates(const Vec2& X, const VecN& betad) const {
 
 bool Robot::isInside(const Vec2& X, double margin_m) const {
   return insideDistance(m_params.anchors_m, X) > margin_m;
+}
+
+// ------------------------------------------------------------------ poses
+
+VecQ Robot::pose(const Vec2& X, double theta) const {
+  VecQ q(dofs());
+  q.head<2>() = X;
+  if (hasPlatform()) q[2] = theta;
+  return q;
+}
+
+VecQ Robot::rigidInertia() const {
+  VecQ m = VecQ::Constant(dofs(), m_params.mass_kg);
+  if (hasPlatform()) m[2] = m_params.platform->inertia_kgm2;
+  return m;
+}
+
+Vec2 Robot::attachmentPoint(const VecQ& q, int i) const {
+  const Vec2 X = q.head<2>();
+  return hasPlatform() ? Vec2(X + rotate(q[2], m_params.platform->attachments_m[i])) : X;
+}
+
+VecN Robot::cableLengths(const VecQ& q) const {
+  if (!hasPlatform()) return cableLengths(Vec2(q.head<2>()));
+  const int n = numCables();
+  VecN L(n);
+  for (int i = 0; i < n; ++i) L[i] = (attachmentPoint(q, i) - m_params.anchors_m[i]).norm();
+  return L;
+}
+
+MatNQ Robot::lengthJacobian(const VecQ& q) const {
+  if (!hasPlatform()) return unitVectors(Vec2(q.head<2>()));
+  const int n = numCables();
+  MatNQ D(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const Vec2 Rb = rotate(q[2], m_params.platform->attachments_m[i]);
+    const Vec2 d = q.head<2>() + Rb - m_params.anchors_m[i];
+    const Vec2 u = d / d.norm();
+    D.row(i) << u.x(), u.y(), u.dot(perp(Rb));  // [u_i^T, u_i . w_i]
+  }
+  return D;
+}
+
+MatNQ Robot::lengthJacobianDot(const VecQ& q, const VecQ& qd) const {
+  if (!hasPlatform()) {
+    // d/dt u_i (the point-mass rows of dBetadXDot times -r_i)
+    return -(m_r.asDiagonal() * dBetadXDot(Vec2(q.head<2>()), Vec2(qd.head<2>())));
+  }
+  const int n = numCables();
+  MatNQ D(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const Vec2 Rb = rotate(q[2], m_params.platform->attachments_m[i]);
+    const Vec2 w = perp(Rb);  // dP_i/dtheta
+    const Vec2 d = q.head<2>() + Rb - m_params.anchors_m[i];
+    const double L = d.norm();
+    const Vec2 u = d / L;
+    const Vec2 Pd = qd.head<2>() + qd[2] * w;
+    const Vec2 ud = (Pd - u * u.dot(Pd)) / L;
+    // d/dt (u . w) = ud . w + u . dw/dt, dw/dt = -thetad R b
+    D.row(i) << ud.x(), ud.y(), ud.dot(w) - qd[2] * u.dot(Rb);
+  }
+  return D;
+}
+
+MatQN Robot::structureMatrix(const VecQ& q) const {
+  if (!hasPlatform()) return structureMatrix(Vec2(q.head<2>()));
+  return -lengthJacobian(q).transpose();
+}
+
+VecN Robot::pulleyAngles(const VecQ& q) const {
+  if (!hasPlatform()) return pulleyAngles(Vec2(q.head<2>()));
+  return (m_L0 - cableLengths(q)).cwiseQuotient(m_r);
+}
+
+MatNQ Robot::dBetadq(const VecQ& q) const {
+  if (!hasPlatform()) return dBetadX(Vec2(q.head<2>()));
+  return -(m_r.cwiseInverse().asDiagonal() * lengthJacobian(q));
+}
+
+MatNQ Robot::dBetadqDot(const VecQ& q, const VecQ& qd) const {
+  if (!hasPlatform()) return dBetadXDot(Vec2(q.head<2>()), Vec2(qd.head<2>()));
+  return -(m_r.cwiseInverse().asDiagonal() * lengthJacobianDot(q, qd));
+}
+
+MatQ Robot::massMatrix(const VecQ& q) const {
+  if (!hasPlatform()) return massMatrix(Vec2(q.head<2>()));
+  const MatNQ dBeta = dBetadq(q);
+  // S R^-1 J dbeta/dq = (dbeta/dq)^T J dbeta/dq (S = -(dL/dq)^T = (R dbeta/dq)^T)
+  MatQ M = dBeta.transpose() * m_J.asDiagonal() * dBeta;
+  M.diagonal() += rigidInertia();
+  return M;
+}
+
+VecQ Robot::nonlinearForce(const VecQ& q, const VecQ& qd) const {
+  if (!hasPlatform()) return nonlinearForce(Vec2(q.head<2>()), Vec2(qd.head<2>()));
+  const MatNQ dBeta = dBetadq(q);
+  const VecN betadd_velocity = dBetadqDot(q, qd) * qd;
+  const VecN betad = dBeta * qd;
+  VecN pulley = m_J.cwiseProduct(betadd_velocity) + m_c.cwiseProduct(betad);
+  if (m_hasFriction) pulley -= frictionTorques(betad);
+  // S R^-1 = (dbeta/dq)^T
+  return dBeta.transpose() * pulley;
+}
+
+VecQ Robot::knownWrench() const {
+  VecQ W = VecQ::Zero(dofs());
+  W.head<2>() = knownForce();
+  return W;
+}
+
+VecQ Robot::acceleration(const VecQ& q, const VecQ& qd, const VecQ& W) const {
+  if (!hasPlatform()) return acceleration(Vec2(q.head<2>()), Vec2(qd.head<2>()), Vec2(W.head<2>()));
+  return massMatrix(q).ldlt().solve(W - nonlinearForce(q, qd) + knownWrench());
+}
+
+VecQ Robot::accelerationFromTorques(const VecQ& q, const VecQ& qd, const VecN& tau) const {
+  if (!hasPlatform()) return accelerationFromTorques(Vec2(q.head<2>()), Vec2(qd.head<2>()), tau);
+  // S R^-1 tau = (dbeta/dq)^T tau
+  return acceleration(q, qd, dBetadq(q).transpose() * tau);
+}
+
+VecQ Robot::velocityFromRates(const VecQ& q, const VecN& betad) const {
+  if (!hasPlatform()) return velocityFromRates(Vec2(q.head<2>()), betad);
+  const MatNQ D = dBetadq(q);
+  return (D.transpose() * D).ldlt().solve(D.transpose() * betad);
+}
+
+PoseEstimate Robot::estimatePose(const VecN& L, const VecQ& seed) const {
+  PoseEstimate est;
+  if (!hasPlatform()) {
+    est.q = forwardKinematics(L);
+    est.residual_m = std::sqrt((cableLengths(Vec2(est.q)) - L).squaredNorm() / numCables());
+    return est;
+  }
+  const int n = numCables();
+  VecQ q = seed;
+  if (m_momentless) {
+    // theta does not move any cable: it is the seed's; X is the point mass's.
+    VecQ X = VecQ(forwardKinematics(L));
+    q.head<2>() = X;
+    est.q = q;
+    est.residual_m = std::sqrt((cableLengths(q) - L).squaredNorm() / n);
+    return est;
+  }
+  // Gauss-Newton on sum (L_i(q) - L_i)^2, halving a step that does not lower
+  // the sum (the residual of inconsistent lengths, as slack cables and
+  // quantised encoders give, is a local minimum, not a zero). The theta
+  // column is scaled by the platform's reach so that sizes compare in metres.
+  double reach = 0;
+  for (const Vec2& b : m_params.platform->attachments_m) reach = std::max(reach, b.norm());
+  const double lengthScale = m_L0.maxCoeff();
+  constexpr int kMaxIterations = 50;
+  constexpr double kStepTol = 1e-13;  // relative to the frame size: round-off of L
+  VecN r = cableLengths(q) - L;
+  double cost = r.squaredNorm();
+  bool converged = false;
+  for (est.iterations = 1; est.iterations <= kMaxIterations; ++est.iterations) {
+    const VecQ step = lengthJacobian(q).colPivHouseholderQr().solve(r);
+    if (!step.allFinite()) break;
+    if (std::hypot(step.head<2>().norm(), reach * step[2]) <= kStepTol * lengthScale) {
+      q -= step;
+      r = cableLengths(q) - L;
+      cost = r.squaredNorm();
+      converged = true;
+      break;
+    }
+    double alpha = 1.0;
+    VecQ next;
+    VecN rNext;
+    double costNext = 0;
+    for (int halvings = 0; halvings < 30; ++halvings, alpha *= 0.5) {
+      next = q - alpha * step;
+      rNext = cableLengths(next) - L;
+      costNext = rNext.squaredNorm();
+      if (costNext <= cost) break;
+    }
+    if (!(costNext <= cost)) break;  // no descent along the Gauss-Newton step
+    q = next;
+    r = rNext;
+    cost = costNext;
+  }
+  est.q = q;
+  est.residual_m = std::sqrt(cost / n);
+  MatNQ D = lengthJacobian(q);
+  D.col(2) /= reach;  // metres per reach-length of arc
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(D);
+  const auto& sv = svd.singularValues();
+  est.rcond = sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+  constexpr double kSingularRcond = 1e-6;  // well below any usable pose's (~0.1 to 1)
+  if (!converged) est.status = PoseStatus::NotConverged;
+  else if (est.rcond < kSingularRcond) est.status = PoseStatus::Singular;
+  return est;
 }
 
 }  // namespace cddr

@@ -39,7 +39,10 @@ struct RunSystem {
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
-  SimTK::MobilizedBody::Translation mass;
+  /// The end effector: the point mass on a Translation mobilizer, or a
+  /// platform on a Planar one (q = theta, x, y).
+  SimTK::MobilizedBody effector;
+  bool platform = false;
   std::vector<SimTK::MobilizedBody::Pin> pulleys;
   simbody::Encoders encoders;
   std::optional<simbody::CableSet> cables;
@@ -53,9 +56,20 @@ std::unique_ptr<RunSystem> build(const Robot& robot, const std::shared_ptr<const
   const int n = robot.numCables();
   const auto& p = robot.params();
 
-  // End effector: a point mass (no rotational dofs on a Translation mobilizer).
-  SimTK::Body::Rigid massBody(SimTK::MassProperties(p.mass_kg, Vec3(0), SimTK::Inertia(0)));
-  b->mass = SimTK::MobilizedBody::Translation(b->matter.Ground(), SimTK::Transform(), massBody, SimTK::Transform());
+  if (p.platform) {
+    // A platform: a planar rigid body about its centre of mass (the body
+    // origin), I_zz = I_G; a lamina's I_xx + I_yy = I_zz (the Planar
+    // mobilizer does not use them).
+    const double I = p.platform->inertia_kgm2;
+    SimTK::Body::Rigid body(SimTK::MassProperties(p.mass_kg, Vec3(0), SimTK::Inertia(I / 2, I / 2, I)));
+    b->effector = SimTK::MobilizedBody::Planar(b->matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
+    b->platform = true;
+  } else {
+    // End effector: a point mass (no rotational dofs on a Translation mobilizer).
+    SimTK::Body::Rigid massBody(SimTK::MassProperties(p.mass_kg, Vec3(0), SimTK::Inertia(0)));
+    b->effector =
+        SimTK::MobilizedBody::Translation(b->matter.Ground(), SimTK::Transform(), massBody, SimTK::Transform());
+  }
   for (int i = 0; i < n; ++i) b->pulleys.push_back(simbody::addPulley(b->matter, b->forces, toVec3(p.anchors_m[i]), p.pulleys[i]));
   b->encoders = simbody::Encoders(b->pulleys);
   // Added only when some tau_c > 0, so that runs without friction are
@@ -66,15 +80,16 @@ std::unique_ptr<RunSystem> build(const Robot& robot, const std::shared_ptr<const
   // Constant force of the environment on the end effector, F_ext = -F_R
   // (the companion paper's F_R; zero in this paper).
   if (p.external_force_N.squaredNorm() > 0)
-    SimTK::Force::ConstantForce(b->forces, b->mass, Vec3(0), toVec3(p.external_force_N));
+    SimTK::Force::ConstantForce(b->forces, b->effector, Vec3(0), toVec3(p.external_force_N));
 
-  // Cable i from anchor A_i to the mass, wound on pulley i; taut at
-  // L0_i = |A_i| (beta = 0 with the mass at the origin, eq. 7).
+  // Cable i from anchor A_i to the mass (or to the platform's attachment b_i),
+  // wound on pulley i; taut at L0_i = |A_i| (|b_i - A_i|): beta = 0 at q = 0, eq. 7.
   b->cables.emplace(b->system, b->matter, b->forces, options);
   for (int i = 0; i < n; ++i) {
     simbody::Cable c;
     c.anchor_G = toVec3(p.anchors_m[i]);
-    c.body = b->mass;
+    c.body = b->effector;
+    if (p.platform) c.station_B = toVec3(p.platform->attachments_m[i]);
     c.pulley = b->pulleys[i];
     c.radius_m = robot.radii()[i];
     c.length_m = robot.initialLengths()[i];
@@ -95,8 +110,12 @@ PlantSample sampleOf(const RunSystem& b, const State& s) {
   const int n = b.cables->getNumCables();
   PlantSample row;
   row.t_s = s.getTime();
-  row.X = toVec2(b.mass.getBodyOriginLocation(s));
-  row.Xd = toVec2(b.mass.getBodyOriginVelocity(s));
+  row.X = toVec2(b.effector.getBodyOriginLocation(s));
+  row.Xd = toVec2(b.effector.getBodyOriginVelocity(s));
+  if (b.platform) {
+    row.theta_rad = SimTK::MobilizedBody::Planar::downcast(b.effector).getAngle(s);
+    row.thetad_radps = b.effector.getBodyAngularVelocity(s)[2];
+  }
   row.beta_rad = b.encoders.getAngles(s);
   row.betad_radps = b.encoders.getRates(s);
   row.tension_N = VecN::Zero(n);
@@ -119,10 +138,18 @@ class SimbodyRun final : public detail::SteppedPlant {
       : m_b(build(robot, controller, tau, plantOptions)), m_integ(m_b->system) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
-    Vec2 X0 = opt.initial_position_m;
-    if (!X0.allFinite()) X0 = controller ? controller->trajectory().at(0).X : Vec2::Zero();
-    m_b->mass.setQToFitTranslation(state, toVec3(X0));
-    VecN beta0 = robot.pulleyAngles(X0);
+    const Reference start = controller ? controller->trajectory().at(0) : Reference{};
+    const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : start.X;
+    const double theta0 = std::isfinite(opt.initial_theta_rad) ? opt.initial_theta_rad : start.theta;
+    const VecQ q0 = robot.pose(X0, theta0);
+    if (m_b->platform) {
+      auto& planar = SimTK::MobilizedBody::Planar::updDowncast(m_b->effector);
+      planar.setAngle(state, theta0);
+      planar.setTranslation(state, SimTK::Vec2(X0.x(), X0.y()));
+    } else {
+      SimTK::MobilizedBody::Translation::updDowncast(m_b->effector).setQToFitTranslation(state, toVec3(X0));
+    }
+    VecN beta0 = robot.pulleyAngles(q0);
     for (int i = 0; i < robot.numCables(); ++i) m_b->pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
     // Elastic cables start stretched to the tensions the controller
     // allocates at t = 0 (at rest, so T = EA delta / (l - delta) with
@@ -132,7 +159,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     // estimate and so its tensions a little: a few fixed-point passes
     // (each shrinks the change by ~T / EA) make the two agree.
     if (controller && plantOptions.cable.model == CableModel::Elastic) {
-      const VecN L = robot.cableLengths(X0);
+      const VecN L = robot.cableLengths(q0);
       const VecN betaRigid = beta0;
       VecN T = VecN::Zero(robot.numCables());
       for (int pass = 0; pass < 8; ++pass) {

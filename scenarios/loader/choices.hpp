@@ -94,6 +94,12 @@ inline const Choices<CircleProfile>& circleProfiles() {
                                         {"constant", CircleProfile::Constant, ""}};
   return c;
 }
+inline const Choices<OrientationProfile>& orientationProfiles() {
+  static const Choices<OrientationProfile> c{
+      {"constant", OrientationProfile::Constant, "θ_R = theta0"},
+      {"follow_path", OrientationProfile::FollowPath, "θ_R turns by `amplitude` in step with the path's arc length"}};
+  return c;
+}
 inline const Choices<ControlLaw>& controlLaws() {
   static const Choices<ControlLaw> c{
       {"pd_feedforward", ControlLaw::PdFeedforward, "eq. 14 of the paper"},

@@ -1053,6 +1053,14 @@ class Loader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::string piece = path + "[" + std::to_string(i + 1) + "]";
       const YAML::Node item = n[i];
+      if (item.IsMap() && item["orientation"]) {
+        error(piece + ".orientation", item["orientation"].Mark(),
+              "a piece of a sequence has no orientation of its own: give trajectory.orientation once, for the "
+              "whole sequence",
+              shownValue(item["orientation"]));
+        ok = false;
+        continue;
+      }
       if (item.IsMap() && item["type"] && item["type"].IsScalar() && item["type"].Scalar() == "sequence") {
         error(piece + ".type", item["type"].Mark(), "a piece of a sequence cannot be a sequence itself", "sequence");
         ok = false;
@@ -1099,6 +1107,12 @@ class Loader {
       case Kind::Points: readPoints(f.path, f.points(s), f.min_items); return;
       case Kind::Numbers: readNumbers(f.path, f.numbers(s)); return;
       case Kind::Segments: readSegments(f.path, f.segments(s)); return;
+      case Kind::Gains: {
+        auto e = lookup(f.path);
+        if (e && e->value.IsSequence()) readNumbers(f.path, f.numbers(s));
+        else readDouble(f.path, f.number(s), false);
+        return;
+      }
     }
   }
 
@@ -1106,7 +1120,14 @@ class Loader {
   /// default, which must pass too).
   void checkField(const schema::Field& f, Scenario& s) {
     if (!f.check) return;
-    if (f.kind == schema::Kind::Number) {
+    if (f.kind == schema::Kind::Gains) {
+      const std::string problem = f.check(f.number(s));
+      if (!problem.empty()) valueError(f.path, problem, formatNumber(f.number(s)));
+      const std::vector<double>& axes = f.numbers(s);
+      for (std::size_t i = 0; i < axes.size(); ++i)
+        if (const std::string p = f.check(axes[i]); !p.empty())
+          valueError(f.path + "[" + std::to_string(i + 1) + "]", p, formatNumber(axes[i]));
+    } else if (f.kind == schema::Kind::Number) {
       const std::string problem = f.check(f.number(s));
       if (!problem.empty()) valueError(f.path, problem, formatNumber(f.number(s)));
     } else if (f.kind == schema::Kind::Integer) {
@@ -1400,6 +1421,77 @@ class Loader {
     }
     if (!std::isnan(r.initial_position[0]) && !std::isnan(r.initial_position[1]))
       pointInside("robot.initial_position", r.initial_position, "the initial position");
+    checkPlatform(s, A, pointInside);
+  }
+
+  /// The platform's keys against each other, the anchors and the controller.
+  template <class PointInside>
+  void checkPlatform(Scenario& s, const std::vector<Point>& A, PointInside& pointInside) {
+    const PlatformConfig& pf = s.robot.platform;
+    const OrientationConfig& o = s.trajectory.orientation;
+    const bool platform = !pf.attachments.empty();
+    if (!platform) {
+      // (The resolved scenario writes these keys for every robot: only
+      // values other than the defaults are a platform's.)
+      if (pf.inertia != PlatformConfig{}.inertia)
+        valueError("robot.platform.inertia", "is a platform's: give robot.platform.attachments too (or drop it)",
+                   formatNumber(pf.inertia));
+      const OrientationConfig none;
+      if (o.profile != none.profile)
+        valueError("trajectory.orientation.profile",
+                   "orients a platform: the point mass has no orientation (give robot.platform)", o.profile);
+      if (o.theta0_deg != none.theta0_deg)
+        valueError("trajectory.orientation.theta0_deg",
+                   "orients a platform: the point mass has no orientation (give robot.platform)",
+                   formatNumber(o.theta0_deg));
+      if (o.amplitude_deg != none.amplitude_deg)
+        valueError("trajectory.orientation.amplitude_deg",
+                   "orients a platform: the point mass has no orientation (give robot.platform)",
+                   formatNumber(o.amplitude_deg));
+      for (const auto& [key, axes] : {std::pair{"controller.kp", &s.controller.kp_axes},
+                                      std::pair{"controller.kd", &s.controller.kd_axes}})
+        if (!axes->empty() && axes->size() != 2)
+          valueError(key,
+                     "needs one gain per axis of the point mass, [x, y] (" + std::to_string(axes->size()) +
+                         " given; [x, y, theta] is a platform's)",
+                     "");
+      return;
+    }
+    if (pf.attachments.size() != A.size())
+      valueError("robot.platform.attachments",
+                 "needs one attachment per cable: " + std::to_string(A.size()) + " anchors, " +
+                     std::to_string(pf.attachments.size()) + " attachments",
+                 "");
+    if (!(pf.inertia > 0))
+      valueError("robot.platform.inertia", "must be > 0 for a platform (kg m², about its centre of mass)",
+                 formatNumber(pf.inertia));
+    for (std::size_t i = 0; i < pf.attachments.size(); ++i)
+      pointInside("robot.platform.attachments[" + std::to_string(i + 1) + "]", pf.attachments[i],
+                  "attachment " + std::to_string(i + 1) + " at q = 0");
+    for (const auto& [key, axes] : {std::pair{"controller.kp", &s.controller.kp_axes},
+                                    std::pair{"controller.kd", &s.controller.kd_axes}})
+      if (axes->size() != 3)
+        valueError(key,
+                   "a platform needs one gain per axis, [x, y, theta] (the theta gain has other units: N m/rad, "
+                   "N m s/rad)",
+                   axes->empty() ? formatNumber(key == std::string("controller.kp") ? s.controller.kp
+                                                                                     : s.controller.kd)
+                                 : std::to_string(axes->size()) + " gains");
+    if (s.controller.allocation == "dynamic")
+      valueError("controller.allocation", "dynamic allocation is not available for a platform yet; use static",
+                 "dynamic");
+    bool momentless = true;
+    for (const Point& b : pf.attachments) momentless = momentless && b[0] == 0 && b[1] == 0;
+    if (momentless)
+      s.notes.push_back(where("robot.platform.attachments", YAML::Mark::null_mark()) +
+                        "every attachment is at the centre of mass: the cables exert no moment, so theta is "
+                        "neither controlled nor observed (it keeps its start value); this platform moves as a "
+                        "point mass");
+    if (A.size() == 3)
+      s.notes.push_back(where("robot.platform.attachments", YAML::Mark::null_mark()) +
+                        "a platform on 3 cables is only just constrained: its 3 tensions are fixed by the wrench "
+                        "(no redundancy), so they cannot all stay positive everywhere; expect allocation failures "
+                        "and slack where the wrench leaves the cone of the cables (4 or more cables give room)");
   }
 
   std::string source_;  // as given (Scenario::source_file)

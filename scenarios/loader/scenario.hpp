@@ -63,6 +63,13 @@ struct CableConfig {
   double damping = CableParams{}.damping_Nspm;  ///< N s/m, axial damping (elastic only, >= 0)
 };
 
+/// A rigid platform in place of the point mass (beyond the paper): its mass
+/// is robot.mass; `attachments` empty = the point mass.
+struct PlatformConfig {
+  double inertia = 0.0;           ///< I_G, kg m^2, about the centre of mass (> 0 with attachments)
+  std::vector<Point> attachments; ///< b_i in the platform frame, m, one per cable
+};
+
 struct RobotConfig {
   int cables = 3;                 ///< n >= 3; with `side`, a regular polygon
   double side = 1.0;              ///< L_B, m (> 0): regular polygon side length
@@ -77,9 +84,19 @@ struct RobotConfig {
                                   ///< the end effector, -F_R (paper: zero)
   PulleyConfig pulley;            ///< the same for every cable
   CableConfig cable;
+  PlatformConfig platform;
   Point initial_position{std::numeric_limits<double>::quiet_NaN(),
                          std::numeric_limits<double>::quiet_NaN()};
                                   ///< X(0), m; NaN = the trajectory's start
+};
+
+/// A platform's orientation reference theta_R(t) (OrientationParams).
+struct OrientationConfig {
+  std::string profile = choiceName(orientationProfiles(), "trajectory.orientation.profile",
+                                   OrientationParams{}.profile);  ///< constant | follow_path
+  double theta0_deg = OrientationParams{}.theta0_rad * 180.0 / 3.14159265358979323846;  ///< theta_R(0), deg
+  double amplitude_deg = OrientationParams{}.amplitude_rad * 180.0 / 3.14159265358979323846;
+                                  ///< follow_path: the turn over the whole path, deg
 };
 
 struct TrajectoryConfig {
@@ -115,6 +132,7 @@ struct TrajectoryConfig {
                                   ///< (absolute) on loading
   // sequence
   std::vector<TrajectoryConfig> segments;  ///< the pieces, one after another (none nested)
+  OrientationConfig orientation;  ///< a platform's theta_R(t) (of the whole trajectory)
 };
 
 struct ControllerConfig {
@@ -122,6 +140,9 @@ struct ControllerConfig {
                                   ///< pd_feedforward (eq. 14) | computed_torque
   double kp = ControllerParams{}.kp;  ///< K_P (N/m under `force`, N m/m under `torque`)
   double kd = ControllerParams{}.kd;  ///< K_D (N s/m, or N m s/m)
+  /// controller.kp / kd given as lists, one gain per pose axis [x, y(, theta)]
+  /// (ControllerParams::kp_axes); empty when given as one number.
+  std::vector<double> kp_axes, kd_axes;
   bool feedforward = ControllerParams{}.feedforward;  ///< include M_eq(X_R) Xdd_R of eq. (14)
   std::string virtual_input = choiceName(virtualInputs(), "controller.virtual_input", ControllerParams{}.virtual_input);
                                   ///< force | torque (see README)

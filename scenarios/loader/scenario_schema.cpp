@@ -84,6 +84,16 @@ Field integer(const std::string& path, int& (*member)(Scenario&), const std::str
   return f;
 }
 
+/// One number, or a list of numbers (one per pose axis), each >= 0.
+Field gains(const std::string& path, double& (*scalar)(Scenario&), std::vector<double>& (*axes)(Scenario&),
+            const std::string& unit, const std::string& meaning) {
+  Field f = declared(path, Kind::Gains, unit, meaning, "≥ 0 (each)");
+  f.check = nonNegative();
+  f.number = scalar;
+  f.numbers = axes;
+  return f;
+}
+
 Field boolean(const std::string& path, bool& (*member)(Scenario&), const std::string& meaning) {
   Field f = declared(path, Kind::Bool, "", meaning, "`true`, `false`");
   f.boolean = member;
@@ -197,6 +207,19 @@ std::vector<Field> table() {
                      "> 0 (checked even for rigid cables)", positive()));
   t.push_back(number("robot.cable.damping", CDDR_MEMBER(double, robot.cable.damping), "N s/m",
                      "axial damping (elastic cables)", "≥ 0", nonNegative()));
+  t.push_back(number("robot.platform.inertia", CDDR_MEMBER(double, robot.platform.inertia), "kg m²",
+                     "the platform's rotational inertia `I_G` about its centre of mass (its mass is `robot.mass`)",
+                     "≥ 0; > 0 with `attachments`", nonNegative()));
+  {
+    Field f = declared("robot.platform.attachments", Kind::Points, "m",
+                       "a rigid platform (pose x, y, θ) in place of the point mass: the attachment point `b_i` of "
+                       "each cable in the platform frame (origin at the centre of mass)",
+                       "one point per anchor, each inside the anchors' polygon at q = 0; or `~`");
+    f.min_items = 3;
+    f.default_doc = "`~` (none: the paper's point mass)";
+    f.points = CDDR_MEMBER(std::vector<Point>, robot.platform.attachments);
+    t.push_back(f);
+  }
   {
     Field f = point("robot.initial_position", CDDR_MEMBER(Point, robot.initial_position), "m",
                     "end-effector position `X(0)`", "a point strictly inside the anchors' polygon, or `~`", true);
@@ -278,13 +301,29 @@ std::vector<Field> table() {
                         "placed with its origin at `center`)",
                         "`\"\"`", "a readable file, relative to the scenario file's folder; resolved to an "
                         "absolute path in the resolved scenario"));
+  t.push_back(choice("trajectory.orientation.profile", orientationProfiles(),
+                     CDDR_MEMBER(std::string, trajectory.orientation.profile),
+                     "a platform's orientation reference θ_R(t) beside the path, of the whole trajectory (not "
+                     "of a sequence's pieces)"));
+  t.push_back(number("trajectory.orientation.theta0_deg", CDDR_MEMBER(double, trajectory.orientation.theta0_deg),
+                     "deg", "θ_R at the start (platform)", "any finite number"));
+  t.push_back(number("trajectory.orientation.amplitude_deg",
+                     CDDR_MEMBER(double, trajectory.orientation.amplitude_deg), "deg",
+                     "`follow_path`: the turn of θ_R over the whole path (θ_R = theta0 + amplitude s(t)/s_total, s "
+                     "the arc length)",
+                     "any finite number"));
 
   // ------------------------------------------------------------ controller
   t.push_back(choice("controller.law", controlLaws(), CDDR_MEMBER(std::string, controller.law), "control law"));
-  t.push_back(number("controller.kp", CDDR_MEMBER(double, controller.kp), "N/m (`force`), N m/m (`torque`)",
-                     "proportional gain `K_P`", "≥ 0", nonNegative()));
-  t.push_back(number("controller.kd", CDDR_MEMBER(double, controller.kd), "N s/m (`force`), N m s/m (`torque`)",
-                     "derivative gain `K_D`", "≥ 0", nonNegative()));
+  t.push_back(gains("controller.kp", CDDR_MEMBER(double, controller.kp),
+                     CDDR_MEMBER(std::vector<double>, controller.kp_axes),
+                     "N/m (`force`), N m/m (`torque`); θ: N m/rad (× m under `torque`)",
+                     "proportional gain `K_P`: one number for x and y, or one per axis `[kx, ky]` (point mass) or "
+                     "`[kx, ky, kθ]` (a platform, which needs the list)"));
+  t.push_back(gains("controller.kd", CDDR_MEMBER(double, controller.kd),
+                     CDDR_MEMBER(std::vector<double>, controller.kd_axes),
+                     "N s/m (`force`), N m s/m (`torque`); θ: N m s/rad (× m under `torque`)",
+                     "derivative gain `K_D`, as `kp`"));
   t.push_back(boolean("controller.feedforward", CDDR_MEMBER(bool, controller.feedforward),
                       "include the `M_eq(X_R) Ẍ_R` term of eq. 14"));
   t.push_back(choice("controller.virtual_input", virtualInputs(), CDDR_MEMBER(std::string, controller.virtual_input),
@@ -411,12 +450,16 @@ std::string yamlValue(const Field& f, const Scenario& scenario) {
         std::string map;
         for (const Field& g : fields()) {
           if (g.path.rfind("trajectory.", 0) != 0 || g.kind == Kind::Segments) continue;
+          if (g.path.rfind("trajectory.orientation.", 0) == 0) continue;  // of the whole trajectory
           map += (map.empty() ? "" : ", ") + g.path.substr(11) + ": " + yamlValue(g, one);
         }
         out += (out.empty() ? "" : ",\n    ") + ("{" + map + "}");
       }
       return "[" + out + "]";
     }
+    case Kind::Gains:
+      if (f.numbers(s).empty()) return formatNumber(f.number(s));
+      [[fallthrough]];
     case Kind::Numbers: {
       if (f.numbers(s).empty()) return "~";
       std::string out;

@@ -36,6 +36,8 @@ enum class Kind {
   Points,         ///< [[x, y], ...] or ~ (empty), at least min_items
   Numbers,        ///< [a, b, ...] or ~ (empty)
   Segments,       ///< [{trajectory keys}, ...] or ~ (empty): trajectory.segments
+  Gains,          ///< a number (into `number`, `numbers` emptied) or a list of
+                  ///< numbers, one per pose axis (into `numbers`): controller.kp, kd
 };
 
 struct Field {

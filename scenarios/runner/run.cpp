@@ -119,9 +119,23 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   rp.mass_kg = s.robot.mass;
   rp.gravity_mps2 = Vec2(s.robot.gravity[0], s.robot.gravity[1]);
   rp.external_force_N = Vec2(s.robot.external_force[0], s.robot.external_force[1]);
+  if (!s.robot.platform.attachments.empty()) {
+    PlatformParams platform;
+    platform.inertia_kgm2 = s.robot.platform.inertia;
+    for (const auto& b : s.robot.platform.attachments) platform.attachments_m.emplace_back(b[0], b[1]);
+    rp.platform = platform;
+  }
   auto robot = std::make_shared<const Robot>(rp);
 
-  const std::shared_ptr<const Trajectory> trajectory = makeTrajectory(s.trajectory, s.simulation.duration);
+  std::shared_ptr<const Trajectory> trajectory = makeTrajectory(s.trajectory, s.simulation.duration);
+  if (robot->hasPlatform()) {
+    OrientationParams orientation;
+    orientation.profile =
+        chosen(scenario::orientationProfiles(), "trajectory.orientation.profile", s.trajectory.orientation.profile);
+    orientation.theta0_rad = s.trajectory.orientation.theta0_deg * M_PI / 180.0;
+    orientation.amplitude_rad = s.trajectory.orientation.amplitude_deg * M_PI / 180.0;
+    trajectory = withOrientation(trajectory, orientation);
+  }
 
   const TensionLimits limits{s.allocator.min_tension, s.allocator.max_tension};
   std::shared_ptr<const TensionAllocator> allocator;
@@ -138,6 +152,8 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   ControllerParams cp;
   cp.kp = s.controller.kp;
   cp.kd = s.controller.kd;
+  cp.kp_axes = s.controller.kp_axes;
+  cp.kd_axes = s.controller.kd_axes;
   cp.feedforward = s.controller.feedforward;
   cp.virtual_input = chosen(scenario::virtualInputs(), "controller.virtual_input", s.controller.virtual_input);
   cp.rate_hz = s.controller.rate_hz;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <vector>
 
 namespace cddr {
 
@@ -69,6 +70,11 @@ enum class Allocation {
 struct ControllerParams {
   double kp = 2000.0;         ///< K_P (N/m, or N m/m under Torque)
   double kd = 10.0;           ///< K_D (N s/m, or N m s/m under Torque)
+  /// Per-axis gains: K_P = diag(kp_axes), K_D = diag(kd_axes) on the pose
+  /// (x, y[, theta]): N/m, N/m[, N m/rad] and N s/m, N s/m[, N m s/rad]
+  /// (each times r under Torque). Empty: kp and kd on x and y. A platform
+  /// needs three of each (its theta gains have other units).
+  std::vector<double> kp_axes, kd_axes;
   bool feedforward = true;    ///< include M_eq(X_R) Xdd_R
   VirtualInput virtual_input = VirtualInput::Force;
   double rate_hz = 0.0;       ///< 0: continuous; else sample-and-hold rate
@@ -122,6 +128,15 @@ struct ControlOutput {
   /// Dynamic: |Xdd_cmd - the law's acceleration|, m/s^2; > 0 when the tension and
   /// torque limits cannot deliver the law's acceleration and Xdd_cmd is the closest they can.
   double acceleration_shortfall_mps2 = 0;
+  // ---- A platform's orientation (all zero for the point mass)
+  double theta_hat_rad = 0;        ///< theta from forward kinematics, rad
+  double thetad_hat_radps = 0;     ///< its rate from the encoder rates, rad/s
+  double theta_error_rad = 0;      ///< e_theta = theta_R - theta^, rad
+  double thetad_error_radps = 0;   ///< rad/s
+  double moment_V = 0;             ///< the moment entry of F_V: N m (Force) or N m^2 (Torque)
+  double moment_N = 0;             ///< the moment asked of the allocator (third row of S T), N m
+  double thetadd_cmd = 0;          ///< the commanded angular acceleration, rad/s^2 (as Xdd_cmd)
+  PoseStatus estimate = PoseStatus::Ok;  ///< forward kinematics' outcome (platform)
 };
 
 /// Nearest encoder count: round(beta counts / 2 pi) 2 pi / counts (counts > 0).

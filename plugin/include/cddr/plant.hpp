@@ -16,6 +16,8 @@ struct PlantSample {
   double t_s = 0;
   Vec2 X = Vec2::Zero();   ///< true end-effector position, m
   Vec2 Xd = Vec2::Zero();  ///< true end-effector velocity, m/s
+  double theta_rad = 0;     ///< platform orientation theta, rad (0 for the point mass)
+  double thetad_radps = 0;  ///< its rate, rad/s
   VecN beta_rad;           ///< pulley angles
   VecN betad_radps;        ///< pulley rates
   VecN tension_N;          ///< the plant's cable tensions: Simbody constraint
@@ -48,6 +50,8 @@ struct SimulationOptions {
   double accuracy = 1e-7;      ///< integrator relative accuracy
   Vec2 initial_position_m = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
                                ///< NaN: start on the reference X_R(0), at rest
+  double initial_theta_rad = std::numeric_limits<double>::quiet_NaN();
+                               ///< a platform's theta(0), rad; NaN: theta_R(0)
   /// Called after each sample; return false to stop the run early
   /// (the result then says so).
   std::function<bool(const PlantSample&)> on_sample;

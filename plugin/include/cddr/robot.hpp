@@ -42,6 +42,26 @@
 //   N(X, Xd) = S R^-1 (J d/dt(dbeta/dX) + C dbeta/dX) Xd              (11b')
 //              - S R^-1 tau_f(dbeta/dX Xd)          (friction; zero if tau_c = 0)
 // For equal radii, eq. (11a) is r M and eq. (11b) is r N.
+//
+// Rigid platform (beyond the paper; RobotParams::platform): the end effector
+// is a planar rigid body of mass m and inertia I_G about its centre of mass
+// X, at orientation theta; cable i is attached at b_i in the platform frame.
+// The pose is q = {x y theta}^T (d = 3; the point mass is the case d = 2,
+// q = X, and every pose function below then returns exactly the point-mass
+// function's value):
+//   P_i    = X + R(theta) b_i      attachment point of cable i, m
+//   w_i    = dP_i/dtheta = E R b_i (E: rotation by +90 degrees), m/rad
+//   L_i    = |P_i - A_i|,  u_i = (P_i - A_i) / L_i
+//   dL/dq  = rows [u_i^T, u_i . w_i]                     (n x d, m/m and m/rad)
+//   S      = -(dL/dq)^T: 3 x n, columns [-u_i; (R b_i) x (-u_i)], the force
+//            and the moment (N m per N) of a unit tension; S T = {F; M}
+//            (virtual work: T . dL = -(S T) . dq)
+//   dbeta/dq = -R^-1 dL/dq                               (eq. 9 generalised)
+//   M(q)   = diag(m, m, I_G) + S R^-1 J dbeta/dq         (eq. 11a' generalised)
+//   N(q,qd)= S R^-1 (J d/dt(dbeta/dq) qd + C dbeta/dq qd - tau_f)   (eq. 11b')
+// with d/dt u_i = (I - u_i u_i^T) dP_i/dt / L_i, dP_i/dt = Xd + thetad w_i,
+// dw_i/dt = -thetad R b_i. beta = 0 at q = 0: L0_i = |b_i - A_i|. The known
+// wrench is {m g + F_ext; 0} (the weight acts at the centre of mass).
 #pragma once
 
 #include "cddr/geometry.hpp"
@@ -49,7 +69,8 @@
 #include <Eigen/Core>
 
 #include <cmath>
-
+#include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace cddr {
@@ -65,6 +86,13 @@ struct Pulley {
   double coulomb_speed_radps = 1e-3;
 };
 
+/// A rigid platform carrying the cable attachments (beyond the paper).
+struct PlatformParams {
+  double inertia_kgm2 = 0.0;        ///< I_G > 0, about the centre of mass, kg m^2
+  std::vector<Vec2> attachments_m;  ///< b_i in the platform frame (origin at the
+                                    ///< centre of mass), one per cable, m
+};
+
 struct RobotParams {
   std::vector<Vec2> anchors_m;     ///< A_i, n >= 3, counter-clockwise
   std::vector<Pulley> pulleys;     ///< one per cable (size n)
@@ -75,6 +103,26 @@ struct RobotParams {
   /// The companion paper's F_R is the force the end effector exerts on the
   /// environment, so F_ext = -F_R. Zero in Part II (Sec. 5: F_R = 0).
   Vec2 external_force_N = Vec2::Zero();
+  /// A rigid platform (pose x, y, theta) in place of the point mass; none:
+  /// the paper's point mass.
+  std::optional<PlatformParams> platform;
+};
+
+/// The outcome of forward kinematics for a platform (estimatePose).
+enum class PoseStatus {
+  Ok,            ///< converged to a pose whose cable Jacobian has full rank
+  NotConverged,  ///< Gauss-Newton did not converge from the seed
+  Singular       ///< the cable Jacobian is (nearly) rank-deficient at the
+                 ///< solution: the pose is not locally unique
+};
+const char* toString(PoseStatus status);
+
+struct PoseEstimate {
+  VecQ q;                        ///< the pose, size dofs() (m, m[, rad])
+  PoseStatus status = PoseStatus::Ok;
+  int iterations = 0;
+  double residual_m = 0;         ///< rms of L(q) - L over the cables, m
+  double rcond = 1;              ///< sigma_min / sigma_max of dL/dq (theta column in m)
 };
 
 /// The smooth Coulomb friction torque of one pulley,
@@ -82,6 +130,14 @@ struct RobotParams {
 inline double coulombFrictionTorque(double coulomb_Nm, double speed_radps, double betad_radps) {
   return -coulomb_Nm * std::tanh(betad_radps / speed_radps);
 }
+
+namespace detail {
+/// An Eigen expression of a fixed 2-vector (X + e, Vec2::Zero(), ...): the
+/// point-mass overloads below take these, so that they are not ambiguous
+/// with the pose overloads (a VecQ converts from either).
+template <class D>
+using IfVec2Expr = std::enable_if_t<D::RowsAtCompileTime == 2 && D::ColsAtCompileTime == 1, int>;
+}  // namespace detail
 
 /// Kinematics and dynamics terms of one robot. Immutable after construction;
 /// every method is a pure function of its arguments.
@@ -92,6 +148,17 @@ class Robot {
   explicit Robot(RobotParams params);
 
   int numCables() const { return static_cast<int>(m_params.anchors_m.size()); }
+  /// d: 2 for the point mass (x, y), 3 for a platform (x, y, theta).
+  int dofs() const { return m_params.platform ? 3 : 2; }
+  bool hasPlatform() const { return m_params.platform.has_value(); }
+  /// True for a platform whose attachments all sit at its centre of mass:
+  /// the cables exert no moment (the moment row of S is zero) and theta is
+  /// neither controlled nor observable; it translates as a point mass.
+  bool momentless() const { return m_momentless; }
+  /// q = (x, y) or (x, y, theta) for this robot, m and rad.
+  VecQ pose(const Vec2& X, double theta_rad = 0.0) const;
+  /// Inertia of the pose coordinates, diag(m, m[, I_G]): kg, kg[, kg m^2].
+  VecQ rigidInertia() const;
   const RobotParams& params() const { return m_params; }
   const VecN& radii() const { return m_r; }     ///< r_i, m
   const VecN& inertias() const { return m_J; }  ///< J_i, kg m^2
@@ -104,10 +171,13 @@ class Robot {
   VecN frictionTorques(const VecN& betad_radps) const;
   /// Power dissipated by friction, -tau_f . betad = sum tau_c tanh(betad / w_s) betad >= 0, W.
   double frictionPower(const VecN& betad_radps) const;
-  const VecN& initialLengths() const { return m_L0; }  ///< L0_i = |A_i|, m
+  /// L0_i, m: the lengths at q = 0, |A_i| (point mass) or |b_i - A_i| (platform).
+  const VecN& initialLengths() const { return m_L0; }
   /// True when every pulley has the same radius (needed by the torque reading).
   bool equalRadii() const;
 
+  // ---- The point mass (eq. 6-11); a platform's robot throws
+  // std::logic_error from these (use the pose functions below).
   VecN cableLengths(const Vec2& X) const;              ///< L_i, m
   MatN2 unitVectors(const Vec2& X) const;              ///< rows u_i^T
   Mat2N structureMatrix(const Vec2& X) const;          ///< S, eq. (6)
@@ -156,10 +226,68 @@ class Robot {
   /// at least `margin_m` to every edge.
   bool isInside(const Vec2& X, double margin_m = 0.0) const;
 
+  // ---- The same for a pose q of size dofs() (the platform notation above).
+  // For the point mass each equals the Vec2 function above.
+  Vec2 attachmentPoint(const VecQ& q, int i) const;     ///< P_i, m
+  VecN cableLengths(const VecQ& q) const;               ///< L_i, m
+  MatNQ lengthJacobian(const VecQ& q) const;            ///< dL/dq
+  MatNQ lengthJacobianDot(const VecQ& q, const VecQ& qd) const;  ///< d/dt dL/dq
+  MatQN structureMatrix(const VecQ& q) const;           ///< S = -(dL/dq)^T
+  VecN pulleyAngles(const VecQ& q) const;               ///< beta, rad
+  MatNQ dBetadq(const VecQ& q) const;                   ///< -R^-1 dL/dq
+  MatNQ dBetadqDot(const VecQ& q, const VecQ& qd) const;
+  MatQ massMatrix(const VecQ& q) const;                 ///< M(q)
+  VecQ nonlinearForce(const VecQ& q, const VecQ& qd) const;  ///< N(q, qd)
+  /// {m g + F_ext[; 0]}: the known wrench on the end effector, N[, N m].
+  VecQ knownWrench() const;
+  /// qdd = M(q)^-1 (W - N(q, qd) + known wrench), W = S R^-1 tau.
+  VecQ acceleration(const VecQ& q, const VecQ& qd, const VecQ& W) const;
+  VecQ accelerationFromTorques(const VecQ& q, const VecQ& qd, const VecN& tau_Nm) const;
+  /// qd from betad by least squares on betad = dbeta/dq qd.
+  VecQ velocityFromRates(const VecQ& q, const VecN& betad_radps) const;
+  /// Forward kinematics from cable lengths: for the point mass
+  /// forwardKinematics() (the seed is not used); for a platform Gauss-Newton
+  /// on min sum (L_i(q) - L_i)^2 from `seed`, with the status saying when it
+  /// did not converge or the solution is not locally unique. A momentless
+  /// platform's theta is not observable: it is returned as the seed's.
+  PoseEstimate estimatePose(const VecN& lengths_m, const VecQ& seed) const;
+
+  // The point-mass functions for expressions of 2-vectors (see IfVec2Expr).
+  template <class D, detail::IfVec2Expr<D> = 0>
+  VecN cableLengths(const Eigen::MatrixBase<D>& X) const { return cableLengths(Vec2(X)); }
+  template <class D, detail::IfVec2Expr<D> = 0>
+  Mat2N structureMatrix(const Eigen::MatrixBase<D>& X) const { return structureMatrix(Vec2(X)); }
+  template <class D, detail::IfVec2Expr<D> = 0>
+  VecN pulleyAngles(const Eigen::MatrixBase<D>& X) const { return pulleyAngles(Vec2(X)); }
+  template <class D, detail::IfVec2Expr<D> = 0>
+  Mat2 massMatrix(const Eigen::MatrixBase<D>& X) const { return massMatrix(Vec2(X)); }
+  template <class D, class E, detail::IfVec2Expr<D> = 0, detail::IfVec2Expr<E> = 0>
+  Vec2 nonlinearForce(const Eigen::MatrixBase<D>& X, const Eigen::MatrixBase<E>& Xd) const {
+    return nonlinearForce(Vec2(X), Vec2(Xd));
+  }
+  template <class D, class E, class F, detail::IfVec2Expr<D> = 0, detail::IfVec2Expr<E> = 0,
+            detail::IfVec2Expr<F> = 0>
+  Vec2 acceleration(const Eigen::MatrixBase<D>& X, const Eigen::MatrixBase<E>& Xd,
+                    const Eigen::MatrixBase<F>& F_N) const {
+    return acceleration(Vec2(X), Vec2(Xd), Vec2(F_N));
+  }
+  template <class D, class E, detail::IfVec2Expr<D> = 0, detail::IfVec2Expr<E> = 0>
+  Vec2 accelerationFromTorques(const Eigen::MatrixBase<D>& X, const Eigen::MatrixBase<E>& Xd,
+                               const VecN& tau_Nm) const {
+    return accelerationFromTorques(Vec2(X), Vec2(Xd), tau_Nm);
+  }
+  template <class D, detail::IfVec2Expr<D> = 0>
+  Vec2 velocityFromRates(const Eigen::MatrixBase<D>& X, const VecN& betad_radps) const {
+    return velocityFromRates(Vec2(X), betad_radps);
+  }
+
  private:
+  void requirePointMass(const char* what) const;
+
   RobotParams m_params;
   VecN m_r, m_J, m_c, m_L0, m_tauc, m_ws;
   bool m_hasFriction = false;
+  bool m_momentless = false;
   Eigen::MatrixXd m_fkLinear;  ///< pseudo-inverse of the linear FK system
 };
 

@@ -14,6 +14,10 @@ struct Reference {
   Vec2 X = Vec2::Zero();    ///< X_R, m
   Vec2 Xd = Vec2::Zero();   ///< dX_R/dt, m/s
   Vec2 Xdd = Vec2::Zero();  ///< d2X_R/dt2, m/s^2
+  // A platform's orientation reference theta_R(t) (zero for the point mass).
+  double theta = 0;         ///< theta_R, rad
+  double thetad = 0;        ///< rad/s
+  double thetadd = 0;       ///< rad/s^2
 };
 
 class Trajectory {
@@ -51,5 +55,30 @@ struct CircleParams {
 std::unique_ptr<Trajectory> makeCircle(const CircleParams& params);
 /// X_R = point for the whole duration.
 std::unique_ptr<Trajectory> makeHold(const Vec2& point_m, double duration_s);
+
+/// How a platform's orientation reference theta_R(t) goes beside its path.
+enum class OrientationProfile {
+  Constant,    ///< theta_R = theta0
+  FollowPath   ///< theta_R = theta0 + amplitude s(t) / s_total: theta turns by
+               ///< `amplitude` over the motion, in step with the path's arc
+               ///< length s(t) (so it starts and stops with the path, whatever
+               ///< the path's speed profile)
+};
+
+struct OrientationParams {
+  double theta0_rad = 0.0;
+  double amplitude_rad = 0.0;   ///< FollowPath: the turn over the whole path, rad
+  OrientationProfile profile = OrientationProfile::Constant;
+};
+
+/// `path` with an orientation reference: X_R and its derivatives are the
+/// path's; theta_R, thetad_R = amplitude |Xd_R| / s_total and thetadd_R =
+/// amplitude (Xd_R . Xdd_R) / (|Xd_R| s_total) (|Xdd_R| / s_total where the
+/// path is at rest: the one-sided limit as it starts) are added. s(t) is
+/// integrated once, at construction, by Simpson's rule on a grid of at most
+/// 0.5 ms (interpolated between its nodes by cubic Hermite with the exact
+/// |Xd_R|). A path that does not move (s_total = 0) keeps theta0. Throws
+/// std::invalid_argument on a non-finite angle.
+std::unique_ptr<Trajectory> withOrientation(std::shared_ptr<const Trajectory> path, const OrientationParams& params);
 
 }  // namespace cddr
