@@ -39,6 +39,7 @@ add_library(cddr_plugin
   plugin/src/controller.cpp
   plugin/src/controller_stages.cpp
   plugin/src/preflight.cpp
+  plugin/src/pulley_exit.cpp
   plugin/src/reduced_plant.cpp
   plugin/src/run_clock.cpp
   plugin/src/simbody_plant.cpp

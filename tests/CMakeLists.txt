@@ -17,6 +17,7 @@ endfunction()
 
 cddr_test(test_allocator  SOURCES test_allocator.cpp  LIBS cddr::plugin)
 cddr_test(test_robot      SOURCES test_robot.cpp      LIBS cddr::plugin)
+cddr_test(test_pulley_exit SOURCES test_pulley_exit.cpp LIBS cddr::plugin)
 cddr_test(test_trajectory SOURCES test_trajectory.cpp LIBS cddr::plugin)
 cddr_test(test_paths      SOURCES test_paths.cpp      LIBS cddr::plugin)
 cddr_test(test_reduced    SOURCES test_reduced.cpp    LIBS cddr::plugin)
