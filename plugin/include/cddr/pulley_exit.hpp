@@ -91,7 +91,7 @@ struct CableExit {
   Exit exit = Exit::Center;
   Vec2 centre_m = Vec2::Zero();     ///< drum (pulley) centre C, m
   double radius_m = 0.05;           ///< drum radius r > 0, m (Tangent only)
-  Wrap wrap = Wrap::Ccw;            ///< Tangent only
+  Wrap wrap = Wrap::Cw;             ///< Tangent only; Cw matches a pin axis +z (see above)
   /// Reference direction w of the wrapped angle (any length > 0; Tangent
   /// only): phi jumps by 2 pi on the ray from C opposite it. Zero: towards
   /// the origin of frame {0}, w = -C.

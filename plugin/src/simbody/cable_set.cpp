@@ -45,11 +45,61 @@ constexpr double kOpeningAccel_mps2 = 1e-6;
 // when its gap is below this. Far below any tracking error of interest and
 // above the constraint projection tolerance of the cddr plants (1e-10 m).
 constexpr double kTouchGap_m = 1e-9;
+// A tangent exit's pin axis is +-z when its z component is within this of
+// 1: the round-off of a rotation matrix built from angles (~1e-16).
+constexpr double kAxisTolerance = 1e-12;
+
+// ------------------------------------------------------------- free span
+// The exit of cable c in cddr/pulley_exit.hpp's terms (Ground's x-y plane).
+CableExit exitOf(const Cable& c) {
+  CableExit e;
+  e.exit = c.tangent_exit ? Exit::Tangent : Exit::Center;
+  e.centre_m = Vec2(c.anchor_G[0], c.anchor_G[1]);
+  e.radius_m = c.radius_m;
+  e.wrap = c.wrap;
+  e.reference = Vec2(c.phi_reference_G[0], c.phi_reference_G[1]);
+  return e;
+}
+
+// The cable between its exit and the station p (in Ground, m).
+struct Span {
+  Real L;    // path length without the pulley's take-up: |p - A|, or l + r phi (tangent exit), m
+  Real l;    // free length |p - E|, m
+  Real arc;  // r phi, the wrapped arc (0 for the centre exit), m
+  Vec3 u;    // unit vector from the exit point to p; dL/dp = u^T
+};
+
+// Centre exit (at A): today's arithmetic, operation for operation
+// (bit-identical runs). Tangent exit: the geometry module on the x and y of
+// p; a station inside the drum is an error naming cable `i` (0-based).
+Span spanOf(const CableExit& exit, const Vec3& A, const Vec3& p, int i) {
+  if (exit.exit == Exit::Center) {
+    const Vec3 d = p - A;
+    const Real L = d.norm();
+    return Span{L, L, 0.0, d / L};
+  }
+  try {
+    const ExitGeometry g = exitGeometry(exit, Vec2(p[0], p[1]));
+    return Span{g.L_m, g.l_m, g.L_m - g.l_m, Vec3(g.u.x(), g.u.y(), 0)};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("cable set: cable " + std::to_string(i + 1) + ": tangent exit: " + e.what());
+  }
+}
+
+// (du/dt) . v = (|v|^2 - (u . v)^2) / l for the station moving at v, m/s^2:
+// the part of d2L/dt2 that is not u . a. The tangent exit sees only v's
+// components in the drum's plane.
+Real bendingTerm(const CableExit& exit, const Span& span, const Vec3& v) {
+  const Vec3 w = exit.exit == Exit::Tangent ? Vec3(v[0], v[1], 0) : v;
+  const Real uw = SimTK::dot(span.u, w);
+  return (w.normSqr() - uw * uw) / span.l;
+}
 
 // ------------------------------------------------------------ rigid cable
-// The rigid cable while taut: perr = |p - A| + r beta - L0 = 0 (holonomic).
-// Its multiplier is the tension: Simbody applies -G^T lambda, so the station
-// is pulled by -lambda u towards the anchor and the pulley feels -r lambda.
+// The rigid cable while taut: perr = |p - A| + r beta - L0 = 0 (holonomic;
+// tangent exit: L(p) in place of |p - A|). Its multiplier is the tension:
+// Simbody applies -G^T lambda, so the station is pulled by -lambda u towards
+// the exit point and the pulley feels -r lambda.
 //
 // The pulley enters as a constrained *body*, not a constrained mobilizer: its
 // Pin on Ground turns about the fixed axis a (unit, in Ground), so
@@ -60,9 +110,9 @@ constexpr double kTouchGap_m = 1e-9;
 // the constraint.
 class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementation {
  public:
-  RigidCableConstraint(SimTK::SimbodyMatterSubsystem& matter, const Cable& c, const Vec3& axis_G)
-      : Implementation(matter, 1, 0, 0), m_pulleyMobod(c.pulley), m_anchor(c.anchor_G),
-        m_station(c.station_B), m_axis(axis_G), m_r(c.radius_m), m_L0(c.length_m),
+  RigidCableConstraint(SimTK::SimbodyMatterSubsystem& matter, const Cable& c, int index, const Vec3& axis_G)
+      : Implementation(matter, 1, 0, 0), m_exit(exitOf(c)), m_index(index), m_pulleyMobod(c.pulley),
+        m_anchor(c.anchor_G), m_station(c.station_B), m_axis(axis_G), m_r(c.radius_m), m_L0(c.length_m),
         m_atOrigin(c.station_B == Vec3(0)) {
     // Ground is a constrained body so that the ancestor frame A is Ground.
     m_ground = addConstrainedBody(matter.Ground());
@@ -94,39 +144,37 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
   void calcPositionErrors(const State& s, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
                           const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                           SimTK::Array_<Real>& perr) const override {
-    const Vec3 d = p(X_AB) - m_anchor;
-    perr[0] = d.norm() + m_r * m_pulleyMobod.getOneQ(s, MobilizerQIndex(0)) - m_L0;
+    perr[0] = span(p(X_AB)).L + m_r * m_pulleyMobod.getOneQ(s, MobilizerQIndex(0)) - m_L0;
   }
   void calcPositionDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
                              const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                              SimTK::Array_<Real>& pverr) const override {
-    const Vec3 d = p(s) - m_anchor;
-    const Vec3 u = d / d.norm();
-    pverr[0] = SimTK::dot(u, v(s, V_AB)) +
+    pverr[0] = SimTK::dot(span(p(s)).u, v(s, V_AB)) +
                m_r * SimTK::dot(m_axis, getBodyAngularVelocity(V_AB, m_pulley));
   }
   void calcPositionDotDotErrors(const State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
                                 const SimTK::Array_<Real, SimTK::ConstrainedQIndex>&,
                                 SimTK::Array_<Real>& paerr) const override {
-    const Vec3 d = p(s) - m_anchor;
-    const Real L = d.norm();
-    const Vec3 u = d / L;
-    const Vec3 vp = v(s);
-    const Real uv = SimTK::dot(u, vp);
-    // d2/dt2 |d| = u.a + (|v|^2 - (u.v)^2) / L
-    paerr[0] = SimTK::dot(u, a(s, A_AB)) + (vp.normSqr() - uv * uv) / L +
+    const Span sp = span(p(s));
+    // d2L/dt2 = u.a + (|v|^2 - (u.v)^2) / l (l = |p - A| for the centre exit)
+    paerr[0] = SimTK::dot(sp.u, a(s, A_AB)) + bendingTerm(m_exit, sp, v(s)) +
                m_r * SimTK::dot(m_axis, getBodyAngularAcceleration(A_AB, m_pulley));
   }
   void addInPositionConstraintForces(const State& s, const SimTK::Array_<Real>& multipliers,
                                      SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& bodyForcesInA,
                                      SimTK::Array_<Real, SimTK::ConstrainedQIndex>&) const override {
-    const Vec3 d = p(s) - m_anchor;
     const Real lambda = multipliers[0];
-    addInStationForce(s, m_body, m_station, lambda * d / d.norm(), bodyForcesInA);  // G^T lambda
+    const Vec3 force = m_exit.exit == Exit::Tangent ? lambda * span(p(s)).u
+                                                    : lambda * (p(s) - m_anchor) / (p(s) - m_anchor).norm();  // today's rounding
+    addInStationForce(s, m_body, m_station, force, bodyForcesInA);  // G^T lambda
     addInBodyTorque(s, m_pulley, lambda * m_r * m_axis, bodyForcesInA);
   }
 
  private:
+  Span span(const Vec3& p) const { return spanOf(m_exit, m_anchor, p, m_index); }
+
+  CableExit m_exit;
+  int m_index;
   MobilizedBody m_pulleyMobod;
   Vec3 m_anchor, m_station, m_axis;
   Real m_r, m_L0;
@@ -148,6 +196,7 @@ class CableSet::Impl {
   SimTK::GeneralForceSubsystem& forces;
   CableSetOptions options;
   std::vector<Cable> cables;
+  std::vector<CableExit> exits;                // exitOf(cables[i])
   std::vector<SimTK::Constraint> constraints;  // rigid model only
   mutable SimTK::DiscreteVariableIndex logIndex;  // set once in realizeTopology
 
@@ -163,22 +212,18 @@ class CableSet::Impl {
   double beta(const State& s, int i) const { return cables[i].pulley.getOneQ(s, MobilizerQIndex(0)); }
   double betaRate(const State& s, int i) const { return cables[i].pulley.getOneU(s, MobilizerUIndex(0)); }
 
-  // d_i = |p - A_i| + r_i beta_i and its rate.
-  double pathLength(const State& s, int i) const {
-    return (station(s, i) - cables[i].anchor_G).norm() + cables[i].radius_m * beta(s, i);
-  }
+  Span span(const State& s, int i) const { return spanOf(exits[i], cables[i].anchor_G, station(s, i), i); }
+
+  // d_i = L_i(p) + r_i beta_i (L_i = |p - A_i| for the centre exit) and its rate.
+  double pathLength(const State& s, int i) const { return span(s, i).L + cables[i].radius_m * beta(s, i); }
   double pathRate(const State& s, int i) const {
-    const Vec3 d = station(s, i) - cables[i].anchor_G;
-    return SimTK::dot(d / d.norm(), stationVelocity(s, i)) + cables[i].radius_m * betaRate(s, i);
+    return SimTK::dot(span(s, i).u, stationVelocity(s, i)) + cables[i].radius_m * betaRate(s, i);
   }
-  // dd_i/dt^2 = u.a + (|v|^2 - (u.v)^2) / L + r betadd (needs Acceleration).
+  // dd_i/dt^2 = u.a + (|v|^2 - (u.v)^2) / l + r betadd (needs Acceleration).
   double pathAcceleration(const State& s, int i) const {
-    const Vec3 d = station(s, i) - cables[i].anchor_G;
-    const double L = d.norm();
-    const Vec3 u = d / L, v = stationVelocity(s, i);
-    const double uv = SimTK::dot(u, v);
+    const Span sp = span(s, i);
     const Vec3 a = cables[i].body.findStationAccelerationInGround(s, cables[i].station_B);
-    return SimTK::dot(u, a) + (v.normSqr() - uv * uv) / L +
+    return SimTK::dot(sp.u, a) + bendingTerm(exits[i], sp, stationVelocity(s, i)) +
            cables[i].radius_m * cables[i].pulley.getOneUDot(s, MobilizerUIndex(0));
   }
   // Tension from the constraint multiplier; the subsystem-index overload is
@@ -196,7 +241,12 @@ class CableSet::Impl {
     const double k = options.cable.stiffness_EA_N / std::max(freeLength(s, i), 1e-6);  // N/m
     return std::max(0.0, k * stretch + options.cable.damping_Nspm * pathRate(s, i));
   }
-  double freeLength(const State& s, int i) const { return cables[i].length_m - cables[i].radius_m * beta(s, i); }
+  // The unstretched free span l_i = L0_i - r_i beta_i - r_i phi_i, m (phi = 0
+  // for the centre exit): only the free span stretches.
+  double freeLength(const State& s, int i) const {
+    if (!cables[i].tangent_exit) return cables[i].length_m - cables[i].radius_m * beta(s, i);
+    return cables[i].length_m - cables[i].radius_m * beta(s, i) - span(s, i).arc;
+  }
   bool taut(const State& s, int i) const { return !constraints[i].isDisabled(s); }
 
   const std::vector<CableEvent>& log(const State& s) const {
@@ -233,8 +283,7 @@ class CableSetForce final : public SimTK::Force::Custom::Implementation {
       const double T = m_set->elasticTension(s, i);
       if (T == 0.0) continue;
       const Cable& c = m_set->cables[i];
-      const Vec3 d = m_set->station(s, i) - c.anchor_G;
-      c.body.applyForceToBodyPoint(s, c.station_B, -T * (d / d.norm()), bodyForces);
+      c.body.applyForceToBodyPoint(s, c.station_B, -T * m_set->span(s, i).u, bodyForces);
       c.pulley.applyOneMobilityForce(s, MobilizerUIndex(0), -c.radius_m * T, mobilityForces);
     }
   }
@@ -388,9 +437,8 @@ void CableSet::Impl::chooseTautSet(State& s, const std::vector<int>& contact, in
 // station's Jacobian J_p, plus r_i on its pulley's mobility.
 SimTK::Vector CableSet::Impl::gRow(const State& s, int i) const {
   SimTK::Vector g(s.getNU(), 0.0);
-  const Vec3 d = station(s, i) - cables[i].anchor_G;
   matter.multiplyByStationJacobianTranspose(s, cables[i].body.getMobilizedBodyIndex(), cables[i].station_B,
-                                            d / d.norm(), g);
+                                            span(s, i).u, g);
   g[cables[i].pulley.getFirstUIndex(s)] += cables[i].radius_m;
   return g;
 }
@@ -473,11 +521,24 @@ int CableSet::addCable(const Cable& c) {
   if (c.pulley.isSameMobilizedBody(c.body))
     throw std::invalid_argument(name + "the cable cannot pull its own pulley");
   const Vec3 axis_G = c.pulley.getDefaultInboardFrame().R().z().asVec3();
+  if (c.tangent_exit) {
+    // The drum is in Ground's x-y plane: its axis is +-z to round-off of the
+    // frame's rotation matrix.
+    if (std::abs(std::abs(axis_G[2]) - 1.0) > kAxisTolerance)
+      throw std::invalid_argument(name + "tangent exit: the pulley's pin axis (" + detail::formatValue(axis_G[0]) +
+                                  ", " + detail::formatValue(axis_G[1]) + ", " + detail::formatValue(axis_G[2]) +
+                                  ") in Ground must be +-z (the drum in the x-y plane)");
+    if (!c.phi_reference_G.isFinite() ||
+        (c.phi_reference_G[0] == 0 && c.phi_reference_G[1] == 0 && c.anchor_G[0] == 0 && c.anchor_G[1] == 0))
+      throw std::invalid_argument(name + "tangent exit: the reference direction of the wrapped angle is zero "
+                                  "(or not finite) and the drum centre is at the origin: set phi_reference_G");
+  }
   Impl& set = *m_impl;
+  const int i = set.n();
   set.cables.push_back(c);
-  const int i = set.n() - 1;
+  set.exits.push_back(exitOf(c));
   if (set.rigid()) {
-    set.constraints.push_back(SimTK::Constraint::Custom(new RigidCableConstraint(set.matter, c, axis_G)));
+    set.constraints.push_back(SimTK::Constraint::Custom(new RigidCableConstraint(set.matter, c, i, axis_G)));
     set.system.addEventHandler(new CableWitness(m_impl, i));
   }
   return i;
@@ -497,6 +558,13 @@ bool CableSet::isSlack(const State& s, int i) const {
 const std::vector<CableEvent>& CableSet::getEvents(const State& s) const { return m_impl->log(s); }
 
 bool CableSet::resolve(State& s) const {
+  // A tangent exit's station inside its drum has no tangent point: say so
+  // now, on the initial state, rather than in the middle of a step.
+  for (int i = 0; i < m_impl->n(); ++i)
+    if (m_impl->cables[i].tangent_exit) {
+      m_impl->system.realize(s, Stage::Position);
+      m_impl->span(s, i);  // throws, naming cable i and the distances
+    }
   if (!m_impl->rigid()) return false;
   return m_impl->resolve(s, -1);
 }

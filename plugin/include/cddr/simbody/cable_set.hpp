@@ -21,6 +21,19 @@
 // Eq. (1)-(7) of the paper are the special case of a point mass with its
 // station at the origin and beta = 0 at L0 = |X_0 - A|.
 //
+// Tangent exit (Cable::tangent_exit, cddr/pulley_exit.hpp): the cable leaves
+// the pulley, a drum of radius r_i centred on A_i, at the tangent point E_i
+// on its wrap side, and |p_i - A_i| becomes the path length L_i(p_i) = l_i + r_i phi_i
+// (free span l_i = |p_i - E_i| plus the wrapped arc). Everything above holds
+// with u_i = (p_i - E_i) / l_i, since dL_i/dp_i = u_i^T:
+//   d_i = L_i(p_i) + r_i beta_i,   d(d_i)/dt = u_i . v_i + r_i betad_i,
+//   d2(d_i)/dt2 = u_i . a_i + (|v_i|^2 - (u_i . v_i)^2) / l_i + r_i betadd_i,
+// the force -T_i u_i at p_i and the torque -r_i T_i on the pulley; the
+// elastic stiffness is EA / l_i with l_i = L0_i - r_i beta_i - r_i phi_i the
+// unstretched free span (the wound and wrapped cable is held on the drum).
+// The drum lies in Ground's x-y plane (the pin axis must be +-z): the
+// geometry uses the x and y of A_i and p_i, and the cable pulls in that plane.
+//
 // Everything that changes during a run lives in the State: which cables are
 // taut (the constraints' enabled flags) and the event log (a discrete
 // variable). The set registers its own event handlers with the System.
@@ -28,6 +41,7 @@
 
 #include "cddr/cable_model.hpp"
 #include "cddr/plant.hpp"  // CableEvent
+#include "cddr/pulley_exit.hpp"
 
 #include <Simbody.h>
 
@@ -43,7 +57,18 @@ struct Cable {
   SimTK::Vec3 station_B{0};          ///< attachment point on `body`, in its frame, m
   SimTK::MobilizedBody::Pin pulley;  ///< pulley pin, mounted on Ground; its angle is beta, rad
   double radius_m = 0.05;            ///< r > 0, m
-  double length_m = 1.0;             ///< L0 > 0: taut when |p - A| + r beta = L0, m
+  double length_m = 1.0;             ///< L0 > 0: taut when |p - A| + r beta = L0 (L(p) + r beta = L0), m
+  /// Tangent exit: anchor_G is the centre C of the drum, the pulley itself
+  /// (radius radius_m), and the cable leaves it tangentially on the `wrap`
+  /// side; its path length is L(p) of cddr/pulley_exit.hpp in place of
+  /// |p - A|. False: the cable leaves at anchor_G (the paper's model).
+  bool tangent_exit = false;
+  Wrap wrap = Wrap::Cw;              ///< tangent exit; Cw: positive beta about +z winds the cable in
+  /// Tangent exit: reference direction w of the wrapped angle, in Ground's
+  /// x-y plane (z unused): phi jumps by 2 pi where p crosses the ray from
+  /// the drum centre opposite w, so point it into the workspace. Zero:
+  /// towards Ground's origin (cddr's frame {0}, the polygon's centroid).
+  SimTK::Vec3 phi_reference_G{0};
 };
 
 /// A set of unilateral cables in one MultibodySystem. A handle: copies refer
@@ -58,14 +83,20 @@ class CableSet {
 
   /// Adds cable i = getNumCables() (before realizeTopology). Throws
   /// std::invalid_argument naming the field when r, L0 or the anchor is not
-  /// usable, or the pulley is not a Pin on Ground.
+  /// usable, or the pulley is not a Pin on Ground; for a tangent exit, also
+  /// when the pin axis is not +-z or the reference direction is zero with
+  /// the drum centre at the origin. (The station's position is known only
+  /// in a State: a station inside or on the drum, |p - C| <= r, is refused by
+  /// resolve() and by any evaluation of the cable, with an
+  /// std::invalid_argument naming the cable and the distances.)
   int addCable(const Cable& cable);
 
   int getNumCables() const;
   const Cable& getCable(int i) const;
   const CableSetOptions& getOptions() const;
 
-  /// d_i = |p_i - A_i| + r_i beta_i, m (Stage::Position).
+  /// d_i = |p_i - A_i| + r_i beta_i (tangent exit: L_i(p_i) + r_i beta_i), m
+  /// (Stage::Position).
   double getPathLength(const SimTK::State& s, int i) const;
   /// d(d_i)/dt, m/s (Stage::Velocity); zero while a rigid cable is taut.
   double getPathRate(const SimTK::State& s, int i) const;
