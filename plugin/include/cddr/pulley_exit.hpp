@@ -35,9 +35,8 @@
 // phi is the angle, in the wrap sense, from the fixed point
 // Q = C + r (w turned by sigma pi / 2) of the drum to E (going more than a
 // turn when E has passed Q again): L is the length of cable from Q, round the
-// drum, to P. phi lies in (0, 5 pi / 2) and is
-// continuous in P everywhere but across the cut, the ray from C opposite w,
-// where it jumps by 2 pi. Point w into the workspace: for a drum at a vertex
+// drum, to P. phi lies in (0, 5 pi / 2) and is continuous in P everywhere but
+// across the cut, the ray from C opposite w, where it jumps by 2 pi. Point w into the workspace: for a drum at a vertex
 // of the convex base polygon the workspace is seen from C within an angle
 // below pi that contains w, so it never meets the cut. The zero reference
 // (the default) means towards the origin of frame {0}, the centroid of the
@@ -46,8 +45,8 @@
 // dL/dP = u^T. The tangent point moves along the drum's tangent at E, which
 // is +-u: in the wrap sense, a change dphi moves it by dE = r dphi u. Then
 //   |P + dP - E - dE| = l + u . (dP - dE) + O(|dP|^2) = l + u . dP - r dphi,
-// so dL = d(l) + r dphi = u . dP: the drum's arc takes up exactly what the
-// free span gives back, and the free span changes only by its own stretch.
+// so dL = d(l) + r dphi = u . dP: what the arc gains as E moves on, the free
+// span loses.
 // (The same follows from the formulas: dl/dP = D / l, dpsi/dP = (z x D) / d^2,
 // dalpha/dP = r D / (d^2 l), and D / l - r^2 D / (d^2 l) = l D / d^2.)
 // du/dt = (I - u u^T) dP/dt / l. From l u = P - E, with dE/dt = e u for
