@@ -86,9 +86,11 @@ PreflightReport preflight(const CartesianController& controller, double duration
     const bool outside = !robot.isInside(ref.X);
     bool wrench = false, torque = false;
     if (!outside) {
-      // Eq. (7) and (8): the pulley angles and rates of the reference state.
-      const VecN beta = robot.pulleyAngles(ref.X);
-      const VecN betad = robot.dBetadX(ref.X) * ref.Xd;
+      // Eq. (7) and (8): the pulley angles and rates of the reference state
+      // (a platform's reference pose q_R = X_R, theta_R).
+      const VecQ q = robot.pose(ref.X, ref.theta);
+      const VecN beta = robot.pulleyAngles(q);
+      const VecN betad = robot.dBetadq(q) * robot.pose(ref.Xd, ref.thetad);
       wrench = unlimited->compute(t, beta, betad).status != AllocationStatus::Optimal;
       if (report.torque.checked) {
         const ControlOutput out = ideal->compute(t, beta, betad);

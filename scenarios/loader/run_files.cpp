@@ -38,6 +38,15 @@ std::string columnName(Column c, bool torque) {
     case Column::CtrlYR: return "ctrl_yr_m";
     case Column::CtrlEx: return "ctrl_ex_m";
     case Column::CtrlEy: return "ctrl_ey_m";
+    case Column::Theta: return "theta_rad";
+    case Column::Thetad: return "thetad_radps";
+    case Column::ThetaR: return "thetar_rad";
+    case Column::ThetadR: return "thetadr_radps";
+    case Column::ETheta: return "etheta_rad";
+    case Column::FVm: return torque ? "fvm_Nm2" : "fvm_Nm";
+    case Column::Moment: return "moment_Nm";
+    case Column::ThetaHat: return "thetahat_rad";
+    case Column::CtrlETheta: return "ctrl_etheta_rad";
     case Column::AllocOk: return "alloc_ok";
     case Column::Saturated: return "saturated";
     case Column::AccelShortfall: return "accel_shortfall_mps2";
@@ -62,7 +71,7 @@ std::string columnName(const ColumnRef& c, bool torque) {
   return c.per_cable ? columnName(c.cable_column, c.cable) : columnName(c.column, torque);
 }
 
-std::vector<ColumnRef> layout(int cables) {
+std::vector<ColumnRef> layout(int cables, bool platform) {
   std::vector<ColumnRef> cols;
   auto scalar = [&](Column c) { cols.push_back(ColumnRef{false, c, CableColumn::Tension, 0}); };
   for (Column c : {Column::Time, Column::X, Column::Y, Column::Vx, Column::Vy, Column::XR, Column::YR, Column::VxR,
@@ -70,6 +79,10 @@ std::vector<ColumnRef> layout(int cables) {
                    Column::CtrlTime, Column::XHat, Column::YHat, Column::CtrlXR, Column::CtrlYR, Column::CtrlEx,
                    Column::CtrlEy})
     scalar(c);
+  if (platform)
+    for (Column c : {Column::Theta, Column::Thetad, Column::ThetaR, Column::ThetadR, Column::ETheta, Column::FVm,
+                     Column::Moment, Column::ThetaHat, Column::CtrlETheta})
+      scalar(c);
   for (CableColumn c : {CableColumn::TensionCmd, CableColumn::Tension, CableColumn::Torque, CableColumn::Angle,
                         CableColumn::Rate, CableColumn::Slack})
     for (int i = 1; i <= cables; ++i) cols.push_back(ColumnRef{true, Column::Time, c, i});
@@ -77,9 +90,9 @@ std::vector<ColumnRef> layout(int cables) {
   return cols;
 }
 
-std::vector<std::string> header(int cables, bool torque) {
+std::vector<std::string> header(int cables, bool torque, bool platform) {
   std::vector<std::string> names;
-  for (const ColumnRef& c : layout(cables)) names.push_back(columnName(c, torque));
+  for (const ColumnRef& c : layout(cables, platform)) names.push_back(columnName(c, torque));
   return names;
 }
 
@@ -107,6 +120,15 @@ std::string columnMeaning(Column c) {
     case Column::CtrlYR: return "the reference the controller used, y";
     case Column::CtrlEx: return "the controller's error X_R - X^, x";
     case Column::CtrlEy: return "the controller's error X_R - X^, y";
+    case Column::Theta: return "platform only: true orientation theta";
+    case Column::Thetad: return "platform only: its rate";
+    case Column::ThetaR: return "platform only: reference theta_R at the row's time";
+    case Column::ThetadR: return "platform only: reference rate";
+    case Column::ETheta: return "platform only: orientation error theta_R - theta at the row's time";
+    case Column::FVm: return "platform only: moment entry of F_V (N m, or N m² under the torque reading)";
+    case Column::Moment: return "platform only: the moment asked of the allocator, third row of S T";
+    case Column::ThetaHat: return "platform only: the controller's estimate theta^ (forward kinematics)";
+    case Column::CtrlETheta: return "platform only: the controller's error theta_R - theta^";
     case Column::AllocOk: return "1 when the allocation was Optimal";
     case Column::Saturated: return "1 when a motor torque sits at a limit";
     case Column::AccelShortfall: return "dynamic allocation at its limits: |delivered - commanded acceleration|";
@@ -128,7 +150,7 @@ std::string columnMeaning(CableColumn c) {
 
 std::string columnsTable() {
   std::string t = "| column | meaning |\n|---|---|\n";
-  for (const ColumnRef& c : layout(1)) {
+  for (const ColumnRef& c : layout(1, /*platform=*/true)) {
     std::string name = columnName(c);
     if (c.per_cable) name.replace(name.find('1'), 1, "<i>");
     t += "| `" + name + "` | " + (c.per_cable ? columnMeaning(c.cable_column) : columnMeaning(c.column)) + " |\n";
@@ -162,7 +184,8 @@ HeaderInfo checkHeader(const std::vector<std::string>& names) {
   HeaderInfo info;
   while (has(columnName(CableColumn::Tension, info.cables + 1))) ++info.cables;
   info.torque_reading = has(columnName(Column::FVx, true));
-  for (const std::string& n : header(info.cables, info.torque_reading))
+  info.platform = has(columnName(Column::Theta));
+  for (const std::string& n : header(info.cables, info.torque_reading, info.platform))
     if (!has(n)) throw std::runtime_error("missing column '" + n + "'");
   return info;
 }

@@ -50,6 +50,15 @@ enum class Column {
   XHat, YHat,      ///< xhat_m, yhat_m: the controller's estimate X^ (forward kinematics), m
   CtrlXR, CtrlYR,  ///< ctrl_xr_m, ctrl_yr_m: the reference the controller used, m
   CtrlEx, CtrlEy,  ///< ctrl_ex_m, ctrl_ey_m: the controller's error X_R - X^, m
+  // A platform's orientation (only in the files of a platform's run, after
+  // the scalar columns above).
+  Theta, Thetad,   ///< theta_rad, thetad_radps: true orientation and its rate
+  ThetaR, ThetadR, ///< thetar_rad, thetadr_radps: reference theta_R at the row's time
+  ETheta,          ///< etheta_rad: theta_R - theta at the row's time
+  FVm,             ///< fvm_Nm (fvm_Nm2 under the torque reading): moment entry of F_V
+  Moment,          ///< moment_Nm: the moment asked of the allocator (third row of S T)
+  ThetaHat,        ///< thetahat_rad: the controller's estimate theta^
+  CtrlETheta,      ///< ctrl_etheta_rad: the controller's error theta_R - theta^
   AllocOk,         ///< alloc_ok: 1 when the allocation was Optimal
   Saturated,       ///< saturated: 1 when a motor torque sits at a limit
   AccelShortfall,  ///< accel_shortfall_mps2: dynamic allocation at its limits,
@@ -79,10 +88,11 @@ std::string columnName(Column c, bool torque_reading = false);
 std::string columnName(CableColumn c, int cable_1based);
 std::string columnName(const ColumnRef& c, bool torque_reading = false);
 
-/// The columns of a run with `cables` cables, in file order.
-std::vector<ColumnRef> layout(int cables);
+/// The columns of a run with `cables` cables, in file order; `platform`
+/// adds the orientation columns.
+std::vector<ColumnRef> layout(int cables, bool platform = false);
 /// Their names, the header line's cells.
-std::vector<std::string> header(int cables, bool torque_reading);
+std::vector<std::string> header(int cables, bool torque_reading, bool platform = false);
 
 /// What a column holds, in a few words (units are in the name).
 std::string columnMeaning(Column c);
@@ -104,6 +114,7 @@ std::string withOutputTables(const std::string& text);
 struct HeaderInfo {
   int cables = 0;
   bool torque_reading = false;
+  bool platform = false;  ///< the orientation columns are there (theta_rad)
 };
 HeaderInfo checkHeader(const std::vector<std::string>& names);
 

@@ -65,6 +65,15 @@ double columnValue(const runfiles::ColumnRef& c, const PlantSample& row) {
     case Col::CtrlYR: return u.ref.X.y();
     case Col::CtrlEx: return u.error.x();
     case Col::CtrlEy: return u.error.y();
+    case Col::Theta: return row.theta_rad;
+    case Col::Thetad: return row.thetad_radps;
+    case Col::ThetaR: return row.ref.theta;
+    case Col::ThetadR: return row.ref.thetad;
+    case Col::ETheta: return row.ref.theta - row.theta_rad;
+    case Col::FVm: return u.moment_V;
+    case Col::Moment: return u.moment_N;
+    case Col::ThetaHat: return u.theta_hat_rad;
+    case Col::CtrlETheta: return u.theta_error_rad;
     case Col::AllocOk: return u.status == AllocationStatus::Optimal ? 1 : 0;
     case Col::Saturated: return u.saturated ? 1 : 0;
     case Col::AccelShortfall: return u.acceleration_shortfall_mps2;
@@ -100,9 +109,10 @@ RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s) : 
   const int cables = static_cast<int>(scenario::anchorPositions(s.robot).size());
   const bool torque = scenario::choiceValue(scenario::virtualInputs(), "controller.virtual_input",
                                             s.controller.virtual_input) == VirtualInput::Torque;
-  m_layout = runfiles::layout(cables);
+  const bool platform = !s.robot.platform.attachments.empty();
+  m_layout = runfiles::layout(cables, platform);
   std::string header;
-  for (const std::string& name : runfiles::header(cables, torque)) header += (header.empty() ? "" : ",") + name;
+  for (const std::string& name : runfiles::header(cables, torque, platform)) header += (header.empty() ? "" : ",") + name;
   header += "\n";
   if (std::fputs(header.c_str(), m_csv) < 0)
     throw std::runtime_error("cannot write " + m_csvPart + ": " + std::strerror(errno));

@@ -280,7 +280,9 @@ Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double
 
 double estimatedCsvBytes(const scenario::Scenario& s) {
   const double rows = s.simulation.duration * s.output.sample_hz + 2;
-  const double columns = static_cast<double>(runfiles::layout(static_cast<int>(scenario::anchorPositions(s.robot).size())).size());
+  const double columns = static_cast<double>(runfiles::layout(static_cast<int>(scenario::anchorPositions(s.robot).size()),
+                                                          !s.robot.platform.attachments.empty())
+                                             .size());
   return rows * columns * 14.0;
 }
 

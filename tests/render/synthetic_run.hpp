@@ -120,6 +120,12 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
         case Col::FVy: return 10 * std::cos(ph) * (torque ? 0.05 : 1.0);
         case Col::AllocOk: return 1;
         case Col::Saturated: case Col::AccelShortfall: return 0;
+        // A platform's columns (written only for a platform's layout).
+        case Col::Theta: case Col::ThetaHat: return 0.1 * std::sin(ph) - 0.01 * std::cos(ph);
+        case Col::Thetad: case Col::ThetadR: return 0.1 * w * std::cos(ph);
+        case Col::ThetaR: return 0.1 * std::sin(ph);
+        case Col::ETheta: case Col::CtrlETheta: return 0.01 * std::cos(ph);
+        case Col::FVm: case Col::Moment: return 0.5 * std::sin(2 * ph);
       }
       return 0;
     };
