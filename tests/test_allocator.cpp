@@ -11,6 +11,8 @@
 // dimensionless (unit column vectors), so multipliers nu are in N.
 #include "cddr/allocator.hpp"
 
+#include "allocator_platforms.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -1077,4 +1079,624 @@ TEST(PerCableBounds, FixedCablesAndBadBounds) {
   EXPECT_THROW(ex->allocate(S, W, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2)), std::invalid_argument);
 }
 
+}  // namespace
+
+// ======================================================= rigid platform (3 rows)
+// S is 3 x n: column i = (-u_i, (R b_i) x (-u_i)), the unit force of cable i
+// on the platform and its moment about the platform's reference point X
+// (u_i from anchor A_i to the attachment X + R b_i, b_i in the platform
+// frame, R the rotation by theta); W = (Fx, Fy, M) in N, N, N m.
+namespace {
+
+using cddr_test::StructureMatrix3;
+using Vec3 = Eigen::Vector3d;
+
+// ------------------------------------------------------------- tolerances
+/// The brute force's own acceptance of a candidate active set: the free
+/// tensions inside the box and the least-squares signs (S^T r)_i, each to
+/// this fraction of the wrench scale |W| + sum |s_i| |T_i| (N). Its solves
+/// (Eigen's complete orthogonal decomposition of a 3 x |F| matrix) are
+/// accurate to ~1e-15 relative times the conditioning of S_F (~1e2-1e3 for
+/// these random platforms); a wrong active set violates a condition by an
+/// O(1) fraction. 1e-9 sits in between with margins of 1e3 or more.
+constexpr double kBruteForceRelTol = 1e-9;
+/// The brute force calls W reachable when its least residual is below this
+/// fraction of the wrench scale: round-off of the optimal candidate is
+/// ~1e-14 relative, the random infeasible wrenches here miss by >= 1e-3.
+constexpr double kBruteForceFeasibleRelTol = 1e-10;
+/// Exact allocator vs brute force, relative to max(|T|, 1 N): this plus
+/// kNormalEquationsFactor eps cond(S_F)^2. Both compute T of the same active
+/// set, but the exact solver through the normal equations H_F = S_F S_F^T,
+/// whose round-off is ~eps cond(S_F)^2 relative (eps = 2.2e-16), and random
+/// platforms have free columns close to dependent (cond(S_F) up to ~1e4,
+/// tensions up to 6e4 N; observed errors up to 2e-9 relative there). The
+/// fixed part covers well-conditioned cases, where the pick between two
+/// active sets that both pass kBruteForceRelTol moves T by about 1e-9.
+constexpr double kBruteForceVsExactRelTol = 1e-9;
+constexpr double kNormalEquationsFactor = 10;
+/// 3-row with a zero moment row vs the 2-row allocator on the force rows:
+/// the reduction drops the zero row exactly, so the two are the same
+/// computation (bit for bit today); 1e-12 relative is what the brief asks.
+constexpr double kRankTwoRelTol = 1e-12;
+/// A rank-2 S turned by a random rotation Q (S' = Q S, W' = Q W) has the
+/// same optimum; the rotation adds ~1e-16 relative round-off to S and W,
+/// which the active-set solve amplifies by cond(S_F) (<= ~1e3 here):
+/// 1e-11 relative has a margin of ~1e2.
+constexpr double kRotatedRelTol = 1e-11;
+
+// ---------------------------------------------------------------- geometry
+// Platform, platformStructure, onRectangle, evenPlatform, platformPath:
+// tests/allocator_platforms.hpp.
+using cddr_test::Platform;
+using cddr_test::platformStructure;
+
+/// n anchors on a 2 m x 1.5 m frame and n attachments on a 0.2 m x 0.1 m
+/// platform, each at a random place on its rectangle (cable i from the
+/// i-th anchor in order round the frame, attachments in random order, so
+/// cables may cross).
+Platform randomPlatform(int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Platform platform;
+  for (int i = 0; i < n; ++i) {
+    platform.anchors.push_back(cddr_test::onRectangle(2.0, 1.5, (i + unit(rng)) / n));
+    platform.attachments.push_back(cddr_test::onRectangle(0.2, 0.1, unit(rng)));
+  }
+  return platform;
+}
+
+std::string describe3(const StructureMatrix3& S, const Vec3& W, const Eigen::VectorXd& lo,
+                      const Eigen::VectorXd& hi) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "S =\n" << S << "\nW = " << W.transpose() << " (N, N, N m)\nlower = " << lo.transpose()
+     << " N\nupper = " << hi.transpose() << " N";
+  return os.str();
+}
+
+// ------------------------------------------------------------ brute force
+
+struct BruteForce {
+  Eigen::VectorXd T;     ///< the lexicographic answer, N
+  double residual = 0;   ///< ||S T - W||
+  bool reachable = false;
+  int accepted = 0;      ///< active sets that passed the checks
+  double free_condition = 1;  ///< cond(S_F) of the answer's free cables (1 if none)
+
+  /// Tolerance for the exact allocator's T (kBruteForceVsExactRelTol).
+  double exactTolerance_N() const {
+    const double eps = std::numeric_limits<double>::epsilon();
+    return std::max(1.0, T.cwiseAbs().maxCoeff()) *
+           (kBruteForceVsExactRelTol + kNormalEquationsFactor * eps * free_condition * free_condition);
+  }
+};
+
+/// Independent reference: every active-set pattern (each cable at lower,
+/// free or at upper: 3^n, fewer without upper bounds) is solved,
+///   T_B = bounds,  T_F = min-norm least-squares solution of S_F T_F = W - S_B T_B
+/// (Eigen's complete orthogonal decomposition), and accepted if the free
+/// tensions are in the box and (S^T (W - S T))_i is 0 on free cables, <= 0
+/// at lower and >= 0 at upper bounds: then T minimises ||S T - W|| over the
+/// box (convexity). The lexicographic answer is then the accepted T of least
+/// ||S T - W|| (ties to kBruteForceFeasibleRelTol: in exact arithmetic all
+/// accepted T share the least residual, but with the acceptance tolerance
+/// an ill-conditioned S lets a wrong pattern through with a residual of
+/// ~1e-4 N) and, among those, least ||T||: its own pattern is in the list,
+/// and its free part is then exactly that min-norm solution. For a
+/// reachable W this is the KKT optimum of min ||T||^2 s.t. S T = W.
+BruteForce bruteForce(const StructureMatrix3& S, const Vec3& W, const Eigen::VectorXd& lo,
+                      const Eigen::VectorXd& hi) {
+  const int n = static_cast<int>(S.cols());
+  BruteForce best;
+  double best_norm = kInf;
+  best.residual = kInf;
+  std::vector<int> digit(n, 0);
+  int patterns = 1;
+  for (int i = 0; i < n; ++i) patterns *= 3;
+  for (int code = 0; code < patterns; ++code) {
+    bool skip = false;
+    for (int i = 0, c = code; i < n; ++i, c /= 3) {
+      digit[i] = c % 3;  // 0 lower, 1 free, 2 upper
+      if (digit[i] == 2 && !std::isfinite(hi[i])) skip = true;
+      if (digit[i] != 0 && lo[i] == hi[i]) skip = true;  // a fixed cable is at "lower"
+    }
+    if (skip) continue;
+    Eigen::VectorXd T(n);
+    std::vector<int> free;
+    Vec3 b = W;
+    for (int i = 0; i < n; ++i) {
+      if (digit[i] == 1) {
+        free.push_back(i);
+        continue;
+      }
+      T[i] = digit[i] == 0 ? lo[i] : hi[i];
+      b -= T[i] * S.col(i);
+    }
+    Eigen::MatrixXd S_F(3, static_cast<int>(free.size()));
+    if (!free.empty()) {
+      for (size_t k = 0; k < free.size(); ++k) S_F.col(static_cast<int>(k)) = S.col(free[k]);
+      const Eigen::VectorXd T_F = S_F.completeOrthogonalDecomposition().solve(b);
+      for (size_t k = 0; k < free.size(); ++k) T[free[k]] = T_F[static_cast<int>(k)];
+    }
+    double scale = W.norm();
+    for (int i = 0; i < n; ++i) scale += S.col(i).norm() * std::abs(T[i]);
+    const double tol = kBruteForceRelTol * scale;
+    const Vec3 r = W - S * T;
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i) {
+      const double g = S.col(i).dot(r);
+      if (digit[i] == 1) ok = T[i] >= lo[i] - tol && T[i] <= hi[i] + tol && std::abs(g) <= tol;
+      else if (lo[i] == hi[i]) ok = true;  // fixed: no sign condition
+      else ok = digit[i] == 0 ? g <= tol : g >= -tol;
+    }
+    if (!ok) continue;
+    ++best.accepted;
+    const Eigen::VectorXd clipped = T.cwiseMax(lo).cwiseMin(hi);
+    const double residual = (S * clipped - W).norm();
+    const double tie = kBruteForceFeasibleRelTol * scale;
+    if (residual < best.residual - tie || (residual <= best.residual + tie && clipped.norm() < best_norm)) {
+      best_norm = clipped.norm();
+      best.T = clipped;
+      best.residual = residual;
+      best.reachable = residual <= kBruteForceFeasibleRelTol * scale;
+      best.free_condition = 1;
+      if (!free.empty()) {
+        const Eigen::VectorXd sv = S_F.jacobiSvd().singularValues();
+        const double smallest = sv[sv.size() - 1];
+        best.free_condition = smallest > 0 ? sv[0] / smallest : kInf;
+      }
+    }
+  }
+  return best;
+}
+
+/// Result of one allocator held to the brute force: status (Optimal iff
+/// reachable; Infeasible or, for Ipopt, not Optimal otherwise), tensions in
+/// the box, reported residual, and T itself to `tol_N` (for Ipopt on an
+/// unreachable W only when it says Infeasible: its T then comes from the
+/// exact solver; SolverFailed carries no claim).
+::testing::AssertionResult matchesBruteForce(const BruteForce& ref, const AllocationResult& res,
+                                             const StructureMatrix3& S, const Vec3& W,
+                                             const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                                             bool is_ipopt, double tol_N, double& worst_N) {
+  const int n = static_cast<int>(S.cols());
+  if (res.tensions_N.size() != n) return ::testing::AssertionFailure() << "T has size " << res.tensions_N.size();
+  for (int i = 0; i < n; ++i)
+    if (!(res.tensions_N[i] >= lo[i] && res.tensions_N[i] <= hi[i]))
+      return ::testing::AssertionFailure() << "T_" << i << " = " << res.tensions_N[i] << " N outside ["
+                                           << lo[i] << ", " << hi[i] << "]";
+  const double residual = (S * res.tensions_N - W).norm();
+  if (!(std::abs(res.wrench_residual_N - residual) <= kExactResidualTol_N))
+    return ::testing::AssertionFailure() << "reported residual " << res.wrench_residual_N << ", found "
+                                         << residual << ", tolerance " << kExactResidualTol_N;
+  const AllocationStatus expected = ref.reachable ? AllocationStatus::Optimal : AllocationStatus::Infeasible;
+  if (res.status != expected && !(is_ipopt && !ref.reachable && res.status == AllocationStatus::SolverFailed))
+    return ::testing::AssertionFailure() << "status " << cddr::toString(res.status) << ", expected "
+                                         << cddr::toString(expected) << " (brute-force residual "
+                                         << ref.residual << ")";
+  if (res.status == AllocationStatus::SolverFailed) return ::testing::AssertionSuccess();
+  const double diff = (res.tensions_N - ref.T).cwiseAbs().maxCoeff();
+  worst_N = std::max(worst_N, diff);
+  if (!(diff <= tol_N))
+    return ::testing::AssertionFailure() << "max |T - T_brute| = " << diff << " N, tolerance " << tol_N
+                                         << " N\n  expected " << vec(ref.T) << "\n  found    "
+                                         << vec(res.tensions_N) << " (" << cddr::toString(res.status) << ")";
+  return ::testing::AssertionSuccess();
+}
+
+// ------------------------------------------------------------------ tests
+
+/// Many random platforms (n = 4..7), poses and wrenches, four kinds of box:
+/// the allocator's limits with finite or infinite T_max, and per-call
+/// bounds (finite; or some upper = inf and some cables fixed). Wrenches are
+/// reachable by construction (S T0, T0 in the box) or random (F up to 60 N,
+/// M up to 6 N m: often unreachable). Exact, cold Ipopt and seeded Ipopt
+/// are each held to the brute force.
+TEST(PlatformAllocation, BothAllocatorsMatchBruteForceOnRandomPlatforms) {
+  std::mt19937 rng(303);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst_exact = 0, worst_cold = 0, worst_seeded = 0;
+  int reachable = 0, unreachable = 0;
+  for (int n = 4; n <= 7; ++n) {
+    const int cases = scaledCases(n <= 5 ? 60 : 24);
+    for (int c = 0; c < cases; ++c) {
+      const int box = c % 4;  // 0: limits, T_max finite; 1: limits, T_max inf; 2, 3: per call
+      TensionLimits limits{1.0 + 4 * unit(rng), kInf};
+      if (box == 0) limits.max_N = limits.min_N + 40 + 200 * unit(rng);
+      Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, limits.min_N);
+      Eigen::VectorXd hi = Eigen::VectorXd::Constant(n, limits.max_N);
+      if (box >= 2) {
+        for (int i = 0; i < n; ++i) {
+          lo[i] = 10 * unit(rng);
+          hi[i] = box == 3 && unit(rng) < 0.4 ? kInf : lo[i] + 20 + 200 * unit(rng);
+          if (box == 3 && unit(rng) < 0.1) hi[i] = lo[i];  // fixed cable
+        }
+      }
+      const Platform platform = randomPlatform(n, rng);
+      const Vec2 X(1.2 * (unit(rng) - 0.5), 0.9 * (unit(rng) - 0.5));
+      const StructureMatrix3 S = platformStructure(platform, X, unit(rng) - 0.5);
+      Vec3 W;
+      if (c % 3 == 0) {
+        Eigen::VectorXd T0(n);
+        for (int i = 0; i < n; ++i) T0[i] = std::min(hi[i], lo[i] + 100 * unit(rng));
+        W = S * T0;
+      } else {
+        const double angle = 2 * kPi * unit(rng);
+        W << 60 * unit(rng) * Vec2(std::cos(angle), std::sin(angle)), 12 * (unit(rng) - 0.5);
+      }
+      const BruteForce ref = bruteForce(S, W, lo, hi);
+      ASSERT_GT(ref.accepted, 0) << describe3(S, W, lo, hi);
+      (ref.reachable ? reachable : unreachable) += 1;
+      const std::string context = "n = " + std::to_string(n) + ", case " + std::to_string(c) + ", box " +
+                                  std::to_string(box) + "\n" + describe3(S, W, lo, hi);
+      IpoptSettings cold_settings, seeded_settings;
+      cold_settings.seed_from_exact = false;
+      seeded_settings.seed_from_exact = true;
+      const auto ex = exact(limits);
+      const auto cold = cddr::makeIpoptAllocator(limits, cold_settings);
+      const auto seeded = cddr::makeIpoptAllocator(limits, seeded_settings);
+      auto run = [&](const TensionAllocator& alloc) {
+        return box >= 2 ? alloc.allocate(S, W, lo, hi) : alloc.allocate(S, W);
+      };
+      EXPECT_TRUE(matchesBruteForce(ref, run(*ex), S, W, lo, hi, false, ref.exactTolerance_N(), worst_exact))
+          << "exact, " << context;
+      EXPECT_TRUE(matchesBruteForce(ref, run(*cold), S, W, lo, hi, true, kIpoptVsExactTol_N, worst_cold))
+          << "ipopt cold, " << context;
+      EXPECT_TRUE(matchesBruteForce(ref, run(*seeded), S, W, lo, hi, true, kIpoptVsExactTol_N, worst_seeded))
+          << "ipopt seeded, " << context;
+    }
+  }
+  std::cout << "[ info     ] " << reachable << " reachable, " << unreachable
+            << " unreachable wrenches; worst |T - T_brute|: exact " << worst_exact << " N (tolerance "
+            << kBruteForceVsExactRelTol << " max(|T|, 1 N) + cond term), ipopt cold " << worst_cold << " N, seeded " << worst_seeded
+            << " N (tolerance " << kIpoptVsExactTol_N << ")\n";
+  // Both kinds must occur for the comparison to mean anything.
+  EXPECT_GT(reachable, 20);
+  EXPECT_GT(unreachable, 20);
+}
+
+
+/// Relative difference max|a - b| / max(1 N, max|b|) of two tension vectors.
+double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+/// All attachments at the platform's reference point: no cable has a moment
+/// arm, the moment row of S is exactly zero and rank S = 2. A wrench
+/// without moment is then the 2-row problem of the force rows (Optimal, the
+/// same tensions); one with a moment is Infeasible, and since no tension
+/// changes the moment, its closest feasible answer is still the 2-row answer
+/// of the force rows, with the moment in the residual.
+TEST(PlatformAllocation, ZeroMomentRowIsTheTwoRowProblem) {
+  std::mt19937 rng(404);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int optimal = 0;
+  for (int c = 0; c < scaledCases(120); ++c) {
+    const int n = 3 + c % 5;
+    Platform platform = randomPlatform(n, rng);
+    for (Vec2& b : platform.attachments) b.setZero();
+    const StructureMatrix3 S = platformStructure(platform, Vec2(0.8 * (unit(rng) - 0.5), 0.6 * (unit(rng) - 0.5)),
+                                                 unit(rng));
+    ASSERT_TRUE((S.row(2).array() == 0).all());
+    const StructureMatrix S2 = S.topRows(2);
+    const double angle = 2 * kPi * unit(rng);
+    const Vec2 F = 50 * unit(rng) * Vec2(std::cos(angle), std::sin(angle));
+    const double M = c % 2 == 0 ? 0.0 : 4 * (unit(rng) - 0.5);  // N m
+    const Vec3 W(F.x(), F.y(), M);
+    const TensionLimits limits{1.0, c % 3 == 0 ? kInf : 80.0};
+    Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, 2.0), hi = Eigen::VectorXd::Constant(n, 70.0);
+    hi[0] = kInf;
+    const std::string context = "case " + std::to_string(c) + "\n" + describe3(S, W, lo, hi);
+    const std::unique_ptr<TensionAllocator> allocators[] = {exact(limits), ipopt(limits),
+                                                            cddr::makeIpoptAllocator(limits)};
+    for (int which = 0; which < 3; ++which) {
+      const auto& alloc = allocators[which];
+      const std::string who = which == 0 ? "exact" : (which == 1 ? "ipopt cold" : "ipopt seeded");
+      for (const bool per_call : {false, true}) {
+        const AllocationResult three = per_call ? alloc->allocate(S, W, lo, hi) : alloc->allocate(S, W);
+        const AllocationResult two = per_call ? exact(limits)->allocate(S2, F, lo, hi) : exact(limits)->allocate(S2, F);
+        if (two.status == AllocationStatus::Optimal && M == 0) ++optimal;
+        EXPECT_NE(three.status, AllocationStatus::SolverFailed) << who << ", per call " << per_call << "\n" << context;
+        const AllocationStatus expected = M == 0 ? two.status : AllocationStatus::Infeasible;
+        if (alloc->name() == "ipopt" && expected == AllocationStatus::Infeasible) {
+          EXPECT_NE(three.status, AllocationStatus::Optimal) << who << context;
+        } else {
+          EXPECT_EQ(three.status, expected) << who << ", per call " << per_call << "\n" << context;
+        }
+        const double tol = alloc->name() == "exact" ? kRankTwoRelTol : kIpoptVsExactTol_N;
+        const double diff = alloc->name() == "exact" ? relativeDifference(three.tensions_N, two.tensions_N)
+                                                     : (three.tensions_N - two.tensions_N).cwiseAbs().maxCoeff();
+        EXPECT_LE(diff, tol) << who << ", per call " << per_call << ": expected (2-row) " << vec(two.tensions_N)
+                             << ", found " << vec(three.tensions_N) << ", tolerance " << tol << "\n" << context;
+        if (alloc->name() == "exact") {
+          EXPECT_NEAR(three.wrench_residual_N, std::hypot(two.wrench_residual_N, M), kExactResidualTol_N)
+              << context;
+        }
+      }
+    }
+  }
+  EXPECT_GT(optimal, scaledCases(120) / 4) << "too few reachable force-row problems to test anything";
+}
+
+/// Rank 2 in a general direction: a zero-moment-row S turned by a random
+/// rotation Q of R^3 (S' = Q S, W' = Q W) has the same lexicographic answer
+/// (||S' T - W'|| = ||S T - W||), found through the eigenbasis of S S^T.
+TEST(PlatformAllocation, RotatedRankTwoMatchesTheUnrotatedProblem) {
+  std::mt19937 rng(505);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto ex = exact(TensionLimits{1.0, 90.0});
+  int optimal = 0;
+  for (int c = 0; c < scaledCases(80); ++c) {
+    const int n = 3 + c % 5;
+    Platform platform = randomPlatform(n, rng);
+    for (Vec2& b : platform.attachments) b.setZero();
+    const StructureMatrix3 S = platformStructure(platform, Vec2(0.8 * (unit(rng) - 0.5), 0.6 * (unit(rng) - 0.5)), 0.0);
+    const Eigen::Matrix3d Q =
+        Eigen::Quaterniond(Eigen::Vector4d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5).normalized())
+            .toRotationMatrix();
+    const double angle = 2 * kPi * unit(rng);
+    const Vec3 W(40 * unit(rng) * std::cos(angle), 40 * unit(rng) * std::sin(angle), c % 2 == 0 ? 0.0 : 3.0);
+    const StructureMatrix3 S_turned = Q * S;
+    const Vec3 W_turned = Q * W;
+    const auto plain = ex->allocate(S, W);
+    const auto turned = ex->allocate(S_turned, W_turned);
+    if (plain.status == AllocationStatus::Optimal) ++optimal;
+    EXPECT_EQ(turned.status, plain.status) << "case " << c << "\n" << describe3(S_turned, W_turned, {}, {});
+    const double diff = relativeDifference(turned.tensions_N, plain.tensions_N);
+    EXPECT_LE(diff, kRotatedRelTol) << "case " << c << ": expected " << vec(plain.tensions_N) << ", found "
+                                    << vec(turned.tensions_N) << ", tolerance " << kRotatedRelTol;
+    EXPECT_NEAR(turned.wrench_residual_N, plain.wrench_residual_N, kExactResidualTol_N);
+  }
+  EXPECT_GT(optimal, scaledCases(80) / 5);
+}
+
+/// Degenerate 3-row problems, each held to the brute force: collinear
+/// cables (rank 1), two cables on the same line of action (duplicate
+/// columns), a zero column, a fixed cable (lower == upper), three cables
+/// (no redundancy: a unique T when S is invertible), and a box that is all
+/// fixed cables. Wrenches reachable and not.
+TEST(PlatformAllocation, DegenerateCasesMatchBruteForce) {
+  struct Case {
+    std::string what;
+    StructureMatrix3 S;
+    std::vector<Vec3> wrenches;
+  };
+  std::vector<Case> cases;
+  {
+    StructureMatrix3 S(3, 4);  // all along x, no moment arm: rank 1
+    S << -1, 1, 1, -1, 0, 0, 0, 0, 0, 0, 0, 0;
+    cases.push_back({"collinear (rank 1)", S, {Vec3(5, 0, 0), Vec3(0, 1, 0), Vec3(3, 0, 2)}});
+  }
+  {
+    StructureMatrix3 S(3, 4);  // x cables with moment arms: rank 2, no y force
+    S << -1, 1, -1, 1, 0, 0, 0, 0, 0.1, -0.1, -0.1, 0.1;
+    cases.push_back({"parallel cables (rank 2)", S, {Vec3(2, 0, 0.5), Vec3(0, 3, 0), Vec3(-4, 0, -1)}});
+  }
+  std::mt19937 rng(606);
+  const Platform square{{Vec2(-1, -0.75), Vec2(1, -0.75), Vec2(1, 0.75), Vec2(-1, 0.75)},
+                        {Vec2(-0.1, -0.05), Vec2(0.1, -0.05), Vec2(0.1, 0.05), Vec2(-0.1, 0.05)}};
+  {
+    StructureMatrix3 S = platformStructure(square, Vec2(0.1, 0.05), 0.1);
+    StructureMatrix3 S5(3, 5);
+    S5 << S, S.col(1);  // cable 4 doubles cable 1
+    cases.push_back({"duplicate column", S5, {Vec3(5, 20, 0.3), Vec3(-30, 5, -1), Vec3(0, -40, 0)}});
+    StructureMatrix3 S0(3, 5);
+    S0 << S, Vec3::Zero();  // a slack or degenerate cable
+    cases.push_back({"zero column", S0, {Vec3(5, 20, 0.3), Vec3(0, 0, 8)}});
+    cases.push_back({"three cables", S.leftCols(3), {Vec3(5, 20, 0.3), Vec3(-10, 10, 0), Vec3(0, -40, 0)}});
+  }
+  const TensionLimits limits{1.0, 60.0};
+  const auto ex = exact(limits);
+  const auto cold = ipopt(limits);
+  double worst = 0, worst_ipopt = 0;
+  for (const Case& k : cases) {
+    const int n = static_cast<int>(k.S.cols());
+    for (int box = 0; box < 3; ++box) {
+      Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, 1.0), hi = Eigen::VectorXd::Constant(n, 60.0);
+      if (box == 1) hi.setConstant(kInf);
+      if (box == 2) lo[0] = hi[0] = 6.0;  // cable 0 fixed
+      for (const Vec3& W : k.wrenches) {
+        const BruteForce ref = bruteForce(k.S, W, lo, hi);
+        const std::string context = k.what + ", box " + std::to_string(box) + "\n" + describe3(k.S, W, lo, hi);
+        const auto a = box == 0 ? ex->allocate(k.S, W) : ex->allocate(k.S, W, lo, hi);
+        EXPECT_TRUE(matchesBruteForce(ref, a, k.S, W, lo, hi, false, ref.exactTolerance_N(), worst))
+            << "exact, " << context;
+        const auto b = box == 0 ? cold->allocate(k.S, W) : cold->allocate(k.S, W, lo, hi);
+        EXPECT_TRUE(matchesBruteForce(ref, b, k.S, W, lo, hi, true, kIpoptVsExactTol_N, worst_ipopt) ||
+                    b.status == AllocationStatus::SolverFailed)
+            << "ipopt cold, " << context;
+      }
+    }
+  }
+  // Every cable fixed: T is the box, Optimal iff S T = W.
+  const StructureMatrix3 S = platformStructure(square, Vec2::Zero(), 0.0);
+  const Eigen::VectorXd fixed = Eigen::VectorXd::Constant(4, 10.0);
+  const auto all_fixed = ex->allocate(S, S * fixed, fixed, fixed);
+  EXPECT_EQ(all_fixed.status, AllocationStatus::Optimal);
+  EXPECT_EQ(all_fixed.tensions_N, fixed);
+  EXPECT_EQ(ex->allocate(S, S * fixed + Vec3(1, 0, 0), fixed, fixed).status, AllocationStatus::Infeasible);
+  std::cout << "[ info     ] worst |T - T_brute| on degenerate cases: exact " << worst << " N, ipopt cold "
+            << worst_ipopt << " N\n";
+}
+
+TEST(PlatformAllocation, NonFiniteInputFailsCleanly) {
+  const TensionLimits limits{1.0, kInf};
+  const Platform square{{Vec2(-1, -0.75), Vec2(1, -0.75), Vec2(1, 0.75), Vec2(-1, 0.75)},
+                        {Vec2(-0.1, -0.05), Vec2(0.1, -0.05), Vec2(0.1, 0.05), Vec2(-0.1, 0.05)}};
+  const StructureMatrix3 good = platformStructure(square, Vec2::Zero(), 0.0);
+  StructureMatrix3 bad = good;
+  bad(2, 1) = std::numeric_limits<double>::quiet_NaN();  // e.g. an attachment exactly on its anchor
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(4, 3.0), hi = Eigen::VectorXd::Constant(4, kInf);
+  for (const auto& alloc : {exact(limits), ipopt(limits), cddr::makeIpoptAllocator(limits)}) {
+    for (const auto& [S, W] : {std::pair{bad, Vec3(0, 10, 0)}, std::pair{good, Vec3(0, kInf, 0)},
+                               std::pair{good, Vec3(0, 0, std::numeric_limits<double>::quiet_NaN())}}) {
+      const auto res = alloc->allocate(S, W);
+      EXPECT_EQ(res.status, AllocationStatus::SolverFailed) << alloc->name();
+      ASSERT_EQ(res.tensions_N.size(), 4);
+      EXPECT_TRUE((res.tensions_N.array() == limits.min_N).all()) << alloc->name() << vec(res.tensions_N);
+      EXPECT_TRUE(std::isnan(res.wrench_residual_N)) << alloc->name();
+      const auto boxed = alloc->allocate(S, W, lo, hi);
+      EXPECT_EQ(boxed.status, AllocationStatus::SolverFailed) << alloc->name();
+      EXPECT_TRUE((boxed.tensions_N.array() == 3.0).all()) << alloc->name() << vec(boxed.tensions_N);
+    }
+    // Unusable bounds (upper below lower) and wrong sizes, as for 2 rows.
+    Eigen::VectorXd inverted = hi;
+    inverted[2] = 2.0;
+    EXPECT_EQ(alloc->allocate(good, Vec3(0, 10, 0), lo, inverted).status, AllocationStatus::SolverFailed);
+    EXPECT_THROW(alloc->allocate(good, Vec3(0, 10, 0), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3)),
+                 std::invalid_argument);
+  }
+}
+
+/// The benchmark's paths (4- and 8-cable platforms, tests/allocator_platforms.hpp):
+/// exact Optimal, Ipopt seeded and cold Optimal and agreeing with it. The
+/// seeded start should be confirmed at the seed (iteration 0) as for 2 rows;
+/// how often it is, is printed, not required (a count for information: the
+/// 2-row requirement rests on the paper's cases).
+TEST(PlatformAllocation, IpoptSeededAndColdAgreeWithExactAlongAPath) {
+  const TensionLimits limits{1.0, 150.0};
+  IpoptSettings cold_settings;
+  cold_settings.seed_from_exact = false;
+  for (const int n : {4, 8}) {
+    const auto ex = exact(limits);
+    const auto seeded = cddr::makeIpoptAllocator(limits);
+    const auto cold = cddr::makeIpoptAllocator(limits, cold_settings);
+    const auto path = cddr_test::platformPath(cddr_test::evenPlatform(n), scaledCases(120));
+    int iterated = 0;
+    double worst_seeded = 0, worst_cold = 0;
+    for (size_t k = 0; k < path.size(); ++k) {
+      const auto& p = path[k];
+      const std::string context = "n = " + std::to_string(n) + ", pose " + std::to_string(k);
+      const auto a = ex->allocate(p.S, p.W);
+      ASSERT_EQ(a.status, AllocationStatus::Optimal) << context;
+      ASSERT_LE(a.wrench_residual_N, kExactResidualTol_N) << context;
+      for (const bool is_seeded : {true, false}) {
+        const auto b = (is_seeded ? seeded : cold)->allocate(p.S, p.W);
+        ASSERT_EQ(b.status, AllocationStatus::Optimal) << context << (is_seeded ? ", seeded" : ", cold");
+        EXPECT_LE(b.wrench_residual_N, kIpoptResidualTol_N) << context;
+        const double diff = (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff();
+        EXPECT_LE(diff, kIpoptVsExactTol_N) << context << (is_seeded ? ", seeded" : ", cold") << ": exact "
+                                            << vec(a.tensions_N) << ", ipopt " << vec(b.tensions_N);
+        (is_seeded ? worst_seeded : worst_cold) = std::max(is_seeded ? worst_seeded : worst_cold, diff);
+        if (is_seeded && b.iterations != 0) ++iterated;
+      }
+    }
+    std::cout << "[ info     ] " << n << "-cable platform: " << iterated << " of " << path.size()
+              << " seeded solves iterated; worst |T_ipopt - T_exact| seeded " << worst_seeded << " N, cold "
+              << worst_cold << " N (tolerance " << kIpoptVsExactTol_N << " N)\n";
+  }
+}
+
+/// Ipopt's applications are shared by the 2- and 3-row problems (the row
+/// count is part of the structure key, allocator_ipopt.cpp). Whatever came
+/// before, each answer must be the one a fresh allocator gives for that
+/// problem alone, bit for bit: 2- and 3-row problems interleaved, with and
+/// without per-call bounds, reachable and not, cold and seeded; and the
+/// exact solver likewise.
+TEST(PlatformAllocation, MixedRowCountsAnswerAsFreshAllocatorsBitForBit) {
+  const TensionLimits limits{1.0, 60.0};
+  std::mt19937 rng(707);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Platform platform = cddr_test::evenPlatform(4);
+  struct Call {
+    bool platform;
+    bool boxed;
+    StructureMatrix S2;
+    StructureMatrix3 S3;
+    Vec2 W2;
+    Vec3 W3;
+  };
+  std::vector<Call> calls;
+  for (int c = 0; c < scaledCases(24); ++c) {
+    Call call{c % 3 != 0, c % 4 == 1, {}, {}, {}, {}};
+    call.S2 = structureMatrix(paperTriangle(), Vec2(0.2 * (unit(rng) - 0.5), 0.2 * (unit(rng) - 0.5)));
+    call.W2 = Vec2(60 * (unit(rng) - 0.5), 60 * (unit(rng) - 0.5));
+    call.S3 = platformStructure(platform, Vec2(0.6 * (unit(rng) - 0.5), 0.4 * (unit(rng) - 0.5)), unit(rng) - 0.5);
+    call.W3 = Vec3(40 * (unit(rng) - 0.5), 40 * (unit(rng) - 0.5), c % 5 == 0 ? 8.0 : 2 * (unit(rng) - 0.5));
+    calls.push_back(call);
+  }
+  auto run = [&](const TensionAllocator& alloc, const Call& call) {
+    const int n = call.platform ? 4 : 3;
+    const Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, 2.0), hi = Eigen::VectorXd::Constant(n, 45.0);
+    if (call.platform) return call.boxed ? alloc.allocate(call.S3, call.W3, lo, hi) : alloc.allocate(call.S3, call.W3);
+    return call.boxed ? alloc.allocate(call.S2, call.W2, lo, hi) : alloc.allocate(call.S2, call.W2);
+  };
+  using Maker = std::function<std::unique_ptr<TensionAllocator>()>;
+  const Maker makers[] = {[&] { return exact(limits); }, [&] { return ipopt(limits); },
+                          [&] { return cddr::makeIpoptAllocator(limits); }};
+  for (const Maker& make : makers) {
+    const auto reused = make();
+    int count[3] = {0, 0, 0};
+    for (size_t c = 0; c < calls.size(); ++c) {
+      const auto a = run(*reused, calls[c]);
+      const auto b = run(*make(), calls[c]);
+      ++count[static_cast<int>(a.status)];
+      const std::string context = reused->name() + ", call " + std::to_string(c) +
+                                  (calls[c].platform ? " (3 rows)" : " (2 rows)");
+      EXPECT_EQ(a.status, b.status) << context;
+      EXPECT_EQ(a.iterations, b.iterations) << context;
+      EXPECT_TRUE(a.tensions_N.size() == b.tensions_N.size() && (a.tensions_N.array() == b.tensions_N.array()).all())
+          << context << ": reused " << vec(a.tensions_N) << ", fresh " << vec(b.tensions_N);
+    }
+    if (scaledCases(24) == 24) {
+      EXPECT_GT(count[0], 0) << "no optimal call";
+      EXPECT_GT(count[1], 0) << "no infeasible call";
+    }
+  }
+}
+
+/// Per-call bounds equal to the allocator's limits give the two-argument
+/// result bit for bit, with 3 rows as with 2.
+TEST(PlatformAllocation, PerCallBoundsEqualToTheLimitsGiveTheTwoArgumentResultBitForBit) {
+  const TensionLimits limits{1.0, 80.0};
+  std::mt19937 rng(808);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto ex = exact(limits);
+  const auto ip = ipopt(limits);
+  for (int c = 0; c < scaledCases(40); ++c) {
+    const int n = 4 + c % 4;
+    const StructureMatrix3 S = platformStructure(randomPlatform(n, rng), Vec2(0.6 * (unit(rng) - 0.5), 0.4 * (unit(rng) - 0.5)),
+                                                 unit(rng) - 0.5);
+    const Vec3 W(60 * (unit(rng) - 0.5), 60 * (unit(rng) - 0.5), 6 * (unit(rng) - 0.5));
+    const Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, 1.0), hi = Eigen::VectorXd::Constant(n, 80.0);
+    for (const auto* alloc : {ex.get(), ip.get()}) {
+      const auto a = alloc->allocate(S, W), b = alloc->allocate(S, W, lo, hi);
+      EXPECT_EQ(a.status, b.status) << alloc->name() << ", case " << c;
+      EXPECT_TRUE((a.tensions_N.array() == b.tensions_N.array()).all())
+          << alloc->name() << ", case " << c << ": " << vec(a.tensions_N) << " vs " << vec(b.tensions_N);
+    }
+  }
+}
+
+/// 12 cables (a large platform robot) and 20 (beyond the fixed-capacity
+/// storage of the Newton path: the heap-allocated instantiation), reachable
+/// wrenches: exact Optimal with S T = W, and cold Ipopt (independent of it)
+/// agrees.
+TEST(PlatformAllocation, ManyCablesAgreeWithIpopt) {
+  std::mt19937 rng(909);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const int n : {12, 20}) {
+    const TensionLimits limits{1.0, n == 12 ? 100.0 : kInf};
+    const auto ex = exact(limits);
+    const auto ip = ipopt(limits);
+    double worst = 0;
+    for (int c = 0; c < scaledCases(30); ++c) {
+      const StructureMatrix3 S = platformStructure(randomPlatform(n, rng), Vec2(0.6 * (unit(rng) - 0.5), 0.4 * (unit(rng) - 0.5)),
+                                                   unit(rng) - 0.5);
+      Eigen::VectorXd T0(n);
+      for (int i = 0; i < n; ++i) T0[i] = 1.0 + 60 * unit(rng);
+      const Vec3 W = S * T0;
+      const auto a = ex->allocate(S, W);
+      const auto b = ip->allocate(S, W);
+      const std::string context = "n = " + std::to_string(n) + ", case " + std::to_string(c);
+      ASSERT_EQ(a.status, AllocationStatus::Optimal) << context;
+      EXPECT_LE(a.wrench_residual_N, kExactResidualTol_N) << context;
+      ASSERT_EQ(b.status, AllocationStatus::Optimal) << context;
+      const double diff = (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff();
+      worst = std::max(worst, diff);
+      EXPECT_LE(diff, kIpoptVsExactTol_N) << context << ": exact " << vec(a.tensions_N) << ", ipopt " << vec(b.tensions_N);
+    }
+    std::cout << "[ info     ] " << n << " cables: worst |T_ipopt - T_exact| = " << worst << " N (tolerance "
+              << kIpoptVsExactTol_N << " N)\n";
+  }
+}
 }  // namespace

@@ -133,6 +133,7 @@
 #include "cddr/allocator.hpp"
 
 #include "allocator_bounds.hpp"
+#include "allocator_rank.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -176,9 +177,9 @@ constexpr double kRoundoffRelTol = 1e-12;
 /// A symmetric PSD R x R matrix counts as singular when
 /// lambda_min <= kRankRelTol * lambda_max (2x2: the determinant test of
 /// SymmetricSolve<2>; 3x3: the pivots of SymmetricSolve<3>; the
-/// enumeration's candidates and the rank of S in the 3-row fallback: the
-/// eigenvalues themselves).
-constexpr double kRankRelTol = 1e-12;
+/// enumeration's candidates and the rank of S in the 3-row fallback,
+/// detail::rankDeficientBasis: the eigenvalues themselves).
+constexpr double kRankRelTol = detail::kRankRelTol;  // 1e-12, shared with the Ipopt allocator
 /// Two columns count as parallel when |s_j x s_k| <= kParallelRelTol |s_j||s_k|
 /// (three as coplanar when |s_j . (s_k x s_l)| <= kParallelRelTol |s_j||s_k||s_l|).
 constexpr double kParallelRelTol = 1e-12;
@@ -969,27 +970,6 @@ AllocationResult solveReduced(const Problem<3>& p, const Eigen::Matrix<double, 3
   return result;
 }
 
-/// An orthonormal basis of a plane containing the range of S when rank S < 3
-/// (the smallest eigenvalue of S S^T <= kRankRelTol times the largest);
-/// false when S has full rank 3.
-bool rankDeficientBasis(const StructureMatrixR<3>& S, Eigen::Matrix<double, 3, 2>& Q) {
-  for (int k = 0; k < 3; ++k) {
-    if (!(S.row(k).array() == 0).all()) continue;
-    Q.setZero();
-    for (int row = 0, col = 0; row < 3; ++row)
-      if (row != k) Q(row, col++) = 1;
-    return true;
-  }
-  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();  // S S^T
-  for (int i = 0; i < S.cols(); ++i) G.noalias() += S.col(i) * S.col(i).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(G);  // ascending
-  const double l_max = eig.eigenvalues()[2];
-  if (l_max > 0 && eig.eigenvalues()[0] > kRankRelTol * l_max) return false;
-  Q.col(0) = eig.eigenvectors().col(2);
-  Q.col(1) = eig.eigenvectors().col(1);
-  return true;
-}
-
 template <int MaxN, int R>
 AllocationResult solve(const Problem<R>& p) {
   AllocationResult result;
@@ -1004,7 +984,7 @@ AllocationResult solve(const Problem<R>& p) {
   }
   if constexpr (R == 3) {
     Eigen::Matrix<double, 3, 2> Q;
-    if (rankDeficientBasis(p.S, Q)) return solveReduced<MaxN>(p, Q, iterations);
+    if (detail::rankDeficientBasis(p.S, Q)) return solveReduced<MaxN>(p, Q, iterations);
   }
   return solveByEnumeration(p, iterations);
 }

@@ -51,6 +51,7 @@
 #include "cddr/allocator.hpp"
 
 #include "allocator_bounds.hpp"
+#include "allocator_rank.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
@@ -476,6 +477,10 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
   AllocationResult solveBox(const StructureMatrixR<R>& S, const VecR<R>& W,
                             const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                             bool per_call) const {
+    if constexpr (R == 3) {
+      Eigen::Matrix<double, 3, 2> Q;
+      if (detail::rankDeficientBasis(S, Q)) return solveRankDeficient(S, W, Q, lower, upper, per_call);
+    }
     AllocationResult result;
     auto exact = [&] { return per_call ? m_exact->allocate(S, W, lower, upper) : m_exact->allocate(S, W); };
 
@@ -534,6 +539,34 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
     // Ipopt relaxes bounds by bound_relax_factor internally; return tensions
     // inside the true box.
     result.tensions_N = result.tensions_N.cwiseMax(lower).cwiseMin(upper).eval();
+    result.wrench_residual_N = (S * result.tensions_N - W).norm();
+    return result;
+  }
+
+  /// 3 rows, rank S < 3 (e.g. no moment arms: a zero moment row). The three
+  /// equality rows are then dependent, which leaves Ipopt's constraint
+  /// Jacobian rank-deficient: on such problems it stops "optimal" up to
+  /// 1e-3 N away from the optimum (the rank-deficient S of the mu_oracle note
+  /// below). Ipopt is given the equivalent 2-row problem (Q^T S, Q^T W)
+  /// instead, with Q the basis of detail::rankDeficientBasis, as the exact
+  /// solver does. The part of W outside the range of S violates S T = W by
+  /// the same amount for every T: above Ipopt's constraint tolerance the
+  /// problem is Infeasible, with the exact solver's closest feasible
+  /// tensions as for every Infeasible result.
+  AllocationResult solveRankDeficient(const StructureMatrixR<3>& S, const Eigen::Vector3d& W,
+                                      const Eigen::Matrix<double, 3, 2>& Q, const Eigen::VectorXd& lower,
+                                      const Eigen::VectorXd& upper, bool per_call) const {
+    const StructureMatrixR<2> S2 = Q.transpose() * S;
+    const Eigen::Vector2d W2 = Q.transpose() * W;
+    const double unreachable_N = (W - Q * W2).norm();  // no T changes this part of S T - W
+    AllocationResult result;
+    if (unreachable_N > m_settings.tolerance) {
+      result = per_call ? m_exact->allocate(S, W, lower, upper) : m_exact->allocate(S, W);
+      result.status = AllocationStatus::Infeasible;
+      result.iterations = 0;  // decided without Ipopt
+      return result;
+    }
+    result = solveBox<2>(S2, W2, lower, upper, per_call);
     result.wrench_residual_N = (S * result.tensions_N - W).norm();
     return result;
   }
