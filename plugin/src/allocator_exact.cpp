@@ -97,9 +97,11 @@
 //    check (c) now a small feasibility problem in the null space of S_F^T
 //    (of dimension 3 - rank H_F: a point, an interval or a polygon, see
 //    boundCablesHaveMultiplier). With m <= 2n planes there are O(m^3)
-//    vertices, so this costs O(n^4) (about 1 ms for 8 cables with upper
-//    bounds, see tests/benchmarks/bench_allocator.cpp); again only off the
-//    fast path. A finite primal active-set method would be cheaper on
+//    vertices, so this costs O(n^4): 60 us for 4 cables and 1 ms for 8
+//    cables with upper bounds (BM_ExactPlatformUnreachable in
+//    tests/benchmarks/bench_allocator.cpp; the fast path takes 0.2-0.3 us);
+//    again only off the fast path. Patterns are collected as integer codes
+//    (2 bits a cable, up to 32 cables) and de-duplicated per vertex first. A finite primal active-set method would be cheaper on
 //    average, but needs anti-cycling and two-level multiplier tests (the
 //    lexicographic problem) with tolerances on each; the enumeration's only
 //    decisions are "is this point on that plane", and the answer is the
@@ -140,6 +142,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -599,16 +602,61 @@ std::vector<Pattern> arrangementPatterns(const Problem<2>& p) {
   return patterns;
 }
 
-/// Sign of s.d, 0 when s is orthogonal to d to round-off (|d| = 1 or 0).
-int directionSign(const Vec3& s, const Vec3& d) {
+/// Sign of s.d for a unit (or zero) d, 0 when s is orthogonal to d to
+/// round-off; s_norm = |s|.
+int directionSign(const Vec3& s, double s_norm, const Vec3& d) {
   const double v = s.dot(d);
-  if (std::abs(v) <= kParallelRelTol * s.norm() * d.norm()) return 0;
+  if (std::abs(v) <= kParallelRelTol * s_norm) return 0;
   return v > 0 ? 1 : -1;
 }
 
+/// The patterns of the 3-row enumeration while they are collected: up to 32
+/// cables as integer codes (2 bits per cable: 0 'L', 1 'F', 2 'U'), which
+/// sort and de-duplicate ~10x faster than strings; beyond that as strings.
+class PatternSet {
+ public:
+  explicit PatternSet(int n) : m_n(n) {}
+  static constexpr int kMaxCoded = 32;
+  void add(const Pattern& pattern) {
+    if (m_n > kMaxCoded) {
+      m_strings.push_back(pattern);
+      return;
+    }
+    std::uint64_t code = 0;
+    for (int i = 0; i < m_n; ++i)
+      code |= static_cast<std::uint64_t>(pattern[i] == 'L' ? 0 : (pattern[i] == 'F' ? 1 : 2)) << (2 * i);
+    m_codes.push_back(code);
+  }
+  /// A pattern already coded as above (n <= 32).
+  void addCode(std::uint64_t code) { m_codes.push_back(code); }
+  bool coded() const { return m_n <= kMaxCoded; }
+  std::vector<Pattern> distinct() {
+    std::vector<Pattern> patterns;
+    if (!coded()) {
+      std::sort(m_strings.begin(), m_strings.end());
+      m_strings.erase(std::unique(m_strings.begin(), m_strings.end()), m_strings.end());
+      return std::move(m_strings);
+    }
+    std::sort(m_codes.begin(), m_codes.end());
+    m_codes.erase(std::unique(m_codes.begin(), m_codes.end()), m_codes.end());
+    patterns.reserve(m_codes.size());
+    for (const std::uint64_t code : m_codes) {
+      Pattern pattern(m_n, 'L');
+      for (int i = 0; i < m_n; ++i) pattern[i] = "LFU"[(code >> (2 * i)) & 3];
+      patterns.push_back(std::move(pattern));
+    }
+    return patterns;
+  }
+
+ private:
+  int m_n;
+  std::vector<std::uint64_t> m_codes;
+  std::vector<Pattern> m_strings;
+};
+
 /// 3 rows, rank S = 3: every clamp pattern of a face of the arrangement of
 /// the planes s_i.nu = lower_i, s_i.nu = upper_i in R^3, found from the
-/// local arrangement at each vertex (see "3-row fallback" in the file
+/// local arrangement at each vertex (see "4. Fallback" in the file
 /// comment). The cable of a zero column has no plane and is at its lower
 /// bound, as clamp(0) gives.
 std::vector<Pattern> arrangementPatterns(const Problem<3>& p) {
@@ -619,19 +667,21 @@ std::vector<Pattern> arrangementPatterns(const Problem<3>& p) {
     bool upper;    // the plane s_i.nu = upper_i (else lower_i)
   };
   std::vector<Plane> planes;
+  std::vector<double> norms(n);  // |s_i|
   for (int i = 0; i < n; ++i) {
-    if (p.S.col(i).squaredNorm() == 0) continue;
+    norms[i] = p.S.col(i).norm();
+    if (norms[i] == 0) continue;
     planes.push_back({i, p.lo(i), false});
     // lower == upper (a fixed cable): one plane; the states below then
     // give 'L' on it and below, 'U' above, both T_i = lower_i.
     if (p.hasHi(i) && p.hi(i) != p.lo(i)) planes.push_back({i, p.hi(i), true});
   }
 
-  std::vector<Pattern> patterns;
+  PatternSet patterns(n);
   Pattern pattern;
   std::vector<signed char> on;
   classify(p, Vec3::Zero(), pattern, on);  // a witness if there were no vertex
-  patterns.push_back(pattern);
+  patterns.add(pattern);
 
   // Per vertex q: where each cable's a_i = s_i.q sits against its bounds
   // (-1 below, 0 on the plane to kOnLineRelTol, +1 above), the cables whose
@@ -641,20 +691,35 @@ std::vector<Pattern> arrangementPatterns(const Problem<3>& p) {
   std::vector<Vec3> rays;
   std::vector<double> angles;
   Pattern base;
+  std::uint64_t base_code = 0;
+  // Local patterns already emitted at this vertex (codes over the cables
+  // through q, base 3), when there are at most 5 of them: most repeat.
+  std::array<bool, 243> seen{};
   // The pattern of the face that leaves q in direction d1 (then d2, for the
   // cones beside a 2-face): a cable through q takes the side of the first
   // of d1, d2 that is not parallel to its plane (none: it stays on it).
   auto emit = [&](const Vec3& d1, const Vec3& d2) {
-    pattern = base;
-    for (int i : through) {
+    int local = 0;
+    std::uint64_t code = base_code;
+    if (!patterns.coded()) pattern = base;
+    for (size_t t = 0; t < through.size(); ++t) {
+      const int i = through[t];
       const Vec3 s = p.S.col(i);
-      int delta = directionSign(s, d1);
-      if (delta == 0) delta = directionSign(s, d2);
+      int delta = directionSign(s, norms[i], d1);
+      if (delta == 0) delta = directionSign(s, norms[i], d2);
       const int lower = lower_state[i] == 0 ? delta : lower_state[i];
       const int upper = upper_state[i] == 0 ? delta : upper_state[i];
-      pattern[i] = lower <= 0 ? 'L' : (upper >= 0 ? 'U' : 'F');
+      const int side = lower <= 0 ? 0 : (upper >= 0 ? 2 : 1);  // 'L', 'U', 'F'
+      local = 3 * local + side;
+      code |= static_cast<std::uint64_t>(side) << (2 * i);
+      if (!patterns.coded()) pattern[i] = "LFU"[side];
     }
-    patterns.push_back(pattern);
+    if (through.size() <= 5) {
+      if (seen[local]) return;
+      seen[local] = true;
+    }
+    if (patterns.coded()) patterns.addCode(code);
+    else patterns.add(pattern);
   };
 
   const size_t m = planes.size();
@@ -663,34 +728,41 @@ std::vector<Pattern> arrangementPatterns(const Problem<3>& p) {
       if (planes[k].cable == planes[j].cable) continue;  // parallel
       for (size_t l = k + 1; l < m; ++l) {
         if (planes[l].cable == planes[j].cable || planes[l].cable == planes[k].cable) continue;
-        const Vec3 sj = p.S.col(planes[j].cable), sk = p.S.col(planes[k].cable),
-                   sl = p.S.col(planes[l].cable);
+        const int cj = planes[j].cable, ck = planes[k].cable, cl = planes[l].cable;
+        const Vec3 sj = p.S.col(cj), sk = p.S.col(ck), sl = p.S.col(cl);
         const Vec3 skl = sk.cross(sl);
         const double det = sj.dot(skl);
-        if (std::abs(det) <= kParallelRelTol * sj.norm() * sk.norm() * sl.norm()) continue;
+        if (std::abs(det) <= kParallelRelTol * norms[cj] * norms[ck] * norms[cl]) continue;
         // The vertex: s_j.q = b_j, s_k.q = b_k, s_l.q = b_l (Cramer's rule).
         const Vec3 q = (planes[j].bound * skl + planes[k].bound * sl.cross(sj) +
                         planes[l].bound * sj.cross(sk)) / det;
+        const double q_norm = q.norm();
 
-        base.assign(n, 'L');
-        through.clear();
         for (int i = 0; i < n; ++i) {
           const double a = p.S.col(i).dot(q);
-          const double tol = kOnLineRelTol * p.boundScale(i, q);
+          const double tol = kOnLineRelTol * (norms[i] * q_norm + std::abs(p.lo(i)) +
+                                              (p.hasHi(i) ? std::abs(p.hi(i)) : 0.0));  // boundScale
           lower_state[i] = std::abs(a - p.lo(i)) <= tol ? 0 : (a < p.lo(i) ? -1 : 1);
           upper_state[i] = !p.hasHi(i) ? -1 : (std::abs(a - p.hi(i)) <= tol ? 0 : (a < p.hi(i) ? -1 : 1));
         }
         for (const size_t e : {j, k, l}) {  // the defining planes, whatever round-off says
-          (planes[e].upper ? upper_state : lower_state)[planes[e].cable] = 0;
-          if (!planes[e].upper && p.hi(planes[e].cable) == p.lo(planes[e].cable))
-            upper_state[planes[e].cable] = 0;
+          const int c = planes[e].cable;
+          (planes[e].upper ? upper_state : lower_state)[c] = 0;
+          if (!planes[e].upper && p.hi(c) == p.lo(c)) upper_state[c] = 0;
         }
+        through.clear();
+        base_code = 0;
+        if (!patterns.coded()) base.assign(n, 'L');
         for (int i = 0; i < n; ++i) {
-          if ((lower_state[i] == 0 || upper_state[i] == 0) && p.S.col(i).squaredNorm() > 0)
+          if ((lower_state[i] == 0 || upper_state[i] == 0) && norms[i] > 0) {
             through.push_back(i);
-          else
-            base[i] = lower_state[i] <= 0 ? 'L' : (upper_state[i] >= 0 ? 'U' : 'F');
+            continue;
+          }
+          const int side = lower_state[i] <= 0 ? 0 : (upper_state[i] >= 0 ? 2 : 1);
+          base_code |= static_cast<std::uint64_t>(side) << (2 * i);
+          if (!patterns.coded()) base[i] = "LFU"[side];
         }
+        seen.fill(false);
 
         // The local arrangement of the planes through q is central: its
         // faces are q itself, the rays along the intersections of two
@@ -700,20 +772,20 @@ std::vector<Pattern> arrangementPatterns(const Problem<3>& p) {
         rays.clear();
         for (size_t x = 0; x < through.size(); ++x) {
           for (size_t y = x + 1; y < through.size(); ++y) {
-            const Vec3 sx = p.S.col(through[x]), sy = p.S.col(through[y]);
-            const Vec3 c = sx.cross(sy);
-            if (c.norm() <= kParallelRelTol * sx.norm() * sy.norm()) continue;
-            rays.push_back(c.normalized());
+            const Vec3 c = p.S.col(through[x]).cross(p.S.col(through[y]));
+            const double c_norm = c.norm();
+            if (c_norm <= kParallelRelTol * norms[through[x]] * norms[through[y]]) continue;
+            rays.push_back(c / c_norm);
             rays.push_back(-rays.back());
           }
         }
         for (const Vec3& r : rays) emit(r, Vec3::Zero());
         for (int i : through) {
-          const Vec3 normal = p.S.col(i).normalized();
+          const Vec3 normal = p.S.col(i) / norms[i];
           angles.clear();
           Vec3 u = Vec3::Zero(), v = Vec3::Zero();
           for (const Vec3& r : rays) {
-            if (directionSign(normal, r) != 0) continue;  // not in this plane
+            if (directionSign(normal, 1.0, r) != 0) continue;  // not in this plane
             if (u.squaredNorm() == 0) {
               u = r;
               v = normal.cross(u);
@@ -735,9 +807,7 @@ std::vector<Pattern> arrangementPatterns(const Problem<3>& p) {
       }
     }
   }
-  std::sort(patterns.begin(), patterns.end());
-  patterns.erase(std::unique(patterns.begin(), patterns.end()), patterns.end());
-  return patterns;
+  return patterns.distinct();
 }
 
 struct Candidate {

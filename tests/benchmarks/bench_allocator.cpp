@@ -6,6 +6,16 @@
 //
 // n = 3: the paper's triangle (side 1 m, centroid at the origin);
 // n = 4: the square of side 1 m centred at the origin.
+//
+// Rigid platform, 3 rows (S with force rows and moment row, W = (Fx, Fy, M)):
+//   BM_ExactPlatform/n, BM_IpoptPlatform/n (cold), BM_IpoptPlatformSeeded/n
+//     n = 4 and 8 cables from a 2 m x 1.5 m frame to a 0.2 m x 0.1 m
+//     platform (cddr_test::evenPlatform), 360 poses round an ellipse with
+//     the platform turning, W = S T_ref for tensions T_ref in [10, 40] N
+//     (tests/allocator_platforms.hpp): every W reachable, the fast path.
+//   BM_ExactPlatformUnreachable/n: the same poses with a moment of 300 N m
+//     added, which no tensions in [1, 150] N make: the 3-row enumeration
+//     (the exact fallback) on every call.
 // Every call is a different problem: the pose X cycles around the circle of
 // radius 0.2165 m (the paper's trajectory) and the wrench W, 10..40 N, turns
 // with it, so no two consecutive calls share S or W. T_min = 1 N, T_max = 150 N
@@ -13,6 +23,8 @@
 //
 // No BENCHMARK_MAIN here: main() comes from another translation unit.
 #include "cddr/allocator.hpp"
+
+#include "../allocator_platforms.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -65,8 +77,10 @@ std::vector<Problem> makeProblems(int n) {
   return problems;
 }
 
-void runAllocator(benchmark::State& state, const cddr::TensionAllocator& alloc) {
-  const auto problems = makeProblems(static_cast<int>(state.range(0)));
+/// Allocates the problems (anything with members S and W, 2 or 3 rows) in
+/// turn, one per benchmark iteration.
+template <class Problems>
+void runProblems(benchmark::State& state, const cddr::TensionAllocator& alloc, const Problems& problems) {
   size_t k = 0;
   long iterations = 0;
   long failures = 0;
@@ -81,6 +95,10 @@ void runAllocator(benchmark::State& state, const cddr::TensionAllocator& alloc) 
   const double calls = static_cast<double>(state.iterations());
   state.counters["solver_iter"] = calls > 0 ? iterations / calls : 0.0;
   state.counters["non_optimal"] = static_cast<double>(failures);
+}
+
+void runAllocator(benchmark::State& state, const cddr::TensionAllocator& alloc) {
+  runProblems(state, alloc, makeProblems(static_cast<int>(state.range(0))));
 }
 
 const cddr::TensionLimits kLimits{1.0, 150.0};
@@ -104,8 +122,38 @@ void BM_IpoptAllocatorSeeded(benchmark::State& state) {
   runAllocator(state, *alloc);
 }
 
+/// The 3-row platform path; `extra_moment_Nm` is added to every W (0: all
+/// reachable).
+void runPlatform(benchmark::State& state, const cddr::TensionAllocator& alloc, double extra_moment_Nm) {
+  auto problems = cddr_test::platformPath(cddr_test::evenPlatform(static_cast<int>(state.range(0))), kPoses);
+  for (auto& p : problems) p.W[2] += extra_moment_Nm;
+  runProblems(state, alloc, problems);
+}
+
+void BM_ExactPlatform(benchmark::State& state) {
+  runPlatform(state, *cddr::makeExactAllocator(kLimits), 0.0);
+}
+
+void BM_ExactPlatformUnreachable(benchmark::State& state) {
+  runPlatform(state, *cddr::makeExactAllocator(kLimits), 300.0);
+}
+
+void BM_IpoptPlatform(benchmark::State& state) {
+  cddr::IpoptSettings cold;
+  cold.seed_from_exact = false;
+  runPlatform(state, *cddr::makeIpoptAllocator(kLimits, cold), 0.0);
+}
+
+void BM_IpoptPlatformSeeded(benchmark::State& state) {
+  runPlatform(state, *cddr::makeIpoptAllocator(kLimits), 0.0);
+}
+
 }  // namespace
 
 BENCHMARK(BM_ExactAllocator)->Arg(3)->Arg(4);
+BENCHMARK(BM_ExactPlatform)->Arg(4)->Arg(8);
+BENCHMARK(BM_ExactPlatformUnreachable)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IpoptPlatform)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IpoptPlatformSeeded)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IpoptAllocator)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IpoptAllocatorSeeded)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
