@@ -128,9 +128,14 @@
 // columns; with 3 rows also a zero moment row) is not an error: the QP stays
 // well posed and goes through the enumeration (3 rows: the reduction of 3.),
 // which returns Optimal when W is reachable and Infeasible with the closest
-// feasible tensions otherwise. An S whose smallest singular value is within
-// sqrt(kRankRelTol) = 1e-6 of its largest counts as rank-deficient: the
-// wrench direction it nearly lacks is then treated as unreachable. Non-finite S or W gives status
+// feasible tensions otherwise. An S, or the free columns S_F of a candidate
+// active set, whose smallest singular value is below sqrt(kRankRelTol) =
+// 1e-6 of its largest counts as rank-deficient: the wrench direction it
+// nearly lacks is then treated as unreachable. This is a limit of the
+// normal equations H_F = S_F S_F^T (their round-off is ~1e-16 cond(S_F)^2):
+// a platform whose moment arms are ~1e-3 of the frame size, or a pose very
+// close to a singular one, can be reported Infeasible (residual ~1e-5 N) or
+// SolverFailed where tensions of ~1e4 N would reach W exactly. Non-finite S or W gives status
 // SolverFailed with T = T_min for every cable and a NaN residual.
 #include "cddr/allocator.hpp"
 
