@@ -404,6 +404,7 @@ PoseEstimate Robot::estimatePose(const VecN& L, const VecQ& seed) const {
   const double lengthScale = m_L0.maxCoeff();
   constexpr int kMaxIterations = 50;
   constexpr double kStepTol = 1e-13;  // relative to the frame size: round-off of L
+  constexpr double kFloorTol = 1e-8;  // where round-off may stop the descent (the cost ~ |r|^2)
   VecN r = cableLengths(q) - L;
   double cost = r.squaredNorm();
   bool converged = false;
@@ -427,10 +428,26 @@ PoseEstimate Robot::estimatePose(const VecN& L, const VecQ& seed) const {
       costNext = rNext.squaredNorm();
       if (costNext <= cost) break;
     }
-    if (!(costNext <= cost)) break;  // no descent along the Gauss-Newton step
+    if (!(costNext <= cost)) {
+      // No descent along the step: at the least-squares minimum of
+      // inconsistent lengths (slack cables, quantised encoders) round-off
+      // stops the descent with a step still above kStepTol; that is
+      // convergence when the step is below kFloorTol, and failure otherwise.
+      converged = std::hypot(step.head<2>().norm(), reach * step[2]) <= kFloorTol * lengthScale;
+      break;
+    }
+    // Below the floor and no longer lowering the sum (by 1e-6 of it): the
+    // least-squares minimum to round-off (slow linear convergence near a
+    // minimum of inconsistent lengths would otherwise run to the limit).
+    const bool stalled = alpha * std::hypot(step.head<2>().norm(), reach * step[2]) <= kFloorTol * lengthScale &&
+                         cost - costNext <= 1e-6 * cost;
     q = next;
     r = rNext;
     cost = costNext;
+    if (stalled) {
+      converged = true;
+      break;
+    }
   }
   est.q = q;
   est.residual_m = std::sqrt(cost / n);

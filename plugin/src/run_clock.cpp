@@ -46,10 +46,19 @@ void driveRun(SteppedPlant& plant, const RunClock& clock, const Robot& robot, co
     const double t = row.t_s;
     const bool finite = finiteRow(row);
     const AllocationStatus status = row.control.status;
+    const PoseStatus estimate = row.control.estimate;
     const double inside = options.stop_outside ? insideDistance(robot.params().anchors_m, row.X) : 0.0;
     const Vec2 X = row.X;
     if (options.keep_samples) result.samples.push_back(std::move(row));
     if (!finite) return fail("non_finite", "non-finite value (NaN or infinity) in the state or the commands", t);
+    if (estimate != PoseStatus::Ok)
+      return fail("forward_kinematics",
+                  std::string("the controller's forward kinematics ") +
+                      (estimate == PoseStatus::Singular
+                           ? "found a singular pose (the cable lengths do not determine it: not unique)"
+                           : "did not converge from its seed") +
+                      "; its pose estimate would be wrong",
+                  t);
     if (status != AllocationStatus::Optimal) {
       if (notOptimal++ == 0) notOptimalSince = t;
       if (options.max_consecutive_allocator_failures > 0 && notOptimal > options.max_consecutive_allocator_failures)

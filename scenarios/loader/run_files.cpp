@@ -212,6 +212,10 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     real("t_peak_s", "s", "time of the peak |e|", &Summary::t_peak_s);
     real("rms_error_m", "m", "RMS of |e| over the samples", &Summary::rms_error_m);
     real("final_error_m", "m", "|e| at the last sample", &Summary::final_error_m);
+    real("peak_error_theta_rad", "rad", "platform: peak |e_θ| = |θ_R − θ| (0 for the point mass)",
+         &Summary::peak_error_theta_rad);
+    real("rms_error_theta_rad", "rad", "platform: RMS of e_θ over the samples", &Summary::rms_error_theta_rad);
+    real("final_error_theta_rad", "rad", "platform: |e_θ| at the last sample", &Summary::final_error_theta_rad);
     real("min_tension_N", "N", "lowest plant tension", &Summary::min_tension_N);
     real("max_tension_N", "N", "highest plant tension", &Summary::max_tension_N);
     real("min_cmd_tension_N", "N", "lowest allocated tension", &Summary::min_cmd_tension_N);

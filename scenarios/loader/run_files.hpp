@@ -141,8 +141,9 @@ struct Summary {
   /// "allocator_infeasible" (too many consecutive samples not Optimal),
   /// "interrupted" (SIGINT/SIGTERM), "stopped" (the caller's on_sample said
   /// stop), "left_workspace" (simulation.stop_outside and the end effector
-  /// left the anchors' polygon), "exception" (an error thrown during the
-  /// run); "" when completed.
+  /// left the anchors' polygon), "forward_kinematics" (a platform's pose
+  /// estimate did not converge or was singular), "exception" (an error
+  /// thrown during the run); "" when completed.
   std::string failure_kind;
   double failure_time_s = 0;     ///< simulated time of the failure: the failing row's, or the plant's
                                  ///< when the plant itself gave up
@@ -152,6 +153,8 @@ struct Summary {
   double end_time_s = 0;         ///< time of the last sample, s (duration_s in summary.json)
   double peak_error_x_m = 0, peak_error_y_m = 0, peak_error_m = 0, t_peak_s = 0;
   double rms_error_m = 0, final_error_m = 0;
+  /// A platform's orientation error theta_R - theta (0 for the point mass), rad.
+  double peak_error_theta_rad = 0, rms_error_theta_rad = 0, final_error_theta_rad = 0;
   double min_tension_N = 0, max_tension_N = 0;        ///< plant tensions
   double min_cmd_tension_N = 0, max_cmd_tension_N = 0;///< allocator's tensions
   double min_torque_Nm = 0, max_torque_Nm = 0;

@@ -250,6 +250,9 @@ int runScenarioCommand(RunArgs a) {
   std::printf("%s (%s plant): peak error %.2f mm at t = %.3f s, rms %.2f mm, final %.2f mm\n", s.name.c_str(),
               s.simulation.model.c_str(), 1e3 * m.peak_error_m, m.t_peak_s, 1e3 * m.rms_error_m,
               1e3 * m.final_error_m);
+  if (!s.robot.platform.attachments.empty())
+    std::printf("  orientation: peak error %.3f deg, rms %.3f deg, final %.3f deg\n", m.peak_error_theta_rad * 180 / M_PI,
+                m.rms_error_theta_rad * 180 / M_PI, m.final_error_theta_rad * 180 / M_PI);
   std::printf("  tensions %.2f .. %.2f N, torques %.3f .. %.3f N m, slack events %d (%.1f ms), allocator failures %d\n",
               m.min_tension_N, m.max_tension_N, m.min_torque_Nm, m.max_torque_Nm, m.slack_events,
               1e3 * m.slack_time_s, m.allocator_failures);

@@ -202,6 +202,10 @@ void SummaryAccumulator::add(const PlantSample& row) {
   }
   m_sumSq += e.squaredNorm();
   m_lastError = e;
+  const double eTheta = row.ref.theta - row.theta_rad;  // zero for the point mass
+  sum.peak_error_theta_rad = std::max(sum.peak_error_theta_rad, std::abs(eTheta));
+  m_sumSqTheta += eTheta * eTheta;
+  m_lastErrorTheta = eTheta;
   sum.min_tension_N = std::min(sum.min_tension_N, row.tension_N.minCoeff());
   sum.max_tension_N = std::max(sum.max_tension_N, row.tension_N.maxCoeff());
   sum.min_cmd_tension_N = std::min(sum.min_cmd_tension_N, row.control.tension_cmd_N.minCoeff());
@@ -246,6 +250,8 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
   if (m_rows > 0) {
     sum.rms_error_m = std::sqrt(m_sumSq / m_rows);
     sum.final_error_m = m_lastError.norm();
+    sum.rms_error_theta_rad = std::sqrt(m_sumSqTheta / m_rows);
+    sum.final_error_theta_rad = std::abs(m_lastErrorTheta);
   }
   // Slack: from the events where the plant reports them (rigid cables, exact
   // times; a cable slack from the start has its event at t = 0), else from

@@ -31,10 +31,11 @@ class SummaryAccumulator {
  private:
   Summary m_sum;
   std::vector<Vec2> m_polygon;
-  double m_sumSq = 0;
+  double m_sumSq = 0, m_sumSqTheta = 0;
   long m_rows = 0;
   double m_firstT = 0, m_lastT = 0, m_lastInside = 0;
   Vec2 m_lastError = Vec2::Zero();
+  double m_lastErrorTheta = 0;
   std::vector<int> m_lastSlack;
   double m_slackTimeFromFlags = 0;
   int m_slackEventsFromFlags = 0;

@@ -65,6 +65,8 @@ struct SimulationOptions {
   //   * more than this many consecutive rows have an allocation that is not
   //     Optimal ("allocator_infeasible"; 0 = never);
   int max_consecutive_allocator_failures = 100;
+  //   * the controller's forward kinematics of a platform failed
+  //     (ControlOutput::estimate: not converged or singular; "forward_kinematics");
   //   * stop_outside and a row's end effector is outside the anchors' polygon
   //     ("left_workspace");
   bool stop_outside = false;
@@ -79,7 +81,8 @@ struct SimulationResult {
   /// A word for the failure, for scripts: "integrator" (the plant gave up),
   /// "non_finite" (NaN or infinity in a row), "allocator_infeasible" (too
   /// many consecutive allocations not Optimal), "left_workspace" (stop_outside),
-  /// "stopped" (on_sample said stop); "" when completed.
+  /// "stopped" (on_sample said stop), "forward_kinematics" (a platform's pose
+  /// estimate failed); "" when completed.
   std::string failure_kind;
   double failure_time_s = 0;   ///< time of the row (or of the plant) where it failed
   long control_evaluations = 0;
