@@ -3,6 +3,7 @@
 // pass --no-render and the render tests write their own CSV, so only this
 // catches a shipped scenario whose outputs the renderer cannot read.
 #include "run_files.hpp"
+#include "scenario.hpp"
 
 #include <cddr/render/timeseries.hpp>
 
@@ -62,7 +63,9 @@ TEST_P(ShippedScenario, RunsAndRendersEndToEnd) {
   // The run-output contract both ways on this run: every column read back
   // by its contract name, and summary.json read and written to the same text.
   const auto ts = cddr::render::TimeSeries::load((dir / cddr::runfiles::kTimeSeries).string());
-  EXPECT_EQ(ts.columnNames(), cddr::runfiles::header(ts.numCables(), ts.torqueReading()));
+  // (A platform's run has the orientation columns; the scenario says which.)
+  const bool platform = !cddr::scenario::loadScenario((dir / cddr::runfiles::kScenario).string()).robot.platform.attachments.empty();
+  EXPECT_EQ(ts.columnNames(), cddr::runfiles::header(ts.numCables(), ts.torqueReading(), platform));
   std::ifstream in(dir / cddr::runfiles::kSummary, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
