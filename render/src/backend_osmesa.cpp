@@ -146,6 +146,13 @@ constexpr Color kPulleyFill{0.80f, 0.81f, 0.84f, 1};
 constexpr Color kPulleyRim{0.25f, 0.27f, 0.32f, 1};
 constexpr Color kPulleyMark{0.75f, 0.10f, 0.10f, 1};
 constexpr Color kWaypoint = kWaypointColor;
+// A rigid platform: a light body outlined like the mass, its x axis (the
+// theta mark) in the mass's near-black (the tension colours start at dark
+// blue); the reference pose a faint orange outline, in the reference
+// point's colour.
+constexpr Color kPlatformFill{0.74f, 0.78f, 0.86f, 0.92f};
+constexpr Color kPlatformAxis = kMass;
+constexpr Color kReferencePose{0.95f, 0.45f, 0.05f, 0.55f};
 
 }  // namespace
 
@@ -186,6 +193,27 @@ static Mesh tessellate(const Scene& s, const Viewport& vp) {
   m.dashedPolyline(toPixels(s.reference_path_m, vp, 2.0), 1.5 * u, 8 * u, 6 * u, kReferencePath);
   // Path traced so far.
   m.polyline(toPixels(s.traced_path_m, vp, 2.0), 2.0 * u, kTracedPath);
+  // A platform's body, under its cables so that they show up to the
+  // attachment points; on it the reference pose (X_R, theta_R) as a faint
+  // dashed outline and x axis, so that it shows where the two overlap.
+  auto outline = [&](const ScenePlatform& p) {
+    std::vector<std::array<double, 2>> px;
+    for (const auto& v : p.outline_m) px.push_back(vp.toPixel(v));
+    return px;
+  };
+  if (s.platform) {
+    auto body = outline(*s.platform);
+    m.convex(body, kPlatformFill);
+    body.push_back(body[0]);
+    m.polyline(body, 2.0 * u, kMass);
+  }
+  if (s.reference_platform) {
+    auto ref = outline(*s.reference_platform);
+    ref.push_back(ref[0]);
+    m.dashedPolyline(ref, 1.5 * u, 7 * u, 5 * u, kReferencePose);
+    m.dashed(vp.toPixel(s.reference_platform->center_m), vp.toPixel(s.reference_platform->axis_end_m), 1.5 * u,
+             7 * u, 5 * u, kReferencePose);
+  }
   // Cables: tension-coloured when taut, thin grey dashes when slack.
   for (const auto& c : s.cables) {
     const auto a = vp.toPixel(c.anchor_m), e = vp.toPixel(c.end_m);
@@ -212,11 +240,33 @@ static Mesh tessellate(const Scene& s, const Viewport& vp) {
     m.ring(o, 6.0 * u, 2.5 * u, kWaypoint);
     m.disc(o, 1.8 * u, kWaypoint);
   }
-  // The point mass X(t): dark disc with a white rim.
-  const auto mp = vp.toPixel(s.mass_m);
-  const double mr = std::max(3.0, s.mass_radius_m * k);
-  m.disc(mp, mr + 1.5 * u, kWhite);
-  m.disc(mp, mr, kMass);
+  if (s.platform) {
+    // The platform's marks on top of its cables: the attachment points P_i
+    // (dark dots with a white rim, where the cables end), the theta mark (a
+    // line from X along the platform's x axis, with an arrowhead) and X.
+    for (const auto& a : s.platform->attachments_m) {
+      const auto o = vp.toPixel(a);
+      m.disc(o, 4.5 * u, kWhite);
+      m.disc(o, 3.0 * u, kMass);
+    }
+    const auto o = vp.toPixel(s.platform->center_m), e = vp.toPixel(s.platform->axis_end_m);
+    const double len = std::hypot(e[0] - o[0], e[1] - o[1]);
+    if (len > 1e-9) {
+      const double ux = (e[0] - o[0]) / len, uy = (e[1] - o[1]) / len, head = std::min(0.4 * len, 12.0 * u);
+      m.line(o, {e[0] - ux * head * 0.5, e[1] - uy * head * 0.5}, 2.5 * u, kPlatformAxis);
+      m.convex({e, {e[0] - ux * head - uy * head * 0.45, e[1] - uy * head + ux * head * 0.45},
+                {e[0] - ux * head + uy * head * 0.45, e[1] - uy * head - ux * head * 0.45}},
+               kPlatformAxis);
+    }
+    m.disc(o, 4.0 * u, kWhite);
+    m.disc(o, 2.8 * u, kPlatformAxis);
+  } else {
+    // The point mass X(t): dark disc with a white rim.
+    const auto mp = vp.toPixel(s.mass_m);
+    const double mr = std::max(3.0, s.mass_radius_m * k);
+    m.disc(mp, mr + 1.5 * u, kWhite);
+    m.disc(mp, mr, kMass);
+  }
   // Reference point X_R(t): an orange cross-hair on top, so the tracking
   // error (Figs. 8-11a) shows as its offset from the mass.
   const auto rp = vp.toPixel(s.reference_m);

@@ -205,6 +205,14 @@ void drawOverlay(Frame& f, const Scene& s, TextRenderer& text) {
   text.draw(f, "e_x = " + fmt("%+.1f", 1000 * s.error_m[0]) + " mm    e_y = " +
                    fmt("%+.1f", 1000 * s.error_m[1]) + " mm",
             left, y, font(16), kMuted);
+  if (s.platform) {
+    // A platform's orientation and its error e_theta = theta_R - theta (the
+    // etheta_rad column), in degrees.
+    y += px(24);
+    text.draw(f, "\xCE\xB8 = " + fmt("%+.2f", s.platform->theta_rad * 180 / M_PI) + "\xC2\xB0    e_\xCE\xB8 = " +
+                     fmt("%+.3f", s.etheta_rad * 180 / M_PI) + "\xC2\xB0",
+              left, y, font(16), kMuted);
+  }
   if (!panel) return;   // small/portrait frames: time and error only
   y += px(46);
 
@@ -249,6 +257,10 @@ void drawOverlay(Frame& f, const Scene& s, TextRenderer& text) {
       {Color{0.75f, 0.10f, 0.10f, 1}, "pulley angle \xCE\xB2_i mark", false},
   };
   if (!s.waypoints_m.empty()) items.push_back({kWaypointColor, "waypoint i (numbered ring)", false});
+  if (s.platform) {
+    items.push_back({kInk, "platform x axis (\xCE\xB8 arrow), dots: P_i", false});
+    items.push_back({Color{0.95f, 0.45f, 0.05f, 0.6f}, "reference pose X_R, \xCE\xB8_R", true});
+  }
   for (const auto& it : items) {
     if (it.dashed)
       for (int k = 0; k < 3; ++k) fillRect(f, left + k * px(11), y - px(6), left + k * px(11) + px(7), y - px(3), it.c);

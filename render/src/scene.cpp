@@ -73,6 +73,86 @@ std::vector<WaypointLabel> waypointLabels(const std::vector<Vec2>& w, double sam
   return out;
 }
 
+namespace {
+/// (a - o) x (b - o): > 0 when o, a, b turn counter-clockwise.
+double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+/// Convex hull, counter-clockwise, without collinear points (Andrew's
+/// monotone chain); fewer than 3 points when the input is collinear.
+std::vector<Vec2> convexHull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Vec2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {   // lower chain
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {   // upper chain
+    while (k >= lower && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);   // the last point is the first
+  return h;
+}
+
+/// `order` is `hull` read from some vertex, forwards or backwards.
+bool sameCycle(const std::vector<Vec2>& order, const std::vector<Vec2>& hull) {
+  const std::size_t n = hull.size();
+  if (order.size() != n) return false;
+  const auto start = std::find(hull.begin(), hull.end(), order[0]);
+  if (start == hull.end()) return false;
+  const std::size_t s = std::size_t(start - hull.begin());
+  bool forward = true, backward = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    forward = forward && order[i] == hull[(s + i) % n];
+    backward = backward && order[i] == hull[(s + n - i) % n];
+  }
+  return forward || backward;
+}
+
+/// Attachments closer together than this are one point (m): far below any
+/// drawn size, far above the rounding of a scenario's numbers.
+constexpr double kSamePoint_m = 1e-9;
+
+/// The drawing size of a degenerate platform (all attachments on a line or
+/// at one point), as a fraction of the base's larger extent: about the point
+/// mass's disc (0.014 m) on the paper's 1 m triangle.
+constexpr double kDegeneratePlatformFraction = 0.015;
+}  // namespace
+
+std::vector<Vec2> platformOutline(const std::vector<Vec2>& b, double half) {
+  const std::vector<Vec2> hull = convexHull(b);
+  if (hull.size() >= 3) return sameCycle(b, hull) ? b : hull;
+  // Collinear: hull holds the segment's two ends (sorted), or one point.
+  if (hull.size() == 2 && std::hypot(hull[1][0] - hull[0][0], hull[1][1] - hull[0][1]) > kSamePoint_m) {
+    const Vec2 &p = hull[0], &q = hull[1];
+    const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+    const double dx = (q[0] - p[0]) / len * half, dy = (q[1] - p[1]) / len * half;   // along, half long
+    return {{p[0] - dx + dy, p[1] - dy - dx}, {q[0] + dx + dy, q[1] + dy - dx},
+            {q[0] + dx - dy, q[1] + dy + dx}, {p[0] - dx - dy, p[1] - dy + dx}};
+  }
+  return {{-half, -half}, {half, -half}, {half, half}, {-half, half}};
+}
+
+Vec2 platformToWorld(const Vec2& X, double theta, const Vec2& p) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {X[0] + c * p[0] - s * p[1], X[1] + s * p[0] + c * p[1]};
+}
+
+ScenePlatform placePlatform(const SceneContext& c, const Vec2& X, double theta) {
+  ScenePlatform p;
+  p.center_m = X;
+  p.theta_rad = theta;
+  for (const auto& v : c.platform_outline_b_m) p.outline_m.push_back(platformToWorld(X, theta, v));
+  for (const auto& b : c.attachments_b_m) p.attachments_m.push_back(platformToWorld(X, theta, b));
+  p.axis_end_m = platformToWorld(X, theta, {c.axis_mark_m, 0});
+  return p;
+}
+
 SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts) {
   SceneContext c;
   for (const auto& a : scenario::anchorPositions(sc.robot)) c.anchors_m.push_back({a[0], a[1]});
@@ -82,6 +162,30 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
                              std::to_string(c.anchors_m.size()) + " anchors");
   c.pulley_radius_m = sc.robot.pulley.radius;
   c.title = sc.name;
+  // A platform: robot.platform.attachments (through the loader), and the
+  // orientation columns that go with it.
+  const auto& attachments = sc.robot.platform.attachments;
+  if (attachments.empty() == ts.platform())
+    throw std::runtime_error(ts.origin() + (ts.platform() ? ": has the platform's orientation columns (" +
+                                                                runfiles::columnName(Col::Theta) +
+                                                                ", ...) but the scenario has no robot.platform"
+                                                          : ": has no orientation column " + runfiles::columnName(Col::Theta) +
+                                                                " but the scenario has robot.platform.attachments"));
+  double platform_radius_m = 0;   // the outline's reach from X, for the view
+  if (!attachments.empty()) {
+    double base_m = 0;
+    for (const auto& a : c.anchors_m)
+      for (const auto& b : c.anchors_m) base_m = std::max(base_m, std::hypot(a[0] - b[0], a[1] - b[1]));
+    const double half_m = kDegeneratePlatformFraction * base_m;
+    for (const auto& b : attachments) c.attachments_b_m.push_back({b[0], b[1]});
+    c.platform_outline_b_m = platformOutline(c.attachments_b_m, half_m);
+    c.axis_mark_m = half_m;
+    for (const auto& v : c.platform_outline_b_m) {
+      c.axis_mark_m = std::max(c.axis_mark_m, v[0]);   // to the outline's far side along +x
+      platform_radius_m = std::max(platform_radius_m, std::hypot(v[0], v[1]));
+    }
+    for (const auto& b : c.attachments_b_m) platform_radius_m = std::max(platform_radius_m, std::hypot(b[0], b[1]));
+  }
   // Reference path (Figs. 5, 6) from the xr/yr columns, at most ~2000 points.
   const auto& xr = ts.column(Col::XR);
   const auto& yr = ts.column(Col::YR);
@@ -106,7 +210,7 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
   const auto& x = ts.column(Col::X);
   const auto& y = ts.column(Col::Y);
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (std::isfinite(x[i]) && std::isfinite(y[i])) grow(x[i], y[i], 0.03);
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) grow(x[i], y[i], std::max(0.03, platform_radius_m));
   for (const auto& p : c.waypoints_m) grow(p[0], p[1], 0.03);
   const double margin = 0.08 * std::max(x1 - x0, y1 - y0);
   c.view_m = {x0 - margin, y0 - margin, x1 + margin, y1 + margin};
@@ -132,6 +236,11 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
   s.mass_m = {lerp(ts.column(Col::X)), lerp(ts.column(Col::Y))};
   s.reference_m = {lerp(ts.column(Col::XR)), lerp(ts.column(Col::YR))};
   s.error_m = {lerp(ts.column(Col::Ex)), lerp(ts.column(Col::Ey))};
+  if (!c.attachments_b_m.empty()) {
+    s.platform = placePlatform(c, s.mass_m, lerp(ts.column(Col::Theta)));
+    s.reference_platform = placePlatform(c, s.reference_m, lerp(ts.column(Col::ThetaR)));
+    s.etheta_rad = lerp(ts.column(Col::ETheta));
+  }
 
   for (int i = 1; i <= ts.numCables(); ++i) {
     const Vec2& a = c.anchors_m[i - 1];
@@ -143,7 +252,7 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
 
     SceneCable cab;
     cab.anchor_m = a;
-    cab.end_m = s.mass_m;
+    cab.end_m = s.platform ? s.platform->attachments_m[i - 1] : s.mass_m;   // P_i, or X
     cab.tension_N = lerp(ts.column(Cab::Tension, i));
     cab.commanded_N = lerp(ts.column(Cab::TensionCmd, i));
     // Slack: the plant's flag, or a non-positive tension (the reduced plant

@@ -62,6 +62,7 @@ TimeSeries TimeSeries::parse(const std::string& text, const std::string& origin)
     const runfiles::HeaderInfo info = runfiles::checkHeader(ts.m_names);
     ts.m_num_cables = info.cables;
     ts.m_torque_reading = info.torque_reading;
+    ts.m_platform = info.platform;
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(origin + ": line 1: " + e.what());
   }

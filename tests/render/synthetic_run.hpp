@@ -7,7 +7,10 @@
 // `completed = false` writes the failure fields of an unfinished run; the
 // preflight* fields go into summary.json as they are, and
 // `pre_preflight_summary` writes summary.json without the pre-flight keys,
-// as runs from before the pre-flight check have it.
+// as runs from before the pre-flight check have it. `attachments` makes it
+// a rigid platform's run: robot.platform in scenario.yaml (with per-axis
+// gains) and the orientation columns in timeseries.csv (theta_R =
+// 0.1 sin(w t), theta = theta_R - e_theta with e_theta = 0.01 cos(w t), rad).
 #pragma once
 
 #include "run_files.hpp"
@@ -15,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -46,6 +50,9 @@ struct SyntheticRun {
   double preflight_first_failure_s = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::pair<double, double>> preflight_intervals;
   bool pre_preflight_summary = false;
+  /// A rigid platform: b_i per cable (platform frame, m); empty = point mass.
+  std::vector<std::array<double, 2>> attachments;
+  double platform_inertia_kgm2 = 0.01;
 };
 
 /// The paper's 3- or 4-cable case of Section 5 (reduced plant, 1 s circle).
@@ -71,6 +78,15 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
        "controller.feedforward=" + std::string(p.feedforward ? "true" : "false"),
        "output.video.fps=" + std::to_string(p.fps), "output.video.width=" + std::to_string(p.width),
        "output.video.height=" + std::to_string(p.height), "output.sample_hz=" + std::to_string(p.sample_hz)};
+  const bool platform = !p.attachments.empty();
+  if (platform) {
+    std::string b;
+    for (const auto& a : p.attachments)
+      b += (b.empty() ? "[" : ", ") + std::string("[") + std::to_string(a[0]) + ", " + std::to_string(a[1]) + "]";
+    keys.insert(keys.end(), {"robot.platform.attachments=" + b + "]",
+                             "robot.platform.inertia=" + std::to_string(p.platform_inertia_kgm2),
+                             "controller.kp=[2000, 2000, 50]", "controller.kd=[10, 10, 1]"});
+  }
   keys.insert(keys.end(), p.overrides.begin(), p.overrides.end());
   const auto sc = cddr::scenario::parseScenario("", p.name, keys);
   std::ofstream(dir / "scenario.yaml") << cddr::scenario::toYaml(sc);
@@ -78,9 +94,9 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
   const int n = p.cables;
   // Every column of the run-output contract, in its order.
   const bool torque = sc.controller.virtual_input == "torque";
-  const auto columns = runfiles::layout(n);
+  const auto columns = runfiles::layout(n, platform);
   std::ofstream csv(dir / runfiles::kTimeSeries);
-  const auto names = runfiles::header(n, torque);
+  const auto names = runfiles::header(n, torque, platform);
   for (size_t c = 0; c < names.size(); ++c) csv << (c ? "," : "") << names[c];
   csv << "\n";
   const int rows = int(std::lround(p.duration_s * p.sample_hz)) + 1;

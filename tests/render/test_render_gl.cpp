@@ -236,3 +236,80 @@ TEST(OSMesaGolden, TinyFrameMatchesGolden) {
       << within << " of " << total << " channels within " << kChannelTol << " of " << golden_path;
   EXPECT_LE(worst, kMaxChannelDiff) << "largest channel difference vs " << golden_path;
 }
+
+namespace {
+/// The known scene with a platform in place of the mass: a 0.3 x 0.2 m
+/// rectangle at X = (0.2, -0.1) turned by 30 degrees, the cables to its two
+/// lower corners and the middle of its upper side (cable i to the point
+/// facing anchor i, so none crosses it), and the reference pose at
+/// X_R = (-0.3, 0.3), theta_R = 0.
+Scene platformScene() {
+  Scene s = knownScene();
+  SceneContext c;
+  c.attachments_b_m = {{-0.15, -0.1}, {0.15, -0.1}, {0.0, 0.1}};
+  c.platform_outline_b_m = {{-0.15, -0.1}, {0.15, -0.1}, {0.15, 0.1}, {-0.15, 0.1}};
+  c.axis_mark_m = 0.15;
+  s.platform = placePlatform(c, s.mass_m, M_PI / 6);
+  s.reference_m = {-0.3, 0.3};
+  s.reference_platform = placePlatform(c, s.reference_m, 0);
+  for (std::size_t i = 0; i < s.cables.size(); ++i) s.cables[i].end_m = s.platform->attachments_m[i];
+  return s;
+}
+}  // namespace
+
+TEST(OSMesaPlatform, CablesReachTheAttachmentPointsAndTheBodyAndThetaMarkAreDrawn) {
+  const Scene scene = platformScene();
+  auto backend = makeOSMesaBackend(kSize, kSize);
+  Frame f;
+  backend->draw(scene, f);
+  const Viewport vp = fitViewport(scene, kSize, kSize);
+  const Sampler s{f, vp};
+  // Taut cables 1 and 3 are solid in their colour up to near P_i (fraction
+  // 0.9 of A_i -> P_i, clear of the pulley and of the 4.5 px attachment
+  // dot), and not where a cable to the centre X would run (fraction 0.9 of
+  // A_i -> X, which lies 8 px or more off the cable to P_i here).
+  for (int idx : {0, 2}) {
+    const auto& cab = scene.cables[idx];
+    const auto a = vp.toPixel(cab.anchor_m), p = vp.toPixel(cab.end_m), x = vp.toPixel(scene.mass_m);
+    const auto* near_end = s.at(a[0] + 0.9 * (p[0] - a[0]), a[1] + 0.9 * (p[1] - a[1]));
+    EXPECT_LE(channelDistance(near_end, cab.color), kCoreColourTol) << "cable " << idx + 1 << " near P_i: " << rgb(near_end);
+    const double gx = a[0] + 0.9 * (x[0] - a[0]), gy = a[1] + 0.9 * (x[1] - a[1]);
+    const double ux = p[0] - a[0], uy = p[1] - a[1], len = std::hypot(ux, uy);
+    const double off_px = std::abs((gx - a[0]) * uy - (gy - a[1]) * ux) / len;   // distance from the cable's axis
+    ASSERT_GT(off_px, kAwayFromLine_px) << "the test's geometry: the centre-bound cable must be off the drawn one";
+    EXPECT_GT(channelDistance(s.at(gx, gy), cab.color), kLikeColourTol)
+        << "cable " << idx + 1 << " colour where a cable to the centre would be: " << rgb(s.at(gx, gy));
+  }
+  // Each attachment point: a dark dot (the mass's colour, R, G, B < 60).
+  for (const auto& P : scene.platform->attachments_m) {
+    const auto o = vp.toPixel(P);
+    const auto* dot = s.at(o[0], o[1]);
+    EXPECT_TRUE(dot[0] < 60 && dot[1] < 60 && dot[2] < 60) << "attachment dot at " << o[0] << ", " << o[1] << ": " << rgb(dot);
+  }
+  // The theta mark: dark (the mass's near-black, R, G, B < 60) halfway
+  // from X to its end, and the body's light fill beside it, off the mark
+  // (10 px along the platform's y axis), bluish-grey, not the background.
+  const auto o = vp.toPixel(scene.platform->center_m), e = vp.toPixel(scene.platform->axis_end_m);
+  const auto* mark = s.at(0.5 * (o[0] + e[0]), 0.5 * (o[1] + e[1]));
+  EXPECT_TRUE(mark[0] < 60 && mark[1] < 60 && mark[2] < 60) << "theta mark colour " << rgb(mark);
+  const double th = scene.platform->theta_rad;
+  const auto* fill = s.at(0.5 * (o[0] + e[0]) - 10 * std::sin(th), 0.5 * (o[1] + e[1]) - 10 * std::cos(th));
+  EXPECT_GT(fill[2], fill[0] + 10) << "platform fill " << rgb(fill);
+  EXPECT_GT(std::abs(fill[0] - kBackgroundRGB[0]), 20) << "platform fill is not the background: " << rgb(fill);
+  // No point-mass disc: the mass's disc would be dark out to 0.014 m (5 px
+  // here); the platform's centre dot is 2.8 px in a 4 px white rim, so
+  // 4.5 px from X, away from the mark (along -x of the platform), is not
+  // dark.
+  const auto* beside = s.at(o[0] - 4.5 * std::cos(th), o[1] + 4.5 * std::sin(th));
+  EXPECT_FALSE(beside[0] < 60 && beside[1] < 60 && beside[2] < 60) << "a mass disc drawn under the platform: " << rgb(beside);
+  // The reference pose: its faint outline is drawn somewhere on its edge
+  // from vertex 1 to 2 (dashed: look along the edge for a pixel redder than
+  // the background and than it is blue).
+  const auto r0 = vp.toPixel(scene.reference_platform->outline_m[0]), r1 = vp.toPixel(scene.reference_platform->outline_m[1]);
+  int orange = 0;
+  for (double u = 0.1; u <= 0.9; u += 0.01) {
+    const auto* p = s.at(r0[0] + u * (r1[0] - r0[0]), r0[1] + u * (r1[1] - r0[1]));
+    orange += p[0] - p[2] > 40;
+  }
+  EXPECT_GT(orange, 20) << "the reference outline's dashes along its first edge (81 samples)";
+}

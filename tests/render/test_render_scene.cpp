@@ -5,6 +5,7 @@
 #include <cddr/render/scene.hpp>
 #include <cddr/render/timeseries.hpp>
 #include <cddr/render/overlay.hpp>
+#include <cddr/robot.hpp>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <cstring>
+#include <tuple>
 
 using namespace cddr::render;
 
@@ -145,6 +147,17 @@ t::SyntheticRun withTrajectory(std::vector<std::string> keys) {
 }
 const std::vector<Vec2> kPoints = {{0.0, 0.0}, {0.1, 0.0}, {0.1, 0.1}, {0.0, 0.0}};
 const char* kPointsYaml = "trajectory.points=[[0, 0], [0.1, 0], [0.1, 0.1], [0, 0]]";
+
+/// 1280x720: the scale where the overlay's sizes are specified (u = 1).
+constexpr int kW = 1280, kH = 720;
+/// The overlay of `s` alone, on a frame of the background colour.
+Frame overlayOnly(const Scene& s, TextRenderer& text) {
+  Frame f;
+  f.resize(kW, kH);
+  for (std::size_t i = 0; i < f.rgba.size(); ++i) f.rgba[i] = i % 4 == 3 ? 255 : kBackgroundRGB[i % 4];
+  drawOverlay(f, s, text);
+  return f;
+}
 }  // namespace
 
 TEST(Scene, WaypointsAndLinesMarkTheirPointsOtherTypesNone) {
@@ -192,17 +205,8 @@ TEST(Overlay, NumbersEachWaypointBesideItsMarkerAndAddsALegendEntry) {
   const Scene with = buildScene(makeSceneContext(sc, ts), ts, 0.2);
   Scene without = with;
   without.waypoints_m.clear();
-  // 1280x720: the scale where the overlay's sizes are specified (u = 1).
-  constexpr int kW = 1280, kH = 720;
   TextRenderer text;
-  auto draw = [&](const Scene& s) {
-    Frame f;
-    f.resize(kW, kH);
-    for (std::size_t i = 0; i < f.rgba.size(); ++i) f.rgba[i] = i % 4 == 3 ? 255 : kBackgroundRGB[i % 4];
-    drawOverlay(f, s, text);
-    return f;
-  };
-  const Frame a = draw(with), b = draw(without);
+  const Frame a = overlayOnly(with, text), b = overlayOnly(without, text);
   const Viewport vp = fitViewport(with, kW, kH);
   // Label text starts 9 px right of and has its baseline 9 px above the
   // marker centre; at 15 px a digit is within 12 px up from the baseline and
@@ -230,4 +234,267 @@ TEST(Overlay, NumbersEachWaypointBesideItsMarkerAndAddsALegendEntry) {
     for (int x = vp.area_width_px; x < kW; ++x)
       panel_diff += std::memcmp(a.pixel(x, y), b.pixel(x, y), 3) != 0;
   EXPECT_GT(panel_diff, 50) << "legend entry for the waypoints";
+}
+
+// ------------------------------------------------------------ rigid platforms
+
+namespace {
+
+/// The rectangle of attachments used below, counter-clockwise from the
+/// lower left, on the synthetic 4-cable run (the paper's 0.658 m square).
+const std::vector<std::array<double, 2>> kRectangle = {{-0.06, -0.04}, {0.06, -0.04}, {0.06, 0.04}, {-0.06, 0.04}};
+
+t::SyntheticRun platformRun() {
+  t::SyntheticRun p;
+  p.cables = 4;
+  p.attachments = kRectangle;
+  return p;
+}
+
+/// The simulator's own attachment points P_i (cddr::Robot, the library the
+/// plants use), for the scene's scenario at pose (x, y, theta): an
+/// independent computation of what the scene draws.
+cddr::Robot robotOf(const cddr::scenario::Scenario& sc) {
+  cddr::RobotParams rp;
+  for (const auto& a : cddr::scenario::anchorPositions(sc.robot)) rp.anchors_m.emplace_back(a[0], a[1]);
+  rp.pulleys.assign(rp.anchors_m.size(), cddr::Pulley{});
+  cddr::PlatformParams pf;
+  pf.inertia_kgm2 = sc.robot.platform.inertia;
+  for (const auto& b : sc.robot.platform.attachments) pf.attachments_m.emplace_back(b[0], b[1]);
+  rp.platform = pf;
+  return cddr::Robot(rp);
+}
+
+// The scene's P_i = X + R(theta) b_i and the library's are the same
+// arithmetic on the same doubles in a different order: a few ulps of
+// numbers below 1 m.
+constexpr double kPoseGeometryTol_m = 1e-12;
+
+bool samePoint(const Vec2& a, const Vec2& b, double tol) {
+  return std::abs(a[0] - b[0]) <= tol && std::abs(a[1] - b[1]) <= tol;
+}
+std::string shown(const Vec2& p) {
+  std::ostringstream s;
+  s.precision(15);
+  s << "(" << p[0] << ", " << p[1] << ")";
+  return s.str();
+}
+
+}  // namespace
+
+TEST(PlatformOutline, AttachmentsInConvexOrderAreTheOutlineEitherWayRound) {
+  const std::vector<Vec2> ccw = {{-0.1, -0.05}, {0.1, -0.05}, {0.1, 0.05}, {-0.1, 0.05}};
+  EXPECT_EQ(platformOutline(ccw, 0.01), ccw);
+  const std::vector<Vec2> cw = {{0.1, -0.05}, {-0.1, -0.05}, {-0.1, 0.05}, {0.1, 0.05}};
+  EXPECT_EQ(platformOutline(cw, 0.01), cw) << "clockwise, starting at another corner";
+  const std::vector<Vec2> triangle = {{0, 0.1}, {-0.08, -0.05}, {0.08, -0.05}};
+  EXPECT_EQ(platformOutline(triangle, 0.01), triangle);
+}
+
+TEST(PlatformOutline, CrossedOrderGivesTheConvexHull) {
+  // The order 1, 3, 2, 4 of the rectangle crosses itself (a bow tie): the
+  // outline is the rectangle, counter-clockwise.
+  const std::vector<Vec2> bowtie = {{-0.1, -0.05}, {0.1, 0.05}, {0.1, -0.05}, {-0.1, 0.05}};
+  const std::vector<Vec2> hull = platformOutline(bowtie, 0.01);
+  ASSERT_EQ(hull.size(), 4u);
+  double area2 = 0;   // twice the signed area (shoelace)
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const auto &p = hull[i], &q = hull[(i + 1) % hull.size()];
+    area2 += p[0] * q[1] - q[0] * p[1];
+    EXPECT_NE(std::find(bowtie.begin(), bowtie.end(), p), bowtie.end()) << "hull vertex " << shown(p);
+  }
+  // The rectangle's area, 0.2 x 0.1 m, from exact binary-ish decimals:
+  // rounding of four products of order 1e-2.
+  EXPECT_NEAR(area2 / 2, 0.02, 1e-15) << "counter-clockwise, the whole rectangle";
+  // An interior attachment is not a vertex.
+  std::vector<Vec2> with_inner = bowtie;
+  with_inner.push_back({0.0, 0.01});
+  EXPECT_EQ(platformOutline(with_inner, 0.01).size(), 4u);
+}
+
+TEST(PlatformOutline, CollinearGivesARectangleAlongThemAndCoincidentASquareAroundTheCentre) {
+  const double h = 0.01;
+  // Attachments on the x axis from -0.1 to 0.1 (middle one between): the
+  // rectangle [-0.1 - h, 0.1 + h] x [-h, h].
+  const auto line = platformOutline({{-0.1, 0}, {0.1, 0}, {0.02, 0}}, h);
+  ASSERT_EQ(line.size(), 4u);
+  for (const auto& v : line) {
+    EXPECT_NEAR(std::abs(v[0]), 0.1 + h, 1e-15) << shown(v);
+    EXPECT_NEAR(std::abs(v[1]), h, 1e-15) << shown(v);
+  }
+  // All at the centre (a momentless platform), or all at one other point:
+  // the square of half side h around the centre.
+  for (const Vec2& at : {Vec2{0, 0}, Vec2{0.03, -0.02}}) {
+    const auto square = platformOutline({at, at, at, at}, h);
+    ASSERT_EQ(square.size(), 4u);
+    for (const auto& v : square) {
+      EXPECT_EQ(std::abs(v[0]), h) << shown(v);
+      EXPECT_EQ(std::abs(v[1]), h) << shown(v);
+    }
+  }
+}
+
+TEST(ScenePlatform, PolygonAndCableEndsAtThePoseAgreeWithTheLibrary) {
+  const auto dir = t::makeRun(t::scratchDir("scene_platform"), platformRun());
+  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto ts = TimeSeries::load(dir + "/timeseries.csv");
+  ASSERT_TRUE(ts.platform());
+  const auto ctx = makeSceneContext(sc, ts);
+  const auto anchors = cddr::scenario::anchorPositions(sc.robot);
+  const cddr::Robot robot = robotOf(sc);
+  using Col = cddr::runfiles::Column;
+  // At a row (t = 0.2 s: row 200 of the 1 kHz series) the pose is the CSV's
+  // numbers as they are; between rows (0.1234 s) the interpolated ones.
+  for (const double t_s : {0.2, 0.1234}) {
+    const Scene s = buildScene(ctx, ts, t_s);
+    ASSERT_TRUE(s.platform && s.reference_platform);
+    const double x = ts.interpolate(Col::X, t_s), y = ts.interpolate(Col::Y, t_s);
+    const double theta = ts.interpolate(Col::Theta, t_s);
+    const double xr = ts.interpolate(Col::XR, t_s), yr = ts.interpolate(Col::YR, t_s);
+    const double thetar = ts.interpolate(Col::ThetaR, t_s);
+    EXPECT_NEAR(s.platform->theta_rad, theta, kInterpTol);
+    EXPECT_NEAR(s.etheta_rad, ts.interpolate(Col::ETheta, t_s), kInterpTol);
+    const auto q = robot.pose(cddr::Vec2(x, y), theta), q_r = robot.pose(cddr::Vec2(xr, yr), thetar);
+    ASSERT_EQ(s.cables.size(), kRectangle.size());
+    ASSERT_EQ(s.platform->attachments_m.size(), kRectangle.size());
+    // The rectangle's attachments are in order: the outline is P_1 .. P_4,
+    // and the reference outline the same points at (X_R, theta_R).
+    ASSERT_EQ(s.platform->outline_m.size(), kRectangle.size());
+    ASSERT_EQ(s.reference_platform->outline_m.size(), kRectangle.size());
+    for (int i = 0; i < int(kRectangle.size()); ++i) {
+      const cddr::Vec2 p = robot.attachmentPoint(q, i), p_r = robot.attachmentPoint(q_r, i);
+      const Vec2 P{p.x(), p.y()}, P_r{p_r.x(), p_r.y()};
+      EXPECT_TRUE(samePoint(s.cables[i].end_m, P, kPoseGeometryTol_m))
+          << "t = " << t_s << ", cable " << i + 1 << " ends at " << shown(s.cables[i].end_m) << ", the library's P_i is "
+          << shown(P) << " (tolerance " << kPoseGeometryTol_m << " m)";
+      EXPECT_TRUE(samePoint(s.platform->attachments_m[i], P, kPoseGeometryTol_m)) << "t = " << t_s << ", P_" << i + 1;
+      EXPECT_TRUE(samePoint(s.platform->outline_m[i], P, kPoseGeometryTol_m)) << "t = " << t_s << ", outline vertex " << i + 1;
+      EXPECT_TRUE(samePoint(s.reference_platform->outline_m[i], P_r, kPoseGeometryTol_m))
+          << "t = " << t_s << ", reference outline vertex " << i + 1 << " at " << shown(s.reference_platform->outline_m[i])
+          << ", the library's P_i(X_R, theta_R) is " << shown(P_r);
+      EXPECT_EQ(s.cables[i].anchor_m[0], anchors[i][0]);
+      EXPECT_EQ(s.cables[i].anchor_m[1], anchors[i][1]);
+    }
+    // The theta mark: from X along the platform's x axis, to the outline's
+    // far side (b_x = 0.06 m), so at angle theta.
+    const Vec2 d{s.platform->axis_end_m[0] - x, s.platform->axis_end_m[1] - y};
+    EXPECT_NEAR(std::atan2(d[1], d[0]), theta, 1e-12) << "the mark's direction is theta";
+    EXPECT_NEAR(std::hypot(d[0], d[1]), 0.06, kPoseGeometryTol_m) << "the mark reaches the outline's +x side";
+    EXPECT_TRUE(samePoint(s.platform->center_m, {x, y}, 0)) << "the centre is X";
+  }
+}
+
+TEST(ScenePlatform, QuarterTurnByHand) {
+  // A series held at X = (0.1, -0.05) m, theta = pi/2: R(theta) b = (-b_y, b_x),
+  // so P_1 = (0.1 + 0.04, -0.05 - 0.06) and so on; cos(pi/2) = 6e-17 in
+  // doubles, far below the tolerance.
+  const auto dir = t::makeRun(t::scratchDir("scene_platform_quarter"), platformRun());
+  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto names = cddr::runfiles::header(4, false, /*platform=*/true);
+  std::string text = joined(names);
+  for (const double t : {0.0, 1.0}) {
+    std::vector<std::string> cells;
+    for (const auto& n : names) {
+      std::ostringstream v;
+      v.precision(17);
+      v << (n == "t_s" ? t : n == "x_m" ? 0.1 : n == "y_m" ? -0.05 : n == "theta_rad" ? M_PI / 2 : n == "t1_N" ? 1.0 : 0.0);
+      cells.push_back(v.str());
+    }
+    text += joined(cells);
+  }
+  const auto ts = TimeSeries::parse(text, "quarter.csv");
+  const Scene s = buildScene(makeSceneContext(sc, ts), ts, 0.5);
+  ASSERT_TRUE(s.platform);
+  for (std::size_t i = 0; i < kRectangle.size(); ++i) {
+    const Vec2 expected{0.1 - kRectangle[i][1], -0.05 + kRectangle[i][0]};
+    EXPECT_TRUE(samePoint(s.cables[i].end_m, expected, kPoseGeometryTol_m))
+        << "cable " << i + 1 << ": found " << shown(s.cables[i].end_m) << ", expected " << shown(expected);
+  }
+  EXPECT_TRUE(samePoint(s.platform->axis_end_m, {0.1, -0.05 + 0.06}, kPoseGeometryTol_m))
+      << "the theta mark points up: " << shown(s.platform->axis_end_m);
+  // The reference pose is (0, 0, 0) in this series: the b_i themselves.
+  for (std::size_t i = 0; i < kRectangle.size(); ++i)
+    EXPECT_TRUE(samePoint(s.reference_platform->outline_m[i], {kRectangle[i][0], kRectangle[i][1]}, kPoseGeometryTol_m));
+}
+
+TEST(ScenePlatform, TheViewHoldsThePlatformAlongItsPath) {
+  const auto dir = t::makeRun(t::scratchDir("scene_platform_view"), platformRun());
+  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto ts = TimeSeries::load(dir + "/timeseries.csv");
+  const auto ctx = makeSceneContext(sc, ts);
+  for (double t_s = 0; t_s <= 0.5; t_s += 0.05) {
+    const Scene s = buildScene(ctx, ts, t_s);
+    ASSERT_TRUE(s.platform);
+    for (const auto& v : s.platform->outline_m) {
+      EXPECT_GE(v[0], ctx.view_m[0]); EXPECT_LE(v[0], ctx.view_m[2]);
+      EXPECT_GE(v[1], ctx.view_m[1]); EXPECT_LE(v[1], ctx.view_m[3]);
+    }
+  }
+}
+
+TEST(ScenePlatform, ScenarioAndColumnsMustAgree) {
+  t::SyntheticRun point_mass;
+  point_mass.cables = 4;   // as many cables as the platform's run: only the platform differs
+  const auto pm = t::makeRun(t::scratchDir("scene_agree_point"), point_mass);
+  const auto pf = t::makeRun(t::scratchDir("scene_agree_platform"), platformRun());
+  const auto sc_pm = cddr::scenario::loadScenario(pm + "/scenario.yaml");
+  const auto sc_pf = cddr::scenario::loadScenario(pf + "/scenario.yaml");
+  const auto ts_pm = TimeSeries::load(pm + "/timeseries.csv");
+  const auto ts_pf = TimeSeries::load(pf + "/timeseries.csv");
+  for (const auto& [sc, ts, expect] :
+       {std::tuple{&sc_pf, &ts_pm, "has no orientation column theta_rad but the scenario has robot.platform"},
+        std::tuple{&sc_pm, &ts_pf, "has the platform's orientation columns (theta_rad, ...) but the scenario has no"}}) {
+    try {
+      makeSceneContext(*sc, *ts);
+      FAIL() << "expected a refusal: " << expect;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("timeseries.csv"), std::string::npos) << "names the file: " << e.what();
+    }
+  }
+}
+
+TEST(ScenePlatform, PointMassSceneHasNoPlatformAndItsCablesEndAtX) {
+  const auto dir = t::makeRun(t::scratchDir("scene_point_mass"), {});
+  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto ts = TimeSeries::load(dir + "/timeseries.csv");
+  EXPECT_FALSE(ts.platform());
+  const auto ctx = makeSceneContext(sc, ts);
+  EXPECT_TRUE(ctx.attachments_b_m.empty());
+  const Scene s = buildScene(ctx, ts, 0.2);
+  EXPECT_FALSE(s.platform);
+  EXPECT_FALSE(s.reference_platform);
+  for (const auto& c : s.cables) EXPECT_EQ(c.end_m, s.mass_m);
+}
+
+TEST(Overlay, PlatformShowsThetaAndItsErrorBesideThePositionError) {
+  const auto dir = t::makeRun(t::scratchDir("overlay_platform"), platformRun());
+  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto ts = TimeSeries::load(dir + "/timeseries.csv");
+  const Scene with = buildScene(makeSceneContext(sc, ts), ts, 0.2);
+  Scene without = with;
+  without.platform.reset();
+  without.reference_platform.reset();
+  TextRenderer text;
+  const Frame a = overlayOnly(with, text), b = overlayOnly(without, text);
+  // The theta line sits 24 px under the e_x, e_y line: the panel's text
+  // starts 24 px right of the drawing area, the e_x line's baseline is at
+  // 40 + 44 + 48 + 28 = 160 px (title, time, |e|); rows 170 .. 186 hold the
+  // theta line's glyphs (16 px font, baseline 184) and nothing without it.
+  const Viewport vp = fitViewport(with, kW, kH);
+  int ink_with = 0, ink_without = 0;
+  for (int y = 170; y <= 186; ++y)
+    for (int x = vp.area_width_px + 24; x < vp.area_width_px + 300; ++x) {
+      ink_with += a.pixel(x, y)[0] < 150;
+      ink_without += b.pixel(x, y)[0] < 150;
+    }
+  EXPECT_GT(ink_with, 100) << "the theta line's glyphs";
+  EXPECT_EQ(ink_without, 0) << "a point mass's panel has no theta line";
+  // The numbers shown are the columns' (theta_rad, etheta_rad) at t, in
+  // degrees; the CSV holds 10 significant digits, so 1e-6 deg is loose.
+  const double theta_deg = with.platform->theta_rad * 180 / M_PI, etheta_deg = with.etheta_rad * 180 / M_PI;
+  EXPECT_NEAR(theta_deg, 0.1 * std::sin(2 * M_PI * 0.2 / 0.5) * 180 / M_PI - 0.01 * std::cos(2 * M_PI * 0.2 / 0.5) * 180 / M_PI,
+              1e-6)
+      << "theta shown from the theta_rad column (CSV written with 10 digits)";
+  EXPECT_NEAR(etheta_deg, 0.01 * std::cos(2 * M_PI * 0.2 / 0.5) * 180 / M_PI, 1e-6);
 }

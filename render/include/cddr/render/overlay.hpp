@@ -1,7 +1,9 @@
 // The text-and-bars overlay composited onto a frame on the CPU: time,
 // tracking error |e| (mm, the quantity of Figs. 8-11a), and one bar per cable
-// tension t_i with its value (Figs. 9c/11c), plus anchor labels. Text is
-// rendered with FreeType (DejaVu Sans).
+// tension t_i with its value (Figs. 9c/11c), plus anchor labels; for a rigid
+// platform also theta and its error e_theta in degrees, under the position
+// error, and the platform's legend entries. Text is rendered with FreeType
+// (DejaVu Sans).
 #pragma once
 
 #include "cddr/render/backend.hpp"

@@ -9,11 +9,19 @@
 // so far, the reference point X_R(t) and the point mass X(t); for the
 // `waypoints` and `lines` trajectories, a marker at each of trajectory.points
 // (numbered by the overlay).
+//
+// A rigid platform (robot.platform, beyond the paper) replaces the point
+// mass by its outline at the pose (x, y, theta) of the time series, with its
+// attachment points P_i = X + R(theta) b_i marked and a mark along its x
+// axis; cable i runs from A_i to P_i; the reference pose (X_R, theta_R) is
+// drawn as a faint outline. R(theta) = [cos -sin; sin cos] (cddr/robot.hpp,
+// "Rigid platform").
 #pragma once
 
 #include "cddr/render/timeseries.hpp"
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +58,15 @@ struct SceneCable {
   Color color;                ///< tensionColor(), or grey when slack
 };
 
+/// A rigid platform placed at a pose, in world coordinates.
+struct ScenePlatform {
+  Vec2 center_m{};                 ///< X, the centre of mass (the platform frame's origin)
+  double theta_rad = 0;            ///< orientation
+  std::vector<Vec2> outline_m;     ///< platformOutline() placed at (X, theta)
+  std::vector<Vec2> attachments_m; ///< P_i = X + R(theta) b_i, in cable order
+  Vec2 axis_end_m{};               ///< the theta mark runs from X to here, along R(theta) e_x
+};
+
 struct Scene {
   double time_s = 0;
   std::vector<Vec2> base_polygon_m;       ///< the anchors, in order
@@ -64,6 +81,11 @@ struct Scene {
   /// (empty for the other types): a marker each, numbered from 1.
   std::vector<Vec2> waypoints_m;
   Vec2 error_m{};                          ///< e = X_R - X
+  /// A platform's run: the platform at (X, theta) and the reference pose at
+  /// (X_R, theta_R); the cables end at platform.attachments_m. Empty for a
+  /// point mass.
+  std::optional<ScenePlatform> platform, reference_platform;
+  double etheta_rad = 0;                   ///< e_theta = theta_R - theta (platform only)
   double tension_scale_N = 1;             ///< colour-map top (max over the run)
   /// World rectangle to show (m): min x, min y, max x, max y.
   std::array<double, 4> view_m{-1, -1, 1, 1};
@@ -93,7 +115,28 @@ struct SceneContext {
   std::vector<Vec2> waypoints_m;         ///< waypointMarkers(scenario)
   double tension_scale_N = 1;            ///< max actual/commanded tension of the run
   std::array<double, 4> view_m{-1, -1, 1, 1};
+  /// A platform's run: the attachments b_i (platform frame, cable order),
+  /// the outline and the theta mark's length, all from robot.platform.
+  /// Empty attachments: the point mass.
+  std::vector<Vec2> attachments_b_m;
+  std::vector<Vec2> platform_outline_b_m;  ///< platformOutline(attachments_b_m, degenerate half size)
+  double axis_mark_m = 0;                  ///< length of the theta mark from X
 };
+
+/// The platform's outline in its own frame, from the attachments b_i: the
+/// b_i in their order when that order goes round a convex polygon (either
+/// way); else their convex hull (counter-clockwise); when they are collinear,
+/// a rectangle along their segment, `half_size_m` to either side; when they
+/// all coincide, a square of half side `half_size_m` around the centre (the
+/// frame's origin, where a momentless platform's cables meet).
+std::vector<Vec2> platformOutline(const std::vector<Vec2>& b_m, double half_size_m);
+
+/// p given in the platform frame, in the world at pose (X, theta):
+/// X + R(theta) p.
+Vec2 platformToWorld(const Vec2& X_m, double theta_rad, const Vec2& p_m);
+
+/// The context's platform placed at (X, theta).
+ScenePlatform placePlatform(const SceneContext& context, const Vec2& X_m, double theta_rad);
 
 /// The points to mark on the drawings of a run: trajectory.points when
 /// trajectory.type is `waypoints` or `lines`, else none. The frames and the
@@ -110,12 +153,15 @@ struct WaypointLabel {
 std::vector<WaypointLabel> waypointLabels(const std::vector<Vec2>& waypoints_m, double same_m);
 
 /// Build the context from the scenario (anchors, pulley radius, name,
-/// waypoint markers) and the series (reference path, tension scale). Throws if the anchor count differs
-/// from the number of t<i>_N columns.
+/// waypoint markers, a platform's attachments) and the series (reference
+/// path, tension scale). Throws if the anchor count differs from the number
+/// of t<i>_N columns, or if the scenario has a platform and the series no
+/// orientation columns, or the other way round.
 SceneContext makeSceneContext(const scenario::Scenario& scenario, const TimeSeries& series);
 
 /// The scene at time t_s: continuous columns interpolated linearly between
-/// rows, slack flags from the nearest row, traced path = all rows up to t_s.
+/// rows, slack flags from the nearest row, traced path = all rows up to t_s
+/// (of X, a platform's centre).
 Scene buildScene(const SceneContext& context, const TimeSeries& series, double t_s);
 
 }  // namespace cddr::render

@@ -26,6 +26,8 @@ class TimeSeries {
   int numCables() const { return m_num_cables; }
   /// F_V is in N m (controller.virtual_input: torque), else N.
   bool torqueReading() const { return m_torque_reading; }
+  /// A rigid platform's run: the orientation columns (theta_rad, ...) are there.
+  bool platform() const { return m_platform; }
   std::size_t numRows() const { return m_time_s.size(); }
   const std::vector<double>& time_s() const { return m_time_s; }
   double startTime_s() const { return m_time_s.front(); }
@@ -56,6 +58,7 @@ class TimeSeries {
   std::vector<double> m_time_s;
   int m_num_cables = 0;
   bool m_torque_reading = false;
+  bool m_platform = false;
 };
 
 /// summary.json, as the run-output contract defines it (run_files.hpp).
