@@ -139,6 +139,8 @@ bool jerkLimited(const scenario::TrajectoryConfig& t) {
 /// (summary.json: "1 ms samples").
 constexpr double kPreflightSample_s = 1e-3;
 
+constexpr double kDegPerRad = 180.0 / M_PI;
+
 }  // namespace
 
 std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scenario::Scenario& sc,
@@ -149,7 +151,10 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
   // 10 x, 11 y, then t_i (n), tcmd_i (n), tau_i (n), then the reference's
   // |V_R| (from vxr, vyr), |Xdd_R| (from xrdd, yrdd), and the jerk by finite
   // difference of Xdd_R to the next row, |dXdd_R| / dt, with its time, the
-  // midpoint of the two rows (NaN on the last row).
+  // midpoint of the two rows (NaN on the last row); a platform's run adds
+  // theta, theta_R and e_theta in degrees, the moment entry of F_V and the
+  // moment asked of the allocator.
+  const bool platform = ts.platform();
   {
     std::ofstream d(fs::path(plots_dir) / "plots.dat");
     if (!d) throw std::runtime_error("cannot write '" + (fs::path(plots_dir) / "plots.dat").string() + "'");
@@ -158,7 +163,11 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
     for (Cab p : {Cab::Tension, Cab::TensionCmd})
       for (int i = 1; i <= n; ++i) d << " " << runfiles::columnName(p, i);
     for (int i = 1; i <= n; ++i) d << " " << runfiles::columnName(Cab::Torque, i);
-    d << " speed_r_mps accel_r_mps2 t_mid_s jerk_r_fd_mps3\n";
+    d << " speed_r_mps accel_r_mps2 t_mid_s jerk_r_fd_mps3";
+    if (platform)
+      d << " theta_deg thetar_deg etheta_deg " << runfiles::columnName(Col::FVm, ts.torqueReading()) << " "
+        << runfiles::columnName(Col::Moment);
+    d << "\n";
     std::vector<const std::vector<double>*> cols = {
         &ts.column(Col::Time), &ts.column(Col::XR), &ts.column(Col::YR), &ts.column(Col::XRdd),
         &ts.column(Col::YRdd), &ts.column(Col::Ex), &ts.column(Col::Ey), &ts.column(Col::FVx),
@@ -183,11 +192,19 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
         std::snprintf(buf, sizeof buf, " %.7g", v);   // NaN as "nan": gnuplot leaves the point out
         d << buf;
       }
+      if (platform)
+        for (double v : {ts.column(Col::Theta)[r] * kDegPerRad, ts.column(Col::ThetaR)[r] * kDegPerRad,
+                         ts.column(Col::ETheta)[r] * kDegPerRad, ts.column(Col::FVm)[r], ts.column(Col::Moment)[r]}) {
+          std::snprintf(buf, sizeof buf, " %.7g", v);
+          d << buf;
+        }
       d << "\n";
     }
   }
   const int c_t = 12, c_tcmd = 12 + n, c_tau = 12 + 2 * n;
   const int c_speed = 12 + 3 * n, c_accel = c_speed + 1, c_tmid = c_speed + 2, c_jerk = c_speed + 3;
+  const int c_theta = c_jerk + 1, c_thetar = c_jerk + 2, c_etheta = c_jerk + 3, c_fvm = c_jerk + 4,
+            c_moment = c_jerk + 5;   // platform only
 
   const std::string name = gpText(sc.name);
   const std::string fig_err = n == 3 ? (sc.controller.feedforward ? "Fig. 9a" : "Fig. 8")
@@ -354,6 +371,38 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
     g << "unset multiplot\n" << unshade << "set lmargin -1\nset rmargin -1\n";
   }
 
+  // A platform's orientation (beyond the paper): theta against theta_R, the
+  // error e_theta, and the moment row of the virtual wrench beside the
+  // moment asked of the allocator (the third row of S T).
+  if (platform) {
+    // After the XY (and limits) plots: their labels, ratio, offsets and size reset.
+    g << "\n" << header(o) << "set key inside top right\n";
+    out("orientation.png", "Platform orientation {/Symbol q} (solid) and reference {/Symbol q}_R (dash)",
+        "orientation (deg)");
+    g << pre.str() << "plot 'plots.dat' u 1:" << c_theta << " w l lw 2 lc rgb '" << colorOf(0)
+      << "' t '{/Symbol q}', '' u 1:" << c_thetar << " w l lw 2 dt (12,6) lc rgb '" << colorOf(1)
+      << "' t '{/Symbol q}_R'" << pre_key.str() << "\n" << unshade;
+
+    out("orientation_error.png", "Orientation error e_{/Symbol q} = {/Symbol q}_R - {/Symbol q}",
+        "error (deg)");
+    g << shade.str() << pre.str() << "plot 'plots.dat' u 1:" << c_etheta << " w l lw 2 lc rgb '" << colorOf(0)
+      << "' t 'e_{/Symbol q}', 0 w l lw 1 lc rgb '#999999' notitle" << shade_keys.str() << pre_key.str() << "\n"
+      << unshade;
+
+    // Under the torque reading F_V = S tau: its moment entry is in N m^2,
+    // the allocator's moment in N m, so each gets its own axis.
+    const bool torque = ts.torqueReading();
+    out("moment.png", "Moment: virtual wrench M_V (thick) and asked of the allocator (thin dashed)",
+        torque ? "allocator moment (N m)" : "moment (N m)");
+    if (torque) g << "set y2label 'M_V = (S {/Symbol t})_3 (N m^2, torque reading)'\nset y2tics nomirror\n";
+    g << shade.str() << pre.str() << "plot 'plots.dat' u 1:" << c_fvm << (torque ? " axes x1y2" : "")
+      << " w l lw 2.2 lc rgb '" << colorOf(0) << "' t '" << (torque ? "M_V (fvm\\_Nm2)" : "M_V (fvm\\_Nm)")
+      << "', '' u 1:" << c_moment << " w l lw 1.2 dt (3,3) lc rgb '" << colorOf(1)
+      << "' t 'allocator (moment\\_Nm)', 0 w l lw 1 lc rgb '#999999' notitle" << shade_keys.str() << pre_key.str()
+      << "\n" << unshade;
+    if (torque) g << "unset y2label\nunset y2tics\n";
+  }
+
   const std::string script = "plots.gp";
   {
     std::ofstream f(fs::path(plots_dir) / script);
@@ -365,6 +414,7 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
                                     "virtual_force.png",      "cable_tensions.png",         "motor_torques.png",
                                     "path.png"};
   if (limits) files.push_back("reference_limits.png");
+  if (platform) files.insert(files.end(), {"orientation.png", "orientation_error.png", "moment.png"});
   for (const std::string& f : files) {
     const fs::path p = fs::path(plots_dir) / f;
     if (!fs::exists(p) || fs::file_size(p) == 0)

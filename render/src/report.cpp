@@ -96,6 +96,13 @@ std::string parametersTable(const scenario::Scenario& s) {
   row(h, "pulley radius r", num(s.robot.pulley.radius), "m");
   row(h, "pulley inertia J<sub>i</sub>", num(s.robot.pulley.inertia), "kg m&sup2;");
   row(h, "pulley damping c<sub>i</sub>", num(s.robot.pulley.damping), "N m s");
+  if (!s.robot.platform.attachments.empty()) {
+    std::string b;
+    for (std::size_t i = 0; i < s.robot.platform.attachments.size(); ++i)
+      b += (i ? ", " : "") + std::string("b") + std::to_string(i + 1) + " " + point(s.robot.platform.attachments[i]);
+    row(h, "platform inertia I<sub>G</sub>", num(s.robot.platform.inertia), "kg m&sup2;");
+    row(h, "platform attachments b<sub>i</sub>", b, "m (platform frame)");
+  }
   row(h, "cable model", esc(s.robot.cable.model) +
                             (s.robot.cable.model == "elastic" ? " (EA " + num(s.robot.cable.stiffness_EA) + " N, damping " + num(s.robot.cable.damping) + " N s/m)" : ""));
   std::string traj = esc(s.trajectory.type) + ", centre " + point(s.trajectory.center);
@@ -139,8 +146,22 @@ std::string parametersTable(const scenario::Scenario& s) {
             num(t.phase_deg) + "&deg;, ramp " + num(t.ramp) + " s, duration " + num(t.duration) + " s";
   }
   row(h, "trajectory", traj);
-  row(h, "controller", esc(s.controller.law) + ", K<sub>P</sub> " + num(s.controller.kp) + ", K<sub>D</sub> " +
-                           num(s.controller.kd) + ", feedforward " + (s.controller.feedforward ? "on" : "off") +
+  if (!s.robot.platform.attachments.empty()) {
+    const auto& o = s.trajectory.orientation;
+    row(h, "orientation reference &theta;<sub>R</sub>",
+        esc(o.profile) + ", &theta;<sub>R</sub>(0) " + num(o.theta0_deg) + "&deg;" +
+            (o.profile == "follow_path" ? ", turn over the path " + num(o.amplitude_deg) + "&deg;" : ""));
+  }
+  // Per-axis gains ([x, y(, theta)]) when the scenario gives them so.
+  auto gains = [](double one, const std::vector<double>& axes) {
+    if (axes.empty()) return num(one);
+    std::string g = "[";
+    for (std::size_t i = 0; i < axes.size(); ++i) g += (i ? ", " : "") + num(axes[i]);
+    return g + "]";
+  };
+  row(h, "controller", esc(s.controller.law) + ", K<sub>P</sub> " + gains(s.controller.kp, s.controller.kp_axes) +
+                           ", K<sub>D</sub> " + gains(s.controller.kd, s.controller.kd_axes) + ", feedforward " +
+                           (s.controller.feedforward ? "on" : "off") +
                            ", virtual input " + esc(s.controller.virtual_input) +
                            (s.controller.rate_hz > 0 ? ", " + num(s.controller.rate_hz) + " Hz" : ", continuous"));
   row(h, "allocator", esc(s.allocator.method) + ", tension " + num(s.allocator.min_tension) + " .. " +
@@ -271,14 +292,21 @@ std::string writeRunReport(const std::string& run_dir) {
   const fs::path d(run_dir);
   std::ostringstream h;
   h << pageStart(r.sc.name + " - cddr run report");
+  const bool platform = !r.sc.robot.platform.attachments.empty();
   h << "<h1>" << esc(r.sc.name) << "</h1>\n<p class=\"sub\">" << esc(r.sc.description) << "<br>plant: <b>"
-    << esc(r.plant()) << "</b>; " << r.cables() << " cables; feedforward " << (r.ff() ? "on" : "off")
+    << esc(r.plant()) << "</b>; " << r.cables() << " cables" << (platform ? " on a rigid platform" : "")
+    << "; feedforward " << (r.ff() ? "on" : "off")
     << (r.sum.completed ? "" : "; <span class=\"bad\">run did not complete</span>") << "</p>\n";
 
   if (fs::exists(d / "video.mp4"))
     h << "<h2>Animation</h2>\n<video src=\"video.mp4\" controls loop preload=\"metadata\" width=\""
       << r.sc.output.video.width << "\"></video>\n<p class=\"sub\">Cables coloured by tension (grey dashed = slack); "
-      << "red mark = pulley angle &beta;<sub>i</sub>; orange ring = reference X<sub>R</sub>(t).</p>\n";
+      << "red mark = pulley angle &beta;<sub>i</sub>; orange ring = reference X<sub>R</sub>(t)"
+      << (platform ? "; the platform drawn at its pose with the cables at its attachment points P<sub>i</sub> (dots) and "
+                     "its x axis (dark arrow, &theta;), the reference pose (X<sub>R</sub>, &theta;<sub>R</sub>) as a "
+                     "faint dashed outline"
+                   : "")
+      << ".</p>\n";
 
   h << "<h2>Summary</h2>\n<table>\n";
   for (const auto& sr : kSummaryRows)
@@ -294,7 +322,11 @@ std::string writeRunReport(const std::string& run_dir) {
                      {"reference_acceleration.png", "Reference acceleration (Fig. 7b)"},
                      {"path.png", "Path in the plane (Figs. 5, 6)"},
                      {"reference_limits.png", "Reference speed, acceleration and jerk (finite difference between "
-                                              "rows) against the trajectory's limits"}};
+                                              "rows) against the trajectory's limits"},
+                     {"orientation.png", "Platform orientation &theta; and its reference &theta;<sub>R</sub>"},
+                     {"orientation_error.png", "Orientation error e<sub>&theta;</sub> = &theta;<sub>R</sub> &minus; &theta;"},
+                     {"moment.png", "Moment row of the virtual wrench F<sub>V</sub> and the moment asked of the "
+                                    "allocator"}};
   bool any = false;
   for (const auto& p : plots)
     if (fs::exists(d / "plots" / p.file)) {

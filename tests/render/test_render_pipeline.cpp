@@ -301,3 +301,29 @@ TEST(Reports, PassedAndNotRunPreflightAreStatedAndOlderRunsStillRender) {
     EXPECT_NE(std::string(e.what()).find("missing key 'preflight_intervals'"), std::string::npos) << e.what();
   }
 }
+
+TEST(Reports, PlatformRunShowsItsOrientationAndMomentPlotsAndGeometry) {
+  t::SyntheticRun p;
+  p.duration_s = 0.2;
+  p.attachments = {{-0.06, -0.04}, {0.06, -0.04}, {0.0, 0.05}};
+  const auto dir = t::makeRun(t::scratchDir("report_platform"), p);
+  const auto r = plotsAndReport(dir);
+  const std::string html = readText(r.report_path);
+  for (const char* png : {"orientation.png", "orientation_error.png", "moment.png"}) {
+    EXPECT_NE(html.find(std::string("src=\"plots/") + png + "\""), std::string::npos) << png << " shown";
+    expectNonEmpty(fs::path(dir) / "plots" / png);
+  }
+  EXPECT_NE(html.find("platform attachments b<sub>i</sub>"), std::string::npos);
+  EXPECT_NE(html.find("b3 (0, 0.05)"), std::string::npos) << "the scenario's attachments, through the loader";
+  EXPECT_NE(html.find("K<sub>P</sub> [2000, 2000, 50]"), std::string::npos) << "per-axis gains";
+  EXPECT_NE(html.find("on a rigid platform"), std::string::npos);
+  for (const auto& ref : references(r.report_path))
+    EXPECT_TRUE(fs::exists(fs::path(dir) / ref)) << "report.html references missing file " << ref;
+  // A point-mass run's report has none of them.
+  t::SyntheticRun pm;
+  pm.duration_s = 0.2;
+  const auto dir_pm = t::makeRun(t::scratchDir("report_point_mass"), pm);
+  const std::string html_pm = readText(plotsAndReport(dir_pm).report_path);
+  for (const char* what : {"orientation.png", "moment.png", "rigid platform", "platform attachments", "&theta;"})
+    EXPECT_EQ(html_pm.find(what), std::string::npos) << what;
+}

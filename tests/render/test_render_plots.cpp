@@ -218,3 +218,104 @@ TEST(PlotsPath, WaypointsAreMarkedAndNumberedInTheXYPlot) {
   // A circle has none.
   EXPECT_FALSE(contains(plot("plots_path_circle", t::SyntheticRun{}).script, "$waypoints"));
 }
+
+// ------------------------------------------------------------ rigid platforms
+
+namespace {
+t::SyntheticRun platformRun() {
+  t::SyntheticRun p;
+  p.attachments = {{-0.06, -0.04}, {0.06, -0.04}, {0.0, 0.05}};
+  return p;
+}
+/// plots.dat's rows, split into cells (header line left out).
+std::vector<std::vector<std::string>> dataRows(const fs::path& dir, std::string& header_line) {
+  std::ifstream in(dir / "plots.dat");
+  std::getline(in, header_line);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream cells(line);
+    std::vector<std::string> row;
+    for (std::string c; cells >> c;) row.push_back(c);
+    rows.push_back(row);
+  }
+  return rows;
+}
+}  // namespace
+
+TEST(PlotsPlatform, OrientationErrorAndMomentPlotsExistWithTheirSeries) {
+  const Plotted p = plot("plots_platform", platformRun());
+  ASSERT_EQ(p.pngs.size(), 10u) << "the 7 plots and the platform's 3";
+  for (const char* png : {"orientation.png", "orientation_error.png", "moment.png"})
+    EXPECT_TRUE(hasPng(p, png)) << png;
+  // plots.dat: the platform's five columns after the point mass's
+  // 12 + 3n + 3 (1-based gnuplot numbering, n = 3 cables).
+  const int c_theta = 12 + 3 * 3 + 4;
+  const std::string theta = block(p.script, "orientation.png");
+  EXPECT_TRUE(contains(theta, "u 1:" + std::to_string(c_theta) + " w l")) << theta;
+  EXPECT_TRUE(contains(theta, "u 1:" + std::to_string(c_theta + 1) + " w l")) << theta;
+  EXPECT_TRUE(contains(theta, "t '{/Symbol q}_R'")) << theta;
+  const std::string err = block(p.script, "orientation_error.png");
+  EXPECT_TRUE(contains(err, "u 1:" + std::to_string(c_theta + 2) + " w l")) << err;
+  EXPECT_TRUE(contains(err, "set object 1 rect from 0.1, graph 0")) << "cable 2's slack shaded: " << err;
+  const std::string moment = block(p.script, "moment.png");
+  EXPECT_TRUE(contains(moment, "u 1:" + std::to_string(c_theta + 3) + " w l")) << moment;
+  EXPECT_TRUE(contains(moment, "u 1:" + std::to_string(c_theta + 4) + " w l")) << moment;
+  EXPECT_TRUE(contains(moment, "M_V (fvm\\_Nm)")) << moment;
+  EXPECT_FALSE(contains(moment, "x1y2")) << "one axis: both moments in N m under the force reading";
+  // The XY plot's settings do not leak into the plots over time after it:
+  // the last x label and terminal size set before them are time's and the
+  // plots' own.
+  const std::size_t at = p.script.find("set output 'orientation.png'");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(p.script.substr(p.script.rfind("set xlabel", at), 23), "set xlabel 'time t (s)'");
+  EXPECT_EQ(p.script.substr(p.script.rfind("set terminal", at), 34), "set terminal pngcairo size 900,500");
+  EXPECT_LT(p.script.rfind("set size ratio -1", at), p.script.rfind("set size noratio", at));
+
+  std::string header_line;
+  const auto rows = dataRows(p.dir, header_line);
+  ASSERT_TRUE(contains(header_line, "jerk_r_fd_mps3 theta_deg thetar_deg etheta_deg fvm_Nm moment_Nm")) << header_line;
+  // The synthetic series: theta_R = 0.1 sin(w t), e_theta = 0.01 cos(w t),
+  // theta = theta_R - e_theta (rad), moments 0.5 sin(2 w t) N m; plots.dat
+  // holds 7 significant digits (and the CSV 10): 1e-6 relative, and 1e-9
+  // absolute for values near zero.
+  const double w = 2 * M_PI / 0.5;
+  constexpr double kDataRelTol = 1e-6, kDataAbsTol = 1e-9;
+  ASSERT_EQ(rows.size(), 501u);
+  for (std::size_t k = 0; k < rows.size(); k += 50) {
+    ASSERT_EQ(int(rows[k].size()), c_theta + 4) << "row " << k;
+    const double t_s = k / 1000.0, deg = 180 / M_PI;
+    const double expect[5] = {(0.1 * std::sin(w * t_s) - 0.01 * std::cos(w * t_s)) * deg, 0.1 * std::sin(w * t_s) * deg,
+                              0.01 * std::cos(w * t_s) * deg, 0.5 * std::sin(2 * w * t_s), 0.5 * std::sin(2 * w * t_s)};
+    for (int j = 0; j < 5; ++j) {
+      const double found = std::stod(rows[k][c_theta - 1 + j]);
+      EXPECT_NEAR(found, expect[j], kDataRelTol * std::abs(expect[j]) + kDataAbsTol)
+          << "row " << k << ", platform column " << j + 1 << " of plots.dat";
+    }
+  }
+}
+
+TEST(PlotsPlatform, TorqueReadingPutsTheVirtualMomentOnItsOwnAxis) {
+  t::SyntheticRun run = platformRun();
+  run.overrides = {"controller.virtual_input=torque"};
+  const Plotted p = plot("plots_platform_torque", run);
+  const std::string moment = block(p.script, "moment.png");
+  EXPECT_TRUE(contains(moment, "axes x1y2")) << moment;
+  EXPECT_TRUE(contains(moment, "M_V (fvm\\_Nm2)")) << moment;
+  EXPECT_TRUE(contains(moment, "N m^2, torque reading")) << moment;
+  EXPECT_TRUE(contains(moment, "unset y2tics")) << "the second axis ends with its plot";
+  EXPECT_TRUE(hasPng(p, "moment.png"));
+}
+
+TEST(PlotsPlatform, PointMassPlotsAreUnchanged) {
+  const Plotted p = plot("plots_point_mass", t::SyntheticRun{});
+  EXPECT_EQ(p.pngs.size(), 7u);
+  for (const char* png : {"orientation.png", "orientation_error.png", "moment.png"}) {
+    EXPECT_FALSE(fs::exists(p.dir / png)) << png;
+    EXPECT_FALSE(contains(p.script, png)) << png;
+  }
+  std::string header_line;
+  const auto rows = dataRows(p.dir, header_line);
+  EXPECT_EQ(header_line.substr(header_line.size() - 15), " jerk_r_fd_mps3") << "the point mass's last column: " << header_line;
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front().size(), std::size_t(12 + 3 * 3 + 3));
+}

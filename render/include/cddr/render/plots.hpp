@@ -35,6 +35,12 @@ struct PlotOptions {
 ///                               difference of Xdd_R between rows, each
 ///                               against trajectory.max_speed,
 ///                               max_acceleration, max_jerk (s_curve only)
+/// and, for a rigid platform's run (the orientation columns), beyond the paper:
+///   orientation.png             theta and theta_R in degrees
+///   orientation_error.png       e_theta = theta_R - theta in degrees, slack shaded
+///   moment.png                  the moment row of F_V (fvm_Nm; fvm_Nm2 on its
+///                               own axis under the torque reading) and the
+///                               moment asked of the allocator (moment_Nm)
 /// Returns the PNG paths in that order. With `summary` saying the pre-flight
 /// check failed (preflight "failed"), its preflight_intervals are shaded in
 /// every plot over time. Throws std::runtime_error if gnuplot fails (with its
