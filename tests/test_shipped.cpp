@@ -62,7 +62,7 @@ TEST_P(ShippedScenario, RunsAndRendersEndToEnd) {
   // The run-output contract both ways on this run: every column read back
   // by its contract name, and summary.json read and written to the same text.
   const auto ts = cddr::render::TimeSeries::load((dir / cddr::runfiles::kTimeSeries).string());
-  EXPECT_EQ(ts.columnNames(), cddr::runfiles::header(ts.numCables(), ts.torqueReading()));
+  EXPECT_EQ(ts.columnNames(), cddr::runfiles::header(ts.numCables(), ts.torqueReading(), ts.platform()));
   std::ifstream in(dir / cddr::runfiles::kSummary, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
