@@ -1,6 +1,8 @@
 #include "cddr/workspace.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -34,15 +36,16 @@ bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const
   return countFeasible(robot, allocator, X, forces_N, static_load_N) == static_cast<int>(forces_N.size());
 }
 
-WorkspaceGrid wrenchFeasibleWorkspace(const Robot& robot, const TensionAllocator& allocator,
-                                      const WorkspaceGridParams& params) {
-  if (params.nx < 2 || params.ny < 2)
-    throw std::invalid_argument("workspace: grid " + std::to_string(params.nx) + " x " +
-                                std::to_string(params.ny) + " needs at least 2 x 2 points");
-  if (params.forces_N.empty()) throw std::invalid_argument("workspace: the force set is empty");
+namespace {
+/// The grid over the anchors' bounding box (row-major, x fastest), with
+/// every flag and count zero.
+WorkspaceGrid emptyGrid(const Robot& robot, int nx, int ny) {
+  if (nx < 2 || ny < 2)
+    throw std::invalid_argument("workspace: grid " + std::to_string(nx) + " x " + std::to_string(ny) +
+                                " needs at least 2 x 2 points");
   WorkspaceGrid grid;
-  grid.nx = params.nx;
-  grid.ny = params.ny;
+  grid.nx = nx;
+  grid.ny = ny;
   const auto& A = robot.params().anchors_m;
   grid.min_m = grid.max_m = A[0];
   for (const Vec2& a : A) {
@@ -56,23 +59,178 @@ WorkspaceGrid wrenchFeasibleWorkspace(const Robot& robot, const TensionAllocator
   grid.inside.assign(total, 0);
   grid.feasible.assign(total, 0);
   grid.forces_feasible.assign(total, 0);
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) grid.points_m[grid.index(i, j)] = grid.min_m + Vec2(i * step.x(), j * step.y());
+  return grid;
+}
+}  // namespace
+
+WorkspaceGrid wrenchFeasibleWorkspace(const Robot& robot, const TensionAllocator& allocator,
+                                      const WorkspaceGridParams& params) {
+  WorkspaceGrid grid = emptyGrid(robot, params.nx, params.ny);
+  if (params.forces_N.empty()) throw std::invalid_argument("workspace: the force set is empty");
   const int nf = static_cast<int>(params.forces_N.size());
-  for (int j = 0; j < grid.ny; ++j) {
-    for (int i = 0; i < grid.nx; ++i) {
-      const int k = grid.index(i, j);
-      const Vec2 X = grid.min_m + Vec2(i * step.x(), j * step.y());
-      grid.points_m[k] = X;
-      if (!robot.isInside(X, params.margin_m)) continue;
-      grid.inside[k] = 1;
-      ++grid.num_inside;
-      grid.forces_feasible[k] = countFeasible(robot, allocator, X, params.forces_N, params.static_load_N);
-      if (grid.forces_feasible[k] == nf) {
-        grid.feasible[k] = 1;
-        ++grid.num_feasible;
-      }
+  for (size_t k = 0; k < grid.points_m.size(); ++k) {
+    const Vec2& X = grid.points_m[k];
+    if (!robot.isInside(X, params.margin_m)) continue;
+    grid.inside[k] = 1;
+    ++grid.num_inside;
+    grid.forces_feasible[k] = countFeasible(robot, allocator, X, params.forces_N, params.static_load_N);
+    if (grid.forces_feasible[k] == nf) {
+      grid.feasible[k] = 1;
+      ++grid.num_feasible;
     }
   }
   return grid;
+}
+
+// ------------------------------------------------------------ rigid platform
+
+std::vector<Wrench> testWrenches(const std::vector<Vec2>& forces_N, double moment_Nm) {
+  if (forces_N.empty()) throw std::invalid_argument("workspace: the force set is empty");
+  if (!(moment_Nm >= 0) || !std::isfinite(moment_Nm))
+    throw std::invalid_argument("workspace: test moment = " + std::to_string(moment_Nm) +
+                                " N m must be finite and >= 0");
+  std::vector<Wrench> wrenches;
+  for (const Vec2& F : forces_N) {
+    if (moment_Nm == 0) {
+      wrenches.emplace_back(F.x(), F.y(), 0.0);
+      continue;
+    }
+    wrenches.emplace_back(F.x(), F.y(), moment_Nm);
+    wrenches.emplace_back(F.x(), F.y(), -moment_Nm);
+  }
+  return wrenches;
+}
+
+Wrench staticWrench(const Robot& robot) {
+  const Vec2 F = robot.knownForce();
+  return Wrench(0.0 - F.x(), 0.0 - F.y(), 0.0);  // 0.0 - 0.0 = +0: no "-0" in the outputs
+}
+
+bool poseInside(const Robot& robot, const Vec2& X, double theta_rad, double margin_m) {
+  if (!robot.hasPlatform()) return robot.isInside(X, margin_m);
+  const VecQ q = robot.pose(X, theta_rad);
+  for (int i = 0; i < robot.numCables(); ++i)
+    if (!robot.isInside(robot.attachmentPoint(q, i), margin_m)) return false;
+  return true;
+}
+
+namespace {
+using StructureMatrix3 = TensionAllocator::StructureMatrix3;
+
+StructureMatrix3 platformStructure(const Robot& robot, const Vec2& X, double theta_rad) {
+  if (!robot.hasPlatform()) throw std::logic_error("workspace: the platform maps need a robot with a platform");
+  return robot.structureMatrix(robot.pose(X, theta_rad));  // 3 x n, eq. (6) generalised
+}
+
+bool producible(const TensionAllocator& allocator, const StructureMatrix3& S, const Wrench& W) {
+  return allocator.allocate(S, W).status == AllocationStatus::Optimal;
+}
+}  // namespace
+
+int platformWrenchesFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X, double theta_rad,
+                             const std::vector<Wrench>& wrenches, const Wrench& static_load) {
+  const StructureMatrix3 S = platformStructure(robot, X, theta_rad);
+  int ok = 0;
+  for (const Wrench& W : wrenches)
+    if (producible(allocator, S, W + static_load)) ++ok;
+  return ok;
+}
+
+bool platformPoseFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X, double theta_rad,
+                          const std::vector<Wrench>& wrenches, const Wrench& static_load, double margin_m) {
+  if (!poseInside(robot, X, theta_rad, margin_m)) return false;
+  const StructureMatrix3 S = platformStructure(robot, X, theta_rad);
+  for (const Wrench& W : wrenches)
+    if (!producible(allocator, S, W + static_load)) return false;
+  return true;
+}
+
+namespace {
+void requireSearch(const OrientationSearch& s) {
+  auto deg = [](double rad) { return std::to_string(rad * 180 / M_PI); };
+  if (!(s.theta_max_rad > 0) || !(s.theta_max_rad <= M_PI))
+    throw std::invalid_argument("workspace: orientation search theta_max = " + deg(s.theta_max_rad) +
+                                " deg must be in (0, 180]");
+  if (!(s.step_rad > 0) || !(s.step_rad <= s.theta_max_rad))
+    throw std::invalid_argument("workspace: orientation search step = " + deg(s.step_rad) +
+                                " deg must be in (0, theta_max = " + deg(s.theta_max_rad) + "]");
+  if (s.bisections < 0 || s.bisections > 40)
+    throw std::invalid_argument("workspace: orientation search bisections = " + std::to_string(s.bisections) +
+                                " must be in [0, 40]");
+}
+
+/// One side of orientationRange (sign = +1 or -1), given that theta = 0 is
+/// feasible: march k step outwards to the first infeasible theta, then
+/// bisect between it and the last feasible one.
+double rangeOneSide(const std::function<bool(double)>& feasible, double sign, const OrientationSearch& s) {
+  double good = 0.0;
+  for (int k = 1;; ++k) {
+    const double t = std::min(k * s.step_rad, s.theta_max_rad);
+    if (!feasible(sign * t)) {
+      double bad = t;
+      for (int b = 0; b < s.bisections; ++b) {
+        const double mid = 0.5 * (good + bad);
+        (feasible(sign * mid) ? good : bad) = mid;
+      }
+      return good;
+    }
+    good = t;
+    if (t >= s.theta_max_rad) return s.theta_max_rad;
+  }
+}
+}  // namespace
+
+OrientationRange orientationRange(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
+                                  const std::vector<Wrench>& wrenches, const Wrench& static_load,
+                                  const OrientationSearch& search, double margin_m) {
+  requireSearch(search);
+  const auto feasible = [&](double theta) {
+    return platformPoseFeasible(robot, allocator, X, theta, wrenches, static_load, margin_m);
+  };
+  OrientationRange r;
+  r.feasible_at_zero = feasible(0.0);
+  if (!r.feasible_at_zero) return r;
+  r.positive_rad = rangeOneSide(feasible, +1.0, search);
+  r.negative_rad = rangeOneSide(feasible, -1.0, search);
+  return r;
+}
+
+PlatformWorkspaceGrid platformWorkspace(const Robot& robot, const TensionAllocator& allocator,
+                                        const PlatformWorkspaceParams& params) {
+  PlatformWorkspaceGrid out;
+  out.at_theta = emptyGrid(robot, params.nx, params.ny);
+  if (params.wrenches.empty()) throw std::invalid_argument("workspace: the wrench set is empty");
+  if (params.orientation_range) requireSearch(params.search);
+  if (!robot.hasPlatform()) throw std::logic_error("workspace: the platform maps need a robot with a platform");
+  WorkspaceGrid& g = out.at_theta;
+  const int total = static_cast<int>(g.points_m.size());
+  const int nw = static_cast<int>(params.wrenches.size());
+  out.pose_inside.assign(total, 0);
+  if (params.orientation_range) out.range.assign(total, OrientationRange{});
+  for (int k = 0; k < total; ++k) {
+    const Vec2& X = g.points_m[k];
+    if (!robot.isInside(X, params.margin_m)) continue;
+    g.inside[k] = 1;
+    ++g.num_inside;
+    if (poseInside(robot, X, params.theta_rad, params.margin_m)) {
+      out.pose_inside[k] = 1;
+      ++out.num_pose_inside;
+      g.forces_feasible[k] =
+          platformWrenchesFeasible(robot, allocator, X, params.theta_rad, params.wrenches, params.static_load);
+      if (g.forces_feasible[k] == nw) {
+        g.feasible[k] = 1;
+        ++g.num_feasible;
+      }
+    }
+    if (params.orientation_range) {
+      out.range[k] = orientationRange(robot, allocator, X, params.wrenches, params.static_load, params.search,
+                                      params.margin_m);
+      if (out.range[k].feasible_at_zero) ++out.num_range_defined;
+    }
+  }
+  return out;
 }
 
 }  // namespace cddr
