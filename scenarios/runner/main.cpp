@@ -4,6 +4,7 @@
 //            [--frames] [--no-video] [--no-render]
 //   cddr report DIR1 DIR2 ... [--out DIR]
 //   cddr workspace FILE.yaml [--out DIR] [--force N] [--directions K] [--grid N]
+//                  [--theta DEG] [--moment NM] [--theta-max DEG] [--theta-step DEG]   (a platform)
 //
 // Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
 // failure are still written); 2 the input was rejected (a bad scenario, bad
@@ -20,6 +21,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <csignal>
 #include <cstdio>
@@ -110,14 +112,50 @@ struct WorkspaceArgs {
   std::string file, out_dir;
   std::vector<std::string> overrides;
   cddr::runner::WorkspaceRequest request;
+  // A platform's options, moved into `request` when given (CLI11 2.1 fills
+  // plain doubles; an unset option leaves the request's optional empty).
+  double theta_deg = 0, moment_Nm = 0, theta_max_deg = 0, theta_step_deg = 0;
+  CLI::Option *theta = nullptr, *moment = nullptr, *theta_max = nullptr, *theta_step = nullptr;
 };
+
+/// `cddr workspace` for a platform: the two tension cases' figures and files.
+void printPlatformWorkspace(const cddr::scenario::Scenario& s, const cddr::runner::WorkspaceMapResult& r,
+                            const std::vector<std::string>& pngs) {
+  std::printf("%s: platform, %d test wrenches (%g N in %d directions, each with M = +-%g N m)\n", s.name.c_str(),
+              r.wrenches, r.force_N, r.directions, r.moment_Nm);
+  for (const auto& f : r.maps) {
+    char tensions[96];
+    if (std::isfinite(f.max_tension_N)) std::snprintf(tensions, sizeof tensions, "T in [%g, %g] N", f.min_tension_N, f.max_tension_N);
+    else std::snprintf(tensions, sizeof tensions, "T >= %g N, no upper limit", f.min_tension_N);
+    std::printf("  %s (%s):\n", f.tensions.c_str(), tensions);
+    std::printf("    at theta = %g deg: %d of %d grid points inside the base polygon are feasible (%.1f %%; "
+                "the platform is inside the frame at %d)\n",
+                r.theta_deg, f.feasible, f.inside, 100 * f.fraction, f.pose_inside);
+    std::printf("    orientation range (largest |theta| with [-|theta|, |theta|] feasible, searched to %g deg in %g "
+                "deg steps): mean %.2f deg, median %.2f deg over the %d points feasible at theta = 0 "
+                "(%d reach %g deg)\n",
+                r.theta_max_deg, r.theta_step_deg, f.range_mean_deg, f.range_median_deg, f.range_defined,
+                f.range_at_max, r.theta_max_deg);
+    std::printf("    %s\n", f.csv_path.c_str());
+  }
+  for (const std::string& png : pngs) std::printf("  %s\n", png.c_str());
+  std::printf("  %s\n", r.summary_path.c_str());
+}
 
 /// `cddr workspace`: the wrench-feasible map of a scenario's robot.
 int runWorkspace(WorkspaceArgs a) {
   try {
+    if (a.theta->count() > 0) a.request.theta_deg = a.theta_deg;
+    if (a.moment->count() > 0) a.request.moment_Nm = a.moment_Nm;
+    if (a.theta_max->count() > 0) a.request.theta_max_deg = a.theta_max_deg;
+    if (a.theta_step->count() > 0) a.request.theta_step_deg = a.theta_step_deg;
     const auto s = cddr::scenario::loadScenario(a.file, a.overrides);
     if (a.out_dir.empty()) a.out_dir = "out/" + s.name + "_workspace";
     const auto r = cddr::runner::writeWorkspaceMap(s, a.request, a.out_dir);
+    if (r.platform) {
+      printPlatformWorkspace(s, r, cddr::runner::writePlatformWorkspacePlots(s, r, a.out_dir));
+      return 0;
+    }
     std::ostringstream title;
     title << s.name << ": " << a.request.force_N << " N in " << a.request.directions << " directions, T in ["
           << s.allocator.min_tension << ", " << s.allocator.max_tension << "] N";
@@ -334,13 +372,23 @@ int main(int argc, char** argv) {
 
   WorkspaceArgs wsArgs;
   auto* workspace = app.add_subcommand(
-      "workspace", "Map where a set of forces can be produced with the allocator's tension limits");
+      "workspace",
+      "Map where a set of forces can be produced with the allocator's tension limits (a platform: wrenches "
+      "{F; +-M} at --theta, and the orientation range at each point, with the limits and with T >= T_min only)");
   workspace->add_option("scenario", wsArgs.file, "Scenario YAML file (robot and allocator limits)")->required();
   workspace->add_option("--out,-o", wsArgs.out_dir, "Output folder (default: out/<scenario name>_workspace)");
   workspace->add_option("--set", wsArgs.overrides, "Override a scenario value")->allow_extra_args(false);
   workspace->add_option("--force", wsArgs.request.force_N, "Magnitude of each force, N (default 10)");
   workspace->add_option("--directions", wsArgs.request.directions, "Number of force directions (default 8)");
   workspace->add_option("--grid", wsArgs.request.grid, "Grid points per axis (default 101)");
+  wsArgs.theta = workspace->add_option("--theta", wsArgs.theta_deg,
+                                       "A platform: orientation of the feasible map, deg (default 0)");
+  wsArgs.moment = workspace->add_option(
+      "--moment", wsArgs.moment_Nm, "A platform: moment M of the test wrenches {F; +M} and {F; -M}, N m (default 0.2)");
+  wsArgs.theta_max = workspace->add_option(
+      "--theta-max", wsArgs.theta_max_deg, "A platform: bound of the orientation-range search, deg (default 90)");
+  wsArgs.theta_step = workspace->add_option(
+      "--theta-step", wsArgs.theta_step_deg, "A platform: step of the orientation-range search, deg (default 1)");
 
   // Bad arguments exit 2, as a rejected scenario does (CLI11's own codes
   // are 100 and up); --help exits 0.
