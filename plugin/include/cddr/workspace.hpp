@@ -99,7 +99,10 @@ Wrench staticWrench(const Robot& robot);
 bool poseInside(const Robot& robot, const Vec2& X, double theta_rad, double margin_m = 0.0);
 
 /// How many of `wrenches` (each plus `static_load`) the 3-row allocation at
-/// q = (X, theta) produces within the allocator's limits (status Optimal).
+/// q = (X, theta) produces within the allocator's limits (status Optimal;
+/// Infeasible and SolverFailed count as not produced. With unbounded
+/// tensions the exact allocator stops with SolverFailed when the tensions
+/// needed pass ~1e6 N, within ~1e-6 rad of a closure boundary).
 /// Does not look at poseInside. Throws std::logic_error for a robot without
 /// a platform.
 int platformWrenchesFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X, double theta_rad,
