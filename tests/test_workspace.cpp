@@ -420,7 +420,9 @@ TEST(PlatformWorkspace, TheUnboundedOrientationRangeAtTheCentreIsWhereAMomentArm
         // M = 0: the test set is the forces alone, whose hull lies in the
         // plane M = 0, so closure is sufficient but not needed: a lower
         // bound only.
-        if (M > 0) EXPECT_LE(side, thetaStar + kRoundoff_rad) << name(pattern) << ", M = " << M;
+        if (M > 0) {
+          EXPECT_LE(side, thetaStar + kRoundoff_rad) << name(pattern) << ", M = " << M;
+        }
       }
     }
 }
