@@ -238,6 +238,17 @@ TEST(WorkspaceMap, PlatformOptionsAreRefusedForAPointMass) {
     EXPECT_NE(m.find(o + " applies to a rigid platform"), std::string::npos) << m;
     EXPECT_NE(m.find("point mass"), std::string::npos) << m;
   }
+  // Without them a point mass writes today's file, and only it.
+  const fs::path dir = fs::temp_directory_path() / ("cddr_ws_point_" + std::to_string(::getpid()));
+  runner::WorkspaceRequest req;
+  req.grid = 5;
+  const auto r = runner::writeWorkspaceMap(paper(3), req, dir.string());
+  EXPECT_FALSE(r.platform);
+  EXPECT_TRUE(r.maps.empty());
+  EXPECT_EQ(csvRows(r.csv_path).front(), "x_m,y_m,inside,feasible,forces_feasible");
+  EXPECT_FALSE(fs::exists(dir / "workspace_summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "workspace_unbounded.csv"));
+  fs::remove_all(dir);
   // A platform whose attachments are all at its centre exerts no moment.
   const std::string m = rejection(platformScenario({"robot.platform.attachments=[[0,0],[0,0],[0,0],[0,0]]"}),
                                   [] {
