@@ -223,7 +223,7 @@ std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& p
 void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out) {
   AllocationResult alloc =
       robot.hasPlatform()
-          ? allocator.allocate(Eigen::Matrix<double, 3, Eigen::Dynamic>(robot.structureMatrix(estimatedPose(robot, out))),
+          ? allocator.allocate(TensionAllocator::StructureMatrix3(robot.structureMatrix(estimatedPose(robot, out))),
                                Eigen::Vector3d(out.wrench_N.x(), out.wrench_N.y(), out.moment_N))
           : allocator.allocate(robot.structureMatrix(out.X_hat), out.wrench_N);
   out.status = alloc.status;

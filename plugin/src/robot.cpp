@@ -86,15 +86,15 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
     if (static_cast<int>(pf.attachments_m.size()) != n)
       reject("platform has " + std::to_string(pf.attachments_m.size()) + " attachments for " + std::to_string(n) +
              " cables");
-    double reach = 0;  // the largest |b_i|, m
+    m_reach = 0;
     for (int i = 0; i < n; ++i) {
       if (!pf.attachments_m[i].allFinite()) reject("platform attachment " + std::to_string(i + 1) + " is not finite");
-      reach = std::max(reach, pf.attachments_m[i].norm());
+      m_reach = std::max(m_reach, pf.attachments_m[i].norm());
       if (!isInside(pf.attachments_m[i]))
         reject("platform attachment " + std::to_string(i + 1) + " at q = 0 (" + str(pf.attachments_m[i].x()) + ", " +
                str(pf.attachments_m[i].y()) + ") m is not inside the anchor polygon");
     }
-    m_momentless = reach == 0;
+    m_momentless = m_reach == 0;
   }
 
   m_r.resize(n); m_J.resize(n); m_c.resize(n); m_L0.resize(n); m_tauc.resize(n); m_ws.resize(n);
@@ -399,8 +399,7 @@ PoseEstimate Robot::estimatePose(const VecN& L, const VecQ& seed) const {
   // the sum (the residual of inconsistent lengths, as slack cables and
   // quantised encoders give, is a local minimum, not a zero). The theta
   // column is scaled by the platform's reach so that sizes compare in metres.
-  double reach = 0;
-  for (const Vec2& b : m_params.platform->attachments_m) reach = std::max(reach, b.norm());
+  const double reach = m_reach;
   const double lengthScale = m_L0.maxCoeff();
   constexpr int kMaxIterations = 50;
   constexpr double kStepTol = 1e-13;  // relative to the frame size: round-off of L

@@ -288,6 +288,7 @@ class Robot {
   VecN m_r, m_J, m_c, m_L0, m_tauc, m_ws;
   bool m_hasFriction = false;
   bool m_momentless = false;
+  double m_reach = 0;  ///< a platform's largest |b_i|, m (0: momentless)
   Eigen::MatrixXd m_fkLinear;  ///< pseudo-inverse of the linear FK system
 };
 
