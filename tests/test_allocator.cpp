@@ -1349,9 +1349,12 @@ TEST(PlatformAllocation, BothAllocatorsMatchBruteForceOnRandomPlatforms) {
             << " unreachable wrenches; worst |T - T_brute|: exact " << worst_exact << " N (tolerance "
             << kBruteForceVsExactRelTol << " max(|T|, 1 N) + cond term), ipopt cold " << worst_cold << " N, seeded " << worst_seeded
             << " N (tolerance " << kIpoptVsExactTol_N << ")\n";
-  // Both kinds must occur for the comparison to mean anything.
-  EXPECT_GT(reachable, 20);
-  EXPECT_GT(unreachable, 20);
+  // Both kinds must occur for the comparison to mean anything: more than 20
+  // of each in the full run (109 and 59 there), scaled like the cases when
+  // CDDR_TEST_CASES_SCALE shortens the run (the sanitizer build).
+  const int eachKind = scaledCases(21);
+  EXPECT_GE(reachable, eachKind);
+  EXPECT_GE(unreachable, eachKind);
 }
 
 
