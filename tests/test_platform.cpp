@@ -274,5 +274,124 @@ TEST(OrientationReference, FollowPathTurnsWithTheArcLengthAndItsDerivativesAgree
   EXPECT_EQ(withOrientation(path, o)->at(0.7).thetad, 0.0);
 }
 
+// ------------------------------------------- pulleys left tangentially (exit)
+
+/// The rectangular platform with tangent exits: drums of 0.05 m on the
+/// frame's corners, the wraps alternating Cw, Ccw around the frame.
+Robot tangentPlatform(bool crossed, int cables = 4) {
+  RobotParams p = rectangularParams(crossed, cables);
+  for (std::size_t i = 0; i < p.pulleys.size(); ++i) {
+    p.pulleys[i].exit = Exit::Tangent;
+    p.pulleys[i].wrap = i % 2 ? Wrap::Ccw : Wrap::Cw;
+  }
+  return Robot(p);
+}
+
+/// Cable i's exit geometry at the pose q, from the robot's own exit and the
+/// rotated attachment (the composition the robot must do).
+ExitGeometry exitOf(const Robot& robot, const VecQ& q, int i) {
+  const Vec2 P = q.head<2>() + rotated(q[2], robot.params().platform->attachments_m[i]);
+  return exitGeometry(robot.cableExit(i), P);
+}
+
+TEST(PlatformTangentExit, LengthsAndDirectionsLeaveTheDrumOnTheAnchorAtTheRotatedAttachments) {
+  // The exit of cable i is the drum of pulley i's radius centred on anchor
+  // i, with its wrap and the reference towards the origin; L_i and the
+  // structure matrix (force -u_i, moment (R b_i) x (-u_i)) come from the
+  // tangent point for P_i = X + R(theta) b_i. The same arithmetic: 1e-14.
+  constexpr double kTol = 1e-14;
+  const Robot robot = tangentPlatform(true);
+  for (int i = 0; i < 4; ++i) {
+    const CableExit& e = robot.cableExit(i);
+    EXPECT_EQ(e.exit, Exit::Tangent);
+    EXPECT_EQ(e.centre_m, robot.params().anchors_m[i]);
+    EXPECT_EQ(e.radius_m, robot.radii()[i]);
+    EXPECT_EQ(e.wrap, i % 2 ? Wrap::Ccw : Wrap::Cw);
+  }
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 50; ++trial) {
+    const VecQ q = randomPose(rng);
+    const VecN L = robot.cableLengths(q), l = robot.freeLengths(q);
+    const MatQN S = robot.structureMatrix(q);
+    for (int i = 0; i < 4; ++i) {
+      const ExitGeometry g = exitOf(robot, q, i);
+      EXPECT_NEAR(L[i], g.L_m, kTol) << "cable " << i + 1;
+      EXPECT_NEAR(l[i], g.l_m, kTol) << "cable " << i + 1;
+      EXPECT_LT(l[i], L[i]) << "the free span is shorter than the path (a wrapped arc r phi > 0)";
+      const Vec2 arm = rotated(q[2], robot.params().platform->attachments_m[i]);
+      EXPECT_LT((S.col(i).head<2>() + g.u).norm(), kTol) << "cable " << i + 1;
+      EXPECT_NEAR(S(2, i), cross(arm, -g.u), kTol) << "cable " << i + 1;
+    }
+  }
+  // beta = 0 at q = 0: L0_i is the path length there.
+  EXPECT_LT(robot.pulleyAngles(VecQ(VecQ::Zero(3))).norm(), 1e-15);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(robot.initialLengths()[i], exitOf(robot, VecQ(VecQ::Zero(3)), i).L_m) << "cable " << i + 1;
+}
+
+TEST(PlatformTangentExit, JacobianAndItsRateMatchFiniteDifferences) {
+  // As JacobianAndItsRateMatchFiniteDifferences for centre exits (same step
+  // and tolerance: the derivatives have the same sizes), on the path lengths
+  // L_i(q) = l_i + r phi_i; the rate divides by the free length l_i.
+  constexpr double h = 1e-6, kTol = 1e-8;
+  for (bool crossed : {false, true}) {
+    const Robot robot = tangentPlatform(crossed);
+    std::mt19937 rng(crossed ? 33 : 32);
+    for (int trial = 0; trial < 30; ++trial) {
+      const VecQ q = randomPose(rng), qd = randomPose(rng);
+      const MatNQ D = robot.lengthJacobian(q);
+      for (int j = 0; j < 3; ++j) {
+        VecQ e = VecQ::Zero(3);
+        e[j] = h;
+        const VecN fd = (robot.cableLengths(VecQ(q + e)) - robot.cableLengths(VecQ(q - e))) / (2 * h);
+        ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dL/dq column " << j << "\nanalytic " << D.col(j).transpose()
+                                                << "\nfinite difference " << fd.transpose();
+      }
+      const MatNQ Dd = robot.lengthJacobianDot(q, qd);
+      const MatNQ fd = (robot.lengthJacobian(VecQ(q + h * qd)) - robot.lengthJacobian(VecQ(q - h * qd))) / (2 * h);
+      ASSERT_LT((Dd - fd).norm(), kTol) << "d/dt dL/dq\nanalytic\n" << Dd << "\nfinite difference\n" << fd;
+    }
+  }
+}
+
+TEST(PlatformTangentExit, ForwardKinematicsRecoversThePoseFromANearbySeed) {
+  // As RecoversThePoseFromItsLengthsFromANearbySeed (round-off, 1e-11), with
+  // the pose velocity back from the pulley rates.
+  constexpr double kTol = 1e-11;
+  for (int cables : {4, 8}) {
+    const Robot robot = tangentPlatform(true, cables);
+    std::mt19937 rng(35);
+    std::normal_distribution<double> off(0.0, 0.03);
+    for (int trial = 0; trial < 50; ++trial) {
+      const VecQ q = randomPose(rng), qd = randomPose(rng);
+      VecQ seed = q;
+      for (int k = 0; k < 3; ++k) seed[k] += off(rng);
+      const PoseEstimate est = robot.estimatePose(robot.lengthsFromAngles(robot.pulleyAngles(q)), seed);
+      ASSERT_EQ(est.status, PoseStatus::Ok) << toString(est.status) << ", " << cables << " cables";
+      ASSERT_LT((est.q - q).norm(), kTol) << cables << " cables, expected " << q.transpose() << ", found "
+                                          << est.q.transpose() << " after " << est.iterations << " iterations";
+      const VecQ back = robot.velocityFromRates(q, robot.dBetadq(q) * qd);
+      ASSERT_LT((back - qd).norm(), kTol) << back.transpose() << " vs " << qd.transpose();
+    }
+  }
+  // A seed with an attachment inside its drum is not a start: no throw.
+  const Robot robot = tangentPlatform(false);
+  VecQ inDrum(3);
+  inDrum << -1.0 + 0.15 + 0.01, -0.75 + 0.1 + 0.01, 0;  // attachment 1 0.014 m from the corner
+  EXPECT_EQ(robot.estimatePose(robot.initialLengths(), inDrum).status, PoseStatus::NotConverged);
+}
+
+TEST(PlatformTangentExit, AnAttachmentInsideItsDrumAtQZeroIsRefused) {
+  RobotParams p = rectangularParams(false);
+  for (auto& pulley : p.pulleys) pulley.exit = Exit::Tangent;
+  p.platform->attachments_m[2] = Vec2(0.97, 0.72);  // 0.042 m from anchor 3's centre
+  try {
+    Robot{p};
+    FAIL() << "attachment 3 inside its drum accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pulley 3: its drum"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace cddr

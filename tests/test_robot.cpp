@@ -87,29 +87,32 @@ TEST(Kinematics, PulleyAnglesFollowEquation7) {
   EXPECT_NEAR(beta[0], 0.1 / 0.05, 1e-12) << "cable 1 shortens by 0.1 m on a 0.05 m pulley";
 }
 
-TEST(Kinematics, JacobianAndItsRateMatchFiniteDifferences) {
-  // Central differences with h = 1e-6: truncation O(h^2 beta''') ~ 1e-10
-  // and round-off O(eps beta / h) ~ 1e-9 relative to entries of order 20 rad/m.
+/// dbeta/dX (eq. 9) and its rate against central differences of beta(X)
+/// (eq. 7) and of dbeta/dX along X + Xd t, at `trials` random states. Step
+/// h = 1e-6: truncation O(h^2 beta''') ~ 1e-10 and round-off O(eps beta / h)
+/// ~ 1e-9 relative to entries of order 20 rad/m; 1e-7 (the rate: 1e-6).
+void expectDBetaMatchesFiniteDifferences(const Robot& robot, std::mt19937& rng, int trials) {
   constexpr double h = 1e-6;
   constexpr double kTol = 1e-7;
-  std::mt19937 rng(3);
   std::uniform_real_distribution<double> v(-3, 3);
-  for (int n : {3, 4}) {
-    const Robot robot = paperRobot(n);
-    for (int trial = 0; trial < 50; ++trial) {
-      const Vec2 X = randomPoint(rng), Xd(v(rng), v(rng));
-      const MatN2 D = robot.dBetadX(X);
-      for (int j = 0; j < 2; ++j) {
-        const Vec2 e = Vec2::Unit(j) * h;
-        const VecN fd = (robot.pulleyAngles(X + e) - robot.pulleyAngles(X - e)) / (2 * h);
-        ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dbeta/dX column " << j << "\nanalytic " << D.col(j).transpose()
-                                                << "\nfinite difference " << fd.transpose();
-      }
-      const MatN2 Ddot = robot.dBetadXDot(X, Xd);
-      const MatN2 fdDot = (robot.dBetadX(X + h * Xd) - robot.dBetadX(X - h * Xd)) / (2 * h);
-      ASSERT_LT((Ddot - fdDot).norm(), kTol * 10) << "d/dt dbeta/dX\nanalytic\n" << Ddot << "\nfd\n" << fdDot;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Vec2 X = randomPoint(rng), Xd(v(rng), v(rng));
+    const MatN2 D = robot.dBetadX(X);
+    for (int j = 0; j < 2; ++j) {
+      const Vec2 e = Vec2::Unit(j) * h;
+      const VecN fd = (robot.pulleyAngles(X + e) - robot.pulleyAngles(X - e)) / (2 * h);
+      ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dbeta/dX column " << j << "\nanalytic " << D.col(j).transpose()
+                                              << "\nfinite difference " << fd.transpose();
     }
+    const MatN2 Ddot = robot.dBetadXDot(X, Xd);
+    const MatN2 fdDot = (robot.dBetadX(X + h * Xd) - robot.dBetadX(X - h * Xd)) / (2 * h);
+    ASSERT_LT((Ddot - fdDot).norm(), kTol * 10) << "d/dt dbeta/dX\nanalytic\n" << Ddot << "\nfd\n" << fdDot;
   }
+}
+
+TEST(Kinematics, JacobianAndItsRateMatchFiniteDifferences) {
+  std::mt19937 rng(3);
+  for (int n : {3, 4}) expectDBetaMatchesFiniteDifferences(paperRobot(n), rng, 50);
 }
 
 TEST(Dynamics, MassMatrixAndNonlinearTermsReproduceTheComponentModels) {
@@ -361,6 +364,195 @@ TEST(Geometry, RegularPolygonHasExactZerosAndItsInsideDistanceIsTheInradius) {
   EXPECT_NEAR(insideDistance(A, Vec2::Zero(), &edge), 1 / (2 * std::sqrt(3.0)), 1e-15);
   EXPECT_NEAR(insideDistance(A, Vec2(0, -0.4), &edge), -(0.4 - 1 / (2 * std::sqrt(3.0))), 1e-15);
   EXPECT_EQ(edge, 0) << "below the bottom edge (anchor 1 to anchor 2)";
+}
+
+}  // namespace
+}  // namespace cddr
+
+// ------------------------------------------- pulleys left tangentially (exit)
+
+namespace cddr {
+namespace {
+
+/// The paper's robot with tangent exits: drums of the paper's radius 0.05 m
+/// centred on the anchors, every cable leaving on the `wrap` side, or the
+/// wraps alternating Cw, Ccw, ... (`alternate`).
+Robot tangentRobot(int n, Wrap wrap, bool alternate = false) {
+  RobotParams p = paperRobot(n).params();
+  for (int i = 0; i < n; ++i) {
+    p.pulleys[i].exit = Exit::Tangent;
+    p.pulleys[i].wrap = alternate ? (i % 2 ? Wrap::Ccw : Wrap::Cw) : wrap;
+  }
+  return Robot(p);
+}
+
+std::vector<Robot> tangentRobots() {
+  return {tangentRobot(3, Wrap::Cw), tangentRobot(3, Wrap::Ccw), tangentRobot(4, Wrap::Cw, true)};
+}
+
+double crossZ(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Cable i leaving the drum (centre C, radius r) for P, built from plane
+/// geometry alone: the two tangent points of P are at the angles
+/// angle(P - C) +- acos(r / |P - C|) on the drum; the wrap picks the one
+/// where the cable runs counter-clockwise round the drum (Ccw,
+/// (E - C) x (P - E) > 0) or clockwise. phi is the angle, turned in the
+/// wrap sense, from the drum's fixed point Q (towards the origin, turned by
+/// a quarter turn in the wrap sense) to E, in [0, 2 pi).
+struct Construction {
+  Vec2 E;
+  double phi_rad;
+};
+Construction construct(const Vec2& C, double r, Wrap wrap, const Vec2& P) {
+  const Vec2 D = P - C;
+  const double toP = std::atan2(D.y(), D.x()), alpha = std::acos(r / D.norm());
+  const double sense = wrap == Wrap::Ccw ? 1.0 : -1.0;
+  Construction c{};
+  for (double angle : {toP + alpha, toP - alpha}) {
+    const Vec2 E = C + r * Vec2(std::cos(angle), std::sin(angle));
+    if (sense * crossZ(E - C, P - E) > 0) c.E = E;
+  }
+  const double towardsOrigin = std::atan2(-C.y(), -C.x());
+  const double q = towardsOrigin + sense * M_PI / 2;
+  const double e = std::atan2(c.E.y() - C.y(), c.E.x() - C.x());
+  c.phi_rad = std::fmod(sense * (e - q) + 8 * M_PI, 2 * M_PI);
+  return c;
+}
+
+TEST(TangentExit, LengthsDirectionsAndAnglesAreTheGeometricConstruction) {
+  // L_i = |P - E_i| + r phi_i, u_i = (P - E_i) / |P - E_i| from the
+  // construction, and beta_i = (L0_i - L_i) / r with L0_i the same at X = 0.
+  // phi is defined up to whole turns (the robot's lies in (0, 5 pi / 2)):
+  // it is compared modulo 2 pi, and the change of phi from X = 0, below a
+  // quarter turn here, is taken in (-pi, pi]. Two constructions of lengths
+  // ~0.6 m and angles ~3 rad: round-off, 1e-13.
+  constexpr double kTol = 1e-13;
+  std::mt19937 rng(21);
+  for (const Robot& robot : tangentRobots()) {
+    const int n = robot.numCables();
+    const auto& A = robot.params().anchors_m;
+    for (int trial = 0; trial < 50; ++trial) {
+      const Vec2 X = randomPoint(rng);
+      const VecN L = robot.cableLengths(X), beta = robot.pulleyAngles(X);
+      const MatN2 U = robot.unitVectors(X);
+      for (int i = 0; i < n; ++i) {
+        const double r = robot.radii()[i];
+        const Wrap wrap = robot.params().pulleys[i].wrap;
+        const Construction c = construct(A[i], r, wrap, X), c0 = construct(A[i], r, wrap, Vec2::Zero());
+        const double l = (X - c.E).norm();
+        const double phi = (L[i] - l) / r;
+        EXPECT_NEAR(std::remainder(phi - c.phi_rad, 2 * M_PI), 0.0, kTol)
+            << "cable " << i + 1 << " at X = " << X.transpose() << ": (L - l) / r = " << phi
+            << " rad, the construction's phi = " << c.phi_rad << " rad";
+        EXPECT_LT((U.row(i).transpose() - (X - c.E) / l).norm(), kTol) << "cable " << i + 1;
+        const double turned = std::remainder(c.phi_rad - c0.phi_rad, 2 * M_PI);
+        const double expectedBeta = ((c0.E.norm() - l) - r * turned) / r;  // |0 - E0| is l at X = 0
+        EXPECT_NEAR(beta[i], expectedBeta, kTol / r) << "cable " << i + 1 << " at X = " << X.transpose();
+      }
+    }
+    EXPECT_LT(robot.pulleyAngles(Vec2::Zero()).norm(), 1e-15) << "beta = 0 at X = 0";
+    EXPECT_TRUE(robot.hasTangentExits());
+  }
+}
+
+TEST(TangentExit, TheCentreExitCablesOfAMixedRobotAreThePapers) {
+  // Cables 2 and 3 leave at the centre: their lengths and directions are
+  // |X - A_i| and (X - A_i) / |X - A_i| to the bit; cable 1's differ.
+  RobotParams p = paperRobot(3).params();
+  p.pulleys[0].exit = Exit::Tangent;
+  const Robot mixed(p), paper = paperRobot(3);
+  const Vec2 X(0.1, -0.07);
+  for (int i : {1, 2}) {
+    EXPECT_EQ(mixed.cableLengths(X)[i], paper.cableLengths(X)[i]) << "cable " << i + 1;
+    EXPECT_EQ(mixed.unitVectors(X).row(i), paper.unitVectors(X).row(i)) << "cable " << i + 1;
+  }
+  EXPECT_GT(std::abs(mixed.cableLengths(X)[0] - paper.cableLengths(X)[0]), 1e-3);
+  EXPECT_FALSE(paper.hasTangentExits());
+}
+
+TEST(TangentExit, JacobianAndItsRateMatchFiniteDifferences) {
+  // dbeta/dX = -R^-1 U with u_i from the tangent point, and its rate with
+  // du/dt = (I - u u^T) Xd / l (l the FREE length), by the centre exit's
+  // check and tolerances (the derivatives have the same sizes).
+  std::mt19937 rng(22);
+  for (const Robot& robot : tangentRobots()) {
+    expectDBetaMatchesFiniteDifferences(robot, rng, 50);
+    // The pose function is the same for the point mass.
+    const Vec2 X = randomPoint(rng);
+    ASSERT_TRUE(robot.lengthJacobian(VecQ(X)) == MatNQ(robot.unitVectors(X)));
+  }
+}
+
+TEST(TangentExit, TheTermsOfEquation11ReproduceTheComponentModels) {
+  // The check of MassMatrixAndNonlinearTermsReproduceTheComponentModels
+  // (eq. 11' against eq. 1, 2, 5 and 7 by finite differences) with tangent
+  // exits: M and N built from the tangent u_i must move the pulleys as the
+  // path lengths L_i(X) do. Same step and tolerance (the same sizes).
+  constexpr double h = 3e-5;
+  constexpr double kTol_N = 1e-5;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> v(-3, 3), a(-40, 40);
+  for (const Robot& robot : tangentRobots()) {
+    for (int trial = 0; trial < 50; ++trial) {
+      const Vec2 X = randomPoint(rng), Xd(v(rng), v(rng)), Xdd(a(rng), a(rng));
+      const PulleyMotion fd = finiteDifferencePulleyMotion(robot, X, Xd, Xdd, h);
+      const Mat2N S = robot.structureMatrix(X);
+      const VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(robot.params().mass_kg * Xdd);
+      const VecN tau = robot.torquesFromTensions(T, fd.betad, fd.betadd);
+      const Vec2 lhs = robot.massMatrix(X) * Xdd + robot.nonlinearForce(X, Xd);
+      const Vec2 rhs = S * tau.cwiseQuotient(robot.radii());
+      ASSERT_LT((lhs - rhs).norm(), kTol_N) << "M Xdd + N = " << lhs.transpose()
+                                            << "\nS R^-1 tau = " << rhs.transpose();
+    }
+  }
+}
+
+TEST(TangentExit, ForwardKinematicsRoundTripsAndIsLeastSquares) {
+  // The centre-exit linear solution only starts it: the round trip must
+  // still reach round-off (1e-12 m, as the centre exit's), and noisy lengths
+  // must give the least-squares point (gradient of sum (L_i(X) - L_i)^2 zero
+  // to round-off, 1e-12 m, as ForwardKinematicsIsLeastSquaresForInconsistentLengths).
+  constexpr double kTol_m = 1e-12, kGradTol = 1e-12;
+  std::mt19937 rng(24);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  for (const Robot& robot : tangentRobots()) {
+    for (int trial = 0; trial < 100; ++trial) {
+      const Vec2 X = randomPoint(rng);
+      const Vec2 back = robot.forwardKinematics(robot.lengthsFromAngles(robot.pulleyAngles(X)));
+      ASSERT_LT((back - X).norm(), kTol_m) << "X = " << X.transpose() << ", found " << back.transpose();
+      VecN L = robot.cableLengths(X);
+      for (int i = 0; i < L.size(); ++i) L[i] += noise(rng);
+      const Vec2 est = robot.forwardKinematics(L);
+      const Vec2 grad = robot.unitVectors(est).transpose() * (robot.cableLengths(est) - L);
+      ASSERT_LT(grad.norm(), kGradTol) << "gradient " << grad.transpose();
+      // Xd from the pulley rates (eq. 8 by least squares) is exact for consistent rates.
+      const Vec2 Xd(0.3, -1.1);
+      const Vec2 XdBack = robot.velocityFromRates(X, robot.dBetadX(X) * Xd);
+      ASSERT_LT((XdBack - Xd).norm(), 1e-12) << XdBack.transpose();
+    }
+  }
+}
+
+TEST(TangentExit, AnAttachmentInsideItsDrumIsRefusedByName) {
+  // A triangle with a vertex 0.057 m from the origin (where beta = 0): a
+  // drum of radius 0.06 m there contains it; a centre exit does not care.
+  RobotParams p;
+  p.anchors_m = {{-0.04, -0.04}, {1, 0}, {0, 1}};
+  p.pulleys.assign(3, Pulley{0.06, 0.0008, 0.01});
+  EXPECT_NO_THROW(Robot{p});
+  p.pulleys[0].exit = Exit::Tangent;
+  try {
+    Robot{p};
+    FAIL() << "an origin inside drum 1 accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pulley 1: its drum (radius 0.06 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("contains the cable's attachment at q = 0"), std::string::npos) << what;
+  }
+  // A point inside a drum has no length: the functions say so.
+  p.pulleys[0].radius_m = 0.05;
+  const Robot robot(p);
+  EXPECT_THROW(robot.cableLengths(Vec2(-0.035, -0.035)), std::invalid_argument);
 }
 
 }  // namespace

@@ -97,6 +97,33 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
     m_momentless = reach == 0;
   }
 
+  // Where each cable leaves its pulley: the drum is centred on the anchor
+  // (pulley_exit.hpp); the wrapped angle is measured from the direction
+  // towards the origin (the reference zero), inside the polygon for a drum
+  // at one of its vertices.
+  m_exits.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Pulley& p = m_params.pulleys[i];
+    if (p.exit != Exit::Center && p.exit != Exit::Tangent)
+      reject("pulley " + std::to_string(i + 1) + " exit is neither Center nor Tangent");
+    if (p.wrap != Wrap::Cw && p.wrap != Wrap::Ccw) reject("pulley " + std::to_string(i + 1) + " wrap is neither Cw nor Ccw");
+    CableExit& e = m_exits[i];
+    e.exit = p.exit;
+    e.centre_m = A[i];
+    e.radius_m = p.radius_m;
+    e.wrap = p.wrap;
+    if (p.exit != Exit::Tangent) continue;
+    m_tangent = true;
+    // beta = 0 at q = 0 needs L_i there: the attachment must be off the drum.
+    const Vec2 P0 = m_params.platform ? m_params.platform->attachments_m[i] : Vec2::Zero();
+    const double d = (P0 - A[i]).norm();
+    if (!(d > p.radius_m))
+      reject("pulley " + std::to_string(i + 1) + ": its drum (radius " + str(p.radius_m) + " m, centred on anchor " +
+             std::to_string(i + 1) + " (" + str(A[i].x()) + ", " + str(A[i].y()) + ") m) contains the cable's " +
+             "attachment at q = 0 (" + str(P0.x()) + ", " + str(P0.y()) + ") m, " + str(d) +
+             " m from its centre: a tangent exit needs the attachment outside the drum");
+  }
+
   m_r.resize(n); m_J.resize(n); m_c.resize(n); m_L0.resize(n); m_tauc.resize(n); m_ws.resize(n);
   for (int i = 0; i < n; ++i) {
     m_tauc[i] = m_params.pulleys[i].coulomb_Nm;
@@ -105,8 +132,11 @@ Robot::Robot(RobotParams params) : m_params(std::move(params)) {
     m_r[i] = m_params.pulleys[i].radius_m;
     m_J[i] = m_params.pulleys[i].inertia_kgm2;
     m_c[i] = m_params.pulleys[i].damping_Nms;
-    // beta = 0 at q = 0 (eq. 7): L0_i = |P_i(0) - A_i|, P_i(0) = b_i.
-    m_L0[i] = m_params.platform ? (m_params.platform->attachments_m[i] - A[i]).norm() : A[i].norm();
+    // beta = 0 at q = 0 (eq. 7): L0_i = |P_i(0) - A_i|, P_i(0) = b_i; with a
+    // tangent exit the path length L_i(P_i(0)) of exitGeometry.
+    const Vec2 P0 = m_params.platform ? m_params.platform->attachments_m[i] : Vec2::Zero();
+    if (m_tangent) m_L0[i] = exitAt(i, P0).L_m;
+    else m_L0[i] = m_params.platform ? (m_params.platform->attachments_m[i] - A[i]).norm() : A[i].norm();
   }
   // Linear forward kinematics: subtracting L_1^2 = |X - A_1|^2 from
   // L_i^2 = |X - A_i|^2 gives 2 (A_i - A_1)^T X = L_1^2 - L_i^2 + |A_i|^2 - |A_1|^2.
@@ -123,6 +153,10 @@ VecN Robot::cableLengths(const Vec2& X) const {
   requirePointMass("cableLengths");
   const int n = numCables();
   VecN L(n);
+  if (m_tangent) {
+    for (int i = 0; i < n; ++i) L[i] = exitAt(i, X).L_m;  // l_i + r_i phi_i
+    return L;
+  }
   for (int i = 0; i < n; ++i) L[i] = (X - m_params.anchors_m[i]).norm();
   return L;
 }
@@ -132,6 +166,10 @@ MatN2 Robot::unitVectors(const Vec2& X) const {
   const int n = numCables();
   MatN2 U(n, 2);
   for (int i = 0; i < n; ++i) {
+    if (m_tangent) {
+      U.row(i) = exitAt(i, X).u.transpose();  // from the tangent point E_i
+      continue;
+    }
     const Vec2 d = X - m_params.anchors_m[i];
     U.row(i) = (d / d.norm()).transpose();
   }
@@ -152,9 +190,14 @@ MatN2 Robot::dBetadX(const Vec2& X) const {
 MatN2 Robot::dBetadXDot(const Vec2& X, const Vec2& Xd) const {
   requirePointMass("dBetadXDot");
   // d/dt u_i = (I - u_i u_i^T) Xd / L_i, so d/dt dbeta_i/dX = -(1/r_i) (d/dt u_i)^T.
+  // (Tangent exit: divided by the free length l_i, pulley_exit.hpp.)
   const int n = numCables();
   MatN2 D(n, 2);
   for (int i = 0; i < n; ++i) {
+    if (m_tangent) {
+      D.row(i) = -(exitDirectionRate(exitAt(i, X), Xd) / m_r[i]).transpose();
+      continue;
+    }
     const Vec2 d = X - m_params.anchors_m[i];
     const double L = d.norm();
     const Vec2 u = d / L;
@@ -227,7 +270,25 @@ Vec2 Robot::forwardKinematics(const VecN& L) const {
   for (int i = 1; i < n; ++i)
     b[i - 1] = L[0] * L[0] - L[i] * L[i] + A[i].squaredNorm() - A[0].squaredNorm();
   Vec2 X = m_fkLinear * b;
-  // Gauss-Newton on sum (|X - A_i| - L_i)^2. The linear solution is exact for
+  if (m_tangent) {
+    // The linear system is of the centre distances d_i = |X - A_i|; a
+    // tangent exit's is d_i = sqrt(l_i^2 + r_i^2) with l_i = L_i - r_i phi_i.
+    // phi_i moves by about r_i / d_i of a step in X, so three corrections of
+    // the distances by the angles at the last solution leave Gauss-Newton
+    // (below, on the path lengths) a start within (r / d)^3 of the answer.
+    for (int pass = 0; pass < 3 && outsideDrums(pose(X)); ++pass) {
+      VecN d(n);
+      for (int i = 0; i < n; ++i) {
+        const double l = std::max(L[i] - m_r[i] * exitAt(i, X).phi_rad, 0.0);
+        d[i] = m_exits[i].exit == Exit::Tangent ? std::hypot(l, m_r[i]) : L[i];
+      }
+      for (int i = 1; i < n; ++i)
+        b[i - 1] = d[0] * d[0] - d[i] * d[i] + A[i].squaredNorm() - A[0].squaredNorm();
+      X = m_fkLinear * b;
+    }
+  }
+  // Gauss-Newton on sum (|X - A_i| - L_i)^2 (tangent exits: (L_i(X) - L_i)^2,
+  // with their u_i). The linear solution is exact for centre exits and
   // consistent lengths (one iteration confirms it); for the small
   // inconsistencies of slack cables or encoder quantisation Gauss-Newton
   // contracts by about |residual| / L per iteration, so a few iterations
@@ -277,8 +338,29 @@ VecN Robot::cableLengths(const VecQ& q) const {
   if (!hasPlatform()) return cableLengths(Vec2(q.head<2>()));
   const int n = numCables();
   VecN L(n);
-  for (int i = 0; i < n; ++i) L[i] = (attachmentPoint(q, i) - m_params.anchors_m[i]).norm();
+  for (int i = 0; i < n; ++i) {
+    const Vec2 P = attachmentPoint(q, i);
+    L[i] = m_tangent ? exitAt(i, P).L_m : (P - m_params.anchors_m[i]).norm();
+  }
   return L;
+}
+
+VecN Robot::freeLengths(const VecQ& q) const {
+  if (!m_tangent) return cableLengths(q);
+  const int n = numCables();
+  VecN l(n);
+  for (int i = 0; i < n; ++i) l[i] = exitAt(i, attachmentPoint(q, i)).l_m;
+  return l;
+}
+
+bool Robot::outsideDrums(const VecQ& q) const {
+  if (!m_tangent) return true;
+  for (int i = 0; i < numCables(); ++i) {
+    if (m_exits[i].exit != Exit::Tangent) continue;
+    const Vec2 P = q.size() == 2 ? Vec2(q.head<2>()) : attachmentPoint(q, i);
+    if (!((P - m_exits[i].centre_m).norm() > m_exits[i].radius_m)) return false;
+  }
+  return true;
 }
 
 MatNQ Robot::lengthJacobian(const VecQ& q) const {
@@ -287,8 +369,13 @@ MatNQ Robot::lengthJacobian(const VecQ& q) const {
   MatNQ D(n, 3);
   for (int i = 0; i < n; ++i) {
     const Vec2 Rb = rotate(q[2], m_params.platform->attachments_m[i]);
-    const Vec2 d = q.head<2>() + Rb - m_params.anchors_m[i];
-    const Vec2 u = d / d.norm();
+    Vec2 u;
+    if (m_tangent) {
+      u = exitAt(i, Vec2(q.head<2>() + Rb)).u;  // from the tangent point E_i
+    } else {
+      const Vec2 d = q.head<2>() + Rb - m_params.anchors_m[i];
+      u = d / d.norm();
+    }
     D.row(i) << u.x(), u.y(), u.dot(perp(Rb));  // [u_i^T, u_i . w_i]
   }
   return D;
@@ -304,11 +391,19 @@ MatNQ Robot::lengthJacobianDot(const VecQ& q, const VecQ& qd) const {
   for (int i = 0; i < n; ++i) {
     const Vec2 Rb = rotate(q[2], m_params.platform->attachments_m[i]);
     const Vec2 w = perp(Rb);  // dP_i/dtheta
-    const Vec2 d = q.head<2>() + Rb - m_params.anchors_m[i];
-    const double L = d.norm();
-    const Vec2 u = d / L;
     const Vec2 Pd = qd.head<2>() + qd[2] * w;
-    const Vec2 ud = (Pd - u * u.dot(Pd)) / L;
+    Vec2 u, ud;
+    if (m_tangent) {
+      // d/dt u_i = (I - u_i u_i^T) dP_i/dt / l_i, l_i the free length
+      const ExitGeometry g = exitAt(i, Vec2(q.head<2>() + Rb));
+      u = g.u;
+      ud = exitDirectionRate(g, Pd);
+    } else {
+      const Vec2 d = q.head<2>() + Rb - m_params.anchors_m[i];
+      const double L = d.norm();
+      u = d / L;
+      ud = (Pd - u * u.dot(Pd)) / L;
+    }
     // d/dt (u . w) = ud . w + u . dw/dt, dw/dt = -thetad R b
     D.row(i) << ud.x(), ud.y(), ud.dot(w) - qd[2] * u.dot(Rb);
   }
@@ -395,10 +490,24 @@ PoseEstimate Robot::estimatePose(const VecN& L, const VecQ& seed) const {
     est.residual_m = std::sqrt((cableLengths(q) - L).squaredNorm() / n);
     return est;
   }
+  return gaussNewton(L, seed);
+}
+
+PoseEstimate Robot::gaussNewton(const VecN& L, const VecQ& seed) const {
   // Gauss-Newton on sum (L_i(q) - L_i)^2, halving a step that does not lower
   // the sum (the residual of inconsistent lengths, as slack cables and
   // quantised encoders give, is a local minimum, not a zero). The theta
   // column is scaled by the platform's reach so that sizes compare in metres.
+  PoseEstimate est;
+  const int n = numCables();
+  VecQ q = seed;
+  if (!outsideDrums(q)) {  // a tangent exit's attachment inside its drum: no L(q)
+    est.q = q;
+    est.status = PoseStatus::NotConverged;
+    est.residual_m = std::numeric_limits<double>::infinity();
+    est.rcond = 0;
+    return est;
+  }
   double reach = 0;
   for (const Vec2& b : m_params.platform->attachments_m) reach = std::max(reach, b.norm());
   const double lengthScale = m_L0.maxCoeff();
@@ -423,6 +532,10 @@ PoseEstimate Robot::estimatePose(const VecN& L, const VecQ& seed) const {
     double costNext = 0;
     for (int halvings = 0; halvings < 30; ++halvings, alpha *= 0.5) {
       next = q - alpha * step;
+      if (!outsideDrums(next)) {  // the step enters a drum: shorter
+        costNext = std::numeric_limits<double>::infinity();
+        continue;
+      }
       rNext = cableLengths(next) - L;
       costNext = rNext.squaredNorm();
       if (costNext <= cost) break;

@@ -62,9 +62,29 @@
 // with d/dt u_i = (I - u_i u_i^T) dP_i/dt / L_i, dP_i/dt = Xd + thetad w_i,
 // dw_i/dt = -thetad R b_i. beta = 0 at q = 0: L0_i = |b_i - A_i|. The known
 // wrench is {m g + F_ext; 0} (the weight acts at the centre of mass).
+//
+// Pulley exits (beyond the paper; Pulley::exit, cddr/pulley_exit.hpp): the
+// paper's cable leaves its pulley at the fixed point A_i (Exit::Center, the
+// default, and everything above). With Exit::Tangent the pulley is a drum of
+// radius r_i centred on A_i and the cable leaves it tangentially, at the
+// point E_i(P_i) on its `wrap` side. Cable i's length is then the path
+// length of exitGeometry,
+//   L_i(P_i) = l_i + r_i phi_i,   l_i = |P_i - E_i| (the free span),
+// phi_i the angle wrapped from the drum's fixed point (measured from the
+// direction towards the origin of frame {0}), and u_i = (P_i - E_i) / l_i.
+// Since dL_i/dP_i = u_i^T (pulley_exit.hpp), every formula above keeps its
+// form with these u_i: S = -(dL/dq)^T, dL/dq rows [u_i^T, u_i . w_i],
+// dbeta/dq = -R^-1 dL/dq, M(q) and N(q, qd); in d/dt u_i = (I - u_i u_i^T)
+// dP_i/dt / l_i the divisor is the FREE length l_i. beta = 0 at q = 0
+// still: L0_i = L_i(P_i(0)), and r_i beta_i = L0_i - L_i. The attachment
+// must stay outside its drum (|P_i - A_i| > r_i); the functions below throw
+// std::invalid_argument (from exitGeometry) where it does not. With centre
+// exits every function returns bit for bit what it returned before exits
+// existed.
 #pragma once
 
 #include "cddr/geometry.hpp"
+#include "cddr/pulley_exit.hpp"
 
 #include <Eigen/Core>
 
@@ -84,6 +104,12 @@ struct Pulley {
   /// w_s_i > 0, rad/s: regularisation speed of the friction (below it the
   /// friction acts as a viscous law of slope tau_c / w_s).
   double coulomb_speed_radps = 1e-3;
+  /// Where the cable leaves the pulley: at its centre A_i (the paper) or
+  /// tangentially off the drum of radius radius_m centred on A_i.
+  Exit exit = Exit::Center;
+  /// Tangent exit: the side of the drum the cable leaves on (the picture in
+  /// cddr/pulley_exit.hpp); not used by the centre exit.
+  Wrap wrap = Wrap::Cw;
 };
 
 /// A rigid platform carrying the cable attachments (beyond the paper).
@@ -171,8 +197,15 @@ class Robot {
   VecN frictionTorques(const VecN& betad_radps) const;
   /// Power dissipated by friction, -tau_f . betad = sum tau_c tanh(betad / w_s) betad >= 0, W.
   double frictionPower(const VecN& betad_radps) const;
-  /// L0_i, m: the lengths at q = 0, |A_i| (point mass) or |b_i - A_i| (platform).
+  /// L0_i, m: the lengths at q = 0, |A_i| (point mass) or |b_i - A_i| (platform);
+  /// with a tangent exit the path length L_i(P_i(0)) = l_i + r_i phi_i there.
   const VecN& initialLengths() const { return m_L0; }
+  /// True when some pulley has a tangent exit.
+  bool hasTangentExits() const { return m_tangent; }
+  /// Where cable i leaves its pulley: the exit, the drum centre A_i, the
+  /// radius r_i, the wrap and the reference of phi (zero: towards the origin
+  /// of frame {0}), as exitGeometry takes it.
+  const CableExit& cableExit(int i) const { return m_exits[static_cast<std::size_t>(i)]; }
   /// True when every pulley has the same radius (needed by the torque reading).
   bool equalRadii() const;
 
@@ -215,7 +248,11 @@ class Robot {
 
   /// Forward kinematics from cable lengths (Williams and Gallina, 2001):
   /// least squares over all n cables, min sum (|X - A_i| - L_i)^2, started
-  /// from the closed-form linear solution and refined by Gauss-Newton.
+  /// from the closed-form linear solution and refined by Gauss-Newton. With
+  /// tangent exits the linear system (of centre distances |X - A_i|) only
+  /// starts it: the distances sqrt(l_i^2 + r_i^2) it is given are corrected
+  /// by the wrapped angles at its solution a few times, then Gauss-Newton on
+  /// min sum (L_i(X) - L_i)^2.
   Vec2 forwardKinematics(const VecN& lengths_m) const;
   /// Cable lengths from encoder angles: L_i = L0_i - r_i beta_i.
   VecN lengthsFromAngles(const VecN& beta_rad) const;
@@ -230,6 +267,9 @@ class Robot {
   // For the point mass each equals the Vec2 function above.
   Vec2 attachmentPoint(const VecQ& q, int i) const;     ///< P_i, m
   VecN cableLengths(const VecQ& q) const;               ///< L_i, m
+  /// l_i, m: the free span from where the cable leaves its pulley to P_i
+  /// (L_i for a centre exit; L_i - r_i phi_i for a tangent exit).
+  VecN freeLengths(const VecQ& q) const;
   MatNQ lengthJacobian(const VecQ& q) const;            ///< dL/dq
   MatNQ lengthJacobianDot(const VecQ& q, const VecQ& qd) const;  ///< d/dt dL/dq
   MatQN structureMatrix(const VecQ& q) const;           ///< S = -(dL/dq)^T
@@ -283,9 +323,18 @@ class Robot {
 
  private:
   void requirePointMass(const char* what) const;
+  /// Cable i's exit geometry for its attachment point P (m).
+  ExitGeometry exitAt(int i, const Vec2& P_m) const { return exitGeometry(m_exits[static_cast<std::size_t>(i)], P_m); }
+  /// Tangent exits: true when every attachment point of q lies outside its
+  /// drum (where L(q) is defined); always true for centre exits.
+  bool outsideDrums(const VecQ& q) const;
+  /// A platform's Gauss-Newton on sum (L_i(q) - L_i)^2 from `seed` (estimatePose).
+  PoseEstimate gaussNewton(const VecN& lengths_m, const VecQ& seed) const;
 
   RobotParams m_params;
   VecN m_r, m_J, m_c, m_L0, m_tauc, m_ws;
+  std::vector<CableExit> m_exits;  ///< one per cable (the drum centre is A_i)
+  bool m_tangent = false;          ///< some cable has a tangent exit
   bool m_hasFriction = false;
   bool m_momentless = false;
   Eigen::MatrixXd m_fkLinear;  ///< pseudo-inverse of the linear FK system
