@@ -120,20 +120,24 @@ TEST(SimbodyPlant, ACableWithoutTorqueThatIsPulledGoesSlackAtOnce) {
   }
 }
 
+/// The plants' agreement on the taut circle. Bound: relative accuracy 1e-9
+/// on ~0.1 m positions gives local errors of ~1e-10 m; over the 400 samples
+/// of 2 s they add up to at most ~1e-8 m, and tensions (multipliers vs eq. 4)
+/// to ~1e-5 N; 1e-7 m and 1e-4 N leave a margin of ten over that bound.
+/// Measured: 8e-12 m and 1.5e-8 N (the paper's triangle).
+constexpr double kTautPosTol_m = 1e-7, kTautTensionTol_N = 1e-4;
+void expectTautCircleAgreement(const testing::TautCircleRuns& runs, const char* robot) {
+  std::printf("%s: simbody vs reduced: largest |dX| = %.3g m, largest |dT| = %.3g N\n", robot, runs.worst_dX_m,
+              runs.worst_dT_N);
+  EXPECT_LT(runs.worst_dX_m, kTautPosTol_m) << robot << ": largest position difference " << runs.worst_dX_m << " m";
+  EXPECT_LT(runs.worst_dT_N, kTautTensionTol_N) << robot << ": largest tension difference " << runs.worst_dT_N << " N";
+}
+
 TEST(SimbodyPlant, AgreesWithTheReducedModelWhileEveryCableIsTaut) {
   // The high-fidelity regression (tests/taut_circle.hpp): every Simbody
   // tension stays above zero, so both plants integrate the same equations
   // (11) and differ only by integration error.
-  const auto runs = testing::runTautCircle(paperTriangle());
-  // Bound: relative accuracy 1e-9 on ~0.1 m positions gives local errors of
-  // ~1e-10 m; over the 400 samples of 2 s they add up to at most ~1e-8 m,
-  // and tensions (multipliers vs eq. 4) to ~1e-5 N; 1e-7 m and 1e-4 N leave a
-  // margin of ten over that bound. Measured: 8e-12 m and 1.5e-8 N.
-  constexpr double kPosTol_m = 1e-7, kTensionTol_N = 1e-4;
-  std::printf("simbody vs reduced: largest |dX| = %.3g m, largest |dT| = %.3g N\n", runs.worst_dX_m,
-              runs.worst_dT_N);
-  EXPECT_LT(runs.worst_dX_m, kPosTol_m) << "largest position difference " << runs.worst_dX_m << " m";
-  EXPECT_LT(runs.worst_dT_N, kTensionTol_N) << "largest tension difference " << runs.worst_dT_N << " N";
+  expectTautCircleAgreement(testing::runTautCircle(paperTriangle()), "paper triangle");
 }
 
 // ------------------------------------------------------ the cable LCP
@@ -245,6 +249,96 @@ TEST(SimbodyPlant, FortyCablesStayTautAndMatchTheReducedModel) {
               wall);
   EXPECT_GT(minT, 0.0) << "every tension must stay positive";
   EXPECT_LT(worst, 1e-7) << "expected the plants within 1e-7 m, found " << worst << " m";
+}
+
+// ------------------------------------------- pulleys left tangentially (exit)
+
+/// The paper's triangle with tangent exits (drums of 0.05 m on the anchors,
+/// every cable leaving clockwise: the robot keeps its 120 degree symmetry).
+Robot tangentTriangle(Vec2 gravity = Vec2::Zero()) {
+  RobotParams p = paperTriangle(gravity).params();
+  for (Pulley& pulley : p.pulleys) pulley.exit = Exit::Tangent;
+  return Robot(p);
+}
+
+TEST(SimbodyPlant, TangentExitsHoldAWeightWithTheStaticTensionsOfEquation5) {
+  // S from the tangent directions: the cable set's path lengths (and so its
+  // constraint forces) must pull along the robot's u_i, or the mass moves
+  // and the multipliers differ. Tolerances of expectStaticHold.
+  const Robot robot = tangentTriangle(Vec2(0, -9.81));
+  ASSERT_GT((robot.structureMatrix(Vec2::Zero()) - paperTriangle().structureMatrix(Vec2::Zero())).norm(), 0.05)
+      << "premise: the tangent directions differ from the centre ones";
+  const auto result = expectStaticHold(robot, staticTensions(robot, Vec2(0, -9.81)));
+  EXPECT_TRUE(result.events.empty());
+}
+
+TEST(SimbodyPlant, TangentExitsAgreeWithTheReducedModelWhileEveryCableIsTaut) {
+  // AgreesWithTheReducedModelWhileEveryCableIsTaut with tangent exits, and
+  // its tolerances (the same integration error budget): the Simbody cables'
+  // path lengths l + r phi and the robot's L_i must be the same function of
+  // X, with the same zero (beta = 0 at X = 0), for the plants to agree.
+  const auto runs = testing::runTautCircle(tangentTriangle());
+  expectTautCircleAgreement(runs, "tangent exits");
+  // And the exits matter: the centre-exit robot's run differs by far more.
+  const auto centre = testing::runTautCircle(paperTriangle());
+  double apart = 0;
+  for (size_t k = 0; k < std::min(centre.reduced.samples.size(), runs.reduced.samples.size()); ++k)
+    apart = std::max(apart, (centre.reduced.samples[k].tension_N - runs.reduced.samples[k].tension_N).cwiseAbs().maxCoeff());
+  EXPECT_GT(apart, 100 * kTautTensionTol_N) << "the tangent exits changed the tensions by only " << apart << " N";
+}
+
+TEST(SimbodyPlant, ATangentExitPlatformAgreesWithTheReducedModelWhileEveryCableIsTaut) {
+  // A 0.3 m x 0.2 m platform in a 2 m x 1.5 m frame (four parallel cables,
+  // drums of 0.05 m, wraps alternating, so mirror-symmetric), on the slow
+  // taut circle of tests/taut_circle.hpp holding theta_R = 0 (the parallel
+  // pattern has little moment to turn with: theta only wanders, by ~1.6
+  // mrad, under the circle's forces), run on
+  // both plants: the tolerances of AgreesWithTheReducedModelWhileEveryCableIsTaut
+  // on X and the tensions, and on theta the same 1e-7 (rad; the platform's
+  // reach is 0.18 m, so 1e-7 rad moves an attachment by 2e-8 m).
+  RobotParams p;
+  p.anchors_m = {{-1.0, -0.75}, {1.0, -0.75}, {1.0, 0.75}, {-1.0, 0.75}};
+  p.platform = PlatformParams{0.05, {{-0.15, -0.1}, {0.15, -0.1}, {0.15, 0.1}, {-0.15, 0.1}}};
+  p.pulleys.assign(4, Pulley{0.05, 0.0008, 0.01});
+  for (std::size_t i = 0; i < 4; ++i) {
+    p.pulleys[i].exit = Exit::Tangent;
+    p.pulleys[i].wrap = i % 2 ? Wrap::Ccw : Wrap::Cw;
+  }
+  p.mass_kg = 2.0;
+  const auto robot = std::make_shared<const Robot>(p);
+  CircleParams cp;
+  cp.radius_m = 0.1;
+  cp.period_s = 2.0;
+  cp.profile = CircleProfile::Smooth;
+  const OrientationParams o;  // constant, theta_R = 0
+  ControllerParams gains;
+  gains.kp_axes = {2000, 2000, 60};
+  gains.kd_axes = {60, 60, 2};
+  const auto ctrl = std::make_shared<CartesianController>(robot, withOrientation(makeCircle(cp), o),
+                                                          makeExactAllocator(TensionLimits{5.0, 1e9}), gains);
+  const auto opt = testing::tautCircleOptions();
+  const auto simbody = SimbodyPlant(ctrl).simulate(opt);
+  const auto reduced = ReducedPlant(ctrl).simulate(opt);
+  ASSERT_TRUE(simbody.completed) << simbody.failure;
+  ASSERT_TRUE(reduced.completed) << reduced.failure;
+  EXPECT_TRUE(simbody.events.empty()) << simbody.events.size() << " events; the premise is that no cable slackens";
+  ASSERT_EQ(simbody.samples.size(), reduced.samples.size());
+  double dX = 0, dTheta = 0, dT = 0, minT = 1e9, turned = 0;
+  for (size_t k = 0; k < simbody.samples.size(); ++k) {
+    const auto &a = simbody.samples[k], &b = reduced.samples[k];
+    dX = std::max(dX, (a.X - b.X).norm());
+    dTheta = std::max(dTheta, std::abs(a.theta_rad - b.theta_rad));
+    dT = std::max(dT, (a.tension_N - b.tension_N).cwiseAbs().maxCoeff());
+    minT = std::min(minT, a.tension_N.minCoeff());
+    turned = std::max(turned, std::abs(a.theta_rad));
+  }
+  std::printf("tangent-exit platform, simbody vs reduced: |dX| <= %.3g m, |dtheta| <= %.3g rad, |dT| <= %.3g N, "
+              "min tension %.3f N\n", dX, dTheta, dT, minT);
+  EXPECT_GT(minT, 0.0) << "every tension must stay positive";
+  EXPECT_GT(turned, 1e-4) << "premise: the platform turns (by ~1.6 mrad), found " << turned << " rad";
+  EXPECT_LT(dX, kTautPosTol_m) << "expected the plants within 1e-7 m, found " << dX << " m";
+  EXPECT_LT(dTheta, 1e-7) << "expected the plants within 1e-7 rad, found " << dTheta << " rad";
+  EXPECT_LT(dT, kTautTensionTol_N) << "expected the tensions within 1e-4 N, found " << dT << " N";
 }
 
 }  // namespace

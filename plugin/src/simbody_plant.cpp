@@ -84,6 +84,10 @@ std::unique_ptr<RunSystem> build(const Robot& robot, const std::shared_ptr<const
 
   // Cable i from anchor A_i to the mass (or to the platform's attachment b_i),
   // wound on pulley i; taut at L0_i = |A_i| (|b_i - A_i|): beta = 0 at q = 0, eq. 7.
+  // A tangent exit leaves the drum centred on A_i (the pulley, of radius r_i)
+  // on the robot's wrap side, and its path length is the robot's L_i: the
+  // same exit, radius, wrap and reference of the wrapped angle, so that
+  // L0_i (and with it beta = 0 at q = 0) means the same in both plants.
   b->cables.emplace(b->system, b->matter, b->forces, options);
   for (int i = 0; i < n; ++i) {
     simbody::Cable c;
@@ -93,6 +97,10 @@ std::unique_ptr<RunSystem> build(const Robot& robot, const std::shared_ptr<const
     c.pulley = b->pulleys[i];
     c.radius_m = robot.radii()[i];
     c.length_m = robot.initialLengths()[i];
+    const CableExit& exit = robot.cableExit(i);
+    c.tangent_exit = exit.exit == Exit::Tangent;
+    c.wrap = exit.wrap;
+    c.phi_reference_G = toVec3(exit.reference);
     b->cables->addCable(c);
   }
   if (controller) {
@@ -153,13 +161,14 @@ class SimbodyRun final : public detail::SteppedPlant {
     for (int i = 0; i < robot.numCables(); ++i) m_b->pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
     // Elastic cables start stretched to the tensions the controller
     // allocates at t = 0 (at rest, so T = EA delta / (l - delta) with
-    // l = |X0 - A_i| the free length before winding in delta:
-    // delta = T l / (EA + T)), rather than at zero tension, flagged slack.
+    // l = |X0 - A_i| the free length before winding in delta, the free span
+    // l_i = L_i - r_i phi_i for a tangent exit: delta = T l / (EA + T)),
+    // rather than at zero tension, flagged slack.
     // The encoders see the wound-in pulleys, which moves the controller's
     // estimate and so its tensions a little: a few fixed-point passes
     // (each shrinks the change by ~T / EA) make the two agree.
     if (controller && plantOptions.cable.model == CableModel::Elastic) {
-      const VecN L = robot.cableLengths(q0);
+      const VecN L = robot.freeLengths(q0);
       const VecN betaRigid = beta0;
       VecN T = VecN::Zero(robot.numCables());
       for (int pass = 0; pass < 8; ++pass) {

@@ -10,6 +10,10 @@
 //     The pin angle is beta_i.
 //   * Cables (simbody::CableSet, which states the unilateral convention):
 //     d_i = |X - A_i| + r_i beta_i = L0_i = |A_i| while taut, rigid or elastic.
+//     With a tangent exit (Pulley::exit) the cable leaves the drum centred
+//     on A_i tangentially and |X - A_i| is the robot's path length L_i(X) =
+//     l_i + r_i phi_i (cddr/pulley_exit.hpp), with the same wrap and the same
+//     reference of phi_i, so that L0_i and beta = 0 at q = 0 are the robot's.
 //     The cable power of cable i is -T_i (u_i . Xd + r_i betad_i), zero while
 //     taut and rigid; the elastic model dissipates through its damping.
 //   * Controller (simbody::ControllerForce): the torques of the controller
