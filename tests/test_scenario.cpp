@@ -95,6 +95,9 @@ void expectSame(const Scenario& a, const Scenario& b) {
   CDDR_SAME(robot.pulley.radius);
   CDDR_SAME(robot.pulley.inertia);
   CDDR_SAME(robot.pulley.damping);
+  CDDR_SAME(robot.pulley.exit);
+  CDDR_SAME(robot.pulley.wrap);
+  CDDR_SAME(robot.pulley.wraps);
   CDDR_SAME(robot.cable.model);
   CDDR_SAME(robot.cable.stiffness_EA);
   CDDR_SAME(robot.cable.damping);
@@ -1880,6 +1883,111 @@ TEST(ScenarioPaths, SequencesReadTheirPiecesAsTrajectoriesAndNameThem) {
               {"trajectory.segments[1].duraton", "unknown key"});
   expectError("trajectory: {type: sequence}\n", {"trajectory.segments", "at least one piece"});
   expectError("trajectory: {type: sequence, segments: [1, 2]}\n", {"trajectory.segments[1]", "expected a map"});
+}
+
+// ------------------------------------- pulleys left tangentially (issue 13)
+TEST(ScenarioPulleyExit, ExitAndWrapParseOneForAllOrOnePerAnchorAndRoundTrip) {
+  const Scenario d = parseOk("");
+  EXPECT_EQ(d.robot.pulley.exit, "center") << "the paper's model by default";
+  EXPECT_EQ(d.robot.pulley.wrap, "cw");
+  EXPECT_TRUE(d.robot.pulley.wraps.empty());
+  const Scenario one = parseOk("robot: {pulley: {exit: tangent, wrap: ccw}}\n");
+  EXPECT_EQ(one.robot.pulley.exit, "tangent");
+  EXPECT_EQ(one.robot.pulley.wrapOf(2), "ccw");
+  EXPECT_TRUE(one.notes.empty());
+  const std::string list = "robot: {cables: 4, pulley: {exit: tangent, wrap: [cw, ccw, cw, ccw]}}\n";
+  const Scenario four = parseOk(list);
+  EXPECT_EQ(four.robot.pulley.wraps, (std::vector<std::string>{"cw", "ccw", "cw", "ccw"}));
+  EXPECT_EQ(four.robot.pulley.wrapOf(1), "ccw");
+  EXPECT_THAT(toYaml(four), HasSubstr("    wrap: [cw, ccw, cw, ccw]\n"));
+  expectRoundTrip(list);
+  expectRoundTrip("robot: {pulley: {exit: tangent, wrap: ccw}}\n");
+  // One name given later (an override) replaces the list.
+  const Scenario back = parseOk(list, {"robot.pulley.wrap=ccw"});
+  EXPECT_TRUE(back.robot.pulley.wraps.empty());
+  EXPECT_EQ(back.robot.pulley.wrapOf(3), "ccw");
+  // A wrap without a tangent exit does nothing: a note says so.
+  const Scenario unused = parseOk("robot:\n  pulley: {wrap: ccw}\n");
+  ASSERT_EQ(unused.notes.size(), 1u);
+  EXPECT_THAT(unused.notes[0], HasSubstr("case.yaml:2: robot.pulley.wrap: not used"));
+}
+
+TEST(ScenarioPulleyExit, BadNamesAndListsAreNamedWithTheirLine) {
+  expectError("robot:\n  pulley: {exit: tangnt}\n",
+              {"case.yaml:2: robot.pulley.exit: unknown value; allowed: center, tangent (did you mean `tangent`?)",
+               "(found `tangnt`)"});
+  expectError("robot:\n  pulley:\n    wrap: [cw,\n           cwx, cw]\n",
+              {"case.yaml:4: robot.pulley.wrap[2]: unknown value; allowed: cw, ccw", "(found `cwx`)"});
+  expectError("robot:\n  pulley: {exit: tangent, wrap: [cw, ccw]}\n",
+              {"case.yaml:2: robot.pulley.wrap: as a list needs one wrap per anchor: 3 anchors, 2 wraps"});
+  expectError("robot: {pulley: {wrap: []}}\n", {"robot.pulley.wrap: an empty list"});
+  expectError("robot: {pulley: {wrap: {a: 1}}}\n", {"robot.pulley.wrap", "expected one of the names, found a map"});
+}
+
+TEST(ScenarioPulleyExit, DrumsMustNotOverlapOrHoldTheAttachmentAtQZero) {
+  // The unit triangle's anchors are 1 m apart: drums of 0.5 m touch.
+  expectError("robot:\n  pulley: {exit: tangent,\n           radius: 0.5}\n",
+              {"case.yaml:3: robot.pulley.radius: the drums of anchor 1", "overlap",
+               "so the radius must be < 0.5 m", "(found `0.5`)"});
+  // A vertex 0.057 m from the origin (beta = 0 there): inside a 0.06 m drum.
+  expectError("robot:\n  anchors: [[-0.04, -0.04], [1, 0], [0, 1]]\n  pulley: {exit: tangent, radius: 0.06}\n"
+              "trajectory: {type: hold, center: [0.2, 0.2]}\n",
+              {"case.yaml:3: robot.pulley.radius: the drum of anchor 1 [-0.04, -0.04] contains the origin at q = 0"});
+  // The same robot with centre exits is fine.
+  parseOk("robot:\n  anchors: [[-0.04, -0.04], [1, 0], [0, 1]]\n  pulley: {radius: 0.06}\n"
+          "trajectory: {type: hold, center: [0.2, 0.2]}\n");
+  // A platform's attachment 3 0.042 m from its anchor's centre.
+  const std::string platform =
+      "robot:\n  anchors: [[-1, -0.75], [1, -0.75], [1, 0.75], [-1, 0.75]]\n  pulley: {exit: tangent}\n"
+      "  platform:\n    inertia: 0.05\n    attachments: [[-0.15, -0.1], [0.15, -0.1],\n"
+      "                  [0.97, 0.72], [-0.15, 0.1]]\n"
+      "trajectory: {type: hold}\ncontroller: {kp: [2000, 2000, 60], kd: [60, 60, 2]}\n";
+  expectError(platform, {"case.yaml:7: robot.platform.attachments[3]: the drum of anchor 3 [1, 0.75] contains "
+                         "attachment 3 [0.97, 0.72] at q = 0"});
+}
+
+TEST(ScenarioPulleyExit, AReferencePathThatTakesAnAttachmentIntoADrumIsRefused) {
+  // The paper's circle (0.2165 m about the centroid, 0.577 m from each
+  // anchor) comes within 0.361 m of the anchors: drums of 0.4 m.
+  expectError("robot: {pulley: {exit: tangent, radius: 0.4}}\ntrajectory:\n  radius: 0.2165\n",
+              {"case.yaml:3: trajectory.radius: the reference path enters the drum of anchor",
+               "comes within 0.36", "(found `0.2165`)"});
+  parseOk("robot: {pulley: {exit: tangent, radius: 0.35}}\ntrajectory: {radius: 0.2165}\n");
+  // A platform whose centre stays 0.22 m from anchor 3 while its
+  // attachment 3, 0.18 m further out, enters the drum.
+  const std::string platform =
+      "robot:\n  anchors: [[-1, -0.75], [1, -0.75], [1, 0.75], [-1, 0.75]]\n  pulley: {exit: tangent}\n"
+      "  platform: {inertia: 0.05, attachments: [[-0.15, -0.1], [0.15, -0.1], [0.15, 0.1], [-0.15, 0.1]]}\n"
+      "trajectory:\n  type: hold\n  center: [0.82, 0.62]\ncontroller: {kp: [2000, 2000, 60], kd: [60, 60, 2]}\n";
+  expectError(platform, {"case.yaml:7: trajectory.center: the reference path enters the drum of anchor 3",
+                         "cable 3's attachment (b = [0.15, 0.1] m"});
+  // Turned by 90 degrees the attachment points elsewhere: accepted.
+  parseOk(platform, {"trajectory.orientation.theta0_deg=90"});
+  // ... but not when the orientation reference sweeps through 0 on the way.
+  expectError(platform, {"trajectory.center: the reference path enters the drum of anchor 3"},
+              {"trajectory.orientation.theta0_deg=90", "trajectory.orientation.profile=follow_path",
+               "trajectory.orientation.amplitude_deg=-100"});
+  // A sequence names the piece.
+  expectError("robot: {cables: 4, pulley: {exit: tangent, radius: 0.1}}\ntrajectory:\n  type: sequence\n"
+              "  segments:\n    - {type: lines, points: [[0, 0], [0.2, 0]]}\n"
+              "    - {type: lines, points: [[0.2, 0], [0.45, 0.45]]}\n",
+              {"case.yaml:6: trajectory.segments[2]: the reference path enters the drum of anchor 3"});
+}
+
+TEST(ScenarioPaths, APlatformFollowsASequence) {
+  // The pieces are read with the robot alone: the platform's own checks
+  // (per-axis gains, the orientation) are the whole scenario's, not a piece's.
+  const Scenario s = parseOk(
+      "robot:\n  anchors: [[-1, -0.75], [1, -0.75], [1, 0.75], [-1, 0.75]]\n"
+      "  platform: {inertia: 0.05, attachments: [[-0.15, -0.1], [0.15, -0.1], [0.15, 0.1], [-0.15, 0.1]]}\n"
+      "trajectory:\n  type: sequence\n  segments:\n    - {type: lines, points: [[0, 0], [0.2, 0]]}\n"
+      "controller: {kp: [2000, 2000, 60], kd: [60, 60, 2]}\n");
+  EXPECT_EQ(s.trajectory.segments.size(), 1u);
+  // and the scenario's own platform checks still hold
+  expectError("robot:\n  anchors: [[-1, -0.75], [1, -0.75], [1, 0.75], [-1, 0.75]]\n"
+              "  platform: {inertia: 0.05, attachments: [[-0.15, -0.1], [0.15, -0.1], [0.15, 0.1], [-0.15, 0.1]]}\n"
+              "trajectory:\n  type: sequence\n  segments:\n    - {type: lines, points: [[0, 0], [0.2, 0]]}\n",
+              {"controller.kp: a platform needs one gain per axis"});
 }
 
 }  // namespace

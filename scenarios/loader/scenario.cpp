@@ -538,6 +538,89 @@ std::vector<Vec2> toVec2(const std::vector<Point>& ps) {
 Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1]}; }
 double norm(const Point& a) { return std::hypot(a[0], a[1]); }
 
+/// A G-code path as the points it passes, in order: every segment's end and,
+/// before it along an arc (which can bulge beyond its ends), 63 points.
+std::vector<Point> gcodePoints(const std::vector<PathSegment>& segments) {
+  std::vector<Point> along;
+  for (const PathSegment& g : segments) {
+    if (g.arc) {
+      const Vec2 a = g.start_m - g.center_m, b = g.end_m - g.center_m;
+      double sweep = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+      if (g.ccw && sweep <= 0) sweep += 2 * M_PI;
+      if (!g.ccw && sweep >= 0) sweep -= 2 * M_PI;
+      for (int k = 1; k < 64; ++k) {
+        const double phi = std::atan2(a.y(), a.x()) + sweep * k / 64.0;
+        along.push_back({g.center_m.x() + a.norm() * std::cos(phi), g.center_m.y() + a.norm() * std::sin(phi)});
+      }
+    }
+    along.push_back({g.end_m.x(), g.end_m.y()});
+  }
+  return along;
+}
+
+/// The reference path of a (valid) trajectory as a polyline, in metres: the
+/// corners of `lines`, the points of `waypoints` and `file` (the splines
+/// between them are not followed), a `circle` as the whole circle in 720
+/// chords (within 1e-5 of its radius), a `lissajous` figure over its whole
+/// time tau in [0, duration - ramp] in chords of at most 1/720 of a period,
+/// a `gcode` program with its arcs in 64 chords. A file that cannot be read
+/// gives no points (its error is reported where the file is checked).
+std::vector<Point> pathPolyline(const TrajectoryConfig& t) {
+  std::vector<Point> path;
+  if (t.type == "hold") {
+    path.push_back(t.center);
+  } else if (t.type == "circle") {
+    for (int k = 0; k <= 720; ++k) {
+      const double phi = 2 * kPi * k / 720;
+      path.push_back({t.center[0] + t.radius * std::cos(phi), t.center[1] + t.radius * std::sin(phi)});
+    }
+  } else if (t.type == "waypoints" || t.type == "lines") {
+    path = t.points;
+  } else if (t.type == "lissajous") {
+    const double tau = std::max(t.duration - t.ramp, 0.0);
+    const double f = std::max(t.frequency[0], t.frequency[1]);
+    const int chords = static_cast<int>(std::clamp(std::ceil(720 * tau * f), 720.0, 200000.0));
+    for (int k = 0; k <= chords; ++k) {
+      const double s = tau * k / chords;
+      path.push_back({t.center[0] + t.amplitude[0] * std::sin(2 * kPi * t.frequency[0] * s + t.phase_deg * kPi / 180),
+                      t.center[1] + t.amplitude[1] * std::sin(2 * kPi * t.frequency[1] * s)});
+    }
+  } else if (t.type == "file" || t.type == "gcode") {
+    try {
+      if (t.type == "file") {
+        for (const Vec2& p : readPathCsv(t.file).points_m) path.push_back({p.x(), p.y()});
+      } else {
+        const std::vector<PathSegment> segments = readGcode(t.file, Vec2(t.center[0], t.center[1]));
+        if (!segments.empty()) path.push_back({segments.front().start_m.x(), segments.front().start_m.y()});
+        for (const Point& p : gcodePoints(segments)) path.push_back(p);
+      }
+    } catch (const std::runtime_error&) {
+      path.clear();
+    }
+  }
+  return path;
+}
+
+/// The closest the point X + R(theta) b comes to C for theta in [lo, hi]
+/// (rad), m: an arc of radius |b| about X (a point when b = 0).
+double arcDistance(const Point& X, const Point& b, double lo, double hi, const Point& C) {
+  const Point D = sub(C, X);
+  const double rho = norm(b), d = norm(D);
+  if (rho == 0 || d == 0) return std::abs(d - rho);
+  // theta turns b towards D at theta* = angle(D) - angle(b) (mod 2 pi): the
+  // closest point of the whole circle, | d - rho | away.
+  double ahead = std::remainder(std::atan2(D[1], D[0]) - std::atan2(b[1], b[0]) - lo, 2 * kPi);
+  if (ahead < 0) ahead += 2 * kPi;
+  if (ahead <= hi - lo) return std::abs(d - rho);
+  double best = std::numeric_limits<double>::infinity();
+  for (const double theta : {lo, hi}) {
+    const Point P{X[0] + std::cos(theta) * b[0] - std::sin(theta) * b[1],
+                  X[1] + std::sin(theta) * b[0] + std::cos(theta) * b[1]};
+    best = std::min(best, norm(sub(P, C)));
+  }
+  return best;
+}
+
 // ------------------------------------------------------------------ loader
 
 class Loader {
@@ -550,6 +633,7 @@ class Loader {
   /// with the robot of its scenario).
   Scenario runOn(const YAML::Node& root) {
     root_ = root;
+    piece_ = true;
     checkStructure(root_, schema(), "");
     Scenario s = readValues();
     flush();
@@ -926,11 +1010,44 @@ class Loader {
   void readEnum(const std::string& path, std::string& out, const std::vector<std::string>& allowed) {
     auto e = lookup(path);
     if (!e) return;
+    enumValue(path, e->value, e->key.Mark(), allowed, out);
+  }
+
+  /// A choice key that also takes a list of names, one per anchor (`list`;
+  /// one name goes to `out` and empties `list`).
+  void readEnums(const std::string& path, std::string& out, std::vector<std::string>& list,
+                 const std::vector<std::string>& allowed) {
+    auto e = lookup(path);
+    if (!e) return;
     const YAML::Node& n = e->value;
+    if (!n.IsSequence()) {
+      list.clear();
+      enumValue(path, n, e->key.Mark(), allowed, out);
+      return;
+    }
+    if (n.size() == 0) {
+      error(path, e->key.Mark(), "an empty list: give one name for every anchor, or a list with one per anchor",
+            shownValue(n));
+      return;
+    }
+    std::vector<std::string> names;
+    bool ok = true;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      std::string name;
+      const YAML::Mark m = n[i].Mark().line >= 0 ? n[i].Mark() : e->key.Mark();
+      ok = enumValue(path + "[" + std::to_string(i + 1) + "]", n[i], m, allowed, name) && ok;
+      names.push_back(name);
+    }
+    if (ok) list = names;
+  }
+
+  /// One name of `allowed` at `n`, or the error (with a suggestion).
+  bool enumValue(const std::string& path, const YAML::Node& n, const YAML::Mark& mark,
+                 const std::vector<std::string>& allowed, std::string& out) {
     const std::string s = n.IsScalar() ? n.Scalar() : std::string();
     if (n.IsScalar() && std::find(allowed.begin(), allowed.end(), s) != allowed.end()) {
       out = s;
-      return;
+      return true;
     }
     std::string hint;
     if (n.IsScalar()) {
@@ -942,10 +1059,11 @@ class Loader {
       }
       if (best <= std::max<std::size_t>(2, s.size() / 3)) hint = " (did you mean `" + cand + "`?)";
     }
-    error(path, e->key.Mark(),
+    error(path, mark,
           (n.IsScalar() ? std::string("unknown value") : "expected one of the names, found " + kindOf(n)) +
               "; allowed: " + plainList(allowed) + hint,
           shownValue(n));
+    return false;
   }
 
   bool point(const std::string& path, const YAML::Node& n, const YAML::Mark& mark, Point& out) {
@@ -1098,7 +1216,10 @@ class Loader {
       case Kind::Text:
         readString(f.path, f.text(s));
         return;
-      case Kind::Choice: readEnum(f.path, f.text(s), f.choices); return;
+      case Kind::Choice:
+        if (f.texts) readEnums(f.path, f.text(s), f.texts(s), f.choices);
+        else readEnum(f.path, f.text(s), f.choices);
+        return;
       case Kind::Number: readDouble(f.path, f.number(s), f.allow_infinity); return;
       case Kind::Integer: readInt(f.path, f.integer(s)); return;
       case Kind::Bool: readBool(f.path, f.boolean(s)); return;
@@ -1363,19 +1484,7 @@ class Loader {
           if (t.type == "file") {
             for (const Vec2& p : readPathCsv(tc.file).points_m) along.push_back({p.x(), p.y()});
           } else {
-            for (const PathSegment& g : readGcode(tc.file, Vec2(t.center[0], t.center[1]))) {
-              along.push_back({g.end_m.x(), g.end_m.y()});
-              if (!g.arc) continue;
-              // An arc can bulge beyond its ends: 64 points along it.
-              const Vec2 a = g.start_m - g.center_m, b = g.end_m - g.center_m;
-              double sweep = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
-              if (g.ccw && sweep <= 0) sweep += 2 * M_PI;
-              if (!g.ccw && sweep >= 0) sweep -= 2 * M_PI;
-              for (int k = 1; k < 64; ++k) {
-                const double phi = std::atan2(a.y(), a.x()) + sweep * k / 64.0;
-                along.push_back({g.center_m.x() + a.norm() * std::cos(phi), g.center_m.y() + a.norm() * std::sin(phi)});
-              }
-            }
+            along = gcodePoints(readGcode(tc.file, Vec2(t.center[0], t.center[1])));
           }
           for (const Point& p : along)
             if (!pointInside("trajectory.file", p, "a point of the path " + shortPoint(p))) break;
@@ -1422,11 +1531,15 @@ class Loader {
     if (!std::isnan(r.initial_position[0]) && !std::isnan(r.initial_position[1]))
       pointInside("robot.initial_position", r.initial_position, "the initial position");
     checkPlatform(s, A, pointInside);
+    checkPulleyExits(s, A);
   }
 
   /// The platform's keys against each other, the anchors and the controller.
   template <class PointInside>
   void checkPlatform(Scenario& s, const std::vector<Point>& A, PointInside& pointInside) {
+    // A piece of a sequence is read with the robot alone (no controller, no
+    // orientation): the platform is its whole scenario's to check.
+    if (piece_) return;
     const PlatformConfig& pf = s.robot.platform;
     const OrientationConfig& o = s.trajectory.orientation;
     const bool platform = !pf.attachments.empty();
@@ -1494,11 +1607,140 @@ class Loader {
                         "and slack where the wrench leaves the cone of the cables (4 or more cables give room)");
   }
 
+  /// robot.pulley.exit and wrap against the anchors, the platform and the
+  /// reference path. A tangent exit's cable leaves the drum of radius r
+  /// centred on its anchor: its attachment must stay outside that drum
+  /// (there is no tangent from inside it), and the drums must not overlap.
+  void checkPulleyExits(Scenario& s, const std::vector<Point>& A) {
+    if (piece_) return;  // the robot and the whole path are the sequence's scenario's to check
+    const PulleyConfig& pc = s.robot.pulley;
+    if (!pc.wraps.empty() && pc.wraps.size() != A.size())
+      valueError("robot.pulley.wrap",
+                 "as a list needs one wrap per anchor: " + std::to_string(A.size()) + " anchors, " +
+                     std::to_string(pc.wraps.size()) + " wraps (or give one name for every pulley)",
+                 "");
+    if (pc.exit != choiceName(pulleyExits(), "robot.pulley.exit", Exit::Tangent)) {
+      // (The resolved scenario writes the key for every robot: only a value
+      // other than the default is a tangent exit's.)
+      if (pc.wrap != PulleyConfig{}.wrap || !pc.wraps.empty())
+        s.notes.push_back(where("robot.pulley.wrap", markOf("robot.pulley.wrap")) +
+                          "robot.pulley.wrap: not used, the cables leave their pulleys at the centre "
+                          "(robot.pulley.exit: " + pc.exit + ")");
+      return;
+    }
+    const double r = pc.radius;
+    if (!(r > 0)) return;  // reported with the value
+    const std::string drum = " (robot.pulley.exit: tangent, drums of radius " + shortNumber(r) + " m centred on the anchors)";
+    for (std::size_t i = 0; i < A.size(); ++i)
+      for (std::size_t j = i + 1; j < A.size(); ++j)
+        if (const double d = norm(sub(A[i], A[j])); !(d > 2 * r)) {
+          valueError("robot.pulley.radius",
+                     "the drums of " + anchorName(i) + " " + shortPoint(A[i]) + " and " + anchorName(j) + " " +
+                         shortPoint(A[j]) + " overlap: their centres are " + shortNumber(d) +
+                         " m apart, so the radius must be < " + shortNumber(d / 2) + " m" + drum,
+                     formatNumber(r));
+          return;
+        }
+    // beta = 0 at q = 0, where the attachment (the origin for the point
+    // mass, b_i for a platform) must be off its drum.
+    const std::vector<Point>& b = s.robot.platform.attachments;
+    const bool platform = !b.empty();
+    if (platform && b.size() != A.size()) return;  // reported by checkPlatform
+    bool ok = true;
+    for (std::size_t i = 0; i < A.size(); ++i) {
+      const Point P0 = platform ? b[i] : Point{0, 0};
+      if (const double d = norm(sub(P0, A[i])); !(d > r)) {
+        const std::string what = platform ? "attachment " + std::to_string(i + 1) + " " + shortPoint(P0) : "the origin";
+        valueError(platform ? "robot.platform.attachments[" + std::to_string(i + 1) + "]" : "robot.pulley.radius",
+                   "the drum of " + anchorName(i) + " " + shortPoint(A[i]) + " contains " + what +
+                       " at q = 0 (where beta = 0), " + shortNumber(d) + " m from its centre; the cable needs it "
+                       "outside the drum" + drum,
+                   platform ? shortPoint(P0) : formatNumber(r));
+        ok = false;
+      }
+    }
+    if (!ok) return;
+
+    // Along the reference: cable i's attachment P_i = X + R(theta) b_i, for
+    // theta anywhere the orientation reference goes (constant: theta0), at
+    // points at most 1 mm apart on the path (for a path of up to 20 m).
+    const OrientationConfig& o = s.trajectory.orientation;
+    const double theta0 = o.theta0_deg * kPi / 180;
+    const double turn = o.profile == "follow_path" ? o.amplitude_deg * kPi / 180 : 0.0;
+    const double lo = std::min(theta0, theta0 + turn), hi = std::max(theta0, theta0 + turn);
+    struct Drawn {
+      std::string key, value;   // the key that draws the path, and its value as a message shows it
+      std::vector<Point> path;  // its polyline
+    };
+    std::vector<Drawn> paths;
+    const TrajectoryConfig& t = s.trajectory;
+    if (t.type == "sequence") {
+      for (std::size_t k = 0; k < t.segments.size(); ++k)
+        paths.push_back({"trajectory.segments[" + std::to_string(k + 1) + "]", "", pathPolyline(t.segments[k])});
+    } else if (t.type == "circle") {
+      paths.push_back({"trajectory.radius", formatNumber(t.radius), pathPolyline(t)});
+    } else if (t.type == "hold") {
+      paths.push_back({"trajectory.center", shortPoint(t.center), pathPolyline(t)});
+    } else if (t.type == "lissajous") {
+      paths.push_back({"trajectory.amplitude", shortPoint(t.amplitude), pathPolyline(t)});
+    } else if (t.type == "waypoints" || t.type == "lines") {
+      paths.push_back({"trajectory.points", formatPoints(t.points), pathPolyline(t)});
+    } else {
+      paths.push_back({"trajectory.file", text::quoted(t.file), pathPolyline(t)});
+    }
+    if (!std::isnan(s.robot.initial_position[0]) && !std::isnan(s.robot.initial_position[1]))
+      paths.push_back({"robot.initial_position", shortPoint(s.robot.initial_position), {s.robot.initial_position}});
+    double total = 0;
+    for (const Drawn& d : paths)
+      for (std::size_t k = 1; k < d.path.size(); ++k) total += norm(sub(d.path[k], d.path[k - 1]));
+    const double spacing = std::max(1e-3, total / 20000);
+    // The closest approach to a drum's rim over the whole path.
+    struct Approach {
+      double inside_m = -std::numeric_limits<double>::infinity();  // r - distance, > -inf once found
+      double d_m = 0;
+      std::size_t anchor = 0;
+      Point X{};
+      const Drawn* drawn = nullptr;
+    } worst;
+    for (const Drawn& drawn : paths) {
+      const std::vector<Point>& poly = drawn.path;
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const Point from = k > 0 ? poly[k - 1] : poly[k];
+        const int steps = k > 0 ? std::max(1, static_cast<int>(std::ceil(norm(sub(poly[k], from)) / spacing))) : 1;
+        for (int j = 1; j <= steps; ++j) {
+          const double f = static_cast<double>(j) / steps;
+          const Point X{from[0] + f * (poly[k][0] - from[0]), from[1] + f * (poly[k][1] - from[1])};
+          for (std::size_t i = 0; i < A.size(); ++i) {
+            const double d = arcDistance(X, platform ? b[i] : Point{0, 0}, lo, hi, A[i]);
+            if (r - d > worst.inside_m) worst = {r - d, d, i, X, &drawn};
+          }
+        }
+      }
+    }
+    if (!worst.drawn || worst.inside_m < 0) return;
+    const std::size_t i = worst.anchor;
+    std::ostringstream m;
+    m << "the reference path enters the drum of " << anchorName(i) << " " << shortPoint(A[i]) << ": ";
+    if (platform && norm(b[i]) > 0)
+      m << "with the platform at X = " << shortPoint(worst.X) << " m, cable " << i + 1 << "'s attachment (b = "
+        << shortPoint(b[i]) << " m, at the orientations of the reference)";
+    else
+      m << "the end effector at X = " << shortPoint(worst.X) << " m";
+    m << " comes within " << shortNumber(worst.d_m) << " m of the drum's centre; the cable can leave the drum "
+      << "tangentially only for a point outside it (keep the path further from the anchor, or use a smaller "
+         "radius)"
+      << drum;
+    valueError(worst.drawn->key, m.str(), worst.drawn->value);
+  }
+
   std::string source_;  // as given (Scenario::source_file)
   std::string origin_;  // as shown in messages
   YAML::Node root_;
   std::map<std::string, std::string> overridden_;  // key path -> the --set text
   std::vector<std::string> errors_;
+  /// A piece of trajectory.segments, checked with its scenario's robot (the
+  /// orientation is the whole sequence's: its scenario checks the path).
+  bool piece_ = false;
 };
 
 }  // namespace

@@ -4,7 +4,7 @@
 // The YAML shape (see scenarios/README.md for every key):
 //
 //   robot: {cables: 3, side: 1.0, mass: 1.0, gravity: [0, 0],
-//           pulley: {radius: 0.05, inertia: 0.0008, damping: 0.01},
+//           pulley: {radius: 0.05, inertia: 0.0008, damping: 0.01, exit: center},
 //           cable: {model: rigid}}
 //   trajectory: {type: circle, center: [0, 0], radius: 0.2165, period: 1.0,
 //                profile: bang_bang}
@@ -47,6 +47,20 @@ class ScenarioError : public std::runtime_error {
 
 using Point = std::array<double, 2>;
 
+/// robot.pulley.exit and robot.pulley.wrap (Pulley::exit, Pulley::wrap):
+/// the scenario's names of the library's values.
+inline const Choices<Exit>& pulleyExits() {
+  static const Choices<Exit> c{
+      {"center", Exit::Center, "the paper: the cable leaves at the anchor A_i"},
+      {"tangent", Exit::Tangent, "tangentially off the drum of radius `radius` centred on A_i"}};
+  return c;
+}
+inline const Choices<Wrap>& pulleyWraps() {
+  static const Choices<Wrap> c{{"cw", Wrap::Cw, "clockwise round the drum, seen from +z"},
+                               {"ccw", Wrap::Ccw, "counter-clockwise"}};
+  return c;
+}
+
 struct PulleyConfig {
   double radius = Pulley{}.radius_m;        ///< r_i, m (> 0)
   double inertia = Pulley{}.inertia_kgm2;   ///< J_i, kg m^2 (> 0)
@@ -54,6 +68,16 @@ struct PulleyConfig {
   double coulomb = Pulley{}.coulomb_Nm;     ///< Coulomb friction torque tau_c, N m (>= 0):
                              ///< tau_f = -tau_c tanh(betad / coulomb_speed)
   double coulomb_speed = Pulley{}.coulomb_speed_radps;  ///< regularisation speed w_s, rad/s (> 0)
+  /// Where each cable leaves its pulley: center (the paper: at the anchor
+  /// A_i) | tangent (off the drum of `radius` centred on A_i).
+  std::string exit = choiceName(pulleyExits(), "robot.pulley.exit", Pulley{}.exit);
+  /// Tangent exits: the side every cable leaves its drum on, cw | ccw ...
+  std::string wrap = choiceName(pulleyWraps(), "robot.pulley.wrap", Pulley{}.wrap);
+  /// ... or, when the key is a list, one per anchor (anchor 1 first); empty
+  /// when it is one name.
+  std::vector<std::string> wraps;
+  /// The wrap of cable i (0-based): wraps[i] when given, else `wrap`.
+  const std::string& wrapOf(std::size_t i) const { return wraps.empty() ? wrap : wraps[i]; }
 };
 
 struct CableConfig {
@@ -82,7 +106,7 @@ struct RobotConfig {
   Point external_force{RobotParams{}.external_force_N.x(), RobotParams{}.external_force_N.y()};
                                   ///< N, constant force of the environment on
                                   ///< the end effector, -F_R (paper: zero)
-  PulleyConfig pulley;            ///< the same for every cable
+  PulleyConfig pulley;            ///< the same for every cable (but a list of wraps)
   CableConfig cable;
   PlatformConfig platform;
   Point initial_position{std::numeric_limits<double>::quiet_NaN(),

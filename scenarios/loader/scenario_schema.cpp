@@ -201,6 +201,18 @@ std::vector<Field> table() {
                      "regularisation speed `w_s` of the Coulomb friction (below it the friction acts as a viscous "
                      "law of slope τ_c / w_s)",
                      "> 0", positive()));
+  t.push_back(choice("robot.pulley.exit", pulleyExits(), CDDR_MEMBER(std::string, robot.pulley.exit),
+                     "where each cable leaves its pulley. `tangent`: the anchors `A_i` are the drum centres, and a "
+                     "cable's length is its free span from the tangent point plus the arc wrapped on the drum "
+                     "(beyond the paper)"));
+  {
+    Field f = choice("robot.pulley.wrap", pulleyWraps(), CDDR_MEMBER(std::string, robot.pulley.wrap),
+                     "`tangent` exits: the sense in which each cable runs round its drum, seen from +z, followed "
+                     "from the drum onto the free span (it picks the side of the drum the cable leaves on)",
+                     "`cw`, `ccw`: one for every pulley, or a list with one per anchor");
+    f.texts = CDDR_MEMBER(std::vector<std::string>, robot.pulley.wraps);
+    t.push_back(f);
+  }
   t.push_back(choice("robot.cable.model", cableModels(), CDDR_MEMBER(std::string, robot.cable.model), "cable model"));
   t.push_back(number("robot.cable.stiffness_EA", CDDR_MEMBER(double, robot.cable.stiffness_EA), "N",
                      "axial stiffness `EA` (elastic cables); spring rate = EA / free length",
@@ -430,7 +442,13 @@ std::string yamlValue(const Field& f, const Scenario& scenario) {
   Scenario& s = const_cast<Scenario&>(scenario);  // the member accessors only read here
   switch (f.kind) {
     case Kind::Text: return text::quoted(f.text(s));
-    case Kind::Choice: return text::isPlainWord(f.text(s)) ? f.text(s) : text::quoted(f.text(s));
+    case Kind::Choice: {
+      if (!f.texts || f.texts(s).empty())
+        return text::isPlainWord(f.text(s)) ? f.text(s) : text::quoted(f.text(s));
+      std::string out;  // names of a choice table are plain words
+      for (const std::string& name : f.texts(s)) out += (out.empty() ? "" : ", ") + name;
+      return "[" + out + "]";
+    }
     case Kind::Number: return formatNumber(f.number(s));
     case Kind::Integer: return std::to_string(f.integer(s));
     case Kind::Bool: return f.boolean(s) ? "true" : "false";

@@ -64,6 +64,9 @@ struct Field {
   int& (*integer)(Scenario&) = nullptr;
   bool& (*boolean)(Scenario&) = nullptr;
   std::string& (*text)(Scenario&) = nullptr;
+  /// Choice, optional: a list of names is accepted too, one per anchor, into
+  /// `texts` (one name: into `text`, `texts` emptied).
+  std::vector<std::string>& (*texts)(Scenario&) = nullptr;
   cddr::scenario::Point& (*point)(Scenario&) = nullptr;
   std::vector<cddr::scenario::Point>& (*points)(Scenario&) = nullptr;
   std::vector<double>& (*numbers)(Scenario&) = nullptr;

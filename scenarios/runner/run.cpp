@@ -115,7 +115,10 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   Pulley pulley{s.robot.pulley.radius, s.robot.pulley.inertia, s.robot.pulley.damping};
   pulley.coulomb_Nm = s.robot.pulley.coulomb;
   pulley.coulomb_speed_radps = s.robot.pulley.coulomb_speed;
+  pulley.exit = chosen(scenario::pulleyExits(), "robot.pulley.exit", s.robot.pulley.exit);
   rp.pulleys.assign(n, pulley);
+  for (int i = 0; i < n; ++i)
+    rp.pulleys[i].wrap = chosen(scenario::pulleyWraps(), "robot.pulley.wrap", s.robot.pulley.wrapOf(i));
   rp.mass_kg = s.robot.mass;
   rp.gravity_mps2 = Vec2(s.robot.gravity[0], s.robot.gravity[1]);
   rp.external_force_N = Vec2(s.robot.external_force[0], s.robot.external_force[1]);
