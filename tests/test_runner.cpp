@@ -93,6 +93,7 @@ PlantSample row(double t, Vec2 X, Vec2 XR, VecN T, VecN tau) {
   r.tension_N = T;
   r.control.tension_cmd_N = T;
   r.control.tau_Nm = tau;
+  r.betad_radps = VecN::Zero(T.size());
   r.slack.assign(T.size(), 0);
   return r;
 }
@@ -118,6 +119,47 @@ TEST(Summarize, PeaksRmsAndFinalErrorOfAKnownSeries) {
   EXPECT_DOUBLE_EQ(s.max_tension_N, 3);
   EXPECT_DOUBLE_EQ(s.max_torque_Nm, 0.15);
   EXPECT_DOUBLE_EQ(s.realtime_factor, 2.0);  // 0.2 s simulated in 0.1 s
+}
+
+TEST(Summarize, DrivetrainFiguresOfAKnownSeries) {
+  // Two motors, three samples 0.1 s apart, r = 0.02 m:
+  //   tau_1 = 1, -3, 2 N m with betad_1 = 10, 5, -4 rad/s: power 10, -15, -8 W
+  //   tau_2 = 0.5 N m throughout with betad_2 = 0, 0, 0
+  //   t_1 = 10, 12, 7 N: rates 20 and 50 N/s; t_2 = 5, 5, 5 N
+  SimulationResult r;
+  auto add = [&](double t, Vec2 tau, Vec2 rate, Vec2 T) {
+    PlantSample s = row(t, Vec2::Zero(), Vec2::Zero(), VecN(T), VecN(tau));
+    s.betad_radps = rate;
+    r.samples.push_back(s);
+  };
+  add(0.0, {1, 0.5}, {10, 0}, {10, 5});
+  add(0.1, {-3, 0.5}, {5, 0}, {12, 5});
+  add(0.2, {2, 0.5}, {-4, 0}, {7, 5});
+  r.completed = true;
+  scenario::Scenario sc;
+  sc.robot.anchors = {{-1, -1}, {1, -1}};
+  sc.robot.pulley.radius = 0.02;
+  const auto s = runner::summarize(sc, r, 0.1);
+  ASSERT_EQ(s.motors.size(), 2u);
+  constexpr double kTol = 1e-12;  // a few operations on these values, round-off only
+  const auto& m1 = s.motors[0];
+  EXPECT_NEAR(m1.peak_torque_Nm, 3, kTol);
+  EXPECT_NEAR(m1.rms_torque_Nm, std::sqrt((1 + 9 + 4) / 3.0), kTol);
+  EXPECT_NEAR(m1.peak_power_W, 15, kTol);
+  EXPECT_NEAR(m1.mean_power_W, (10 - 15 - 8) / 3.0, kTol);
+  EXPECT_NEAR(m1.peak_speed_radps, 10, kTol);
+  EXPECT_NEAR(m1.peak_cable_speed_mps, 0.2, kTol);
+  EXPECT_NEAR(m1.peak_tension_rate_Nps, 50, 1e-9);  // 5 N / 0.1 s: 0.2 - 0.1 is not exact in binary
+  const auto& m2 = s.motors[1];
+  EXPECT_NEAR(m2.rms_torque_Nm, 0.5, kTol);
+  EXPECT_EQ(m2.peak_power_W, 0);
+  EXPECT_EQ(m2.peak_tension_rate_Nps, 0);
+  // The maxima over the motors: mean power's is motor 2's 0 W, not motor 1's -4.33 W.
+  EXPECT_NEAR(s.motor_peak_torque_Nm, 3, kTol);
+  EXPECT_NEAR(s.motor_rms_torque_Nm, m1.rms_torque_Nm, kTol);
+  EXPECT_EQ(s.motor_mean_power_W, 0);
+  EXPECT_NEAR(s.peak_cable_speed_mps, 0.2, kTol);
+  EXPECT_NEAR(s.peak_tension_rate_Nps, 50, 1e-9);
 }
 
 TEST(Summarize, SlackTimeFromEventsCountsOpenIntervalsToTheEnd) {
@@ -683,6 +725,60 @@ TEST(Summary, SampledRunsReportTheTrueTrackingError) {
   }
 }
 
+TEST(Summary, DrivetrainFiguresAreWhatTheTimeSeriesShows) {
+  // The sizing figures recomputed from timeseries.csv's torque, pulley-rate
+  // and tension columns, on runs users write: a vertical 4-cable robot with
+  // gravity, sampled control at 200 Hz logged at 500 Hz and at 333 Hz logged
+  // at 1 kHz, on both plants.
+  // 1e-8 relative: the CSV keeps 10 significant digits of each factor.
+  constexpr double kRel = 1e-8;
+  for (const auto& [rate, sample] : std::vector<std::pair<std::string, std::string>>{{"200", "500"}, {"333", "1000"}}) {
+    for (const char* plant : {"simbody", "reduced"}) {
+      const auto sc = scenario::loadScenario(
+          sourceDir() + "/scenarios/paper/four_cable_feedforward.yaml",
+          {"allocator.method=exact", "robot.gravity=[0, -9.81]", "simulation.duration=0.5",
+           "controller.rate_hz=" + rate, "output.sample_hz=" + sample, std::string("simulation.model=") + plant});
+      const fs::path dir = freshDir(std::string("drivetrain_") + rate + plant);
+      const auto out = runner::runScenario(sc);
+      ASSERT_TRUE(out.summary.completed) << out.summary.failure;
+      runner::writeOutputs(dir.string(), out);
+      const auto ts = render::TimeSeries::load((dir / runfiles::kTimeSeries).string());
+      const double r_m = sc.robot.pulley.radius;
+      const std::string what = std::string(plant) + ", control " + rate + " Hz, samples " + sample + " Hz";
+      ASSERT_EQ(out.summary.motors.size(), 4u) << what;
+      for (int i = 1; i <= 4; ++i) {
+        const auto& tau = ts.column(runfiles::CableColumn::Torque, i);
+        const auto& rate_i = ts.column(runfiles::CableColumn::Rate, i);
+        const auto& T = ts.column(runfiles::CableColumn::Tension, i);
+        const auto& t = ts.time_s();
+        runfiles::MotorFigures f;
+        double sumSq = 0, sumP = 0;
+        for (size_t k = 0; k < ts.numRows(); ++k) {
+          f.peak_torque_Nm = std::max(f.peak_torque_Nm, std::abs(tau[k]));
+          f.peak_power_W = std::max(f.peak_power_W, std::abs(tau[k] * rate_i[k]));
+          f.peak_speed_radps = std::max(f.peak_speed_radps, std::abs(rate_i[k]));
+          sumSq += tau[k] * tau[k];
+          sumP += tau[k] * rate_i[k];
+          if (k > 0) f.peak_tension_rate_Nps = std::max(f.peak_tension_rate_Nps, std::abs(T[k] - T[k - 1]) / (t[k] - t[k - 1]));
+        }
+        f.rms_torque_Nm = std::sqrt(sumSq / ts.numRows());
+        f.mean_power_W = sumP / ts.numRows();
+        f.peak_cable_speed_mps = r_m * f.peak_speed_radps;
+        for (const auto& n : runfiles::motorNumbers()) {
+          const double expected = f.*n.member, found = out.summary.motors[i - 1].*n.member;
+          // The tension rate divides CSV differences of nearby tensions:
+          // 10 digits of t_i ~ 10 N over a difference ~ 1e-2 N leave ~1e-7.
+          const double tol = (n.key == "peak_tension_rate_Nps" ? 1e-6 : kRel) * std::max(1.0, std::abs(expected));
+          EXPECT_NEAR(found, expected, tol) << what << ", motor " << i << ": " << n.key;
+        }
+      }
+      // Under gravity the motors work: the cables lift the mass along the circle.
+      EXPECT_GT(out.summary.motor_peak_power_W, 0) << what;
+      fs::remove_all(dir);
+    }
+  }
+}
+
 TEST(Summary, ACableThatStartsSlackIsCountedAsTheTimeSeriesShowsIt) {
   // A vertical robot with no gravity compensation and min_tension 0: the
   // allocator asks nothing of the lower cables, the mass falls towards them,
@@ -850,6 +946,9 @@ TEST(Outputs, EverySummaryFieldGoesFromTheWriterToTheReader) {
   s.preflight = "failed";
   s.preflight_failure = "wrench at t = 0.1 s";
   s.preflight_intervals = {{0.1, 0.2}, {0.5, 0.75}};
+  s.motors.resize(2);
+  for (auto& m : s.motors)
+    for (const auto& n : runfiles::motorNumbers()) m.*n.member = (v += 1.0) + 0.25;
   const std::string text = runfiles::summaryJson(s);
   const auto back = runfiles::parseSummary(text, "mem");
   for (const auto& n : runfiles::summaryNumbers())
@@ -864,6 +963,9 @@ TEST(Outputs, EverySummaryFieldGoesFromTheWriterToTheReader) {
   EXPECT_EQ(back.preflight, s.preflight);
   EXPECT_EQ(back.preflight_failure, s.preflight_failure);
   EXPECT_EQ(back.preflight_intervals, s.preflight_intervals);
+  ASSERT_EQ(back.motors.size(), 2u);
+  for (size_t i = 0; i < 2; ++i)
+    for (const auto& n : runfiles::motorNumbers()) EXPECT_EQ(back.motors[i].*n.member, s.motors[i].*n.member) << n.key;
   EXPECT_EQ(runfiles::summaryJson(back), text);
   EXPECT_THROW(runfiles::parseSummary("{\"scenario\": \"x\"}", "mem"), std::runtime_error);
 }

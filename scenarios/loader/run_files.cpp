@@ -162,6 +162,8 @@ std::string summaryTable() {
   std::string t = "| key | unit | meaning |\n|---|---|---|\n";
   for (const SummaryNumber& n : summaryNumbers())
     t += "| `" + n.key + "` | " + (n.unit.empty() ? "—" : n.unit) + " | " + n.meaning + " |\n";
+  for (const MotorNumber& n : motorNumbers())
+    t += "| `motors[i]." + n.key + "` | " + n.unit + " | motor i: " + n.meaning + " |\n";
   return t;
 }
 
@@ -194,6 +196,23 @@ double SummaryNumber::value(const Summary& s) const {
   if (real) return s.*real;
   if (count) return s.*count;
   return static_cast<double>(s.*large);
+}
+
+const std::vector<MotorNumber>& motorNumbers() {
+  static const std::vector<MotorNumber> numbers = {
+      {"peak_torque_Nm", "N m", "peak |τ_i|", &MotorFigures::peak_torque_Nm, "motor_peak_torque_Nm"},
+      {"rms_torque_Nm", "N m", "RMS of τ_i over the samples", &MotorFigures::rms_torque_Nm, "motor_rms_torque_Nm"},
+      {"peak_power_W", "W", "peak |τ_i β̇_i|, mechanical power at the shaft", &MotorFigures::peak_power_W,
+       "motor_peak_power_W"},
+      {"mean_power_W", "W", "mean of τ_i β̇_i over the samples (net; < 0: the motor absorbs energy)",
+       &MotorFigures::mean_power_W, "motor_mean_power_W"},
+      {"peak_speed_radps", "rad/s", "peak |β̇_i|", &MotorFigures::peak_speed_radps, "peak_pulley_speed_radps"},
+      {"peak_cable_speed_mps", "m/s", "peak |r_i β̇_i|, the cable's speed on its drum",
+       &MotorFigures::peak_cable_speed_mps, "peak_cable_speed_mps"},
+      {"peak_tension_rate_Nps", "N/s", "peak |Δt_i / Δt| of the plant's tension between consecutive samples",
+       &MotorFigures::peak_tension_rate_Nps, "peak_tension_rate_Nps"},
+  };
+  return numbers;
 }
 
 const std::vector<SummaryNumber>& summaryNumbers() {
@@ -231,6 +250,14 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     count("limited_samples", "samples whose commanded acceleration the limits cut back", &Summary::limited_samples);
     real("max_acceleration_shortfall_mps2", "m/s^2", "largest acceleration cut back by the limits",
          &Summary::max_acceleration_shortfall_mps2);
+    real("motor_peak_torque_Nm", "N m", "largest peak |τ_i| over the motors", &Summary::motor_peak_torque_Nm);
+    real("motor_rms_torque_Nm", "N m", "largest RMS torque over the motors", &Summary::motor_rms_torque_Nm);
+    real("motor_peak_power_W", "W", "largest peak |τ_i β̇_i| over the motors", &Summary::motor_peak_power_W);
+    real("motor_mean_power_W", "W", "largest mean τ_i β̇_i over the motors", &Summary::motor_mean_power_W);
+    real("peak_pulley_speed_radps", "rad/s", "largest |β̇_i| over the pulleys", &Summary::peak_pulley_speed_radps);
+    real("peak_cable_speed_mps", "m/s", "largest |r_i β̇_i| over the cables", &Summary::peak_cable_speed_mps);
+    real("peak_tension_rate_Nps", "N/s", "largest tension rate over the cables (between consecutive samples)",
+         &Summary::peak_tension_rate_Nps);
     n.push_back({"control_evaluations", "", "controller evaluations", nullptr, nullptr, &Summary::control_evaluations});
     real("preflight_failed_fraction", "", "fraction of the pre-flight's 1 ms reference samples that fail a condition",
          &Summary::preflight_failed_fraction);
@@ -257,6 +284,13 @@ bool isWallTime(const SummaryNumber& n) { return n.key == "wall_time_s" || n.key
 bool isPreflight(const SummaryNumber& n) {
   return n.real == &Summary::preflight_failed_fraction || n.real == &Summary::preflight_first_failure_s;
 }
+/// The drivetrain figures' maxima, absent from a summary.json written before
+/// the `motors` list existed.
+bool isDrivetrain(const SummaryNumber& n) {
+  for (const MotorNumber& m : motorNumbers())
+    if (m.max_key == n.key) return true;
+  return false;
+}
 
 void put(nlohmann::ordered_json& j, const SummaryNumber& n, const Summary& s) {
   if (n.real) j[n.key] = s.*n.real;
@@ -282,6 +316,13 @@ std::string summaryJson(const Summary& s) {
   j["preflight_failure"] = s.preflight_failure;
   auto& stretches = j["preflight_intervals"] = nlohmann::ordered_json::array();
   for (const auto& [a, b] : s.preflight_intervals) stretches.push_back({a, b});
+  auto& motors = j["motors"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < s.motors.size(); ++i) {
+    nlohmann::ordered_json m;
+    m["motor"] = i + 1;
+    for (const MotorNumber& n : motorNumbers()) m[n.key] = s.motors[i].*n.member;
+    motors.push_back(m);
+  }
   auto& events = j["cable_events"] = nlohmann::ordered_json::array();
   for (const SummaryEvent& e : s.cable_events) {
     nlohmann::ordered_json ev;
@@ -338,8 +379,11 @@ Summary parseSummary(const std::string& text, const std::string& origin) {
   // Summary defaults). With "preflight" present, every pre-flight key is
   // required.
   const bool has_preflight = j.contains("preflight");
+  // Likewise the drivetrain figures: without `motors`, none of them (zeros).
+  const bool has_motors = j.contains("motors");
   for (const SummaryNumber& n : summaryNumbers()) {
     if (!has_preflight && isPreflight(n)) continue;
+    if (!has_motors && isDrivetrain(n)) continue;
     const double v = number(n.key);
     if (n.real) s.*n.real = v;
     else if (n.count) s.*n.count = static_cast<int>(v);
@@ -354,6 +398,21 @@ Summary parseSummary(const std::string& text, const std::string& origin) {
       if (!st.is_array() || st.size() != 2 || !st[0].is_number() || !st[1].is_number())
         throw std::runtime_error(origin + ": a 'preflight_intervals' item is not [t0, t1]");
       s.preflight_intervals.emplace_back(st[0].get<double>(), st[1].get<double>());
+    }
+  }
+  if (has_motors) {
+    const auto& motors = j["motors"];
+    if (!motors.is_array()) throw std::runtime_error(origin + ": 'motors' is not a list");
+    for (const auto& m : motors) {
+      if (!m.is_object()) throw std::runtime_error(origin + ": a 'motors' item is not an object");
+      MotorFigures f;
+      for (const MotorNumber& n : motorNumbers()) {
+        if (!m.contains(n.key) || !(m[n.key].is_number() || m[n.key].is_null()))
+          throw std::runtime_error(origin + ": motor " + std::to_string(s.motors.size() + 1) + " has no number '" +
+                                   n.key + "'");
+        f.*n.member = m[n.key].is_null() ? std::numeric_limits<double>::quiet_NaN() : m[n.key].get<double>();
+      }
+      s.motors.push_back(f);
     }
   }
   const auto& events = need("cable_events");

@@ -128,6 +128,31 @@ struct SummaryEvent {
   double impact_speed_mps = 0;   ///< closing speed taken up at re-tightening ("taut")
 };
 
+/// The drivetrain figures of one motor and its pulley in summary.json's
+/// `motors` list (sizing a motor, a drum and a cable): over the run's samples,
+/// with tau_i the motor torque applied, betad_i the plant's pulley rate and
+/// t_i the plant's tension.
+struct MotorFigures {
+  double peak_torque_Nm = 0;         ///< max |tau_i|
+  double rms_torque_Nm = 0;          ///< sqrt(mean tau_i^2): the motor's thermal load
+  double peak_power_W = 0;           ///< max |tau_i betad_i|, mechanical power at the shaft
+  double mean_power_W = 0;           ///< mean tau_i betad_i (net; < 0: the motor absorbs energy)
+  double peak_speed_radps = 0;       ///< max |betad_i|
+  double peak_cable_speed_mps = 0;   ///< max |r_i betad_i|: the cable's speed on its drum
+  double peak_tension_rate_Nps = 0;  ///< max |t_i(t_k) - t_i(t_k-1)| / (t_k - t_k-1) between samples
+};
+
+/// One figure of MotorFigures: its key in `motors`, unit, meaning, member,
+/// and the key of its largest value over the motors among summary.json's
+/// numbers (summaryNumbers()).
+struct MotorNumber {
+  std::string key, unit, meaning;
+  double MotorFigures::*member = nullptr;
+  std::string max_key;
+};
+/// The figures of MotorFigures in file order.
+const std::vector<MotorNumber>& motorNumbers();
+
 /// summary.json. A peak is the largest absolute value over the run's samples,
 /// the error is e = X_R(t) - X(t) at each sample's own time with X the true
 /// end-effector position, tensions are the plant's.
@@ -172,6 +197,11 @@ struct Summary {
   int limited_samples = 0;
   double max_acceleration_shortfall_mps2 = 0;
   long control_evaluations = 0;
+  /// Drivetrain figures, motor i at motors[i]; and each figure's largest value
+  /// over the motors (motorNumbers() names the pairs).
+  std::vector<MotorFigures> motors;
+  double motor_peak_torque_Nm = 0, motor_rms_torque_Nm = 0, motor_peak_power_W = 0, motor_mean_power_W = 0;
+  double peak_pulley_speed_radps = 0, peak_cable_speed_mps = 0, peak_tension_rate_Nps = 0;
   std::vector<SummaryEvent> cable_events;
   /// The pre-flight check of the reference (cddr/preflight.hpp): "ok" or
   /// "failed" ("" when it was not run); the first failure as text ("wrench

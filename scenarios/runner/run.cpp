@@ -189,6 +189,7 @@ SummaryAccumulator::SummaryAccumulator(const scenario::Scenario& s) {
   m_sum.scenario = s.name;
   m_sum.plant = s.simulation.model;
   for (const auto& a : scenario::anchorPositions(s.robot)) m_polygon.emplace_back(a[0], a[1]);
+  m_radius_m = s.robot.pulley.radius;
   const double inf = std::numeric_limits<double>::infinity();
   m_sum.min_tension_N = m_sum.min_cmd_tension_N = m_sum.min_torque_Nm = inf;
   m_sum.max_tension_N = m_sum.max_cmd_tension_N = m_sum.max_torque_Nm = -inf;
@@ -215,6 +216,27 @@ void SummaryAccumulator::add(const PlantSample& row) {
   sum.max_cmd_tension_N = std::max(sum.max_cmd_tension_N, row.control.tension_cmd_N.maxCoeff());
   sum.min_torque_Nm = std::min(sum.min_torque_Nm, row.control.tau_Nm.minCoeff());
   sum.max_torque_Nm = std::max(sum.max_torque_Nm, row.control.tau_Nm.maxCoeff());
+  // Drivetrain figures (runfiles::MotorFigures): the applied torque, the
+  // plant's pulley rate and tension; one motor per torque of the first row.
+  if (m_rows == 0) {
+    const auto n = row.control.tau_Nm.size();
+    sum.motors.assign(n, runfiles::MotorFigures{});
+    m_sumSqTorque = m_sumPower = m_lastTension = VecN::Zero(n);
+  }
+  for (int i = 0; i < static_cast<int>(sum.motors.size()); ++i) {
+    runfiles::MotorFigures& m = sum.motors[i];
+    const double tau = row.control.tau_Nm[i], rate = row.betad_radps[i], power = tau * rate;
+    m.peak_torque_Nm = std::max(m.peak_torque_Nm, std::abs(tau));
+    m.peak_power_W = std::max(m.peak_power_W, std::abs(power));
+    m.peak_speed_radps = std::max(m.peak_speed_radps, std::abs(rate));
+    m.peak_cable_speed_mps = std::max(m.peak_cable_speed_mps, std::abs(m_radius_m * rate));
+    m_sumSqTorque[i] += tau * tau;
+    m_sumPower[i] += power;
+    if (m_rows > 0 && row.t_s > m_lastT)
+      m.peak_tension_rate_Nps =
+          std::max(m.peak_tension_rate_Nps, std::abs(row.tension_N[i] - m_lastTension[i]) / (row.t_s - m_lastT));
+    m_lastTension[i] = row.tension_N[i];
+  }
   if (row.control.status != AllocationStatus::Optimal) ++sum.allocator_failures;
   if (row.control.saturated) ++sum.saturated_samples;
   // Counted above round-off of the delivered acceleration (m/s^2).
@@ -255,6 +277,16 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
     sum.final_error_m = m_lastError.norm();
     sum.rms_error_theta_rad = std::sqrt(m_sumSqTheta / m_rows);
     sum.final_error_theta_rad = std::abs(m_lastErrorTheta);
+    for (std::size_t i = 0; i < sum.motors.size(); ++i) {
+      sum.motors[i].rms_torque_Nm = std::sqrt(m_sumSqTorque[i] / m_rows);
+      sum.motors[i].mean_power_W = m_sumPower[i] / m_rows;
+    }
+  }
+  // Each drivetrain figure's largest value over the motors.
+  for (const runfiles::MotorNumber& n : runfiles::motorNumbers()) {
+    double& top = sum.*runfiles::summaryNumber(n.max_key).real;
+    top = sum.motors.empty() ? 0.0 : -std::numeric_limits<double>::infinity();
+    for (const runfiles::MotorFigures& m : sum.motors) top = std::max(top, m.*n.member);
   }
   // Slack: from the events where the plant reports them (rigid cables, exact
   // times; a cable slack from the start has its event at t = 0), else from

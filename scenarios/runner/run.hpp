@@ -37,6 +37,8 @@ class SummaryAccumulator {
   Vec2 m_lastError = Vec2::Zero();
   double m_lastErrorTheta = 0;
   std::vector<int> m_lastSlack;
+  double m_radius_m = 0;                  ///< r_i (one radius for every pulley)
+  VecN m_sumSqTorque, m_sumPower, m_lastTension;  ///< per motor: sum tau_i^2, sum tau_i betad_i; last t_i
   double m_slackTimeFromFlags = 0;
   int m_slackEventsFromFlags = 0;
 };
