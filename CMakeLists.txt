@@ -18,8 +18,9 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CddrDependencies)
 
 # ---------------------------------------------------------------- the plugin
-# Plane geometry of the anchors (Eigen only), shared with the scenario loader.
-add_library(cddr_geometry plugin/src/geometry.cpp)
+# Plane geometry of the anchors and of the cables' pulley exits (Eigen only),
+# shared with the scenario loader and the renderer.
+add_library(cddr_geometry plugin/src/geometry.cpp plugin/src/pulley_exit.cpp)
 add_library(cddr::geometry ALIAS cddr_geometry)
 target_include_directories(cddr_geometry PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin/include>
@@ -39,7 +40,6 @@ add_library(cddr_plugin
   plugin/src/controller.cpp
   plugin/src/controller_stages.cpp
   plugin/src/preflight.cpp
-  plugin/src/pulley_exit.cpp
   plugin/src/reduced_plant.cpp
   plugin/src/run_clock.cpp
   plugin/src/simbody_plant.cpp

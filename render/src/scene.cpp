@@ -2,6 +2,8 @@
 
 #include "scenario.hpp"
 
+#include <cddr/pulley_exit.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -161,6 +163,11 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
                              " cable tension columns but the scenario has " +
                              std::to_string(c.anchors_m.size()) + " anchors");
   c.pulley_radius_m = sc.robot.pulley.radius;
+  if (scenario::choiceValue(scenario::pulleyExits(), "robot.pulley.exit", sc.robot.pulley.exit) == Exit::Tangent)
+    for (std::size_t i = 0; i < c.anchors_m.size(); ++i)
+      c.tangent_wraps.push_back(
+          scenario::choiceValue(scenario::pulleyWraps(), "robot.pulley.wrap", sc.robot.pulley.wrapOf(i)) == Wrap::Ccw ? 1
+                                                                                                                : -1);
   c.title = sc.name;
   // A platform: robot.platform.attachments (through the loader), and the
   // orientation columns that go with it.
@@ -253,6 +260,19 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
     SceneCable cab;
     cab.anchor_m = a;
     cab.end_m = s.platform ? s.platform->attachments_m[i - 1] : s.mass_m;   // P_i, or X
+    if (!c.tangent_wraps.empty()) {
+      // The free span starts at the tangent point E_i (cddr/pulley_exit.hpp).
+      CableExit exit;
+      exit.exit = Exit::Tangent;
+      exit.centre_m = cddr::Vec2(a[0], a[1]);
+      exit.radius_m = c.pulley_radius_m;
+      exit.wrap = c.tangent_wraps[i - 1] > 0 ? Wrap::Ccw : Wrap::Cw;
+      const cddr::Vec2 P(cab.end_m[0], cab.end_m[1]);
+      if ((P - exit.centre_m).norm() > exit.radius_m) {  // else (a broken state): from the centre
+        const cddr::Vec2 E = exitGeometry(exit, P).E_m;
+        cab.anchor_m = {E.x(), E.y()};
+      }
+    }
     cab.tension_N = lerp(ts.column(Cab::Tension, i));
     cab.commanded_N = lerp(ts.column(Cab::TensionCmd, i));
     // Slack: the plant's flag, or a non-positive tension (the reduced plant

@@ -454,6 +454,42 @@ TEST(ScenePlatform, ScenarioAndColumnsMustAgree) {
   }
 }
 
+TEST(ScenePlatform, TangentExitsDrawTheFreeSpanFromTheTangentPoint) {
+  // robot.pulley.exit tangent: each cable is drawn from the point E_i where
+  // it leaves its drum (centre A_i, radius r). Checked by construction, not
+  // by the library: E_i is on the drum, the span E_i -> P_i is perpendicular
+  // to the radius there, and it leaves on the side the wrap names
+  // (((E - C) x (P - E)) . z > 0 for ccw).
+  const auto dir = t::makeRun(t::scratchDir("scene_tangent"), platformRun());
+  const std::vector<std::string> wraps = {"ccw", "cw", "ccw", "cw"};
+  const auto sc = cddr::scenario::loadScenario(
+      dir + "/scenario.yaml", {"robot.pulley.exit=tangent", "robot.pulley.wrap=[ccw, cw, ccw, cw]"});
+  const auto ts = TimeSeries::load(dir + "/timeseries.csv");
+  const auto anchors = cddr::scenario::anchorPositions(sc.robot);
+  const double r = sc.robot.pulley.radius;
+  constexpr double kTol_m = 1e-12;  // a few operations on lengths of order 1 m
+  for (const double t_s : {0.0, 0.1234, 0.3}) {
+    const Scene s = buildScene(makeSceneContext(sc, ts), ts, t_s);
+    ASSERT_EQ(s.cables.size(), anchors.size());
+    for (std::size_t i = 0; i < anchors.size(); ++i) {
+      const Vec2 C{anchors[i][0], anchors[i][1]}, E = s.cables[i].anchor_m, P = s.cables[i].end_m;
+      const double ex = E[0] - C[0], ey = E[1] - C[1], sx = P[0] - E[0], sy = P[1] - E[1];
+      EXPECT_NEAR(std::hypot(ex, ey), r, kTol_m) << "t = " << t_s << ", cable " << i + 1 << ": E at " << shown(E)
+                                                 << " is not on the drum of radius " << r << " m round " << shown(C);
+      EXPECT_NEAR((ex * sx + ey * sy) / std::hypot(sx, sy), 0, kTol_m)
+          << "t = " << t_s << ", cable " << i + 1 << ": the span is not tangent at E";
+      const double side = ex * sy - ey * sx;
+      EXPECT_GT(wraps[i] == "ccw" ? side : -side, 0) << "t = " << t_s << ", cable " << i + 1 << " leaves on the wrong side for "
+                                                      << wraps[i];
+    }
+  }
+  // Centre exits (the scenario as written): every cable from its anchor.
+  const auto centre = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const Scene s = buildScene(makeSceneContext(centre, ts), ts, 0.3);
+  for (std::size_t i = 0; i < anchors.size(); ++i)
+    EXPECT_EQ(s.cables[i].anchor_m, (Vec2{anchors[i][0], anchors[i][1]})) << "cable " << i + 1;
+}
+
 TEST(ScenePlatform, PointMassSceneHasNoPlatformAndItsCablesEndAtX) {
   const auto dir = t::makeRun(t::scratchDir("scene_point_mass"), {});
   const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");

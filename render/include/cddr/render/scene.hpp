@@ -110,6 +110,10 @@ Viewport fitViewport(const Scene& scene, int width_px, int height_px);
 struct SceneContext {
   std::vector<Vec2> anchors_m;
   double pulley_radius_m = 0.05;
+  /// robot.pulley.exit tangent: the wrap of each cable (+1 ccw, -1 cw), its
+  /// free span drawn from the tangent point; empty: every cable leaves at
+  /// its anchor (the paper's centre exit).
+  std::vector<int> tangent_wraps;
   std::string title;
   std::vector<Vec2> reference_path_m;    ///< from the xr_m, yr_m columns
   std::vector<Vec2> waypoints_m;         ///< waypointMarkers(scenario)
