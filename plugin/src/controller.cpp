@@ -52,9 +52,6 @@ CartesianController::CartesianController(std::shared_ptr<const Robot> robot,
         throw std::invalid_argument(std::string("controller: ") + name + "[" + std::to_string(k + 1) +
                                     "] = " + detail::formatValue((*axes)[k]) + " must be finite and >= 0");
   }
-  if (m_robot->hasPlatform() && m_params.allocation == Allocation::Dynamic)
-    throw std::invalid_argument(
-        "controller: allocation dynamic is not available for a platform yet; use allocation static");
   // Last: the torque reading's check on the radii (VirtualInputScale).
   m_stages = std::make_shared<const detail::ControllerStages>(*m_robot, m_params);
 }

@@ -231,21 +231,26 @@ void allocateStatic(const Robot& robot, const TensionAllocator& allocator, Contr
   out.tension_cmd_N = std::move(alloc.tensions_N);
 }
 
-void allocateDynamic(const Robot& robot, const TensionAllocator& allocator, const ControllerParams& params,
-                     ControlOutput& out) {
-  const Vec2 Xdd_law = out.Xdd_cmd;  // what the law's W commands on eq. (11')
-  const Mat2N S = robot.structureMatrix(out.X_hat);
-  const DynamicAllocation problem(robot, params, allocator.limits(), S, out.X_hat, out.Xd_hat,
-                                  out.betad_measured_radps);
-  DynamicAllocation::Solution chosen = problem.forAcceleration(allocator, Xdd_law);
+namespace {
+
+/// allocateDynamic for a pose of Rows coordinates: q, qd the estimate and
+/// a_law the law's acceleration (m/s^2[, rad/s^2]).
+template <int Rows>
+void allocateDynamicFor(const Robot& robot, const TensionAllocator& allocator, const ControllerParams& params,
+                        const Eigen::Matrix<double, Rows, Eigen::Dynamic>& S,
+                        const Eigen::Matrix<double, Rows, 1>& q, const Eigen::Matrix<double, Rows, 1>& qd,
+                        const Eigen::Matrix<double, Rows, 1>& a_law, ControlOutput& out) {
+  using Problem = DynamicAllocation<Rows>;
+  const Problem problem(robot, params, allocator.limits(), S, q, qd, out.betad_measured_radps);
+  typename Problem::Solution chosen = problem.forAcceleration(allocator, a_law);
   if (!chosen.ok()) {
     // The limits cannot deliver the law's acceleration: deliver the closest
     // one they can, keeping the cables taut while the motors saturate (and,
     // when no tensions meet every limit, the tension limits relaxed as
     // little as the torque limits allow; status Infeasible).
-    DynamicAllocation::Solution limited = problem.closestFeasible(allocator, Xdd_law);
+    typename Problem::Solution limited = problem.closestFeasible(allocator, a_law);
     if (limited.status != AllocationStatus::SolverFailed) {
-      out.acceleration_shortfall_mps2 = (limited.Xdd - Xdd_law).norm();
+      out.acceleration_shortfall_mps2 = problem.accelerationNorm(limited.qdd - a_law);
       chosen = std::move(limited);
     } else {
       // Kept for want of better, but its torques assume the law's
@@ -253,11 +258,36 @@ void allocateDynamic(const Robot& robot, const TensionAllocator& allocator, cons
       chosen.status = AllocationStatus::SolverFailed;
     }
   }
-  out.Xdd_cmd = chosen.Xdd;
-  out.wrench_N = chosen.W;
+  out.Xdd_cmd = chosen.qdd.template head<2>();
+  out.wrench_N = chosen.W.template head<2>();
+  if constexpr (Rows == 3) {
+    out.thetadd_cmd = chosen.qdd[2];
+    out.moment_N = chosen.W[2];
+  }
   out.status = chosen.status;
   out.tension_cmd_N = std::move(chosen.T);
   out.tau_Nm = std::move(chosen.tau);
+}
+
+}  // namespace
+
+void allocateDynamic(const Robot& robot, const TensionAllocator& allocator, const ControllerParams& params,
+                     ControlOutput& out) {
+  // What the law's W commands on eq. (11'): out.Xdd_cmd (and thetadd_cmd).
+  if (robot.hasPlatform() && !robot.momentless()) {
+    const VecQ q = estimatedPose(robot, out);
+    allocateDynamicFor<3>(robot, allocator, params, TensionAllocator::StructureMatrix3(robot.structureMatrix(q)),
+                          Eigen::Vector3d(q), Eigen::Vector3d(estimatedRate(robot, out)),
+                          Eigen::Vector3d(out.Xdd_cmd.x(), out.Xdd_cmd.y(), out.thetadd_cmd), out);
+    return;
+  }
+  // The point mass, and a momentless platform: its cables see only X (the
+  // moment row of S is zero, as the static path's allocator finds), so it
+  // is the point mass's 2-row problem, and the cables give theta no
+  // angular acceleration (I_G thetadd = 0).
+  if (robot.hasPlatform()) out.thetadd_cmd = 0, out.moment_N = 0;
+  allocateDynamicFor<2>(robot, allocator, params, robot.structureMatrix(out.X_hat), out.X_hat, out.Xd_hat,
+                        out.Xdd_cmd, out);
 }
 
 // ------------------------------------------------------------------- limits

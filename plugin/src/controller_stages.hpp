@@ -121,10 +121,12 @@ std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& p
 void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out);
 
 /// Dynamic allocation (Allocation::Dynamic, dynamic_allocation.hpp): the
-/// tensions and torques that deliver out.Xdd_cmd (m/s^2) with the pulley
-/// dynamics, within the tension and torque limits, or the closest
-/// acceleration they can. Writes out.Xdd_cmd (delivered), wrench_N, status,
-/// tension_cmd_N, tau_Nm and acceleration_shortfall_mps2.
+/// tensions and torques that deliver out.Xdd_cmd (m/s^2; and a platform's
+/// out.thetadd_cmd, rad/s^2) with the pulley dynamics, within the tension
+/// and torque limits, or the closest acceleration they can. Writes
+/// out.Xdd_cmd and thetadd_cmd (delivered), wrench_N and moment_N, status,
+/// tension_cmd_N, tau_Nm and acceleration_shortfall_mps2. A momentless
+/// platform is allocated as the point mass (thetadd_cmd = moment_N = 0).
 void allocateDynamic(const Robot& robot, const TensionAllocator& allocator, const ControllerParams& params,
                      ControlOutput& out);
 

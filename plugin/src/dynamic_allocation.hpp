@@ -1,7 +1,8 @@
 // Dynamic allocation (Allocation::Dynamic): the tensions and motor torques
-// that give the point mass a commanded acceleration through the pulley
-// dynamics, within the tension and torque limits. Internal to the plugin;
-// used by allocateDynamic (controller_stages.cpp).
+// that give the end effector (point mass or rigid platform) a commanded
+// acceleration through the pulley dynamics, within the tension and torque
+// limits. Internal to the plugin; used by allocateDynamic
+// (controller_stages.cpp).
 #pragma once
 
 #include "cddr/controller.hpp"
@@ -16,41 +17,57 @@
 
 namespace cddr::detail {
 
-// The dynamic allocation at one instant (ControllerParams::Allocation::Dynamic).
-// For a Cartesian acceleration a (m/s^2):
-//   the cable force the point mass needs (eq. 1 and 5): S T = m a - m g - F_ext;
+// The dynamic allocation at one instant (ControllerParams::Allocation::Dynamic),
+// for a pose of Rows = 2 (the point mass, q = X) or Rows = 3 (a rigid
+// platform, q = {x y theta}) coordinates. For an acceleration a (m/s^2[,
+// rad/s^2]):
+//   the cable wrench the rigid body needs (eq. 1 and 5; for a platform the
+//   Newton-Euler form with M_r = diag(m, m, I_G)):
+//     S T = M_r a - W_known,  W_known = {m g + F_ext[; 0]};
 //   the pulley torque that accelerates, damps and overcomes the friction of
 //   the pulleys, eq. (2) with eq. (8): b(a) = J betadd(a) + C betad - tau_f(betad)
-//   (Robot::pulleyTorques), betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd
+//   (Robot::pulleyTorques), betadd(a) = dbeta/dq a + d/dt(dbeta/dq) qd
 //   (betad: the measured rates);
 //   motor torques tau = R T + b(a) (eq. 4 inverted, Robot::torquesFromTensions);
 //   limits T_min <= T_i <= T_max and tau_min <= tau_i <= tau_max.
+// Rows = 2 is the point-mass code of before, operation for operation (its
+// timeseries are unchanged bit for bit); a momentless platform (no moment
+// arm, Robot::momentless()) also takes Rows = 2, as its cables see only X.
+template <int Rows>
 class DynamicAllocation {
  public:
+  static_assert(Rows == 2 || Rows == 3, "a pose has 2 (point mass) or 3 (platform) coordinates");
+  using VecW = Eigen::Matrix<double, Rows, 1>;                ///< a pose-sized vector
+  using MatS = Eigen::Matrix<double, Rows, Eigen::Dynamic>;   ///< S, Rows x n
+  using MatNR = Eigen::Matrix<double, Eigen::Dynamic, Rows>;  ///< dbeta/dq, n x Rows
+
   struct Solution {
-    Vec2 Xdd = Vec2::Zero();  ///< the acceleration delivered, m/s^2
-    Vec2 W = Vec2::Zero();    ///< S T, N
+    VecW qdd = VecW::Zero();  ///< the acceleration delivered, m/s^2[, rad/s^2]
+    VecW W = VecW::Zero();    ///< S T, N[, N m]
     VecN T, tau;              ///< N, N m
     AllocationStatus status = AllocationStatus::SolverFailed;
     bool conflict = false;    ///< some cable had no tension within both limits
     bool ok() const { return status == AllocationStatus::Optimal && !conflict; }
   };
 
+  /// S = S(q) (Robot::structureMatrix), q and qd the estimated pose and its
+  /// rate, betad the measured pulley rates (rad/s).
   DynamicAllocation(const Robot& robot, const ControllerParams& params, const TensionLimits& limits,
-                    const Mat2N& S, const Vec2& X, const Vec2& Xd, const VecN& betad)
+                    const MatS& S, const VecW& q, const VecW& qd, const VecN& betad)
       : m_robot(robot), m_params(params), m_limits(limits), m_S(S), m_n(robot.numCables()),
-        m_mass(robot.params().mass_kg),
-        m_known(robot.knownForce()),
-        m_dBeta(robot.dBetadX(X)),
-        m_betaddVelocity(robot.dBetadXDot(X, Xd) * Xd),
+        m_inertia(rigidInertia(robot)),
+        m_known(knownWrench(robot)),
+        m_dBeta(dBetadq(robot, q)),
+        m_betaddVelocity(dBetadqDot(robot, q, qd) * qd),
+        m_wrenchWeight(wrenchWeight(m_inertia)),
         m_betad(betad) {}
 
   /// Minimum-norm tensions for acceleration a: the torque limits become
   /// per-cable tension bounds (tau_lim - b_i(a)) / r_i.
-  Solution forAcceleration(const TensionAllocator& allocator, const Vec2& a) const {
+  Solution forAcceleration(const TensionAllocator& allocator, const VecW& a) const {
     Solution sol;
-    sol.Xdd = a;
-    sol.W = m_mass * a - m_known;
+    sol.qdd = a;
+    sol.W = m_inertia.cwiseProduct(a) - m_known;
     const VecN b = pulleyTorque(a);
     VecN lower = VecN::Constant(m_n, m_limits.min_N), upper = VecN::Constant(m_n, m_limits.max_N);
     for (int i = 0; i < m_n; ++i) {
@@ -73,21 +90,24 @@ class DynamicAllocation {
   }
 
   /// The acceleration closest to a_law that the limits can deliver. In the
-  /// tensions T the acceleration is a(T) = (S T + m g + F_ext) / m, so the
+  /// tensions T the acceleration is a(T) = M_r^-1 (S T + W_known), so the
   /// torques are affine in T, tau(T) = (R + B) T + b0, and the problem is
-  ///   minimise 1/2 ||S T - W_law||^2 + eps/2 ||T||^2
+  ///   minimise 1/2 ||D (S T - W_law)||^2 + eps/2 ||T||^2
   ///   subject to T_min <= T <= T_max, tau_min <= tau(T) <= tau_max,
-  /// a strictly convex QP (eps breaks ties towards least tension), solved
+  /// with W_law = M_r a_law - W_known and D the wrench weight (identity for
+  /// the point mass; wrenchWeight says why the moment row is weighted by
+  /// 1/k_G for a platform), a strictly convex QP (eps breaks ties towards
+  /// least tension), solved
   /// exactly from a feasible start: the tensions of a = 0 when the limits
   /// allow it, else the end of a phase-1 QP that minimises the violation.
   /// Status Infeasible when no tensions satisfy all the limits (the caller
   /// then keeps its own result).
-  Solution closestFeasible(const TensionAllocator& allocator, const Vec2& a_law) const {
+  Solution closestFeasible(const TensionAllocator& allocator, const VecW& a_law) const {
     const VecN R = m_robot.radii();
-    const Eigen::MatrixXd B = m_robot.inertias().asDiagonal() * m_dBeta * m_S / m_mass;  // db/dT, m
+    const Eigen::MatrixXd B = pulleyTorquePerTension();  // db/dT, m
     const Eigen::MatrixXd RB = Eigen::MatrixXd(R.asDiagonal()) + B;
-    // b(a(T)) = b(0) + B T + J dbeta/dX (m g + F_ext) / m = B T + b0
-    const VecN b0 = pulleyTorque(Vec2::Zero()) + m_robot.inertias().cwiseProduct(m_dBeta * m_known) / m_mass;
+    // b(a(T)) = b(0) + B T + J dbeta/dq M_r^-1 W_known = B T + b0
+    const VecN b0 = pulleyTorque(VecW::Zero()) + pulleyTorqueOfKnownWrench();
     // Rows A T >= lo: the tension limits first, then the torque limits.
     std::vector<Eigen::RowVectorXd> rows;
     std::vector<double> rhs;
@@ -110,7 +130,7 @@ class DynamicAllocation {
     Solution sol;
     sol.status = AllocationStatus::Optimal;
     VecN T0;
-    const Solution rest = forAcceleration(allocator, Vec2::Zero());
+    const Solution rest = forAcceleration(allocator, VecW::Zero());
     if (rest.ok()) {
       T0 = rest.T;
     } else {
@@ -129,17 +149,29 @@ class DynamicAllocation {
         sol.status = AllocationStatus::Infeasible;
       }
     }
-    const Vec2 W_law = m_mass * a_law - m_known;
-    const Eigen::MatrixXd StS = m_S.transpose() * m_S;
+    // D S and D W_law (D = I for the point mass: multiplying by 1 is exact).
+    const MatS DS = m_wrenchWeight.asDiagonal() * m_S;
+    const VecW DW_law = m_wrenchWeight.cwiseProduct(m_inertia.cwiseProduct(a_law) - m_known);
+    const Eigen::MatrixXd StS = DS.transpose() * DS;
     const double eps = 1e-9 * std::max(1.0, StS.trace());  // tie-break weight, dimensionless
     const Eigen::MatrixXd H = StS + eps * Eigen::MatrixXd::Identity(m_n, m_n);
-    const detail::DenseQpResult qp = detail::solveDenseQp(H, -m_S.transpose() * W_law, A, lo, T0);
+    const detail::DenseQpResult qp = detail::solveDenseQp(H, -DS.transpose() * DW_law, A, lo, T0);
     sol.T = qp.x;
     sol.W = m_S * sol.T;
-    sol.Xdd = (sol.W + m_known) / m_mass;
-    sol.tau = m_robot.torquesFromTensions(sol.T, m_betad, betadd(sol.Xdd));
+    sol.qdd = (sol.W + m_known).cwiseQuotient(m_inertia);
+    sol.tau = m_robot.torquesFromTensions(sol.T, m_betad, betadd(sol.qdd));
     if (!qp.optimal) sol.status = AllocationStatus::SolverFailed;
     return sol;
+  }
+
+  /// The size of an acceleration difference da in the metric closestFeasible
+  /// minimises, m/s^2: ||D M_r da|| / m = sqrt(|da_X|^2 + (k_G da_theta)^2),
+  /// the translational size plus theta's at the radius of gyration (|da|
+  /// for the point mass, bit for bit).
+  double accelerationNorm(const VecW& da) const {
+    VecW k = VecW::Ones();
+    if constexpr (Rows == 3) k[2] = 1.0 / m_wrenchWeight[2];  // k_G, m
+    return k.cwiseProduct(da).norm();
   }
 
  private:
@@ -180,20 +212,90 @@ class DynamicAllocation {
     return qp.optimal;
   }
 
-  /// eq. (8): betadd(a) = dbeta/dX a + d/dt(dbeta/dX) Xd, rad/s^2.
-  VecN betadd(const Vec2& a) const { return m_dBeta * a + m_betaddVelocity; }
+  /// eq. (8): betadd(a) = dbeta/dq a + d/dt(dbeta/dq) qd, rad/s^2.
+  VecN betadd(const VecW& a) const { return m_dBeta * a + m_betaddVelocity; }
   /// b(a) = J betadd(a) + C betad - tau_f(betad), N m.
-  VecN pulleyTorque(const Vec2& a) const { return m_robot.pulleyTorques(m_betad, betadd(a)); }
+  VecN pulleyTorque(const VecW& a) const { return m_robot.pulleyTorques(m_betad, betadd(a)); }
+
+  /// B = db/dT = J dbeta/dq M_r^-1 S, m (n x n). The point mass keeps its
+  /// original order of operations (divide by m last), for bit-identical runs.
+  Eigen::MatrixXd pulleyTorquePerTension() const {
+    const auto J = m_robot.inertias().asDiagonal();
+    if constexpr (Rows == 2) {
+      return J * m_dBeta * m_S / m_inertia[0];
+    } else {
+      return J * m_dBeta * m_inertia.cwiseInverse().asDiagonal() * m_S;
+    }
+  }
+  /// J dbeta/dq M_r^-1 W_known, N m: the pulley torque of the acceleration the
+  /// known wrench alone gives (same remark on the order of operations).
+  VecN pulleyTorqueOfKnownWrench() const {
+    if constexpr (Rows == 2) {
+      return m_robot.inertias().cwiseProduct(m_dBeta * m_known) / m_inertia[0];
+    } else {
+      return m_robot.inertias().cwiseProduct(m_dBeta * m_known.cwiseQuotient(m_inertia));
+    }
+  }
+
+  // The robot's terms for Rows coordinates: the point-mass functions for
+  // Rows = 2 (also valid for a momentless platform), the pose functions for 3.
+  static VecW rigidInertia(const Robot& robot) {
+    if constexpr (Rows == 2) {
+      return VecW::Constant(robot.params().mass_kg);
+    } else {
+      return robot.rigidInertia();
+    }
+  }
+  static VecW knownWrench(const Robot& robot) {
+    if constexpr (Rows == 2) {
+      return robot.knownForce();
+    } else {
+      return robot.knownWrench();
+    }
+  }
+  static MatNR dBetadq(const Robot& robot, const VecW& q) {
+    if constexpr (Rows == 2) {
+      return robot.dBetadX(q);
+    } else {
+      return robot.dBetadq(VecQ(q));
+    }
+  }
+  static MatNR dBetadqDot(const Robot& robot, const VecW& q, const VecW& qd) {
+    if constexpr (Rows == 2) {
+      return robot.dBetadXDot(q, qd);
+    } else {
+      return robot.dBetadqDot(VecQ(q), VecQ(qd));
+    }
+  }
+
+  /// D, the weight of the wrench rows in closestFeasible's objective: 1 on
+  /// the force rows and 1/k_G on the moment row, k_G = sqrt(I_G / m) the
+  /// platform's radius of gyration (m). Then ||D (S T - W_law)||^2 =
+  /// m (a - a_law)^T M_r (a - a_law): the distance between accelerations is
+  /// the rigid body's kinetic metric, the one of Gauss's principle of least
+  /// constraint (the accelerations a set of forces leaves closest to a_law
+  /// in it are what the body itself would "choose"). It needs no length
+  /// of the attachment layout (the reach would make the trade between a
+  /// force error and a moment error change when attachments move while the
+  /// body, and so what an acceleration error costs, stays the same), it
+  /// keeps the theta row in force units (N m / m = N), and for the point
+  /// mass it is the identity: the objective of before, m^2 |a - a_law|^2.
+  static VecW wrenchWeight(const VecW& inertia) {
+    VecW D = VecW::Ones();
+    if constexpr (Rows == 3) D[2] = 1.0 / std::sqrt(inertia[2] / inertia[0]);
+    return D;
+  }
 
   const Robot& m_robot;
   const ControllerParams& m_params;
   const TensionLimits& m_limits;
-  const Mat2N& m_S;
+  const MatS& m_S;
   int m_n;
-  double m_mass;
-  Vec2 m_known;          ///< m g + F_ext, N
-  MatN2 m_dBeta;         ///< dbeta/dX, rad/m
-  VecN m_betaddVelocity; ///< d/dt(dbeta/dX) Xd, rad/s^2
+  VecW m_inertia;        ///< M_r = diag(m, m[, I_G]): kg, kg[, kg m^2]
+  VecW m_known;          ///< W_known = {m g + F_ext[; 0]}, N[, N m]
+  MatNR m_dBeta;         ///< dbeta/dq, rad/m[, rad/rad]
+  VecN m_betaddVelocity; ///< d/dt(dbeta/dq) qd, rad/s^2
+  VecW m_wrenchWeight;   ///< D of closestFeasible: 1, 1[, 1/k_G in 1/m]
   const VecN& m_betad;   ///< the measured rates, rad/s
 };
 

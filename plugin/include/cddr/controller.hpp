@@ -65,6 +65,13 @@ enum class Allocation {
             ///< is delivered instead (least ||S T - m (Xdd_cmd - g) + F_ext||,
             ///< ControlOutput::acceleration_shortfall_mps2), so the cables stay
             ///< taut at T >= T_min while the motors saturate.
+            ///< A platform: the same on its pose q = (x, y, theta), with
+            ///< S T = diag(m, m, I_G) qdd_cmd - {m g + F_ext; 0} (3 x n S),
+            ///< betadd_cmd = dbeta/dq qdd_cmd + d/dt(dbeta/dq) qd, and the
+            ///< closest acceleration in the kinetic metric of diag(m, m, I_G)
+            ///< (the moment error divided by the radius of gyration
+            ///< k_G = sqrt(I_G / m)). A momentless platform is allocated as
+            ///< the point mass (thetadd_cmd = 0).
 };
 
 struct ControllerParams {
@@ -127,6 +134,7 @@ struct ControlOutput {
   int saturated_motors = 0;      ///< how many
   /// Dynamic: |Xdd_cmd - the law's acceleration|, m/s^2; > 0 when the tension and
   /// torque limits cannot deliver the law's acceleration and Xdd_cmd is the closest they can.
+  /// A platform: sqrt(|dXdd|^2 + (k_G dthetadd)^2), k_G = sqrt(I_G / m) its radius of gyration.
   double acceleration_shortfall_mps2 = 0;
   // ---- A platform's orientation (all zero for the point mass)
   double theta_hat_rad = 0;        ///< theta from forward kinematics, rad
