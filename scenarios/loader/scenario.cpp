@@ -1590,9 +1590,6 @@ class Loader {
                    axes->empty() ? formatNumber(key == std::string("controller.kp") ? s.controller.kp
                                                                                      : s.controller.kd)
                                  : std::to_string(axes->size()) + " gains");
-    if (s.controller.allocation == "dynamic")
-      valueError("controller.allocation", "dynamic allocation is not available for a platform yet; use static",
-                 "dynamic");
     bool momentless = true;
     for (const Point& b : pf.attachments) momentless = momentless && b[0] == 0 && b[1] == 0;
     if (momentless)
