@@ -54,12 +54,14 @@ target_include_directories(cddr_plugin PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_features(cddr_plugin PUBLIC cxx_std_17)
 # Simbody is public: the components under cddr/simbody/ are Simbody handle
-# classes. Debian's Simbody must be compiled without NDEBUG (see
-# cmake/CddrDependencies.cmake), so a consumer gets -UNDEBUG from the
+# classes. Code that includes Simbody's headers must have the library's NDEBUG
+# setting (detected in cmake/CddrDependencies.cmake: -UNDEBUG for Debian's
+# Simbody, -DNDEBUG for a Release one), so a consumer gets it from the
 # plugin's interface; the plugin itself keeps NDEBUG (Eigen's asserts off in
-# the controller and the allocators) except in the files that include Simbody.
+# the controller and the allocators) and uses the library's setting only in
+# the files that include Simbody.
 target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry cddr::simbody PRIVATE cddr::ipopt)
-target_compile_options(cddr_plugin INTERFACE -UNDEBUG)
+target_compile_options(cddr_plugin INTERFACE ${CDDR_SIMBODY_NDEBUG_FLAG})
 cddr_simbody_sources(plugin/src/simbody_plant.cpp plugin/src/simbody/cable_set.cpp
   plugin/src/simbody/controller_force.cpp plugin/src/simbody/pulleys.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)

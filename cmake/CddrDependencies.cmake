@@ -7,18 +7,75 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # coinor-libipopt-dev
 add_library(cddr::ipopt ALIAS PkgConfig::IPOPT)
 
-# libsimbody-dev. Debian builds Simbody without NDEBUG and StateImpl.h has
-# debug-only data members, so every translation unit that includes a Simbody
-# header must also be compiled without NDEBUG, or the object layouts disagree
-# and realizeTopology() crashes, even in Release.
-find_package(Simbody 3.7 REQUIRED CONFIG)
+# Simbody: Debian's libsimbody-dev, or with -DCDDR_SIMBODY_PREFIX=DIR the one
+# tools/fast_simbody.sh built there in Release (issue 15).
+set(CDDR_SIMBODY_PREFIX "" CACHE PATH
+    "Use the Simbody installed in this prefix (tools/fast_simbody.sh) instead of Debian's")
+if(CDDR_SIMBODY_PREFIX)
+  find_package(Simbody 3.7 REQUIRED CONFIG PATHS "${CDDR_SIMBODY_PREFIX}" NO_DEFAULT_PATH)
+else()
+  find_package(Simbody 3.7 REQUIRED CONFIG)
+endif()
 add_library(cddr_simbody INTERFACE)
 target_link_libraries(cddr_simbody INTERFACE ${Simbody_LIBRARIES})
 target_include_directories(cddr_simbody INTERFACE ${Simbody_INCLUDE_DIR})
 add_library(cddr::simbody ALIAS cddr_simbody)
 
+# NDEBUG must be the library's: StateImpl.h has data members that exist only
+# without NDEBUG, so a translation unit that includes a Simbody header with
+# the other setting disagrees with the library on the layout of StateImpl and
+# crashes in realizeTopology(), even in Release. Debian builds Simbody without
+# NDEBUG; tools/fast_simbody.sh with it. Detected from the library, not
+# assumed: only a Simbody built without NDEBUG defines
+# CacheEntryInfo::validatePrerequisiteVersions (StateImpl.h declares it under
+# #ifndef NDEBUG beside those members), so a probe that takes its address
+# links only against such a library.
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_INCLUDES ${Simbody_INCLUDE_DIR})
+set(CMAKE_REQUIRED_LIBRARIES ${Simbody_LIBRARIES})
+set(CMAKE_REQUIRED_QUIET ON)
+set(_cddr_probe_link [=[
+#include <SimTKcommon.h>
+int main() { SimTK::State s; return s.getNumSubsystems(); }
+]=])
+set(_cddr_probe_debug [=[
+#include <SimTKcommon.h>
+int main() {
+  void (SimTK::CacheEntryInfo::*f)(const SimTK::StateImpl&) const =
+      &SimTK::CacheEntryInfo::validatePrerequisiteVersions;
+  return f == nullptr;
+}
+]=])
+# Re-probed at every configure: the answer belongs to the library found now.
+unset(CDDR_SIMBODY_LINKS CACHE)
+unset(CDDR_SIMBODY_DEBUG_LAYOUT CACHE)
+set(CMAKE_REQUIRED_FLAGS "-UNDEBUG")
+check_cxx_source_compiles("${_cddr_probe_link}" CDDR_SIMBODY_LINKS)
+if(NOT CDDR_SIMBODY_LINKS)
+  message(FATAL_ERROR "cddr: cannot build and link a program against the Simbody found in "
+          "${Simbody_DIR} (libraries ${Simbody_LIBRARIES}); see CMakeFiles/CMakeError.log")
+endif()
+check_cxx_source_compiles("${_cddr_probe_debug}" CDDR_SIMBODY_DEBUG_LAYOUT)
+unset(CMAKE_REQUIRED_FLAGS)
+unset(CMAKE_REQUIRED_INCLUDES)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(CDDR_SIMBODY_DEBUG_LAYOUT)
+  set(CDDR_SIMBODY_NDEBUG_FLAG "-UNDEBUG")
+  set(_cddr_simbody_kind "built without NDEBUG (its debug checks on): Simbody code compiled with -UNDEBUG")
+else()
+  set(CDDR_SIMBODY_NDEBUG_FLAG "-DNDEBUG")
+  set(_cddr_simbody_kind "built with NDEBUG (Release): Simbody code compiled with -DNDEBUG")
+endif()
+if(CDDR_SIMBODY_PREFIX AND CDDR_SIMBODY_DEBUG_LAYOUT)
+  message(FATAL_ERROR "cddr: CDDR_SIMBODY_PREFIX=${CDDR_SIMBODY_PREFIX} holds a Simbody built "
+          "without NDEBUG (it defines CacheEntryInfo::validatePrerequisiteVersions), which is no faster "
+          "than Debian's; build a Release one there with tools/fast_simbody.sh --prefix "
+          "${CDDR_SIMBODY_PREFIX}, or leave CDDR_SIMBODY_PREFIX empty for Debian's")
+endif()
+message(STATUS "cddr: Simbody ${Simbody_VERSION} from ${Simbody_DIR}, ${_cddr_simbody_kind}")
+
 # Mark source files that include Simbody headers.
 function(cddr_simbody_sources)
   set_source_files_properties(${ARGN}
-    PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
+    PROPERTIES COMPILE_OPTIONS "${CDDR_SIMBODY_NDEBUG_FLAG}")
 endfunction()

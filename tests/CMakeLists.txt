@@ -79,7 +79,7 @@ endforeach()
 add_library(cddr_public_headers OBJECT ${CDDR_HEADER_UNITS})
 target_include_directories(cddr_public_headers PRIVATE ${CMAKE_SOURCE_DIR}/plugin/include)
 # Simbody for the components under cddr/simbody/, compiled as a consumer is
-# (without NDEBUG, which cddr::plugin's interface also asks for).
+# (with the library's NDEBUG setting, which cddr::plugin's interface also asks for).
 target_link_libraries(cddr_public_headers PRIVATE Eigen3::Eigen cddr::simbody)
-target_compile_options(cddr_public_headers PRIVATE -UNDEBUG)
+target_compile_options(cddr_public_headers PRIVATE ${CDDR_SIMBODY_NDEBUG_FLAG})
 target_compile_options(cddr_public_headers PRIVATE -Wall -Wextra)
