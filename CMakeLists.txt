@@ -82,6 +82,8 @@ add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
 target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
+# The Slurm backend of `cddr sweep` (sbatch job arrays, task states).
+target_sources(cddr_runner PRIVATE scenarios/runner/sweep_slurm.cpp)
 
 # ------------------------------------------------ rendering, plots, reports
 # render/ reads a run's outputs (timeseries.csv, scenario.yaml); it knows

@@ -44,6 +44,9 @@ add_subdirectory(render)
 cddr_test(test_cable_models SOURCES test_cable_models.cpp LIBS cddr_runner)
 cddr_test(test_workspace_map SOURCES test_workspace_map.cpp LIBS cddr_runner cddr_render)
 
+# The Slurm backend of `cddr sweep` against a real one-node Slurm cluster.
+add_subdirectory(slurm)
+
 # libFuzzer targets for the scenario loader and --set (clang; off by default):
 #   CC=clang CXX=clang++ cmake -S tests/fuzz -B build-fuzz -DCDDR_FUZZ=ON
 if(CDDR_FUZZ)
