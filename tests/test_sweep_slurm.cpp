@@ -19,10 +19,13 @@ using namespace cddr::runner;
 namespace {
 
 // The cluster is set up by the fixture; without Slurm's commands (the
-// packages could not be installed) there is nothing to test against.
+// packages could not be installed, and the fixture's start was skipped:
+// tools/slurm_cluster.sh checks the same commands) there is nothing to test
+// against.
 #define REQUIRE_SLURM()                                                                     \
   do {                                                                                      \
-    if (std::system("command -v sbatch >/dev/null 2>&1") != 0)                              \
+    if (std::system("for c in munged slurmctld slurmd sbatch scontrol; do "                 \
+                    "command -v $c || exit 1; done >/dev/null 2>&1") != 0)                  \
       GTEST_SKIP() << "Slurm is not installed (Debian packages slurmctld slurmd munge "     \
                       "slurm-client, tools/deps.sh): the Slurm backend is not tested";      \
     setenv("SLURM_CONF", CDDR_TEST_SLURM_CONF, 1);                                          \
@@ -58,12 +61,13 @@ std::string describe(const std::vector<TaskStatus>& states) {
   return s.str();
 }
 
-/// Polls until `task` is running; a bound of 60 s, far beyond the
-/// scheduler's few seconds on an idle node.
-void waitUntilRunning(const fs::path& dir, int task) {
+/// Polls until `task` is running and its stand-in has written `record`
+/// (so it is in its sleep); a bound of 60 s, far beyond the scheduler's
+/// seconds on an idle node.
+void waitUntilRunning(const fs::path& dir, int task, const fs::path& record) {
   for (int i = 0; i < 300; ++i) {
     const auto states = slurmTaskStates(dir);
-    if (states.at(task).state == TaskState::Running) return;
+    if (states.at(task).state == TaskState::Running && !readFile(record).empty()) return;
     ASSERT_FALSE(finished(states.at(task).state)) << "task " << task << " ended before it was seen running:" << describe(states);
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
@@ -134,12 +138,14 @@ TEST(SlurmCluster, CompletedFailedAndCancelledTasksAsSlurmReportsThem) {
   REQUIRE_SLURM();
   // 7 cases in chunks of 2: tasks 0..3 run cases (0,2) (2,2) (4,2) (6,1).
   // Task 2 (first case 4) exits 3; task 3 (case 6) sleeps and is cancelled.
+  // At most 3 at once: the pending remainder's record reads "2-3%3".
   const fs::path dir = freshDir("states");
   SlurmOptions o;
   o.chunk = 2;
+  o.max_parallel = 3;
   const std::string job = submitSlurmArray(dir, 7, o, standIn(dir, 4, 6));
   EXPECT_EQ(readFile(dir / "slurm" / "job_id"), job + "\n");
-  waitUntilRunning(dir, 3);
+  waitUntilRunning(dir, 3, dir / "ran_6");
   ASSERT_EQ(std::system(("scancel " + job + "_3").c_str()), 0);
   const auto states = waitForSlurmArray(dir, std::chrono::milliseconds(200));
   ASSERT_EQ(states.size(), 4u);

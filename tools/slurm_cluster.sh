@@ -9,10 +9,15 @@
 # Debian's munged, slurmctld and slurmd (tools/deps.sh installs them), run as
 # root without systemd. Everything lives in D (default /tmp/cddr-slurm): the
 # generated slurm.conf, a munge key, socket and log of its own, the state,
-# spool and log folders, and the pid files that `stop` kills by (it kills
+# spool and log folders (the Unix sockets and the spool in a short
+# /tmp/cddr-slurm.N when D is deep), and the pid files that `stop` kills by (it kills
 # only the daemons whose pid files are in D). Its ports are picked free at
-# the first start, so clusters in different folders do not clash; a second
+# each start, so clusters in different folders do not clash; a second
 # `start` of a running cluster does nothing.
+#
+# A finished task frees its CPU for the next at once (batch_sched_delay=0,
+# not the 3 s default that batches a busy cluster's launches): 4 trivial
+# tasks on 2 CPUs take 1.8 s instead of 6 s.
 #
 # Job states without a database: there is no slurmdbd here, so no sacct.
 # The controller keeps finished jobs in memory for MinJobAge (set to a day)
@@ -43,14 +48,25 @@ mkdir -p "$dir"
 dir=$(cd "$dir" && pwd)
 conf=$dir/slurm.conf
 munge_dir=$dir/munge
-socket=$munge_dir/munge.socket
+# The Unix sockets (munged's, and slurmd's spool where slurmstepd puts one
+# per job step, named <host>_<job>.<step>) must have paths of at most 107
+# bytes: a deep folder's go to a short folder of their own in /tmp.
+run_dir=$dir
+if [ $((${#dir} + $(hostname | wc -c))) -gt 60 ]; then
+  run_dir=/tmp/cddr-slurm.$(printf '%s' "$dir" | cksum | cut -d' ' -f1)
+fi
+socket=$run_dir/munge-socket/munge.socket
+spool=$run_dir/spool
 
-# The pid in a pid file if that process is alive, else nothing.
+# The pid in a pid file if that process is alive and is the daemon named
+# (a stale file's pid may belong to another process by now), else nothing.
 live_pid() {
-  local file=$1 pid
+  local file=$1 name=$2 pid
   [ -s "$file" ] || return 1
   pid=$(tr -dc '0-9' <"$file")
-  [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null && echo "$pid"
+  [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null || return 1
+  [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ] || return 1
+  echo "$pid"
 }
 
 # Both daemons answer: the controller takes a ping, the node is up.
@@ -59,21 +75,27 @@ cluster_answers() {
   SLURM_CONF=$conf sinfo --noheader --format=%t 2>/dev/null | grep -Eq "^(idle|mix|alloc)"
 }
 
-stop_pid_file() {
-  local name=$1 file=$2 pid
-  if pid=$(live_pid "$file"); then
-    kill "$pid"
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    if kill -0 "$pid" 2>/dev/null; then kill -9 "$pid" 2>/dev/null || true; fi
-    echo "slurm_cluster.sh: stopped $name (pid $pid)"
-  fi
-  rm -f "$file"
+# Stops the daemons named (name=pid file pairs) together: each takes ~2 s
+# to save its state and exit after SIGTERM; SIGKILL after 10 s.
+stop_daemons() {
+  local pair name file pid pids=() names=()
+  for pair in "$@"; do
+    name=${pair%%=*} file=${pair#*=}
+    if pid=$(live_pid "$file" "$name"); then kill "$pid"; pids+=("$pid"); names+=("$name"); fi
+    rm -f "$file"
+  done
+  local i
+  for i in "${!pids[@]}"; do
+    for _ in $(seq 100); do kill -0 "${pids[$i]}" 2>/dev/null || break; sleep 0.1; done
+    if kill -0 "${pids[$i]}" 2>/dev/null; then kill -9 "${pids[$i]}" 2>/dev/null || true; fi
+    echo "slurm_cluster.sh: stopped ${names[$i]} (pid ${pids[$i]})"
+  done
 }
 
 do_stop() {
-  stop_pid_file slurmd "$dir/slurmd.pid"
-  stop_pid_file slurmctld "$dir/slurmctld.pid"
-  stop_pid_file munged "$munge_dir/munged.pid"
+  stop_daemons "slurmd=$dir/slurmd.pid" "slurmctld=$dir/slurmctld.pid"
+  stop_daemons "munged=$munge_dir/munged.pid"
+  if [ "$run_dir" != "$dir" ]; then rm -rf "$run_dir"; fi
 }
 
 do_status() {
@@ -81,7 +103,7 @@ do_status() {
   for name in munged slurmctld slurmd; do
     file=$dir/$name.pid
     [ $name = munged ] && file=$munge_dir/munged.pid
-    if pid=$(live_pid "$file"); then echo "$name: running (pid $pid)"; else echo "$name: not running"; state=1; fi
+    if pid=$(live_pid "$file" $name); then echo "$name: running (pid $pid)"; else echo "$name: not running"; state=1; fi
   done
   if [ $state -eq 0 ] && cluster_answers; then
     echo "cluster: up (SLURM_CONF=$conf)"
@@ -122,7 +144,7 @@ AuthType=auth/munge
 AuthInfo=socket=$socket
 CredType=cred/munge
 StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
+SlurmdSpoolDir=$spool
 SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/log/slurmctld.log
@@ -132,6 +154,7 @@ TaskPlugin=task/none
 MpiDefault=none
 SwitchType=switch/none
 SchedulerType=sched/backfill
+SchedulerParameters=batch_sched_delay=0
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
@@ -149,8 +172,8 @@ EOF
 }
 
 start_munged() {
-  if live_pid "$munge_dir/munged.pid" >/dev/null; then return 0; fi
-  install -d -o munge -g munge -m 0755 "$munge_dir"
+  if live_pid "$munge_dir/munged.pid" munged >/dev/null; then return 0; fi
+  install -d -o munge -g munge -m 0755 "$munge_dir" "$(dirname "$socket")"
   if [ ! -s "$munge_dir/munge.key" ]; then
     if command -v mungekey >/dev/null; then
       mungekey --create --keyfile="$munge_dir/munge.key" 2>/dev/null || true
@@ -177,16 +200,16 @@ do_start() {
     exit 77
   fi
   id munge >/dev/null 2>&1 || die "no munge user (the munge package creates it)"
-  [ ${#socket} -lt 100 ] || die "folder too long for a Unix socket path: $socket (use a shorter --dir)"
 
-  if live_pid "$dir/slurmctld.pid" >/dev/null && live_pid "$dir/slurmd.pid" >/dev/null && cluster_answers; then
+  if live_pid "$dir/slurmctld.pid" slurmctld >/dev/null && live_pid "$dir/slurmd.pid" slurmd >/dev/null &&
+     cluster_answers; then
     echo "slurm_cluster.sh: already running in $dir"
     echo "SLURM_CONF=$conf"
     return 0
   fi
   do_stop >/dev/null
-  mkdir -p "$dir/state" "$dir/spool" "$dir/log"
-  [ -s "$conf" ] || write_conf
+  mkdir -p "$dir/state" "$spool" "$dir/log"
+  write_conf
   start_munged
   for _ in $(seq 50); do [ -S "$socket" ] && break; sleep 0.1; done
   [ -S "$socket" ] || die "munged gave no socket at $socket: see $munge_dir/munged.log"
