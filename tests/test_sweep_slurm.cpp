@@ -102,6 +102,15 @@ TEST(SlurmScript, ArrayOverChunksWithTheLastOneShorter) {
   }
 }
 
+TEST(SlurmScript, RunCaseCommandNamesThisProgramAndTheFolderAbsolutely) {
+  // A task starts on another node in another folder: both paths absolute.
+  const auto cmd = runCaseCommand("some/sweep");
+  ASSERT_EQ(cmd.size(), 4u);
+  EXPECT_EQ(cmd[0], fs::canonical("/proc/self/exe").string());
+  EXPECT_EQ(cmd[1] + " " + cmd[2], "sweep run-case");
+  EXPECT_EQ(cmd[3], (fs::current_path() / "some/sweep").string());
+}
+
 TEST(SlurmScript, RejectsBadCountsNamingTheOption) {
   const fs::path dir = freshDir("bad");
   SlurmOptions o;
