@@ -22,3 +22,7 @@ gtest_discover_tests(test_sweep_slurm TEST_FILTER "SlurmCluster.*" DISCOVERY_TIM
   ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 # The fixture's cluster, whatever SLURM_CONF the caller has.
 target_compile_definitions(test_sweep_slurm PRIVATE CDDR_TEST_SLURM_CONF="${CDDR_SLURM_DIR}/slurm.conf")
+
+# For other tests of the Slurm backend (e.g. the local/Slurm sweep equality
+# test): FIXTURES_REQUIRED slurm_cluster and SLURM_CONF=${CDDR_SLURM_CONF}.
+set(CDDR_SLURM_CONF ${CDDR_SLURM_DIR}/slurm.conf PARENT_SCOPE)
