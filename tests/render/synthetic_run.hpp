@@ -18,6 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
 #include <limits>
@@ -192,8 +194,19 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
   return dir.string();
 }
 
-inline std::filesystem::path scratchDir(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("cddr_render_test_" + name);
-}
+/// The folder of this test process's scratch folders, removed when the
+/// process exits: the pid keeps two suites that run at once (two build trees,
+/// or ctest -j) out of each other's files.
+struct ScratchRoot {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("cddr_render_test_" + std::to_string(::getpid()));
+  ~ScratchRoot() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+inline const ScratchRoot kScratchRoot;
+
+inline std::filesystem::path scratchDir(const std::string& name) { return kScratchRoot.path / name; }
 
 }  // namespace cddr::render::test
