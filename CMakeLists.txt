@@ -82,6 +82,10 @@ add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
 target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
+# `cddr sweep`: the sweep file and its output contract (in the loader, which
+# the rendering module reads them with), the plan, workers and local pool.
+target_sources(cddr_scenario PRIVATE scenarios/loader/sweep_file.cpp scenarios/loader/sweep_table.cpp)
+target_sources(cddr_runner PRIVATE scenarios/runner/sweep.cpp scenarios/runner/sweep_local.cpp)
 
 # ------------------------------------------------ rendering, plots, reports
 # render/ reads a run's outputs (timeseries.csv, scenario.yaml); it knows

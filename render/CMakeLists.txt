@@ -19,6 +19,7 @@ add_library(cddr_render
   src/video.cpp
   src/plots.cpp
   src/report.cpp
+  src/sweep_report.cpp
   src/render.cpp
 )
 add_library(cddr::render ALIAS cddr_render)

@@ -82,3 +82,9 @@ target_include_directories(cddr_public_headers PRIVATE ${CMAKE_SOURCE_DIR}/plugi
 target_link_libraries(cddr_public_headers PRIVATE Eigen3::Eigen cddr::simbody)
 target_compile_options(cddr_public_headers PRIVATE -UNDEBUG)
 target_compile_options(cddr_public_headers PRIVATE -Wall -Wextra)
+
+# `cddr sweep`: the sweep file, and the local backend through the program.
+cddr_test(test_sweep_file SOURCES test_sweep_file.cpp LIBS cddr_scenario GTest::gmock)
+cddr_test(test_sweep SOURCES test_sweep.cpp LIBS cddr_scenario GTest::gmock)
+target_compile_definitions(test_sweep PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>")
+add_dependencies(test_sweep cddr cddr_render_module)

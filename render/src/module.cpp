@@ -13,6 +13,7 @@ const cddr::render::ModuleV1 kModule = {
     &cddr::render::renderRun,
     &cddr::render::writeWorkspacePlot,
     &cddr::render::writeComparisonReport,
+    &cddr::render::writeSweepReport,
 };
 
 }  // namespace

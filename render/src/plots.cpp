@@ -523,4 +523,11 @@ std::string writeWorkspacePlot(const std::string& dir, const std::vector<std::ar
   return png.string();
 }
 
+namespace gnuplot {
+std::string scriptHeader(const PlotOptions& o, double height_factor) { return header(o, height_factor); }
+void run(const std::string& dir, const std::string& script, const PlotOptions& o) { runGnuplot(dir, script, o); }
+std::string text(const std::string& s) { return gpText(s); }
+const char* color(int i) { return colorOf(i); }
+}  // namespace gnuplot
+
 }  // namespace cddr::render

@@ -913,4 +913,11 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   return files;
 }
 
+namespace html {
+std::string escape(const std::string& s) { return esc(s); }
+std::string pageStart(const std::string& title) { return render::pageStart(title); }
+std::string pageEnd() { return kPageEnd; }
+std::string number(double v) { return num(v); }
+}  // namespace html
+
 }  // namespace cddr::render

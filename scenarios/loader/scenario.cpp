@@ -23,6 +23,7 @@
 
 #include "scenario_schema.hpp"
 #include "scenario_text.hpp"
+#include "scenario_yaml.hpp"
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
@@ -621,6 +622,25 @@ double arcDistance(const Point& X, const Point& b, double lo, double hi, const P
   return best;
 }
 
+/// Why `key` (split at its dots into `parts`) is not a key path of the
+/// schema, or "": the check of every `--set` path (and of a sweep's axes).
+std::string keyPathProblem(const std::string& key, const std::vector<std::string>& parts) {
+  for (const std::string& p : parts)
+    if (p.empty()) return "malformed override: empty component in key path `" + printable(key) + "`";
+  const Key* k = &schema();
+  std::string path;
+  for (const std::string& part : parts) {
+    if (!k->isSection())
+      return "`" + path + "` is a value, not a section, so `" + printable(key) + "` is not a key";
+    const Key* c = k->child(part);
+    const std::string next = join(path, part);
+    if (!c) return "unknown key `" + printable(next) + "`" + suggestKey(*k, path, part);
+    k = c;
+    path = next;
+  }
+  return "";
+}
+
 // ------------------------------------------------------------------ loader
 
 class Loader {
@@ -767,27 +787,9 @@ class Loader {
         start = dot + 1;
       }
     }
-    for (const std::string& p : parts)
-      if (p.empty()) {
-        bad("malformed override: empty component in key path `" + printable(key) + "`");
-        return;
-      }
-    // the path must exist in the schema
-    const Key* k = &schema();
-    std::string path;
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      if (!k->isSection()) {
-        bad("`" + path + "` is a value, not a section, so `" + printable(key) + "` is not a key");
-        return;
-      }
-      const Key* c = k->child(parts[i]);
-      const std::string next = join(path, parts[i]);
-      if (!c) {
-        bad("unknown key `" + printable(next) + "`" + suggestKey(*k, path, parts[i]));
-        return;
-      }
-      k = c;
-      path = next;
+    if (const std::string problem = keyPathProblem(key, parts); !problem.empty()) {
+      bad(problem);
+      return;
     }
     const YamlText y = readYaml(text);
     const std::string shown = printable(text);
@@ -1783,6 +1785,29 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& origin,
                         printable(e.what(), 200) + ")");
   }
 }
+
+std::string keyPathProblem(const std::string& key_path) {
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t dot = key_path.find('.', start);
+    parts.push_back(key_path.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return keyPathProblem(key_path, parts);
+}
+
+namespace yaml {
+YamlDocument read(const std::string& text) {
+  const YamlText y = readYaml(text);
+  return YamlDocument{y.docs.empty() ? YAML::Node() : y.docs[0], y.documents, y.problem, y.mark};
+}
+std::string printable(const std::string& s, std::size_t max) { return scenario::printable(s, max); }
+std::string shown(const YAML::Node& n) { return shownValue(n); }
+std::string kind(const YAML::Node& n) { return kindOf(n); }
+bool number(const YAML::Node& n, double& out) { return scalarToDouble(n, out) == NumStatus::kOk; }
+std::size_t editDistance(const std::string& a, const std::string& b) { return scenario::editDistance(a, b); }
+}  // namespace yaml
 
 std::vector<Point> anchorPositions(const RobotConfig& robot) {
   if (!robot.anchors.empty()) return robot.anchors;

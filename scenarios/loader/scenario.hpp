@@ -256,6 +256,11 @@ Scenario loadScenario(const std::string& path,
 Scenario parseScenario(const std::string& yaml_text, const std::string& origin,
                        const std::vector<std::string>& overrides = {});
 
+/// Why `key_path` ("controller.kp") is not a key of a scenario, as the
+/// message of a bad `--set` path ("unknown key `controller.kpp` (did you
+/// mean `controller.kp`?)"), or "" when it is one (a value or a section).
+std::string keyPathProblem(const std::string& key_path);
+
 /// The fully resolved scenario (every key, defaults filled in) as YAML text
 /// that parseScenario accepts and that reproduces the same Scenario.
 std::string toYaml(const Scenario& scenario);

@@ -5,13 +5,23 @@
 //   cddr report DIR1 DIR2 ... [--out DIR]
 //   cddr workspace FILE.yaml [--out DIR] [--force N] [--directions K] [--grid N]
 //                  [--theta DEG] [--moment NM] [--theta-max DEG] [--theta-step DEG]   (a platform)
+//   cddr sweep SWEEP.yaml [--out DIR] [--jobs N] [--case-timeout S] [--resume] [--no-render]
+//              [--backend local|slurm] [--quiet]
+//   cddr sweep run-case DIR --index I [--count M]
+//   cddr sweep collect DIR [--no-render]
+//   cddr sweep status DIR [--backend local|slurm]
 //
 // Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
 // failure are still written); 2 the input was rejected (a bad scenario, bad
 // arguments, an unusable --out); 3 the run completed but rendering failed
-// (summary.json says so under "rendering").
+// (summary.json says so under "rendering"). `cddr sweep`: 0 every case
+// completed; 1 a case failed or the sweep was interrupted; 2 the sweep file
+// or a case was rejected (nothing ran); 3 the cases ran but the plots or a
+// case's rendering failed.
 #include "render_module.hpp"
 #include "run.hpp"
+#include "sweep.hpp"
+#include "sweep_local.hpp"
 #include "workspace_map.hpp"
 
 #include <CLI/CLI.hpp>
@@ -27,6 +37,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 namespace {
@@ -342,6 +353,182 @@ int runScenarioCommand(RunArgs a) {
   return 0;
 }
 
+// ------------------------------------------------------------------- sweeps
+
+struct SweepArgs {
+  std::string file, out_dir, dir, backend = "local";
+  int jobs = 0, index = 0, count = 1;
+  double case_timeout_s = 0;
+  bool resume = false, no_render = false, quiet = false;
+};
+
+/// The backend named by --backend; the Slurm one is not wired into the
+/// command line yet (sweep_slurm.hpp).
+bool localBackend(const SweepArgs& a, const char* command) {
+  if (a.backend == "local") return true;
+  std::fprintf(stderr, "cddr sweep%s: --backend slurm is not wired into the command line yet; use --backend local\n",
+               command);
+  return false;
+}
+
+/// `cddr sweep run-case`: cases of the plan in this process, each exactly
+/// as `cddr run` runs it.
+int runSweepCases(const SweepArgs& a) {
+  installStopHandlers();
+  const cddr::sweep::RunCaseFn run = [](const std::string& base, const std::vector<std::string>& overrides,
+                                        const std::string& out, bool render) {
+    RunArgs r;
+    r.file = base;
+    r.out_dir = out;
+    r.overrides = overrides;
+    r.quiet = true;
+    r.no_render = !render;
+    return runScenarioCommand(r);
+  };
+  try {
+    return cddr::sweep::runCases(a.dir, a.index, a.count, run, [] { return g_stop_signal.load() != 0; });
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep run-case: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+/// sweep.csv and sweep.json, the best/worst cases rendered, the plots and
+/// report.html. Returns 0, or 3 when rendering failed (the tables stand).
+int collectSweep(const std::string& dir, bool render, bool quiet) {
+  using namespace cddr::sweep;
+  SweepTable table = collectTable(dir);
+  if (!render) return 0;
+  int status = 0;
+  const Plan plan = loadPlan(dir);
+  const std::vector<int> chosen = selectForRendering(plan, table);
+  try {
+    for (int i : chosen) {
+      const std::string cdir = caseDir(dir, plan.cases[i].id);
+      if (!quiet) std::fprintf(stderr, "cddr sweep: rendering case %s (%s %d by %s)\n", plan.cases[i].id.c_str(),
+                               plan.render_mode.c_str(), plan.render_count, plan.render_by.c_str());
+      cddr::render::RenderOptions ro;
+      cddr::runner::renderModule().render_run(cdir, ro);
+    }
+    if (!chosen.empty()) table = collectTable(dir);  // the rendered flags
+    cddr::runner::renderModule().write_sweep_report(dir, cddr::render::PlotOptions{});
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: rendering failed: " << e.what() << "\n";
+    status = 3;
+  }
+  return status;
+}
+
+void printSweepCounts(const cddr::sweep::SweepTable& t, const std::string& dir) {
+  std::map<std::string, int> kinds;
+  for (const auto& r : t.rows)
+    if (r.status == "failed") ++kinds[r.failure_kind];
+  std::string why;
+  for (const auto& [k, n] : kinds) why += (why.empty() ? " (" : ", ") + k + " " + std::to_string(n);
+  if (!why.empty()) why += ")";
+  std::printf("%s: %zu cases: %d completed, %d failed%s, %d missing\n  %s/%s, %s/%s", t.name.c_str(), t.rows.size(),
+              t.completed, t.failed, why.c_str(), t.missing, dir.c_str(), cddr::sweep::kSweepCsv.c_str(), dir.c_str(),
+              cddr::sweep::kSweepJson.c_str());
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::path(dir) / cddr::sweep::kSweepReport, ec))
+    std::printf(", %s/%s", dir.c_str(), cddr::sweep::kSweepReport.c_str());
+  std::printf("\n");
+}
+
+/// `cddr sweep SWEEP.yaml`: load, expand and validate every case, write the
+/// plan, run the cases with the local pool, collect.
+int runSweep(SweepArgs a) {
+  using namespace cddr::sweep;
+  if (!localBackend(a, "")) return 2;
+  SweepFile sweep;
+  std::vector<Case> cases;
+  try {
+    sweep = loadSweepFile(a.file);
+    cases = expand(sweep);
+    validateCases(sweep, cases);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: " << e.what() << "\n";
+    return 2;
+  }
+  if (a.out_dir.empty()) a.out_dir = "out/" + sweep.name;
+  Plan plan = makePlan(sweep, cases);
+  if (a.no_render)
+    for (auto& c : plan.cases) c.render = false;
+  std::vector<int> todo;
+  try {
+    if (a.resume) {
+      const Plan before = loadPlan(a.out_dir);
+      bool same = before.base == plan.base && before.cases.size() == plan.cases.size();
+      for (std::size_t i = 0; same && i < plan.cases.size(); ++i)
+        same = before.cases[i].overrides == plan.cases[i].overrides;
+      if (!same) {
+        std::fprintf(stderr,
+                     "cddr sweep: --resume: the cases of %s differ from those of %s/%s (the sweep file or its base "
+                     "changed); run it into a new --out\n",
+                     a.file.c_str(), a.out_dir.c_str(), kPlanFile.c_str());
+        return 2;
+      }
+      todo = casesToRun(a.out_dir, before);
+      if (!a.quiet)
+        std::fprintf(stderr, "cddr sweep: --resume: %zu of %zu cases to run\n", todo.size(), before.cases.size());
+    } else {
+      startSweepFolder(a.out_dir, plan);
+      for (const auto& c : plan.cases) todo.push_back(c.index);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: --out " << a.out_dir << ": " << e.what() << "\n";
+    return 2;
+  }
+  LocalOptions lo;
+  lo.jobs = a.jobs;
+  lo.case_timeout_s = a.case_timeout_s;
+  lo.quiet = a.quiet;
+  LocalResult r;
+  try {
+    r = runLocal(a.out_dir, todo, lo);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: " << e.what() << "\n";
+    return 2;
+  }
+  int status = 0;
+  try {
+    status = collectSweep(a.out_dir, !a.no_render && !r.interrupted, a.quiet);
+    printSweepCounts(loadSweepJson((std::filesystem::path(a.out_dir) / kSweepJson).string()), a.out_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: collect: " << e.what() << "\n";
+    return 2;
+  }
+  std::printf("  %d cases run in %.2f s with %d workers%s\n", r.ran, r.wall_time_s, a.jobs > 0 ? a.jobs : coreCount(),
+              r.interrupted ? " (interrupted: rerun with --resume)" : "");
+  if (r.failed > 0 || r.interrupted) return 1;
+  return status;
+}
+
+int runSweepCollect(const SweepArgs& a) {
+  try {
+    const int status = collectSweep(a.dir, !a.no_render, a.quiet);
+    printSweepCounts(cddr::sweep::loadSweepJson((std::filesystem::path(a.dir) / cddr::sweep::kSweepJson).string()),
+                     a.dir);
+    return status;
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep collect: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+int runSweepStatus(const SweepArgs& a) {
+  if (!localBackend(a, " status")) return 2;
+  try {
+    const auto st = cddr::sweep::localStatus(a.dir);
+    std::printf("%s: %d cases: %d completed, %d failed, %d running, %d not run\n", a.dir.c_str(), st.cases,
+                st.completed, st.failed, st.running, st.missing - st.running);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep status: " << e.what() << "\n";
+    return 2;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -393,6 +580,34 @@ int main(int argc, char** argv) {
   wsArgs.theta_step = workspace->add_option(
       "--theta-step", wsArgs.theta_step_deg, "A platform: step of the orientation-range search, deg (default 1)");
 
+  SweepArgs sweepArgs;
+  auto* sweep = app.add_subcommand("sweep", "Run many cases of a base scenario from a sweep file, and collect them");
+  sweep->add_option("sweep_file", sweepArgs.file, "Sweep YAML file");
+  sweep->add_option("--out,-o", sweepArgs.out_dir, "Sweep folder (default: out/<sweep name>)");
+  sweep->add_option("--jobs,-j", sweepArgs.jobs, "Worker processes (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--case-timeout", sweepArgs.case_timeout_s,
+                    "Kill a case running longer than this many seconds (failure_kind timeout)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--resume", sweepArgs.resume, "Run only the cases of --out that did not complete");
+  sweep->add_flag("--no-render", sweepArgs.no_render, "No case rendered, no plots and no report.html");
+  sweep->add_flag("--quiet,-q", sweepArgs.quiet, "No progress output");
+  sweep->add_option("--backend", sweepArgs.backend, "Where the cases run: local (default) or slurm")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  auto* runCase = sweep->add_subcommand("run-case", "Run cases of a sweep folder's plan in this process (a worker)");
+  runCase->add_option("dir", sweepArgs.dir, "Sweep folder (with sweep_plan.json)")->required();
+  runCase->add_option("--index", sweepArgs.index, "First case")->required()->check(CLI::NonNegativeNumber);
+  runCase->add_option("--count", sweepArgs.count, "Number of cases (default 1)")->check(CLI::PositiveNumber);
+  auto* collect = sweep->add_subcommand("collect", "Write sweep.csv, sweep.json, the plots and report.html");
+  collect->add_option("dir", sweepArgs.dir, "Sweep folder")->required();
+  collect->add_flag("--no-render", sweepArgs.no_render, "Only sweep.csv and sweep.json");
+  collect->add_flag("--quiet,-q", sweepArgs.quiet, "No progress output");
+  auto* status = sweep->add_subcommand("status", "Count the completed, failed, running and missing cases");
+  status->add_option("dir", sweepArgs.dir, "Sweep folder")->required();
+  status->add_option("--backend", sweepArgs.backend, "local (default) or slurm")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  sweep->require_subcommand(0, 1);
+
   // Bad arguments exit 2, as a rejected scenario does (CLI11's own codes
   // are 100 and up); --help exits 0.
   try {
@@ -404,6 +619,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return e.get_exit_code() == 0 ? 0 : 2;
+  }
+  if (runCase->parsed()) return runSweepCases(sweepArgs);
+  if (collect->parsed()) return runSweepCollect(sweepArgs);
+  if (status->parsed()) return runSweepStatus(sweepArgs);
+  if (sweep->parsed()) {
+    if (sweepArgs.file.empty()) {
+      std::fprintf(stderr, "cddr sweep: give a sweep file (or one of run-case, collect, status); see --help\n");
+      return 2;
+    }
+    return runSweep(sweepArgs);
   }
   if (workspace->parsed()) return runWorkspace(wsArgs);
   if (check->parsed()) return runCheck(checkArgs);

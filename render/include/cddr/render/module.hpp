@@ -14,13 +14,14 @@
 #include "cddr/render/plots.hpp"
 #include "cddr/render/render.hpp"
 #include "cddr/render/report.hpp"
+#include "cddr/render/sweep_report.hpp"
 
 #include <cstdint>
 
 namespace cddr::render {
 
 /// Bump when a signature below, or the meaning of a field, changes.
-constexpr std::uint32_t kModuleAbiVersion = 1;
+constexpr std::uint32_t kModuleAbiVersion = 2;  ///< 2: write_sweep_report
 
 /// Sizes of the structs passed by reference: a field added without bumping
 /// kModuleAbiVersion still makes the program refuse the module.
@@ -28,8 +29,9 @@ constexpr std::uint64_t kModuleLayout = (std::uint64_t(sizeof(RenderOptions)) <<
                                         (std::uint64_t(sizeof(RenderResult)) << 16) |
                                         std::uint64_t(sizeof(PlotOptions));
 
-/// The three entry points the program uses (same contracts as renderRun,
-/// writeWorkspacePlot and writeComparisonReport; they throw on failure).
+/// The entry points the program uses (same contracts as renderRun,
+/// writeWorkspacePlot, writeComparisonReport and writeSweepReport; they
+/// throw on failure).
 struct ModuleV1 {
   std::uint32_t abi_version;
   std::uint64_t layout;
@@ -39,6 +41,7 @@ struct ModuleV1 {
                                       const std::string& title, const PlotOptions& options);
   std::vector<std::string> (*write_comparison_report)(const std::string& out_dir,
                                                       const std::vector<std::string>& run_dirs);
+  std::vector<std::string> (*write_sweep_report)(const std::string& sweep_dir, const PlotOptions& options);
 };
 
 /// The name of the module's only exported symbol, of type ModuleEntryPoint.
