@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 std::vector<std::string> shippedScenarios() {
   std::vector<std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(fs::path(CDDR_SOURCE_DIR_AT_BUILD) / "scenarios"))
-    if (e.is_regular_file() && e.path().extension() == ".yaml")
+    if (e.is_regular_file() && e.path().extension() == ".yaml" &&
+        e.path().parent_path().filename() != "sweeps")  // sweep files (test_sweep_file loads them)
       files.push_back(fs::relative(e.path(), fs::path(CDDR_SOURCE_DIR_AT_BUILD) / "scenarios").string());
   std::sort(files.begin(), files.end());
   return files;

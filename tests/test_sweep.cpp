@@ -212,6 +212,51 @@ TEST_F(SweepTest, ACaseOverItsTimeoutIsKilledAndRecordedTheOthersComplete) {
   EXPECT_GE(rec->wall_time_s, 1.5);
 }
 
+TEST_F(SweepTest, SigintStopsTheSweepAndMarksTheRunningCasesInterrupted) {
+  // Two slow cases on two workers and a third waiting: SIGINT to the pool
+  // once both have started. The third never starts (missing), the two
+  // running end their runs and record them as interrupted.
+  const fs::path sweep = write("s.yaml", "base: base.yaml\nset: {simulation.model: simbody, simulation.duration: 60}\n"
+                                         "axes:\n  grid:\n    controller.kp: [1000, 2000, 3000]\n");
+  const fs::path out = dir_ / "out";
+  const std::string log = (dir_ / "sweep.log").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    const std::string file = sweep.string(), o = out.string();
+    ::execl(CDDR_BINARY, CDDR_BINARY, "sweep", file.c_str(), "--out", o.c_str(), "--no-render", "--jobs", "2",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until both workers have written into their temporary folders.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  auto started = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out / "cases", ec))
+      n += e.path().filename().string().find(".tmp.") != std::string::npos && fs::exists(e.path() / "timeseries.csv.part", ec);
+    return n;
+  };
+  while (started() < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(started(), 2) << readFile(log);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << readFile(log);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  const auto rows = readCsv(out / kSweepCsv);
+  ASSERT_EQ(rows.size(), 3u) << readFile(log);
+  for (int i : {0, 1}) {
+    EXPECT_EQ(rows[i].at("status"), "failed") << readFile(log);
+    EXPECT_EQ(rows[i].at("failure_kind"), "interrupted") << readFile(log);
+  }
+  EXPECT_EQ(rows[2].at("status"), "missing");
+  EXPECT_THAT(readFile(log), HasSubstr("rerun with --resume"));
+}
+
 TEST_F(SweepTest, TwoJobsGiveTheSameFiguresAsOne) {
   const fs::path sweep = write("s.yaml", "base: base.yaml\naxes:\n  random:\n    samples: 4\n    seed: 5\n"
                                          "    robot.mass: {relative: 20}\n    robot.pulley.inertia: {relative: 20}\n");
