@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -115,6 +116,17 @@ TEST_F(SweepFileTest, GridTimesZipTimesRandomInDocumentedOrder) {
   EXPECT_NE(cases[0].values[4], cases[1].values[4]);
 }
 
+TEST_F(SweepFileTest, LinspaceAndLogspaceGiveRoundValues) {
+  const auto cases = expand(parse("base: base.yaml\naxes:\n  grid:\n    controller.kp: {logspace: [250, 8000, 6]}\n"
+                                  "    controller.kd: {linspace: [0.1, 0.5, 5]}\n"));
+  ASSERT_EQ(cases.size(), 30u);
+  std::vector<std::string> kp, kd;
+  for (std::size_t i = 0; i < 6; ++i) kp.push_back(cases[i * 5].values[0]);
+  for (std::size_t j = 0; j < 5; ++j) kd.push_back(cases[j].values[1]);
+  EXPECT_EQ(kp, (std::vector<std::string>{"250", "500", "1000", "2000", "4000", "8000"}));
+  EXPECT_EQ(kd, (std::vector<std::string>{"0.1", "0.2", "0.3", "0.4", "0.5"}));
+}
+
 TEST_F(SweepFileTest, RandomDrawsAreReproducibleFromTheSeed) {
   const std::string text = "base: base.yaml\naxes:\n  random:\n    samples: 50\n    seed: 3\n"
                            "    robot.mass: {relative: 20}\n    controller.kd: {normal: {mean: 10, std: 2}}\n";
@@ -159,6 +171,25 @@ TEST_F(SweepFileTest, ACaseTheScenarioRejectsIsNamedWithItsIndexAndOverrides) {
     EXPECT_THAT(m, HasSubstr("case 1 (controller.kp=-5): --set controller.kp=-5: controller.kp:"));
     EXPECT_THAT(m, ::testing::Not(HasSubstr("case 0"))) << m;
   }
+}
+
+TEST(ShippedSweeps, EveryShippedSweepLoadsAndEveryCaseValidates) {
+  const char* source = std::getenv("CDDR_SOURCE_DIR");
+  ASSERT_NE(source, nullptr) << "CDDR_SOURCE_DIR (set by ctest) names the source tree";
+  int found = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(source) / "scenarios" / "sweeps")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++found;
+    try {
+      const SweepFile s = loadSweepFile(e.path().string());
+      const auto cases = expand(s);
+      EXPECT_FALSE(cases.empty()) << e.path();
+      validateCases(s, cases);
+    } catch (const std::exception& x) {
+      ADD_FAILURE() << e.path() << ": " << x.what();
+    }
+  }
+  EXPECT_EQ(found, 3) << "scenarios/sweeps/ ships the three sweeps of issue 14";
 }
 
 TEST_F(SweepFileTest, NumberTextReadsBackExactly) {

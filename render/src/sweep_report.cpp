@@ -41,6 +41,15 @@ std::string num(double v) {
   return b;
 }
 
+/// An axis value as a tick label: a number to 4 significant digits.
+std::string tick(const std::string& value) {
+  const double v = sweep::valueNumber(value);
+  if (std::isnan(v)) return value;
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
 /// The label of a figure: key and unit.
 std::string figureLabel(const Table& t, std::size_t k) {
   return t.units[k].empty() ? t.figures[k] : t.figures[k] + " (" + t.units[k] + ")";
@@ -120,6 +129,22 @@ class SweepPlots {
        << "set xlabel \"" << gnuplot::text(xlabel) << "\"\nset ylabel \"" << gnuplot::text(ylabel) << "\"\n";
   }
 
+  /// Axis a's values are positive and spaced more evenly by ratio than by
+  /// difference (a logspace): its plots get a log scale.
+  bool geometric(std::size_t a) const {
+    std::vector<double> v;
+    for (const Row& r : t_.rows) v.push_back(sweep::valueNumber(r.values[a]));
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    if (v.size() < 3 || v.front() <= 0) return false;
+    double rlo = INFINITY, rhi = 0, dlo = INFINITY, dhi = 0;
+    for (std::size_t i = 1; i < v.size(); ++i) {
+      rlo = std::min(rlo, v[i] / v[i - 1]), rhi = std::max(rhi, v[i] / v[i - 1]);
+      dlo = std::min(dlo, v[i] - v[i - 1]), dhi = std::max(dhi, v[i] - v[i - 1]);
+    }
+    return std::log(rhi) / std::log(rlo) < dhi / dlo;
+  }
+
   /// The figure against axis a: one series per value of the other grid and
   /// zip axes.
   void againstAxis(std::size_t k, std::size_t a) {
@@ -130,21 +155,17 @@ class SweepPlots {
     if (series.empty()) return;
     const std::string base = safeName(t_.figures[k]) + "_vs_" + safeName(t_.axes[a].key);
     std::ofstream d = data(base + ".dat");
-    double lo = INFINITY, hi = -INFINITY;
     for (const Series& s : series) {
       std::vector<std::pair<double, double>> pts;
       for (const Row* r : s.rows)
         if (!std::isnan(r->figures[k])) pts.emplace_back(sweep::valueNumber(r->values[a]), r->figures[k]);
       std::sort(pts.begin(), pts.end());
       d << "# " << s.title << "\n";
-      for (const auto& [x, y] : pts) {
-        d << num(x) << " " << num(y) << "\n";
-        lo = std::min(lo, x), hi = std::max(hi, x);
-      }
+      for (const auto& [x, y] : pts) d << num(x) << " " << num(y) << "\n";
       d << "\n\n";
     }
     start(base + ".png", t_.figures[k] + " against " + t_.axes[a].key, t_.axes[a].key, figureLabel(t_, k));
-    if (lo > 0 && hi / lo >= 100) g_ << "set logscale x\n";
+    if (geometric(a)) g_ << "set logscale x\n";
     const bool lines = !random_ || t_.axes[a].kind != "random";
     g_ << "set key outside below\nset bmargin 7\nplot ";
     for (std::size_t i = 0; i < series.size(); ++i)
@@ -198,7 +219,7 @@ class SweepPlots {
           t_.axes[ax].key, t_.axes[ay].key);
     auto tics = [&](const char* which, const std::vector<std::string>& l) {
       g_ << "set " << which << " (";
-      for (std::size_t i = 0; i < l.size(); ++i) g_ << (i ? ", " : "") << "\"" << gnuplot::text(l[i]) << "\" " << i;
+      for (std::size_t i = 0; i < l.size(); ++i) g_ << (i ? ", " : "") << "\"" << gnuplot::text(tick(l[i])) << "\" " << i;
       g_ << ")\n";
     };
     tics("xtics", lx);
@@ -209,7 +230,8 @@ class SweepPlots {
        << "plot '" << base << ".dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fs solid 1.0 noborder fc palette notitle";
     if (lx.size() * ly.size() <= kMaxLabelledCells)
       g_ << ", \\\n  '' index 0 using 1:2:(sprintf('%.3g', $3)) with labels font 'DejaVu Sans,8' notitle";
-    g_ << ", \\\n  '' index 1 using 1:2 with points pt 2 ps 2 lc rgb '#000000' title 'failed case'\n";
+    if (anyFailed) g_ << ", \\\n  '' index 1 using 1:2 with points pt 2 ps 2 lc rgb '#000000' title 'failed case'";
+    g_ << "\n";
   }
 
   /// With random axes: histogram and empirical CDF of the figure, one series
@@ -258,6 +280,7 @@ class SweepPlots {
       g_ << "\n";
     };
     start(base + "_histogram.png", "distribution of " + t_.figures[k], figureLabel(t_, k), "cases per bin");
+    g_ << "set yrange [0:*]\n";
     plot(base + "_histogram.dat", "histeps");
     start(base + "_cdf.png", "empirical CDF of " + t_.figures[k], figureLabel(t_, k), "fraction of cases at or below");
     g_ << "set yrange [0:1]\n";

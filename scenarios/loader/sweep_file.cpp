@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -35,6 +37,14 @@ const std::vector<std::string> kAxesKeys = {"grid", "zip", "random"};
 const std::vector<std::string> kRenderKeys = {"best", "worst", "by", "better"};
 /// Figures plotted when `plots:` is absent (those summaryNumbers() has).
 const std::vector<std::string> kDefaultPlots = {"peak_error_m", "rms_error_m", "min_tension_N", "max_torque_Nm"};
+
+/// v to 12 significant digits: a linspace or logspace point without the
+/// round-off of its arithmetic.
+double rounded(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return std::strtod(buf, nullptr);
+}
 
 std::string list(const std::vector<std::string>& v) {
   std::string s;
@@ -266,7 +276,7 @@ class SweepLoader {
           const double v = i == 0 ? a : i == n - 1 ? b
                            : form == "linspace" ? a + (b - a) * f
                                                 : std::exp(std::log(a) + (std::log(b) - std::log(a)) * f);
-          out.push_back(numberText(v));
+          out.push_back(numberText(i == 0 || i == n - 1 ? v : rounded(v)));
         }
         return true;
       }

@@ -11,8 +11,10 @@
 //   axes:
 //     grid:                             # the cartesian product of these
 //       controller.kp: [500, 1000, 2000]            # a list of values
-//       controller.kd: {linspace: [5, 40, 8]}       # a, b, n (n >= 2; a, b included)
+//       controller.kd: {linspace: [5, 40, 8]}       # a, b, n (a, b included)
 //       robot.pulley.damping: {logspace: [1e-3, 1e-1, 3]}  # a, b > 0: geometric steps
+//       (the points between a and b rounded to 12 significant digits, so
+//       that 250..8000 gives 500, not 499.99999999999983)
 //     zip:                              # these vary together (lists of one length)
 //       robot.mass: [1, 2]
 //       robot.pulley.inertia: [0.0008, 0.0016]

@@ -6,7 +6,7 @@
 //   cddr workspace FILE.yaml [--out DIR] [--force N] [--directions K] [--grid N]
 //                  [--theta DEG] [--moment NM] [--theta-max DEG] [--theta-step DEG]   (a platform)
 //   cddr sweep SWEEP.yaml [--out DIR] [--jobs N] [--case-timeout S] [--resume] [--no-render]
-//              [--backend local|slurm] [--quiet]
+//              [--backend local|slurm] [--quiet] [--dry-run]
 //   cddr sweep run-case DIR --index I [--count M]
 //   cddr sweep collect DIR [--no-render]
 //   cddr sweep status DIR [--backend local|slurm]
@@ -359,7 +359,7 @@ struct SweepArgs {
   std::string file, out_dir, dir, backend = "local";
   int jobs = 0, index = 0, count = 1;
   double case_timeout_s = 0;
-  bool resume = false, no_render = false, quiet = false;
+  bool resume = false, no_render = false, quiet = false, dry_run = false;
 };
 
 /// The backend named by --backend; the Slurm one is not wired into the
@@ -404,6 +404,7 @@ int collectSweep(const std::string& dir, bool render, bool quiet) {
   const std::vector<int> chosen = selectForRendering(plan, table);
   try {
     for (int i : chosen) {
+      if (table.rows[i].rendered) continue;  // by an earlier collect
       const std::string cdir = caseDir(dir, plan.cases[i].id);
       if (!quiet) std::fprintf(stderr, "cddr sweep: rendering case %s (%s %d by %s)\n", plan.cases[i].id.c_str(),
                                plan.render_mode.c_str(), plan.render_count, plan.render_by.c_str());
@@ -449,6 +450,10 @@ int runSweep(SweepArgs a) {
   } catch (const std::exception& e) {
     std::cerr << "cddr sweep: " << e.what() << "\n";
     return 2;
+  }
+  if (a.dry_run) {
+    std::printf("%s: %zu cases, every one loads and validates (nothing run)\n", sweep.name.c_str(), cases.size());
+    return 0;
   }
   if (a.out_dir.empty()) a.out_dir = "out/" + sweep.name;
   Plan plan = makePlan(sweep, cases);
@@ -592,6 +597,7 @@ int main(int argc, char** argv) {
   sweep->add_flag("--resume", sweepArgs.resume, "Run only the cases of --out that did not complete");
   sweep->add_flag("--no-render", sweepArgs.no_render, "No case rendered, no plots and no report.html");
   sweep->add_flag("--quiet,-q", sweepArgs.quiet, "No progress output");
+  sweep->add_flag("--dry-run", sweepArgs.dry_run, "Load, expand and validate every case; run and write nothing");
   sweep->add_option("--backend", sweepArgs.backend, "Where the cases run: local (default) or slurm")
       ->check(CLI::IsMember({"local", "slurm"}));
   auto* runCase = sweep->add_subcommand("run-case", "Run cases of a sweep folder's plan in this process (a worker)");
