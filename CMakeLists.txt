@@ -129,7 +129,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cddrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.cmake
   DESTINATION lib/cmake/cddr)
 install(TARGETS cddr RUNTIME DESTINATION bin)
-install(DIRECTORY scenarios/paper scenarios/beyond scenarios/paths DESTINATION share/cddr/scenarios)
+install(DIRECTORY scenarios/paper scenarios/beyond scenarios/paths scenarios/sweeps DESTINATION share/cddr/scenarios)
 
 if(CDDR_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -80,6 +80,10 @@ TEST_F(SweepFileTest, BadTypesAndRangesAreRejected) {
   EXPECT_THAT(error("base: base.yaml\naxes: {grid: {controller.kp: [1]}}\nrender: {best: 2, by: peak_eror_m}\n"),
               HasSubstr("s.yaml:3: render.by: unknown summary figure `peak_eror_m` (did you mean `peak_error_m`?)"));
   EXPECT_THAT(error("axes: {grid: {controller.kp: [1]}}\n"), HasSubstr("base: missing"));
+  EXPECT_THAT(error("base: base.yaml\naxes: {grid: {controller.kp: [1]}}\nscatter: [[peak_error_m]]\n"),
+              HasSubstr("s.yaml:3: scatter: expected [x, y]: two summary figures, found a list of 1"));
+  EXPECT_THAT(error("base: base.yaml\naxes: {grid: {controller.kp: [1]}}\nplots: [max_torq_Nm]\n"),
+              HasSubstr("unknown summary figure `max_torq_Nm` (did you mean `max_torque_Nm`?)"));
 }
 
 TEST_F(SweepFileTest, ZipAxesMustHaveOneLength) {

@@ -50,6 +50,12 @@ std::string tick(const std::string& value) {
   return b;
 }
 
+/// The legend under the plot, with room for its rows (two entries a row)
+/// below the x label.
+std::string keyBelow(std::size_t entries) {
+  return "set key outside below maxcols 2\nset bmargin " + std::to_string(5 + (entries + 1) / 2) + "\n";
+}
+
 /// The label of a figure: key and unit.
 std::string figureLabel(const Table& t, std::size_t k) {
   return t.units[k].empty() ? t.figures[k] : t.figures[k] + " (" + t.units[k] + ")";
@@ -102,6 +108,12 @@ class SweepPlots {
       for (std::size_t a : numeric_) againstAxis(k, a);
       heatMap(k);
       if (random_) distribution(k);
+    }
+    for (const auto& pair : t_.scatter) {
+      const auto x = std::find(t_.figures.begin(), t_.figures.end(), pair.at(0));
+      const auto y = std::find(t_.figures.begin(), t_.figures.end(), pair.at(1));
+      if (x != t_.figures.end() && y != t_.figures.end())
+        scatter(static_cast<std::size_t>(x - t_.figures.begin()), static_cast<std::size_t>(y - t_.figures.begin()));
     }
     if (pngs_.empty()) return {};
     const std::string script = "sweep_plots.gp";
@@ -167,10 +179,37 @@ class SweepPlots {
     start(base + ".png", t_.figures[k] + " against " + t_.axes[a].key, t_.axes[a].key, figureLabel(t_, k));
     if (geometric(a)) g_ << "set logscale x\n";
     const bool lines = !random_ || t_.axes[a].kind != "random";
-    g_ << "set key outside below\nset bmargin 7\nplot ";
+    g_ << keyBelow(series.size()) << "plot ";
     for (std::size_t i = 0; i < series.size(); ++i)
       g_ << (i ? ", \\\n  " : "") << "'" << base << ".dat' index " << i << " using 1:2 with "
          << (lines && !random_ ? "linespoints pt 7 ps 0.7" : "points pt 7 ps 0.6") << " lc rgb '"
+         << gnuplot::color(static_cast<int>(i)) << "' title \"" << gnuplot::text(series[i].title) << "\"";
+    g_ << "\n";
+  }
+
+  /// Figure ky against figure kx over the completed cases, one series per
+  /// value of the first grid or zip axis (joined in case order when no
+  /// random axis varies).
+  void scatter(std::size_t kx, std::size_t ky) {
+    std::vector<std::size_t> by;
+    for (std::size_t b = 0; b < t_.axes.size() && by.empty(); ++b)
+      if (t_.axes[b].kind != "random") by.push_back(b);
+    const std::vector<Series> series = groupBy(t_, by);
+    if (series.empty()) return;
+    const std::string base = safeName(t_.figures[ky]) + "_against_" + safeName(t_.figures[kx]);
+    std::ofstream d = data(base + ".dat");
+    for (const Series& s : series) {
+      d << "# " << s.title << "\n";
+      for (const Row* r : s.rows)
+        if (!std::isnan(r->figures[kx]) && !std::isnan(r->figures[ky]))
+          d << num(r->figures[kx]) << " " << num(r->figures[ky]) << "\n";
+      d << "\n\n";
+    }
+    start(base + ".png", t_.figures[ky] + " against " + t_.figures[kx], figureLabel(t_, kx), figureLabel(t_, ky));
+    g_ << keyBelow(series.size()) << "plot ";
+    for (std::size_t i = 0; i < series.size(); ++i)
+      g_ << (i ? ", \\\n  " : "") << "'" << base << ".dat' index " << i << " using 1:2 with "
+         << (random_ ? "points pt 7 ps 0.6" : "linespoints pt 7 ps 0.8") << " lc rgb '"
          << gnuplot::color(static_cast<int>(i)) << "' title \"" << gnuplot::text(series[i].title) << "\"";
     g_ << "\n";
   }
@@ -226,7 +265,7 @@ class SweepPlots {
     tics("ytics", ly);
     g_ << "set xrange [-0.5:" << lx.size() - 0.5 << "]\nset yrange [-0.5:" << ly.size() - 0.5 << "]\n"
        << "set offsets 0, 0, 0, 0\nunset grid\nset palette rgb 33,13,10\n"
-       << "set cblabel \"" << gnuplot::text(figureLabel(t_, k)) << "\"\nset key outside below\nset bmargin 7\n"
+       << "set cblabel \"" << gnuplot::text(figureLabel(t_, k)) << "\"\n" << keyBelow(1)
        << "plot '" << base << ".dat' index 0 using 1:2:(0.5):(0.5):3 with boxxyerror fs solid 1.0 noborder fc palette notitle";
     if (lx.size() * ly.size() <= kMaxLabelledCells)
       g_ << ", \\\n  '' index 0 using 1:2:(sprintf('%.3g', $3)) with labels font 'DejaVu Sans,8' notitle";
@@ -272,7 +311,7 @@ class SweepPlots {
       }
     }
     auto plot = [&](const std::string& file, const char* style) {
-      g_ << "set key outside below\nset bmargin 7\nplot ";
+      g_ << keyBelow(series.size()) << "plot ";
       for (std::size_t i = 0; i < series.size(); ++i)
         g_ << (i ? ", \\\n  " : "") << "'" << file << "' index " << i << " using 1:2 with " << style << " lw 2 lc rgb '"
            << gnuplot::color(static_cast<int>(i)) << "' title \"" << gnuplot::text(series[i].title) << " ("

@@ -32,7 +32,7 @@ constexpr long kMaxCases = 100000;
 constexpr std::size_t kShownBadCases = 10;
 constexpr std::size_t kMaxErrors = 25;
 
-const std::vector<std::string> kTopKeys = {"name", "description", "base", "set", "axes", "render", "plots"};
+const std::vector<std::string> kTopKeys = {"name", "description", "base", "set", "axes", "render", "plots", "scatter"};
 const std::vector<std::string> kAxesKeys = {"grid", "zip", "random"};
 const std::vector<std::string> kRenderKeys = {"best", "worst", "by", "better"};
 /// Figures plotted when `plots:` is absent (those summaryNumbers() has).
@@ -118,6 +118,7 @@ class SweepLoader {
     else
       for (const std::string& k : kDefaultPlots)
         if (hasFigure(k)) s.plots.push_back(k);
+    if (auto* e = at(top, "scatter")) readScatter(*e, s);
     checkKeysOnce(s);
     flush();
     checkTotal(s, root.Mark());
@@ -469,6 +470,21 @@ class SweepLoader {
     for (const YAML::Node& n : e.value) {
       std::string f;
       if (figure(n, "plots", f)) s.plots.push_back(f);
+    }
+  }
+
+  void readScatter(const Entry& e, SweepFile& s) {
+    if (!e.value.IsSequence()) {
+      fail(e, "expected a list of [x, y] summary-figure pairs, found " + y::kind(e.value));
+      return;
+    }
+    for (const YAML::Node& pair : e.value) {
+      if (!pair.IsSequence() || pair.size() != 2) {
+        fail(pair.Mark(), "scatter", "expected [x, y]: two summary figures, found " + y::kind(pair), y::shown(pair));
+        continue;
+      }
+      std::string x, yf;
+      if (figure(pair[0], "scatter", x) && figure(pair[1], "scatter", yf)) s.scatter.push_back({x, yf});
     }
   }
 

@@ -26,6 +26,7 @@
 //       robot.pulley.damping: {normal: {mean: 0.01, std: 0.002}}
 //   render: {best: 3, by: peak_error_m}  # none (default) | all | {best|worst: N, by: FIGURE}
 //   plots: [peak_error_m, min_tension_N] # summary figures plotted (default: a few)
+//   scatter: [[peak_error_m, max_torque_Nm]]  # optional: y against x, figure pairs [x, y]
 //
 // Expansion: the cases are every combination of the grid axes (the first
 // axis varies slowest, the last fastest), times each position of the zip
@@ -91,6 +92,8 @@ struct SweepFile {
   std::uint64_t seed = 0;
   RenderSelection render;
   std::vector<std::string> plots;  ///< summary figures to plot
+  /// Figure against figure: [x, y] pairs (`scatter:`).
+  std::vector<std::vector<std::string>> scatter;
 };
 
 /// One run of the sweep.

@@ -85,6 +85,7 @@ std::string planJson(const Plan& p) {
   j["render"] = {{"mode", p.render_mode}, {"count", p.render_count}, {"by", p.render_by},
                  {"higher_is_better", p.render_higher_is_better}};
   j["plots"] = p.plots;
+  j["scatter"] = p.scatter;
   j["cases"] = json::array();
   for (const auto& c : p.cases)
     j["cases"].push_back(
@@ -110,6 +111,7 @@ Plan parsePlan(const std::string& text, const std::string& origin) {
   p.render_by = get<std::string>(r, "by", origin);
   p.render_higher_is_better = get<bool>(r, "higher_is_better", origin);
   p.plots = get<std::vector<std::string>>(j, "plots", origin);
+  if (j.contains("scatter")) p.scatter = get<std::vector<std::vector<std::string>>>(j, "scatter", origin);
   for (const json& c : get<json>(j, "cases", origin)) {
     Plan::PlanCase pc;
     pc.index = get<int>(c, "index", origin);
@@ -187,6 +189,7 @@ SweepTable buildTable(const std::string& dir, const Plan& plan) {
   t.base = plan.base;
   t.axes = plan.axes;
   t.plots = plan.plots;
+  t.scatter = plan.scatter;
   t.render_mode = plan.render_mode;
   t.render_by = plan.render_by;
   const auto& numbers = runfiles::summaryNumbers();
@@ -258,6 +261,7 @@ std::string sweepJson(const SweepTable& t) {
     j["figures"].push_back({{"key", t.figures[k]}, {"unit", t.units[k]}, {"min", number(t.min[k])},
                             {"max", number(t.max[k])}});
   j["plots"] = t.plots;
+  j["scatter"] = t.scatter;
   j["render"] = {{"mode", t.render_mode}, {"by", t.render_by}};
   j["counts"] = {{"cases", t.rows.size()}, {"completed", t.completed}, {"failed", t.failed}, {"missing", t.missing}};
   j["cases"] = json::array();
@@ -296,6 +300,7 @@ SweepTable parseSweepJson(const std::string& text, const std::string& origin) {
     t.max.push_back(number(get<json>(f, "max", origin)));
   }
   t.plots = get<std::vector<std::string>>(j, "plots", origin);
+  if (j.contains("scatter")) t.scatter = get<std::vector<std::vector<std::string>>>(j, "scatter", origin);
   const json r = get<json>(j, "render", origin);
   t.render_mode = get<std::string>(r, "mode", origin);
   t.render_by = get<std::string>(r, "by", origin);

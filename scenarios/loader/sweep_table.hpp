@@ -55,6 +55,7 @@ struct Plan {
   std::string render_by;
   bool render_higher_is_better = false;
   std::vector<std::string> plots;  ///< summary figures plotted
+  std::vector<std::vector<std::string>> scatter;  ///< [x, y] figure pairs plotted
 };
 std::string planJson(const Plan& plan);
 Plan parsePlan(const std::string& json_text, const std::string& origin);
@@ -96,6 +97,7 @@ struct SweepTable {
   std::vector<std::string> figures;  ///< runfiles::summaryNumbers() keys, file order
   std::vector<std::string> units;    ///< their units
   std::vector<std::string> plots;    ///< figures to plot (the plan's)
+  std::vector<std::vector<std::string>> scatter;  ///< [x, y] figure pairs (the plan's)
   std::string render_mode, render_by;
   struct Row {
     int index = 0;

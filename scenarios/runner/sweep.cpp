@@ -75,6 +75,7 @@ Plan makePlan(const SweepFile& s, const std::vector<Case>& cases) {
   p.render_by = s.render.by;
   p.render_higher_is_better = s.render.higher_is_better;
   p.plots = s.plots;
+  p.scatter = s.scatter;
   return p;
 }
 

@@ -12,3 +12,4 @@ axes:
     robot.pulley.radius: [0.02, 0.035, 0.05, 0.075, 0.1]
     robot.side: [1.0, 1.25, 1.5, 2.0]
 plots: [max_torque_Nm, min_torque_Nm, max_tension_N, peak_error_m]
+scatter: [[peak_error_m, max_torque_Nm], [peak_error_m, max_tension_N]]

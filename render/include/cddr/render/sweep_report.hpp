@@ -21,6 +21,9 @@ namespace cddr::render {
 ///   <figure>_histogram.png   with random axes: the histogram (20 bins) and
 ///   <figure>_cdf.png         the empirical CDF, one series per value of the
 ///                            grid and zip axes (at most 8)
+/// and for each [x, y] pair of `scatter:`
+///   <y>_against_<x>.png      one point per completed case, one series per
+///                            value of the first grid or zip axis
 /// plus sweep_plots.gp and its .dat files to redraw them. report.html: the
 /// counts, every figure's range over the cases, the plots, and one row per
 /// case linking its folder (and its report and video when rendered).
