@@ -223,7 +223,9 @@ LocalResult runLocal(const std::string& dir, const std::vector<int>& indices, co
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);
     if (pid <= 0 || !running.count(pid)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      // 5 ms: a finished case waits at most that for its successor (under
+      // 1 % of a 1 s case), at a negligible cost of the pool's own CPU.
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
       continue;
     }
     const Worker w = running[pid];
