@@ -1589,6 +1589,7 @@ TEST(ShippedScenarios, EveryFileLoadsAndRoundTrips) {
   const auto root = std::filesystem::path(sourceDir()) / "scenarios";
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().parent_path().filename() == "sweeps") continue;  // sweep files (test_sweep_file loads them)
     ++count;
     try {
       const auto s = cddr::scenario::loadScenario(entry.path().string());
