@@ -84,6 +84,10 @@ add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
 target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
+# `cddr sweep`: the sweep file and its output contract (in the loader, which
+# the rendering module reads them with), the plan, workers and local pool.
+target_sources(cddr_scenario PRIVATE scenarios/loader/sweep_file.cpp scenarios/loader/sweep_table.cpp)
+target_sources(cddr_runner PRIVATE scenarios/runner/sweep.cpp scenarios/runner/sweep_local.cpp)
 # The Slurm backend of `cddr sweep` (sbatch job arrays, task states).
 target_sources(cddr_runner PRIVATE scenarios/runner/sweep_slurm.cpp)
 
@@ -129,7 +133,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cddrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.cmake
   DESTINATION lib/cmake/cddr)
 install(TARGETS cddr RUNTIME DESTINATION bin)
-install(DIRECTORY scenarios/paper scenarios/beyond scenarios/paths DESTINATION share/cddr/scenarios)
+install(DIRECTORY scenarios/paper scenarios/beyond scenarios/paths scenarios/sweeps DESTINATION share/cddr/scenarios)
 
 if(CDDR_BUILD_EXAMPLES)
   add_subdirectory(examples)
