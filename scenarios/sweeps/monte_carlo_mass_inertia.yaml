@@ -9,6 +9,7 @@
 name: monte_carlo_mass_inertia
 description: "200 robots, mass and pulley inertia +-20 %, feedforward on and off"
 base: ../paper/three_cable_feedforward.yaml
+set: {allocator.method: exact}   # the paper's Ipopt tensions (to 1e-6 N), in a quarter of the time
 axes:
   grid:
     controller.feedforward: [true, false]
@@ -17,4 +18,4 @@ axes:
     seed: 1
     robot.mass: {relative: 20}
     robot.pulley.inertia: {relative: 20}
-plots: [peak_error_m, min_tension_N]
+plots: [peak_error_m, min_tension_N, slack_time_s]
