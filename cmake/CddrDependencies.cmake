@@ -12,7 +12,12 @@ add_library(cddr::ipopt ALIAS PkgConfig::IPOPT)
 set(CDDR_SIMBODY_PREFIX "" CACHE PATH
     "Use the Simbody installed in this prefix (tools/fast_simbody.sh) instead of Debian's")
 if(CDDR_SIMBODY_PREFIX)
-  find_package(Simbody 3.7 REQUIRED CONFIG PATHS "${CDDR_SIMBODY_PREFIX}" NO_DEFAULT_PATH)
+  find_package(Simbody 3.7 CONFIG PATHS "${CDDR_SIMBODY_PREFIX}" NO_DEFAULT_PATH)
+  if(NOT Simbody_FOUND)
+    message(FATAL_ERROR "cddr: no Simbody 3.7 package under CDDR_SIMBODY_PREFIX=${CDDR_SIMBODY_PREFIX} "
+            "(looked for SimbodyConfig.cmake there); build one with tools/fast_simbody.sh --prefix "
+            "${CDDR_SIMBODY_PREFIX}, or leave CDDR_SIMBODY_PREFIX empty for Debian's")
+  endif()
 else()
   find_package(Simbody 3.7 REQUIRED CONFIG)
 endif()

@@ -66,6 +66,16 @@ add_test(NAME Install.ADownstreamProjectBuildsAgainstThePackage
           ${CMAKE_CURRENT_BINARY_DIR}/install_check "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(Install.ADownstreamProjectBuildsAgainstThePackage PROPERTIES TIMEOUT 600)
 
+# The Simbody NDEBUG check (cmake/CddrDependencies.cmake) at configure time:
+# CDDR_SIMBODY_PREFIX pointed at Debian's Simbody (built without NDEBUG) is
+# refused with the reason, before anything is compiled against it, and this
+# tree's own configure found the Simbody it uses to need -UNDEBUG.
+add_test(NAME Build.ASimbodyPrefixWithoutNDEBUGIsRefusedAtConfigure
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_SOURCE_DIR} -B ${CMAKE_CURRENT_BINARY_DIR}/simbody_prefix_check
+          -DCDDR_SIMBODY_PREFIX=/usr)
+set_tests_properties(Build.ASimbodyPrefixWithoutNDEBUGIsRefusedAtConfigure PROPERTIES
+  PASS_REGULAR_EXPRESSION "CDDR_SIMBODY_PREFIX=/usr holds a Simbody built without NDEBUG" TIMEOUT 300)
+
 # Every public header of the plugin compiles on its own (one translation unit
 # each, the header included twice for its guard), with only the plugin's
 # public include path, Eigen and Simbody: built with the rest, so a header that needs
