@@ -283,14 +283,24 @@ TEST_F(SweepTest, ARejectedCaseStartsNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "out")) << "a rejected sweep wrote its folder";
 }
 
-TEST_F(SweepTest, StatusCountsTheCasesAndSlurmIsNotWiredYet) {
+TEST_F(SweepTest, StatusCountsTheCasesAndOptionsOfTheOtherBackendAreRejected) {
   const fs::path sweep = write("s.yaml", "base: base.yaml\naxes:\n  grid:\n    allocator.max_tension: [.inf, 1.2]\n");
   std::string text;
   cddr("sweep " + sweep.string() + " --out " + (dir_ / "out").string() + " --no-render -q", text);
   EXPECT_EQ(cddr("sweep status " + (dir_ / "out").string(), text), 0) << text;
   EXPECT_THAT(text, HasSubstr("2 cases: 1 completed, 1 failed, 0 running, 0 not run"));
+  // A local sweep has no Slurm job to ask about.
   EXPECT_EQ(cddr("sweep status " + (dir_ / "out").string() + " --backend slurm", text), 2);
-  EXPECT_THAT(text, HasSubstr("not wired"));
+  EXPECT_THAT(text, HasSubstr("no Slurm job recorded"));
+  // Options of one backend given to the other: an error, nothing run.
+  EXPECT_EQ(cddr("sweep " + sweep.string() + " --out " + (dir_ / "o2").string() + " --chunk 2", text), 2);
+  EXPECT_THAT(text, HasSubstr("--chunk does not apply to --backend local"));
+  EXPECT_EQ(cddr("sweep " + sweep.string() + " --out " + (dir_ / "o3").string() + " --backend slurm --case-timeout 5",
+                 text),
+            2);
+  EXPECT_THAT(text, HasSubstr("--case-timeout does not apply to --backend slurm (give Slurm a time limit"));
+  EXPECT_FALSE(fs::exists(dir_ / "o2"));
+  EXPECT_FALSE(fs::exists(dir_ / "o3"));
 }
 
 }  // namespace

@@ -102,6 +102,64 @@ TEST(SlurmScript, ArrayOverChunksWithTheLastOneShorter) {
   }
 }
 
+TEST(SlurmScript, AnExplicitTaskListIsTheArrayAndOutsideTasksAreRejected) {
+  // A resumed sweep submits only its unfinished chunks: tasks 1 and 3 of 4.
+  const fs::path dir = freshDir("list");
+  SlurmOptions o;
+  o.chunk = 2;
+  o.max_parallel = 1;
+  o.tasks = {1, 3};
+  const std::string text = readFile(writeSlurmScript(dir, 7, o, {"true"}));
+  EXPECT_NE(text.find("#SBATCH --array=1,3%1\n"), std::string::npos) << text;
+  o.tasks = {4};  // 7 cases in chunks of 2 are tasks 0..3
+  try {
+    writeSlurmScript(dir, 7, o, {"true"});
+    FAIL() << "task 4 of 4 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("array task 4 is outside 0..3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SlurmScript, CasesOfFailedTasksWithoutAFolderTakeSlurmsKind) {
+  // 6 cases in chunks of 2: task 0 completed; task 1 was cancelled after
+  // its case 2 failed on its own (allocator_infeasible) and before case 3
+  // started; task 2 ran out of time in case 4 (Slurm's SIGTERM reached the
+  // run, which recorded itself interrupted) before case 5 started. Only the
+  // cases with no record take their task's kind.
+  cddr::sweep::SweepTable t;
+  t.figures = {"peak_error_m"};
+  const struct { const char* status; const char* kind; } rows[] = {
+      {"completed", ""}, {"completed", ""}, {"failed", "allocator_infeasible"},
+      {"missing", ""},   {"failed", "interrupted"}, {"missing", ""}};
+  for (int i = 0; i < 6; ++i) {
+    cddr::sweep::SweepTable::Row r;
+    r.index = i;
+    r.status = rows[i].status;
+    r.failure_kind = rows[i].kind;
+    t.rows.push_back(r);
+  }
+  t.completed = 2;
+  t.failed = 2;
+  t.missing = 2;
+  std::vector<TaskStatus> states(3);
+  states[0] = {0, TaskState::Completed, "COMPLETED", 0, 0};
+  states[1] = {1, TaskState::Cancelled, "CANCELLED", 0, 15};
+  states[2] = {2, TaskState::TimedOut, "TIMEOUT", 0, 15};
+  EXPECT_EQ(markFailedTasks(t, states, 2), 2);
+  const char* expected[][2] = {{"completed", ""}, {"completed", ""}, {"failed", "allocator_infeasible"},
+                               {"failed", "cancelled"}, {"failed", "interrupted"}, {"failed", "timeout"}};
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(t.rows[i].status, expected[i][0]) << "case " << i;
+    EXPECT_EQ(t.rows[i].failure_kind, expected[i][1]) << "case " << i;
+  }
+  EXPECT_EQ(t.failed, 4);
+  EXPECT_EQ(t.missing, 0);
+  // Pending, running and completed tasks are no failure: their missing
+  // cases stay missing.
+  for (TaskState s : {TaskState::Pending, TaskState::Running, TaskState::Completed, TaskState::Unknown})
+    EXPECT_EQ(slurmFailureKind(s), "") << taskStateName(s);
+}
+
 TEST(SlurmScript, RunCaseCommandNamesThisProgramAndTheFolderAbsolutely) {
   // A task starts on another node in another folder: both paths absolute.
   const auto cmd = runCaseCommand("some/sweep");

@@ -6,8 +6,10 @@
 //   cddr workspace FILE.yaml [--out DIR] [--force N] [--directions K] [--grid N]
 //                  [--theta DEG] [--moment NM] [--theta-max DEG] [--theta-step DEG]   (a platform)
 //   cddr sweep SWEEP.yaml [--out DIR] [--jobs N] [--case-timeout S] [--resume] [--no-render]
-//              [--backend local|slurm] [--quiet] [--dry-run]
-//   cddr sweep run-case DIR --index I [--count M]
+//              [--quiet] [--dry-run]
+//   cddr sweep SWEEP.yaml --backend slurm [--out DIR] [--slurm-opt "--partition=P --time=T"]
+//              [--max-parallel K] [--chunk M] [--setup-line LINE ...] [--wait [--poll S]] [--resume]
+//   cddr sweep run-case DIR --index I [--count M] [--skip-completed]
 //   cddr sweep collect DIR [--no-render]
 //   cddr sweep status DIR [--backend local|slurm]
 //
@@ -22,6 +24,7 @@
 #include "run.hpp"
 #include "sweep.hpp"
 #include "sweep_local.hpp"
+#include "sweep_slurm.hpp"
 #include "workspace_map.hpp"
 
 #include <CLI/CLI.hpp>
@@ -29,6 +32,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -36,8 +40,10 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace {
@@ -357,18 +363,30 @@ int runScenarioCommand(RunArgs a) {
 
 struct SweepArgs {
   std::string file, out_dir, dir, backend = "local";
+  std::string status_backend = "auto";  ///< `sweep status`: auto = slurm when DIR/slurm/job.json exists
   int jobs = 0, index = 0, count = 1;
   double case_timeout_s = 0;
-  bool resume = false, no_render = false, quiet = false, dry_run = false;
+  bool resume = false, no_render = false, quiet = false, dry_run = false, skip_completed = false;
+  // --backend slurm
+  std::string slurm_opt;
+  int max_parallel = 0, chunk = 1;
+  std::vector<std::string> setup_lines;
+  bool wait = false;
+  double poll_s = 10;
+  std::vector<const CLI::Option*> local_only, slurm_only;  ///< options that belong to one backend
 };
 
-/// The backend named by --backend; the Slurm one is not wired into the
-/// command line yet (sweep_slurm.hpp).
-bool localBackend(const SweepArgs& a, const char* command) {
-  if (a.backend == "local") return true;
-  std::fprintf(stderr, "cddr sweep%s: --backend slurm is not wired into the command line yet; use --backend local\n",
-               command);
-  return false;
+/// An option of the other backend is an error, not silently ignored.
+bool optionsFitBackend(const SweepArgs& a) {
+  const auto& wrong = a.backend == "slurm" ? a.local_only : a.slurm_only;
+  for (const CLI::Option* o : wrong)
+    if (o->count() > 0) {
+      std::fprintf(stderr, "cddr sweep: %s does not apply to --backend %s%s\n", o->get_name().c_str(),
+                   a.backend.c_str(),
+                   o->get_name() == "--case-timeout" ? " (give Slurm a time limit: --slurm-opt \"--time=...\")" : "");
+      return false;
+    }
+  return true;
 }
 
 /// `cddr sweep run-case`: cases of the plan in this process, each exactly
@@ -386,10 +404,31 @@ int runSweepCases(const SweepArgs& a) {
     return runScenarioCommand(r);
   };
   try {
-    return cddr::sweep::runCases(a.dir, a.index, a.count, run, [] { return g_stop_signal.load() != 0; });
+    return cddr::sweep::runCases(a.dir, a.index, a.count, run, [] { return g_stop_signal.load() != 0; },
+                                 a.skip_completed);
   } catch (const std::exception& e) {
     std::cerr << "cddr sweep run-case: " << e.what() << "\n";
     return 2;
+  }
+}
+
+/// For a Slurm sweep (DIR/slurm/job.json), what collect adds to the table:
+/// the cases of tasks that Slurm reports failed and that left no folder
+/// (runner::markFailedTasks), from Slurm's task states read once now. When
+/// Slurm cannot be asked, a warning: those cases stay "missing".
+std::function<void(cddr::sweep::SweepTable&)> slurmAmendment(const std::string& dir) {
+  using namespace cddr::runner;
+  if (!isSlurmSweep(dir)) return {};
+  try {
+    const SlurmJob job = loadSlurmJob(dir);
+    const std::vector<TaskStatus> states = slurmTaskStates(std::filesystem::path(dir));
+    return [states, chunk = job.chunk](cddr::sweep::SweepTable& t) { markFailedTasks(t, states, chunk); };
+  } catch (const SlurmError& e) {
+    std::fprintf(stderr,
+                 "cddr sweep: warning: cannot read the Slurm job's task states, so the cases of failed tasks are "
+                 "reported missing: %s\n",
+                 e.what());
+    return {};
   }
 }
 
@@ -397,7 +436,8 @@ int runSweepCases(const SweepArgs& a) {
 /// report.html. Returns 0, or 3 when rendering failed (the tables stand).
 int collectSweep(const std::string& dir, bool render, bool quiet) {
   using namespace cddr::sweep;
-  SweepTable table = collectTable(dir);
+  const auto amend = slurmAmendment(dir);
+  SweepTable table = collectTable(dir, amend);
   if (!render) return 0;
   int status = 0;
   const Plan plan = loadPlan(dir);
@@ -411,7 +451,7 @@ int collectSweep(const std::string& dir, bool render, bool quiet) {
       cddr::render::RenderOptions ro;
       cddr::runner::renderModule().render_run(cdir, ro);
     }
-    if (!chosen.empty()) table = collectTable(dir);  // the rendered flags
+    if (!chosen.empty()) table = collectTable(dir, amend);  // the rendered flags
     cddr::runner::renderModule().write_sweep_report(dir, cddr::render::PlotOptions{});
   } catch (const std::exception& e) {
     std::cerr << "cddr sweep: rendering failed: " << e.what() << "\n";
@@ -436,11 +476,92 @@ void printSweepCounts(const cddr::sweep::SweepTable& t, const std::string& dir) 
   std::printf("\n");
 }
 
+/// The cases of the sweep after collect, and the exit status they give:
+/// 1 when a case failed or is missing, else `status` (0, or 3 rendering).
+int collectAndCount(const std::string& dir, bool render, bool quiet, int& failed_or_missing) {
+  const int status = collectSweep(dir, render, quiet);
+  const auto t = cddr::sweep::loadSweepJson((std::filesystem::path(dir) / cddr::sweep::kSweepJson).string());
+  printSweepCounts(t, dir);
+  failed_or_missing = t.failed + t.missing;
+  return status;
+}
+
+/// Counts of Slurm tasks by state, "completed 5, running 1, pending 2".
+std::string stateCounts(const std::map<std::string, int>& counts) {
+  std::string s;
+  for (const auto& [state, n] : counts) s += (s.empty() ? "" : ", ") + state + " " + std::to_string(n);
+  return s.empty() ? "none" : s;
+}
+
+/// `--backend slurm`: submits the cases `todo` of the plan in DIR as a job
+/// array (a resumed sweep: only the tasks whose chunk holds a case to run,
+/// as an explicit --array list, each skipping its chunk's completed cases);
+/// with --wait, waits for it and collects.
+int submitSweep(const SweepArgs& a, const cddr::sweep::Plan& plan, const std::vector<int>& todo) {
+  using namespace cddr::runner;
+  const int cases = static_cast<int>(plan.cases.size());
+  SlurmOptions so;
+  so.sbatch_options = a.slurm_opt;
+  so.max_parallel = a.max_parallel;
+  so.chunk = a.chunk;
+  so.setup_lines = a.setup_lines;
+  std::vector<std::string> command = runCaseCommand(a.out_dir);
+  const int allTasks = (cases + a.chunk - 1) / a.chunk;
+  if (a.resume) {
+    std::set<int> tasks;
+    for (int i : todo) tasks.insert(i / a.chunk);
+    if (static_cast<int>(tasks.size()) < allTasks) so.tasks.assign(tasks.begin(), tasks.end());
+    command.push_back("--skip-completed");
+  }
+  std::string job;
+  try {
+    job = submitSlurmArray(a.out_dir, cases, so, command);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: --backend slurm: " << e.what() << "\n";
+    return 2;
+  }
+  const int tasks = so.tasks.empty() ? allTasks : static_cast<int>(so.tasks.size());
+  std::printf("%s: submitted Slurm job array %s: %d task%s for %zu case%s (chunk %d)\n"
+              "  follow it: cddr sweep status %s; when it has ended: cddr sweep collect %s\n"
+              "  the tasks' output: %s/slurm/task_%s_<task>.out\n",
+              plan.name.c_str(), job.c_str(), tasks, tasks == 1 ? "" : "s", todo.size(), todo.size() == 1 ? "" : "s",
+              a.chunk, a.out_dir.c_str(), a.out_dir.c_str(), a.out_dir.c_str(), job.c_str());
+  std::fflush(stdout);
+  if (!a.wait) return 0;
+  std::string last;
+  const auto progress = [&](const std::vector<TaskStatus>& states) {
+    std::map<std::string, int> counts;
+    for (const TaskStatus& t : states) ++counts[taskStateName(t.state)];
+    const std::string line = stateCounts(counts);
+    if (!a.quiet && line != last)
+      std::fprintf(stderr, "cddr sweep: Slurm job %s, %zu tasks: %s\n", job.c_str(), states.size(), line.c_str());
+    last = line;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    waitForSlurmArray(a.out_dir, std::chrono::milliseconds(static_cast<long>(a.poll_s * 1000)), progress);
+  } catch (const SlurmError& e) {
+    std::cerr << "cddr sweep: --wait: " << e.what() << "\n  the job may still run: cddr sweep status "
+              << a.out_dir << "\n";
+    return 2;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  int bad = 0, status = 0;
+  try {
+    status = collectAndCount(a.out_dir, !a.no_render, a.quiet, bad);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: collect: " << e.what() << "\n";
+    return 2;
+  }
+  std::printf("  Slurm job %s ended %.2f s after its submission\n", job.c_str(), wall);
+  return bad > 0 ? 1 : status;
+}
+
 /// `cddr sweep SWEEP.yaml`: load, expand and validate every case, write the
-/// plan, run the cases with the local pool, collect.
+/// plan, run the cases with the local pool or submit them to Slurm, collect.
 int runSweep(SweepArgs a) {
   using namespace cddr::sweep;
-  if (!localBackend(a, "")) return 2;
+  if (!optionsFitBackend(a)) return 2;
   SweepFile sweep;
   std::vector<Case> cases;
   try {
@@ -484,6 +605,19 @@ int runSweep(SweepArgs a) {
     std::cerr << "cddr sweep: --out " << a.out_dir << ": " << e.what() << "\n";
     return 2;
   }
+  if (a.backend == "slurm") {
+    if (todo.empty()) {
+      int bad = 0;
+      std::printf("cddr sweep: --resume: every case completed; nothing submitted\n");
+      try {
+        return collectAndCount(a.out_dir, !a.no_render, a.quiet, bad);
+      } catch (const std::exception& e) {
+        std::cerr << "cddr sweep: collect: " << e.what() << "\n";
+        return 2;
+      }
+    }
+    return submitSweep(a, plan, todo);
+  }
   LocalOptions lo;
   lo.jobs = a.jobs;
   lo.case_timeout_s = a.case_timeout_s;
@@ -521,15 +655,35 @@ int runSweepCollect(const SweepArgs& a) {
   }
 }
 
+/// `cddr sweep status DIR`: the case folders' counts and, for a Slurm sweep,
+/// the array's tasks and their cases by the state Slurm reports.
 int runSweepStatus(const SweepArgs& a) {
-  if (!localBackend(a, " status")) return 2;
+  using namespace cddr::runner;
+  cddr::sweep::SweepStatus st;
   try {
-    const auto st = cddr::sweep::localStatus(a.dir);
-    std::printf("%s: %d cases: %d completed, %d failed, %d running, %d not run\n", a.dir.c_str(), st.cases,
-                st.completed, st.failed, st.running, st.missing - st.running);
-    return 0;
+    st = cddr::sweep::localStatus(a.dir);
   } catch (const std::exception& e) {
     std::cerr << "cddr sweep status: " << e.what() << "\n";
+    return 2;
+  }
+  std::printf("%s: %d cases: %d completed, %d failed, %d running, %d not run\n", a.dir.c_str(), st.cases,
+              st.completed, st.failed, st.running, st.missing - st.running);
+  const bool slurm = a.status_backend == "slurm" || (a.status_backend == "auto" && isSlurmSweep(a.dir));
+  if (!slurm) return 0;
+  try {
+    const SlurmJob job = loadSlurmJob(a.dir);
+    const std::vector<TaskStatus> states = slurmTaskStates(std::filesystem::path(a.dir));
+    std::map<std::string, int> tasks, cases;
+    for (const TaskStatus& t : states) {
+      ++tasks[taskStateName(t.state)];
+      const int first = t.task * job.chunk;
+      cases[taskStateName(t.state)] += std::max(0, std::min(job.cases, first + job.chunk) - first);
+    }
+    std::printf("  Slurm job %s: %zu tasks (chunk %d): %s\n  their cases by task state: %s\n", job.job_id.c_str(),
+                states.size(), job.chunk, stateCounts(tasks).c_str(), stateCounts(cases).c_str());
+    return 0;
+  } catch (const SlurmError& e) {
+    std::cerr << "cddr sweep status: Slurm: " << e.what() << "\n";
     return 2;
   }
 }
@@ -600,18 +754,35 @@ int main(int argc, char** argv) {
   sweep->add_flag("--dry-run", sweepArgs.dry_run, "Load, expand and validate every case; run and write nothing");
   sweep->add_option("--backend", sweepArgs.backend, "Where the cases run: local (default) or slurm")
       ->check(CLI::IsMember({"local", "slurm"}));
+  sweepArgs.local_only = {sweep->get_option("--jobs"), sweep->get_option("--case-timeout")};
+  sweepArgs.slurm_only = {
+      sweep->add_option("--slurm-opt", sweepArgs.slurm_opt,
+                        "Slurm: sbatch options, e.g. \"--partition=short --time=00:10:00 --mem=2G\""),
+      sweep->add_option("--max-parallel", sweepArgs.max_parallel, "Slurm: at most K array tasks at once")
+          ->check(CLI::PositiveNumber),
+      sweep->add_option("--chunk", sweepArgs.chunk, "Slurm: cases per array task (default 1)")
+          ->check(CLI::PositiveNumber),
+      sweep->add_option("--setup-line", sweepArgs.setup_lines,
+                        "Slurm: a shell line each task runs first, e.g. \"module load gcc/12\" (repeatable)")
+          ->allow_extra_args(false),
+      sweep->add_flag("--wait", sweepArgs.wait, "Slurm: wait until the array has ended, then collect"),
+      sweep->add_option("--poll", sweepArgs.poll_s, "Slurm --wait: seconds between polls of Slurm (default 10)")
+          ->check(CLI::PositiveNumber)};
   auto* runCase = sweep->add_subcommand("run-case", "Run cases of a sweep folder's plan in this process (a worker)");
   runCase->add_option("dir", sweepArgs.dir, "Sweep folder (with sweep_plan.json)")->required();
   runCase->add_option("--index", sweepArgs.index, "First case")->required()->check(CLI::NonNegativeNumber);
   runCase->add_option("--count", sweepArgs.count, "Number of cases (default 1)")->check(CLI::PositiveNumber);
+  runCase->add_flag("--skip-completed", sweepArgs.skip_completed,
+                    "Leave the cases that already have a completed folder (a resumed Slurm chunk)");
   auto* collect = sweep->add_subcommand("collect", "Write sweep.csv, sweep.json, the plots and report.html");
   collect->add_option("dir", sweepArgs.dir, "Sweep folder")->required();
   collect->add_flag("--no-render", sweepArgs.no_render, "Only sweep.csv and sweep.json");
   collect->add_flag("--quiet,-q", sweepArgs.quiet, "No progress output");
   auto* status = sweep->add_subcommand("status", "Count the completed, failed, running and missing cases");
   status->add_option("dir", sweepArgs.dir, "Sweep folder")->required();
-  status->add_option("--backend", sweepArgs.backend, "local (default) or slurm")
-      ->check(CLI::IsMember({"local", "slurm"}));
+  status->add_option("--backend", sweepArgs.status_backend,
+                     "auto (default: slurm when DIR/slurm/job.json exists), local (the case folders only) or slurm")
+      ->check(CLI::IsMember({"auto", "local", "slurm"}));
   sweep->require_subcommand(0, 1);
 
   // Bad arguments exit 2, as a rejected scenario does (CLI11's own codes

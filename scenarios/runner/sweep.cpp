@@ -59,6 +59,17 @@ class Redirect {
   int m_out = -1, m_err = -1;
 };
 
+/// True when the case has a folder whose case.json says it completed (an
+/// unreadable record counts as not completed: the case runs again).
+bool completedFolder(const std::string& dir, const std::string& id) {
+  try {
+    const std::optional<CaseRecord> rec = loadCaseRecord(caseDir(dir, id));
+    return rec && rec->completed();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 Plan makePlan(const SweepFile& s, const std::vector<Case>& cases) {
@@ -83,7 +94,10 @@ void startSweepFolder(const std::string& dir, const Plan& plan) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir, ec)) throw std::runtime_error("cannot create the sweep folder '" + dir + "'");
-  for (const std::string& old : {kPlanFile, kCasesDir, kSweepCsv, kSweepJson, kSweepPlots, kSweepReport}) {
+  // "slurm": an earlier Slurm submission's script, job record and task logs
+  // (sweep_slurm.hpp), which would otherwise make this a Slurm sweep.
+  for (const std::string& old : {kPlanFile, kCasesDir, kSweepCsv, kSweepJson, kSweepPlots, kSweepReport,
+                                 std::string("slurm")}) {
     fs::remove_all(fs::path(dir) / old, ec);
     if (ec) throw std::runtime_error("cannot remove '" + (fs::path(dir) / old).string() + "': " + ec.message());
   }
@@ -132,7 +146,8 @@ void publishCase(const std::string& temp, const std::string& final_dir) {
   if (ec) throw std::runtime_error("cannot rename '" + temp + "' to '" + final_dir + "': " + ec.message());
 }
 
-int runCases(const std::string& dir, int first, int count, const RunCaseFn& run, const std::function<bool()>& stop) {
+int runCases(const std::string& dir, int first, int count, const RunCaseFn& run, const std::function<bool()>& stop,
+             bool skip_completed) {
   const Plan plan = loadPlan(dir);
   const int n = static_cast<int>(plan.cases.size());
   if (first < 0 || count < 1 || first >= n)
@@ -147,6 +162,7 @@ int runCases(const std::string& dir, int first, int count, const RunCaseFn& run,
       break;
     }
     const Plan::PlanCase& c = plan.cases[i];
+    if (skip_completed && completedFolder(dir, c.id)) continue;
     const std::string temp = caseTempDir(dir, c.id, host, ::getpid());
     std::error_code ec;
     fs::remove_all(temp, ec);
@@ -174,20 +190,15 @@ int runCases(const std::string& dir, int first, int count, const RunCaseFn& run,
 
 std::vector<int> casesToRun(const std::string& dir, const Plan& plan) {
   std::vector<int> todo;
-  for (const Plan::PlanCase& c : plan.cases) {
-    std::optional<CaseRecord> rec;
-    try {
-      rec = loadCaseRecord(caseDir(dir, c.id));
-    } catch (const std::exception&) {  // an unreadable record: run the case again
-    }
-    if (!rec || !rec->completed()) todo.push_back(c.index);
-  }
+  for (const Plan::PlanCase& c : plan.cases)
+    if (!completedFolder(dir, c.id)) todo.push_back(c.index);
   return todo;
 }
 
-SweepTable collectTable(const std::string& dir) {
+SweepTable collectTable(const std::string& dir, const std::function<void(SweepTable&)>& amend) {
   const Plan plan = loadPlan(dir);
   SweepTable t = buildTable(dir, plan);
+  if (amend) amend(t);
   writeFileAtomically((fs::path(dir) / kSweepCsv).string(), sweepCsv(t));
   writeFileAtomically((fs::path(dir) / kSweepJson).string(), sweepJson(t));
   return t;

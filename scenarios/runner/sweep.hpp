@@ -20,7 +20,7 @@ Plan makePlan(const SweepFile& sweep, const std::vector<Case>& cases);
 
 /// Prepares DIR for a new sweep: creates it, removes what an earlier sweep
 /// wrote there (sweep_plan.json, cases/, sweep.csv, sweep.json, plots/,
-/// report.html; other files are kept) and writes sweep_plan.json. Throws
+/// report.html, slurm/; other files are kept) and writes sweep_plan.json. Throws
 /// std::runtime_error naming the folder.
 void startSweepFolder(const std::string& dir, const Plan& plan);
 
@@ -35,8 +35,10 @@ using RunCaseFn = std::function<int(const std::string& base, const std::vector<s
 /// folder to DIR/cases/NNNN (replacing an earlier one). `stop` is asked
 /// between cases (an interrupted sweep starts no further case). Returns 0
 /// when every case completed, else 1; throws std::runtime_error on a bad
-/// plan or index range.
-int runCases(const std::string& dir, int first, int count, const RunCaseFn& run, const std::function<bool()>& stop);
+/// plan or index range. `skip_completed`: a case that already has a
+/// completed folder is left alone (a resumed Slurm chunk).
+int runCases(const std::string& dir, int first, int count, const RunCaseFn& run, const std::function<bool()>& stop,
+             bool skip_completed = false);
 
 /// The record of how a worker's exit status maps to a case's outcome.
 CaseRecord caseRecordFor(int index, int exit_status, const std::string& run_dir, double wall_time_s);
@@ -49,8 +51,10 @@ void publishCase(const std::string& temp_dir, const std::string& final_dir);
 std::vector<int> casesToRun(const std::string& dir, const Plan& plan);
 
 /// `cddr sweep collect DIR` without the plots: DIR/sweep.csv and
-/// DIR/sweep.json from every case folder. Returns the table.
-SweepTable collectTable(const std::string& dir);
+/// DIR/sweep.json from every case folder. `amend` (if set) sees the table
+/// before it is written (the Slurm backend marks the cases of failed tasks).
+/// Returns the table.
+SweepTable collectTable(const std::string& dir, const std::function<void(SweepTable&)>& amend = {});
 
 /// The cases `render:` best/worst selects (completed cases ranked by the
 /// figure; ties by index), in rank order; empty for none/all.

@@ -297,11 +297,18 @@ fs::path writeSlurmScript(const fs::path& dir, int cases, const SlurmOptions& op
   const fs::path slurmDir = fs::absolute(dir).lexically_normal() / "slurm";
   fs::create_directories(slurmDir);
   const int tasks = arrayTasks(cases, options.chunk);
-
+  for (int t : options.tasks)
+    if (t < 0 || t >= tasks)
+      throw std::invalid_argument("array task " + std::to_string(t) + " is outside 0.." + std::to_string(tasks - 1));
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "#SBATCH --job-name=cddr-sweep\n"
-    << "#SBATCH --array=0-" << tasks - 1;
+    << "#SBATCH --array=";
+  if (options.tasks.empty()) {
+    s << "0-" << tasks - 1;
+  } else {
+    for (std::size_t i = 0; i < options.tasks.size(); ++i) s << (i ? "," : "") << options.tasks[i];
+  }
   if (options.max_parallel > 0) s << "%" << options.max_parallel;
   s << "\n#SBATCH --output=" << (slurmDir / "task_%A_%a.out").string() << "\n\n";
   for (const auto& line : options.setup_lines) s << line << "\n";
@@ -340,8 +347,9 @@ std::string submitSlurmArray(const fs::path& dir, int cases, const SlurmOptions&
   if (jobId.empty() || jobId.find_first_not_of("0123456789") != std::string::npos)
     throw commandFailed(argv, r, "printed no job id (\"" + out + "\")");
   writeFileAtomically(slurmDir / "job_id", jobId + "\n");
-  const nlohmann::json job = {{"job_id", jobId}, {"tasks", arrayTasks(cases, options.chunk)},
-                              {"cases", cases}, {"chunk", options.chunk}};
+  nlohmann::json job = {{"job_id", jobId}, {"tasks", arrayTasks(cases, options.chunk)},
+                        {"cases", cases}, {"chunk", options.chunk}};
+  if (!options.tasks.empty()) job["array"] = options.tasks;
   writeFileAtomically(slurmDir / "job.json", job.dump(2) + "\n");
   return jobId;
 }
@@ -380,17 +388,73 @@ std::vector<TaskStatus> slurmTaskStates(const std::string& job_id, int tasks) {
   return out;
 }
 
-std::vector<TaskStatus> slurmTaskStates(const fs::path& dir) {
+bool isSlurmSweep(const fs::path& dir) {
+  std::error_code ec;
+  return fs::exists(dir / "slurm" / "job.json", ec);
+}
+
+SlurmJob loadSlurmJob(const fs::path& dir) {
   const fs::path file = dir / "slurm" / "job.json";
   std::ifstream f(file);
   if (!f) throw SlurmError("no Slurm job recorded: " + file.string() + " is missing (was the sweep submitted with --backend slurm?)");
-  nlohmann::json job;
   try {
-    job = nlohmann::json::parse(f);
-    return slurmTaskStates(job.at("job_id").get<std::string>(), job.at("tasks").get<int>());
+    const nlohmann::json job = nlohmann::json::parse(f);
+    SlurmJob j;
+    j.job_id = job.at("job_id").get<std::string>();
+    j.tasks = job.at("tasks").get<int>();
+    j.cases = job.at("cases").get<int>();
+    j.chunk = job.at("chunk").get<int>();
+    if (job.contains("array")) {
+      j.array = job.at("array").get<std::vector<int>>();
+    } else {
+      for (int t = 0; t < j.tasks; ++t) j.array.push_back(t);
+    }
+    return j;
   } catch (const nlohmann::json::exception& e) {
     throw SlurmError(file.string() + ": " + e.what());
   }
+}
+
+std::vector<TaskStatus> slurmTaskStates(const fs::path& dir) {
+  const SlurmJob job = loadSlurmJob(dir);
+  std::vector<TaskStatus> all = slurmTaskStates(job.job_id, job.tasks);
+  if (job.array.size() == static_cast<size_t>(job.tasks)) return all;
+  std::vector<TaskStatus> submitted;  // a list given at submission: only its tasks exist
+  for (int t : job.array)
+    if (t >= 0 && t < job.tasks) submitted.push_back(all[static_cast<size_t>(t)]);
+  return submitted;
+}
+
+std::string slurmFailureKind(TaskState s) {
+  switch (s) {
+    case TaskState::Failed: return "task_failed";
+    case TaskState::TimedOut: return "timeout";
+    case TaskState::Cancelled: return "cancelled";
+    case TaskState::NodeFail: return "node_fail";
+    case TaskState::OutOfMemory: return "out_of_memory";
+    default: return "";
+  }
+}
+
+int markFailedTasks(sweep::SweepTable& t, const std::vector<TaskStatus>& states, int chunk) {
+  if (chunk < 1) throw std::invalid_argument("chunk must be >= 1, got " + std::to_string(chunk));
+  std::map<int, TaskState> byTask;
+  for (const TaskStatus& s : states) byTask[s.task] = s.state;
+  int marked = 0;
+  for (sweep::SweepTable::Row& r : t.rows) {
+    if (r.status != "missing") continue;
+    const auto it = byTask.find(r.index / chunk);
+    if (it == byTask.end()) continue;
+    const std::string kind = slurmFailureKind(it->second);
+    if (kind.empty()) continue;
+    r.status = "failed";
+    r.failure_kind = kind;
+    r.exit_status = -1;  // as the local pool records a case it saw end without an exit status
+    --t.missing;
+    ++t.failed;
+    ++marked;
+  }
+  return marked;
 }
 
 std::vector<TaskStatus> waitForSlurmArray(

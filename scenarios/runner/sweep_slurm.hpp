@@ -16,6 +16,8 @@
 // files its cases left.
 #pragma once
 
+#include "sweep_table.hpp"
+
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -36,6 +38,9 @@ struct SlurmOptions {
   /// Shell lines run at the start of every task, before the case command,
   /// e.g. "module load gcc/12" on a cluster whose nodes need it.
   std::vector<std::string> setup_lines;
+  /// Only these array tasks (`--array=1,4,6`), e.g. a resumed sweep's
+  /// unfinished chunks; empty = every task 0..T-1.
+  std::vector<int> tasks;
 };
 
 /// sbatch, sacct or scontrol missing, refusing, or the controller unreachable;
@@ -57,7 +62,9 @@ std::filesystem::path writeSlurmScript(const std::filesystem::path& dir, int cas
                                        const std::vector<std::string>& task_command);
 
 /// Writes the script, submits it with `sbatch --parsable <sbatch_options>`,
-/// records DIR/slurm/job_id and job.json, and returns the job id.
+/// records DIR/slurm/job_id and job.json ({job_id, tasks, cases, chunk},
+/// and "array": the task ids when options.tasks names them), and returns
+/// the job id.
 std::string submitSlurmArray(const std::filesystem::path& dir, int cases,
                              const SlurmOptions& options,
                              const std::vector<std::string>& task_command);
@@ -80,6 +87,31 @@ struct TaskStatus {
 std::vector<TaskStatus> slurmTaskStates(const std::string& job_id, int tasks);
 /// The same for the array recorded in DIR/slurm/job.json.
 std::vector<TaskStatus> slurmTaskStates(const std::filesystem::path& dir);
+
+/// DIR/slurm/job.json.
+struct SlurmJob {
+  std::string job_id;
+  int tasks = 0, cases = 0, chunk = 1;
+  std::vector<int> array;  ///< the submitted task ids (all of 0..tasks-1 unless a list was given)
+};
+/// True when DIR/slurm/job.json exists (a sweep submitted to Slurm).
+bool isSlurmSweep(const std::filesystem::path& dir);
+/// Reads DIR/slurm/job.json; throws SlurmError naming the file.
+SlurmJob loadSlurmJob(const std::filesystem::path& dir);
+
+/// The failure kind a case gets (sweep.csv's failure_kind) when its task
+/// ended in `s` and the case left no case folder of its own: "task_failed",
+/// "timeout" (the task's --time limit; the local backend's --case-timeout
+/// kind), "cancelled", "node_fail", "out_of_memory"; "" for a state that is
+/// no failure (pending, running, completed, unknown).
+std::string slurmFailureKind(TaskState s);
+
+/// `cddr sweep collect` of a Slurm sweep: every case of the table with no
+/// case folder ("missing") whose task (case i is task i / chunk) Slurm
+/// reports failed, timed out, cancelled, lost with its node or out of
+/// memory becomes "failed" with slurmFailureKind; a case with its own
+/// case.json keeps its own kind. Returns how many cases it marked.
+int markFailedTasks(sweep::SweepTable& table, const std::vector<TaskStatus>& states, int chunk);
 
 /// Polls slurmTaskStates(dir) every `poll` until no task is Pending or
 /// Running, calling `on_poll` (if set) with each poll's states; returns the
