@@ -33,7 +33,7 @@ bool slurmInstalled() {
   do {                                                                                      \
     if (!slurmInstalled())                                                                  \
       GTEST_SKIP() << "Slurm is not installed (tools/deps.sh): the Slurm backend is not tested"; \
-    ASSERT_NE(std::getenv("SLURM_CONF"), nullptr) << "ctest sets SLURM_CONF to the fixture's cluster"; \
+    setenv("SLURM_CONF", CDDR_TEST_SLURM_CONF, 1); /* the fixture's cluster, for cddr and sbatch */ \
   } while (0)
 
 /// Runs a shell command line; its exit status and its stdout and stderr.
@@ -112,14 +112,16 @@ class SweepBackends : public ::testing::Test {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
   }
-  /// A sweep of the paper's 3-cable case (Fig. 9), 0.2 s each on the
-  /// reduced plant with the exact allocator (milliseconds a case), and
-  /// `axes` as the sweep file's axes block.
-  fs::path sweepFile(const std::string& axes) {
+  /// A sweep of the paper's 3-cable case (Fig. 9), with `axes` as the sweep
+  /// file's axes block and `set` fixed (by default 0.2 s each on the
+  /// reduced plant with the exact allocator: milliseconds a case).
+  fs::path sweepFile(const std::string& axes,
+                     const std::string& set = "simulation.duration: 0.2, simulation.model: reduced, "
+                                              "allocator.method: exact") {
     const char* src = std::getenv("CDDR_SOURCE_DIR");
     const fs::path base = fs::path(src ? src : ".") / "scenarios/paper/three_cable_feedforward.yaml";
     return write("s.yaml", "base: " + base.string() +
-                               "\nset: {simulation.duration: 0.2, simulation.model: reduced, allocator.method: exact}\n"
+                               "\nset: {" + set + "}\n"
                                "axes:\n" + axes);
   }
   fs::path dir_;
@@ -161,57 +163,73 @@ TEST_F(SweepBackends, TheSameSweepGivesTheSameTableLocallyAndOnSlurm) {
     EXPECT_EQ(states.at(6 / chunk).state, TaskState::Failed) << what;
     EXPECT_EQ(states.at(6 / chunk).exit_code, 1) << what;
   }
+
+  // --resume of the chunked sweep: only task 2 (cases 6 and 7) is
+  // submitted, as an explicit --array list; case 6 runs (and fails) again,
+  // case 7 (completed) is skipped: its case.json keeps its time.
+  const fs::path dir = dir_ / "slurm_chunk3";
+  const auto before6 = fs::last_write_time(dir / "cases" / "0006" / cddr::sweep::kCaseFile);
+  const auto before7 = fs::last_write_time(dir / "cases" / "0007" / cddr::sweep::kCaseFile);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // past the file system's time resolution
+  EXPECT_EQ(cddr("sweep " + s.string() + " --out " + dir.string() +
+                     " --no-render --backend slurm --chunk 3 --resume --wait --poll 0.2",
+                 out),
+            1)
+      << out;
+  EXPECT_NE(out.find("1 task for 1 case (chunk 3)"), std::string::npos) << out;
+  EXPECT_NE(readFile(dir / "slurm" / "sweep.sbatch").find("#SBATCH --array=2\n"), std::string::npos);
+  EXPECT_GT(fs::last_write_time(dir / "cases" / "0006" / cddr::sweep::kCaseFile), before6);
+  EXPECT_EQ(fs::last_write_time(dir / "cases" / "0007" / cddr::sweep::kCaseFile), before7);
+  expectSameTable(local, loadTable(dir), "--resume");
 }
 
-TEST_F(SweepBackends, ACancelledTaskIsReportedCancelledAndResumeSubmitsOnlyIt) {
+TEST_F(SweepBackends, ACancelledTaskIsReportedCancelledByStatusAndCollect) {
   REQUIRE_SLURM_CLI();
-  // 4 cases, one task at a time; case 0 is 3 s of the Simbody plant (about
-  // 1.5 s of wall time), so task 3 is still pending when it is cancelled.
+  // 4 cases in chunks of 3: task 0 runs cases 0..2, task 1 case 3. Case 0
+  // is 30 s of the Simbody plant (many seconds of wall time), so task 0 is
+  // cancelled while it runs it: Slurm's SIGTERM ends that run, which records
+  // itself interrupted (its own case.json), and cases 1 and 2 never start:
+  // Slurm's CANCELLED is all they have. (A task cancelled while still
+  // pending leaves no record at all on a cluster without accounting, as
+  // this one: its cases stay "missing", and Slurm's state "unknown".)
   const fs::path s = sweepFile("  zip:\n    controller.kp: [2000, 2500, 3000, 3500]\n"
                                "    simulation.model: [simbody, reduced, reduced, reduced]\n"
-                               "    simulation.duration: [3, 0.2, 0.2, 0.2]\n");
+                               "    simulation.duration: [30, 0.2, 0.2, 0.2]\n",
+                               "allocator.method: exact");
   const fs::path dir = dir_ / "out";
   std::string out;
-  ASSERT_EQ(cddr("sweep " + s.string() + " --out " + dir.string() + " --no-render --backend slurm --max-parallel 1",
-                 out),
-            0)
+  ASSERT_EQ(cddr("sweep " + s.string() + " --out " + dir.string() + " --no-render --backend slurm --chunk 3", out), 0)
       << out;
+  EXPECT_NE(out.find("2 tasks for 4 cases (chunk 3)"), std::string::npos) << out;
   const SlurmJob job = loadSlurmJob(dir);
-  std::vector<TaskStatus> states;
-  for (int i = 0; i < 300; ++i) {  // 60 s: far beyond an idle node's scheduling delay
-    states = slurmTaskStates(dir);
-    if (states.at(0).state != TaskState::Pending) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Until case 0's temporary folder exists: the task runs cddr, whose stop
+  // handlers are installed. 60 s: far beyond an idle node's scheduling delay.
+  bool started = false;
+  for (int i = 0; i < 300 && !started; ++i) {
+    for (const auto& e : fs::directory_iterator(dir / "cases"))
+      started = started || e.path().filename().string().rfind(".0000.tmp.", 0) == 0;
+    if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  ASSERT_EQ(states.at(3).state, TaskState::Pending) << "task 3 ran before it could be cancelled";
-  ASSERT_EQ(std::system(("scancel " + job.job_id + "_3").c_str()), 0);
+  ASSERT_TRUE(started) << "case 0 did not start within 60 s";
+  ASSERT_EQ(std::system(("scancel " + job.job_id + "_0").c_str()), 0);
   waitForSlurmArray(dir, std::chrono::milliseconds(200));
 
   ASSERT_EQ(cddr("sweep status " + dir.string(), out), 0) << out;
-  EXPECT_NE(out.find("4 cases: 3 completed, 0 failed, 0 running, 1 not run"), std::string::npos) << out;
-  EXPECT_NE(out.find("Slurm job " + job.job_id + ": 4 tasks (chunk 1): cancelled 1, completed 3"), std::string::npos)
+  EXPECT_NE(out.find("4 cases: 1 completed, 1 failed, 0 running, 2 not run"), std::string::npos) << out;
+  EXPECT_NE(out.find("Slurm job " + job.job_id + ": 2 tasks (chunk 3): cancelled 1, completed 1\n"
+                     "  their cases by task state: cancelled 3, completed 1"),
+            std::string::npos)
       << out;
-  // Slurm says the task was cancelled: the case is failed with that kind,
-  // not missing, although it left no folder.
+  // Slurm says task 0 was cancelled: its cases without a folder are failed
+  // with that kind, not missing; case 0 keeps its own record's kind.
   EXPECT_EQ(cddr("sweep collect " + dir.string() + " --no-render", out), 0) << out;
-  EXPECT_NE(out.find("4 cases: 3 completed, 1 failed (cancelled 1), 0 missing"), std::string::npos) << out;
-  SweepTable t = loadTable(dir);
-  EXPECT_EQ(t.rows.at(3).status, "failed");
-  EXPECT_EQ(t.rows.at(3).failure_kind, "cancelled");
-  EXPECT_FALSE(fs::exists(dir / "cases" / "0003"));
-
-  // --resume: only task 3 is submitted (an explicit --array list); the
-  // completed cases are not run again.
-  const auto before = fs::last_write_time(dir / "cases" / "0000" / cddr::sweep::kCaseFile);
-  EXPECT_EQ(cddr("sweep " + s.string() + " --out " + dir.string() +
-                     " --no-render --backend slurm --resume --wait --poll 0.2",
-                 out),
-            0)
+  EXPECT_NE(out.find("4 cases: 1 completed, 3 failed (cancelled 2, interrupted 1), 0 missing"), std::string::npos)
       << out;
-  EXPECT_NE(out.find("1 task for 1 case"), std::string::npos) << out;
-  EXPECT_NE(readFile(dir / "slurm" / "sweep.sbatch").find("#SBATCH --array=3\n"), std::string::npos);
-  EXPECT_NE(out.find("4 cases: 4 completed, 0 failed, 0 missing"), std::string::npos) << out;
-  EXPECT_EQ(fs::last_write_time(dir / "cases" / "0000" / cddr::sweep::kCaseFile), before);
+  const SweepTable t = loadTable(dir);
+  const char* kinds[] = {"interrupted", "cancelled", "cancelled", ""};
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(t.rows.at(i).failure_kind, kinds[i]) << "case " << i;
+  EXPECT_EQ(t.rows.at(3).status, "completed");
+  EXPECT_FALSE(fs::exists(dir / "cases" / "0001"));
 
   // Slurm unreachable: status says so (the case folders' counts first).
   std::string conf = readFile(std::getenv("SLURM_CONF"));
@@ -223,7 +241,7 @@ TEST_F(SweepBackends, ACancelledTaskIsReportedCancelledAndResumeSubmitsOnlyIt) {
                   out),
             2)
       << out;
-  EXPECT_NE(out.find("4 cases: 4 completed"), std::string::npos) << out;
+  EXPECT_NE(out.find("4 cases: 1 completed, 1 failed"), std::string::npos) << out;
   EXPECT_NE(out.find("cddr sweep status: Slurm: `scontrol show job"), std::string::npos) << out;
 }
 

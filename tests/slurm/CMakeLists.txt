@@ -28,11 +28,12 @@ target_compile_definitions(test_sweep_slurm PRIVATE CDDR_TEST_SLURM_CONF="${CDDR
 add_executable(test_sweep_backends ${CMAKE_CURRENT_SOURCE_DIR}/../test_sweep_backends.cpp)
 target_link_libraries(test_sweep_backends PRIVATE cddr_runner GTest::gtest GTest::gtest_main)
 target_compile_options(test_sweep_backends PRIVATE -Wall -Wextra)
-target_compile_definitions(test_sweep_backends PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>")
+target_compile_definitions(test_sweep_backends PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
+  CDDR_TEST_SLURM_CONF="${CDDR_SLURM_DIR}/slurm.conf")
 add_dependencies(test_sweep_backends cddr)
 gtest_discover_tests(test_sweep_backends DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED slurm_cluster TIMEOUT 180
-  ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR};SLURM_CONF=${CDDR_SLURM_DIR}/slurm.conf")
+  ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
 # For other tests of the Slurm backend (e.g. the local/Slurm sweep equality
 # test): FIXTURES_REQUIRED slurm_cluster and SLURM_CONF=${CDDR_SLURM_CONF}.
