@@ -11,15 +11,17 @@
 //              [--max-parallel K] [--chunk M] [--setup-line LINE ...] [--wait [--poll S]] [--resume]
 //   cddr sweep run-case DIR --index I [--count M] [--skip-completed]
 //   cddr sweep collect DIR [--no-render]
-//   cddr sweep status DIR [--backend local|slurm]
+//   cddr sweep status DIR [--backend auto|local|slurm]
 //
 // Exit status: 0 run completed; 1 the run failed part-way (outputs up to the
 // failure are still written); 2 the input was rejected (a bad scenario, bad
 // arguments, an unusable --out); 3 the run completed but rendering failed
 // (summary.json says so under "rendering"). `cddr sweep`: 0 every case
 // completed; 1 a case failed or the sweep was interrupted; 2 the sweep file
-// or a case was rejected (nothing ran); 3 the cases ran but the plots or a
-// case's rendering failed.
+// or a case was rejected (nothing ran; with --backend slurm also: sbatch
+// refused the array, or Slurm became unreachable during --wait); 3 the cases
+// ran but the plots or a case's rendering failed. `--backend slurm` without
+// --wait: 0 once the array is submitted.
 #include "render_module.hpp"
 #include "run.hpp"
 #include "sweep.hpp"
@@ -476,8 +478,9 @@ void printSweepCounts(const cddr::sweep::SweepTable& t, const std::string& dir) 
   std::printf("\n");
 }
 
-/// The cases of the sweep after collect, and the exit status they give:
-/// 1 when a case failed or is missing, else `status` (0, or 3 rendering).
+/// collectSweep and the counts printed; `failed_or_missing` gets the number
+/// of cases that did not complete. Returns collectSweep's status (0, or 3
+/// when rendering failed).
 int collectAndCount(const std::string& dir, bool render, bool quiet, int& failed_or_missing) {
   const int status = collectSweep(dir, render, quiet);
   const auto t = cddr::sweep::loadSweepJson((std::filesystem::path(dir) / cddr::sweep::kSweepJson).string());
