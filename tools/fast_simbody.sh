@@ -37,7 +37,6 @@ fi
 
 work="$(mktemp -d "${TMPDIR:-/tmp}/cddr-simbody.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
-chmod 755 "$work"  # apt's download method runs as the _apt user
 started=$(date +%s)
 step() { echo "fast_simbody.sh: $1 ($(( $(date +%s) - started )) s so far)"; }
 
@@ -51,7 +50,7 @@ Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 EOF
 apt_private=(-o Dir::Etc::sourcelist=/dev/null -o "Dir::Etc::sourceparts=$work/sources"
-             -o "Dir::State::Lists=$work/lists")
+             -o "Dir::State::Lists=$work/lists" -o APT::Sandbox::User=root)
 step "fetching the source list"
 apt-get -q "${apt_private[@]}" update >/dev/null
 step "downloading Debian's simbody source"
