@@ -68,8 +68,7 @@ set_tests_properties(Install.ADownstreamProjectBuildsAgainstThePackage PROPERTIE
 
 # The Simbody NDEBUG check (cmake/CddrDependencies.cmake) at configure time:
 # CDDR_SIMBODY_PREFIX pointed at Debian's Simbody (built without NDEBUG) is
-# refused with the reason, before anything is compiled against it, and this
-# tree's own configure found the Simbody it uses to need -UNDEBUG.
+# refused with the reason, before anything is compiled against it.
 add_test(NAME Build.ASimbodyPrefixWithoutNDEBUGIsRefusedAtConfigure
   COMMAND ${CMAKE_COMMAND} -S ${CMAKE_SOURCE_DIR} -B ${CMAKE_CURRENT_BINARY_DIR}/simbody_prefix_check
           -DCDDR_SIMBODY_PREFIX=/usr)

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 namespace cddr {
@@ -48,6 +49,33 @@ VecQ randomPose(std::mt19937& rng) {
 Vec2 rotated(double theta, const Vec2& b) { return Eigen::Rotation2Dd(theta) * b; }
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
+/// dL/dq, and d/dt dL/dq along q(t) = q + qd t, of `robot` against central
+/// differences with h = 1e-6 (m and rad) at 30 random poses drawn from
+/// `seed`: truncation ~h^2 |d3L/dq3| ~ 1e-12, round-off ~eps |L| / h ~ 2e-10,
+/// so kTol = 1e-8 leaves room for both. `also` runs at each pose with q and dL/dq.
+void expectLengthJacobiansMatchFiniteDifferences(const Robot& robot, unsigned seed,
+                                                 const std::function<void(const VecQ&, const MatNQ&)>& also = {}) {
+  constexpr double h = 1e-6, kTol = 1e-8;
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < 30; ++trial) {
+    const VecQ q = randomPose(rng);
+    const VecQ qd = randomPose(rng);
+    const MatNQ D = robot.lengthJacobian(q);
+    for (int j = 0; j < 3; ++j) {
+      VecQ e = VecQ::Zero(3);
+      e[j] = h;
+      const VecN fd = (robot.cableLengths(VecQ(q + e)) - robot.cableLengths(VecQ(q - e))) / (2 * h);
+      ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dL/dq column " << j << "\nanalytic " << D.col(j).transpose()
+                                              << "\nfinite difference " << fd.transpose() << "\ntolerance " << kTol;
+    }
+    const MatNQ Dd = robot.lengthJacobianDot(q, qd);
+    const MatNQ fd = (robot.lengthJacobian(VecQ(q + h * qd)) - robot.lengthJacobian(VecQ(q - h * qd))) / (2 * h);
+    ASSERT_LT((Dd - fd).norm(), kTol) << "d/dt dL/dq\nanalytic\n" << Dd << "\nfinite difference\n" << fd
+                                      << "\ntolerance " << kTol;
+    if (also) also(q, D);
+  }
+}
+
 TEST(PlatformKinematics, LengthsAreTheDistancesFromTheAnchorsToTheRotatedAttachments) {
   // Two constructions of the same distance: round-off of ~1 m.
   constexpr double kTol_m = 1e-14;
@@ -66,31 +94,12 @@ TEST(PlatformKinematics, LengthsAreTheDistancesFromTheAnchorsToTheRotatedAttachm
 }
 
 TEST(PlatformKinematics, JacobianAndItsRateMatchFiniteDifferences) {
-  // Central differences with h = 1e-6 (m and rad): truncation ~h^2 |L'''| ~
-  // 1e-12, round-off ~eps |L| / h ~ 2e-10; 1e-8 leaves room for both.
-  constexpr double h = 1e-6, kTol = 1e-8;
   for (bool crossed : {false, true}) {
     const Robot robot = rectangularPlatform(crossed);
-    std::mt19937 rng(crossed ? 5 : 4);
-    for (int trial = 0; trial < 30; ++trial) {
-      const VecQ q = randomPose(rng);
-      VecQ qd = randomPose(rng);
-      const MatNQ D = robot.lengthJacobian(q);
-      for (int j = 0; j < 3; ++j) {
-        VecQ e = VecQ::Zero(3);
-        e[j] = h;
-        const VecN fd = (robot.cableLengths(VecQ(q + e)) - robot.cableLengths(VecQ(q - e))) / (2 * h);
-        ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dL/dq column " << j << "\nanalytic " << D.col(j).transpose()
-                                                << "\nfinite difference " << fd.transpose();
-      }
-      // d/dt (dL/dq) along q(t) = q + qd t.
-      const MatNQ Dd = robot.lengthJacobianDot(q, qd);
-      const MatNQ fd = (robot.lengthJacobian(VecQ(q + h * qd)) - robot.lengthJacobian(VecQ(q - h * qd))) / (2 * h);
-      ASSERT_LT((Dd - fd).norm(), kTol) << "d/dt dL/dq\nanalytic\n" << Dd << "\nfinite difference\n" << fd;
-      // dbeta/dq = -R^-1 dL/dq
-      const MatNQ dBeta = robot.dBetadq(q);
-      ASSERT_LT((dBeta + robot.radii().cwiseInverse().asDiagonal() * D).norm(), 1e-13);
-    }
+    expectLengthJacobiansMatchFiniteDifferences(robot, crossed ? 5 : 4, [&](const VecQ& q, const MatNQ& D) {
+      // dbeta/dq = -R^-1 dL/dq (the same arithmetic up to round-off).
+      ASSERT_LT((robot.dBetadq(q) + robot.radii().cwiseInverse().asDiagonal() * D).norm(), 1e-13);
+    });
   }
 }
 
@@ -330,28 +339,11 @@ TEST(PlatformTangentExit, LengthsAndDirectionsLeaveTheDrumOnTheAnchorAtTheRotate
 }
 
 TEST(PlatformTangentExit, JacobianAndItsRateMatchFiniteDifferences) {
-  // As JacobianAndItsRateMatchFiniteDifferences for centre exits (same step
-  // and tolerance: the derivatives have the same sizes), on the path lengths
-  // L_i(q) = l_i + r phi_i; the rate divides by the free length l_i.
-  constexpr double h = 1e-6, kTol = 1e-8;
-  for (bool crossed : {false, true}) {
-    const Robot robot = tangentPlatform(crossed);
-    std::mt19937 rng(crossed ? 33 : 32);
-    for (int trial = 0; trial < 30; ++trial) {
-      const VecQ q = randomPose(rng), qd = randomPose(rng);
-      const MatNQ D = robot.lengthJacobian(q);
-      for (int j = 0; j < 3; ++j) {
-        VecQ e = VecQ::Zero(3);
-        e[j] = h;
-        const VecN fd = (robot.cableLengths(VecQ(q + e)) - robot.cableLengths(VecQ(q - e))) / (2 * h);
-        ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dL/dq column " << j << "\nanalytic " << D.col(j).transpose()
-                                                << "\nfinite difference " << fd.transpose();
-      }
-      const MatNQ Dd = robot.lengthJacobianDot(q, qd);
-      const MatNQ fd = (robot.lengthJacobian(VecQ(q + h * qd)) - robot.lengthJacobian(VecQ(q - h * qd))) / (2 * h);
-      ASSERT_LT((Dd - fd).norm(), kTol) << "d/dt dL/dq\nanalytic\n" << Dd << "\nfinite difference\n" << fd;
-    }
-  }
+  // As for centre exits (same step and tolerance: the derivatives have the
+  // same sizes), on the path lengths L_i(q) = l_i + r phi_i; the rate divides
+  // by the free length l_i.
+  for (bool crossed : {false, true})
+    expectLengthJacobiansMatchFiniteDifferences(tangentPlatform(crossed), crossed ? 33 : 32);
 }
 
 TEST(PlatformTangentExit, ForwardKinematicsRecoversThePoseFromANearbySeed) {
