@@ -171,6 +171,49 @@ TEST(Timing, OutputSamplingDoesNotChangeThePhysics) {
   }
 }
 
+TEST(Timing, SimbodySamplingLeavesAStiffRunBitForBitTheSame) {
+  // scenarios/beyond/coulomb_friction.yaml: the paper circle with Coulomb
+  // friction at the pulleys (tau_c = 0.02 N m regularised over w_s = 1e-3
+  // rad/s, a stiff law), continuous control, three cable events. Its steps
+  // amplify any round-off, so this sees whether the samples touch the
+  // integration at all. They used to: when the integrator was asked to stop
+  // at each sample (and interpolated inside Simbody), 1000 Hz and 10 Hz
+  // output gave states 8.4e-9 m apart at t = 1 s. Now the integrator never
+  // sees the samples, and the state at the common instants (every 0.1 s)
+  // and the event times must be identical, not just close.
+  RobotParams p;
+  p.anchors_m = regularPolygonAnchors(3, 1.0);
+  p.pulleys.assign(3, Pulley{0.05, 0.0008, 0.01, 0.02, 1e-3});
+  CircleParams circle;
+  circle.radius_m = 0.2165;
+  const auto ctrl = std::make_shared<CartesianController>(std::make_shared<const Robot>(Robot(p)), makeCircle(circle),
+                                                          makeExactAllocator(TensionLimits{1.0, 1e9}), ControllerParams{});
+  auto run = [&](double sample_hz) {
+    SimulationOptions opt;
+    opt.sample_hz = sample_hz;
+    return SimbodyPlant(ctrl).simulate(opt);
+  };
+  const auto fine = run(1000), coarse = run(10);
+  ASSERT_TRUE(fine.completed && coarse.completed);
+  ASSERT_GE(fine.events.size(), 2u) << "the case should have cable events";
+  ASSERT_EQ(coarse.samples.size(), 11u);
+  size_t common = 0;
+  for (const PlantSample& row : coarse.samples)
+    for (const PlantSample& f : fine.samples)
+      if (std::abs(f.t_s - row.t_s) <= detail::kSameInstant_s) {
+        ++common;
+        EXPECT_EQ(f.X.x(), row.X.x()) << "x at t = " << row.t_s << " s, 1000 vs 10 Hz output, "
+                                      << (f.X - row.X).norm() << " m apart";
+        EXPECT_EQ(f.X.y(), row.X.y()) << "y at t = " << row.t_s << " s, 1000 vs 10 Hz output, "
+                                      << (f.X - row.X).norm() << " m apart";
+        EXPECT_EQ(f.betad_radps, row.betad_radps) << "pulley rates at t = " << row.t_s << " s";
+      }
+  EXPECT_EQ(common, 11u);
+  ASSERT_EQ(fine.events.size(), coarse.events.size());
+  for (size_t e = 0; e < fine.events.size(); ++e)
+    EXPECT_EQ(fine.events[e].t_s, coarse.events[e].t_s) << "event " << e;
+}
+
 TEST(Timing, RowsCarryTheReferenceAtTheirOwnTime) {
   // Under 100 Hz control the held output's reference is up to 10 ms old; the
   // row's own reference must be X_R(t_s), evaluated independently here.

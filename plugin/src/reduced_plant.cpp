@@ -106,6 +106,7 @@ class ReducedRun final : public detail::SteppedPlant {
         errNorm = std::max(errNorm, std::abs(err[i]) / (m_tol + m_tol * std::max(std::abs(m_y[i]), std::abs(yNew[i]))));
       if (!std::isfinite(errNorm)) throw std::runtime_error("non-finite state");
       if (errNorm <= 1.0) {
+        ++m_steps;
         m_t += h;
         m_y = yNew;
         m_k1 = k7;  // first-same-as-last
@@ -121,6 +122,9 @@ class ReducedRun final : public detail::SteppedPlant {
     m_held = control(m_t, m_y, &m_held);
     m_k1 = f(m_t, m_y);  // the held torque changed: restart the FSAL derivative
   }
+
+  long stepsTaken() const { return m_steps; }
+  long rhsEvaluations() const { return m_rhs; }
 
   PlantSample sample() override {
     PlantSample row;
@@ -148,6 +152,7 @@ class ReducedRun final : public detail::SteppedPlant {
     return m_ctrl.compute(t, m.beta, m.betad, previous);
   }
   State f(double t, const State& s) const {
+    ++m_rhs;
     const VecN tau = m_sampled ? m_held.tau_Nm : control(t, s).tau_Nm;
     State dy(s.size());
     dy << rateOf(s), acceleration(m_robot, s, tau);
@@ -159,6 +164,8 @@ class ReducedRun final : public detail::SteppedPlant {
   bool m_sampled;
   double m_tol;  ///< relative and absolute tolerance
   long& m_evaluations;
+  long m_steps = 0;         ///< accepted steps
+  mutable long m_rhs = 0;   ///< right-hand sides evaluated
   State m_y, m_k1;
   double m_t = 0.0, m_h = 1e-4;
   ControlOutput m_held;
@@ -171,6 +178,8 @@ SimulationResult ReducedPlant::simulate(const SimulationOptions& opt) const {
   SimulationResult result;
   ReducedRun plant(*m_controller, opt, result.control_evaluations);
   detail::driveRun(plant, clock, m_controller->robot(), &m_controller->trajectory(), opt, "reduced model", result);
+  result.integrator_steps = plant.stepsTaken();
+  result.integrator_evaluations = plant.rhsEvaluations();
   return result;
 }
 

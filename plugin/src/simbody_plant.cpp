@@ -136,14 +136,26 @@ PlantSample sampleOf(const RunSystem& b, const State& s) {
   return row;
 }
 
+std::unique_ptr<SimTK::Integrator> makeIntegrator(SimbodyIntegrator which, const SimTK::MultibodySystem& system) {
+  switch (which) {
+    case SimbodyIntegrator::RungeKuttaMerson: return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+    case SimbodyIntegrator::RungeKutta3: return std::make_unique<SimTK::RungeKutta3Integrator>(system);
+    case SimbodyIntegrator::RungeKuttaFeldberg: return std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
+    case SimbodyIntegrator::RungeKutta2: return std::make_unique<SimTK::RungeKutta2Integrator>(system);
+    case SimbodyIntegrator::Verlet: return std::make_unique<SimTK::VerletIntegrator>(system);
+    case SimbodyIntegrator::SemiExplicitEuler2: return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+    case SimbodyIntegrator::CPodes: return std::make_unique<SimTK::CPodesIntegrator>(system);
+  }
+  throw std::invalid_argument("simbody plant: unknown integrator " + std::to_string(static_cast<int>(which)));
+}
+
 // One run of the model through the instants of a RunClock (run_clock.hpp).
-// Samples are read from the integrator's state in place: a State copy costs
-// more than an integration step.
 class SimbodyRun final : public detail::SteppedPlant {
  public:
   SimbodyRun(const Robot& robot, const std::shared_ptr<const CartesianController>& controller, const VecN& tau,
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
-      : m_b(build(robot, controller, tau, plantOptions)), m_integ(m_b->system) {
+      : m_b(build(robot, controller, tau, plantOptions)),
+        m_integPtr(makeIntegrator(plantOptions.integrator, m_b->system)), m_integ(*m_integPtr) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
     const Reference start = controller ? controller->trajectory().at(0) : Reference{};
@@ -188,32 +200,33 @@ class SimbodyRun final : public detail::SteppedPlant {
     // start slack: logged as slack events at t = 0.
     m_b->cables->resolve(state);
 
-    // RungeKuttaMerson: of Simbody's integrators the fewest evaluations here
-    // (RK3, RKF, Verlet, SemiExplicitEuler2 and CPodes measured slower, both
-    // at 1 kHz, where the ticks bound the step to 1 ms, and continuous).
     m_integ.setAccuracy(opt.accuracy);
     m_integ.setConstraintTolerance(1e-10);
-    m_integ.setReturnEveryInternalStep(false);
+    m_integ.setReturnEveryInternalStep(true);
     m_integ.initialize(state);
   }
 
   double time() const override { return m_integ.getTime(); }
 
-  // Triggered (witness) events are handled as SimTK::TimeStepper does. The
-  // integrator never steps beyond `limit`, the next control tick. (The
-  // controller force's own scheduled tick handler, for TimeStepper users,
-  // is not used: the run clock calls controlTick() at the same instants.)
+  // Steps until the current step interval [m_prev.t, advanced time] holds
+  // t, never beyond `limit` (the next control tick, or the end). The
+  // integrator returns after every internal step (setReturnEveryInternalStep)
+  // and is never asked to stop at a sample: its steps are those it would
+  // take anyway (Simbody's step size depends on tMax = limit only), and
+  // sample() interpolates within the step itself, as Simbody would, but
+  // into a State it keeps rather than a fresh copy of the advanced state
+  // per sample (a State copy costs more than a step: 32 % of a continuous
+  // paper run's instructions, callgrind). Triggered (witness) events are
+  // handled as SimTK::TimeStepper does, once the samples before them are out.
   void advanceTo(double t, double limit) override {
-    while (m_integ.getTime() < t) {
-      const auto status = m_integ.stepTo(t, limit);
-      switch (status) {
-        case SimTK::Integrator::ReachedEventTrigger: handleTriggered(); break;
-        case SimTK::Integrator::EndOfSimulation:
-          throw std::runtime_error(m_integ.getTerminationReasonString(m_integ.getTerminationReason()));
-        default: break;
-      }
-      if (status == SimTK::Integrator::ReachedReportTime || status == SimTK::Integrator::ReachedScheduledEvent)
-        break;
+    m_sampleT = t;
+    while (m_integ.getAdvancedTime() < t) {
+      handlePendingEvent();
+      keepStepStart();
+      const auto status = m_integ.stepTo(limit, limit);
+      if (status == SimTK::Integrator::ReachedEventTrigger) m_eventPending = true;
+      if (status == SimTK::Integrator::EndOfSimulation)
+        throw std::runtime_error(m_integ.getTerminationReasonString(m_integ.getTerminationReason()));
     }
   }
 
@@ -223,32 +236,92 @@ class SimbodyRun final : public detail::SteppedPlant {
   // re-resolves the cables if the torque step makes a taut one push) and the
   // integrator restarted.
   void controlTick() override {
+    handlePendingEvent();
     const Stage lowest = m_b->motors.updateHeld(m_integ.updAdvancedState());
     m_integ.reinitialize(lowest, false);
+    m_sampleStale = true;
   }
 
   PlantSample sample() override {
-    const State& s = m_integ.getState();
-    m_b->system.realize(s, Stage::Acceleration);
-    return sampleOf(*m_b, s);
+    // (An advanced state that the integrator backed up to a witness's
+    // trigger time is realized only through Velocity.)
+    const State& advanced = m_integ.getAdvancedState();
+    m_b->system.realize(advanced, Stage::Acceleration);
+    if (m_sampleT >= advanced.getTime()) return sampleOf(*m_b, advanced);
+    // Within the step [m_prev.t, advanced time]: Simbody's own interpolation
+    // (AbstractIntegratorRep::createInterpolatedState): cubic Hermite in y
+    // from the step's end values and derivatives, then the kinematics
+    // projected onto the constraint manifold (local only, at the
+    // integrator's constraint tolerance). The discrete variables (slack
+    // set, held torques, event log) are the advanced state's, copied only
+    // when an event or a tick has changed them.
+    if (m_sampleStale) {
+      m_sample = advanced;
+      m_sampleStale = false;
+    }
+    const double t0 = m_prev.t, t1 = advanced.getTime(), h = t1 - t0, d = (m_sampleT - t0) / h;
+    const double cy1 = d * d * (3 - 2 * d), cy0 = 1 - cy1;
+    const double hdd1 = h * d * (d - 1), cf1 = hdd1 * d, cf0 = cf1 - hdd1;
+    m_sample.updY() = cy0 * m_prev.y + cy1 * advanced.getY() + cf0 * m_prev.ydot + cf1 * advanced.getYDot();
+    m_sample.updTime() = m_sampleT;
+    const SimTK::System& system = m_b->system;
+    SimTK::ProjectOptions project(m_integ.getConstraintToleranceInUse());
+    project.setOption(SimTK::ProjectOptions::LocalOnly);
+    SimTK::ProjectResults results;
+    SimTK::Vector noErrorEstimate;
+    system.realize(m_sample, Stage::Time);
+    system.prescribeQ(m_sample);
+    system.realize(m_sample, Stage::Position);
+    system.projectQ(m_sample, noErrorEstimate, project, results);
+    system.prescribeU(m_sample);
+    system.realize(m_sample, Stage::Velocity);
+    results.clear();
+    system.projectU(m_sample, noErrorEstimate, project, results);
+    system.realize(m_sample, Stage::Acceleration);
+    return sampleOf(*m_b, m_sample);
   }
 
-  void finish(SimulationResult& result) const {
+  void finish(SimulationResult& result) {
+    handlePendingEvent();
     result.events = m_b->cables->getEvents(m_integ.getState());
     result.control_evaluations = m_b->controlled ? m_b->motors.getNumEvaluations() : 0;
+    result.integrator_steps = m_integ.getNumStepsTaken();
+    result.integrator_evaluations = m_integ.getNumRealizations();
   }
 
  private:
-  void handleTriggered() {
+  void handlePendingEvent() {
+    if (!m_eventPending) return;
+    m_eventPending = false;
     SimTK::HandleEventsOptions handleOpts(m_integ.getConstraintToleranceInUse());
     SimTK::HandleEventsResults results;
     m_b->system.handleEvents(m_integ.updAdvancedState(), SimTK::Event::Cause::Triggered,
                              m_integ.getTriggeredEvents(), handleOpts, results);
     m_integ.reinitialize(results.getLowestModifiedStage(),
                          results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
+    m_sampleStale = true;
   }
+  // The start of the next step: the advanced state's time, y and dy/dt
+  // (realized through Acceleration, as the integrator needs it anyway).
+  void keepStepStart() {
+    const State& s = m_integ.getAdvancedState();
+    m_b->system.realize(s, Stage::Acceleration);
+    m_prev.t = s.getTime();
+    m_prev.y = s.getY();
+    m_prev.ydot = s.getYDot();
+  }
+
   std::unique_ptr<RunSystem> m_b;
-  SimTK::RungeKuttaMersonIntegrator m_integ;
+  std::unique_ptr<SimTK::Integrator> m_integPtr;
+  SimTK::Integrator& m_integ;
+  struct {
+    double t = 0;
+    SimTK::Vector y, ydot;
+  } m_prev;                     // the current step's start
+  double m_sampleT = 0;         // the time asked for by the last advanceTo
+  bool m_eventPending = false;  // a witness triggered at the advanced time, not yet handled
+  State m_sample;               // the interpolated sample's state
+  bool m_sampleStale = true;    // its discrete variables are out of date
 };
 
 SimulationResult run(const Robot& robot, const std::shared_ptr<const CartesianController>& controller,

@@ -86,6 +86,12 @@ struct SimulationResult {
   std::string failure_kind;
   double failure_time_s = 0;   ///< time of the row (or of the plant) where it failed
   long control_evaluations = 0;
+  /// The integrator's work (issue 15's study): steps taken, and evaluations
+  /// of the equations of motion (Simbody: realizations through Acceleration
+  /// asked for by its integrator, not counting the samples'; the reduced
+  /// plant: right-hand sides of eq. (11')).
+  long integrator_steps = 0;
+  long integrator_evaluations = 0;
 };
 
 class Plant {

@@ -21,8 +21,9 @@
 //     variable of the State), reading only the simbody::Encoders. The run
 //     loop (plugin/src/run_clock.hpp, shared with the reduced plant) stops
 //     the integrator exactly at each tick, has the element update its held
-//     output and restarts it. Output samples are interpolated between steps
-//     and never move a tick.
+//     output and restarts it. Output samples are interpolated within the
+//     integrator's steps, which never see them: the physics is the same,
+//     bit for bit, at any output rate.
 #pragma once
 
 #include "cddr/cable_model.hpp"
@@ -32,8 +33,17 @@
 
 namespace cddr {
 
-/// The plant's options are those of its cable set.
-using SimbodyPlantOptions = CableSetOptions;
+/// Simbody's error-controlled integrators that the plant can use. Measured on
+/// the paper's cases (README, "Integrators"; bench_integrators.cpp): at the
+/// default accuracy RungeKuttaMerson is the cheapest whose error stays under
+/// 1e-6 m in both sampled and continuous control.
+enum class SimbodyIntegrator { RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKutta2, Verlet,
+                               SemiExplicitEuler2, CPodes };
+
+/// The plant's options: those of its cable set and the integrator.
+struct SimbodyPlantOptions : CableSetOptions {
+  SimbodyIntegrator integrator = SimbodyIntegrator::RungeKuttaMerson;
+};
 
 class SimbodyPlant final : public Plant {
  public:
