@@ -60,7 +60,7 @@ int main() {
   cables.resolve(state);  // cables that cannot start taut start slack
 
   SimTK::RungeKuttaMersonIntegrator integ(system);
-  integ.setAccuracy(1e-7);
+  integ.setAccuracy(1e-6);  // as the scenario: simulation.accuracy 1e-6
   integ.setConstraintTolerance(1e-10);
   integ.initialize(state);
   double peak_m = 0, peak_t = 0;

@@ -317,6 +317,52 @@ TEST(Cli, WithoutTheRenderingModuleOnlyRenderingFailsAndSaysWhereItLooked) {
   fs::remove_all(dir);
 }
 
+// ------------------------------------------------------------ integrators
+
+TEST(Integrators, AutoPicksRk3OnlyWhereTicksBoundItsStepsAndTheSummarySaysWhich) {
+  // simulation.integrator: auto (README, "Integrators"): RK3 at >= 1 kHz
+  // control and accuracy >= 1e-6, else Merson; the summary names the one
+  // used. Each run at 1 kHz on the paper's 3-cable case is within 1e-8 m of
+  // the other integrator (both measured within 4 nm of a tight reference
+  // run; 1e-8 m allows each its measured error twice over), RK3 with fewer
+  // evaluations (3 a step against 5: measured 3237 vs 5044 per second).
+  struct Case {
+    std::vector<std::string> set;
+    const char* expected;
+  };
+  const std::vector<Case> cases{{{"controller.rate_hz=1000"}, "rk3"},
+                                {{"controller.rate_hz=2000"}, "rk3"},
+                                {{"controller.rate_hz=500"}, "rk_merson"},
+                                {{"controller.rate_hz=0"}, "rk_merson"},
+                                {{"controller.rate_hz=1000", "simulation.accuracy=1e-7"}, "rk_merson"},
+                                {{"controller.rate_hz=1000", "simulation.integrator=rk_merson"}, "rk_merson"},
+                                {{"controller.rate_hz=0", "simulation.integrator=rk3"}, "rk3"},
+                                {{"controller.rate_hz=0", "simulation.integrator=rk_feldberg"}, "rk_feldberg"},
+                                {{"controller.rate_hz=1000", "simulation.model=reduced"}, "dormand_prince"}};
+  for (const auto& c : cases) {
+    std::vector<std::string> o{"allocator.method=exact", "simulation.duration=0.01"};
+    o.insert(o.end(), c.set.begin(), c.set.end());
+    const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o);
+    EXPECT_EQ(runner::integratorName(s), c.expected) << ::testing::PrintToString(c.set);
+    EXPECT_EQ(runner::runScenario(s).summary.integrator, c.expected) << ::testing::PrintToString(c.set);
+  }
+  auto oneKHz = [&](const char* integrator) {
+    return runner::runScenario(scenario::loadScenario(
+        sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
+        {"allocator.method=exact", "controller.rate_hz=1000", std::string("simulation.integrator=") + integrator}));
+  };
+  const auto rk3 = oneKHz("rk3"), merson = oneKHz("rk_merson");
+  ASSERT_TRUE(rk3.summary.completed && merson.summary.completed);
+  ASSERT_EQ(rk3.result.samples.size(), merson.result.samples.size());
+  double worst = 0;
+  for (size_t k = 0; k < rk3.result.samples.size(); ++k)
+    worst = std::max(worst, (rk3.result.samples[k].X - merson.result.samples[k].X).norm());
+  EXPECT_LT(worst, 1e-8) << "RK3 vs Merson at 1 kHz: largest |X difference| " << worst << " m, tolerance 1e-8 m";
+  EXPECT_LT(rk3.summary.integrator_evaluations, merson.summary.integrator_evaluations * 0.7)
+      << "RK3 " << rk3.summary.integrator_evaluations << " vs Merson " << merson.summary.integrator_evaluations
+      << " evaluations, expected fewer than 0.7 x";
+}
+
 // ------------------------------------------------ runs that fail part-way
 
 scenario::Scenario reducedScenario(const std::vector<std::string>& more) {

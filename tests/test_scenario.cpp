@@ -153,7 +153,7 @@ trajectory: {type: circle, center: [0, 0], radius: 0.2165, period: 1.0,
 controller: {kp: 2000, kd: 10, feedforward: true, virtual_input: force,
              rate_hz: 0}
 allocator: {method: ipopt, min_tension: 1.0, max_tension: .inf}
-simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-7}
+simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-6}
 output: {sample_hz: 1000}
 )";
 
@@ -247,7 +247,8 @@ TEST(ScenarioDefaults, EmptyTextGivesEveryDocumentedDefault) {
   EXPECT_EQ(s.allocator.max_tension, kInf);
   EXPECT_EQ(s.simulation.model, "simbody");
   EXPECT_EQ(s.simulation.duration, 1.0);
-  EXPECT_EQ(s.simulation.accuracy, 1.0e-7);
+  EXPECT_EQ(s.simulation.accuracy, 1.0e-6);
+  EXPECT_EQ(s.simulation.integrator, "auto");
   EXPECT_FALSE(s.simulation.stop_outside);
   EXPECT_EQ(s.output.sample_hz, 1000.0);
   EXPECT_TRUE(s.notes.empty());
@@ -294,7 +295,8 @@ TEST(ScenarioParse, HeaderExampleParses) {
   EXPECT_EQ(s.controller.kp, 2000.0);
   EXPECT_EQ(s.controller.rate_hz, 0.0);
   EXPECT_EQ(s.allocator.max_tension, kInf);
-  EXPECT_EQ(s.simulation.accuracy, 1.0e-7);
+  EXPECT_EQ(s.simulation.accuracy, 1.0e-6);
+  EXPECT_EQ(s.simulation.integrator, "auto");
   EXPECT_EQ(s.output.sample_hz, 1000.0);
 }
 
@@ -420,6 +422,23 @@ TEST(ScenarioParse, LoadScenarioFromFile) {
   EXPECT_EQ(s.source_file, path);
   EXPECT_EQ(s.trajectory.radius, 0.2165);
   std::filesystem::remove(path);
+}
+
+TEST(ScenarioParse, AccuracyDefaultsTighterForElasticCables) {
+  // absent: 1e-6 for rigid cables, 1e-7 with a note for elastic ones (at
+  // 1e-6 their stiff tensions were measured 0.53 N off a tight run)
+  Scenario s = parseOk("");
+  EXPECT_EQ(s.simulation.accuracy, 1e-6);
+  EXPECT_TRUE(s.notes.empty());
+  s = parseOk("robot: {cable: {model: elastic}}\n");
+  EXPECT_EQ(s.simulation.accuracy, 1e-7);
+  EXPECT_THAT(s.notes, ::testing::ElementsAre(HasSubstr("simulation.accuracy: 1e-7 by default for elastic cables")));
+  s = parseOk("", {"robot.cable.model=elastic"});
+  EXPECT_EQ(s.simulation.accuracy, 1e-7);
+  // given: as given, and no note
+  s = parseOk("robot: {cable: {model: elastic}}\nsimulation: {accuracy: 1e-6}\n");
+  EXPECT_EQ(s.simulation.accuracy, 1e-6);
+  EXPECT_TRUE(s.notes.empty());
 }
 
 TEST(ScenarioParse, GravityCompensationDefaultsToWhetherThereIsALoad) {

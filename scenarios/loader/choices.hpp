@@ -59,6 +59,7 @@ std::string choiceName(const Choices<E>& table, const std::string& key, E value)
 enum class TrajectoryType { Circle, Hold, Waypoints, Lines, Lissajous, File, Gcode, Sequence };
 enum class AllocatorMethod { Ipopt, Exact };
 enum class PlantModel { Simbody, Reduced };
+enum class Integrator { Auto, RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg };
 
 inline const Choices<CableModel>& cableModels() {
   static const Choices<CableModel> c{{"rigid", CableModel::Rigid, ""}, {"elastic", CableModel::Elastic, ""}};
@@ -123,6 +124,19 @@ inline const Choices<RateMeasurement>& rateMeasurements() {
 inline const Choices<AllocatorMethod>& allocatorMethods() {
   static const Choices<AllocatorMethod> c{{"ipopt", AllocatorMethod::Ipopt, "optimisation with IPOPT"},
                                           {"exact", AllocatorMethod::Exact, ""}};
+  return c;
+}
+/// Simbody's integrators worth offering (README, "Integrators": measured on
+/// the paper's cases against a tight reference run).
+inline const Choices<Integrator>& integrators() {
+  static const Choices<Integrator> c{
+      {"auto", Integrator::Auto,
+       "`rk3` under sampled control at `rate_hz` >= 1000 with `accuracy` >= 1e-6, else `rk_merson` (the cheaper "
+       "of the two there)"},
+      {"rk_merson", Integrator::RungeKuttaMerson, "Runge-Kutta-Merson 4(5): the cheapest under continuous control"},
+      {"rk3", Integrator::RungeKutta3,
+       "Runge-Kutta 3(2): the cheapest when control ticks bound the step (1 kHz sampled control)"},
+      {"rk_feldberg", Integrator::RungeKuttaFeldberg, "Runge-Kutta-Fehlberg 4(5)"}};
   return c;
 }
 inline const Choices<PlantModel>& plantModels() {

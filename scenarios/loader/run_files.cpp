@@ -259,6 +259,9 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     real("peak_tension_rate_Nps", "N/s", "largest tension rate over the cables (between consecutive samples)",
          &Summary::peak_tension_rate_Nps);
     n.push_back({"control_evaluations", "", "controller evaluations", nullptr, nullptr, &Summary::control_evaluations});
+    n.push_back({"integrator_steps", "", "steps of the plant's integrator", nullptr, nullptr, &Summary::integrator_steps});
+    n.push_back({"integrator_evaluations", "", "evaluations of the equations of motion by the plant's integrator",
+                 nullptr, nullptr, &Summary::integrator_evaluations});
     real("preflight_failed_fraction", "", "fraction of the pre-flight's 1 ms reference samples that fail a condition",
          &Summary::preflight_failed_fraction);
     real("preflight_first_failure_s", "s", "first failing pre-flight sample (null when none fails)",
@@ -303,6 +306,7 @@ std::string summaryJson(const Summary& s) {
   nlohmann::ordered_json j;
   j["scenario"] = s.scenario;
   j["plant"] = s.plant;
+  j["integrator"] = s.integrator;
   j["completed"] = s.completed;
   if (!s.completed) {
     j["failure"] = s.failure;
@@ -366,6 +370,7 @@ Summary parseSummary(const std::string& text, const std::string& origin) {
   Summary s;
   s.scenario = string("scenario");
   s.plant = string("plant");
+  s.integrator = j.contains("integrator") ? string("integrator") : "";  // absent before issue 15
   if (!need("completed").is_boolean()) throw std::runtime_error(origin + ": 'completed' is not true or false");
   s.completed = j["completed"].get<bool>();
   if (!s.completed) {

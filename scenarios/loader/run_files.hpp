@@ -159,6 +159,7 @@ const std::vector<MotorNumber>& motorNumbers();
 struct Summary {
   std::string scenario;          ///< the scenario's name
   std::string plant;             ///< simulation.model
+  std::string integrator;        ///< the plant's integrator, `auto` resolved (runner::integratorName)
   bool completed = false;
   std::string failure;           ///< what stopped the run, when !completed
   /// A word for the failure, for scripts: "integrator" (the plant gave up),
@@ -197,6 +198,8 @@ struct Summary {
   int limited_samples = 0;
   double max_acceleration_shortfall_mps2 = 0;
   long control_evaluations = 0;
+  long integrator_steps = 0;        ///< the plant integrator's steps
+  long integrator_evaluations = 0;  ///< its evaluations of the equations of motion
   /// Drivetrain figures, motor i at motors[i]; and each figure's largest value
   /// over the motors (motorNumbers() names the pairs).
   std::vector<MotorFigures> motors;

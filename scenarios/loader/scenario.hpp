@@ -11,7 +11,7 @@
 //   controller: {kp: 2000, kd: 10, feedforward: true, virtual_input: force,
 //                rate_hz: 0}
 //   allocator: {method: ipopt, min_tension: 1.0, max_tension: .inf}
-//   simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-7}
+//   simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-6}
 //   output: {sample_hz: 1000,
 //            video: {enabled: true, fps: 60, width: 1280, height: 720}}
 //
@@ -205,6 +205,7 @@ struct AllocatorConfig {
 
 struct SimulationConfig {
   std::string model = "simbody";  ///< simbody | reduced (plantModels())
+  std::string integrator = "auto";  ///< the Simbody plant's integrator (integrators())
   double duration = SimulationOptions{}.duration_s;  ///< s (> 0)
   double accuracy = SimulationOptions{}.accuracy;  ///< integrator relative accuracy (0, 1e-2]
   bool stop_outside = SimulationOptions{}.stop_outside;  ///< end the run (failure_kind "left_workspace")

@@ -134,6 +134,18 @@ std::optional<std::string> gravityCompensationDefault(Scenario& s) {
          "produce; set it to false to leave the load to the PD term)";
 }
 
+// simulation.accuracy when the key is absent: 1e-6 (SimulationOptions'), the
+// cheapest within 1e-6 m of a tight reference on the paper's rigid-cable
+// cases (README, "Integrators"); for elastic cables 1e-7, with a note:
+// beyond/elastic_cables.yaml at 1e-6 is 2.8e-6 m and 0.53 N off a 1e-10 run,
+// at 1e-7 8.2e-8 m and 0.066 N.
+std::optional<std::string> accuracyDefault(Scenario& s) {
+  if (s.robot.cable.model != "elastic") return std::nullopt;
+  s.simulation.accuracy = kElasticAccuracy;
+  return "simulation.accuracy: 1e-7 by default for elastic cables (1e-6, the rigid cables' default, leaves "
+         "their stiff tensions ~0.5 N off)";
+}
+
 std::vector<Field> table() {
   std::vector<Field> t;
   // ------------------------------------------------------------- top level
@@ -394,10 +406,17 @@ std::vector<Field> table() {
 
   // ------------------------------------------------------------ simulation
   t.push_back(choice("simulation.model", plantModels(), CDDR_MEMBER(std::string, simulation.model), "plant"));
+  t.push_back(choice("simulation.integrator", integrators(), CDDR_MEMBER(std::string, simulation.integrator),
+                     "the Simbody plant's integrator (the reduced plant has its own Dormand-Prince 5(4))"));
   t.push_back(number("simulation.duration", CDDR_MEMBER(double, simulation.duration), "s", "simulated time", "> 0",
                      positive()));
-  t.push_back(number("simulation.accuracy", CDDR_MEMBER(double, simulation.accuracy), "",
-                     "integrator relative accuracy", "in (0, 1e-2]", leftOpen(0, kMaxAccuracy, "(0, 1e-2]")));
+  {
+    Field f = number("simulation.accuracy", CDDR_MEMBER(double, simulation.accuracy), "",
+                     "integrator relative accuracy", "in (0, 1e-2]", leftOpen(0, kMaxAccuracy, "(0, 1e-2]"));
+    f.default_doc = "`1.0e-6`; `1.0e-7` with `robot.cable.model: elastic` (a note says so)";
+    f.resolve_absent = accuracyDefault;
+    t.push_back(f);
+  }
   t.push_back(boolean("simulation.stop_outside", CDDR_MEMBER(bool, simulation.stop_outside),
                       "end the run when the end effector leaves the anchors' polygon (where the cables can no "
                       "longer hold it); the run then counts as failed part-way, with `failure_kind` "

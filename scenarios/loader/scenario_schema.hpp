@@ -24,6 +24,8 @@ namespace cddr::scenario::schema {
 constexpr int kMaxCables = 1000;
 /// Loosest integrator accuracy accepted.
 constexpr double kMaxAccuracy = 1.0e-2;
+/// simulation.accuracy when absent with elastic cables (accuracyDefault).
+constexpr double kElasticAccuracy = 1.0e-7;
 
 enum class Kind {
   Text,           ///< a UTF-8 string

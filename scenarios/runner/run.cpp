@@ -173,6 +173,32 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   return std::make_shared<const CartesianController>(robot, trajectory, allocator, cp);
 }
 
+SimbodyIntegrator simbodyIntegrator(const scenario::Scenario& s) {
+  switch (chosen(scenario::integrators(), "simulation.integrator", s.simulation.integrator)) {
+    case scenario::Integrator::Auto: break;
+    case scenario::Integrator::RungeKuttaMerson: return SimbodyIntegrator::RungeKuttaMerson;
+    case scenario::Integrator::RungeKutta3: return SimbodyIntegrator::RungeKutta3;
+    case scenario::Integrator::RungeKuttaFeldberg: return SimbodyIntegrator::RungeKuttaFeldberg;
+  }
+  // Measured (bench_integrators.cpp, the paper's cases): at 1 kHz ticks bound
+  // both methods' steps to 1 ms, where RK3 needs 3 evaluations a step and
+  // Merson 5 (3237 vs 5044 per simulated second at 1e-6, both under 4 nm of
+  // a tight reference); at 500 Hz Merson is already cheaper (2546 vs 2802),
+  // and at 1e-7 RK3's own steps are shorter than 1 ms (5867 vs 5044).
+  const bool tickBound = s.controller.rate_hz >= 1000 && s.simulation.accuracy >= 1e-6;
+  return tickBound ? SimbodyIntegrator::RungeKutta3 : SimbodyIntegrator::RungeKuttaMerson;
+}
+
+std::string integratorName(const scenario::Scenario& s) {
+  if (chosen(scenario::plantModels(), "simulation.model", s.simulation.model) == scenario::PlantModel::Reduced)
+    return "dormand_prince";
+  switch (simbodyIntegrator(s)) {
+    case SimbodyIntegrator::RungeKutta3: return "rk3";
+    case SimbodyIntegrator::RungeKuttaFeldberg: return "rk_feldberg";
+    default: return "rk_merson";
+  }
+}
+
 std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<const CartesianController> controller) {
   switch (chosen(scenario::plantModels(), "simulation.model", s.simulation.model)) {
     case scenario::PlantModel::Reduced: return std::make_unique<ReducedPlant>(controller);
@@ -182,12 +208,14 @@ std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<co
   options.cable.model = chosen(scenario::cableModels(), "robot.cable.model", s.robot.cable.model);
   options.cable.stiffness_EA_N = s.robot.cable.stiffness_EA;
   options.cable.damping_Nspm = s.robot.cable.damping;
+  options.integrator = simbodyIntegrator(s);
   return std::make_unique<SimbodyPlant>(controller, options);
 }
 
 SummaryAccumulator::SummaryAccumulator(const scenario::Scenario& s) {
   m_sum.scenario = s.name;
   m_sum.plant = s.simulation.model;
+  m_sum.integrator = integratorName(s);
   for (const auto& a : scenario::anchorPositions(s.robot)) m_polygon.emplace_back(a[0], a[1]);
   m_radius_m = s.robot.pulley.radius;
   const double inf = std::numeric_limits<double>::infinity();
@@ -270,6 +298,8 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
   sum.completed = r.completed;
   sum.failure = r.failure;
   sum.control_evaluations = r.control_evaluations;
+  sum.integrator_steps = r.integrator_steps;
+  sum.integrator_evaluations = r.integrator_evaluations;
   sum.wall_time_s = wall;
   sum.end_time_s = m_rows > 0 ? m_lastT : 0.0;
   if (m_rows > 0) {

@@ -102,6 +102,13 @@ struct RunOptions {
 std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s);
 std::unique_ptr<Plant> makePlant(const scenario::Scenario& s,
                                  std::shared_ptr<const CartesianController> controller);
+/// The Simbody integrator that simulation.integrator names, `auto` resolved
+/// (README, "Integrators": RungeKutta3 when 1 kHz or faster control ticks
+/// bound its steps at accuracy 1e-6 or looser, else RungeKuttaMerson).
+SimbodyIntegrator simbodyIntegrator(const scenario::Scenario& s);
+/// Its scenario name ("rk3", ...), or "dormand_prince" for the reduced plant:
+/// the summary's `integrator`.
+std::string integratorName(const scenario::Scenario& s);
 
 /// The pre-flight check of a scenario's reference (cddr/preflight.hpp),
 /// every 1 ms over simulation.duration, with the scenario's controller.

@@ -143,6 +143,11 @@ const bool registered = [] {
         ->UseRealTime();
     for (const auto& [integrator, name] : integrators())
       for (const double accuracy : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9}) {
+        // The second-order methods take 5-20 s a run beyond 1e-7 (measured
+        // at 1 kHz: RK2 208 k evaluations per simulated second at 1e-8).
+        const bool secondOrder =
+            integrator == SimbodyIntegrator::RungeKutta2 || integrator == SimbodyIntegrator::SemiExplicitEuler2;
+        if (secondOrder && accuracy < 1e-7) continue;
         std::ostringstream label;
         label << "BM_Integrator/" << c.name << "/" << control << "/" << name << "/" << accuracy;
         benchmark::RegisterBenchmark(label.str().c_str(), integratorRun, c, integrator, accuracy)

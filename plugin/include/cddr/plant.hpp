@@ -47,7 +47,8 @@ struct CableEvent {
 struct SimulationOptions {
   double duration_s = 1.0;
   double sample_hz = 1000.0;   ///< rows per second (the last row is at duration_s)
-  double accuracy = 1e-7;      ///< integrator relative accuracy
+  double accuracy = 1e-6;      ///< integrator relative accuracy (README, "Integrators": the
+                               ///< cheapest under 1e-6 m of a tight reference on the paper's cases)
   Vec2 initial_position_m = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
                                ///< NaN: start on the reference X_R(0), at rest
   double initial_theta_rad = std::numeric_limits<double>::quiet_NaN();

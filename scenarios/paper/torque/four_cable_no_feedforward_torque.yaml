@@ -13,5 +13,5 @@ robot:
 trajectory: {type: circle, center: [0, 0], radius: 0.2165, period: 1.0, profile: bang_bang}
 controller: {kp: 2000, kd: 10, feedforward: false, virtual_input: torque, rate_hz: 0}
 allocator: {method: ipopt, min_tension: 1.0, max_tension: .inf}
-simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-7}
+simulation: {model: simbody, duration: 1.0, accuracy: 1.0e-6}
 output: {sample_hz: 1000}
