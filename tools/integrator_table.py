@@ -47,7 +47,9 @@ def main():
         if m:
             key = (m.group(2), m.group(1))
             if b.get("error_occurred"):
-                entry = (key, m.group(3), m.group(4), b.get("error_message", "").splitlines()[-1])
+                lines = b.get("error_message", "").splitlines() or ["?"]
+                why = next((l for l in lines if "Unable to advance" in l), lines[-1])
+                entry = (key, m.group(3), m.group(4), why.split("): ")[-1])
                 if entry not in failed:  # once, not once per repetition
                     failed.append(entry)
                 continue
