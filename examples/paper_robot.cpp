@@ -62,19 +62,24 @@ int main() {
   SimTK::RungeKuttaMersonIntegrator integ(system);
   integ.setAccuracy(1e-6);  // as the scenario: simulation.accuracy 1e-6
   integ.setConstraintTolerance(1e-10);
+  integ.setReturnEveryInternalStep(true);  // for the dip guard, before each step
   integ.initialize(state);
+  cddr::simbody::TensionDipGuard guard(cables);
   double peak_m = 0, peak_t = 0;
   for (int k = 0; k <= 1000; ++k) {  // samples at 1 kHz
     // What SimTK::TimeStepper::stepTo does, with the end of the run (1 s)
     // as the integrator's step limit, as in `cddr run`: the cable set's
-    // witnesses trigger events, which Simbody hands to the cable set.
+    // witnesses trigger events, which Simbody hands to the cable set; the
+    // guard shortens a step while a tension falls towards zero.
     while (integ.getTime() < k / 1000.0) {
-      const auto status = integ.stepTo(k / 1000.0, 1.0);
+      const double limit = std::min(1.0, integ.getAdvancedTime() + guard.nextStepLimit(integ.getAdvancedState()));
+      const auto status = integ.stepTo(k / 1000.0, limit);
       if (status == SimTK::Integrator::ReachedEventTrigger) {
         SimTK::HandleEventsResults results;
         system.handleEvents(integ.updAdvancedState(), SimTK::Event::Cause::Triggered, integ.getTriggeredEvents(),
                             SimTK::HandleEventsOptions(integ.getConstraintToleranceInUse()), results);
         integ.reinitialize(results.getLowestModifiedStage(), false);
+        guard.reset();
       }
     }
     const SimTK::State& s = integ.getState();

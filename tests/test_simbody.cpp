@@ -120,6 +120,38 @@ TEST(SimbodyPlant, ACableWithoutTorqueThatIsPulledGoesSlackAtOnce) {
   }
 }
 
+TEST(SimbodyPlant, ATensionDipWithinOneStepIsNotMissed) {
+  // Case 229 of scenarios/sweeps/monte_carlo_mass_inertia.yaml: the paper
+  // circle without feedforward, m = 0.87676 kg, J = 6.4392e-4 kg m^2, exact
+  // allocator, continuous control, accuracy 1e-6. Without the step guard
+  // (simbody::TensionDipGuard) a cable's tension dipped below zero and back
+  // between two step ends: the samples showed -0.477 N with the cable still
+  // taut, and one slack event instead of two. Taut rigid cables must not
+  // push: every sample's tension >= -0.01 N (the witness localizes a
+  // crossing to 1e-6 s at this accuracy, where the tension moves by well
+  // under 0.01 N at the ~100 N/s seen near the crossings).
+  RobotParams p = paperTriangle().params();
+  p.mass_kg = 0.8767611642040142;
+  for (auto& pulley : p.pulleys) pulley.inertia_kgm2 = 0.0006439204486124096;
+  ControllerParams params;
+  params.feedforward = false;
+  const auto ctrl = std::make_shared<CartesianController>(std::make_shared<const Robot>(Robot(p)),
+                                                          makeCircle(CircleParams{}),
+                                                          makeExactAllocator(TensionLimits{1.0, 1e9}), params);
+  SimulationOptions opt;
+  opt.accuracy = 1e-6;
+  const auto r = SimbodyPlant(ctrl).simulate(opt);
+  ASSERT_TRUE(r.completed) << r.failure;
+  double lowest = 0, at = 0;
+  for (const auto& row : r.samples)
+    if (row.tension_N.minCoeff() < lowest) lowest = row.tension_N.minCoeff(), at = row.t_s;
+  EXPECT_GE(lowest, -0.01) << "a taut cable pushed with " << lowest << " N at t = " << at
+                           << " s (tolerance -0.01 N)";
+  int slack = 0;
+  for (const auto& e : r.events) slack += e.kind == CableEventKind::Slack;
+  EXPECT_EQ(slack, 2) << "slack events";
+}
+
 /// The plants' agreement on the taut circle. Bound: relative accuracy 1e-9
 /// on ~0.1 m positions gives local errors of ~1e-10 m; over the 400 samples
 /// of 2 s they add up to at most ~1e-8 m, and tensions (multipliers vs eq. 4)

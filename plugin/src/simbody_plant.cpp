@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -200,6 +201,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     // start slack: logged as slack events at t = 0.
     m_b->cables->resolve(state);
 
+    if (m_b->cables) m_guard.emplace(*m_b->cables);
     m_integ.setAccuracy(opt.accuracy);
     m_integ.setConstraintTolerance(1e-10);
     m_integ.setReturnEveryInternalStep(true);
@@ -223,7 +225,9 @@ class SimbodyRun final : public detail::SteppedPlant {
     while (m_integ.getAdvancedTime() < t) {
       handlePendingEvent();
       keepStepStart();
-      const auto status = m_integ.stepTo(limit, limit);
+      const double guarded = m_guard ? m_integ.getAdvancedTime() + m_guard->nextStepLimit(m_integ.getAdvancedState())
+                                     : limit;
+      const auto status = m_integ.stepTo(limit, std::min(limit, guarded));
       if (status == SimTK::Integrator::ReachedEventTrigger) m_eventPending = true;
       if (status == SimTK::Integrator::EndOfSimulation)
         throw std::runtime_error(m_integ.getTerminationReasonString(m_integ.getTerminationReason()));
@@ -240,6 +244,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     const Stage lowest = m_b->motors.updateHeld(m_integ.updAdvancedState());
     m_integ.reinitialize(lowest, false);
     m_sampleStale = true;
+    if (m_guard) m_guard->reset();  // the torque step moves the tensions
   }
 
   PlantSample sample() override {
@@ -300,6 +305,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     m_integ.reinitialize(results.getLowestModifiedStage(),
                          results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
     m_sampleStale = true;
+    if (m_guard) m_guard->reset();
   }
   // The start of the next step: the advanced state's time, y and dy/dt
   // (realized through Acceleration, as the integrator needs it anyway).
@@ -322,6 +328,7 @@ class SimbodyRun final : public detail::SteppedPlant {
   bool m_eventPending = false;  // a witness triggered at the advanced time, not yet handled
   State m_sample;               // the interpolated sample's state
   bool m_sampleStale = true;    // its discrete variables are out of date
+  std::optional<simbody::TensionDipGuard> m_guard;  // with cables (rigid: a step limit)
 };
 
 SimulationResult run(const Robot& robot, const std::shared_ptr<const CartesianController>& controller,

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -578,6 +579,30 @@ bool CableSet::resolveIfPushing(State& s) const {
       return true;
     }
   return false;
+}
+
+double TensionDipGuard::nextStepLimit(const State& s) {
+  constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+  if (m_cables->getOptions().cable.model != CableModel::Rigid) return kNoLimit;
+  const double t = s.getTime();
+  if (m_kept > 0 && t == m_t) return m_limit;
+  const int n = m_cables->getNumCables();
+  m_lastTension.swap(m_tension);
+  m_lastT = m_t;
+  m_tension.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    m_tension[static_cast<size_t>(i)] = m_cables->isSlack(s, i) ? kNoLimit : m_cables->getTension(s, i);
+  m_t = t;
+  m_kept = std::min(m_kept + 1, 2);
+  m_limit = kNoLimit;
+  if (m_kept < 2) return m_limit;
+  const double h = m_t - m_lastT;
+  for (size_t i = 0; i < m_tension.size(); ++i) {
+    const double T1 = m_tension[i], T0 = m_lastTension[i];
+    if (!std::isfinite(T1) || !std::isfinite(T0) || T1 <= 0 || T1 >= T0) continue;
+    m_limit = std::min(m_limit, std::max(kMinStep_s, 0.5 * T1 * h / (T0 - T1)));  // T1 / (fall rate) / 2
+  }
+  return m_limit;
 }
 
 }  // namespace cddr::simbody

@@ -128,4 +128,36 @@ class CableSet {
   std::shared_ptr<Impl> m_impl;
 };
 
+/// A limit on the integrator's next step for a CableSet of rigid cables. The
+/// slack witness of a taut cable sees its tension at step ends only, so a
+/// dip below zero and back within one step goes unseen (the Monte Carlo
+/// sweep of scenarios/sweeps/ found up to -0.48 N for ~2 ms in 33 of 400
+/// runs at accuracy 1e-6). While a taut cable's tension falls towards zero,
+/// the next step is kept to half the time that the last step's rate of fall
+/// would take to reach zero, and never below kMinStep_s, so that a crossing
+/// ends a step on the far side and the witness triggers.
+///
+/// Use: before each internal step (Integrator::setReturnEveryInternalStep),
+///   integ.stepTo(report, std::min(limit, integ.getAdvancedTime() +
+///                                        guard.nextStepLimit(integ.getAdvancedState())));
+/// and reset() after an event or a sample-and-hold torque update.
+class TensionDipGuard {
+ public:
+  static constexpr double kMinStep_s = 1e-4;
+  explicit TensionDipGuard(const CableSet& cables) : m_cables(&cables) {}
+  /// The longest next step, s (infinity: no limit; always for elastic
+  /// cables, whose law goes slack by itself), from the integrator's advanced
+  /// state at the step's start (realized through Stage::Acceleration).
+  /// Calls at the same time as the last one return the same limit.
+  double nextStepLimit(const SimTK::State& s);
+  /// Forgets the tension history (the tensions jumped).
+  void reset() { m_kept = 0; }
+
+ private:
+  const CableSet* m_cables;
+  std::vector<double> m_tension, m_lastTension;  // infinity while slack
+  double m_t = 0, m_lastT = 0, m_limit = 0;
+  int m_kept = 0;  // observations since reset(), up to 2
+};
+
 }  // namespace cddr::simbody
