@@ -34,9 +34,11 @@
 namespace cddr {
 
 /// Simbody's error-controlled integrators that the plant can use. Measured on
-/// the paper's cases (README, "Integrators"; bench_integrators.cpp): at the
-/// default accuracy RungeKuttaMerson is the cheapest whose error stays under
-/// 1e-6 m in both sampled and continuous control.
+/// the paper's cases (README, "Integrators and the default accuracy";
+/// bench_integrators.cpp), the cheapest within 1e-6 m of a tight reference:
+/// RungeKuttaMerson (the default) under continuous control and at control
+/// rates up to 500 Hz; RungeKutta3 when 1 kHz or faster ticks bound the
+/// steps, at accuracy 1e-6 or looser (the scenario runner's `auto`).
 enum class SimbodyIntegrator { RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKutta2, Verlet,
                                SemiExplicitEuler2, CPodes };
 
