@@ -255,7 +255,7 @@ TEST(Dynamics, AccelerationOfEquation11MovesTheComponentModelsConsistently) {
       ASSERT_LT(residual.norm(), kTol_N) << "n = " << n << ", Xdd = " << Xdd.transpose() << " m/s^2, T = "
                                          << T.transpose() << " N: S T + m g + F_ext - m Xdd = " << residual.transpose();
       // The torque form is the force form with F = S R^-1 tau (to round-off).
-      const Vec2 viaForce = robot.acceleration(X, Xd, robot.structureMatrix(X) * tau.cwiseQuotient(robot.radii()));
+      const Vec2 viaForce = robot.acceleration(X, Xd, Vec2(robot.structureMatrix(X) * tau.cwiseQuotient(robot.radii())));
       ASSERT_LT((viaForce - Xdd).norm(), 1e-12 * Xdd.norm()) << viaForce.transpose() << " vs " << Xdd.transpose();
     }
   }
