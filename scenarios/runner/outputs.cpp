@@ -4,6 +4,7 @@
 #include "run.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -123,12 +124,17 @@ RunWriter::~RunWriter() {
 }
 
 void RunWriter::add(const PlantSample& row) {
-  // %.10g keeps the files byte-identical across runs and readable.
+  // %.10g keeps the files byte-identical across runs and readable;
+  // std::to_chars with chars_format::general and precision 10 is defined as
+  // printf's %.10g in the "C" locale, without printf's format parsing (which
+  // was 8 % of a 1 kHz paper run's instructions).
   m_line.clear();
   char buf[32];
   for (size_t c = 0; c < m_layout.size(); ++c) {
-    std::snprintf(buf, sizeof buf, c ? ",%.10g" : "%.10g", columnValue(m_layout[c], row));
-    m_line += buf;
+    if (c) m_line += ',';
+    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, columnValue(m_layout[c], row),
+                                         std::chars_format::general, 10);
+    m_line.append(buf, ec == std::errc() ? end : buf);
   }
   m_line += '\n';
   if (m_csv && std::fwrite(m_line.data(), 1, m_line.size(), m_csv) != m_line.size())
