@@ -127,9 +127,11 @@ TEST(SimbodyPlant, ATensionDipWithinOneStepIsNotMissed) {
   // (simbody::TensionDipGuard) a cable's tension dipped below zero and back
   // between two step ends: the samples showed -0.477 N with the cable still
   // taut, and one slack event instead of two. Taut rigid cables must not
-  // push: every sample's tension >= -0.01 N (the witness localizes a
-  // crossing to 1e-6 s at this accuracy, where the tension moves by well
-  // under 0.01 N at the ~100 N/s seen near the crossings).
+  // push: every sample's tension >= -0.01 N. Near its crossings this run's
+  // tensions fall 0.33-0.43 N per ms (measured from its rows), so 0.01 N is
+  // ~25 us of fall: well beyond where the witness puts a crossing (event
+  // times within ~1 us of a tight reference at accuracy 1e-6,
+  // tests/benchmarks/integrators.md), well short of the dip it missed.
   RobotParams p = paperTriangle().params();
   p.mass_kg = 0.8767611642040142;
   for (auto& pulley : p.pulleys) pulley.inertia_kgm2 = 0.0006439204486124096;

@@ -156,7 +156,7 @@ class SimbodyRun final : public detail::SteppedPlant {
   SimbodyRun(const Robot& robot, const std::shared_ptr<const CartesianController>& controller, const VecN& tau,
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
       : m_b(build(robot, controller, tau, plantOptions)),
-        m_integPtr(makeIntegrator(plantOptions.integrator, m_b->system)), m_integ(*m_integPtr) {
+        m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_guard(*m_b->cables) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
     const Reference start = controller ? controller->trajectory().at(0) : Reference{};
@@ -201,14 +201,13 @@ class SimbodyRun final : public detail::SteppedPlant {
     // start slack: logged as slack events at t = 0.
     m_b->cables->resolve(state);
 
-    if (m_b->cables) m_guard.emplace(*m_b->cables);
-    m_integ.setAccuracy(opt.accuracy);
-    m_integ.setConstraintTolerance(1e-10);
-    m_integ.setReturnEveryInternalStep(true);
-    m_integ.initialize(state);
+    m_integ->setAccuracy(opt.accuracy);
+    m_integ->setConstraintTolerance(1e-10);
+    m_integ->setReturnEveryInternalStep(true);
+    m_integ->initialize(state);
   }
 
-  double time() const override { return m_integ.getTime(); }
+  double time() const override { return m_integ->getTime(); }
 
   // Steps until the current step interval [m_prev.t, advanced time] holds
   // t, never beyond `limit` (the next control tick, or the end). The
@@ -222,15 +221,14 @@ class SimbodyRun final : public detail::SteppedPlant {
   // handled as SimTK::TimeStepper does, once the samples before them are out.
   void advanceTo(double t, double limit) override {
     m_sampleT = t;
-    while (m_integ.getAdvancedTime() < t) {
+    while (m_integ->getAdvancedTime() < t) {
       handlePendingEvent();
       keepStepStart();
-      const double guarded = m_guard ? m_integ.getAdvancedTime() + m_guard->nextStepLimit(m_integ.getAdvancedState())
-                                     : limit;
-      const auto status = m_integ.stepTo(limit, std::min(limit, guarded));
+      const double guarded = m_integ->getAdvancedTime() + m_guard.nextStepLimit(m_integ->getAdvancedState());
+      const auto status = m_integ->stepTo(limit, std::min(limit, guarded));
       if (status == SimTK::Integrator::ReachedEventTrigger) m_eventPending = true;
       if (status == SimTK::Integrator::EndOfSimulation)
-        throw std::runtime_error(m_integ.getTerminationReasonString(m_integ.getTerminationReason()));
+        throw std::runtime_error(m_integ->getTerminationReasonString(m_integ->getTerminationReason()));
     }
   }
 
@@ -241,16 +239,16 @@ class SimbodyRun final : public detail::SteppedPlant {
   // integrator restarted.
   void controlTick() override {
     handlePendingEvent();
-    const Stage lowest = m_b->motors.updateHeld(m_integ.updAdvancedState());
-    m_integ.reinitialize(lowest, false);
+    const Stage lowest = m_b->motors.updateHeld(m_integ->updAdvancedState());
+    m_integ->reinitialize(lowest, false);
     m_sampleStale = true;
-    if (m_guard) m_guard->reset();  // the torque step moves the tensions
+    m_guard.reset();  // the torque step moves the tensions
   }
 
   PlantSample sample() override {
     // (An advanced state that the integrator backed up to a witness's
     // trigger time is realized only through Velocity.)
-    const State& advanced = m_integ.getAdvancedState();
+    const State& advanced = m_integ->getAdvancedState();
     m_b->system.realize(advanced, Stage::Acceleration);
     if (m_sampleT >= advanced.getTime()) return sampleOf(*m_b, advanced);
     // Within the step [m_prev.t, advanced time]: Simbody's own interpolation
@@ -270,7 +268,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     m_sample.updY() = cy0 * m_prev.y + cy1 * advanced.getY() + cf0 * m_prev.ydot + cf1 * advanced.getYDot();
     m_sample.updTime() = m_sampleT;
     const SimTK::System& system = m_b->system;
-    SimTK::ProjectOptions project(m_integ.getConstraintToleranceInUse());
+    SimTK::ProjectOptions project(m_integ->getConstraintToleranceInUse());
     project.setOption(SimTK::ProjectOptions::LocalOnly);
     SimTK::ProjectResults results;
     SimTK::Vector noErrorEstimate;
@@ -288,29 +286,29 @@ class SimbodyRun final : public detail::SteppedPlant {
 
   void finish(SimulationResult& result) {
     handlePendingEvent();
-    result.events = m_b->cables->getEvents(m_integ.getState());
+    result.events = m_b->cables->getEvents(m_integ->getState());
     result.control_evaluations = m_b->controlled ? m_b->motors.getNumEvaluations() : 0;
-    result.integrator_steps = m_integ.getNumStepsTaken();
-    result.integrator_evaluations = m_integ.getNumRealizations();
+    result.integrator_steps = m_integ->getNumStepsTaken();
+    result.integrator_evaluations = m_integ->getNumRealizations();
   }
 
  private:
   void handlePendingEvent() {
     if (!m_eventPending) return;
     m_eventPending = false;
-    SimTK::HandleEventsOptions handleOpts(m_integ.getConstraintToleranceInUse());
+    SimTK::HandleEventsOptions handleOpts(m_integ->getConstraintToleranceInUse());
     SimTK::HandleEventsResults results;
-    m_b->system.handleEvents(m_integ.updAdvancedState(), SimTK::Event::Cause::Triggered,
-                             m_integ.getTriggeredEvents(), handleOpts, results);
-    m_integ.reinitialize(results.getLowestModifiedStage(),
+    m_b->system.handleEvents(m_integ->updAdvancedState(), SimTK::Event::Cause::Triggered,
+                             m_integ->getTriggeredEvents(), handleOpts, results);
+    m_integ->reinitialize(results.getLowestModifiedStage(),
                          results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
     m_sampleStale = true;
-    if (m_guard) m_guard->reset();
+    m_guard.reset();
   }
   // The start of the next step: the advanced state's time, y and dy/dt
   // (realized through Acceleration, as the integrator needs it anyway).
   void keepStepStart() {
-    const State& s = m_integ.getAdvancedState();
+    const State& s = m_integ->getAdvancedState();
     m_b->system.realize(s, Stage::Acceleration);
     m_prev.t = s.getTime();
     m_prev.y = s.getY();
@@ -318,8 +316,7 @@ class SimbodyRun final : public detail::SteppedPlant {
   }
 
   std::unique_ptr<RunSystem> m_b;
-  std::unique_ptr<SimTK::Integrator> m_integPtr;
-  SimTK::Integrator& m_integ;
+  std::unique_ptr<SimTK::Integrator> m_integ;
   struct {
     double t = 0;
     SimTK::Vector y, ydot;
@@ -328,7 +325,7 @@ class SimbodyRun final : public detail::SteppedPlant {
   bool m_eventPending = false;  // a witness triggered at the advanced time, not yet handled
   State m_sample;               // the interpolated sample's state
   bool m_sampleStale = true;    // its discrete variables are out of date
-  std::optional<simbody::TensionDipGuard> m_guard;  // with cables (rigid: a step limit)
+  simbody::TensionDipGuard m_guard;  // a step limit for rigid cables
 };
 
 SimulationResult run(const Robot& robot, const std::shared_ptr<const CartesianController>& controller,

@@ -173,30 +173,37 @@ std::shared_ptr<const CartesianController> makeController(const scenario::Scenar
   return std::make_shared<const CartesianController>(robot, trajectory, allocator, cp);
 }
 
-SimbodyIntegrator simbodyIntegrator(const scenario::Scenario& s) {
-  switch (chosen(scenario::integrators(), "simulation.integrator", s.simulation.integrator)) {
-    case scenario::Integrator::Auto: break;
-    case scenario::Integrator::RungeKuttaMerson: return SimbodyIntegrator::RungeKuttaMerson;
-    case scenario::Integrator::RungeKutta3: return SimbodyIntegrator::RungeKutta3;
-    case scenario::Integrator::RungeKuttaFeldberg: return SimbodyIntegrator::RungeKuttaFeldberg;
-  }
+namespace {
+
+/// simulation.integrator with `auto` resolved.
+scenario::Integrator resolvedIntegrator(const scenario::Scenario& s) {
+  const auto named = chosen(scenario::integrators(), "simulation.integrator", s.simulation.integrator);
+  if (named != scenario::Integrator::Auto) return named;
   // Measured (bench_integrators.cpp, the paper's cases): at 1 kHz ticks bound
   // both methods' steps to 1 ms, where RK3 needs 3 evaluations a step and
   // Merson 5 (3237 vs 5044 per simulated second at 1e-6, both under 4 nm of
   // a tight reference); at 500 Hz Merson is already cheaper (2546 vs 2802),
   // and at 1e-7 RK3's own steps are shorter than 1 ms (5867 vs 5044).
   const bool tickBound = s.controller.rate_hz >= 1000 && s.simulation.accuracy >= 1e-6;
-  return tickBound ? SimbodyIntegrator::RungeKutta3 : SimbodyIntegrator::RungeKuttaMerson;
+  return tickBound ? scenario::Integrator::RungeKutta3 : scenario::Integrator::RungeKuttaMerson;
+}
+
+}  // namespace
+
+SimbodyIntegrator simbodyIntegrator(const scenario::Scenario& s) {
+  switch (resolvedIntegrator(s)) {
+    case scenario::Integrator::RungeKutta3: return SimbodyIntegrator::RungeKutta3;
+    case scenario::Integrator::RungeKuttaFeldberg: return SimbodyIntegrator::RungeKuttaFeldberg;
+    case scenario::Integrator::Auto:  // resolved above
+    case scenario::Integrator::RungeKuttaMerson: break;
+  }
+  return SimbodyIntegrator::RungeKuttaMerson;
 }
 
 std::string integratorName(const scenario::Scenario& s) {
   if (chosen(scenario::plantModels(), "simulation.model", s.simulation.model) == scenario::PlantModel::Reduced)
     return "dormand_prince";
-  switch (simbodyIntegrator(s)) {
-    case SimbodyIntegrator::RungeKutta3: return "rk3";
-    case SimbodyIntegrator::RungeKuttaFeldberg: return "rk_feldberg";
-    default: return "rk_merson";
-  }
+  return scenario::choiceName(scenario::integrators(), "simulation.integrator", resolvedIntegrator(s));
 }
 
 std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<const CartesianController> controller) {
