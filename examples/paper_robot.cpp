@@ -70,8 +70,11 @@ int main() {
     // What SimTK::TimeStepper::stepTo does, with the end of the run (1 s)
     // as the integrator's step limit, as in `cddr run`: the cable set's
     // witnesses trigger events, which Simbody hands to the cable set; the
-    // guard shortens a step while a tension falls towards zero.
+    // guard shortens a step while a tension falls towards zero; beginStep
+    // makes one full Ipopt allocation per step, which the step's stages
+    // continue where it stays optimal (the same tensions, ~3x faster).
     while (integ.getTime() < k / 1000.0) {
+      motors.beginStep(integ.getAdvancedState());
       const double limit = std::min(1.0, integ.getAdvancedTime() + guard.nextStepLimit(integ.getAdvancedState()));
       const auto status = integ.stepTo(k / 1000.0, limit);
       if (status == SimTK::Integrator::ReachedEventTrigger) {

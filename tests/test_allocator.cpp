@@ -878,6 +878,89 @@ TEST(IpoptAllocator, SeedFromExactIsConfirmedAtIterationZeroOnThePaperCircle) {
   }
 }
 
+// allocate(S, W, near) (allocator.hpp): Ipopt continues near's active set
+// where it certifies as the optimum, else solves. Along the paper's circle
+// (360 poses, or 180 with T_max = 30 N, which some cables reach and some
+// wrenches exceed; near = the previous pose's answer, as the integrator's step
+// start is for its stages; measured 87-99 % continued), and with near taken from the opposite side of
+// the circle (a wrong active set, which the certificate must refuse), every
+// answer must be the exact optimum: continued ones to round-off
+// (kContinuedVsExactTol_N), solved ones to Ipopt's kIpoptVsExactTol_N. The
+// counts show both branches run: most neighbours share an active set
+// (continued), and the circle crosses active-set changes, where the
+// certificate must send the problem to Ipopt. The exact allocator ignores
+// near: bit for bit its two-argument answer.
+/// A continued answer solves one R x R system (R = 2, 3) of well-conditioned
+/// geometry: round-off ~1e-14 N at 40 N, times the conditioning of S_F
+/// (~1e2 on these poses), with two orders of margin.
+constexpr double kContinuedVsExactTol_N = 1e-10;
+TEST(IpoptAllocator, ContinuesANearbyActiveSetOnlyWhereItIsTheOptimum) {
+  for (const TensionLimits limits : {TensionLimits{1.0, kInf}, TensionLimits{1.0, 30.0}}) {
+    int at_max = 0;  // continued answers with a cable at T_max
+    for (const int n : {3, 4}) {
+      const auto ex = exact(limits);
+      const auto ip = cddr::makeIpoptAllocator(limits);
+      // (Fewer poses with T_max: Ipopt takes ~10 ms on each infeasible one.)
+      const auto problems = circleProblems(n, std::isfinite(limits.max_N) ? 180 : 360);
+      std::vector<AllocationResult> answers;
+      for (const auto& p : problems) answers.push_back(ip->allocate(p.S, p.W));
+      const int half = static_cast<int>(problems.size()) / 2;
+      for (const int offset : {1, half}) {
+        int continued = 0, solved = 0;
+        double worst_continued = 0, worst_solved = 0;
+        for (size_t k = 0; k < problems.size(); ++k) {
+          const auto& p = problems[k];
+          const AllocationResult& near = answers[(k + problems.size() - offset) % problems.size()];
+          const auto a = ex->allocate(p.S, p.W);
+          const auto b = ip->allocate(p.S, p.W, near);
+          const std::string context = describe(p.S, p.W, limits) + "\nnear " + vec(near.tensions_N) +
+                                      ", exact " + vec(a.tensions_N) + ", found " + vec(b.tensions_N);
+          if (a.status != AllocationStatus::Optimal) {  // T_max 30 N cannot make every wrench
+            EXPECT_FALSE(b.continued) << context;
+            EXPECT_EQ(b.status, a.status) << context;
+            continue;
+          }
+          ASSERT_EQ(b.status, AllocationStatus::Optimal) << context;
+          const double diff = (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff();
+          const double tol = b.continued ? kContinuedVsExactTol_N : kIpoptVsExactTol_N;
+          EXPECT_LE(diff, tol) << (b.continued ? "continued" : "solved") << ": expected the exact optimum within "
+                               << tol << " N, found " << diff << " N off\n" << context;
+          EXPECT_LE(b.wrench_residual_N, b.continued ? kExactResidualTol_N : kIpoptResidualTol_N) << context;
+          (b.continued ? worst_continued : worst_solved) =
+              std::max(b.continued ? worst_continued : worst_solved, diff);
+          ++(b.continued ? continued : solved);
+          if (b.continued && (b.tensions_N.array() == limits.max_N).any()) ++at_max;
+          const auto e = ex->allocate(p.S, p.W, near);
+          EXPECT_FALSE(e.continued);
+          EXPECT_TRUE((e.tensions_N.array() == a.tensions_N.array()).all()) << context;
+        }
+        std::cout << "[ info     ] " << n << " cables, T_max " << limits.max_N << " N, near = pose k - " << offset
+                  << ": " << continued << " continued (worst " << worst_continued << " N), " << solved
+                  << " solved (worst " << worst_solved << " N)\n";
+        EXPECT_GE(solved, 1) << "no pose needed a solve: the certificate was never tested against a change";
+        if (offset == 1) {
+          EXPECT_GE(continued, 0.8 * (continued + solved))
+              << "neighbouring poses share active sets: expected >= 80 % of " << continued + solved
+              << " continued, found " << continued;
+        }
+      }
+    }
+    if (std::isfinite(limits.max_N)) {
+      EXPECT_GE(at_max, 1) << "no continued answer had a cable at T_max";
+    }
+  }
+  // A near answer that is not Optimal, or of another size, is no hint.
+  const TensionLimits limits{1.0, kInf};
+  const auto ip = cddr::makeIpoptAllocator(limits);
+  const auto p = circleProblems(3, 8)[0];
+  AllocationResult near = ip->allocate(p.S, p.W);
+  near.status = AllocationStatus::Infeasible;
+  EXPECT_FALSE(ip->allocate(p.S, p.W, near).continued);
+  near.status = AllocationStatus::Optimal;
+  near.tensions_N.conservativeResize(2);
+  EXPECT_FALSE(ip->allocate(p.S, p.W, near).continued);
+}
+
 // Ipopt's algorithm objects are built on the first solve of a structure and
 // reused for later solves of it (allocator_ipopt.cpp). Whatever came before,
 // every answer must be the one a fresh allocator gives for that problem
@@ -1586,6 +1669,45 @@ TEST(PlatformAllocation, IpoptSeededAndColdAgreeWithExactAlongAPath) {
     std::cout << "[ info     ] " << n << "-cable platform: " << iterated << " of " << path.size()
               << " seeded solves iterated; worst |T_ipopt - T_exact| seeded " << worst_seeded << " N, cold "
               << worst_cold << " N (tolerance " << kIpoptVsExactTol_N << " N)\n";
+  }
+}
+
+// The 3-row problems of a platform: allocate(S, W, near) along a path, near
+// = the previous pose's answer (as above), and on a zero moment row (rank 2:
+// S_F S_F^T is singular, the certificate must refuse and leave the problem
+// to Ipopt's rank-deficient path).
+TEST(PlatformAllocation, IpoptContinuesANearbyActiveSetOnlyWhereItIsTheOptimum) {
+  const TensionLimits limits{1.0, 60.0};
+  for (const int n : {4, 8}) {
+    const auto ex = exact(limits);
+    const auto ip = cddr::makeIpoptAllocator(limits);
+    const auto path = cddr_test::platformPath(cddr_test::evenPlatform(n), 240);
+    AllocationResult near = ip->allocate(path.back().S, path.back().W);
+    int continued = 0, solved = 0;
+    for (size_t k = 0; k < path.size(); ++k) {
+      const auto& p = path[k];
+      const auto a = ex->allocate(p.S, p.W);
+      const auto b = ip->allocate(p.S, p.W, near);
+      const std::string context = "n = " + std::to_string(n) + ", pose " + std::to_string(k) + ": exact " +
+                                  vec(a.tensions_N) + ", found " + vec(b.tensions_N);
+      ASSERT_EQ(a.status, AllocationStatus::Optimal) << context;
+      ASSERT_EQ(b.status, AllocationStatus::Optimal) << context;
+      const double tol = b.continued ? kContinuedVsExactTol_N : kIpoptVsExactTol_N;
+      EXPECT_LE((a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff(), tol) << context << " (tolerance " << tol << " N)";
+      ++(b.continued ? continued : solved);
+      near = b;
+    }
+    std::cout << "[ info     ] " << n << "-cable platform path: " << continued << " continued, " << solved
+              << " solved\n";
+    EXPECT_GE(continued, 200) << "expected most of 240 neighbouring poses continued";
+    // Zero moment row: rank 2, never continued; the answer is the 2-row one.
+    TensionAllocator::StructureMatrix3 S = path[0].S;
+    S.row(2).setZero();
+    const Eigen::Vector3d W(path[0].W.x(), path[0].W.y(), 0.0);
+    const auto flat = ip->allocate(S, W, ip->allocate(S, W));
+    EXPECT_FALSE(flat.continued);
+    const auto two = ex->allocate(StructureMatrix(S.topRows<2>()), Vec2(W.head<2>()));
+    EXPECT_LE((flat.tensions_N - two.tensions_N).cwiseAbs().maxCoeff(), kIpoptVsExactTol_N);
   }
 }
 

@@ -363,6 +363,57 @@ TEST(Integrators, AutoPicksRk3OnlyWhereTicksBoundItsStepsAndTheSummarySaysWhich)
       << " evaluations, expected fewer than 0.7 x";
 }
 
+// ------------------------------------------- allocations anchored per step
+
+// allocator.anchor_per_step (SimbodyPlantOptions::anchor_allocations): one
+// full Ipopt allocation per integrator step, whose active set the step's
+// other evaluations continue where it certifies as optimal. Every continued
+// tension is the optimum (allocator_continuation.hpp), so the run must be
+// the run of a full solve at every evaluation, to round-off of the
+// allocations: on the stiffest paper case (torque reading, K_P 2000 N m/m =
+// 40000 N/m at the cable; 2 slack and 2 taut events) and a 4-cable force
+// case, positions within 1e-9 m (issue 15's "unchanged" bound; measured
+// 1e-12 and 1e-11 m) and commanded tensions within 1e-5 N (40000 N/m x 1e-9 m
+// = 4e-5 N would follow from that bound; measured 2.6e-7 N). And it must save
+// what it is for: most evaluations continued (measured 86 and 88 %), full
+// solves about one per step.
+TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
+  for (const char* file : {"/scenarios/paper/torque/three_cable_feedforward_torque.yaml",
+                           "/scenarios/paper/four_cable_feedforward.yaml"}) {
+    auto run = [&](bool anchored) {
+      return runner::runScenario(scenario::loadScenario(
+          sourceDir() + file, {std::string("allocator.anchor_per_step=") + (anchored ? "true" : "false")}));
+    };
+    const auto full = run(false), anchored = run(true);
+    ASSERT_TRUE(full.summary.completed && anchored.summary.completed) << file;
+    ASSERT_EQ(full.result.samples.size(), anchored.result.samples.size()) << file;
+    EXPECT_EQ(full.summary.continued_allocations, 0) << file;
+    double worst_X = 0, worst_T = 0;
+    for (size_t k = 0; k < full.result.samples.size(); ++k) {
+      const PlantSample &a = full.result.samples[k], &b = anchored.result.samples[k];
+      worst_X = std::max(worst_X, (a.X - b.X).norm());
+      worst_T = std::max(worst_T, (a.control.tension_cmd_N - b.control.tension_cmd_N).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LE(worst_X, 1e-9) << file << ": largest |X difference| " << worst_X << " m, tolerance 1e-9 m";
+    EXPECT_LE(worst_T, 1e-5) << file << ": largest commanded tension difference " << worst_T
+                             << " N, tolerance 1e-5 N";
+    EXPECT_EQ(anchored.summary.slack_events, full.summary.slack_events) << file;
+    const long solves = anchored.summary.control_evaluations - anchored.summary.continued_allocations;
+    EXPECT_GE(anchored.summary.continued_allocations, 0.8 * anchored.summary.control_evaluations)
+        << file << ": " << anchored.summary.continued_allocations << " of " << anchored.summary.control_evaluations
+        << " evaluations continued, expected >= 80 %";
+    // One a step, plus one where the active set changes within a step
+    // (slack and taut events, the reference's discontinuities at t = 0 and
+    // at the end): measured 1.08 and 1.53 a step.
+    EXPECT_LE(solves, 2 * anchored.summary.integrator_steps)
+        << file << ": " << solves << " full solves for " << anchored.summary.integrator_steps
+        << " steps, expected about one a step (<= 2 x)";
+    std::cout << "[ info     ] " << file << ": |dX| " << worst_X << " m, |dT_cmd| " << worst_T << " N; "
+              << solves << " solves for " << anchored.summary.integrator_steps << " steps, "
+              << anchored.summary.continued_allocations << " continued\n";
+  }
+}
+
 // ------------------------------------------------ runs that fail part-way
 
 scenario::Scenario reducedScenario(const std::vector<std::string>& more) {

@@ -41,6 +41,7 @@ inline AllocationResult solverFailed(Eigen::VectorXd tensions_N) {
 template <class Derived>
 class RowTemplatedAllocator : public TensionAllocator {
  public:
+  using TensionAllocator::allocate;  // the `near` overloads, unless Derived overrides them
   AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S,
                             const Eigen::Vector2d& W) const final {
     return self().template allocateWithLimits<2>(S, W);

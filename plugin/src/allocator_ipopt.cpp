@@ -51,6 +51,7 @@
 #include "cddr/allocator.hpp"
 
 #include "allocator_bounds.hpp"
+#include "allocator_continuation.hpp"
 #include "allocator_rank.hpp"
 
 #include <IpIpoptApplication.hpp>
@@ -66,6 +67,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -400,6 +402,18 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
   const TensionLimits& limits() const override { return m_limits; }
   std::string name() const override { return "ipopt"; }
 
+  // The `near` overloads: near's active set continued when it certifies
+  // (allocator_continuation.hpp), else a full Ipopt solve.
+  using detail::RowTemplatedAllocator<IpoptAllocator>::allocate;
+  AllocationResult allocate(const StructureMatrixR<2>& S, const Eigen::Vector2d& W,
+                            const AllocationResult& near) const override {
+    return allocateNear<2>(S, W, near);
+  }
+  AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W,
+                            const AllocationResult& near) const override {
+    return allocateNear<3>(S, W, near);
+  }
+
  private:
   friend detail::RowTemplatedAllocator<IpoptAllocator>;
 
@@ -412,6 +426,14 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
     }
     return solveBox(S, W, Eigen::VectorXd::Constant(n, m_limits.min_N),
                     Eigen::VectorXd::Constant(n, m_limits.max_N), /*per_call=*/false);
+  }
+
+  template <int R>
+  AllocationResult allocateNear(const StructureMatrixR<R>& S, const VecR<R>& W, const AllocationResult& near) const {
+    if (S.allFinite() && W.allFinite())
+      if (std::optional<AllocationResult> continued = detail::continueActiveSet<R>(S, W, m_limits, near))
+        return *std::move(continued);
+    return allocateWithLimits<R>(S, W);
   }
 
   template <int R>

@@ -68,7 +68,7 @@ VecN CartesianController::measureAngles(double t, const VecN& beta) const {
 
 // Fig. 4, one stage per line (controller_stages.hpp).
 ControlOutput CartesianController::compute(double t, const VecN& beta_true, const VecN& betad_true,
-                                           const ControlOutput* previous) const {
+                                           const ControlOutput* previous, const ControlOutput* near) const {
   const detail::ControllerStages& stage = *m_stages;
   const Robot& robot = *m_robot;
   ControlOutput out;
@@ -89,7 +89,7 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
     }
   }
   if (stage.allocation == Allocation::Static)                   // W -> T, tau
-    detail::allocateStatic(robot, *m_allocator, out);
+    detail::allocateStatic(robot, *m_allocator, out, near);
   else
     detail::allocateDynamic(robot, *m_allocator, m_params, out);
   stage.limits.apply(out);                                      // motor torque limits

@@ -220,13 +220,29 @@ std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& p
 
 // --------------------------------------------------------------- allocation
 
-void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out) {
-  AllocationResult alloc =
-      robot.hasPlatform()
-          ? allocator.allocate(TensionAllocator::StructureMatrix3(robot.structureMatrix(estimatedPose(robot, out))),
-                               Eigen::Vector3d(out.wrench_N.x(), out.wrench_N.y(), out.moment_N))
-          : allocator.allocate(robot.structureMatrix(out.X_hat), out.wrench_N);
+namespace {
+/// The allocation part of an output, as the allocator's `near` argument.
+AllocationResult nearAllocation(const ControlOutput& near) {
+  AllocationResult result;
+  result.tensions_N = near.tension_cmd_N;
+  result.status = near.status;
+  return result;
+}
+}  // namespace
+
+void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out,
+                    const ControlOutput* near) {
+  AllocationResult alloc;
+  if (robot.hasPlatform()) {
+    const TensionAllocator::StructureMatrix3 S(robot.structureMatrix(estimatedPose(robot, out)));
+    const Eigen::Vector3d W(out.wrench_N.x(), out.wrench_N.y(), out.moment_N);
+    alloc = near ? allocator.allocate(S, W, nearAllocation(*near)) : allocator.allocate(S, W);
+  } else {
+    const auto S = robot.structureMatrix(out.X_hat);
+    alloc = near ? allocator.allocate(S, out.wrench_N, nearAllocation(*near)) : allocator.allocate(S, out.wrench_N);
+  }
   out.status = alloc.status;
+  out.allocation_continued = alloc.continued;
   out.tau_Nm = robot.radii().cwiseProduct(alloc.tensions_N);
   out.tension_cmd_N = std::move(alloc.tensions_N);
 }

@@ -156,7 +156,8 @@ class SimbodyRun final : public detail::SteppedPlant {
   SimbodyRun(const Robot& robot, const std::shared_ptr<const CartesianController>& controller, const VecN& tau,
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
       : m_b(build(robot, controller, tau, plantOptions)),
-        m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_guard(*m_b->cables) {
+        m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_guard(*m_b->cables),
+        m_anchorAllocations(plantOptions.anchor_allocations && m_b->controlled && !m_b->motors.isSampled()) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
     const Reference start = controller ? controller->trajectory().at(0) : Reference{};
@@ -288,6 +289,7 @@ class SimbodyRun final : public detail::SteppedPlant {
     handlePendingEvent();
     result.events = m_b->cables->getEvents(m_integ->getState());
     result.control_evaluations = m_b->controlled ? m_b->motors.getNumEvaluations() : 0;
+    result.continued_allocations = m_b->controlled ? m_b->motors.getNumContinuedAllocations() : 0;
     result.integrator_steps = m_integ->getNumStepsTaken();
     result.integrator_evaluations = m_integ->getNumRealizations();
   }
@@ -309,6 +311,7 @@ class SimbodyRun final : public detail::SteppedPlant {
   // (realized through Acceleration, as the integrator needs it anyway).
   void keepStepStart() {
     const State& s = m_integ->getAdvancedState();
+    if (m_anchorAllocations) m_b->motors.beginStep(s);
     m_b->system.realize(s, Stage::Acceleration);
     m_prev.t = s.getTime();
     m_prev.y = s.getY();
@@ -326,6 +329,7 @@ class SimbodyRun final : public detail::SteppedPlant {
   State m_sample;               // the interpolated sample's state
   bool m_sampleStale = true;    // its discrete variables are out of date
   simbody::TensionDipGuard m_guard;  // a step limit for rigid cables
+  bool m_anchorAllocations = false;  // SimbodyPlantOptions::anchor_allocations, with a continuous controller
 };
 
 SimulationResult run(const Robot& robot, const std::shared_ptr<const CartesianController>& controller,

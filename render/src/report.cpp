@@ -399,7 +399,7 @@ const char* kPaperCaseRule =
     "<b>May differ</b>, since they leave the paper's setup as it is: <code>controller.feedforward</code> (it tells the "
     "cases apart), <code>controller.virtual_input</code> (force or torque reading of eq. 14; runs are paired only "
     "with runs of the same reading), <code>simulation.model</code> (plant) and <code>simulation.accuracy</code>, "
-    "<code>allocator.method</code> and <code>allocator.ipopt_seed_from_exact</code>, everything under "
+    "<code>allocator.method</code> and <code>allocator.ipopt_seed_from_exact</code>, <code>allocator.anchor_per_step</code>, everything under "
     "<code>output</code> (sample rate, video), <code>name</code>, <code>description</code>, and keys without effect "
     "here: <code>robot.cable.stiffness_EA</code> and <code>damping</code> (rigid cables), "
     "<code>robot.pulley.coulomb_speed</code> (no Coulomb friction), <code>controller.noise_seed</code> (no noise). "

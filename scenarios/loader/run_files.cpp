@@ -259,6 +259,9 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     real("peak_tension_rate_Nps", "N/s", "largest tension rate over the cables (between consecutive samples)",
          &Summary::peak_tension_rate_Nps);
     n.push_back({"control_evaluations", "", "controller evaluations", nullptr, nullptr, &Summary::control_evaluations});
+    n.push_back({"continued_allocations", "",
+                 "of those, allocations that continued the integrator step's anchor without a solve", nullptr,
+                 nullptr, &Summary::continued_allocations});
     n.push_back({"integrator_steps", "", "steps of the plant's integrator", nullptr, nullptr, &Summary::integrator_steps});
     n.push_back({"integrator_evaluations", "", "evaluations of the equations of motion by the plant's integrator",
                  nullptr, nullptr, &Summary::integrator_evaluations});

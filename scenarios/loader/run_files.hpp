@@ -198,6 +198,7 @@ struct Summary {
   int limited_samples = 0;
   double max_acceleration_shortfall_mps2 = 0;
   long control_evaluations = 0;
+  long continued_allocations = 0;   ///< of those, allocations without a solve (the step's anchor continued)
   long integrator_steps = 0;        ///< the plant integrator's steps
   long integrator_evaluations = 0;  ///< its evaluations of the equations of motion
   /// Drivetrain figures, motor i at motors[i]; and each figure's largest value

@@ -29,6 +29,7 @@
 #include <cddr/allocator.hpp>
 #include <cddr/plant.hpp>
 #include <cddr/robot.hpp>
+#include <cddr/simbody_plant.hpp>
 
 #include <array>
 #include <limits>
@@ -201,6 +202,11 @@ struct AllocatorConfig {
                                   ///< ipopt only: start Ipopt at the exact
                                   ///< solver's optimum instead of a cold start
                                   ///< (see the README's benchmarks for the cost)
+  bool anchor_per_step = SimbodyPlantOptions{}.anchor_allocations;
+                                  ///< Simbody plant, continuous control: one full
+                                  ///< allocation per integrator step, its active
+                                  ///< set continued by the step's stages where it
+                                  ///< certifies as optimal
 };
 
 struct SimulationConfig {

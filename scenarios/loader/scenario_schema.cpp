@@ -403,6 +403,12 @@ std::vector<Field> table() {
                       "`ipopt` only: start Ipopt at the exact solver's optimum (nudged inside the bounds); Ipopt "
                       "then verifies it and iterates on if it is not optimal. `false` = an independent cold start "
                       "(~60x slower, see the README's benchmarks)"));
+  t.push_back(boolean("allocator.anchor_per_step", CDDR_MEMBER(bool, allocator.anchor_per_step),
+                      "Simbody plant, continuous control: one full allocation at the start of each integrator "
+                      "step; the step's other evaluations reuse its active set (which cables sit at a bound) "
+                      "where that passes the exact optimality test, else solve in full. Same tensions to the "
+                      "solver's tolerance; saves most of Ipopt's solves (`exact` is as fast either way). "
+                      "`false` = a full allocation at every evaluation"));
 
   // ------------------------------------------------------------ simulation
   t.push_back(choice("simulation.model", plantModels(), CDDR_MEMBER(std::string, simulation.model), "plant"));

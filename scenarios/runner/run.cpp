@@ -216,6 +216,7 @@ std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<co
   options.cable.stiffness_EA_N = s.robot.cable.stiffness_EA;
   options.cable.damping_Nspm = s.robot.cable.damping;
   options.integrator = simbodyIntegrator(s);
+  options.anchor_allocations = s.allocator.anchor_per_step;
   return std::make_unique<SimbodyPlant>(controller, options);
 }
 
@@ -305,6 +306,7 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
   sum.completed = r.completed;
   sum.failure = r.failure;
   sum.control_evaluations = r.control_evaluations;
+  sum.continued_allocations = r.continued_allocations;
   sum.integrator_steps = r.integrator_steps;
   sum.integrator_evaluations = r.integrator_evaluations;
   sum.wall_time_s = wall;

@@ -3,11 +3,14 @@
 // allocator and controller rate. Counter "realtime" = simulated s / wall s.
 //
 // The shipped paper scenarios run the Simbody plant with the Ipopt allocator
-// and continuous control (the controller, and so one Ipopt solve, at every
-// integrator stage: counter control_evals). Goal: those runs at >= 2x real
-// time. The machine is shared and its load varies, so read an Ipopt row
-// against the exact-allocator row of the same plant, rate and cable count
-// from the same run: they differ only in the allocator.
+// and continuous control (the controller at every integrator stage: counter
+// control_evals; one full Ipopt solve per integrator step, the stages
+// continuing its active set: allocator.anchor_per_step, counter solves).
+// Goal: those runs at >= 2x real time (issue 9). The machine is shared and
+// its load varies, so read an Ipopt row against the exact-allocator row of
+// the same case from the same run: they differ only in the allocator.
+// BM_ShippedPaperCase runs the eight shipped files as they are, with only
+// the allocator (and anchoring) changed.
 #include "run.hpp"
 
 #include <benchmark/benchmark.h>
@@ -66,6 +69,40 @@ BENCHMARK(BM_PaperRun)
     ->Args({1, 0, 1000, 4})
     ->Args({1, 0, 0, 4})
     ->Args({1, 1, 0, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// args: case (0-7: the shipped scenarios below), allocator (0 exact, 1 ipopt
+// anchored per step, as shipped; 2 ipopt, a full solve at every evaluation).
+void BM_ShippedPaperCase(benchmark::State& state) {
+  static const char* const kCases[] = {
+      "three_cable_feedforward",          "three_cable_no_feedforward",
+      "four_cable_feedforward",           "four_cable_no_feedforward",
+      "torque/three_cable_feedforward_torque", "torque/three_cable_no_feedforward_torque",
+      "torque/four_cable_feedforward_torque",  "torque/four_cable_no_feedforward_torque"};
+  const std::string name = kCases[state.range(0)];
+  const long mode = state.range(1);
+  const auto s = cddr::scenario::loadScenario(
+      sourceDir() + "/scenarios/paper/" + name + ".yaml",
+      {std::string("allocator.method=") + (mode ? "ipopt" : "exact"),
+       std::string("allocator.anchor_per_step=") + (mode == 2 ? "false" : "true")});
+  long evaluations = 0, continued = 0;
+  for (auto _ : state) {
+    const auto out = cddr::runner::runScenario(s);
+    if (!out.summary.completed) state.SkipWithError(out.summary.failure.c_str());
+    evaluations = out.summary.control_evaluations;
+    continued = out.summary.continued_allocations;
+    benchmark::DoNotOptimize(out.summary.peak_error_m);
+  }
+  state.SetLabel(name + (mode == 0 ? ", exact" : mode == 1 ? ", ipopt anchored" : ", ipopt every evaluation"));
+  state.counters["realtime"] = benchmark::Counter(
+      s.simulation.duration * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["control_evals"] = static_cast<double>(evaluations);
+  state.counters["solves"] = static_cast<double>(evaluations - continued);
+}
+BENCHMARK(BM_ShippedPaperCase)
+    ->ArgNames({"case", "allocator"})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

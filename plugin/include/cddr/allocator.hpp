@@ -61,11 +61,14 @@ struct AllocationResult {
   double wrench_residual_N = 0;  ///< ||S T - W||
   int iterations = 0;            ///< solver iterations (active-set changes or
                                  ///< interior-point iterations)
+  bool continued = false;        ///< found by continuing a nearby answer's
+                                 ///< active set (allocate(S, W, near)), no solve
 };
 
 /// Interface of every tension allocator. Implementations are stateless between
-/// calls (no warm start that would make results depend on call history), so
-/// one object may be shared by the plants and the controller.
+/// calls (no warm start that would make results depend on call history; the
+/// `near` overloads take their hint as an argument), so one object may be
+/// shared by the plants and the controller.
 class TensionAllocator {
  public:
   /// 3 x n: force rows and moment row, eq. (6) for a platform.
@@ -93,6 +96,27 @@ class TensionAllocator {
   virtual AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W) const = 0;
   virtual AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W,
                                     const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const = 0;
+  /// allocate(S, W) offered `near`: the answer to a nearby problem of the
+  /// same cables and limits (the controller offers the start of the
+  /// integrator step that an evaluation belongs to). The answer is
+  /// allocate(S, W)'s to the solver's tolerance, whatever `near` is. An
+  /// allocator whose solve is costly (Ipopt) first solves S T = W with
+  /// near's bound cables held at their bounds and keeps that only if it meets
+  /// every KKT condition without tolerance (free tensions strictly inside
+  /// the box, bound multipliers of the right sign: the unique optimum of the
+  /// strictly convex QP), marked `continued`; else it solves in full. The
+  /// default, for allocators as cheap as that test (exact), solves.
+  virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S, const Eigen::Vector2d& W,
+                                    const AllocationResult& near) const {
+    (void)near;
+    return allocate(S, W);
+  }
+  virtual AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W,
+                                    const AllocationResult& near) const {
+    (void)near;
+    return allocate(S, W);
+  }
+
   virtual const TensionLimits& limits() const = 0;
   virtual std::string name() const = 0;
 };

@@ -125,6 +125,7 @@ struct ControlOutput {
   VecN tau_Nm;                   ///< motor torques tau = R T, N m
   AllocationStatus status = AllocationStatus::Optimal;
   // ---- Beyond the paper
+  bool allocation_continued = false;  ///< T continued a nearby output's active set (no solve; see compute)
   double t_s = 0;                ///< time of the reading, s
   VecN beta_measured_rad;        ///< the angles fed to forward kinematics (after noise/quantisation)
   VecN betad_measured_radps;     ///< the rates fed back (exact or differenced), rad/s
@@ -166,8 +167,13 @@ class CartesianController {
   /// time t (s). Pure: no state is kept between calls. `previous`: the
   /// output of the previous control sample (nullptr at the first), whose
   /// reading the Differenced rate measurement needs; ignored otherwise.
+  /// `near` (may be null): an output at a nearby instant (the start of the
+  /// integrator step this evaluation belongs to), offered to the static
+  /// allocation as TensionAllocator::allocate(S, W, near): the answer is the
+  /// same to the allocator's tolerance, found without a solve when near's
+  /// active set still holds (ControlOutput::allocation_continued).
   ControlOutput compute(double t_s, const VecN& beta_rad, const VecN& betad_radps,
-                        const ControlOutput* previous = nullptr) const;
+                        const ControlOutput* previous = nullptr, const ControlOutput* near = nullptr) const;
 
   /// The encoder reading at t of the true angles beta: beta + noise, quantised.
   /// Identity with the default parameters.

@@ -45,6 +45,13 @@ enum class SimbodyIntegrator { RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg
 /// The plant's options: those of its cable set and the integrator.
 struct SimbodyPlantOptions : CableSetOptions {
   SimbodyIntegrator integrator = SimbodyIntegrator::RungeKuttaMerson;
+  /// Continuous control: one full allocation at the start of each integrator
+  /// step, whose active set the step's stages and samples continue where it
+  /// certifies as optimal (ControllerForce::beginStep). Same answers to the
+  /// allocator's tolerance; what it saves is the cost of Ipopt's solves
+  /// (the exact allocator ignores the hint). False: a full allocation at
+  /// every evaluation.
+  bool anchor_allocations = true;
 };
 
 class SimbodyPlant final : public Plant {

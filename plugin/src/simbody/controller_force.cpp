@@ -46,20 +46,33 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
     return SimTK::Value<ControlOutput>::updDowncast(m_forces.updDiscreteVariable(s, m_heldIndex)).upd();
   }
   // The controller reads only the encoders: pulley angles and rates.
-  ControlOutput evaluate(const State& s, const ControlOutput* previous) const {
+  ControlOutput evaluate(const State& s, const ControlOutput* previous, const ControlOutput* near = nullptr) const {
     ++m_evaluations;
-    return m_controller->compute(s.getTime(), m_encoders.getAngles(s), m_encoders.getRates(s), previous);
+    ControlOutput out =
+        m_controller->compute(s.getTime(), m_encoders.getAngles(s), m_encoders.getRates(s), previous, near);
+    if (out.allocation_continued) ++m_continued;
+    return out;
   }
   // Continuous control: the output at this state (time, angles, rates),
   // computed once and kept in the State's cache until the state changes, so
-  // the force and a sample of one state share one evaluation.
+  // the force and a sample of one state share one evaluation. The anchor
+  // (beginStep), if any, is offered to the allocation; an allocation that
+  // had to be solved in full (the active set changed within the step)
+  // becomes the anchor for the rest of the step.
   const ControlOutput& continuousOutput(const State& s) const {
     auto& cached = SimTK::Value<ControlOutput>::updDowncast(m_forces.updCacheEntry(s, m_outputIndex));
     if (!m_forces.isCacheValueRealized(s, m_outputIndex)) {
-      cached.upd() = evaluate(s, nullptr);
+      cached.upd() = evaluate(s, nullptr, m_anchor ? &*m_anchor : nullptr);
+      if (m_anchor && !cached.get().allocation_continued) m_anchor = cached.get();
       m_forces.markCacheValueRealized(s, m_outputIndex);
     }
     return cached.get();
+  }
+  // A full evaluation at the step's start, kept as the anchor.
+  void beginStep(const State& s) const {
+    if (sampled()) return;
+    m_forces.getMultibodySystem().realize(s, Stage::Velocity);
+    m_anchor = evaluate(s, nullptr);
   }
   const ControlOutput& output(const State& s) const { return sampled() ? held(s) : continuousOutput(s); }
 
@@ -74,6 +87,7 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
     updHeld(s) = evaluate(s, nullptr);
   }
   long evaluations() const { return m_evaluations; }
+  long continued() const { return m_continued; }
 
  private:
   SimTK::GeneralForceSubsystem& m_forces;
@@ -83,6 +97,11 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
   mutable SimTK::DiscreteVariableIndex m_heldIndex;  // set once in realizeTopology
   mutable SimTK::CacheEntryIndex m_outputIndex;      // set once in realizeTopology
   mutable long m_evaluations = 0;                     // a counter for reports, not state
+  mutable long m_continued = 0;                       // of those, allocations continued (ditto)
+  // The last beginStep's output: a hint for the allocations of the step's
+  // stages, never an input of the physics (a continued allocation is the
+  // optimum, or it is solved), so it is not part of the State.
+  mutable std::optional<ControlOutput> m_anchor;
 };
 
 namespace {
@@ -139,5 +158,7 @@ ControlOutput ControllerForce::evaluate(const State& s, const ControlOutput* pre
   return impl().evaluate(s, previous);
 }
 long ControllerForce::getNumEvaluations() const { return impl().evaluations(); }
+long ControllerForce::getNumContinuedAllocations() const { return impl().continued(); }
+void ControllerForce::beginStep(const State& s) const { impl().beginStep(s); }
 
 }  // namespace cddr::simbody

@@ -58,6 +58,18 @@ class ControllerForce : public SimTK::Force::Custom {
   ControlOutput evaluate(const SimTK::State& s, const ControlOutput* previous = nullptr) const;
   /// Controller evaluations so far, for reports (not part of the State).
   long getNumEvaluations() const;
+  /// Continuous control: `s` starts an integrator step. Evaluates the
+  /// controller there with a full allocation and keeps that output as the
+  /// step's anchor: the outputs of later States (the step's stages, samples
+  /// inside it) offer it to the allocator (CartesianController::compute's
+  /// `near`), which for Ipopt skips the solve wherever the anchor's active
+  /// set still certifies as optimal. The answers are the same to the
+  /// allocator's tolerance; without calls to this, every output is a full
+  /// allocation. One extra evaluation per call; ignored under sample-and-hold.
+  void beginStep(const SimTK::State& s) const;
+  /// Of getNumEvaluations(), those whose allocation continued the anchor's
+  /// active set without a solve.
+  long getNumContinuedAllocations() const;
 
   class Impl;
 
