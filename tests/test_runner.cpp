@@ -375,7 +375,7 @@ TEST(Integrators, AutoPicksRk3OnlyWhereTicksBoundItsStepsAndTheSummarySaysWhich)
 // case, positions within 1e-9 m (issue 15's "unchanged" bound; measured
 // 1e-12 and 1e-11 m) and commanded tensions within 1e-5 N (40000 N/m x 1e-9 m
 // = 4e-5 N would follow from that bound; measured 2.6e-7 N). And it must save
-// what it is for: most evaluations continued (measured 86 and 88 %), full
+// what it is for: most evaluations continued (measured 86 and 85 %), full
 // solves about one per step.
 TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
   for (const char* file : {"/scenarios/paper/torque/three_cable_feedforward_torque.yaml",
@@ -402,16 +402,46 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
     EXPECT_GE(anchored.summary.continued_allocations, 0.8 * anchored.summary.control_evaluations)
         << file << ": " << anchored.summary.continued_allocations << " of " << anchored.summary.control_evaluations
         << " evaluations continued, expected >= 80 %";
-    // One a step, plus one where the active set changes within a step
-    // (slack and taut events, the reference's discontinuities at t = 0 and
-    // at the end): measured 1.08 and 1.53 a step.
-    EXPECT_LE(solves, 2 * anchored.summary.integrator_steps)
+    // One a step, plus one at each evaluation of a step inside which the
+    // active set changes (slack and taut events, the reference's jumps at
+    // t = 0 and at the end): measured 1.12 and 1.94 a step (a count, not a
+    // timing).
+    EXPECT_LE(solves, 2.5 * anchored.summary.integrator_steps)
         << file << ": " << solves << " full solves for " << anchored.summary.integrator_steps
-        << " steps, expected about one a step (<= 2 x)";
+        << " steps, expected about one a step (<= 2.5 x)";
     std::cout << "[ info     ] " << file << ": |dX| " << worst_X << " m, |dT_cmd| " << worst_T << " N; "
               << solves << " solves for " << anchored.summary.integrator_steps << " steps, "
               << anchored.summary.continued_allocations << " continued\n";
   }
+}
+
+// The anchor is set only at step starts, so what an evaluation returns
+// depends on its own state and its step, never on which samples were
+// evaluated: the anchored Ipopt run sampled at 1000 and 200 Hz must give
+// the same rows, bit for bit, at their 201 common instants. (When a solve
+// inside a step became the anchor, a sample's own solve could: 2 rows
+// differed in the last printed digit of a torque.)
+TEST(AnchoredAllocations, OutputSamplingDoesNotChangeAnyLoggedValue) {
+  auto run = [&](double sample_hz) {
+    return runner::runScenario(scenario::loadScenario(sourceDir() + "/scenarios/paper/four_cable_feedforward.yaml",
+                                                      {"output.sample_hz=" + std::to_string(sample_hz)}));
+  };
+  const auto fine = run(1000), coarse = run(200);
+  ASSERT_EQ(fine.result.samples.size(), 1001u);
+  ASSERT_EQ(coarse.result.samples.size(), 201u);
+  int differing = 0;
+  for (size_t k = 0; k < coarse.result.samples.size(); ++k) {
+    const PlantSample &a = fine.result.samples[5 * k], &b = coarse.result.samples[k];
+    ASSERT_EQ(a.t_s, b.t_s);
+    const bool same = a.X == b.X && a.Xd == b.Xd && a.tension_N == b.tension_N &&
+                      a.control.tension_cmd_N == b.control.tension_cmd_N && a.control.tau_Nm == b.control.tau_Nm;
+    if (!same) {
+      ++differing;
+      ADD_FAILURE() << "t = " << a.t_s << " s: 1000 Hz T_cmd " << a.control.tension_cmd_N.transpose()
+                    << ", 200 Hz T_cmd " << b.control.tension_cmd_N.transpose() << " (expected equal bit for bit)";
+    }
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 // ------------------------------------------------ runs that fail part-way

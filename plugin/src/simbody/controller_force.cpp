@@ -56,14 +56,16 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
   // Continuous control: the output at this state (time, angles, rates),
   // computed once and kept in the State's cache until the state changes, so
   // the force and a sample of one state share one evaluation. The anchor
-  // (beginStep), if any, is offered to the allocation; an allocation that
-  // had to be solved in full (the active set changed within the step)
-  // becomes the anchor for the rest of the step.
+  // (beginStep), if any, is offered to the allocation. Only beginStep sets
+  // it: an evaluation's answer then depends on its own state and the step's
+  // start alone, never on which other states (samples) were evaluated, so
+  // the output rate cannot change a logged value (a solve where the active
+  // set changed inside the step does not become the anchor: it costs a few
+  // more solves, measured 4 % on the paper's 3-cable torque case).
   const ControlOutput& continuousOutput(const State& s) const {
     auto& cached = SimTK::Value<ControlOutput>::updDowncast(m_forces.updCacheEntry(s, m_outputIndex));
     if (!m_forces.isCacheValueRealized(s, m_outputIndex)) {
       cached.upd() = evaluate(s, nullptr, m_anchor ? &*m_anchor : nullptr);
-      if (m_anchor && !cached.get().allocation_continued) m_anchor = cached.get();
       m_forces.markCacheValueRealized(s, m_outputIndex);
     }
     return cached.get();
