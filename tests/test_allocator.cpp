@@ -1673,42 +1673,60 @@ TEST(PlatformAllocation, IpoptSeededAndColdAgreeWithExactAlongAPath) {
 }
 
 // The 3-row problems of a platform: allocate(S, W, near) along a path, near
-// = the previous pose's answer (as above), and on a zero moment row (rank 2:
-// S_F S_F^T is singular, the certificate must refuse and leave the problem
-// to Ipopt's rank-deficient path).
+// = the previous pose's answer (as above) or the answer half the path away
+// (a wrong active set, to be refused); every answer the exact optimum, to
+// round-off when continued. And on a zero moment row (rank 2, S_F S_F^T
+// singular): continued as the equivalent 2-row problem, whose answer it
+// must be.
 TEST(PlatformAllocation, IpoptContinuesANearbyActiveSetOnlyWhereItIsTheOptimum) {
-  const TensionLimits limits{1.0, 60.0};
+  // T_max 40 N: every W of the path is reachable in [10, 40] N, and some
+  // least-norm answers reach 40 N.
+  const TensionLimits limits{1.0, 40.0};
+  int at_max = 0;  // continued answers with a cable at T_max
   for (const int n : {4, 8}) {
     const auto ex = exact(limits);
     const auto ip = cddr::makeIpoptAllocator(limits);
     const auto path = cddr_test::platformPath(cddr_test::evenPlatform(n), 240);
-    AllocationResult near = ip->allocate(path.back().S, path.back().W);
-    int continued = 0, solved = 0;
-    for (size_t k = 0; k < path.size(); ++k) {
-      const auto& p = path[k];
-      const auto a = ex->allocate(p.S, p.W);
-      const auto b = ip->allocate(p.S, p.W, near);
-      const std::string context = "n = " + std::to_string(n) + ", pose " + std::to_string(k) + ": exact " +
-                                  vec(a.tensions_N) + ", found " + vec(b.tensions_N);
-      ASSERT_EQ(a.status, AllocationStatus::Optimal) << context;
-      ASSERT_EQ(b.status, AllocationStatus::Optimal) << context;
-      const double tol = b.continued ? kContinuedVsExactTol_N : kIpoptVsExactTol_N;
-      EXPECT_LE((a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff(), tol) << context << " (tolerance " << tol << " N)";
-      ++(b.continued ? continued : solved);
-      near = b;
+    std::vector<AllocationResult> answers;
+    for (const auto& p : path) answers.push_back(ip->allocate(p.S, p.W));
+    for (const size_t offset : {size_t{1}, path.size() / 2}) {
+      int continued = 0, solved = 0;
+      for (size_t k = 0; k < path.size(); ++k) {
+        const auto& p = path[k];
+        const AllocationResult& near = answers[(k + path.size() - offset) % path.size()];
+        const auto a = ex->allocate(p.S, p.W);
+        const auto b = ip->allocate(p.S, p.W, near);
+        const std::string context = "n = " + std::to_string(n) + ", pose " + std::to_string(k) + ", near = pose k - " +
+                                    std::to_string(offset) + ": exact " + vec(a.tensions_N) + ", found " +
+                                    vec(b.tensions_N);
+        ASSERT_EQ(a.status, AllocationStatus::Optimal) << context;
+        ASSERT_EQ(b.status, AllocationStatus::Optimal) << context;
+        const double tol = b.continued ? kContinuedVsExactTol_N : kIpoptVsExactTol_N;
+        EXPECT_LE((a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff(), tol) << context << " (tolerance " << tol
+                                                                            << " N)";
+        ++(b.continued ? continued : solved);
+        if (b.continued && (b.tensions_N.array() == limits.max_N).any()) ++at_max;
+      }
+      std::cout << "[ info     ] " << n << "-cable platform path, near = pose k - " << offset << ": " << continued
+                << " continued, " << solved << " solved\n";
+      if (offset == 1) {
+        EXPECT_GE(continued, 0.8 * path.size()) << "expected most of 240 neighbouring poses continued";
+      } else {
+        EXPECT_GE(solved, 1) << "a wrong active set was never refused";
+      }
     }
-    std::cout << "[ info     ] " << n << "-cable platform path: " << continued << " continued, " << solved
-              << " solved\n";
-    EXPECT_GE(continued, 200) << "expected most of 240 neighbouring poses continued";
-    // Zero moment row: rank 2, never continued; the answer is the 2-row one.
+    // Zero moment row: rank 2; continued as the 2-row problem (Q = the
+    // force rows), whose exact answer it must be.
     TensionAllocator::StructureMatrix3 S = path[0].S;
     S.row(2).setZero();
     const Eigen::Vector3d W(path[0].W.x(), path[0].W.y(), 0.0);
     const auto flat = ip->allocate(S, W, ip->allocate(S, W));
-    EXPECT_FALSE(flat.continued);
+    EXPECT_TRUE(flat.continued);
     const auto two = ex->allocate(StructureMatrix(S.topRows<2>()), Vec2(W.head<2>()));
-    EXPECT_LE((flat.tensions_N - two.tensions_N).cwiseAbs().maxCoeff(), kIpoptVsExactTol_N);
+    EXPECT_LE((flat.tensions_N - two.tensions_N).cwiseAbs().maxCoeff(), kContinuedVsExactTol_N)
+        << "exact " << vec(two.tensions_N) << ", found " << vec(flat.tensions_N);
   }
+  EXPECT_GE(at_max, 1) << "no continued answer had a cable at T_max";
 }
 
 /// Ipopt's applications are shared by the 2- and 3-row problems (the row

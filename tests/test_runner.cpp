@@ -373,8 +373,10 @@ TEST(Integrators, AutoPicksRk3OnlyWhereTicksBoundItsStepsAndTheSummarySaysWhich)
 // allocations: on the stiffest paper case (torque reading, K_P 2000 N m/m =
 // 40000 N/m at the cable; 2 slack and 2 taut events) and a 4-cable force
 // case, positions within 1e-9 m (issue 15's "unchanged" bound; measured
-// 1e-12 and 1e-11 m) and commanded tensions within 1e-5 N (40000 N/m x 1e-9 m
-// = 4e-5 N would follow from that bound; measured 2.6e-7 N). And it must save
+// 1e-12 and 1e-11 m) and commanded tensions within 4e-5 N (what 40000 N/m
+// makes of 1e-9 m; measured 8e-8 N). These cases' Ipopt answers sit within
+// 1e-9 N of the optimum; where Ipopt is looser (torque limits: 5e-5 N from
+// the exact solver) the two runs differ by as much. And it must save
 // what it is for: most evaluations continued (measured 86 and 85 %), full
 // solves about one per step.
 TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
@@ -395,8 +397,8 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
       worst_T = std::max(worst_T, (a.control.tension_cmd_N - b.control.tension_cmd_N).cwiseAbs().maxCoeff());
     }
     EXPECT_LE(worst_X, 1e-9) << file << ": largest |X difference| " << worst_X << " m, tolerance 1e-9 m";
-    EXPECT_LE(worst_T, 1e-5) << file << ": largest commanded tension difference " << worst_T
-                             << " N, tolerance 1e-5 N";
+    EXPECT_LE(worst_T, 4e-5) << file << ": largest commanded tension difference " << worst_T
+                             << " N, tolerance 4e-5 N";
     EXPECT_EQ(anchored.summary.slack_events, full.summary.slack_events) << file;
     const long solves = anchored.summary.control_evaluations - anchored.summary.continued_allocations;
     EXPECT_GE(anchored.summary.continued_allocations, 0.8 * anchored.summary.control_evaluations)
@@ -412,6 +414,29 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
     std::cout << "[ info     ] " << file << ": |dX| " << worst_X << " m, |dT_cmd| " << worst_T << " N; "
               << solves << " solves for " << anchored.summary.integrator_steps << " steps, "
               << anchored.summary.continued_allocations << " continued\n";
+  }
+}
+
+// Anchoring is for allocators whose `near` overloads save work, under static
+// allocation: with the exact allocator, or Ipopt under dynamic allocation,
+// it must do nothing at all (no extra evaluation at the step starts: the
+// runs equal bit for bit, the same evaluation count, nothing continued).
+TEST(AnchoredAllocations, AreOffWhereTheyCannotSaveWork) {
+  for (const auto& [file, method] : {std::pair{"/scenarios/paper/three_cable_feedforward.yaml", "exact"},
+                                     std::pair{"/scenarios/beyond/dynamic_allocation.yaml", "ipopt"}}) {
+    auto run = [&, file = file, method = method](bool anchored) {
+      return runner::runScenario(scenario::loadScenario(
+          sourceDir() + file, {std::string("allocator.method=") + method, "simulation.duration=0.3",
+                               std::string("allocator.anchor_per_step=") + (anchored ? "true" : "false")}));
+    };
+    const auto off = run(false), on = run(true);
+    ASSERT_TRUE(off.summary.completed && on.summary.completed) << file;
+    EXPECT_EQ(on.summary.continued_allocations, 0) << file;
+    EXPECT_EQ(on.summary.control_evaluations, off.summary.control_evaluations) << file;
+    ASSERT_EQ(on.result.samples.size(), off.result.samples.size()) << file;
+    for (size_t k = 0; k < on.result.samples.size(); ++k)
+      ASSERT_EQ(on.result.samples[k].control.tension_cmd_N, off.result.samples[k].control.tension_cmd_N)
+          << file << " at t = " << on.result.samples[k].t_s << " s";
   }
 }
 

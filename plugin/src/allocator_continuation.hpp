@@ -18,11 +18,14 @@
 //     s_i.nu <= T_min          for every cable at T_min (z_L >= 0),
 //     s_i.nu >= T_max          for every cable at T_max (z_U >= 0).
 // Any failure (a free tension at or past a bound, a multiplier of the wrong
-// sign, S_F S_F^T singular to kRankRelTol, a non-finite number) returns
-// nothing, and the caller solves the problem in full. There is no tolerance
-// in the test: an accepted T is the optimum up to the round-off of one R x R
-// solve, the same answer as the exact solver's (to ~1e-12 N) and as Ipopt's
-// (to its tolerance).
+// sign, S_F S_F^T singular to kRankRelTol, a non-finite number, a residual
+// ||S T - W|| above round-off, kResidualRelTol) returns nothing, and the
+// caller solves the problem in full. There is no tolerance in the sign
+// tests: an accepted T is the optimum up to the round-off of one R x R
+// solve of the normal equations, which grows as cond(S_F)^2: ~1e-13 N on
+// the paper's geometries (the exact solver's answer to that round-off, and
+// Ipopt's to its tolerance), ~1e-8 relative on nearly singular platforms
+// (where the exact solver has the same limit).
 #pragma once
 
 #include "allocator_rank.hpp"
@@ -43,6 +46,10 @@ namespace cddr::detail {
 /// the certificate (the caller then solves in full), it cannot change an
 /// accepted answer.
 constexpr double kNearBoundTol = 1e-7;
+/// ||S T - W|| of an accepted answer, relative to ||S|| ||T|| + ||W||: ~5000
+/// times double precision, the round-off of the normal equations at
+/// cond(S_F) ~ 70; worse conditioned answers are left to the full solve.
+constexpr double kResidualRelTol = 1e-12;
 
 template <int R>
 std::optional<AllocationResult> continueActiveSet(const Eigen::Matrix<double, R, Eigen::Dynamic>& S,
@@ -102,6 +109,8 @@ std::optional<AllocationResult> continueActiveSet(const Eigen::Matrix<double, R,
   }
   result.status = AllocationStatus::Optimal;
   result.wrench_residual_N = (S * result.tensions_N - W).norm();
+  if (!(result.wrench_residual_N <= kResidualRelTol * (S.norm() * result.tensions_N.norm() + W.norm())))
+    return std::nullopt;
   result.iterations = 0;
   result.continued = true;
   return result;

@@ -405,6 +405,7 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
   // The `near` overloads: near's active set continued when it certifies
   // (allocator_continuation.hpp), else a full Ipopt solve.
   using detail::RowTemplatedAllocator<IpoptAllocator>::allocate;
+  bool usesNear() const override { return true; }
   AllocationResult allocate(const StructureMatrixR<2>& S, const Eigen::Vector2d& W,
                             const AllocationResult& near) const override {
     return allocateNear<2>(S, W, near);
@@ -430,9 +431,25 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
 
   template <int R>
   AllocationResult allocateNear(const StructureMatrixR<R>& S, const VecR<R>& W, const AllocationResult& near) const {
-    if (S.allFinite() && W.allFinite())
-      if (std::optional<AllocationResult> continued = detail::continueActiveSet<R>(S, W, m_limits, near))
-        return *std::move(continued);
+    if (!S.allFinite() || !W.allFinite()) return allocateWithLimits<R>(S, W);
+    if constexpr (R == 3) {
+      // Rank S < 3 (no moment arms): continue the equivalent 2-row problem,
+      // as solveRankDeficient solves it; a moment that no tension makes is
+      // left to the full solve (Infeasible).
+      Eigen::Matrix<double, 3, 2> Q;
+      if (detail::rankDeficientBasis(S, Q)) {
+        const Eigen::Vector2d W2 = Q.transpose() * W;
+        if ((W - Q * W2).norm() <= m_settings.tolerance)
+          if (std::optional<AllocationResult> continued =
+                  detail::continueActiveSet<2>(StructureMatrixR<2>(Q.transpose() * S), W2, m_limits, near)) {
+            continued->wrench_residual_N = (S * continued->tensions_N - W).norm();
+            return *std::move(continued);
+          }
+        return allocateWithLimits<R>(S, W);
+      }
+    }
+    if (std::optional<AllocationResult> continued = detail::continueActiveSet<R>(S, W, m_limits, near))
+      return *std::move(continued);
     return allocateWithLimits<R>(S, W);
   }
 

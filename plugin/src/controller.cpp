@@ -62,6 +62,10 @@ std::shared_ptr<const CartesianController> CartesianController::withParams(
                                                      params);
 }
 
+bool CartesianController::usesNear() const {
+  return m_stages->allocation == Allocation::Static && m_allocator->usesNear();
+}
+
 VecN CartesianController::measureAngles(double t, const VecN& beta) const {
   return m_stages->sensing.angles(t, beta);
 }

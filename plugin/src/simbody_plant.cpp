@@ -157,7 +157,8 @@ class SimbodyRun final : public detail::SteppedPlant {
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
       : m_b(build(robot, controller, tau, plantOptions)),
         m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_guard(*m_b->cables),
-        m_anchorAllocations(plantOptions.anchor_allocations && m_b->controlled && !m_b->motors.isSampled()) {
+        m_anchorAllocations(plantOptions.anchor_allocations && m_b->controlled && !m_b->motors.isSampled() &&
+                            controller->usesNear()) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
     const Reference start = controller ? controller->trajectory().at(0) : Reference{};

@@ -258,7 +258,10 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     real("peak_cable_speed_mps", "m/s", "largest |r_i β̇_i| over the cables", &Summary::peak_cable_speed_mps);
     real("peak_tension_rate_Nps", "N/s", "largest tension rate over the cables (between consecutive samples)",
          &Summary::peak_tension_rate_Nps);
-    n.push_back({"control_evaluations", "", "controller evaluations", nullptr, nullptr, &Summary::control_evaluations});
+    n.push_back({"control_evaluations", "",
+                 "controller evaluations (with allocator.anchor_per_step, one more per integrator step unless "
+                 "the step's start had a full allocation)",
+                 nullptr, nullptr, &Summary::control_evaluations});
     n.push_back({"continued_allocations", "",
                  "of those, allocations that continued the integrator step's anchor without a solve", nullptr,
                  nullptr, &Summary::continued_allocations});

@@ -106,6 +106,10 @@ class TensionAllocator {
   /// the box, bound multipliers of the right sign: the unique optimum of the
   /// strictly convex QP), marked `continued`; else it solves in full. The
   /// default, for allocators as cheap as that test (exact), solves.
+  /// Continued answers are the optimum to the round-off of an R x R solve
+  /// (allocator_continuation.hpp), a solved one to the solver's tolerance:
+  /// which of the two an answer is depends on `near`, so the answers of a
+  /// run may differ by that much with and without it.
   virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S, const Eigen::Vector2d& W,
                                     const AllocationResult& near) const {
     (void)near;
@@ -116,6 +120,10 @@ class TensionAllocator {
     (void)near;
     return allocate(S, W);
   }
+
+  /// True when the `near` overloads can save work (Ipopt); false when they
+  /// only solve (exact). Callers offer a near answer only then.
+  virtual bool usesNear() const { return false; }
 
   virtual const TensionLimits& limits() const = 0;
   virtual std::string name() const = 0;
@@ -136,10 +144,12 @@ struct IpoptSettings {
   /// the seed itself (iteration 0, no factorisation) instead of in ~8
   /// iterations; it still iterates to the true optimum if that seed is
   /// wrong. The seed is a function of (S, W) and the bounds only, so results
-  /// still do not depend on call history.
+  /// still do not depend on call history (the `near` overloads' answers
+  /// depend on their argument only to the solver's tolerance, see there).
   /// On by default (the scenario key allocator.ipopt_seed_from_exact takes
   /// this default): the same answers ~60x faster. Off, Ipopt starts cold and
-  /// is independent of the exact solver (the cross-check of test_allocator).
+  /// is independent of the exact solver (the cross-check of test_allocator);
+  /// a `near` answer that certifies is still continued without Ipopt.
   bool seed_from_exact = true;
 };
 

@@ -189,6 +189,9 @@ class CartesianController {
   const Robot& robot() const { return *m_robot; }
   const Trajectory& trajectory() const { return *m_trajectory; }
   const TensionAllocator& allocator() const { return *m_allocator; }
+  /// True when compute()'s `near` can save work: static allocation with an
+  /// allocator whose `near` overloads do (TensionAllocator::usesNear).
+  bool usesNear() const;
 
  private:
   std::shared_ptr<const Robot> m_robot;

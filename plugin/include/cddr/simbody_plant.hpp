@@ -48,9 +48,9 @@ struct SimbodyPlantOptions : CableSetOptions {
   /// Continuous control: one full allocation at the start of each integrator
   /// step, whose active set the step's stages and samples continue where it
   /// certifies as optimal (ControllerForce::beginStep). Same answers to the
-  /// allocator's tolerance; what it saves is the cost of Ipopt's solves
-  /// (the exact allocator ignores the hint). False: a full allocation at
-  /// every evaluation.
+  /// allocator's tolerance; what it saves is the cost of Ipopt's solves. Only
+  /// where CartesianController::usesNear() (Ipopt, static allocation); no
+  /// effect elsewhere. False: a full allocation at every evaluation.
   bool anchor_allocations = true;
 };
 

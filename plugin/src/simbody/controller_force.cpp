@@ -70,10 +70,19 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
     }
     return cached.get();
   }
-  // A full evaluation at the step's start, kept as the anchor.
+  // The anchor of the step that starts at s: its output with a full
+  // allocation (the cached one if it had one, else a new evaluation).
   void beginStep(const State& s) const {
-    if (sampled()) return;
+    if (sampled() || !m_controller->usesNear()) return;
     m_forces.getMultibodySystem().realize(s, Stage::Velocity);
+    if (m_forces.isCacheValueRealized(s, m_outputIndex)) {
+      const ControlOutput& cached =
+          SimTK::Value<ControlOutput>::downcast(m_forces.getCacheEntry(s, m_outputIndex)).get();
+      if (!cached.allocation_continued) {
+        m_anchor = cached;
+        return;
+      }
+    }
     m_anchor = evaluate(s, nullptr);
   }
   const ControlOutput& output(const State& s) const { return sampled() ? held(s) : continuousOutput(s); }
@@ -101,8 +110,9 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
   mutable long m_evaluations = 0;                     // a counter for reports, not state
   mutable long m_continued = 0;                       // of those, allocations continued (ditto)
   // The last beginStep's output: a hint for the allocations of the step's
-  // stages, never an input of the physics (a continued allocation is the
-  // optimum, or it is solved), so it is not part of the State.
+  // stages, not part of the State. A continued allocation is the optimum
+  // (to round-off), a solved one is Ipopt's (to its tolerance): the hint
+  // decides which, so it moves the physics by no more than that tolerance.
   mutable std::optional<ControlOutput> m_anchor;
 };
 

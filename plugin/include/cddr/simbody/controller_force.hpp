@@ -65,7 +65,10 @@ class ControllerForce : public SimTK::Force::Custom {
   /// `near`), which for Ipopt skips the solve wherever the anchor's active
   /// set still certifies as optimal. The answers are the same to the
   /// allocator's tolerance; without calls to this, every output is a full
-  /// allocation. One extra evaluation per call; ignored under sample-and-hold.
+  /// allocation. Costs one evaluation per call unless s's output was itself
+  /// a full allocation; does nothing under sample-and-hold or where
+  /// CartesianController::usesNear() is false (the exact allocator, dynamic
+  /// allocation).
   void beginStep(const SimTK::State& s) const;
   /// Of getNumEvaluations(), those whose allocation continued the anchor's
   /// active set without a solve.
