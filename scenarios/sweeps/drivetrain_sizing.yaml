@@ -8,7 +8,7 @@
 name: drivetrain_sizing
 description: "pulley radius x frame side on the paper's 3-cable task"
 base: ../paper/three_cable_feedforward.yaml
-set: {allocator.method: exact}   # the paper's Ipopt tensions (to 1e-6 N), in a quarter of the time
+set: {allocator.method: exact}   # the paper's Ipopt tensions (to 1e-6 N), in 0.5-0.7 of the time
 axes:
   grid:
     robot.pulley.radius: [0.02, 0.035, 0.05, 0.075, 0.1]

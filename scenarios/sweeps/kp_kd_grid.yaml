@@ -4,7 +4,7 @@
 name: kp_kd_grid
 description: "K_P x K_D grid on the paper's 3-cable case with feedforward"
 base: ../paper/three_cable_feedforward.yaml
-set: {allocator.method: exact}   # the paper's Ipopt tensions (to 1e-6 N), in a quarter of the time
+set: {allocator.method: exact}   # the paper's Ipopt tensions (to 1e-6 N), in 0.5-0.7 of the time
 axes:
   grid:
     controller.kp: {logspace: [250, 8000, 6]}

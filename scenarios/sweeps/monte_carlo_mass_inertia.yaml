@@ -9,7 +9,7 @@
 name: monte_carlo_mass_inertia
 description: "200 robots, mass and pulley inertia +-20 %, feedforward on and off"
 base: ../paper/three_cable_feedforward.yaml
-set: {allocator.method: exact}   # the paper's Ipopt tensions (to 1e-6 N), in a quarter of the time
+set: {allocator.method: exact}   # the paper's Ipopt tensions (to 1e-6 N), in 0.5-0.7 of the time
 axes:
   grid:
     controller.feedforward: [true, false]
