@@ -109,7 +109,9 @@ class TensionAllocator {
   /// Continued answers are the optimum to the round-off of an R x R solve
   /// (allocator_continuation.hpp), a solved one to the solver's tolerance:
   /// which of the two an answer is depends on `near`, so the answers of a
-  /// run may differ by that much with and without it.
+  /// run may differ by that much with and without it. (A subclass that
+  /// overrides some allocate overloads hides the others from its own
+  /// scope: add `using TensionAllocator::allocate;`.)
   virtual AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S, const Eigen::Vector2d& W,
                                     const AllocationResult& near) const {
     (void)near;
