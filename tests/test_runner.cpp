@@ -406,7 +406,7 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
         << " evaluations continued, expected >= 80 %";
     // One a step, plus one at each evaluation of a step inside which the
     // active set changes (slack and taut events, the reference's jumps at
-    // t = 0 and at the end): measured 1.12 and 1.94 a step (a count, not a
+    // t = 0 and at the end): measured 1.11 and 1.87 a step (a count, not a
     // timing).
     EXPECT_LE(solves, 2.5 * anchored.summary.integrator_steps)
         << file << ": " << solves << " full solves for " << anchored.summary.integrator_steps
