@@ -894,6 +894,60 @@ TEST(IpoptAllocator, SeedFromExactIsConfirmedAtIterationZeroOnThePaperCircle) {
 /// geometry: round-off ~1e-14 N at 40 N, times the conditioning of S_F
 /// (~1e2 on these poses), with two orders of margin.
 constexpr double kContinuedVsExactTol_N = 1e-10;
+
+/// What checkNearAnswers counted.
+struct NearCounts {
+  int continued = 0, solved = 0;
+  int not_optimal = 0;  ///< problems whose exact answer is not Optimal
+  int at_max = 0;       ///< continued answers with a cable at T_max
+  double worst_continued_N = 0, worst_solved_N = 0;  ///< largest |T - T_exact|
+};
+
+/// allocate(S, W, near) on each problem k with near = answers[k - offset]
+/// (cyclically; Ipopt's own answers to the problems). Each answer must be the exact optimum:
+/// a continued one to kContinuedVsExactTol_N with a round-off residual, a
+/// solved one to Ipopt's kIpoptVsExactTol_N / kIpoptResidualTol_N; where the
+/// exact answer is not Optimal, Ipopt's status and no continuation. The
+/// exact allocator must ignore near: bit for bit its two-argument answer.
+template <class Problem>
+NearCounts checkNearAnswers(const TensionAllocator& ex, const TensionAllocator& ip,
+                            const std::vector<Problem>& problems, const std::vector<AllocationResult>& answers,
+                            const TensionLimits& limits, size_t offset) {
+  NearCounts c;
+  for (size_t k = 0; k < problems.size(); ++k) {
+    const Problem& p = problems[k];
+    const AllocationResult& near = answers[(k + problems.size() - offset) % problems.size()];
+    const auto a = ex.allocate(p.S, p.W);
+    const auto b = ip.allocate(p.S, p.W, near);
+    std::ostringstream context;
+    context.precision(17);
+    context << "problem " << k << ", near = problem k - " << offset << "\nS =\n"
+            << p.S << "\nW = " << p.W.transpose() << ", T in [" << limits.min_N << ", " << limits.max_N
+            << "] N\nnear " << vec(near.tensions_N) << ", exact " << vec(a.tensions_N) << ", found "
+            << vec(b.tensions_N);
+    const auto e = ex.allocate(p.S, p.W, near);
+    EXPECT_FALSE(e.continued) << context.str();
+    EXPECT_TRUE((e.tensions_N.array() == a.tensions_N.array()).all()) << context.str();
+    if (a.status != AllocationStatus::Optimal) {
+      ++c.not_optimal;
+      EXPECT_FALSE(b.continued) << context.str();
+      EXPECT_EQ(b.status, a.status) << context.str();
+      continue;
+    }
+    EXPECT_EQ(b.status, AllocationStatus::Optimal) << context.str();
+    const double diff = (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff();
+    const double tol = b.continued ? kContinuedVsExactTol_N : kIpoptVsExactTol_N;
+    EXPECT_LE(diff, tol) << (b.continued ? "continued" : "solved") << ": expected the exact optimum within " << tol
+                         << " N, found " << diff << " N off\n" << context.str();
+    EXPECT_LE(b.wrench_residual_N, b.continued ? kExactResidualTol_N : kIpoptResidualTol_N) << context.str();
+    double& worst = b.continued ? c.worst_continued_N : c.worst_solved_N;
+    worst = std::max(worst, diff);
+    ++(b.continued ? c.continued : c.solved);
+    if (b.continued && (b.tensions_N.array() == limits.max_N).any()) ++c.at_max;
+  }
+  return c;
+}
+
 TEST(IpoptAllocator, ContinuesANearbyActiveSetOnlyWhereItIsTheOptimum) {
   for (const TensionLimits limits : {TensionLimits{1.0, kInf}, TensionLimits{1.0, 30.0}}) {
     int at_max = 0;  // continued answers with a cable at T_max
@@ -904,39 +958,13 @@ TEST(IpoptAllocator, ContinuesANearbyActiveSetOnlyWhereItIsTheOptimum) {
       const auto problems = circleProblems(n, std::isfinite(limits.max_N) ? 180 : 360);
       std::vector<AllocationResult> answers;
       for (const auto& p : problems) answers.push_back(ip->allocate(p.S, p.W));
-      const int half = static_cast<int>(problems.size()) / 2;
-      for (const int offset : {1, half}) {
-        int continued = 0, solved = 0;
-        double worst_continued = 0, worst_solved = 0;
-        for (size_t k = 0; k < problems.size(); ++k) {
-          const auto& p = problems[k];
-          const AllocationResult& near = answers[(k + problems.size() - offset) % problems.size()];
-          const auto a = ex->allocate(p.S, p.W);
-          const auto b = ip->allocate(p.S, p.W, near);
-          const std::string context = describe(p.S, p.W, limits) + "\nnear " + vec(near.tensions_N) +
-                                      ", exact " + vec(a.tensions_N) + ", found " + vec(b.tensions_N);
-          if (a.status != AllocationStatus::Optimal) {  // T_max 30 N cannot make every wrench
-            EXPECT_FALSE(b.continued) << context;
-            EXPECT_EQ(b.status, a.status) << context;
-            continue;
-          }
-          ASSERT_EQ(b.status, AllocationStatus::Optimal) << context;
-          const double diff = (a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff();
-          const double tol = b.continued ? kContinuedVsExactTol_N : kIpoptVsExactTol_N;
-          EXPECT_LE(diff, tol) << (b.continued ? "continued" : "solved") << ": expected the exact optimum within "
-                               << tol << " N, found " << diff << " N off\n" << context;
-          EXPECT_LE(b.wrench_residual_N, b.continued ? kExactResidualTol_N : kIpoptResidualTol_N) << context;
-          (b.continued ? worst_continued : worst_solved) =
-              std::max(b.continued ? worst_continued : worst_solved, diff);
-          ++(b.continued ? continued : solved);
-          if (b.continued && (b.tensions_N.array() == limits.max_N).any()) ++at_max;
-          const auto e = ex->allocate(p.S, p.W, near);
-          EXPECT_FALSE(e.continued);
-          EXPECT_TRUE((e.tensions_N.array() == a.tensions_N.array()).all()) << context;
-        }
+      for (const size_t offset : {size_t{1}, problems.size() / 2}) {
+        const NearCounts c = checkNearAnswers(*ex, *ip, problems, answers, limits, offset);
+        const int continued = c.continued, solved = c.solved;
+        at_max += c.at_max;
         std::cout << "[ info     ] " << n << " cables, T_max " << limits.max_N << " N, near = pose k - " << offset
-                  << ": " << continued << " continued (worst " << worst_continued << " N), " << solved
-                  << " solved (worst " << worst_solved << " N)\n";
+                  << ": " << continued << " continued (worst " << c.worst_continued_N << " N), " << solved
+                  << " solved (worst " << c.worst_solved_N << " N), " << c.not_optimal << " not optimal\n";
         EXPECT_GE(solved, 1) << "no pose needed a solve: the certificate was never tested against a change";
         if (offset == 1) {
           EXPECT_GE(continued, 0.8 * (continued + solved))
@@ -1690,23 +1718,10 @@ TEST(PlatformAllocation, IpoptContinuesANearbyActiveSetOnlyWhereItIsTheOptimum) 
     std::vector<AllocationResult> answers;
     for (const auto& p : path) answers.push_back(ip->allocate(p.S, p.W));
     for (const size_t offset : {size_t{1}, path.size() / 2}) {
-      int continued = 0, solved = 0;
-      for (size_t k = 0; k < path.size(); ++k) {
-        const auto& p = path[k];
-        const AllocationResult& near = answers[(k + path.size() - offset) % path.size()];
-        const auto a = ex->allocate(p.S, p.W);
-        const auto b = ip->allocate(p.S, p.W, near);
-        const std::string context = "n = " + std::to_string(n) + ", pose " + std::to_string(k) + ", near = pose k - " +
-                                    std::to_string(offset) + ": exact " + vec(a.tensions_N) + ", found " +
-                                    vec(b.tensions_N);
-        ASSERT_EQ(a.status, AllocationStatus::Optimal) << context;
-        ASSERT_EQ(b.status, AllocationStatus::Optimal) << context;
-        const double tol = b.continued ? kContinuedVsExactTol_N : kIpoptVsExactTol_N;
-        EXPECT_LE((a.tensions_N - b.tensions_N).cwiseAbs().maxCoeff(), tol) << context << " (tolerance " << tol
-                                                                            << " N)";
-        ++(b.continued ? continued : solved);
-        if (b.continued && (b.tensions_N.array() == limits.max_N).any()) ++at_max;
-      }
+      const NearCounts c = checkNearAnswers(*ex, *ip, path, answers, limits, offset);
+      const int continued = c.continued, solved = c.solved;
+      at_max += c.at_max;
+      EXPECT_EQ(c.not_optimal, 0) << "every W of the path is reachable";
       std::cout << "[ info     ] " << n << "-cable platform path, near = pose k - " << offset << ": " << continued
                 << " continued, " << solved << " solved\n";
       if (offset == 1) {

@@ -72,7 +72,7 @@ VecN CartesianController::measureAngles(double t, const VecN& beta) const {
 
 // Fig. 4, one stage per line (controller_stages.hpp).
 ControlOutput CartesianController::compute(double t, const VecN& beta_true, const VecN& betad_true,
-                                           const ControlOutput* previous, const ControlOutput* near) const {
+                                           const ControlOutput* previous, const AllocationResult* near) const {
   const detail::ControllerStages& stage = *m_stages;
   const Robot& robot = *m_robot;
   ControlOutput out;

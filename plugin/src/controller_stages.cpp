@@ -220,26 +220,16 @@ std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& p
 
 // --------------------------------------------------------------- allocation
 
-namespace {
-/// The allocation part of an output, as the allocator's `near` argument.
-AllocationResult nearAllocation(const ControlOutput& near) {
-  AllocationResult result;
-  result.tensions_N = near.tension_cmd_N;
-  result.status = near.status;
-  return result;
-}
-}  // namespace
-
 void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out,
-                    const ControlOutput* near) {
+                    const AllocationResult* near) {
   AllocationResult alloc;
   if (robot.hasPlatform()) {
     const TensionAllocator::StructureMatrix3 S(robot.structureMatrix(estimatedPose(robot, out)));
     const Eigen::Vector3d W(out.wrench_N.x(), out.wrench_N.y(), out.moment_N);
-    alloc = near ? allocator.allocate(S, W, nearAllocation(*near)) : allocator.allocate(S, W);
+    alloc = near ? allocator.allocate(S, W, *near) : allocator.allocate(S, W);
   } else {
     const auto S = robot.structureMatrix(out.X_hat);
-    alloc = near ? allocator.allocate(S, out.wrench_N, nearAllocation(*near)) : allocator.allocate(S, out.wrench_N);
+    alloc = near ? allocator.allocate(S, out.wrench_N, *near) : allocator.allocate(S, out.wrench_N);
   }
   out.status = alloc.status;
   out.allocation_continued = alloc.continued;

@@ -120,7 +120,7 @@ std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& p
 /// tau = R T. Writes out.status, tension_cmd_N and tau_Nm.
 /// `near` (may be null): offered to the allocator (allocate(S, W, near)).
 void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out,
-                    const ControlOutput* near = nullptr);
+                    const AllocationResult* near = nullptr);
 
 /// Dynamic allocation (Allocation::Dynamic, dynamic_allocation.hpp): the
 /// tensions and torques that deliver out.Xdd_cmd (m/s^2; and a platform's

@@ -157,8 +157,7 @@ class SimbodyRun final : public detail::SteppedPlant {
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
       : m_b(build(robot, controller, tau, plantOptions)),
         m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_guard(*m_b->cables),
-        m_anchorAllocations(plantOptions.anchor_allocations && m_b->controlled && !m_b->motors.isSampled() &&
-                            controller->usesNear()) {
+        m_anchorAllocations(plantOptions.anchor_allocations && m_b->controlled) {
     State state = m_b->system.getDefaultState();
     // Start at rest with every cable at its length: beta from eq. (7).
     const Reference start = controller ? controller->trajectory().at(0) : Reference{};
@@ -330,7 +329,8 @@ class SimbodyRun final : public detail::SteppedPlant {
   State m_sample;               // the interpolated sample's state
   bool m_sampleStale = true;    // its discrete variables are out of date
   simbody::TensionDipGuard m_guard;  // a step limit for rigid cables
-  bool m_anchorAllocations = false;  // SimbodyPlantOptions::anchor_allocations, with a continuous controller
+  bool m_anchorAllocations = false;  // SimbodyPlantOptions::anchor_allocations, with a controller
+                                     // (beginStep itself does nothing where anchoring cannot help)
 };
 
 SimulationResult run(const Robot& robot, const std::shared_ptr<const CartesianController>& controller,

@@ -167,13 +167,13 @@ class CartesianController {
   /// time t (s). Pure: no state is kept between calls. `previous`: the
   /// output of the previous control sample (nullptr at the first), whose
   /// reading the Differenced rate measurement needs; ignored otherwise.
-  /// `near` (may be null): an output at a nearby instant (the start of the
-  /// integrator step this evaluation belongs to), offered to the static
+  /// `near` (may be null): the allocation at a nearby instant (the start of
+  /// the integrator step this evaluation belongs to), offered to the static
   /// allocation as TensionAllocator::allocate(S, W, near): the answer is the
   /// same to the allocator's tolerance, found without a solve when near's
   /// active set still holds (ControlOutput::allocation_continued).
   ControlOutput compute(double t_s, const VecN& beta_rad, const VecN& betad_radps,
-                        const ControlOutput* previous = nullptr, const ControlOutput* near = nullptr) const;
+                        const ControlOutput* previous = nullptr, const AllocationResult* near = nullptr) const;
 
   /// The encoder reading at t of the true angles beta: beta + noise, quantised.
   /// Identity with the default parameters.

@@ -46,7 +46,7 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
     return SimTK::Value<ControlOutput>::updDowncast(m_forces.updDiscreteVariable(s, m_heldIndex)).upd();
   }
   // The controller reads only the encoders: pulley angles and rates.
-  ControlOutput evaluate(const State& s, const ControlOutput* previous, const ControlOutput* near = nullptr) const {
+  ControlOutput evaluate(const State& s, const ControlOutput* previous, const AllocationResult* near = nullptr) const {
     ++m_evaluations;
     ControlOutput out =
         m_controller->compute(s.getTime(), m_encoders.getAngles(s), m_encoders.getRates(s), previous, near);
@@ -70,20 +70,22 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
     }
     return cached.get();
   }
-  // The anchor of the step that starts at s: its output with a full
-  // allocation (the cached one if it had one, else a new evaluation).
+  // The anchor of the step that starts at s: the allocation of its output
+  // with a full solve (the cached one if it had one, else a new evaluation).
   void beginStep(const State& s) const {
     if (sampled() || !m_controller->usesNear()) return;
     m_forces.getMultibodySystem().realize(s, Stage::Velocity);
+    auto anchorOn = [&](const ControlOutput& full) {
+      m_anchor.emplace();
+      m_anchor->tensions_N = full.tension_cmd_N;
+      m_anchor->status = full.status;
+    };
     if (m_forces.isCacheValueRealized(s, m_outputIndex)) {
       const ControlOutput& cached =
           SimTK::Value<ControlOutput>::downcast(m_forces.getCacheEntry(s, m_outputIndex)).get();
-      if (!cached.allocation_continued) {
-        m_anchor = cached;
-        return;
-      }
+      if (!cached.allocation_continued) return anchorOn(cached);
     }
-    m_anchor = evaluate(s, nullptr);
+    anchorOn(evaluate(s, nullptr));
   }
   const ControlOutput& output(const State& s) const { return sampled() ? held(s) : continuousOutput(s); }
 
@@ -109,11 +111,11 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
   mutable SimTK::CacheEntryIndex m_outputIndex;      // set once in realizeTopology
   mutable long m_evaluations = 0;                     // a counter for reports, not state
   mutable long m_continued = 0;                       // of those, allocations continued (ditto)
-  // The last beginStep's output: a hint for the allocations of the step's
-  // stages, not part of the State. A continued allocation is the optimum
+  // The last beginStep's allocation: a hint for the allocations of the
+  // step's stages, not part of the State. A continued allocation is the optimum
   // (to round-off), a solved one is Ipopt's (to its tolerance): the hint
   // decides which, so it moves the physics by no more than that tolerance.
-  mutable std::optional<ControlOutput> m_anchor;
+  mutable std::optional<AllocationResult> m_anchor;
 };
 
 namespace {
