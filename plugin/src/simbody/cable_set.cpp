@@ -115,8 +115,9 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
       : Implementation(matter, 1, 0, 0), m_exit(exitOf(c)), m_index(index), m_pulleyMobod(c.pulley),
         m_anchor(c.anchor_G), m_station(c.station_B), m_axis(axis_G), m_r(c.radius_m), m_L0(c.length_m),
         m_atOrigin(c.station_B == Vec3(0)) {
-    // Ground is a constrained body so that the ancestor frame A is Ground.
-    m_ground = addConstrainedBody(matter.Ground());
+    // Two constrained bodies. Their ancestor frame A is Ground, as the
+    // pulley is mounted on Ground (addCable requires it), so Ground itself is
+    // not one: each constraint evaluation then gathers two bodies, not three.
     m_body = addConstrainedBody(c.body);
     m_pulley = addConstrainedBody(c.pulley);
   }
@@ -180,7 +181,7 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
   Vec3 m_anchor, m_station, m_axis;
   Real m_r, m_L0;
   bool m_atOrigin;
-  SimTK::ConstrainedBodyIndex m_ground, m_body, m_pulley;
+  SimTK::ConstrainedBodyIndex m_body, m_pulley;
 };
 
 }  // namespace
