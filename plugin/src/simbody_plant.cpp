@@ -242,7 +242,9 @@ class SimbodyRun final : public detail::SteppedPlant {
     handlePendingEvent();
     const Stage lowest = m_b->motors.updateHeld(m_integ->updAdvancedState());
     m_integ->reinitialize(lowest, false);
-    m_sampleStale = true;
+    // Usually only the held output changed; a re-resolved taut set (Instance)
+    // needs the whole State.
+    m_sampleStale = std::max(m_sampleStale, lowest <= Stage::Instance ? Stale::All : Stale::Held);
     m_guard.reset();  // the torque step moves the tensions
   }
 
@@ -258,11 +260,13 @@ class SimbodyRun final : public detail::SteppedPlant {
     // projected onto the constraint manifold (local only, at the
     // integrator's constraint tolerance). The discrete variables (slack
     // set, held torques, event log) are the advanced state's, copied only
-    // when an event or a tick has changed them.
-    if (m_sampleStale) {
-      m_sample = advanced;
-      m_sampleStale = false;
-    }
+    // when an event or a tick has changed them: the whole State after an
+    // event, only the held output after a tick (a State copy costs ~0.4 M
+    // instructions, more than the rest of the sample: output faster than
+    // the ticks copied one per tick, callgrind).
+    if (m_sampleStale == Stale::All) m_sample = advanced;
+    else if (m_sampleStale == Stale::Held) m_b->motors.copyHeld(advanced, m_sample);
+    m_sampleStale = Stale::None;
     const double t0 = m_prev.t, t1 = advanced.getTime(), h = t1 - t0, d = (m_sampleT - t0) / h;
     const double cy1 = d * d * (3 - 2 * d), cy0 = 1 - cy1;
     const double hdd1 = h * d * (d - 1), cf1 = hdd1 * d, cf0 = cf1 - hdd1;
@@ -304,7 +308,7 @@ class SimbodyRun final : public detail::SteppedPlant {
                              m_integ->getTriggeredEvents(), handleOpts, results);
     m_integ->reinitialize(results.getLowestModifiedStage(),
                          results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
-    m_sampleStale = true;
+    m_sampleStale = Stale::All;
     m_guard.reset();
   }
   // The start of the next step: the advanced state's time, y and dy/dt
@@ -327,7 +331,9 @@ class SimbodyRun final : public detail::SteppedPlant {
   double m_sampleT = 0;         // the time asked for by the last advanceTo
   bool m_eventPending = false;  // a witness triggered at the advanced time, not yet handled
   State m_sample;               // the interpolated sample's state
-  bool m_sampleStale = true;    // its discrete variables are out of date
+  // Which of its discrete variables are out of date (ordered: All > Held).
+  enum class Stale { None, Held, All };
+  Stale m_sampleStale = Stale::All;
   simbody::TensionDipGuard m_guard;  // a step limit for rigid cables
   bool m_anchorAllocations = false;  // SimbodyPlantOptions::anchor_allocations, with a controller
                                      // (beginStep itself does nothing where anchoring cannot help)

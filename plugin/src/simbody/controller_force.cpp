@@ -168,6 +168,7 @@ const ControlOutput& ControllerForce::getOutput(const State& s) const { return i
 const VecN& ControllerForce::getTorques(const State& s) const { return impl().output(s).tau_Nm; }
 SimTK::Stage ControllerForce::updateHeld(State& s) const { return impl().tick(s); }
 void ControllerForce::initializeHeld(State& s) const { impl().initialize(s); }
+void ControllerForce::copyHeld(const State& from, State& to) const { impl().updHeld(to) = impl().held(from); }
 ControlOutput ControllerForce::evaluate(const State& s, const ControlOutput* previous) const {
   return impl().evaluate(s, previous);
 }

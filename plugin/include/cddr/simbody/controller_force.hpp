@@ -54,6 +54,10 @@ class ControllerForce : public SimTK::Force::Custom {
   /// Sample-and-hold: the first held output, at s's time (call on the
   /// initial State before the integrator starts).
   void initializeHeld(SimTK::State& s) const;
+  /// Sample-and-hold: gives `to` the held output of `from` (invalidating
+  /// `to` from Stage::Dynamics), for a State that follows another one (an
+  /// interpolated sample's) across a tick without a copy of the whole State.
+  void copyHeld(const SimTK::State& from, SimTK::State& to) const;
   /// One evaluation of the controller at `s`, not stored (Stage::Velocity).
   ControlOutput evaluate(const SimTK::State& s, const ControlOutput* previous = nullptr) const;
   /// Controller evaluations so far, for reports (not part of the State).
