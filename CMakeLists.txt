@@ -100,7 +100,7 @@ add_subdirectory(render)
 # it renders (scenarios/runner/render_module.cpp), so a --no-render run does
 # not load OSMesa (-> LLVM) and libav* (~0.15 s of start-up each time).
 add_executable(cddr scenarios/runner/main.cpp scenarios/runner/render_module.cpp)
-target_link_libraries(cddr PRIVATE cddr_runner cddr_render_api CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_link_libraries(cddr PRIVATE cddr_runner cddr_render_api CLI11::CLI11 ${CMAKE_DL_LIBS} cddr_program_allocator)
 target_compile_definitions(cddr PRIVATE CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
 add_dependencies(cddr cddr_render_module)
 # The program is build/cddr, whatever the generator.

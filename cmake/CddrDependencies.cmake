@@ -84,3 +84,24 @@ function(cddr_simbody_sources)
   set_source_files_properties(${ARGN}
     PROPERTIES COMPILE_OPTIONS "${CDDR_SIMBODY_NDEBUG_FLAG}")
 endfunction()
+
+# The programs' allocator (issue 15). Simbody makes and frees small matrices
+# and vectors in every evaluation (calcGMInvGt, FactorQTZ, the projections):
+# glibc's malloc and free were 15 % of the instructions of a 1 kHz paper run
+# (callgrind, Release Simbody). The cddr program and the benchmarks link
+# tcmalloc (libgoogle-perftools-dev), which replaces malloc for the whole
+# process; the plugin library does not, as a library must not choose its
+# user's allocator. Off in sanitizer builds, whose runtime brings its own.
+option(CDDR_TCMALLOC "Link the cddr program and cddr_bench against tcmalloc (libgoogle-perftools-dev)" ON)
+add_library(cddr_program_allocator INTERFACE)
+if(CDDR_TCMALLOC AND "${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize")
+  message(STATUS "cddr: sanitizer build: the programs keep glibc's malloc (CDDR_TCMALLOC ignored)")
+elseif(CDDR_TCMALLOC)
+  pkg_check_modules(TCMALLOC IMPORTED_TARGET libtcmalloc_minimal)
+  if(NOT TCMALLOC_FOUND)
+    message(FATAL_ERROR "cddr: tcmalloc not found (pkg-config libtcmalloc_minimal): install Debian's "
+            "libgoogle-perftools-dev (./setup.sh does), or configure with -DCDDR_TCMALLOC=OFF to keep glibc's malloc")
+  endif()
+  target_link_libraries(cddr_program_allocator INTERFACE PkgConfig::TCMALLOC)
+  message(STATUS "cddr: the programs link tcmalloc ${TCMALLOC_VERSION}")
+endif()

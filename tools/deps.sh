@@ -10,6 +10,7 @@ CDDR_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libfreetype-dev fonts-dejavu-core libpng-dev gnuplot-nox
+  libgoogle-perftools-dev
 )
 
 # A one-node Slurm cluster for the tests of `cddr sweep --backend slurm`

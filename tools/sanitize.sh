@@ -21,7 +21,7 @@ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCDDR_BUILD_BENCHMARKS=OFF >/dev/null
+  -DCDDR_BUILD_BENCHMARKS=OFF -DCDDR_TCMALLOC=OFF >/dev/null
 cmake --build "$dir" -j"$jobs"
 built=$(date +%s)
 
