@@ -166,9 +166,13 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
                                      SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& bodyForcesInA,
                                      SimTK::Array_<Real, SimTK::ConstrainedQIndex>&) const override {
     const Real lambda = multipliers[0];
-    const Vec3 force = m_exit.exit == Exit::Tangent ? lambda * span(p(s)).u
-                                                    : lambda * (p(s) - m_anchor) / (p(s) - m_anchor).norm();  // today's rounding
-    addInStationForce(s, m_body, m_station, force, bodyForcesInA);  // G^T lambda
+    const Vec3 station = p(s);
+    const Vec3 force = m_exit.exit == Exit::Tangent ? lambda * span(station).u
+                                                    : lambda * (station - m_anchor) / (station - m_anchor).norm();
+    // G^T lambda: the force at the station (at the body origin, no moment
+    // about it, so no look-up of the body's orientation).
+    if (m_atOrigin) bodyForcesInA[m_body][1] += force;
+    else addInStationForce(s, m_body, m_station, force, bodyForcesInA);
     addInBodyTorque(s, m_pulley, lambda * m_r * m_axis, bodyForcesInA);
   }
 
