@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -378,18 +379,25 @@ TEST(Integrators, AutoPicksRk3OnlyWhereTicksBoundItsStepsAndTheSummarySaysWhich)
 // 1e-9 N of the optimum; where Ipopt is looser (torque limits: 5e-5 N from
 // the exact solver) the two runs differ by as much. And it must save
 // what it is for: most evaluations continued (measured 86 and 85 %), full
-// solves about one per step.
+// solves about one per step. The reduced plant (ReducedPlantOptions) the
+// same: its Dormand-Prince step has one full allocation, at its last stage
+// (the next step's first), so at most 5 of 6 continue (measured 82-83 %,
+// 75 % asked); positions measured equal to the printed digit.
 TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
-  for (const char* file : {"/scenarios/paper/torque/three_cable_feedforward_torque.yaml",
-                           "/scenarios/paper/four_cable_feedforward.yaml"}) {
-    auto run = [&](bool anchored) {
+  for (const auto& [file, model] : {std::pair{"/scenarios/paper/torque/three_cable_feedforward_torque.yaml", "simbody"},
+                                    std::pair{"/scenarios/paper/four_cable_feedforward.yaml", "simbody"},
+                                    std::pair{"/scenarios/paper/torque/three_cable_feedforward_torque.yaml", "reduced"},
+                                    std::pair{"/scenarios/paper/four_cable_feedforward.yaml", "reduced"}}) {
+    const double kContinuedShare = std::string(model) == "simbody" ? 0.8 : 0.75;
+    auto run = [&, file = file, model = model](bool anchored) {
       return runner::runScenario(scenario::loadScenario(
-          sourceDir() + file, {std::string("allocator.anchor_per_step=") + (anchored ? "true" : "false")}));
+          sourceDir() + file, {std::string("simulation.model=") + model,
+                               std::string("allocator.anchor_per_step=") + (anchored ? "true" : "false")}));
     };
     const auto full = run(false), anchored = run(true);
-    ASSERT_TRUE(full.summary.completed && anchored.summary.completed) << file;
-    ASSERT_EQ(full.result.samples.size(), anchored.result.samples.size()) << file;
-    EXPECT_EQ(full.summary.continued_allocations, 0) << file;
+    ASSERT_TRUE(full.summary.completed && anchored.summary.completed) << file << ", " << model;
+    ASSERT_EQ(full.result.samples.size(), anchored.result.samples.size()) << file << ", " << model;
+    EXPECT_EQ(full.summary.continued_allocations, 0) << file << ", " << model;
     double worst_X = 0, worst_T = 0;
     for (size_t k = 0; k < full.result.samples.size(); ++k) {
       const PlantSample &a = full.result.samples[k], &b = anchored.result.samples[k];
@@ -399,11 +407,12 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
     EXPECT_LE(worst_X, 1e-9) << file << ": largest |X difference| " << worst_X << " m, tolerance 1e-9 m";
     EXPECT_LE(worst_T, 4e-5) << file << ": largest commanded tension difference " << worst_T
                              << " N, tolerance 4e-5 N";
-    EXPECT_EQ(anchored.summary.slack_events, full.summary.slack_events) << file;
+    EXPECT_EQ(anchored.summary.slack_events, full.summary.slack_events) << file << ", " << model;
     const long solves = anchored.summary.control_evaluations - anchored.summary.continued_allocations;
-    EXPECT_GE(anchored.summary.continued_allocations, 0.8 * anchored.summary.control_evaluations)
-        << file << ": " << anchored.summary.continued_allocations << " of " << anchored.summary.control_evaluations
-        << " evaluations continued, expected >= 80 %";
+    EXPECT_GE(anchored.summary.continued_allocations, kContinuedShare * anchored.summary.control_evaluations)
+        << file << ", " << model << ": " << anchored.summary.continued_allocations << " of "
+        << anchored.summary.control_evaluations << " evaluations continued, expected >= "
+        << 100 * kContinuedShare << " %";
     // One a step, plus one at each evaluation of a step inside which the
     // active set changes (slack and taut events, the reference's jumps at
     // t = 0 and at the end): measured 1.11 and 1.87 a step (a count, not a
@@ -411,7 +420,7 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
     EXPECT_LE(solves, 2.5 * anchored.summary.integrator_steps)
         << file << ": " << solves << " full solves for " << anchored.summary.integrator_steps
         << " steps, expected about one a step (<= 2.5 x)";
-    std::cout << "[ info     ] " << file << ": |dX| " << worst_X << " m, |dT_cmd| " << worst_T << " N; "
+    std::cout << "[ info     ] " << file << ", " << model << ": |dX| " << worst_X << " m, |dT_cmd| " << worst_T << " N; "
               << solves << " solves for " << anchored.summary.integrator_steps << " steps, "
               << anchored.summary.continued_allocations << " continued\n";
   }
@@ -422,21 +431,25 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
 // it must do nothing at all (no extra evaluation at the step starts: the
 // runs equal bit for bit, the same evaluation count, nothing continued).
 TEST(AnchoredAllocations, AreOffWhereTheyCannotSaveWork) {
-  for (const auto& [file, method] : {std::pair{"/scenarios/paper/three_cable_feedforward.yaml", "exact"},
-                                     std::pair{"/scenarios/beyond/dynamic_allocation.yaml", "ipopt"}}) {
-    auto run = [&, file = file, method = method](bool anchored) {
+  for (const auto& [file, method, model] :
+       {std::tuple{"/scenarios/paper/three_cable_feedforward.yaml", "exact", "simbody"},
+        std::tuple{"/scenarios/beyond/dynamic_allocation.yaml", "ipopt", "simbody"},
+        std::tuple{"/scenarios/paper/three_cable_feedforward.yaml", "exact", "reduced"},
+        std::tuple{"/scenarios/beyond/dynamic_allocation.yaml", "ipopt", "reduced"}}) {
+    auto run = [&, file = file, method = method, model = model](bool anchored) {
       return runner::runScenario(scenario::loadScenario(
           sourceDir() + file, {std::string("allocator.method=") + method, "simulation.duration=0.3",
+                               std::string("simulation.model=") + model,
                                std::string("allocator.anchor_per_step=") + (anchored ? "true" : "false")}));
     };
     const auto off = run(false), on = run(true);
-    ASSERT_TRUE(off.summary.completed && on.summary.completed) << file;
-    EXPECT_EQ(on.summary.continued_allocations, 0) << file;
-    EXPECT_EQ(on.summary.control_evaluations, off.summary.control_evaluations) << file;
-    ASSERT_EQ(on.result.samples.size(), off.result.samples.size()) << file;
+    ASSERT_TRUE(off.summary.completed && on.summary.completed) << file << ", " << model;
+    EXPECT_EQ(on.summary.continued_allocations, 0) << file << ", " << model;
+    EXPECT_EQ(on.summary.control_evaluations, off.summary.control_evaluations) << file << ", " << model;
+    ASSERT_EQ(on.result.samples.size(), off.result.samples.size()) << file << ", " << model;
     for (size_t k = 0; k < on.result.samples.size(); ++k)
       ASSERT_EQ(on.result.samples[k].control.tension_cmd_N, off.result.samples[k].control.tension_cmd_N)
-          << file << " at t = " << on.result.samples[k].t_s << " s";
+          << file << ", " << model << " at t = " << on.result.samples[k].t_s << " s";
   }
 }
 

@@ -63,8 +63,8 @@ constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -
 
 }  // namespace
 
-ReducedPlant::ReducedPlant(std::shared_ptr<const CartesianController> controller)
-    : m_controller(std::move(controller)) {
+ReducedPlant::ReducedPlant(std::shared_ptr<const CartesianController> controller, ReducedPlantOptions options)
+    : m_controller(std::move(controller)), m_options(options) {
   if (!m_controller) throw std::invalid_argument("reduced plant: a controller is required");
 }
 
@@ -73,11 +73,18 @@ namespace {
 // One run of eq. (11') through the instants of a RunClock (run_clock.hpp),
 // integrated by adaptive Dormand-Prince 5(4) that stops exactly at every
 // instant asked for.
+//
+// Continuous control: the controller output at (m_t, m_y) is the one of the
+// last stage of the step that ended there (first-same-as-last), kept in
+// m_out, so a sample there reuses it. Anchored (ReducedPlantOptions): that
+// last stage's allocation is a full one and is the anchor that the next
+// step's stages k2..k6 offer to the allocator as `near`.
 class ReducedRun final : public detail::SteppedPlant {
  public:
-  ReducedRun(const CartesianController& ctrl, const SimulationOptions& opt, long& evaluations)
+  ReducedRun(const CartesianController& ctrl, const SimulationOptions& opt, bool anchor, long& evaluations,
+             long& continued)
       : m_ctrl(ctrl), m_robot(ctrl.robot()), m_sampled(ctrl.params().rate_hz > 0), m_tol(opt.accuracy),
-        m_evaluations(evaluations) {
+        m_anchored(anchor && !m_sampled && ctrl.usesNear()), m_evaluations(evaluations), m_continued(continued) {
     const Reference start = ctrl.trajectory().at(0);
     const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : start.X;
     const double theta0 = std::isfinite(opt.initial_theta_rad) ? opt.initial_theta_rad : start.theta;
@@ -85,7 +92,7 @@ class ReducedRun final : public detail::SteppedPlant {
     m_y = State::Zero(2 * d);
     m_y.head(d) = m_robot.pose(X0, theta0);
     m_held = control(0.0, m_y);
-    m_k1 = f(m_t, m_y);
+    m_k1 = f(m_t, m_y, nullptr, &m_out);
   }
 
   double time() const override { return m_t; }
@@ -93,13 +100,21 @@ class ReducedRun final : public detail::SteppedPlant {
   void advanceTo(double tStop, double /*limit: this plant stops exactly at tStop*/) override {
     while (m_t < tStop - 1e-14) {
       const double h = std::min(m_h, tStop - m_t);
-      const State k2 = f(m_t + c2 * h, m_y + h * (a21 * m_k1));
-      const State k3 = f(m_t + c3 * h, m_y + h * (a31 * m_k1 + a32 * k2));
-      const State k4 = f(m_t + c4 * h, m_y + h * (a41 * m_k1 + a42 * k2 + a43 * k3));
-      const State k5 = f(m_t + c5 * h, m_y + h * (a51 * m_k1 + a52 * k2 + a53 * k3 + a54 * k4));
-      const State k6 = f(m_t + h, m_y + h * (a61 * m_k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5));
+      // The step's anchor: the full allocation at its start (m_out).
+      AllocationResult anchor;
+      if (m_anchored) {
+        anchor.tensions_N = m_out.tension_cmd_N;
+        anchor.status = m_out.status;
+      }
+      const AllocationResult* near = m_anchored ? &anchor : nullptr;
+      const State k2 = f(m_t + c2 * h, m_y + h * (a21 * m_k1), near);
+      const State k3 = f(m_t + c3 * h, m_y + h * (a31 * m_k1 + a32 * k2), near);
+      const State k4 = f(m_t + c4 * h, m_y + h * (a41 * m_k1 + a42 * k2 + a43 * k3), near);
+      const State k5 = f(m_t + c5 * h, m_y + h * (a51 * m_k1 + a52 * k2 + a53 * k3 + a54 * k4), near);
+      const State k6 = f(m_t + h, m_y + h * (a61 * m_k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5), near);
       const State yNew = m_y + h * (b1 * m_k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
-      const State k7 = f(m_t + h, yNew);
+      ControlOutput endOut;  // a full allocation: the next step's anchor
+      const State k7 = f(m_t + h, yNew, nullptr, &endOut);
       const State err = h * (e1 * m_k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
       double errNorm = 0;
       for (Eigen::Index i = 0; i < m_y.size(); ++i)
@@ -110,17 +125,21 @@ class ReducedRun final : public detail::SteppedPlant {
         m_t += h;
         m_y = yNew;
         m_k1 = k7;  // first-same-as-last
+        m_out = std::move(endOut);
       }
       const double factor = errNorm > 0 ? 0.9 * std::pow(errNorm, -0.2) : 5.0;
       m_h = h * std::clamp(factor, 0.2, 5.0);
       if (m_h < 1e-12) throw std::runtime_error("step size underflow");
     }
-    m_t = std::max(m_t, tStop);
+    if (m_t < tStop) {  // within 1e-14 s of it: the state is taken as tStop's
+      m_t = tStop;
+      if (!m_sampled) m_out = control(m_t, m_y);
+    }
   }
 
   void controlTick() override {
     m_held = control(m_t, m_y, &m_held);
-    m_k1 = f(m_t, m_y);  // the held torque changed: restart the FSAL derivative
+    m_k1 = f(m_t, m_y, nullptr, &m_out);  // the held torque changed: restart the FSAL derivative
   }
 
   long stepsTaken() const { return m_steps; }
@@ -139,23 +158,34 @@ class ReducedRun final : public detail::SteppedPlant {
     const Measured m = measure(m_robot, m_y);
     row.beta_rad = m.beta;
     row.betad_radps = m.betad;
-    row.control = m_sampled ? m_held : control(m_t, m_y);
+    // (m_t, m_y) is a step's end: its output is the step's last stage's.
+    row.control = m_sampled ? m_held : m_out;
     row.tension_N = tensions(m_robot, m_y, row.control.tau_Nm);
     row.slack.assign(m_robot.numCables(), 0);
     return row;
   }
 
  private:
-  ControlOutput control(double t, const State& s, const ControlOutput* previous = nullptr) const {
+  ControlOutput control(double t, const State& s, const ControlOutput* previous = nullptr,
+                        const AllocationResult* near = nullptr) const {
     ++m_evaluations;
     const Measured m = measure(m_robot, s);
-    return m_ctrl.compute(t, m.beta, m.betad, previous);
+    ControlOutput out = m_ctrl.compute(t, m.beta, m.betad, previous, near);
+    if (out.allocation_continued) ++m_continued;
+    return out;
   }
-  State f(double t, const State& s) const {
+  // dy/dt at (t, s). Continuous control evaluates the controller there
+  // (offering `near` to the allocator) and, if asked, returns its output.
+  State f(double t, const State& s, const AllocationResult* near = nullptr, ControlOutput* out = nullptr) const {
     ++m_rhs;
-    const VecN tau = m_sampled ? m_held.tau_Nm : control(t, s).tau_Nm;
     State dy(s.size());
-    dy << rateOf(s), acceleration(m_robot, s, tau);
+    if (m_sampled) {
+      dy << rateOf(s), acceleration(m_robot, s, m_held.tau_Nm);
+      return dy;
+    }
+    ControlOutput c = control(t, s, nullptr, near);
+    dy << rateOf(s), acceleration(m_robot, s, c.tau_Nm);
+    if (out) *out = std::move(c);
     return dy;
   }
 
@@ -163,12 +193,15 @@ class ReducedRun final : public detail::SteppedPlant {
   const Robot& m_robot;
   bool m_sampled;
   double m_tol;  ///< relative and absolute tolerance
+  bool m_anchored;  ///< continuous control, anchor_allocations and an allocator that uses `near`
   long& m_evaluations;
+  long& m_continued;  ///< of those, allocations that continued the anchor's active set
   long m_steps = 0;         ///< accepted steps
   mutable long m_rhs = 0;   ///< right-hand sides evaluated
   State m_y, m_k1;
   double m_t = 0.0, m_h = 1e-4;
   ControlOutput m_held;
+  ControlOutput m_out;  ///< continuous control: the output at (m_t, m_y), the last stage's
 };
 
 }  // namespace
@@ -176,7 +209,8 @@ class ReducedRun final : public detail::SteppedPlant {
 SimulationResult ReducedPlant::simulate(const SimulationOptions& opt) const {
   const detail::RunClock clock(opt.duration_s, opt.sample_hz, m_controller->params().rate_hz);
   SimulationResult result;
-  ReducedRun plant(*m_controller, opt, result.control_evaluations);
+  ReducedRun plant(*m_controller, opt, m_options.anchor_allocations, result.control_evaluations,
+                   result.continued_allocations);
   detail::driveRun(plant, clock, m_controller->robot(), &m_controller->trajectory(), opt, "reduced model", result);
   result.integrator_steps = plant.stepsTaken();
   result.integrator_evaluations = plant.rhsEvaluations();

@@ -404,7 +404,7 @@ std::vector<Field> table() {
                       "then verifies it and iterates on if it is not optimal. `false` = an independent cold start "
                       "(~60x slower, see the README's benchmarks)"));
   t.push_back(boolean("allocator.anchor_per_step", CDDR_MEMBER(bool, allocator.anchor_per_step),
-                      "`ipopt`, static allocation, Simbody plant, continuous control: one full Ipopt "
+                      "`ipopt`, static allocation, continuous control, either plant: one full Ipopt "
                       "allocation at the start of each integrator step; the step's other evaluations reuse its "
                       "active set (which cables sit at a bound) where that passes the exact optimality test, "
                       "else solve in full. Same tensions to Ipopt's tolerance, most of its solves saved. No "

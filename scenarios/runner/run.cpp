@@ -208,7 +208,11 @@ std::string integratorName(const scenario::Scenario& s) {
 
 std::unique_ptr<Plant> makePlant(const scenario::Scenario& s, std::shared_ptr<const CartesianController> controller) {
   switch (chosen(scenario::plantModels(), "simulation.model", s.simulation.model)) {
-    case scenario::PlantModel::Reduced: return std::make_unique<ReducedPlant>(controller);
+    case scenario::PlantModel::Reduced: {
+      ReducedPlantOptions options;
+      options.anchor_allocations = s.allocator.anchor_per_step;
+      return std::make_unique<ReducedPlant>(controller, options);
+    }
     case scenario::PlantModel::Simbody: break;
   }
   SimbodyPlantOptions options;
