@@ -126,6 +126,47 @@ TEST(SimbodyComponents, ACableWhosePulleyPaysOutGoesSlackAndCarriesNothing) {
       << "a slack cable is shorter than its length";
 }
 
+TEST(SimbodyComponents, ACableToABodyOnItsOwnPulleyHoldsItWithTheStaticTension) {
+  // The cable set's constraint is written in Ground, so its ancestor frame
+  // must be Ground. Here the pulley (pin at the origin, r = 0.05 m) carries
+  // a welded arm, a point mass m = 0.2 kg at p = (0.3, 0) m, and the cable
+  // runs from A = (1.0, 0.5) m to that point: the arm is mounted on the
+  // cable's own pulley, so the arm and the pulley alone would make the
+  // pulley the ancestor. The taut cable leaves no degree of freedom
+  // (d(beta) = |p(beta) - A| + r beta = L0), so its multiplier balances the
+  // generalized force on beta: dd/dbeta = r + (p x u)_z, u = (p - A)/|p - A|,
+  // and T = (p x m g)_z / (r + (p x u)_z) (no motor torque). Round-off of
+  // one constraint solve: 1e-9 relative.
+  constexpr double m = 0.2, r = 0.05;
+  const SimTK::Vec3 p(0.3, 0, 0), A(1.0, 0.5, 0), g(0, -kG, 0);
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  SimTK::Force::UniformGravity(forces, matter, g);
+  auto pulley = cddr::simbody::addPulley(matter, forces, SimTK::Vec3(0), cddr::Pulley{r, 0.0008, 0.0});
+  SimTK::MobilizedBody::Weld arm(pulley, SimTK::Transform(p),
+                                       SimTK::Body::Rigid(SimTK::MassProperties(m, SimTK::Vec3(0), SimTK::Inertia(0))),
+                                       SimTK::Transform());
+  cddr::simbody::CableSet cables(system, matter, forces);
+  cddr::simbody::Cable c;
+  c.anchor_G = A;
+  c.body = arm;
+  c.pulley = pulley;
+  c.radius_m = r;
+  c.length_m = (p - A).norm();  // taut at beta = 0
+  cables.addCable(c);
+  system.realizeTopology();
+  SimTK::State state = system.getDefaultState();
+  cables.resolve(state);
+  const SimTK::Vec3 u = (p - A) / (p - A).norm();
+  const double expected = SimTK::cross(p, m * g)[2] / (r + SimTK::cross(p, u)[2]);
+  ASSERT_GT(expected, 0) << "the case should pull the cable taut";
+  ASSERT_FALSE(cables.isSlack(state, 0)) << "expected the cable taut with T = " << expected << " N";
+  const double tol = 1e-9 * expected;
+  EXPECT_NEAR(cables.getTension(state, 0), expected, tol)
+      << "expected the statics tension " << expected << " N, tolerance " << tol << " N";
+}
+
 TEST(SimbodyComponents, BadCablesAreRejectedByName) {
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter(system);

@@ -115,11 +115,22 @@ class RigidCableConstraint final : public SimTK::Constraint::Custom::Implementat
       : Implementation(matter, 1, 0, 0), m_exit(exitOf(c)), m_index(index), m_pulleyMobod(c.pulley),
         m_anchor(c.anchor_G), m_station(c.station_B), m_axis(axis_G), m_r(c.radius_m), m_L0(c.length_m),
         m_atOrigin(c.station_B == Vec3(0)) {
-    // Two constrained bodies. Their ancestor frame A is Ground, as the
-    // pulley is mounted on Ground (addCable requires it), so Ground itself is
-    // not one: each constraint evaluation then gathers two bodies, not three.
+    // The anchor and the pin axis are in Ground, so the constraint's
+    // ancestor frame A must be Ground: the outmost body on the inboard paths
+    // of its constrained bodies. For the pulley (a Pin on Ground, addCable
+    // requires it) and a body that is not mounted on that pulley it is
+    // Ground already, with two constrained bodies (each evaluation gathers
+    // two, not three); a body on the pulley itself would make A the pulley,
+    // so there Ground is made a constrained body too.
+    if (mountedOn(c.body, c.pulley)) addConstrainedBody(matter.Ground());
     m_body = addConstrainedBody(c.body);
     m_pulley = addConstrainedBody(c.pulley);
+  }
+  // Whether `pulley` is on the inboard path of `body`.
+  static bool mountedOn(const MobilizedBody& body, const MobilizedBody& pulley) {
+    for (MobilizedBody b = body; !b.isGround(); b = b.getParentMobilizedBody())
+      if (b.isSameMobilizedBody(pulley)) return true;
+    return false;
   }
   Implementation* clone() const override { return new RigidCableConstraint(*this); }
 
