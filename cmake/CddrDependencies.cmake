@@ -94,7 +94,7 @@ endfunction()
 # user's allocator. Off in sanitizer builds, whose runtime brings its own.
 option(CDDR_TCMALLOC "Link the cddr program and cddr_bench against tcmalloc (libgoogle-perftools-dev)" ON)
 add_library(cddr_program_allocator INTERFACE)
-if(CDDR_TCMALLOC AND "${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize")
+if(CDDR_TCMALLOC AND "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${CMAKE_BUILD_TYPE}} ${CMAKE_EXE_LINKER_FLAGS}" MATCHES "-fsanitize")
   message(STATUS "cddr: sanitizer build: the programs keep glibc's malloc (CDDR_TCMALLOC ignored)")
 elseif(CDDR_TCMALLOC)
   pkg_check_modules(TCMALLOC IMPORTED_TARGET libtcmalloc_minimal)

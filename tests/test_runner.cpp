@@ -404,8 +404,8 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
       worst_X = std::max(worst_X, (a.X - b.X).norm());
       worst_T = std::max(worst_T, (a.control.tension_cmd_N - b.control.tension_cmd_N).cwiseAbs().maxCoeff());
     }
-    EXPECT_LE(worst_X, 1e-9) << file << ": largest |X difference| " << worst_X << " m, tolerance 1e-9 m";
-    EXPECT_LE(worst_T, 4e-5) << file << ": largest commanded tension difference " << worst_T
+    EXPECT_LE(worst_X, 1e-9) << file << ", " << model << ": largest |X difference| " << worst_X << " m, tolerance 1e-9 m";
+    EXPECT_LE(worst_T, 4e-5) << file << ", " << model << ": largest commanded tension difference " << worst_T
                              << " N, tolerance 4e-5 N";
     EXPECT_EQ(anchored.summary.slack_events, full.summary.slack_events) << file << ", " << model;
     const long solves = anchored.summary.control_evaluations - anchored.summary.continued_allocations;
@@ -418,7 +418,7 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
     // t = 0 and at the end): measured 1.11 and 1.87 a step (a count, not a
     // timing).
     EXPECT_LE(solves, 2.5 * anchored.summary.integrator_steps)
-        << file << ": " << solves << " full solves for " << anchored.summary.integrator_steps
+        << file << ", " << model << ": " << solves << " full solves for " << anchored.summary.integrator_steps
         << " steps, expected about one a step (<= 2.5 x)";
     std::cout << "[ info     ] " << file << ", " << model << ": |dX| " << worst_X << " m, |dT_cmd| " << worst_T << " N; "
               << solves << " solves for " << anchored.summary.integrator_steps << " steps, "

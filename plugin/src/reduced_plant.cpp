@@ -91,7 +91,7 @@ class ReducedRun final : public detail::SteppedPlant {
     const int d = m_robot.dofs();
     m_y = State::Zero(2 * d);
     m_y.head(d) = m_robot.pose(X0, theta0);
-    m_held = control(0.0, m_y);
+    if (m_sampled) m_held = control(0.0, m_y);  // the first held output
     m_k1 = f(m_t, m_y, nullptr, &m_out);
   }
 
@@ -139,7 +139,7 @@ class ReducedRun final : public detail::SteppedPlant {
 
   void controlTick() override {
     m_held = control(m_t, m_y, &m_held);
-    m_k1 = f(m_t, m_y, nullptr, &m_out);  // the held torque changed: restart the FSAL derivative
+    m_k1 = f(m_t, m_y);  // the held torque changed: restart the FSAL derivative
   }
 
   long stepsTaken() const { return m_steps; }

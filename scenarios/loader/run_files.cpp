@@ -259,8 +259,8 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     real("peak_tension_rate_Nps", "N/s", "largest tension rate over the cables (between consecutive samples)",
          &Summary::peak_tension_rate_Nps);
     n.push_back({"control_evaluations", "",
-                 "controller evaluations (with allocator.anchor_per_step, one more per integrator step unless "
-                 "the step's start had a full allocation)",
+                 "controller evaluations (with allocator.anchor_per_step on the Simbody plant, one more per "
+                 "integrator step unless the step's start had a full allocation)",
                  nullptr, nullptr, &Summary::control_evaluations});
     n.push_back({"continued_allocations", "",
                  "of those, allocations that continued the integrator step's anchor without a solve", nullptr,
