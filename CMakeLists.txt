@@ -103,8 +103,12 @@ add_executable(cddr scenarios/runner/main.cpp scenarios/runner/render_module.cpp
 target_link_libraries(cddr PRIVATE cddr_runner cddr_render_api CLI11::CLI11 ${CMAKE_DL_LIBS} cddr_program_allocator)
 target_compile_definitions(cddr PRIVATE CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
 add_dependencies(cddr cddr_render_module)
-# The program is build/cddr, whatever the generator.
-set_target_properties(cddr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The program is build/cddr, whatever the generator. Installed, it keeps the
+# run-time path to libraries outside the system's folders: a Simbody from
+# CDDR_SIMBODY_PREFIX (built with NDEBUG) must not be swapped for Debian's at
+# run time, whose State has another layout (a crash, not an error).
+set_target_properties(cddr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+  INSTALL_RPATH_USE_LINK_PATH TRUE)
 
 # Regenerates the key tables of scenarios/README.md from the schema.
 add_executable(cddr_scenario_reference tools/scenario_reference.cpp)

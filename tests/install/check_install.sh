@@ -14,6 +14,15 @@ mkdir -p "$work"
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 test -f "$work/prefix/lib/cmake/cddr/cddrConfig.cmake"
 test -f "$work/prefix/share/cddr/scenarios/paper/three_cable_feedforward.yaml"
+# The installed program loads the Simbody it was built against (a Release
+# one from CDDR_SIMBODY_PREFIX must not become Debian's, whose State has
+# another layout: that crashes rather than fails).
+simbody_of() { ldd "$1" | awk '/libSimTKsimbody/ {print $3}'; }
+built=$(simbody_of "$build/cddr") installed=$(simbody_of "$work/prefix/bin/cddr")
+if [ "$built" != "$installed" ]; then
+  echo "check_install.sh: the installed cddr loads Simbody from '$installed', the built one from '$built'" >&2
+  exit 1
+fi
 cp -r "$src/tests/install/consumer" "$work/consumer"
 cmake -S "$work/consumer" -B "$work/consumer-build" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_EXE_LINKER_FLAGS="$ldflags" \
