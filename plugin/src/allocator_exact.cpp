@@ -1033,9 +1033,8 @@ AllocationResult solve(const Problem<R>& p);
 template <int MaxN>
 AllocationResult solveReduced(const Problem<3>& p, const Eigen::Matrix<double, 3, 2>& Q,
                               int prior_iterations) {
-  const StructureMatrixR<2> S2 = Q.transpose() * p.S;
-  const Vec2 W2 = Q.transpose() * p.W;
-  AllocationResult result = solve<MaxN>(p.withStructure(S2, W2));
+  const detail::TwoRowProblem two = detail::twoRowProblem(p.S, p.W, Q);
+  AllocationResult result = solve<MaxN>(p.withStructure(two.S, two.W));
   result.iterations += prior_iterations;
   result.wrench_residual_N = (p.S * result.tensions_N - p.W).norm();
   if (result.status != AllocationStatus::SolverFailed)

@@ -438,10 +438,9 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
       // left to the full solve (Infeasible).
       Eigen::Matrix<double, 3, 2> Q;
       if (detail::rankDeficientBasis(S, Q)) {
-        const Eigen::Vector2d W2 = Q.transpose() * W;
-        if ((W - Q * W2).norm() <= m_settings.tolerance)
-          if (std::optional<AllocationResult> continued =
-                  detail::continueActiveSet<2>(StructureMatrixR<2>(Q.transpose() * S), W2, m_limits, near)) {
+        const detail::TwoRowProblem two = detail::twoRowProblem(S, W, Q);
+        if (two.unreachable_N <= m_settings.tolerance)
+          if (std::optional<AllocationResult> continued = detail::continueActiveSet<2>(two.S, two.W, m_limits, near)) {
             continued->wrench_residual_N = (S * continued->tensions_N - W).norm();
             return *std::move(continued);
           }
@@ -595,17 +594,15 @@ class IpoptAllocator final : public detail::RowTemplatedAllocator<IpoptAllocator
   AllocationResult solveRankDeficient(const StructureMatrixR<3>& S, const Eigen::Vector3d& W,
                                       const Eigen::Matrix<double, 3, 2>& Q, const Eigen::VectorXd& lower,
                                       const Eigen::VectorXd& upper, bool per_call) const {
-    const StructureMatrixR<2> S2 = Q.transpose() * S;
-    const Eigen::Vector2d W2 = Q.transpose() * W;
-    const double unreachable_N = (W - Q * W2).norm();  // no T changes this part of S T - W
+    const detail::TwoRowProblem two = detail::twoRowProblem(S, W, Q);
     AllocationResult result;
-    if (unreachable_N > m_settings.tolerance) {
+    if (two.unreachable_N > m_settings.tolerance) {
       result = per_call ? m_exact->allocate(S, W, lower, upper) : m_exact->allocate(S, W);
       result.status = AllocationStatus::Infeasible;
       result.iterations = 0;  // decided without Ipopt
       return result;
     }
-    result = solveBox<2>(S2, W2, lower, upper, per_call);
+    result = solveBox<2>(two.S, two.W, lower, upper, per_call);
     result.wrench_residual_N = (S * result.tensions_N - W).norm();
     return result;
   }

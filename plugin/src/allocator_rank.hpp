@@ -40,4 +40,19 @@ inline bool rankDeficientBasis(const Eigen::Matrix<double, 3, Eigen::Dynamic>& S
   return true;
 }
 
+/// The 2-row problem that stands for a rank-deficient 3-row one, for the
+/// basis Q of rankDeficientBasis: S2 = Q^T S, W2 = Q^T W, and the part of W
+/// outside the plane of Q, which S T - W keeps whatever T is, N.
+struct TwoRowProblem {
+  Eigen::Matrix<double, 2, Eigen::Dynamic> S;
+  Eigen::Vector2d W;
+  double unreachable_N;
+};
+inline TwoRowProblem twoRowProblem(const Eigen::Matrix<double, 3, Eigen::Dynamic>& S, const Eigen::Vector3d& W,
+                                   const Eigen::Matrix<double, 3, 2>& Q) {
+  TwoRowProblem p{Q.transpose() * S, Q.transpose() * W, 0.0};
+  p.unreachable_N = (W - Q * p.W).norm();
+  return p;
+}
+
 }  // namespace cddr::detail

@@ -62,6 +62,13 @@ std::shared_ptr<const CartesianController> CartesianController::withParams(
                                                      params);
 }
 
+AllocationResult allocationOf(const ControlOutput& out) {
+  AllocationResult a;
+  a.tensions_N = out.tension_cmd_N;
+  a.status = out.status;
+  return a;
+}
+
 bool CartesianController::usesNear() const {
   return m_stages->allocation == Allocation::Static && m_allocator->usesNear();
 }

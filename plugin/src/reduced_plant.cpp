@@ -101,11 +101,7 @@ class ReducedRun final : public detail::SteppedPlant {
     while (m_t < tStop - 1e-14) {
       const double h = std::min(m_h, tStop - m_t);
       // The step's anchor: the full allocation at its start (m_out).
-      AllocationResult anchor;
-      if (m_anchored) {
-        anchor.tensions_N = m_out.tension_cmd_N;
-        anchor.status = m_out.status;
-      }
+      const AllocationResult anchor = m_anchored ? allocationOf(m_out) : AllocationResult{};
       const AllocationResult* near = m_anchored ? &anchor : nullptr;
       const State k2 = f(m_t + c2 * h, m_y + h * (a21 * m_k1), near);
       const State k3 = f(m_t + c3 * h, m_y + h * (a31 * m_k1 + a32 * k2), near);

@@ -203,8 +203,8 @@ struct AllocatorConfig {
                                   ///< solver's optimum instead of a cold start
                                   ///< (see the README's benchmarks for the cost)
   bool anchor_per_step = SimbodyPlantOptions{}.anchor_allocations;
-                                  ///< ipopt, static allocation, Simbody plant,
-                                  ///< continuous control: one full
+                                  ///< ipopt, static allocation, continuous
+                                  ///< control, either plant: one full
                                   ///< allocation per integrator step, its active
                                   ///< set continued by the step's stages where it
                                   ///< certifies as optimal

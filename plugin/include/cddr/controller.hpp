@@ -154,6 +154,10 @@ double quantizeAngle(double beta_rad, long counts_per_rev);
 /// (splitmix64 of the bits of t, Box-Muller).
 double hashedGaussian(std::uint64_t seed, double t_s, int index);
 
+/// The allocation an output holds (its commanded tensions and status): the
+/// `near` answer that CartesianController::compute offers the allocator.
+AllocationResult allocationOf(const ControlOutput& out);
+
 class CartesianController {
  public:
   /// Throws std::invalid_argument on negative gains, a negative rate, or the

@@ -88,7 +88,8 @@ struct SimulationResult {
   double failure_time_s = 0;   ///< time of the row (or of the plant) where it failed
   long control_evaluations = 0;
   /// Of those, the allocations that continued the integrator step's anchor
-  /// without a solve (SimbodyPlantOptions::anchor_allocations; else 0).
+  /// without a solve (SimbodyPlantOptions / ReducedPlantOptions::
+  /// anchor_allocations; else 0).
   long continued_allocations = 0;
   /// The integrator's work (issue 15's study): steps taken, and evaluations
   /// of the equations of motion (Simbody: realizations through Acceleration

@@ -75,17 +75,15 @@ class ControllerForce::Impl final : public SimTK::Force::Custom::Implementation 
   void beginStep(const State& s) const {
     if (sampled() || !m_controller->usesNear()) return;
     m_forces.getMultibodySystem().realize(s, Stage::Velocity);
-    auto anchorOn = [&](const ControlOutput& full) {
-      m_anchor.emplace();
-      m_anchor->tensions_N = full.tension_cmd_N;
-      m_anchor->status = full.status;
-    };
     if (m_forces.isCacheValueRealized(s, m_outputIndex)) {
       const ControlOutput& cached =
           SimTK::Value<ControlOutput>::downcast(m_forces.getCacheEntry(s, m_outputIndex)).get();
-      if (!cached.allocation_continued) return anchorOn(cached);
+      if (!cached.allocation_continued) {
+        m_anchor = allocationOf(cached);
+        return;
+      }
     }
-    anchorOn(evaluate(s, nullptr));
+    m_anchor = allocationOf(evaluate(s, nullptr));
   }
   const ControlOutput& output(const State& s) const { return sampled() ? held(s) : continuousOutput(s); }
 
