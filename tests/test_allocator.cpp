@@ -878,18 +878,6 @@ TEST(IpoptAllocator, SeedFromExactIsConfirmedAtIterationZeroOnThePaperCircle) {
   }
 }
 
-// allocate(S, W, near) (allocator.hpp): Ipopt continues near's active set
-// where it certifies as the optimum, else solves. Along the paper's circle
-// (360 poses, or 180 with T_max = 30 N, which some cables reach and some
-// wrenches exceed; near = the previous pose's answer, as the integrator's step
-// start is for its stages; measured 87-99 % continued), and with near taken from the opposite side of
-// the circle (a wrong active set, which the certificate must refuse), every
-// answer must be the exact optimum: continued ones to round-off
-// (kContinuedVsExactTol_N), solved ones to Ipopt's kIpoptVsExactTol_N. The
-// counts show both branches run: most neighbours share an active set
-// (continued), and the circle crosses active-set changes, where the
-// certificate must send the problem to Ipopt. The exact allocator ignores
-// near: bit for bit its two-argument answer.
 /// A continued answer solves one R x R system (R = 2, 3) of well-conditioned
 /// geometry: round-off ~1e-14 N at 40 N, times the conditioning of S_F
 /// (~1e2 on these poses), with two orders of margin.
@@ -948,6 +936,19 @@ NearCounts checkNearAnswers(const TensionAllocator& ex, const TensionAllocator& 
   return c;
 }
 
+// allocate(S, W, near) (allocator.hpp): Ipopt continues near's active set
+// where it certifies as the optimum, else solves. Along the paper's circle
+// (360 poses, or 180 with T_max = 30 N, which some cables reach and some
+// wrenches exceed; near = the previous pose's answer, as the integrator's step
+// start is for its stages; measured 87-99 % continued), and with near taken
+// from the opposite side of the circle (a wrong active set, which the
+// certificate must refuse), every answer must be the exact optimum:
+// continued ones to round-off (kContinuedVsExactTol_N), solved ones to
+// Ipopt's kIpoptVsExactTol_N. The
+// counts show both branches run: most neighbours share an active set
+// (continued), and the circle crosses active-set changes, where the
+// certificate must send the problem to Ipopt. The exact allocator ignores
+// near: bit for bit its two-argument answer.
 TEST(IpoptAllocator, ContinuesANearbyActiveSetOnlyWhereItIsTheOptimum) {
   for (const TensionLimits limits : {TensionLimits{1.0, kInf}, TensionLimits{1.0, 30.0}}) {
     int at_max = 0;  // continued answers with a cable at T_max
