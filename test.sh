@@ -5,4 +5,6 @@ cd "$(dirname "$0")"
 source tools/deps.sh
 cddr_install_missing
 cddr_build
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+# One more test at a time than cores: the Slurm time-limit test (started
+# first, tests/slurm/CMakeLists.txt) spends its ~90 s waiting.
+ctest --test-dir build --output-on-failure -j"$(( $(nproc) + 1 ))"

@@ -64,7 +64,8 @@ add_dependencies(test_shipped cddr cddr_render_module)
 add_test(NAME Install.ADownstreamProjectBuildsAgainstThePackage
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/install_check "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
-set_tests_properties(Install.ADownstreamProjectBuildsAgainstThePackage PROPERTIES TIMEOUT 600)
+# It builds a project of its own (~50 s): started early (COST), not last.
+set_tests_properties(Install.ADownstreamProjectBuildsAgainstThePackage PROPERTIES TIMEOUT 600 COST 500)
 
 # The Simbody NDEBUG check (cmake/CddrDependencies.cmake) at configure time:
 # CDDR_SIMBODY_PREFIX pointed at Debian's Simbody (built without NDEBUG) is

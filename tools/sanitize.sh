@@ -15,9 +15,12 @@ dir=${CDDR_ASAN_DIR:-build-asan}
 jobs=${CDDR_JOBS:-$(nproc)}
 
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+# -g1: line tables and function names, all that the sanitizers' stack traces
+# print; full -g (local variables, types) made the build a third slower
+# (plugin/src/robot.cpp: 128 s against 80 s) for nothing they show.
 start=$(date +%s)
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
@@ -34,6 +37,7 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppre
 # The random-case allocator tests draw 5 % of their cases (same seeds):
 # their projected-gradient reference is ~50x slower under ASan.
 export CDDR_TEST_CASES_SCALE="${CDDR_TEST_CASES_SCALE:-0.05}"
-ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600
+# One more test than jobs: the Slurm time-limit test mostly waits (test.sh).
+ctest --test-dir "$dir" --output-on-failure -j"$((jobs + 1))" --timeout 600
 end=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s"

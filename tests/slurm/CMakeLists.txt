@@ -17,7 +17,16 @@ target_compile_options(test_sweep_slurm PRIVATE -Wall -Wextra)
 # The script writer's own tests need no cluster.
 gtest_discover_tests(test_sweep_slurm TEST_FILTER "SlurmScript.*" DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(test_sweep_slurm TEST_FILTER "SlurmCluster.*" DISCOVERY_TIMEOUT 60
+# The time-limit test mostly waits (60..95 s for Slurm's one-minute limit):
+# a high COST makes ctest start it first, beside the others, rather than
+# last, where it was the whole suite's tail (ctest runs in the order of
+# declaration when it has no timings of its own yet, as in a fresh clone).
+gtest_discover_tests(test_sweep_slurm TEST_FILTER "SlurmCluster.TaskOverItsTimeLimitIsTimedOut"
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED slurm_cluster TIMEOUT 180 COST 1000
+  ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_sweep_slurm TEST_FILTER "SlurmCluster.*:-SlurmCluster.TaskOverItsTimeLimitIsTimedOut"
+  DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED slurm_cluster TIMEOUT 180
   ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 # The fixture's cluster, whatever SLURM_CONF the caller has.
