@@ -192,10 +192,12 @@ TEST_F(SweepTest, AFailedCaseIsRecordedWithItsKindTheOthersCompleteAndResumeReru
 }
 
 TEST_F(SweepTest, ACaseOverItsTimeoutIsKilledAndRecordedTheOthersComplete) {
-  // 60 s of the Simbody plant takes far longer than 1.5 s of wall time on
-  // any machine (the paper's 1 s case alone takes ~0.5 s here); 0.2 s of
-  // the reduced plant takes milliseconds.
-  const fs::path sweep = write("s.yaml", "base: base.yaml\naxes:\n  zip:\n    simulation.duration: [0.2, 60]\n"
+  // 3600 s of the Simbody plant takes far longer than 1.5 s of wall time on
+  // any machine: even at 1000x real time it would take 3.6 s (60 s of this
+  // continuous-control case took only 0.8 s on the fast Simbody of
+  // tools/fast_simbody.sh, so 60 s no longer timed out); 0.2 s of the
+  // reduced plant takes milliseconds.
+  const fs::path sweep = write("s.yaml", "base: base.yaml\naxes:\n  zip:\n    simulation.duration: [0.2, 3600]\n"
                                          "    simulation.model: [reduced, simbody]\n");
   const fs::path out = dir_ / "out";
   std::string text;
