@@ -42,8 +42,16 @@ done
 for tool in apt-get dpkg-source cmake; do
   command -v "$tool" >/dev/null || { echo "fast_simbody.sh: '$tool' is missing" >&2; exit 2; }
 done
+# What the marker file says about the build (the plain Release builds of
+# earlier versions of this script wrote only the first line).
+flavour="FLAVOUR=lto"
+[ "$profile" = 0 ] || flavour="FLAVOUR=lto+profile"
 if [ -f "$prefix/.cddr-simbody-release" ]; then
-  echo "fast_simbody.sh: a Release Simbody is already in $prefix (remove the folder to rebuild)"
+  if grep -qx "$flavour" "$prefix/.cddr-simbody-release"; then
+    echo "fast_simbody.sh: a Release Simbody ($flavour) is already in $prefix (remove the folder to rebuild)"
+  else
+    echo "fast_simbody.sh: $prefix holds a Simbody built otherwise ($(grep -s '^FLAVOUR=' "$prefix/.cddr-simbody-release" || echo 'plain Release, no LTO or profile')); remove the folder to rebuild it with $flavour"
+  fi
   exit 0
 fi
 repo="$(cd "$(dirname "$0")/.." && pwd)"
@@ -89,7 +97,7 @@ build_simbody() {
   cmake --install "$work/build" >/dev/null
   # The marker that says this prefix holds a Simbody built with NDEBUG
   # (cddr's configure also checks the library itself).
-  echo "CMAKE_BUILD_TYPE=Release" > "$1/.cddr-simbody-release"
+  printf 'CMAKE_BUILD_TYPE=Release\n%s\n' "$flavour" > "$1/.cddr-simbody-release"
 }
 
 build_start=$(date +%s)
