@@ -14,8 +14,10 @@
 # library may then be inlined rather than go through the PLT), and a
 # profile-guided second pass: a first, instrumented Simbody runs cddr's own
 # program (built from this checkout against it, in a temporary folder) on
-# shipped scenarios, and the second build uses that profile. --no-profile
-# stops after one build without the profile (about half the time, slower).
+# shipped scenarios, and the second build uses that profile (so run it after
+# ./setup.sh, which installs the packages that program needs). --no-profile
+# stops after one build without the profile (255 s here against 711 s; the
+# 1 kHz paper run 1.2x slower).
 # No -march=native: the library stays runnable on every x86-64 node of a
 # cluster.
 #
@@ -34,7 +36,7 @@ while [ $# -gt 0 ]; do
     --prefix) prefix="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --no-profile) profile=0; shift ;;
-    -h|--help) sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "fast_simbody.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
