@@ -16,8 +16,8 @@ jobs=${CDDR_JOBS:-$(nproc)}
 
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 # -g1: line tables and function names, all that the sanitizers' stack traces
-# print; full -g (local variables, types) made the build a third slower
-# (plugin/src/robot.cpp: 128 s against 80 s) for nothing they show.
+# print; full -g (local variables, types) made the build slower for nothing
+# they show (a fresh clone's sanitizer build: 714 s with -g, 497 s with -g1).
 start=$(date +%s)
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
