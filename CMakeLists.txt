@@ -36,7 +36,9 @@ add_library(cddr_plugin
   plugin/src/allocator_ipopt.cpp
   plugin/src/robot.cpp
   plugin/src/trajectory.cpp
+  plugin/src/trajectory_spec.cpp
   plugin/src/paths.cpp
+  plugin/src/plants.cpp
   plugin/src/controller.cpp
   plugin/src/controller_stages.cpp
   plugin/src/preflight.cpp
@@ -62,31 +64,42 @@ target_compile_features(cddr_plugin PUBLIC cxx_std_17)
 # the files that include Simbody.
 target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry cddr::simbody PRIVATE cddr::ipopt)
 target_compile_options(cddr_plugin INTERFACE ${CDDR_SIMBODY_NDEBUG_FLAG})
-cddr_simbody_sources(plugin/src/simbody_plant.cpp plugin/src/simbody/cable_set.cpp
+cddr_simbody_sources(plugin/src/simbody_plant.cpp plugin/src/plants.cpp plugin/src/simbody/cable_set.cpp
   plugin/src/simbody/controller_force.cpp plugin/src/simbody/pulleys.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
-# ------------------------------------------------- scenarios and the runner
-add_library(cddr_scenario scenarios/loader/scenario.cpp scenarios/loader/scenario_schema.cpp
-  scenarios/loader/scenario_text.cpp scenarios/loader/run_files.cpp scenarios/loader/path_files.cpp)
-# The scenario's defaults and choices come from the plugin's headers (plain
-# structs and enums): their include path, not the library, so the renderer
-# that takes in this library does not take in Simbody or Ipopt.
-target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader
-  ${CMAKE_CURRENT_SOURCE_DIR}/plugin/include)
-target_link_libraries(cddr_scenario PUBLIC yaml-cpp Eigen3::Eigen cddr_geometry PRIVATE nlohmann_json::nlohmann_json)
-target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
+# ------------------------------------------- the run-output contract
+# The files of a run folder and of a sweep folder (their columns, figures
+# and the scene), written by the program and read by the renderer: one
+# definition for both. Knows nothing of the library's objects.
+add_library(cddr_runfiles scenarios/loader/run_files.cpp scenarios/loader/scene_file.cpp
+  scenarios/loader/sweep_table.cpp scenarios/loader/scenario_text.cpp)
+target_include_directories(cddr_runfiles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
+target_link_libraries(cddr_runfiles PUBLIC Eigen3::Eigen cddr_geometry yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(cddr_runfiles PRIVATE -Wall -Wextra)
 # Position-independent: cddr_render_module (render/) takes in a copy.
-set_target_properties(cddr_scenario PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(cddr_runfiles PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# ---------------------------------------------------------- model loading
+# A scenario file into the library's own objects: the schema (every key
+# bound to the member it fills), the strict reader, the relation checks, the
+# model built once, the resolved YAML and the scene description.
+add_library(cddr_scenario
+  scenarios/loader/key_tree.cpp scenarios/loader/yaml_text.cpp scenarios/loader/scenario_schema.cpp
+  scenarios/loader/reader.cpp scenarios/loader/relations.cpp scenarios/loader/build.cpp
+  scenarios/loader/writer.cpp scenarios/loader/describe.cpp scenarios/loader/path_files.cpp
+  scenarios/loader/sweep_file.cpp)
+target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
+target_link_libraries(cddr_scenario PUBLIC yaml-cpp cddr_runfiles cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
+
+# ------------------------------------------------------------ the program
 add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
   scenarios/runner/workspace_map.cpp)
 target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runner PRIVATE -Wall -Wextra)
-# `cddr sweep`: the sweep file and its output contract (in the loader, which
-# the rendering module reads them with), the plan, workers and local pool.
-target_sources(cddr_scenario PRIVATE scenarios/loader/sweep_file.cpp scenarios/loader/sweep_table.cpp)
+# `cddr sweep`: the plan, workers and local pool.
 target_sources(cddr_runner PRIVATE scenarios/runner/sweep.cpp scenarios/runner/sweep_local.cpp)
 # The Slurm backend of `cddr sweep` (sbatch job arrays, task states).
 target_sources(cddr_runner PRIVATE scenarios/runner/sweep_slurm.cpp)
@@ -112,7 +125,7 @@ set_target_properties(cddr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 
 # Regenerates the key tables of scenarios/README.md from the schema.
 add_executable(cddr_scenario_reference tools/scenario_reference.cpp)
-target_link_libraries(cddr_scenario_reference PRIVATE cddr_scenario)
+target_link_libraries(cddr_scenario_reference PRIVATE cddr_scenario cddr_runfiles)
 set_target_properties(cddr_scenario_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ------------------------------------------------- the installed package

@@ -1,7 +1,8 @@
 # cddr_render: frames (Scene -> OSMesa/NoOp backend), FreeType overlay,
 # H.264 video (libavcodec/libavformat), gnuplot plots and HTML reports.
 # It reads a run's output directory only (timeseries.csv, summary.json,
-# scenario.yaml); it knows nothing of the simulation internals.
+# scene.json, scenario.yaml as text) through the run-output contract; it
+# knows nothing of the simulation internals.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CDDR_OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)          # libosmesa6-dev
 pkg_check_modules(CDDR_FREETYPE REQUIRED IMPORTED_TARGET GLOBAL freetype2)     # libfreetype-dev
@@ -29,7 +30,7 @@ add_library(cddr_render_api INTERFACE)
 target_include_directories(cddr_render_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(cddr_render_api INTERFACE cxx_std_17)
 target_link_libraries(cddr_render
-  PUBLIC cddr_render_api cddr_scenario
+  PUBLIC cddr_render_api cddr_runfiles
   PRIVATE PkgConfig::CDDR_OSMESA PkgConfig::CDDR_FREETYPE PkgConfig::CDDR_PNG
           PkgConfig::CDDR_FFMPEG nlohmann_json::nlohmann_json)
 target_compile_definitions(cddr_render PRIVATE

@@ -27,7 +27,7 @@ runner::RunOutput runWith(const std::vector<std::string>& extra) {
                                 "output.sample_hz=200", "allocator.min_tension=5"};
   o.insert(o.end(), extra.begin(), extra.end());
   return runner::runScenario(
-      scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o));
+      scenario::load(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o));
 }
 
 double maxPositionDifference(const runner::RunOutput& a, const runner::RunOutput& b) {

@@ -36,7 +36,7 @@ const RunOutput& paperRun(int cables, bool feedforward, const std::string& plant
   const std::string key = name + "/" + plant;
   auto it = cache.find(key);
   if (it == cache.end()) {
-    const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paper/" + name + ".yaml",
+    const auto s = scenario::load(sourceDir() + "/scenarios/paper/" + name + ".yaml",
                                           {"simulation.model=" + plant, "allocator.method=exact"});
     it = cache.emplace(key, runner::runScenario(s)).first;
     EXPECT_TRUE(it->second.summary.completed) << key << ": " << it->second.summary.failure;
@@ -151,8 +151,7 @@ TEST(Paper, SimbodyCableInvariantsHoldAtEverySample) {
   for (int n : {3, 4})
     for (bool ff : {false, true}) {
       const RunOutput& run = paperRun(n, ff, "simbody");
-      const auto controller = runner::makeController(run.scenario);
-      const Robot& robot = controller->robot();
+      const Robot robot(run.scenario.robot);
       for (const auto& row : run.result.samples) {
         const VecN d = robot.cableLengths(row.X) + robot.radii().cwiseProduct(row.beta_rad);
         for (int i = 0; i < n; ++i) {

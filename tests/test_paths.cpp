@@ -752,8 +752,9 @@ TEST(BadInput, WaypointsNameTheFieldAndValue) {
   expectInvalid(with([](WaypointParams& w) { w.times_s[0] = 0.1; }), {"times_s[0] = 0.1 s must be 0"}, "first time");
   expectInvalid(with([](WaypointParams& w) { w.times_s[1] = 0.7; w.times_s[2] = 0.5; }),
                 {"waypoints: times_s[2] = 0.5 s must be greater than times_s[1] = 0.7 s"}, "decreasing times");
-  expectInvalid(with([](WaypointParams& w) { w.times_s.clear(); }), {"max_speed_mps = 0"}, "no limits");
-  expectInvalid(with([](WaypointParams& w) { w.times_s.clear(); w.max_speed_mps = 1; }),
+  expectInvalid(with([](WaypointParams& w) { w.times_s.clear(); w.max_speed_mps = 0; }), {"max_speed_mps = 0"},
+                "no speed limit");
+  expectInvalid(with([](WaypointParams& w) { w.times_s.clear(); w.max_acceleration_mps2 = 0; }),
                 {"max_acceleration_mps2 = 0"}, "no acceleration limit");
   expectInvalid(with([](WaypointParams& w) {
                   w.times_s.clear();

@@ -1,6 +1,7 @@
 // The runner (scenarios/runner/run.hpp) and the program build/cddr: the
 // summary's figures from a known time series, the files a run writes,
 // determinism, and exit codes with messages for rejected input.
+#include "describe.hpp"
 #include "run.hpp"
 #include "scenario_schema.hpp"
 
@@ -75,8 +76,8 @@ int runCli(const std::string& args, std::string& output) {
   return runCommand(std::string(CDDR_BINARY) + " " + args, output);
 }
 
-scenario::Scenario shortPaperScenario(double duration_s) {
-  return scenario::loadScenario(
+scenario::Model shortPaperScenario(double duration_s) {
+  return scenario::load(
       sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
       {"allocator.method=exact", "simulation.duration=" + std::to_string(duration_s)});
 }
@@ -108,7 +109,7 @@ TEST(Summarize, PeaksRmsAndFinalErrorOfAKnownSeries) {
   r.samples.push_back(row(0.1, Vec2(0, 0), Vec2(0.003, -0.004), -T, tau));
   r.samples.push_back(row(0.2, Vec2(0.001, 0), Vec2(0, 0), T, tau));
   r.completed = true;
-  const auto s = runner::summarize(scenario::Scenario{}, r, 0.1);
+  const auto s = runner::summarize(scenario::parse("", "summary"), r, 0.1);
   constexpr double kTol = 1e-15;  // exact arithmetic on these values, round-off only
   EXPECT_NEAR(s.peak_error_m, 0.005, kTol);
   EXPECT_NEAR(s.peak_error_x_m, 0.003, kTol);
@@ -137,10 +138,8 @@ TEST(Summarize, DrivetrainFiguresOfAKnownSeries) {
   add(0.1, {-3, 0.5}, {5, 0}, {12, 5});
   add(0.2, {2, 0.5}, {-4, 0}, {7, 5});
   r.completed = true;
-  scenario::Scenario sc;
-  sc.robot.anchors = {{-1, -1}, {1, -1}};
-  sc.robot.pulley.radius = 0.02;
-  const auto s = runner::summarize(sc, r, 0.1);
+  // (The model has 3 cables; the summary counts the motors of the rows.)
+  const auto s = runner::summarize(scenario::parse("", "drivetrain", {"robot.pulley.radius=0.02"}), r, 0.1);
   ASSERT_EQ(s.motors.size(), 2u);
   constexpr double kTol = 1e-12;  // a few operations on these values, round-off only
   const auto& m1 = s.motors[0];
@@ -171,19 +170,19 @@ TEST(Summarize, SlackTimeFromEventsCountsOpenIntervalsToTheEnd) {
   r.events = {{0.2, 0, CableEventKind::Slack, 0},
               {0.35, 0, CableEventKind::Taut, 0.1},
               {0.9, 2, CableEventKind::Slack, 0}};
-  const auto s = runner::summarize(scenario::Scenario{}, r, 1.0);
+  const auto s = runner::summarize(scenario::parse("", "slack"), r, 1.0);
   EXPECT_EQ(s.slack_events, 2);
   EXPECT_NEAR(s.slack_time_s, 0.15 + 0.1, 1e-12);
 }
 
 // ----------------------------------------------------------------- outputs
 
-TEST(Outputs, WritesTheThreeFilesWithUnitsAndOneRowPerSample) {
+TEST(Outputs, WritesTheFourFilesWithUnitsAndOneRowPerSample) {
   const auto out = runner::runScenario(shortPaperScenario(0.05));
   const fs::path dir = freshDir("outputs");
   const auto written = runner::writeOutputs(dir.string(), out);
-  EXPECT_EQ(written.size(), 3u);
-  for (const char* f : {"timeseries.csv", "summary.json", "scenario.yaml"})
+  EXPECT_EQ(written.size(), 4u);
+  for (const char* f : {"timeseries.csv", "summary.json", "scenario.yaml", "scene.json"})
     EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
   for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_NE(entry.path().extension(), ".part") << "temporary file left behind: " << entry.path();
@@ -208,7 +207,7 @@ TEST(Outputs, WritesTheThreeFilesWithUnitsAndOneRowPerSample) {
   EXPECT_DOUBLE_EQ(j["peak_error_m"].get<double>(), out.summary.peak_error_m);
 
   // The resolved scenario loads back to the same run.
-  const auto again = scenario::loadScenario((dir / "scenario.yaml").string());
+  const auto again = scenario::load((dir / "scenario.yaml").string()).scenario;
   EXPECT_EQ(scenario::toYaml(again).substr(scenario::toYaml(again).find("name:")),
             scenario::toYaml(out.scenario).substr(scenario::toYaml(out.scenario).find("name:")));
   fs::remove_all(dir);
@@ -343,12 +342,12 @@ TEST(Integrators, AutoPicksRk3OnlyWhereTicksBoundItsStepsAndTheSummarySaysWhich)
   for (const auto& c : cases) {
     std::vector<std::string> o{"allocator.method=exact", "simulation.duration=0.01"};
     o.insert(o.end(), c.set.begin(), c.set.end());
-    const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o);
-    EXPECT_EQ(runner::integratorName(s), c.expected) << ::testing::PrintToString(c.set);
+    const auto s = scenario::load(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o);
+    EXPECT_EQ(scenario::integratorName(s), c.expected) << ::testing::PrintToString(c.set);
     EXPECT_EQ(runner::runScenario(s).summary.integrator, c.expected) << ::testing::PrintToString(c.set);
   }
   auto oneKHz = [&](const char* integrator) {
-    return runner::runScenario(scenario::loadScenario(
+    return runner::runScenario(scenario::load(
         sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
         {"allocator.method=exact", "controller.rate_hz=1000", std::string("simulation.integrator=") + integrator}));
   };
@@ -390,7 +389,7 @@ TEST(AnchoredAllocations, GiveTheRunOfAFullSolveAtEveryEvaluation) {
                                     std::pair{"/scenarios/paper/four_cable_feedforward.yaml", "reduced"}}) {
     const double kContinuedShare = std::string(model) == "simbody" ? 0.8 : 0.75;
     auto run = [&, file = file, model = model](bool anchored) {
-      return runner::runScenario(scenario::loadScenario(
+      return runner::runScenario(scenario::load(
           sourceDir() + file, {std::string("simulation.model=") + model,
                                std::string("allocator.anchor_per_step=") + (anchored ? "true" : "false")}));
     };
@@ -437,7 +436,7 @@ TEST(AnchoredAllocations, AreOffWhereTheyCannotSaveWork) {
         std::tuple{"/scenarios/paper/three_cable_feedforward.yaml", "exact", "reduced"},
         std::tuple{"/scenarios/beyond/dynamic_allocation.yaml", "ipopt", "reduced"}}) {
     auto run = [&, file = file, method = method, model = model](bool anchored) {
-      return runner::runScenario(scenario::loadScenario(
+      return runner::runScenario(scenario::load(
           sourceDir() + file, {std::string("allocator.method=") + method, "simulation.duration=0.3",
                                std::string("simulation.model=") + model,
                                std::string("allocator.anchor_per_step=") + (anchored ? "true" : "false")}));
@@ -461,7 +460,7 @@ TEST(AnchoredAllocations, AreOffWhereTheyCannotSaveWork) {
 // differed in the last printed digit of a torque.)
 TEST(AnchoredAllocations, OutputSamplingDoesNotChangeAnyLoggedValue) {
   auto run = [&](double sample_hz) {
-    return runner::runScenario(scenario::loadScenario(sourceDir() + "/scenarios/paper/four_cable_feedforward.yaml",
+    return runner::runScenario(scenario::load(sourceDir() + "/scenarios/paper/four_cable_feedforward.yaml",
                                                       {"output.sample_hz=" + std::to_string(sample_hz)}));
   };
   const auto fine = run(1000), coarse = run(200);
@@ -484,10 +483,10 @@ TEST(AnchoredAllocations, OutputSamplingDoesNotChangeAnyLoggedValue) {
 
 // ------------------------------------------------ runs that fail part-way
 
-scenario::Scenario reducedScenario(const std::vector<std::string>& more) {
+scenario::Model reducedScenario(const std::vector<std::string>& more) {
   std::vector<std::string> o = {"allocator.method=exact", "simulation.model=reduced"};
   o.insert(o.end(), more.begin(), more.end());
-  return scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o);
+  return scenario::load(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", o);
 }
 
 int csvRows(const fs::path& file) {
@@ -562,7 +561,7 @@ TEST(RunnerFaults, SingularInitialPositionBypassingTheLoaderIsRejectedOrFlagged)
   // code can still ask for it: the runner must not crash or hang.
   for (const char* model : {"reduced", "simbody"}) {
     auto s = reducedScenario({std::string("simulation.model=") + model, "simulation.duration=0.05"});
-    s.robot.initial_position = scenario::anchorPositions(s.robot)[0];
+    s.scenario.simulation.initial_position_m = s.scenario.robot.anchors_m[0];
     try {
       const auto out = runner::runScenario(s);
       if (!out.summary.completed) {
@@ -732,11 +731,12 @@ TEST(Outputs, EveryColumnGoesFromTheWriterToTheReader) {
   // back with its value. %.10g keeps 10 significant digits: 1e-9 relative.
   for (const char* reading : {"force", "torque"}) {
     for (int n : {3, 5}) {
-      const auto s = scenario::parseScenario("", "contract",
+      const auto s = scenario::parse("", "contract",
                                              {"robot.cables=" + std::to_string(n), std::string("controller.virtual_input=") + reading});
       const fs::path dir = freshDir(std::string("contract_") + reading);
       runner::RunOutput run;
-      run.scenario = s;
+      run.scenario = s.scenario;
+      run.scene = scenario::describe(s);
       run.result.samples = {distinctRow(n, 0.0), distinctRow(n, 0.5)};
       run.summary.end_time_s = 0.5;
       runner::writeOutputs(dir.string(), run);
@@ -766,7 +766,7 @@ TEST(Outputs, AStreamedRunWritesWhatAKeptRunWrites) {
   const fs::path kept = freshDir("kept"), streamed = freshDir("streamed");
   const auto a = runner::runScenario(s);
   runner::writeOutputs(kept.string(), a);
-  runner::RunWriter writer(streamed.string(), s);
+  runner::RunWriter writer(streamed.string(), s.scenario);
   runner::RunOptions options;
   options.writer = &writer;
   const auto b = runner::runScenario(s, options);
@@ -859,7 +859,7 @@ TEST(Summary, SampledRunsReportTheTrueTrackingError) {
   const auto circle = makeCircle(CircleParams{});
   for (const char* rate : {"100", "250", "333"}) {
     for (const char* plant : {"simbody", "reduced"}) {
-      const auto s = scenario::loadScenario(
+      const auto s = scenario::load(
           sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
           {"allocator.method=exact", std::string("controller.rate_hz=") + rate, std::string("simulation.model=") + plant});
       const fs::path dir = freshDir(std::string("true_error_") + rate + plant);
@@ -899,7 +899,7 @@ TEST(Summary, DrivetrainFiguresAreWhatTheTimeSeriesShows) {
   constexpr double kRel = 1e-8;
   for (const auto& [rate, sample] : std::vector<std::pair<std::string, std::string>>{{"200", "500"}, {"333", "1000"}}) {
     for (const char* plant : {"simbody", "reduced"}) {
-      const auto sc = scenario::loadScenario(
+      const auto sc = scenario::load(
           sourceDir() + "/scenarios/paper/four_cable_feedforward.yaml",
           {"allocator.method=exact", "robot.gravity=[0, -9.81]", "simulation.duration=0.5",
            "controller.rate_hz=" + rate, "output.sample_hz=" + sample, std::string("simulation.model=") + plant});
@@ -908,7 +908,7 @@ TEST(Summary, DrivetrainFiguresAreWhatTheTimeSeriesShows) {
       ASSERT_TRUE(out.summary.completed) << out.summary.failure;
       runner::writeOutputs(dir.string(), out);
       const auto ts = render::TimeSeries::load((dir / runfiles::kTimeSeries).string());
-      const double r_m = sc.robot.pulley.radius;
+      const double r_m = sc.scenario.pulley.radius_m;
       const std::string what = std::string(plant) + ", control " + rate + " Hz, samples " + sample + " Hz";
       ASSERT_EQ(out.summary.motors.size(), 4u) << what;
       for (int i = 1; i <= 4; ++i) {
@@ -951,7 +951,7 @@ TEST(Summary, ACableThatStartsSlackIsCountedAsTheTimeSeriesShowsIt) {
   // slack figures must be what the CSV's slack columns show: the same count,
   // and the time to two sample intervals per event (the events' exact times
   // against the sampled flags: one interval at its start, one at its end).
-  const auto s = scenario::loadScenario(
+  const auto s = scenario::load(
       sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
       {"allocator.method=exact", "robot.gravity=[0, -9.81]", "controller.gravity_compensation=false",
        "allocator.min_tension=0", "trajectory.type=hold", "simulation.duration=0.3"});
@@ -986,7 +986,7 @@ TEST(Summary, ACableThatStartsSlackIsCountedAsTheTimeSeriesShowsIt) {
     }
   }
   EXPECT_EQ(out.summary.slack_events, transitions);
-  EXPECT_NEAR(out.summary.slack_time_s, slackTime, 2.0 * out.summary.slack_events / s.output.sample_hz);
+  EXPECT_NEAR(out.summary.slack_time_s, slackTime, 2.0 * out.summary.slack_events / s.scenario.simulation.sample_hz);
   fs::remove_all(dir);
 }
 
@@ -998,12 +998,11 @@ std::vector<std::string> overshootingCircle() {
 }
 
 TEST(Summary, TimeOutsideTheFrameIsMeasuredAndCanStopTheRun) {
-  const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", overshootingCircle());
+  const auto s = scenario::load(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", overshootingCircle());
   const auto out = runner::runScenario(s);
   ASSERT_TRUE(out.summary.completed) << out.summary.failure;
   // Recomputed from the rows with the robot's own polygon test.
-  std::vector<Vec2> A;
-  for (const auto& a : scenario::anchorPositions(s.robot)) A.emplace_back(a[0], a[1]);
+  const std::vector<Vec2>& A = s.scenario.robot.anchors_m;
   double beyond = 0, time = 0;
   for (size_t k = 0; k < out.result.samples.size(); ++k) {
     const double d = insideDistance(A, out.result.samples[k].X);
@@ -1018,7 +1017,7 @@ TEST(Summary, TimeOutsideTheFrameIsMeasuredAndCanStopTheRun) {
   auto stop = overshootingCircle();
   stop.push_back("simulation.stop_outside=true");
   const auto stopped =
-      runner::runScenario(scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", stop));
+      runner::runScenario(scenario::load(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml", stop));
   EXPECT_FALSE(stopped.summary.completed);
   EXPECT_EQ(stopped.summary.failure_kind, "left_workspace");
   EXPECT_THAT(stopped.summary.failure, HasSubstr("left the anchors' polygon"));
@@ -1043,7 +1042,7 @@ TEST(Cli, LeavingTheFrameIsAWarning) {
 TEST(Summary, OutputSamplingCannotShortenARun) {
   // 0.7 samples/s over 2 s: rows at 0 and 1/0.7 s, and always the end, 2 s
   // (the run used to stop at 1.43 s and report "completed").
-  const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
+  const auto s = scenario::load(sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
                                         {"allocator.method=exact", "simulation.duration=2", "output.sample_hz=0.7"});
   const auto out = runner::runScenario(s);
   ASSERT_TRUE(out.summary.completed) << out.summary.failure;
@@ -1062,10 +1061,10 @@ TEST(Outputs, TheSizeEstimateMatchesWhatIsWritten) {
   const fs::path dir = freshDir("size");
   runner::writeOutputs(dir.string(), runner::runScenario(s));
   const double written = static_cast<double>(fs::file_size(dir / runfiles::kTimeSeries));
-  const double estimate = runner::estimatedCsvBytes(s);
+  const double estimate = runner::estimatedCsvBytes(s.scenario);
   EXPECT_NEAR(estimate, written, 0.3 * written) << "estimate " << estimate << " B, written " << written << " B";
-  auto longRun = s;
-  longRun.simulation.duration = 12 * 3600;
+  auto longRun = s.scenario;
+  longRun.simulation.duration_s = 12 * 3600;
   EXPECT_GT(runner::estimatedCsvBytes(longRun), 1e9);
   fs::remove_all(dir);
 }
@@ -1079,11 +1078,7 @@ TEST(Runner, EveryChoiceOfEveryKeyBuildsTheRun) {
     if (f.kind != scenario::schema::Kind::Choice) continue;
     for (const std::string& name : f.choices) {
       const auto set = cddr::test_support::overridesForChoice(f.path, name, sourceDir());
-      const auto s = scenario::parseScenario("", "choices.yaml", set);
-      EXPECT_NO_THROW({
-        auto controller = runner::makeController(s);
-        runner::makePlant(s, controller);
-      }) << f.path << " = " << name;
+      EXPECT_NO_THROW({ scenario::parse("", "choices.yaml", set).makePlant(); }) << f.path << " = " << name;
     }
   }
 }
@@ -1136,14 +1131,16 @@ TEST(Outputs, EverySummaryFieldGoesFromTheWriterToTheReader) {
 }
 
 TEST(Runner, ASequenceWhosePiecesDoNotMeetIsRefusedNamingTheJoin) {
-  const auto s = scenario::parseScenario(
-      "robot: {cables: 4}\ntrajectory:\n  type: sequence\n  segments:\n"
-      "    - {type: lines, points: [[0, 0], [0.2, 0]]}\n    - {type: hold, center: [0.25, 0], duration: 0.5}\n",
-      "seq.yaml");
+  // The loader builds the trajectory, so a sequence with a gap is refused
+  // when it loads, at the key that holds its pieces.
   try {
-    runner::makeController(s);
+    scenario::parse(
+        "robot: {cables: 4}\ntrajectory:\n  type: sequence\n  segments:\n"
+        "    - {type: lines, points: [[0, 0], [0.2, 0]]}\n    - {type: hold, center: [0.25, 0], duration: 0.5}\n",
+        "seq.yaml");
     FAIL() << "a sequence with a gap was built";
-  } catch (const std::invalid_argument& e) {
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("seq.yaml:4: trajectory.segments:")) << e.what();
     EXPECT_THAT(e.what(), ::testing::HasSubstr("join 1")) << e.what();
     EXPECT_THAT(e.what(), ::testing::HasSubstr("(0.25, 0)")) << e.what();
   }
@@ -1152,12 +1149,12 @@ TEST(Runner, ASequenceWhosePiecesDoNotMeetIsRefusedNamingTheJoin) {
 TEST(Runner, ASequenceRunsItsPiecesOneAfterAnother) {
   // The line (0, 0) -> (0.2, 0), then a 0.5 s hold there: the reference at
   // the line's end and during the hold is (0.2, 0), at rest.
-  const auto s = scenario::parseScenario(
+  const auto s = scenario::parse(
       "robot: {cables: 4}\ntrajectory:\n  type: sequence\n  segments:\n"
       "    - {type: lines, points: [[0, 0], [0.2, 0]], max_speed: 0.4, max_acceleration: 3, max_jerk: 60}\n"
       "    - {type: hold, center: [0.2, 0], duration: 0.5}\n",
       "seq.yaml");
-  const auto c = runner::makeController(s);
+  const auto& c = s.controller;
   const double line = c->trajectory().duration() - 0.5;
   ASSERT_GT(line, 0);
   for (double t : {line, line + 0.25, line + 0.5}) {
@@ -1173,11 +1170,11 @@ TEST(Runner, ThePreflightOfTheShippedInfeasiblePathFailsWhereTheAllocatorFirstDo
   // a 25 N tension cap. Independent check: the exact allocator with the
   // scenario's limits on S(X_R) T = M(X_R) Xdd_R (eq. 14 at zero error,
   // eq. 11a'; no gravity) at the same 1 ms samples.
-  const auto s = scenario::loadScenario(sourceDir() + "/scenarios/paths/infeasible_fast_path.yaml");
+  const auto s = scenario::load(sourceDir() + "/scenarios/paths/infeasible_fast_path.yaml");
   const PreflightReport r = runner::preflightScenario(s);
   ASSERT_FALSE(r.ok());
-  const auto c = runner::makeController(s);
-  const auto exact = makeExactAllocator({s.allocator.min_tension, s.allocator.max_tension});
+  const auto& c = s.controller;
+  const auto exact = makeExactAllocator(s.scenario.allocator.limits);
   double first = NAN;
   long failing = 0;
   for (long k = 0; k <= 1000; ++k) {
@@ -1234,7 +1231,7 @@ TEST(Runner, EveryPathScenarioRunsOnTheReducedPlantToo) {
   // the Simbody runs measured 1.6-17.8 mm, README).
   for (const auto& e : fs::directory_iterator(sourceDir() + "/scenarios/paths")) {
     if (e.path().extension() != ".yaml") continue;
-    const auto s = scenario::loadScenario(e.path().string(), {"simulation.model=reduced"});
+    const auto s = scenario::load(e.path().string(), {"simulation.model=reduced"});
     const auto run = runner::runScenario(s);
     EXPECT_TRUE(run.summary.completed) << e.path() << ": " << run.summary.failure;
     EXPECT_LT(run.summary.peak_error_m, 0.020) << e.path();

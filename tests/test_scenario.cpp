@@ -2,6 +2,7 @@
 // message must name origin, line, key and value), anchor polygons, overrides.
 #include "scenario.hpp"
 #include "scenario_schema.hpp"
+#include "scenario_text.hpp"
 #include "run_files.hpp"
 
 #include "fuzz/overrides_input.hpp"
@@ -16,6 +17,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <typeinfo>
+#include <type_traits>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -28,11 +31,7 @@
 
 namespace {
 
-using cddr::scenario::anchorPositions;
-using cddr::scenario::loadScenario;
-using cddr::scenario::parseScenario;
-using cddr::scenario::Point;
-using cddr::scenario::RobotConfig;
+using Point = cddr::Vec2;
 using cddr::scenario::Scenario;
 using cddr::scenario::ScenarioError;
 using cddr::scenario::toYaml;
@@ -41,12 +40,42 @@ using ::testing::Not;
 
 const double kInf = std::numeric_limits<double>::infinity();
 
+/// A choice's name as the file writes it (choices.hpp), for comparisons
+/// with the text of a scenario.
+template <class E>
+std::string nameOf(E value) {
+  namespace sc = cddr::scenario;
+  if constexpr (std::is_same_v<E, cddr::CableModel>) return sc::choiceName(sc::cableModels(), "", value);
+  if constexpr (std::is_same_v<E, cddr::TrajectoryType>) return sc::choiceName(sc::trajectoryTypes(), "", value);
+  if constexpr (std::is_same_v<E, cddr::CircleProfile>) return sc::choiceName(sc::circleProfiles(), "", value);
+  if constexpr (std::is_same_v<E, cddr::ControlLaw>) return sc::choiceName(sc::controlLaws(), "", value);
+  if constexpr (std::is_same_v<E, cddr::VirtualInput>) return sc::choiceName(sc::virtualInputs(), "", value);
+  if constexpr (std::is_same_v<E, cddr::AllocatorMethod>) return sc::choiceName(sc::allocatorMethods(), "", value);
+  if constexpr (std::is_same_v<E, cddr::PlantModel>) return sc::choiceName(sc::plantModels(), "", value);
+  if constexpr (std::is_same_v<E, std::optional<cddr::SimbodyIntegrator>>)
+    return sc::choiceName(sc::integrators(), "", value);
+  if constexpr (std::is_same_v<E, cddr::WaypointInterpolation>)
+    return sc::choiceName(sc::waypointInterpolations(), "", value);
+  if constexpr (std::is_same_v<E, cddr::Exit>) return sc::choiceName(sc::pulleyExits(), "", value);
+  if constexpr (std::is_same_v<E, cddr::Wrap>) return sc::choiceName(sc::pulleyWraps(), "", value);
+  if constexpr (std::is_same_v<E, cddr::SpeedProfile>) return sc::choiceName(sc::speedProfiles(), "", value);
+  if constexpr (std::is_same_v<E, cddr::Allocation>) return sc::choiceName(sc::allocations(), "", value);
+  if constexpr (std::is_same_v<E, cddr::RateMeasurement>) return sc::choiceName(sc::rateMeasurements(), "", value);
+  if constexpr (std::is_same_v<E, cddr::OrientationProfile>)
+    return sc::choiceName(sc::orientationProfiles(), "", value);
+}
+std::vector<std::string> namesOf(const std::vector<cddr::Wrap>& wraps) {
+  std::vector<std::string> out;
+  for (cddr::Wrap w : wraps) out.push_back(nameOf(w));
+  return out;
+}
+
 /// The what() of the ScenarioError that parsing throws; a test failure (and
 /// "<no error>") if it does not throw.
 std::string errorOf(const std::string& yaml, const std::vector<std::string>& overrides = {},
                     const std::string& origin = "case.yaml") {
   try {
-    parseScenario(yaml, origin, overrides);
+    cddr::scenario::parse(yaml, origin, overrides);
   } catch (const ScenarioError& e) {
     return e.what();
   }
@@ -66,81 +95,28 @@ void expectError(const std::string& yaml, std::initializer_list<std::string> par
 Scenario parseOk(const std::string& yaml, const std::vector<std::string>& overrides = {},
                  const std::string& origin = "case.yaml") {
   try {
-    return parseScenario(yaml, origin, overrides);
+    return cddr::scenario::parse(yaml, origin, overrides).scenario;
   } catch (const ScenarioError& e) {
     ADD_FAILURE() << "unexpected ScenarioError:\n" << e.what() << "\nfor scenario text:\n" << yaml;
     return Scenario{};
   }
 }
 
-bool samePoint(const Point& a, const Point& b) {
-  for (int i = 0; i < 2; ++i) {
-    const bool nan = std::isnan(a[i]) && std::isnan(b[i]);
-    if (!nan && a[i] != b[i]) return false;
+/// Key-by-key equality through the schema's own binding: every key's value
+/// as the resolved file writes it (the shortest text that reads back to the
+/// same double, so equal text is bitwise equality), and the robot the loader
+/// resolved (anchors and pulleys) bit for bit.
+void expectSame(const Scenario& a, const Scenario& b, bool resolved = true) {
+  EXPECT_EQ(a.source_file, b.source_file);
+  for (const auto& f : cddr::scenario::schema::fields())
+    EXPECT_EQ(cddr::scenario::schema::yamlValue(f, a), cddr::scenario::schema::yamlValue(f, b)) << "key " << f.path;
+  if (!resolved) return;
+  EXPECT_EQ(a.robot.anchors_m, b.robot.anchors_m);
+  ASSERT_EQ(a.robot.pulleys.size(), b.robot.pulleys.size());
+  for (std::size_t i = 0; i < a.robot.pulleys.size(); ++i) {
+    EXPECT_EQ(a.robot.pulleys[i].radius_m, b.robot.pulleys[i].radius_m) << "pulley " << i + 1;
+    EXPECT_EQ(a.robot.pulleys[i].wrap, b.robot.pulleys[i].wrap) << "pulley " << i + 1;
   }
-  return true;
-}
-
-/// Field-by-field equality (exact: a round trip must not lose a bit).
-void expectSame(const Scenario& a, const Scenario& b) {
-#define CDDR_SAME(f) EXPECT_EQ(a.f, b.f) << "field " #f
-  CDDR_SAME(name);
-  CDDR_SAME(description);
-  CDDR_SAME(source_file);
-  CDDR_SAME(robot.cables);
-  CDDR_SAME(robot.side);
-  CDDR_SAME(robot.anchors);
-  CDDR_SAME(robot.mass);
-  CDDR_SAME(robot.gravity);
-  CDDR_SAME(robot.pulley.radius);
-  CDDR_SAME(robot.pulley.inertia);
-  CDDR_SAME(robot.pulley.damping);
-  CDDR_SAME(robot.pulley.exit);
-  CDDR_SAME(robot.pulley.wrap);
-  CDDR_SAME(robot.pulley.wraps);
-  CDDR_SAME(robot.cable.model);
-  CDDR_SAME(robot.cable.stiffness_EA);
-  CDDR_SAME(robot.cable.damping);
-  EXPECT_TRUE(samePoint(a.robot.initial_position, b.robot.initial_position))
-      << "field robot.initial_position: [" << a.robot.initial_position[0] << ", "
-      << a.robot.initial_position[1] << "] vs [" << b.robot.initial_position[0] << ", "
-      << b.robot.initial_position[1] << "]";
-  CDDR_SAME(trajectory.type);
-  CDDR_SAME(trajectory.points);
-  CDDR_SAME(trajectory.times);
-  CDDR_SAME(trajectory.interpolation);
-  CDDR_SAME(trajectory.speed_profile);
-  CDDR_SAME(trajectory.max_speed);
-  CDDR_SAME(trajectory.max_acceleration);
-  CDDR_SAME(trajectory.max_jerk);
-  CDDR_SAME(trajectory.blend_radius);
-  CDDR_SAME(trajectory.amplitude);
-  CDDR_SAME(trajectory.frequency);
-  CDDR_SAME(trajectory.phase_deg);
-  CDDR_SAME(trajectory.ramp);
-  CDDR_SAME(trajectory.duration);
-  CDDR_SAME(trajectory.center);
-  CDDR_SAME(trajectory.radius);
-  CDDR_SAME(trajectory.period);
-  CDDR_SAME(trajectory.profile);
-  CDDR_SAME(trajectory.start_angle_deg);
-  CDDR_SAME(trajectory.revolutions);
-  CDDR_SAME(controller.law);
-  CDDR_SAME(controller.kp);
-  CDDR_SAME(controller.kd);
-  CDDR_SAME(controller.feedforward);
-  CDDR_SAME(controller.virtual_input);
-  CDDR_SAME(controller.rate_hz);
-  CDDR_SAME(controller.gravity_compensation);
-  CDDR_SAME(allocator.method);
-  CDDR_SAME(allocator.min_tension);
-  CDDR_SAME(allocator.max_tension);
-  CDDR_SAME(simulation.model);
-  CDDR_SAME(simulation.duration);
-  CDDR_SAME(simulation.accuracy);
-  CDDR_SAME(simulation.stop_outside);
-  CDDR_SAME(output.sample_hz);
-#undef CDDR_SAME
 }
 
 /// The example in scenario.hpp's comment, verbatim (the shape of the files
@@ -215,42 +191,42 @@ TEST(ScenarioDefaults, EmptyTextGivesEveryDocumentedDefault) {
   EXPECT_EQ(s.name, "empty");  // the origin's stem
   EXPECT_EQ(s.description, "");
   EXPECT_EQ(s.source_file, "runs/empty.yaml");
-  EXPECT_EQ(s.robot.cables, 3);
-  EXPECT_EQ(s.robot.side, 1.0);
-  EXPECT_TRUE(s.robot.anchors.empty());
-  EXPECT_EQ(s.robot.mass, 1.0);
-  EXPECT_EQ(s.robot.gravity, (Point{0.0, 0.0}));
-  EXPECT_EQ(s.robot.pulley.radius, 0.05);
-  EXPECT_EQ(s.robot.pulley.inertia, 0.0008);
-  EXPECT_EQ(s.robot.pulley.damping, 0.01);
-  EXPECT_EQ(s.robot.cable.model, "rigid");
-  EXPECT_EQ(s.robot.cable.stiffness_EA, 1.0e5);
-  EXPECT_EQ(s.robot.cable.damping, 10.0);
-  EXPECT_TRUE(std::isnan(s.robot.initial_position[0]));
-  EXPECT_TRUE(std::isnan(s.robot.initial_position[1]));
-  EXPECT_EQ(s.trajectory.type, "circle");
-  EXPECT_EQ(s.trajectory.center, (Point{0.0, 0.0}));
-  EXPECT_EQ(s.trajectory.radius, 0.2165);
-  EXPECT_EQ(s.trajectory.period, 1.0);
-  EXPECT_EQ(s.trajectory.profile, "bang_bang");
-  EXPECT_EQ(s.trajectory.start_angle_deg, 0.0);
-  EXPECT_EQ(s.trajectory.revolutions, 1.0);
-  EXPECT_EQ(s.controller.law, "pd_feedforward");
+  EXPECT_EQ(s.frame.cables, 3);
+  EXPECT_EQ(s.frame.side_m, 1.0);
+  EXPECT_TRUE(s.frame.anchors_m.empty());
+  EXPECT_EQ(s.robot.mass_kg, 1.0);
+  EXPECT_EQ(s.robot.gravity_mps2, (Point{0.0, 0.0}));
+  EXPECT_EQ(s.pulley.radius_m, 0.05);
+  EXPECT_EQ(s.pulley.inertia_kgm2, 0.0008);
+  EXPECT_EQ(s.pulley.damping_Nms, 0.01);
+  EXPECT_EQ(nameOf(s.plant.simbody.cable.model), "rigid");
+  EXPECT_EQ(s.plant.simbody.cable.stiffness_EA_N, 1.0e5);
+  EXPECT_EQ(s.plant.simbody.cable.damping_Nspm, 10.0);
+  EXPECT_TRUE(std::isnan(s.simulation.initial_position_m[0]));
+  EXPECT_TRUE(std::isnan(s.simulation.initial_position_m[1]));
+  EXPECT_EQ(nameOf(s.trajectory.type), "circle");
+  EXPECT_EQ(s.trajectory.circle.center_m, (Point{0.0, 0.0}));
+  EXPECT_EQ(s.trajectory.circle.radius_m, 0.2165);
+  EXPECT_EQ(s.trajectory.circle.period_s, 1.0);
+  EXPECT_EQ(nameOf(s.trajectory.circle.profile), "bang_bang");
+  EXPECT_EQ(s.trajectory.circle.start_angle_rad, 0.0);
+  EXPECT_EQ(s.trajectory.circle.revolutions, 1.0);
+  EXPECT_EQ(nameOf(s.controller.law), "pd_feedforward");
   EXPECT_EQ(s.controller.kp, 2000.0);
   EXPECT_EQ(s.controller.kd, 10.0);
   EXPECT_TRUE(s.controller.feedforward);
-  EXPECT_EQ(s.controller.virtual_input, "force");
+  EXPECT_EQ(nameOf(s.controller.virtual_input), "force");
   EXPECT_EQ(s.controller.rate_hz, 0.0);
   EXPECT_FALSE(s.controller.gravity_compensation);  // no gravity, no external force
-  EXPECT_EQ(s.allocator.method, "ipopt");
-  EXPECT_EQ(s.allocator.min_tension, 1.0);
-  EXPECT_EQ(s.allocator.max_tension, kInf);
-  EXPECT_EQ(s.simulation.model, "simbody");
-  EXPECT_EQ(s.simulation.duration, 1.0);
+  EXPECT_EQ(nameOf(s.allocator.method), "ipopt");
+  EXPECT_EQ(s.allocator.limits.min_N, 1.0);
+  EXPECT_EQ(s.allocator.limits.max_N, kInf);
+  EXPECT_EQ(nameOf(s.plant.model), "simbody");
+  EXPECT_EQ(s.simulation.duration_s, 1.0);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-6);
-  EXPECT_EQ(s.simulation.integrator, "auto");
+  EXPECT_EQ(nameOf(s.plant.integrator), "auto");
   EXPECT_FALSE(s.simulation.stop_outside);
-  EXPECT_EQ(s.output.sample_hz, 1000.0);
+  EXPECT_EQ(s.simulation.sample_hz, 1000.0);
   EXPECT_TRUE(s.notes.empty());
 }
 
@@ -267,7 +243,7 @@ TEST(ScenarioDefaults, DefaultConstructedScenarioMatchesEmptyFile) {
   Scenario s = parseOk("", {}, "");
   Scenario d;
   d.name = "scenario";  // an empty origin has no stem
-  expectSame(s, d);
+  expectSame(s, d, /*resolved=*/false);  // (a default-constructed scenario's robot is not resolved)
 }
 
 TEST(ScenarioDefaults, EmptyOriginStillGivesReadableMessages) {
@@ -285,19 +261,19 @@ TEST(ScenarioDefaults, NameIsTheFileStemUnlessGiven) {
 TEST(ScenarioParse, HeaderExampleParses) {
   const Scenario s = parseOk(kHeaderExample, {}, "scenarios/paper/example.yaml");
   EXPECT_EQ(s.name, "example");
-  EXPECT_EQ(s.robot.cables, 3);
-  EXPECT_EQ(s.robot.side, 1.0);
-  EXPECT_EQ(s.robot.mass, 1.0);
-  EXPECT_EQ(s.robot.pulley.inertia, 0.0008);
-  EXPECT_EQ(s.robot.cable.model, "rigid");
-  EXPECT_EQ(s.trajectory.radius, 0.2165);
-  EXPECT_EQ(s.trajectory.profile, "bang_bang");
+  EXPECT_EQ(s.frame.cables, 3);
+  EXPECT_EQ(s.frame.side_m, 1.0);
+  EXPECT_EQ(s.robot.mass_kg, 1.0);
+  EXPECT_EQ(s.pulley.inertia_kgm2, 0.0008);
+  EXPECT_EQ(nameOf(s.plant.simbody.cable.model), "rigid");
+  EXPECT_EQ(s.trajectory.circle.radius_m, 0.2165);
+  EXPECT_EQ(nameOf(s.trajectory.circle.profile), "bang_bang");
   EXPECT_EQ(s.controller.kp, 2000.0);
   EXPECT_EQ(s.controller.rate_hz, 0.0);
-  EXPECT_EQ(s.allocator.max_tension, kInf);
+  EXPECT_EQ(s.allocator.limits.max_N, kInf);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-6);
-  EXPECT_EQ(s.simulation.integrator, "auto");
-  EXPECT_EQ(s.output.sample_hz, 1000.0);
+  EXPECT_EQ(nameOf(s.plant.integrator), "auto");
+  EXPECT_EQ(s.simulation.sample_hz, 1000.0);
 }
 
 TEST(ScenarioParse, OneOfEverything) {
@@ -305,42 +281,43 @@ TEST(ScenarioParse, OneOfEverything) {
   EXPECT_EQ(s.name, "everything");
   EXPECT_EQ(s.description, "A test scenario.\nTwo lines, \"quotes\" and a colon: here.\n");
   EXPECT_EQ(s.source_file, "dir/everything.yaml");
-  EXPECT_EQ(s.robot.cables, 4);
-  EXPECT_EQ(s.robot.side, 2.5);
+  EXPECT_EQ(s.frame.cables, 4);
+  EXPECT_EQ(s.frame.side_m, 2.5);
   const std::vector<Point> anchors{{-0.6, -0.5}, {0.6, -0.5}, {0.6, 0.5}, {-0.6, 0.5}};
-  EXPECT_EQ(s.robot.anchors, anchors);
-  EXPECT_EQ(s.robot.mass, 2.5);
-  EXPECT_EQ(s.robot.gravity, (Point{0.0, -9.81}));
-  EXPECT_EQ(s.robot.pulley.radius, 0.04);
-  EXPECT_EQ(s.robot.pulley.inertia, 0.0012);
-  EXPECT_EQ(s.robot.pulley.damping, 0.02);
-  EXPECT_EQ(s.robot.cable.model, "elastic");
-  EXPECT_EQ(s.robot.cable.stiffness_EA, 20000.0);
-  EXPECT_EQ(s.robot.cable.damping, 5.5);
-  EXPECT_EQ(s.robot.initial_position, (Point{0.05, -0.02}));
-  EXPECT_EQ(s.trajectory.type, "hold");
-  EXPECT_EQ(s.trajectory.center, (Point{0.1, 0.05}));
-  EXPECT_EQ(s.trajectory.radius, 0.15);
-  EXPECT_EQ(s.trajectory.period, 2.0);
-  EXPECT_EQ(s.trajectory.profile, "smooth");
-  EXPECT_EQ(s.trajectory.start_angle_deg, 90.0);
-  EXPECT_EQ(s.trajectory.revolutions, 2.5);
-  EXPECT_EQ(s.controller.law, "pd_feedforward");
+  EXPECT_EQ(s.frame.anchors_m, anchors);
+  EXPECT_EQ(s.robot.mass_kg, 2.5);
+  EXPECT_EQ(s.robot.gravity_mps2, (Point{0.0, -9.81}));
+  EXPECT_EQ(s.pulley.radius_m, 0.04);
+  EXPECT_EQ(s.pulley.inertia_kgm2, 0.0012);
+  EXPECT_EQ(s.pulley.damping_Nms, 0.02);
+  EXPECT_EQ(nameOf(s.plant.simbody.cable.model), "elastic");
+  EXPECT_EQ(s.plant.simbody.cable.stiffness_EA_N, 20000.0);
+  EXPECT_EQ(s.plant.simbody.cable.damping_Nspm, 5.5);
+  EXPECT_EQ(s.simulation.initial_position_m, (Point{0.05, -0.02}));
+  EXPECT_EQ(nameOf(s.trajectory.type), "hold");
+  EXPECT_EQ(s.trajectory.circle.center_m, (Point{0.1, 0.05}));
+  EXPECT_EQ(s.trajectory.circle.radius_m, 0.15);
+  EXPECT_EQ(s.trajectory.circle.period_s, 2.0);
+  EXPECT_EQ(nameOf(s.trajectory.circle.profile), "smooth");
+  EXPECT_EQ(s.trajectory.circle.start_angle_rad, 90.0 * M_PI / 180.0) << "degrees in the file, radians inside";
+  EXPECT_EQ(cddr::scenario::text::degreesFromRadians(s.trajectory.circle.start_angle_rad), 90.0) << "and back";
+  EXPECT_EQ(s.trajectory.circle.revolutions, 2.5);
+  EXPECT_EQ(nameOf(s.controller.law), "pd_feedforward");
   EXPECT_EQ(s.controller.kp, 1500.0);
   EXPECT_EQ(s.controller.kd, 20.5);
   EXPECT_FALSE(s.controller.feedforward);
-  EXPECT_EQ(s.controller.virtual_input, "torque");
+  EXPECT_EQ(nameOf(s.controller.virtual_input), "torque");
   EXPECT_EQ(s.controller.rate_hz, 500.0);
   EXPECT_FALSE(s.controller.gravity_compensation);  // the default would be true (gravity is set)
   EXPECT_TRUE(s.notes.empty());
-  EXPECT_EQ(s.allocator.method, "exact");
-  EXPECT_EQ(s.allocator.min_tension, 0.5);
-  EXPECT_EQ(s.allocator.max_tension, 50.0);
-  EXPECT_EQ(s.simulation.model, "reduced");
-  EXPECT_EQ(s.simulation.duration, 3.0);
+  EXPECT_EQ(nameOf(s.allocator.method), "exact");
+  EXPECT_EQ(s.allocator.limits.min_N, 0.5);
+  EXPECT_EQ(s.allocator.limits.max_N, 50.0);
+  EXPECT_EQ(nameOf(s.plant.model), "reduced");
+  EXPECT_EQ(s.simulation.duration_s, 3.0);
   EXPECT_EQ(s.simulation.accuracy, 1.0e-5);
   EXPECT_TRUE(s.simulation.stop_outside);
-  EXPECT_EQ(s.output.sample_hz, 250.0);
+  EXPECT_EQ(s.simulation.sample_hz, 250.0);
 }
 
 TEST(ScenarioParse, OtherAllowedEnumValues) {
@@ -348,25 +325,25 @@ TEST(ScenarioParse, OtherAllowedEnumValues) {
       "trajectory: {profile: constant}\nrobot: {cable: {model: rigid}}\n"
       "controller: {virtual_input: force}\nallocator: {method: ipopt}\n"
       "simulation: {model: simbody}\n");
-  EXPECT_EQ(s.trajectory.profile, "constant");
+  EXPECT_EQ(nameOf(s.trajectory.circle.profile), "constant");
 }
 
 TEST(ScenarioParse, MaxTensionInfinitySpellings) {
   for (const char* v : {".inf", ".Inf", ".INF", "+.inf"}) {
     SCOPED_TRACE(v);
-    EXPECT_EQ(parseOk(std::string("allocator: {max_tension: ") + v + "}\n").allocator.max_tension,
+    EXPECT_EQ(parseOk(std::string("allocator: {max_tension: ") + v + "}\n").allocator.limits.max_N,
               kInf);
   }
 }
 
 TEST(ScenarioParse, NumberSpellings) {
-  EXPECT_EQ(parseOk("robot: {mass: 2}\n").robot.mass, 2.0);
-  EXPECT_EQ(parseOk("robot: {mass: +2.5}\n").robot.mass, 2.5);
-  EXPECT_EQ(parseOk("robot: {mass: .5}\n").robot.mass, 0.5);
-  EXPECT_EQ(parseOk("robot: {mass: 5e-1}\n").robot.mass, 0.5);
-  EXPECT_EQ(parseOk("robot: {mass: 1.5E+0}\n").robot.mass, 1.5);
-  EXPECT_EQ(parseOk("robot: {gravity: [-1, -9.81]}\n").robot.gravity, (Point{-1.0, -9.81}));
-  EXPECT_EQ(parseOk("robot: {cables: +4}\n").robot.cables, 4);
+  EXPECT_EQ(parseOk("robot: {mass: 2}\n").robot.mass_kg, 2.0);
+  EXPECT_EQ(parseOk("robot: {mass: +2.5}\n").robot.mass_kg, 2.5);
+  EXPECT_EQ(parseOk("robot: {mass: .5}\n").robot.mass_kg, 0.5);
+  EXPECT_EQ(parseOk("robot: {mass: 5e-1}\n").robot.mass_kg, 0.5);
+  EXPECT_EQ(parseOk("robot: {mass: 1.5E+0}\n").robot.mass_kg, 1.5);
+  EXPECT_EQ(parseOk("robot: {gravity: [-1, -9.81]}\n").robot.gravity_mps2, (Point{-1.0, -9.81}));
+  EXPECT_EQ(parseOk("robot: {cables: +4}\n").frame.cables, 4);
   EXPECT_TRUE(parseOk("controller: {feedforward: True}\n").controller.feedforward);
   EXPECT_FALSE(parseOk("controller: {feedforward: FALSE}\n").controller.feedforward);
 }
@@ -382,20 +359,20 @@ TEST(ScenarioParse, BlockStyleListsAndFlowStyleMapsMix) {
       "      - 1\n"
       "    - [-1, 1]\n"
       "trajectory: {center: [0.1, 0.1], radius: 0.5}\n");
-  EXPECT_EQ(s.robot.cables, 4);
-  EXPECT_EQ(s.robot.anchors[2], (Point{1.0, 1.0}));
+  EXPECT_EQ(s.frame.cables, 4);
+  EXPECT_EQ(s.frame.anchors_m[2], (Point{1.0, 1.0}));
 }
 
 TEST(ScenarioParse, AnchorsOverrideCablesAndSide) {
   const Scenario s =
       parseOk("robot: {side: 7, anchors: [[-1, -1], [1, -1], [1, 1], [-1, 1]]}\n"
               "trajectory: {radius: 0.5}\n");
-  EXPECT_EQ(s.robot.cables, 4);  // n = anchors.size()
-  EXPECT_EQ(s.robot.side, 7.0);  // kept, but unused
-  EXPECT_EQ(anchorPositions(s.robot), s.robot.anchors);
+  EXPECT_EQ(s.frame.cables, 4);  // n = anchors.size()
+  EXPECT_EQ(s.frame.side_m, 7.0);  // kept, but unused
+  EXPECT_EQ(s.robot.anchors_m, s.frame.anchors_m);
   // agreeing cables are fine
   EXPECT_EQ(parseOk("robot: {cables: 4, anchors: [[-1, -1], [1, -1], [1, 1], [-1, 1]]}\n")
-                .robot.cables,
+                .frame.cables,
             4);
 }
 
@@ -403,13 +380,13 @@ TEST(ScenarioParse, AnchorsMayHaveCollinearVertices) {
   // a 2 x 1 frame with two pulleys in the middle of the long sides
   const Scenario s = parseOk(
       "robot: {anchors: [[-1, -0.5], [0, -0.5], [1, -0.5], [1, 0.5], [0, 0.5], [-1, 0.5]]}\n");
-  EXPECT_EQ(s.robot.cables, 6);
+  EXPECT_EQ(s.frame.cables, 6);
 }
 
 TEST(ScenarioParse, NullMeansTheDocumentedDefault) {
   const Scenario s = parseOk("robot: {anchors: ~, initial_position: null}\n");
-  EXPECT_TRUE(s.robot.anchors.empty());
-  EXPECT_TRUE(std::isnan(s.robot.initial_position[0]));
+  EXPECT_TRUE(s.frame.anchors_m.empty());
+  EXPECT_TRUE(std::isnan(s.simulation.initial_position_m[0]));
 }
 
 TEST(ScenarioParse, LoadScenarioFromFile) {
@@ -417,10 +394,10 @@ TEST(ScenarioParse, LoadScenarioFromFile) {
   {
     std::ofstream(path) << kHeaderExample;
   }
-  const Scenario s = loadScenario(path);
+  const Scenario s = cddr::scenario::load(path).scenario;
   EXPECT_EQ(s.name, "cddr_load_ok");
   EXPECT_EQ(s.source_file, path);
-  EXPECT_EQ(s.trajectory.radius, 0.2165);
+  EXPECT_EQ(s.trajectory.circle.radius_m, 0.2165);
   std::filesystem::remove(path);
 }
 
@@ -537,11 +514,11 @@ TEST(ScenarioRoundTrip, ToYamlWritesEveryKey) {
 
 TEST(ScenarioRoundTrip, ToYamlResolvesCablesFromExplicitAnchors) {
   Scenario s;
-  s.robot.cables = 3;  // stale: the anchors say 4
-  s.robot.anchors = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  s.frame.cables = 3;  // stale: the anchors say 4
+  s.frame.anchors_m = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
   const Scenario back = parseOk(toYaml(s), {}, "");
-  EXPECT_EQ(back.robot.cables, 4);
-  EXPECT_EQ(back.robot.anchors, s.robot.anchors);
+  EXPECT_EQ(back.frame.cables, 4);
+  EXPECT_EQ(back.frame.anchors_m, s.frame.anchors_m);
 }
 
 // ========================================================== anchor polygons
@@ -551,6 +528,13 @@ TEST(ScenarioRoundTrip, ToYamlResolvesCablesFromExplicitAnchors) {
 // error is a few ulp (~1e-16). 1e-12 is far above round-off and far below any
 // mistake in the geometry.
 constexpr double kTol = 1e-12;
+
+/// The loaded anchors of the regular polygon of `cables` and `side`.
+std::vector<Point> anchorsOf(int cables, double side) {
+  return parseOk("robot: {cables: " + std::to_string(cables) + ", side: " + cddr::scenario::text::formatNumber(side) +
+                 "}\ntrajectory: {radius: 0.01}\n")
+      .robot.anchors_m;
+}
 
 void expectPoints(const std::vector<Point>& got, const std::vector<Point>& want) {
   ASSERT_EQ(got.size(), want.size());
@@ -563,29 +547,20 @@ void expectPoints(const std::vector<Point>& got, const std::vector<Point>& want)
 TEST(ScenarioAnchors, TriangleExactCoordinates) {
   for (double L : {1.0, 0.5, 3.0}) {
     SCOPED_TRACE("L = " + std::to_string(L));
-    RobotConfig r;
-    r.cables = 3;
-    r.side = L;
     const double s3 = std::sqrt(3.0);
-    expectPoints(anchorPositions(r),
+    expectPoints(anchorsOf(3, L),
                  {{-L / 2, -L / (2 * s3)}, {L / 2, -L / (2 * s3)}, {0.0, L / s3}});
   }
 }
 
 TEST(ScenarioAnchors, SquareExactCoordinates) {
-  RobotConfig r;
-  r.cables = 4;
-  r.side = 2.0;
-  expectPoints(anchorPositions(r), {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}});
+  expectPoints(anchorsOf(4, 2.0), {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}});
 }
 
 TEST(ScenarioAnchors, RegularPolygonsAreCcwWithBottomEdgeFirst) {
   for (int n = 3; n <= 12; ++n) {
     SCOPED_TRACE("n = " + std::to_string(n));
-    RobotConfig r;
-    r.cables = n;
-    r.side = 1.5;
-    const std::vector<Point> A = anchorPositions(r);
+    const std::vector<Point> A = anchorsOf(n, 1.5);
     ASSERT_EQ(A.size(), static_cast<std::size_t>(n));
     double cx = 0, cy = 0;
     for (const Point& p : A) cx += p[0] / n, cy += p[1] / n;
@@ -605,20 +580,15 @@ TEST(ScenarioAnchors, RegularPolygonsAreCcwWithBottomEdgeFirst) {
   }
 }
 
-TEST(ScenarioAnchors, ExplicitListIsReturnedAsGiven) {
-  RobotConfig r;
-  r.anchors = {{0, 0}, {2, 0}, {1, 3}};
-  r.cables = 99;  // ignored when anchors are given
-  EXPECT_EQ(anchorPositions(r), r.anchors);
+TEST(ScenarioAnchors, ExplicitListIsTheRobotsAnchors) {
+  const Scenario s = parseOk("robot: {anchors: [[-1, -1], [2, -1], [0.5, 3]]}\ntrajectory: {radius: 0.2}\n");
+  EXPECT_EQ(s.robot.anchors_m, (std::vector<Point>{{-1, -1}, {2, -1}, {0.5, 3}}));
+  EXPECT_EQ(s.robot.pulleys.size(), 3u) << "one pulley per anchor";
 }
 
 TEST(ScenarioAnchors, InvalidRegularPolygonThrows) {
-  RobotConfig r;
-  r.cables = 2;
-  EXPECT_THROW(anchorPositions(r), ScenarioError);
-  r.cables = 3;
-  r.side = 0;
-  EXPECT_THROW(anchorPositions(r), ScenarioError);
+  EXPECT_THROW(cddr::regularPolygonAnchors(2, 1.0), std::invalid_argument);
+  EXPECT_THROW(cddr::regularPolygonAnchors(3, 0.0), std::invalid_argument);
 }
 
 // ============================================================== rejections
@@ -797,14 +767,14 @@ TEST(ScenarioReject, YamlSyntaxError) {
 TEST(ScenarioReject, MissingFileNamesThePath) {
   const std::string path = ::testing::TempDir() + "/cddr_no_such_dir/missing.yaml";
   try {
-    loadScenario(path);
+    cddr::scenario::load(path);
     ADD_FAILURE() << "no error for a missing file";
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), HasSubstr(path));
     EXPECT_THAT(e.what(), HasSubstr("does not exist"));
   }
   try {
-    loadScenario(::testing::TempDir());
+    cddr::scenario::load(::testing::TempDir());
     ADD_FAILURE() << "no error for a directory";
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), HasSubstr("is a directory"));
@@ -817,7 +787,7 @@ TEST(ScenarioReject, LoadScenarioReportsFileAndLine) {
     std::ofstream(path) << "# comment\n\nrobot:\n  # another\n  mass: -2\n";
   }
   try {
-    loadScenario(path);
+    cddr::scenario::load(path);
     ADD_FAILURE() << "no error";
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), HasSubstr(path + ":5: robot.mass: must be > 0 (found `-2`)"));
@@ -1139,22 +1109,22 @@ TEST(ScenarioOverrides, ReplaceAndAddValues) {
                               "allocator.max_tension=100", "controller.feedforward=false",
                               "name=from the command line", "simulation.model=reduced",
                               "trajectory.start_angle_deg=45"});
-  EXPECT_EQ(s.robot.mass, 2.5);
-  EXPECT_EQ(s.trajectory.center, (Point{0.01, -0.02}));
-  EXPECT_EQ(s.allocator.max_tension, 100.0);
+  EXPECT_EQ(s.robot.mass_kg, 2.5);
+  EXPECT_EQ(s.trajectory.circle.center_m, (Point{0.01, -0.02}));
+  EXPECT_EQ(s.allocator.limits.max_N, 100.0);
   EXPECT_FALSE(s.controller.feedforward);
   EXPECT_EQ(s.name, "from the command line");
-  EXPECT_EQ(s.simulation.model, "reduced");
-  EXPECT_EQ(s.trajectory.start_angle_deg, 45.0);
-  EXPECT_EQ(s.robot.side, 1.0);  // untouched keys keep the file's value
+  EXPECT_EQ(nameOf(s.plant.model), "reduced");
+  EXPECT_EQ(s.trajectory.circle.start_angle_rad, 45.0 * M_PI / 180.0);
+  EXPECT_EQ(s.frame.side_m, 1.0);  // untouched keys keep the file's value
 }
 
 TEST(ScenarioOverrides, CreateSectionsInAnEmptyFile) {
   const Scenario s = parseOk("", {"robot.pulley.radius=0.02", "output.sample_hz=10"});
-  EXPECT_EQ(s.robot.pulley.radius, 0.02);
-  EXPECT_EQ(s.output.sample_hz, 10.0);
+  EXPECT_EQ(s.pulley.radius_m, 0.02);
+  EXPECT_EQ(s.simulation.sample_hz, 10.0);
   const Scenario t = parseOk("robot:\n", {"robot.mass=3"});  // an empty (null) section
-  EXPECT_EQ(t.robot.mass, 3.0);
+  EXPECT_EQ(t.robot.mass_kg, 3.0);
 }
 
 TEST(ScenarioOverrides, YamlValues) {
@@ -1163,18 +1133,18 @@ TEST(ScenarioOverrides, YamlValues) {
               {"allocator.max_tension=.inf", "robot.pulley={radius: 0.03, inertia: 0.001}",
                "robot.anchors=[[-1, -1], [1, -1], [1, 1], [-1, 1]]", "description=a=b",
                " trajectory.radius = 0.5"});
-  EXPECT_EQ(s.allocator.max_tension, kInf);
-  EXPECT_EQ(s.robot.pulley.radius, 0.03);
-  EXPECT_EQ(s.robot.pulley.inertia, 0.001);
-  EXPECT_EQ(s.robot.pulley.damping, 0.01);  // the replaced section's other keys: defaults
-  EXPECT_EQ(s.robot.cables, 4);
+  EXPECT_EQ(s.allocator.limits.max_N, kInf);
+  EXPECT_EQ(s.pulley.radius_m, 0.03);
+  EXPECT_EQ(s.pulley.inertia_kgm2, 0.001);
+  EXPECT_EQ(s.pulley.damping_Nms, 0.01);  // the replaced section's other keys: defaults
+  EXPECT_EQ(s.frame.cables, 4);
   EXPECT_EQ(s.description, "a=b");
-  EXPECT_EQ(s.trajectory.radius, 0.5);
+  EXPECT_EQ(s.trajectory.circle.radius_m, 0.5);
 }
 
 TEST(ScenarioOverrides, LaterOverridesWin) {
-  EXPECT_EQ(parseOk("", {"robot.mass=2", "robot.mass=3"}).robot.mass, 3.0);
-  EXPECT_EQ(parseOk("", {"robot.mass=2", "robot={side: 2}"}).robot.mass, 1.0);
+  EXPECT_EQ(parseOk("", {"robot.mass=2", "robot.mass=3"}).robot.mass_kg, 3.0);
+  EXPECT_EQ(parseOk("", {"robot.mass=2", "robot={side: 2}"}).robot.mass_kg, 1.0);
   // the later one also takes over the blame
   EXPECT_THAT(errorOf("", {"robot.mass=-1", "robot={mass: -2}"}),
               HasSubstr("--set robot={mass: -2}: robot.mass: must be > 0 (found `-2`)"));
@@ -1183,7 +1153,7 @@ TEST(ScenarioOverrides, LaterOverridesWin) {
 TEST(ScenarioOverrides, NullRestoresADefault) {
   const Scenario s = parseOk("robot: {initial_position: [0.1, 0]}\n",
                              {"robot.initial_position=~"});
-  EXPECT_TRUE(std::isnan(s.robot.initial_position[0]));
+  EXPECT_TRUE(std::isnan(s.simulation.initial_position_m[0]));
 }
 
 TEST(ScenarioOverrides, UnknownKeyNamesTheOverride) {
@@ -1242,9 +1212,9 @@ TEST(ScenarioOverrides, LoadScenarioAppliesThem) {
   {
     std::ofstream(path) << kHeaderExample;
   }
-  EXPECT_EQ(loadScenario(path, {"robot.mass=4"}).robot.mass, 4.0);
+  EXPECT_EQ(cddr::scenario::load(path, {"robot.mass=4"}).scenario.robot.mass_kg, 4.0);
   try {
-    loadScenario(path, {"robot.mass=0"});
+    cddr::scenario::load(path, {"robot.mass=0"});
     ADD_FAILURE() << "no error";
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), HasSubstr("--set robot.mass=0: robot.mass: must be > 0"));
@@ -1314,9 +1284,9 @@ std::string fileText(const std::filesystem::path& p) {
 void expectParsesOrScenarioError(const std::string& text, const std::vector<std::string>& overrides,
                                  const std::string& what) {
   try {
-    const Scenario s = parseScenario(text, "corpus.yaml", overrides);
+    const Scenario s = cddr::scenario::parse(text, "corpus.yaml", overrides).scenario;
     // and what parses must load back from its own toYaml
-    EXPECT_NO_THROW(parseScenario(toYaml(s), "again.yaml")) << what;
+    EXPECT_NO_THROW(cddr::scenario::parse(toYaml(s), "again.yaml")) << what;
   } catch (const ScenarioError& e) {
     EXPECT_STRNE(e.what(), "") << what;
     EXPECT_THAT(e.what(), Not(::testing::StartsWith("corpus.yaml: internal error"))) << what;
@@ -1522,7 +1492,7 @@ TEST(ScenarioRobustness, RandomBytesGiveCleanMessages) {
   };
   auto check = [&](const std::string& text, const std::vector<std::string>& overrides) {
     try {
-      parseScenario(text, "random.yaml", overrides);
+      cddr::scenario::parse(text, "random.yaml", overrides);
     } catch (const ScenarioError& e) {
       expectCleanMessage(e.what(), text + (overrides.empty() ? "" : " --set " + overrides[0]));
     }
@@ -1541,7 +1511,7 @@ TEST(ScenarioRobustness, RandomBytesGiveCleanMessages) {
     std::ofstream(path, std::ios::binary) << randomBytes() << randomBytes();
   }
   try {
-    loadScenario(path);
+    cddr::scenario::load(path);
   } catch (const ScenarioError& e) {
     expectCleanMessage(e.what(), "the file " + path);
   }
@@ -1559,7 +1529,7 @@ TEST(ScenarioFaults, TrajectoryLeavingTheWorkspaceIsRejected) {
 }
 
 TEST(ScenarioFaults, InitialPositionOnAnAnchorIsRejected) {
-  const auto A = anchorPositions(RobotConfig{});
+  const auto A = cddr::regularPolygonAnchors(3, 1.0);
   const std::string at = "[" + std::to_string(A[0][0]) + ", " + std::to_string(A[0][1]) + "]";
   const std::string m = errorOf("robot: {initial_position: " + at + "}");
   EXPECT_THAT(m, HasSubstr("robot.initial_position: the initial position"));
@@ -1585,7 +1555,7 @@ TEST(ScenarioFaults, SampleRateMustGiveTwoSamplesOnTheGrid) {
                         "0.0001 s)"));
   EXPECT_THAT(errorOf("simulation: {duration: 1.0e-4}\n"), HasSubstr("(found `1000.0`, the default)"));
   // exactly 2 samples (t = 0 and t = duration) is enough, also after round-off
-  EXPECT_EQ(parseOk("simulation: {duration: 2}\noutput: {sample_hz: 0.5}\n").output.sample_hz, 0.5);
+  EXPECT_EQ(parseOk("simulation: {duration: 2}\noutput: {sample_hz: 0.5}\n").simulation.sample_hz, 0.5);
   parseOk("simulation: {duration: 0.3}\noutput: {sample_hz: 3.3333333333333333}\n");
   parseOk("simulation: {duration: 0.1}\noutput: {sample_hz: 10}\n");
 }
@@ -1593,7 +1563,7 @@ TEST(ScenarioFaults, SampleRateMustGiveTwoSamplesOnTheGrid) {
 TEST(ScenarioFaults, ExtremeGainsAreAccepted) {
   // kp = 1e9 is legal input: what it does is the runner's business
   // (test_runner: RunnerFaults.ExtremeGainFinishesOrIsFlagged).
-  EXPECT_EQ(parseScenario("controller: {kp: 1.0e9, kd: 1.0e6}", "x.yaml").controller.kp, 1e9);
+  EXPECT_EQ(cddr::scenario::parse("controller: {kp: 1.0e9, kd: 1.0e6}", "x.yaml").scenario.controller.kp, 1e9);
 }
 
 }  // namespace
@@ -1611,9 +1581,9 @@ TEST(ShippedScenarios, EveryFileLoadsAndRoundTrips) {
     if (entry.path().parent_path().filename() == "sweeps") continue;  // sweep files (test_sweep_file loads them)
     ++count;
     try {
-      const auto s = cddr::scenario::loadScenario(entry.path().string());
+      const auto s = cddr::scenario::load(entry.path().string()).scenario;
       const auto text = cddr::scenario::toYaml(s);
-      const auto back = cddr::scenario::parseScenario(text, entry.path().string());
+      const auto back = cddr::scenario::parse(text, entry.path().string()).scenario;
       EXPECT_EQ(cddr::scenario::toYaml(back), text) << entry.path();
     } catch (const cddr::scenario::ScenarioError& e) {
       ADD_FAILURE() << entry.path() << ": " << e.what();
@@ -1703,7 +1673,7 @@ TEST(ScenarioDocs, EveryKeyHasExactlyOneRowInTheScenariosReadme) {
   // must have exactly one row in scenarios/README.md, the users' key
   // reference, and every row there must be a key the loader knows
   std::vector<std::string> keys;
-  collectKeys(YAML::Load(toYaml(parseScenario("", "defaults.yaml"))), "", keys);
+  collectKeys(YAML::Load(toYaml(cddr::scenario::parse("", "defaults.yaml").scenario)), "", keys);
   ASSERT_GT(keys.size(), 30u) << "premise: toYaml lists every key";
   std::ifstream in(std::filesystem::path(sourceDir()) / "scenarios" / "README.md");
   ASSERT_TRUE(in) << "scenarios/README.md not found (CDDR_SOURCE_DIR = " << sourceDir() << ")";
@@ -1773,13 +1743,13 @@ TEST(ScenarioSchema, EveryChoiceNameHasALibraryValueAndEveryDefaultIsAChoice) {
   for (const schema::Field& f : schema::fields()) {
     if (f.kind != schema::Kind::Choice) continue;
     EXPECT_FALSE(f.choices.empty()) << f.path;
-    const std::string def = f.text(const_cast<Scenario&>(defaults));
+    const std::string def = f.text.get(defaults);
     EXPECT_NE(std::find(f.choices.begin(), f.choices.end(), def), f.choices.end())
         << f.path << ": the default `" << def << "` is not one of its choices";
     for (const std::string& name : f.choices) {
       const auto set = cddr::test_support::overridesForChoice(f.path, name, sourceDir());
-      const Scenario s = parseScenario("", "choice.yaml", set);
-      EXPECT_EQ(f.text(const_cast<Scenario&>(s)), name) << f.path;
+      const Scenario s = cddr::scenario::parse("", "choice.yaml", set).scenario;
+      EXPECT_EQ(f.text.get(s), name) << f.path;
     }
   }
 }
@@ -1802,10 +1772,10 @@ TEST(ScenarioPaths, WaypointsAndLinesParseAndRoundTrip) {
       "trajectory: {type: waypoints, points: [[0, 0], [0.1, 0.05], [-0.1, 0.1]], times: [0, 1, 2.5],\n"
       "             interpolation: quintic_pass}\n";
   const Scenario s = parseOk(w);
-  ASSERT_EQ(s.trajectory.points.size(), 3u);
-  EXPECT_EQ(s.trajectory.points[1], (Point{0.1, 0.05}));
-  EXPECT_EQ(s.trajectory.times, (std::vector<double>{0, 1, 2.5}));
-  EXPECT_EQ(s.trajectory.interpolation, "quintic_pass");
+  ASSERT_EQ(s.trajectory.waypoints.points_m.size(), 3u);
+  EXPECT_EQ(s.trajectory.waypoints.points_m[1], (Point{0.1, 0.05}));
+  EXPECT_EQ(s.trajectory.waypoints.times_s, (std::vector<double>{0, 1, 2.5}));
+  EXPECT_EQ(nameOf(s.trajectory.waypoints.interpolation), "quintic_pass");
   expectRoundTrip(w);
   expectRoundTrip("trajectory: {type: lines, points: [[0, 0], [0.1, 0]], speed_profile: trapezoidal,\n"
                   "             max_speed: 0.3, max_acceleration: 2, blend_radius: 0.01}\n");
@@ -1839,7 +1809,7 @@ TEST(ScenarioPaths, BadLinesAndLissajousInputsAreNamed) {
   expectError("trajectory: {type: lissajous, ramp: 2, duration: 3}\n",
               {"trajectory.duration", "at least twice trajectory.ramp"});
   expectError("trajectory: {type: lissajous, amplitude: [0.4, 0.1]}\n",
-              {"trajectory.amplitude", "corner of the figure's box"});
+              {"case.yaml:1: trajectory.amplitude: the reference at t = ", "must lie strictly inside"});
   expectError("trajectory: {type: lissajous, frequency: [0, 1]}\n", {"trajectory.frequency", "> 0 Hz"});
 }
 
@@ -1858,11 +1828,11 @@ TEST(ScenarioPaths, PathFilesAreFoundBesideTheScenarioAndTheirErrorsNamed) {
   write("c.yaml", "robot: {cables: 4}\ntrajectory: {type: gcode, file: far.gcode}\n");
   write("d.yaml", "robot: {cables: 4}\ntrajectory: {type: gcode}\n");
   // Relative to the scenario's folder, and absolute once loaded.
-  const Scenario a = loadScenario((dir / "a.yaml").string());
-  EXPECT_EQ(fs::path(a.trajectory.file), (dir / "ok.csv").lexically_normal());
+  const Scenario a = cddr::scenario::load((dir / "a.yaml").string()).scenario;
+  EXPECT_EQ(fs::path(a.trajectory.source_file), (dir / "ok.csv").lexically_normal());
   auto loadError = [&](const std::string& name) {
     try {
-      loadScenario((dir / name).string());
+      cddr::scenario::load((dir / name).string());
     } catch (const ScenarioError& e) {
       return std::string(e.what());
     }
@@ -1871,7 +1841,8 @@ TEST(ScenarioPaths, PathFilesAreFoundBesideTheScenarioAndTheirErrorsNamed) {
   };
   EXPECT_THAT(loadError("b.yaml"), HasSubstr("trajectory.file"));
   EXPECT_THAT(loadError("b.yaml"), HasSubstr("bad.gcode:2: unsupported word G17"));
-  EXPECT_THAT(loadError("c.yaml"), HasSubstr("a point of the path [0.9, 0]"));
+  EXPECT_THAT(loadError("c.yaml"), HasSubstr("c.yaml:2: trajectory.file: the reference at t = "));
+  EXPECT_THAT(loadError("c.yaml"), HasSubstr("must lie strictly inside the regular 4-gon"));
   EXPECT_THAT(loadError("d.yaml"), HasSubstr("needs the path of its file"));
   fs::remove_all(dir);
 }
@@ -1885,15 +1856,15 @@ TEST(ScenarioPaths, SequencesReadTheirPiecesAsTrajectoriesAndNameThem) {
       "    - {type: lines, points: [[0, 0], [0.2, 0]]}\n"
       "    - {type: hold, center: [0.2, 0], duration: 0.5}\n";
   const Scenario s = parseOk(seq);
-  ASSERT_EQ(s.trajectory.segments.size(), 2u);
-  EXPECT_EQ(s.trajectory.segments[0].type, "lines");
-  EXPECT_EQ(s.trajectory.segments[0].points.size(), 2u);
-  EXPECT_EQ(s.trajectory.segments[1].duration, 0.5);
+  ASSERT_EQ(s.trajectory.pieces.size(), 2u);
+  EXPECT_EQ(nameOf(s.trajectory.pieces[0].type), "lines");
+  EXPECT_EQ(s.trajectory.pieces[0].lines.points_m.size(), 2u);
+  EXPECT_EQ(s.trajectory.pieces[1].hold.duration_s, 0.5);
   // The resolved scenario writes every key of every piece and reads back
   // to the same text.
   const std::string text = toYaml(s);
   EXPECT_EQ(toYaml(parseOk(text)), text);
-  EXPECT_EQ(parseOk(text).trajectory.segments[1].center, (Point{0.2, 0}));
+  EXPECT_EQ(parseOk(text).trajectory.pieces[1].hold.point_m, (Point{0.2, 0}));
   // Errors inside a piece name it, with the file's line.
   expectError("robot: {cables: 4}\ntrajectory:\n  type: sequence\n  segments:\n    - {type: lines, points: [[0, 0], [0.9, 0]]}\n",
               {"case.yaml:5: trajectory.segments[1].points[2]", "must lie strictly inside"});
@@ -1908,24 +1879,24 @@ TEST(ScenarioPaths, SequencesReadTheirPiecesAsTrajectoriesAndNameThem) {
 // ------------------------------------- pulleys left tangentially (issue 13)
 TEST(ScenarioPulleyExit, ExitAndWrapParseOneForAllOrOnePerAnchorAndRoundTrip) {
   const Scenario d = parseOk("");
-  EXPECT_EQ(d.robot.pulley.exit, "center") << "the paper's model by default";
-  EXPECT_EQ(d.robot.pulley.wrap, "cw");
-  EXPECT_TRUE(d.robot.pulley.wraps.empty());
+  EXPECT_EQ(nameOf(d.pulley.exit), "center") << "the paper's model by default";
+  EXPECT_EQ(nameOf(d.pulley.wrap), "cw");
+  EXPECT_TRUE(d.wraps.empty());
   const Scenario one = parseOk("robot: {pulley: {exit: tangent, wrap: ccw}}\n");
-  EXPECT_EQ(one.robot.pulley.exit, "tangent");
-  EXPECT_EQ(one.robot.pulley.wrapOf(2), "ccw");
+  EXPECT_EQ(nameOf(one.pulley.exit), "tangent");
+  EXPECT_EQ(nameOf(one.robot.pulleys[2].wrap), "ccw");
   EXPECT_TRUE(one.notes.empty());
   const std::string list = "robot: {cables: 4, pulley: {exit: tangent, wrap: [cw, ccw, cw, ccw]}}\n";
   const Scenario four = parseOk(list);
-  EXPECT_EQ(four.robot.pulley.wraps, (std::vector<std::string>{"cw", "ccw", "cw", "ccw"}));
-  EXPECT_EQ(four.robot.pulley.wrapOf(1), "ccw");
+  EXPECT_EQ(namesOf(four.wraps), (std::vector<std::string>{"cw", "ccw", "cw", "ccw"}));
+  EXPECT_EQ(nameOf(four.robot.pulleys[1].wrap), "ccw");
   EXPECT_THAT(toYaml(four), HasSubstr("    wrap: [cw, ccw, cw, ccw]\n"));
   expectRoundTrip(list);
   expectRoundTrip("robot: {pulley: {exit: tangent, wrap: ccw}}\n");
   // One name given later (an override) replaces the list.
   const Scenario back = parseOk(list, {"robot.pulley.wrap=ccw"});
-  EXPECT_TRUE(back.robot.pulley.wraps.empty());
-  EXPECT_EQ(back.robot.pulley.wrapOf(3), "ccw");
+  EXPECT_TRUE(back.wraps.empty());
+  EXPECT_EQ(nameOf(back.robot.pulleys[3].wrap), "ccw");
   // A wrap without a tangent exit does nothing: a note says so.
   const Scenario unused = parseOk("robot:\n  pulley: {wrap: ccw}\n");
   ASSERT_EQ(unused.notes.size(), 1u);
@@ -1971,7 +1942,8 @@ TEST(ScenarioPulleyExit, AReferencePathThatTakesAnAttachmentIntoADrumIsRefused) 
   // anchor) comes within 0.361 m of the anchors: drums of 0.4 m.
   expectError("robot: {pulley: {exit: tangent, radius: 0.4}}\ntrajectory:\n  radius: 0.2165\n",
               {"case.yaml:3: trajectory.radius: the reference path enters the drum of anchor",
-               "comes within 0.36", "(found `0.2165`)"});
+               "at t = 0.293 s the end effector at X = [0.10227, 0.190822] m is 0.399829 m from the drum's centre",
+               "(found `0.2165`)"});
   parseOk("robot: {pulley: {exit: tangent, radius: 0.35}}\ntrajectory: {radius: 0.2165}\n");
   // A platform whose centre stays 0.22 m from anchor 3 while its
   // attachment 3, 0.18 m further out, enters the drum.
@@ -1983,10 +1955,11 @@ TEST(ScenarioPulleyExit, AReferencePathThatTakesAnAttachmentIntoADrumIsRefused) 
                          "cable 3's attachment (b = [0.15, 0.1] m"});
   // Turned by 90 degrees the attachment points elsewhere: accepted.
   parseOk(platform, {"trajectory.orientation.theta0_deg=90"});
-  // ... but not when the orientation reference sweeps through 0 on the way.
-  expectError(platform, {"trajectory.center: the reference path enters the drum of anchor 3"},
-              {"trajectory.orientation.theta0_deg=90", "trajectory.orientation.profile=follow_path",
-               "trajectory.orientation.amplitude_deg=-100"});
+  // The check follows the reference itself: a hold does not move, so a
+  // follow_path orientation keeps theta0 there and never turns the
+  // attachment back into the drum.
+  parseOk(platform, {"trajectory.orientation.theta0_deg=90", "trajectory.orientation.profile=follow_path",
+                     "trajectory.orientation.amplitude_deg=-100"});
   // A sequence names the piece.
   expectError("robot: {cables: 4, pulley: {exit: tangent, radius: 0.1}}\ntrajectory:\n  type: sequence\n"
               "  segments:\n    - {type: lines, points: [[0, 0], [0.2, 0]]}\n"
@@ -2002,7 +1975,7 @@ TEST(ScenarioPaths, APlatformFollowsASequence) {
       "  platform: {inertia: 0.05, attachments: [[-0.15, -0.1], [0.15, -0.1], [0.15, 0.1], [-0.15, 0.1]]}\n"
       "trajectory:\n  type: sequence\n  segments:\n    - {type: lines, points: [[0, 0], [0.2, 0]]}\n"
       "controller: {kp: [2000, 2000, 60], kd: [60, 60, 2]}\n");
-  EXPECT_EQ(s.trajectory.segments.size(), 1u);
+  EXPECT_EQ(s.trajectory.pieces.size(), 1u);
   // and the scenario's own platform checks still hold
   expectError("robot:\n  anchors: [[-1, -0.75], [1, -0.75], [1, 0.75], [-1, 0.75]]\n"
               "  platform: {inertia: 0.05, attachments: [[-0.15, -0.1], [0.15, -0.1], [0.15, 0.1], [-0.15, 0.1]]}\n"

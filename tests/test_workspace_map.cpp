@@ -26,8 +26,8 @@ std::string sourceDir() {
   return dir ? dir : ".";
 }
 
-scenario::Scenario paper(int cables, const std::vector<std::string>& overrides = {}) {
-  return scenario::loadScenario(sourceDir() + "/scenarios/paper/" + (cables == 3 ? "three" : "four") +
+scenario::Model paper(int cables, const std::vector<std::string>& overrides = {}) {
+  return scenario::load(sourceDir() + "/scenarios/paper/" + (cables == 3 ? "three" : "four") +
                                     "_cable_feedforward.yaml",
                                 overrides);
 }
@@ -46,7 +46,9 @@ TEST(WorkspaceMap, WholeBasePolygonIsFeasibleWithUnboundedTensions) {
     int rows = -1;
     while (std::getline(csv, line)) ++rows;
     EXPECT_EQ(rows, 41 * 41);
-    const auto png = render::writeWorkspacePlot(dir.string(), scenario::anchorPositions(paper(n).robot), "test");
+    std::vector<std::array<double, 2>> anchors;
+    for (const Vec2& a : paper(n).scenario.robot.anchors_m) anchors.push_back({a.x(), a.y()});
+    const auto png = render::writeWorkspacePlot(dir.string(), anchors, "test");
     EXPECT_GT(fs::file_size(png), 1000u);
     fs::remove_all(dir);
   }
@@ -98,8 +100,8 @@ TEST(WorkspaceMap, BadRequestNamesTheOption) {
 
 // ------------------------------------------------------------ rigid platform
 
-scenario::Scenario platformScenario(const std::vector<std::string>& overrides = {}) {
-  return scenario::loadScenario(sourceDir() + "/scenarios/platform/rectangle_parallel.yaml", overrides);
+scenario::Model platformScenario(const std::vector<std::string>& overrides = {}) {
+  return scenario::load(sourceDir() + "/scenarios/platform/rectangle_parallel.yaml", overrides);
 }
 
 /// A small, quick platform request: 15 x 15 grid, the range in 3-degree
@@ -167,7 +169,7 @@ TEST(WorkspaceMap, APlatformGetsBothTensionCasesWithTheirOrientationRanges) {
   EXPECT_LT(r.maps[0].fraction, r.maps[1].fraction) << "premise: T_max = 60 N matters";
   EXPECT_LE(r.maps[0].range_mean_deg, r.maps[1].range_mean_deg + tol_deg);
 
-  const auto pngs = runner::writePlatformWorkspacePlots(s, r, dir.string());
+  const auto pngs = runner::writePlatformWorkspacePlots(s.scenario, r, dir.string());
   ASSERT_EQ(pngs.size(), 4u);
   EXPECT_EQ(fs::path(pngs[0]).filename(), "workspace_bounded.png");
   EXPECT_EQ(fs::path(pngs[1]).filename(), "orientation_range_bounded.png");
@@ -188,7 +190,7 @@ TEST(WorkspaceMap, APlatformWithUnboundedTensionsGetsOneMap) {
 }
 
 /// The message of the std::invalid_argument that writeWorkspaceMap throws.
-std::string rejection(const scenario::Scenario& s, const runner::WorkspaceRequest& req) {
+std::string rejection(const scenario::Model& s, const runner::WorkspaceRequest& req) {
   try {
     runner::writeWorkspaceMap(s, req, (fs::temp_directory_path() / "cddr_ws_unused").string());
   } catch (const std::invalid_argument& e) {

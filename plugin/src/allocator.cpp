@@ -32,4 +32,13 @@ bool boundsUsable(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   return true;
 }
 
+std::unique_ptr<TensionAllocator> makeAllocator(AllocatorMethod method, const TensionLimits& limits,
+                                                const IpoptSettings& ipopt) {
+  switch (method) {
+    case AllocatorMethod::Exact: return makeExactAllocator(limits);
+    case AllocatorMethod::Ipopt: break;
+  }
+  return makeIpoptAllocator(limits, ipopt);
+}
+
 }  // namespace cddr

@@ -50,6 +50,43 @@ std::vector<std::pair<double, double>> PreflightReport::failingStretches() const
   return merged;
 }
 
+void visitReference(const Trajectory& trajectory, double duration_s, double step_s, double max_move_m,
+                    const std::function<bool(double, const Reference&)>& visit) {
+  if (!(duration_s > 0) || !std::isfinite(duration_s))
+    throw std::invalid_argument("reference samples: duration = " + detail::formatValue(duration_s) + " s must be > 0");
+  if (!(step_s > 0) || !std::isfinite(step_s))
+    throw std::invalid_argument("reference samples: step = " + detail::formatValue(step_s) + " s must be > 0");
+  if (!(max_move_m > 0))
+    throw std::invalid_argument("reference samples: max move = " + detail::formatValue(max_move_m) + " m must be > 0");
+  constexpr int kMaxBetween = 1000;
+  const long regular = static_cast<long>(std::floor(duration_s / step_s * (1 + 1e-12)));
+  bool first = true;
+  double tLast = 0;
+  Reference last;
+  for (long k = 0; k <= regular + 1; ++k) {
+    double t = k * step_s;
+    if (k == regular + 1) {
+      if (duration_s - regular * step_s <= 1e-12) break;  // the end is already a sample
+      t = duration_s;
+    }
+    const Reference ref = trajectory.at(t);
+    if (!first && std::isfinite(max_move_m)) {
+      const double moved = (ref.X - last.X).norm();
+      if (moved > max_move_m) {
+        const int between = static_cast<int>(std::min<double>(kMaxBetween, std::ceil(moved / max_move_m) - 1));
+        for (int j = 1; j <= between; ++j) {
+          const double tj = tLast + (t - tLast) * j / (between + 1);
+          if (!visit(tj, trajectory.at(tj))) return;
+        }
+      }
+    }
+    if (!visit(t, ref)) return;
+    first = false;
+    tLast = t;
+    last = ref;
+  }
+}
+
 PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s) {
   if (!(duration_s > 0) || !std::isfinite(duration_s))
     throw std::invalid_argument("preflight: duration = " + detail::formatValue(duration_s) + " s must be > 0");
@@ -74,14 +111,8 @@ PreflightReport preflight(const CartesianController& controller, double duration
   const auto unlimited = controller.withParams(p, exact);
   const Robot& robot = ideal->robot();
   const bool dynamic = p.allocation == Allocation::Dynamic;
-  const long regular = static_cast<long>(std::floor(duration_s / step_s * (1 + 1e-12)));
-  for (long k = 0; k <= regular + 1; ++k) {
-    double t = k * step_s;
-    if (k == regular + 1) {
-      if (duration_s - regular * step_s <= 1e-12) break;  // the end is already a sample
-      t = duration_s;
-    }
-    const Reference ref = ideal->trajectory().at(t);
+  visitReference(ideal->trajectory(), duration_s, step_s, std::numeric_limits<double>::infinity(),
+                 [&](double t, const Reference& ref) {
     ++report.samples;
     const bool outside = !robot.isInside(ref.X);
     bool wrench = false, torque = false;
@@ -105,7 +136,8 @@ PreflightReport preflight(const CartesianController& controller, double duration
     record(report.wrench, wrench, t, ref.X, step_s);
     record(report.torque, torque, t, ref.X, step_s);
     if (outside || wrench || torque) ++report.failed_samples;
-  }
+    return true;
+  });
   return report;
 }
 

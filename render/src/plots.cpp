@@ -5,7 +5,7 @@
 
 #include "cddr/render/scene.hpp"
 
-#include "scenario.hpp"
+#include "scene_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -123,16 +123,6 @@ std::string shownNum(double v) {
   return buf;
 }
 
-/// The trajectory is timed from trajectory.max_speed, max_acceleration (and
-/// max_jerk): `lines` and `gcode`, and `waypoints` without times.
-bool timedFromLimits(const scenario::TrajectoryConfig& t) {
-  return t.type == "lines" || t.type == "gcode" || (t.type == "waypoints" && t.times.empty());
-}
-/// The jerk limit applies: `lines` and `gcode` with the s_curve speed profile.
-bool jerkLimited(const scenario::TrajectoryConfig& t) {
-  return (t.type == "lines" || t.type == "gcode") && t.speed_profile == "s_curve";
-}
-
 /// Pre-flight stretches shorter than this (a single failing sample gives
 /// [t, t]) are drawn this wide, centred on the stretch, rather than zero
 /// wide: the pre-flight's sample step, the time one sample stands for
@@ -143,7 +133,7 @@ constexpr double kDegPerRad = 180.0 / M_PI;
 
 }  // namespace
 
-std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scenario::Scenario& sc,
+std::vector<std::string> writeRunPlots(const std::string& plots_dir, const runfiles::SceneFile& sc,
                                        const TimeSeries& ts, const RunSummary* summary, const PlotOptions& o) {
   fs::create_directories(plots_dir);
   const int n = ts.numCables();
@@ -207,9 +197,13 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
             c_moment = c_jerk + 5;   // platform only
 
   const std::string name = gpText(sc.name);
-  const std::string fig_err = n == 3 ? (sc.controller.feedforward ? "Fig. 9a" : "Fig. 8")
-                                     : n == 4 ? (sc.controller.feedforward ? "Fig. 11a" : "Fig. 10") : "Figs. 8-11a";
-  const std::string figs = n == 3 ? "Fig. 9" : n == 4 ? "Fig. 11" : "Figs. 9/11";
+  // The paper's figure numbers, for the paper's cases only (another robot's
+  // plots are about that robot).
+  const bool paper = sc.paper.is;
+  const std::string fig_err = !paper ? "" : n == 3 ? (sc.feedforward ? "  (Fig. 9a)" : "  (Fig. 8)")
+                                                   : (sc.feedforward ? "  (Fig. 11a)" : "  (Fig. 10)");
+  const std::string figs = !paper ? "" : n == 3 ? "Fig. 9" : "Fig. 11";
+  auto fig = [&](const char* panel) { return paper ? "  (" + figs + panel + ")" : std::string(); };
   std::ostringstream g;
   g << header(o);
 
@@ -250,20 +244,22 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
       << ylabel << "\"\n";
   };
 
-  out("reference_position.png", "Reference position x_R (solid), y_R (dash)  (Fig. 7a)", "position (m)");
+  out("reference_position.png", "Reference position x_R (solid), y_R (dash)" + std::string(paper ? "  (Fig. 7a)" : ""),
+      "position (m)");
   g << pre.str() << "plot 'plots.dat' u 1:2 w l lw 2 lc rgb '" << colorOf(0) << "' t 'x_R', "
     << "'' u 1:3 w l lw 2 dt (12,6) lc rgb '" << colorOf(1) << "' t 'y_R'" << pre_key.str() << "\n" << unshade;
 
-  out("reference_acceleration.png", "Reference acceleration (Fig. 7b)", "acceleration (m/s^2)");
+  out("reference_acceleration.png", "Reference acceleration" + std::string(paper ? " (Fig. 7b)" : ""),
+      "acceleration (m/s^2)");
   g << pre.str() << "plot 'plots.dat' u 1:4 w l lw 2 lc rgb '" << colorOf(0) << "' t 'x@^{..}_R', "
     << "'' u 1:5 w l lw 2 dt (12,6) lc rgb '" << colorOf(1) << "' t 'y@^{..}_R'" << pre_key.str() << "\n"
     << unshade;
 
-  out("tracking_error.png", "Tracking error e = X_R - X  (" + fig_err + ")", "error (mm)");
+  out("tracking_error.png", "Tracking error e = X_R - X" + fig_err, "error (mm)");
   g << shade.str() << pre.str();
-  if (sc.trajectory.type == "circle") {
+  if (std::isfinite(sc.half_motion_s)) {
     // The paper: peaks come after the halfway point, when velocity is greatest.
-    const double half = sc.trajectory.period * sc.trajectory.revolutions / 2;
+    const double half = sc.half_motion_s;
     g << "set arrow 1 from " << half << ", graph 0 to " << half
       << ", graph 1 nohead dt 3 lc rgb '#777777'\nset label 1 'half circle (max speed)' at " << half
       << ", graph 0.04 offset 0.5,0 tc rgb '#666666' font ',9'\n";
@@ -273,12 +269,12 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
     << shade_keys.str() << pre_key.str() << "\n"
     << "unset arrow 1\nunset label 1\n" << unshade;
 
-  out("virtual_force.png", "Virtual Cartesian force input F_V  (" + figs + "b)",
+  out("virtual_force.png", "Virtual Cartesian force input F_V" + fig("b"),
       ts.torqueReading() ? "F_V = S tau (N m, torque reading)" : "force (N)");
   g << pre.str() << "plot 'plots.dat' u 1:8 w l lw 2 lc rgb '" << colorOf(0) << "' t 'F_{Vx}', "
     << "'' u 1:9 w l lw 2 dt (12,6) lc rgb '" << colorOf(1) << "' t 'F_{Vy}'" << pre_key.str() << "\n" << unshade;
 
-  out("cable_tensions.png", "Cable tensions: actual (thick), commanded (thin dashed)  (" + figs + "c)",
+  out("cable_tensions.png", "Cable tensions: actual (thick), commanded (thin dashed)" + fig("c"),
       "tension (N)");
   g << "set key outside right top\n" << shade.str() << pre.str() << "plot ";
   for (int i = 1; i <= n; ++i)
@@ -288,38 +284,39 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
     g << ", '' u 1:" << c_tcmd + i - 1 << " w l lw 1 dt (3,3) lc rgb '" << colorOf(i - 1) << "' t 't_{cmd," << i
       << "}'";
   g << ", 0 w l lw 1 lc rgb '#555555' notitle";
-  if (std::isfinite(sc.allocator.min_tension) && sc.allocator.min_tension > 0)
-    g << ", " << sc.allocator.min_tension << " w l lw 1 dt 3 lc rgb '#000000' t 'allocator minimum "
-      << sc.allocator.min_tension << " N'";
-  if (std::isfinite(sc.allocator.max_tension))
-    g << ", " << sc.allocator.max_tension << " w l lw 1 dt 3 lc rgb '#000000' t 'allocator maximum "
-      << sc.allocator.max_tension << " N'";
+  if (std::isfinite(sc.min_tension_N) && sc.min_tension_N > 0)
+    g << ", " << sc.min_tension_N << " w l lw 1 dt 3 lc rgb '#000000' t 'allocator minimum " << sc.min_tension_N
+      << " N'";
+  if (std::isfinite(sc.max_tension_N))
+    g << ", " << sc.max_tension_N << " w l lw 1 dt 3 lc rgb '#000000' t 'allocator maximum " << sc.max_tension_N
+      << " N'";
   g << shade_keys.str() << pre_key.str() << "\n" << unshade << "set key inside top right\n";
 
-  out("motor_torques.png", "Actuator torques  (" + figs + "d)", "torque (N m)");
+  out("motor_torques.png", "Actuator torques" + fig("d"), "torque (N m)");
   g << "set key outside right top\n" << shade.str() << pre.str() << "plot ";
   for (int i = 1; i <= n; ++i)
     g << (i > 1 ? ", " : "") << "'plots.dat' u 1:" << c_tau + i - 1 << " w l lw 2.2 dt " << dashOf(i - 1)
       << " lc rgb '" << colorOf(i - 1) << "' t '{/Symbol t}_" << i << "'";
   g << ", 0 w l lw 1 lc rgb '#555555' notitle";
   // The motor torque limits, when the scenario sets them.
-  for (const double limit : {sc.controller.tau_min, sc.controller.tau_max})
+  for (const double limit : {sc.tau_min_Nm, sc.tau_max_Nm})
     if (std::isfinite(limit)) g << ", " << limit << " w l lw 1 dt 3 lc rgb '#000000' t 'limit " << limit << " N m'";
   g << shade_keys.str() << pre_key.str() << "\n" << unshade;
 
   // Path in the plane with the base polygon (Figs. 5, 6).
-  const auto anchors = scenario::anchorPositions(sc.robot);
-  g << "\nset output 'path.png'\nset title \"End-effector path in the plane (Figs. " << (n == 3 ? "5" : n == 4 ? "6" : "5/6")
-    << ")\\n{/*0.8 " << name << "}\"\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\n"
+  const auto& anchors = sc.anchors_m;
+  g << "\nset output 'path.png'\nset title \"End-effector path in the plane"
+    << (paper ? std::string(" (Fig. ") + (n == 3 ? "5" : "6") + ")" : std::string()) << "\\n{/*0.8 " << name
+    << "}\"\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\n"
     << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n$anchors << EOD\n";
   for (std::size_t i = 0; i <= anchors.size(); ++i) {
     const auto& a = anchors[i % anchors.size()];
     g << a[0] << " " << a[1] << " A" << (i % anchors.size()) + 1 << "\n";
   }
   g << "EOD\n";
-  // The waypoints (trajectory.points of `waypoints` and `lines`): a ring
-  // each, numbered, coinciding points sharing one label ("1, 4").
-  const auto waypoints = waypointMarkers(sc);
+  // The trajectory's markers (waypoints, corners, the ends of a program's
+  // moves): a ring each, numbered, coinciding points sharing one label ("1, 4").
+  const auto& waypoints = sc.markers_m;
   if (!waypoints.empty()) {
     g << "$waypoints << EOD\n";
     for (const auto& w : waypoints) g << gpNum(w[0]) << " " << gpNum(w[1]) << "\n";
@@ -338,18 +335,14 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
   g << "\nset size noratio\nset key inside top right\n";
 
   // Reference against the trajectory's limits (the types timed from them).
-  const auto& tr = sc.trajectory;
-  const bool limits = timedFromLimits(tr);
-  if (limits) {
+  const runfiles::SceneFile::Limits& tr = sc.limits;
+  if (tr.timed) {
+    const bool jerkLimited = std::isfinite(tr.max_jerk_mps3);
     auto limitLine = [&](double value, const char* key, const char* unit) {
       return ", " + gpNum(value) + " w l lw 1.5 dt 2 lc rgb '#000000' t \"limit " + gpText(key) + " = " +
              shownNum(value) + " " + unit + "\"";
     };
-    const std::string what =
-        tr.type == "lines" || tr.type == "gcode"
-            ? tr.type + ", " + tr.speed_profile + " profile" + (tr.type == "gcode" ? " (feed rates may cap it lower)" : "")
-            : "waypoints timed from the limits, " + tr.interpolation + " interpolation" +
-                  (tr.interpolation == "quintic_stop" ? "" : " (only quintic_stop keeps them exactly)");
+    const std::string& what = tr.what;
     g << "\n" << header(o, 2.0) << "set output 'reference_limits.png'\nset key outside right top\n"
       << "set multiplot layout 3,1 title \"Reference speed, acceleration and jerk against the limits\\n{/*0.8 "
       << gpText(what) << ";  " << name << "}\" font 'DejaVu Sans,13'\n"
@@ -358,15 +351,15 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
       << "set lmargin at screen 0.10\nset rmargin at screen 0.66\n" << pre.str();
     g << "set title \"speed |\u1E8A_R| (from the vxr, vyr columns)\"\nset ylabel 'speed (m/s)'\n"
       << "plot 'plots.dat' u 1:" << c_speed << " w l lw 2 lc rgb '" << colorOf(0) << "' t '|\u1E8A_R|'"
-      << limitLine(tr.max_speed, "max_speed", "m/s") << pre_key.str() << "\n";
+      << limitLine(tr.max_speed_mps, "max_speed", "m/s") << pre_key.str() << "\n";
     g << "set title \"acceleration |\u1E8C_R| (from the xrdd, yrdd columns)\"\nset ylabel 'acceleration (m/s^2)'\n"
       << "plot 'plots.dat' u 1:" << c_accel << " w l lw 2 lc rgb '" << colorOf(0) << "' t '|\u1E8C_R|'"
-      << limitLine(tr.max_acceleration, "max_acceleration", "m/s^2") << pre_key.str() << "\n";
+      << limitLine(tr.max_acceleration_mps2, "max_acceleration", "m/s^2") << pre_key.str() << "\n";
     g << "set title \"jerk |\u0394\u1E8C_R| / \u0394t: finite difference of \u1E8C_R between rows"
-      << (jerkLimited(tr) ? "" : tr.type == "waypoints" ? " (waypoints: no jerk limit)" : " (trapezoidal: no jerk limit)")
+      << (jerkLimited ? std::string() : " (" + tr.jerk_note + ")")
       << "\"\nset ylabel 'jerk (m/s^3)'\nset xlabel 'time t (s)'\n"
       << "plot 'plots.dat' u " << c_tmid << ":" << c_jerk << " w l lw 2 lc rgb '" << colorOf(0)
-      << "' t 'finite difference'" << (jerkLimited(tr) ? limitLine(tr.max_jerk, "max_jerk", "m/s^3") : "")
+      << "' t 'finite difference'" << (jerkLimited ? limitLine(tr.max_jerk_mps3, "max_jerk", "m/s^3") : "")
       << pre_key.str() << "\n";
     g << "unset multiplot\n" << unshade << "set lmargin -1\nset rmargin -1\n";
   }
@@ -413,7 +406,7 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const scena
   std::vector<std::string> files = {"reference_position.png", "reference_acceleration.png", "tracking_error.png",
                                     "virtual_force.png",      "cable_tensions.png",         "motor_torques.png",
                                     "path.png"};
-  if (limits) files.push_back("reference_limits.png");
+  if (sc.limits.timed) files.push_back("reference_limits.png");
   if (platform) files.insert(files.end(), {"orientation.png", "orientation_error.png", "moment.png"});
   for (const std::string& f : files) {
     const fs::path p = fs::path(plots_dir) / f;

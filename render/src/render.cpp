@@ -9,7 +9,8 @@
 #include "cddr/render/timeseries.hpp"
 #include "cddr/render/video.hpp"
 
-#include "scenario.hpp"
+#include "run_files.hpp"
+#include "scene_file.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -36,10 +37,10 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 RenderResult renderRun(const std::string& run_dir, const RenderOptions& options) {
   const fs::path dir(run_dir);
   if (!fs::is_directory(dir)) throw std::runtime_error("run directory '" + run_dir + "' does not exist");
-  const fs::path yaml = dir / "scenario.yaml", csv = dir / "timeseries.csv";
-  for (const auto& p : {yaml, csv})
+  const fs::path scene = dir / runfiles::kScene, csv = dir / runfiles::kTimeSeries;
+  for (const auto& p : {scene, csv})
     if (!fs::exists(p)) throw std::runtime_error("missing '" + p.string() + "' (written by `cddr run`)");
-  const scenario::Scenario sc = scenario::loadScenario(yaml.string());
+  const runfiles::SceneFile sc = runfiles::loadScene(scene.string());
   const TimeSeries ts = TimeSeries::load(csv.string());
   auto progress = [&](const char* stage, double f) {
     if (options.progress) options.progress(stage, f);
@@ -48,10 +49,10 @@ RenderResult renderRun(const std::string& run_dir, const RenderOptions& options)
   RenderResult result;
   // Frames: sampled from the stored series at the video's frame rate, so
   // rendering never touches the simulation.
-  const bool want_video = options.video && sc.output.video.enabled;
+  const bool want_video = options.video && sc.video.enabled;
   if (want_video || options.keep_frames) {
     const auto t_start = std::chrono::steady_clock::now();
-    const auto& v = sc.output.video;
+    const auto& v = sc.video;
     const SceneContext ctx = makeSceneContext(sc, ts);
     auto backend = makeBackend(options.backend, v.width, v.height);
     TextRenderer text;
@@ -62,10 +63,10 @@ RenderResult renderRun(const std::string& run_dir, const RenderOptions& options)
       vs.height_px = v.height;
       vs.fps = v.fps;
       vs.preset = options.x264_preset;
-      result.video_path = (dir / "video.mp4").string();
+      result.video_path = (dir / runfiles::kVideo).string();
       writer = std::make_unique<VideoWriter>(result.video_path, vs);
     }
-    fs::path frames_dir = dir / "frames";
+    fs::path frames_dir = dir / runfiles::kFrames;
     if (options.keep_frames) fs::create_directories(frames_dir);
 
     const int n = frameCount(ts.startTime_s(), ts.endTime_s(), v.fps);
@@ -100,7 +101,7 @@ RenderResult renderRun(const std::string& run_dir, const RenderOptions& options)
     const fs::path summary_path = dir / runfiles::kSummary;
     std::optional<RunSummary> summary;
     if (fs::exists(summary_path)) summary = loadSummary(summary_path.string());
-    for (auto& f : writeRunPlots((dir / "plots").string(), sc, ts, summary ? &*summary : nullptr))
+    for (auto& f : writeRunPlots((dir / runfiles::kPlots).string(), sc, ts, summary ? &*summary : nullptr))
       result.files.push_back(f);
     progress("plots", 1);
     result.plots_seconds_wall = secondsSince(t_start);

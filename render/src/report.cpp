@@ -6,7 +6,8 @@
 #include "cddr/render/plots.hpp"
 #include "cddr/render/timeseries.hpp"
 
-#include "scenario.hpp"
+#include "run_files.hpp"
+#include "scene_file.hpp"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -74,102 +76,23 @@ std::string pageStart(const std::string& title) {
 }
 const char* kPageEnd = "</main></body></html>\n";
 
-std::string point(const scenario::Point& p) {
-  return "(" + num(p[0]) + ", " + num(p[1]) + ")";
-}
-
 void row(std::ostringstream& h, const std::string& k, const std::string& v, const std::string& unit = "") {
   h << "<tr><th>" << k << "</th><td>" << v << (unit.empty() ? "" : " " + unit) << "</td></tr>\n";
 }
 
-std::string parametersTable(const scenario::Scenario& s) {
+/// Escaped text with the paper's one-letter subscripts set as such: K_P,
+/// θ_R, b_i (a letter, `_`, a letter, alone), and nothing else (file names
+/// keep their underscores).
+std::string withSubscripts(const std::string& text) {
+  static const std::regex sub("(^|[^A-Za-z0-9_])([A-Za-z]|\xCE\xB8)_([A-Za-z])(?![A-Za-z0-9_])");
+  return std::regex_replace(esc(text), sub, "$1$2<sub>$3</sub>");
+}
+
+/// The run's parameters as the run described them (scene.json).
+std::string parametersTable(const runfiles::SceneFile& s) {
   std::ostringstream h;
   h << "<table>\n";
-  const auto anchors = scenario::anchorPositions(s.robot);
-  std::string a;
-  for (std::size_t i = 0; i < anchors.size(); ++i) a += (i ? ", " : "") + std::string("A") + std::to_string(i + 1) + " " + point(anchors[i]);
-  row(h, "cables n", std::to_string(anchors.size()));
-  row(h, "base side L<sub>B</sub>", s.robot.anchors.empty() ? num(s.robot.side) : "explicit anchors", s.robot.anchors.empty() ? "m" : "");
-  row(h, "anchors A<sub>i</sub>", a, "m");
-  row(h, "mass m", num(s.robot.mass), "kg");
-  row(h, "gravity", point(s.robot.gravity), "m/s&sup2;");
-  row(h, "pulley radius r", num(s.robot.pulley.radius), "m");
-  row(h, "pulley inertia J<sub>i</sub>", num(s.robot.pulley.inertia), "kg m&sup2;");
-  row(h, "pulley damping c<sub>i</sub>", num(s.robot.pulley.damping), "N m s");
-  if (!s.robot.platform.attachments.empty()) {
-    std::string b;
-    for (std::size_t i = 0; i < s.robot.platform.attachments.size(); ++i)
-      b += (i ? ", " : "") + std::string("b") + std::to_string(i + 1) + " " + point(s.robot.platform.attachments[i]);
-    row(h, "platform inertia I<sub>G</sub>", num(s.robot.platform.inertia), "kg m&sup2;");
-    row(h, "platform attachments b<sub>i</sub>", b, "m (platform frame)");
-  }
-  row(h, "cable model", esc(s.robot.cable.model) +
-                            (s.robot.cable.model == "elastic" ? " (EA " + num(s.robot.cable.stiffness_EA) + " N, damping " + num(s.robot.cable.damping) + " N s/m)" : ""));
-  std::string traj = esc(s.trajectory.type) + ", centre " + point(s.trajectory.center);
-  if (s.trajectory.type == "circle")
-    traj += ", radius " + num(s.trajectory.radius) + " m, period " + num(s.trajectory.period) + " s, profile " +
-            esc(s.trajectory.profile) + ", start " + num(s.trajectory.start_angle_deg) + "&deg;, " +
-            num(s.trajectory.revolutions) + " rev";
-  const auto& t = s.trajectory;
-  if (t.type == "waypoints" || t.type == "lines") {
-    traj = esc(t.type) + ", " + std::to_string(t.points.size()) + " points";
-    for (std::size_t i = 0; i < t.points.size(); ++i) traj += (i ? " " : ": ") + point(t.points[i]);
-    traj += " m";
-    const bool from_limits = t.type == "lines" || t.times.empty();
-    if (t.type == "waypoints") {
-      traj += ", " + esc(t.interpolation) + " interpolation";
-      if (!from_limits) {
-        traj += ", times";
-        for (std::size_t i = 0; i < t.times.size(); ++i) traj += (i ? " " : " ") + num(t.times[i]);
-        traj += " s";
-      }
-    } else {
-      traj += ", " + esc(t.speed_profile) + " profile";
-      if (t.blend_radius > 0) traj += ", blend radius " + num(t.blend_radius) + " m";
-    }
-    if (from_limits) {
-      traj += ", timed from the limits: speed " + num(t.max_speed) + " m/s, acceleration " + num(t.max_acceleration) +
-              " m/s&sup2;";
-      if (t.type == "lines" && t.speed_profile == "s_curve") traj += ", jerk " + num(t.max_jerk) + " m/s&sup3;";
-    }
-  } else if (t.type == "sequence") {
-    traj = "sequence of " + std::to_string(t.segments.size()) + " pieces:";
-    for (std::size_t i = 0; i < t.segments.size(); ++i) traj += (i ? ", " : " ") + esc(t.segments[i].type);
-  } else if (t.type == "file" || t.type == "gcode") {
-    traj = esc(t.type) + " " + esc(t.file);
-    if (t.type == "gcode")
-      traj += ", origin at " + point(t.center) + " m, " + esc(t.speed_profile) + " profile, limits: speed " +
-              num(t.max_speed) + " m/s, acceleration " + num(t.max_acceleration) + " m/s&sup2;" +
-              (t.speed_profile == "s_curve" ? ", jerk " + num(t.max_jerk) + " m/s&sup3;" : "");
-  } else if (t.type == "lissajous") {
-    traj += ", amplitude " + point(t.amplitude) + " m, frequency " + point(t.frequency) + " Hz, phase " +
-            num(t.phase_deg) + "&deg;, ramp " + num(t.ramp) + " s, duration " + num(t.duration) + " s";
-  }
-  row(h, "trajectory", traj);
-  if (!s.robot.platform.attachments.empty()) {
-    const auto& o = s.trajectory.orientation;
-    row(h, "orientation reference &theta;<sub>R</sub>",
-        esc(o.profile) + ", &theta;<sub>R</sub>(0) " + num(o.theta0_deg) + "&deg;" +
-            (o.profile == "follow_path" ? ", turn over the path " + num(o.amplitude_deg) + "&deg;" : ""));
-  }
-  // Per-axis gains ([x, y(, theta)]) when the scenario gives them so.
-  auto gains = [](double one, const std::vector<double>& axes) {
-    if (axes.empty()) return num(one);
-    std::string g = "[";
-    for (std::size_t i = 0; i < axes.size(); ++i) g += (i ? ", " : "") + num(axes[i]);
-    return g + "]";
-  };
-  row(h, "controller", esc(s.controller.law) + ", K<sub>P</sub> " + gains(s.controller.kp, s.controller.kp_axes) +
-                           ", K<sub>D</sub> " + gains(s.controller.kd, s.controller.kd_axes) + ", feedforward " +
-                           (s.controller.feedforward ? "on" : "off") +
-                           ", virtual input " + esc(s.controller.virtual_input) +
-                           (s.controller.rate_hz > 0 ? ", " + num(s.controller.rate_hz) + " Hz" : ", continuous"));
-  row(h, "allocator", esc(s.allocator.method) + ", tension " + num(s.allocator.min_tension) + " .. " +
-                          num(s.allocator.max_tension) + " N");
-  row(h, "simulation", "plant " + esc(s.simulation.model) + ", duration " + num(s.simulation.duration) +
-                           " s, accuracy " + num(s.simulation.accuracy));
-  row(h, "output", num(s.output.sample_hz) + " Hz samples; video " +
-                       (s.output.video.enabled ? std::to_string(s.output.video.width) + "x" + std::to_string(s.output.video.height) + " at " + num(s.output.video.fps) + " fps" : "off"));
+  for (const auto& p : s.parameters) row(h, withSubscripts(p.label), withSubscripts(p.value), esc(p.unit));
   h << "</table>\n";
   return h.str();
 }
@@ -235,16 +158,16 @@ std::string preflightParagraph(const RunSummary& s, bool plotted) {
 
 struct Run {
   std::string dir, label;
-  scenario::Scenario sc;
+  runfiles::SceneFile sc;   ///< scene.json: what the run says of its model
   RunSummary sum;
   TimeSeries ts;
   bool has_ts = true;            ///< false: an incomplete run whose timeseries.csv cannot be read
   std::string ts_error;          ///< why, when !has_ts
   std::string failure;           ///< summary.json's failure_kind and failure, when !sum.completed
-  int cables() const { return static_cast<int>(scenario::anchorPositions(sc.robot).size()); }
-  bool ff() const { return sc.controller.feedforward; }
-  std::string plant() const { return sum.plant.empty() ? sc.simulation.model : sum.plant; }
-  std::string reading() const { return sc.controller.virtual_input; }
+  int cables() const { return static_cast<int>(sc.anchors_m.size()); }
+  bool ff() const { return sc.feedforward; }
+  std::string plant() const { return sum.plant.empty() ? sc.plant : sum.plant; }
+  bool torqueReading() const { return sc.torque_reading; }
   double peak_m() const { return std::max(sum.peak_error_x_m, sum.peak_error_y_m); }
 };
 
@@ -261,15 +184,15 @@ std::string failureText(const RunSummary& sum) {
 /// complete is kept even when its time series cannot be read (too few rows).
 Run loadRun(const std::string& dir, bool allow_partial = false) {
   const fs::path d(dir);
-  for (const char* f : {"scenario.yaml", "timeseries.csv", "summary.json"})
+  for (const std::string& f : {runfiles::kScene, runfiles::kTimeSeries, runfiles::kSummary})
     if (!fs::exists(d / f)) throw std::runtime_error("missing '" + (d / f).string() + "' (written by `cddr run`)");
   Run r;
   r.dir = dir;
-  r.sc = scenario::loadScenario((d / "scenario.yaml").string());
-  r.sum = loadSummary((d / "summary.json").string());
+  r.sc = runfiles::loadScene((d / runfiles::kScene).string());
+  r.sum = loadSummary((d / runfiles::kSummary).string());
   r.failure = failureText(r.sum);
   try {
-    r.ts = TimeSeries::load((d / "timeseries.csv").string());
+    r.ts = TimeSeries::load((d / runfiles::kTimeSeries).string());
   } catch (const std::runtime_error& e) {
     if (!allow_partial || r.sum.completed) throw;
     r.has_ts = false;
@@ -292,15 +215,15 @@ std::string writeRunReport(const std::string& run_dir) {
   const fs::path d(run_dir);
   std::ostringstream h;
   h << pageStart(r.sc.name + " - cddr run report");
-  const bool platform = !r.sc.robot.platform.attachments.empty();
+  const bool platform = !r.sc.attachments_m.empty();
   h << "<h1>" << esc(r.sc.name) << "</h1>\n<p class=\"sub\">" << esc(r.sc.description) << "<br>plant: <b>"
     << esc(r.plant()) << "</b>; " << r.cables() << " cables" << (platform ? " on a rigid platform" : "")
     << "; feedforward " << (r.ff() ? "on" : "off")
     << (r.sum.completed ? "" : "; <span class=\"bad\">run did not complete</span>") << "</p>\n";
 
-  if (fs::exists(d / "video.mp4"))
+  if (fs::exists(d / runfiles::kVideo))
     h << "<h2>Animation</h2>\n<video src=\"video.mp4\" controls loop preload=\"metadata\" width=\""
-      << r.sc.output.video.width << "\"></video>\n<p class=\"sub\">Cables coloured by tension (grey dashed = slack); "
+      << r.sc.video.width << "\"></video>\n<p class=\"sub\">Cables coloured by tension (grey dashed = slack); "
       << "red mark = pulley angle &beta;<sub>i</sub>; orange ring = reference X<sub>R</sub>(t)"
       << (platform ? "; the platform drawn at its pose with the cables at its attachment points P<sub>i</sub> (dots) and "
                      "its x axis (dark arrow, &theta;), the reference pose (X<sub>R</sub>, &theta;<sub>R</sub>) as a "
@@ -311,7 +234,7 @@ std::string writeRunReport(const std::string& run_dir) {
   h << "<h2>Summary</h2>\n<table>\n";
   for (const auto& sr : kSummaryRows)
     h << "<tr><th>" << sr.label << "</th><td class=\"n\">" << scaled(r.sum, sr) << "</td><td>" << sr.unit << "</td></tr>\n";
-  h << "</table>\n" << preflightParagraph(r.sum, fs::exists(d / "plots" / "tracking_error.png"));
+  h << "</table>\n" << preflightParagraph(r.sum, fs::exists(d / runfiles::kPlots / "tracking_error.png"));
 
   struct P { const char* file; const char* caption; };
   const P plots[] = {{"tracking_error.png", "Tracking error e = X<sub>R</sub> &minus; X (Figs. 8&ndash;11a)"},
@@ -329,7 +252,7 @@ std::string writeRunReport(const std::string& run_dir) {
                                     "allocator"}};
   bool any = false;
   for (const auto& p : plots)
-    if (fs::exists(d / "plots" / p.file)) {
+    if (fs::exists(d / runfiles::kPlots / p.file)) {
       if (!any) h << "<h2>Plots</h2>\n<div class=\"grid\">\n";
       any = true;
       h << "<figure><img src=\"plots/" << p.file << "\" alt=\"" << p.file << "\"><figcaption>" << p.caption
@@ -338,7 +261,12 @@ std::string writeRunReport(const std::string& run_dir) {
   if (any) h << "</div>\n";
 
   h << "<h2>Parameters</h2>\n" << parametersTable(r.sc);
-  h << "<details><summary>resolved scenario.yaml</summary><pre>" << esc(scenario::toYaml(r.sc)) << "</pre></details>\n";
+  {
+    std::ifstream yaml(d / runfiles::kScenario, std::ios::binary);
+    std::ostringstream text;
+    text << yaml.rdbuf();
+    h << "<details><summary>resolved scenario.yaml</summary><pre>" << esc(text.str()) << "</pre></details>\n";
+  }
 
   h << "<h2>Cable events</h2>\n";
   if (r.sum.cable_events.empty()) h << "<p>None: every cable stayed taut.</p>\n";
@@ -358,7 +286,7 @@ std::string writeRunReport(const std::string& run_dir) {
     << "<a href=\"scenario.yaml\">scenario.yaml</a>" << (any ? ", <a href=\"plots/plots.gp\">plots/plots.gp</a>" : "")
     << ".</p>\n" << kPageEnd;
 
-  const std::string out = (d / "report.html").string();
+  const std::string out = (d / runfiles::kReport).string();
   std::ofstream f(out);
   if (!f) throw std::runtime_error("cannot write '" + out + "'");
   f << h.str();
@@ -366,26 +294,6 @@ std::string writeRunReport(const std::string& run_dir) {
 }
 
 namespace {
-
-// ---------------------------------------------------------------------------
-// Which runs are the paper's cases. Decided from the run's resolved scenario
-// (scenario.yaml read by scenario::loadScenario), key by key against the
-// setup of the paper's Section 5; see kPaperCaseRule for what may differ.
-
-/// Relative tolerance of a floating parameter against the paper's value:
-/// scenario.yaml holds the shortest text that reads back exactly, so any
-/// deliberate change is far larger, and 1e-9 still forgives a hand-written
-/// value rounded at the tenth digit.
-constexpr double kPaperRelTol = 1e-9;
-/// Absolute tolerance where the paper's value is zero (gravity in m/s^2,
-/// external force in N, Coulomb torque in N m, encoder noise in rad).
-constexpr double kPaperZeroTol = 1e-12;
-
-bool matchesPaper(double v, double paper) {
-  if (std::isinf(paper)) return v == paper;
-  if (paper == 0) return std::abs(v) <= kPaperZeroTol;
-  return std::abs(v - paper) <= kPaperRelTol * std::abs(paper);
-}
 
 const char* kPaperCaseRule =
     "A run is one of the paper's cases (Section 5) when its resolved scenario has: the regular triangle of side 1 m "
@@ -405,104 +313,14 @@ const char* kPaperCaseRule =
     "<code>robot.pulley.coulomb_speed</code> (no Coulomb friction), <code>controller.noise_seed</code> (no noise). "
     "Runs that did not complete are left out of the verdicts.";
 
-struct PaperCase {
-  bool is = false;
-  std::string name;                     ///< e.g. "3-cable, feedforward (Fig. 9)", when `is`
-  std::vector<std::string> mismatches;  ///< HTML: "key = value (paper: value)", when not
-};
-
-PaperCase paperCase(const scenario::Scenario& s) {
-  PaperCase pc;
-  auto& mm = pc.mismatches;
-  // Enough digits to show any difference beyond kPaperRelTol.
-  auto f = [](double v) { return num(v, "%.12g"); };
-  auto fp = [&](const scenario::Point& p) { return "(" + f(p[0]) + ", " + f(p[1]) + ")"; };
-  auto real = [&](const char* key, double v, double paper, const std::string& unit) {
-    if (!matchesPaper(v, paper)) mm.push_back(std::string(key) + " = " + f(v) + " (paper: " + f(paper) + unit + ")");
-  };
-  auto pt = [&](const char* key, const scenario::Point& v, const scenario::Point& paper, const std::string& unit) {
-    if (!matchesPaper(v[0], paper[0]) || !matchesPaper(v[1], paper[1]))
-      mm.push_back(std::string(key) + " = " + fp(v) + " (paper: " + fp(paper) + unit + ")");
-  };
-  auto word = [&](const char* key, const std::string& v, const std::string& paper) {
-    if (v != paper) mm.push_back(std::string(key) + " = " + esc(v) + " (paper: " + paper + ")");
-  };
-
-  const auto& r = s.robot;
-  std::vector<scenario::Point> anchors;
-  try {
-    anchors = scenario::anchorPositions(r);
-  } catch (const std::exception&) {
-  }
-  const int n = static_cast<int>(anchors.size());
-  if (n != 3 && n != 4) {
-    mm.push_back("robot.cables = " + std::to_string(n) + " (paper: 3 or 4)");
-  } else {
-    scenario::RobotConfig paper;
-    paper.cables = n;
-    paper.side = n == 3 ? 1.0 : 0.658;
-    const auto pa = scenario::anchorPositions(paper);
-    bool same = true;
-    for (int i = 0; i < n; ++i)
-      for (int k = 0; k < 2; ++k) same = same && std::abs(anchors[i][k] - pa[i][k]) <= kPaperRelTol * paper.side;
-    const std::string shape = n == 3 ? "the regular triangle of side 1 m" : "the square of side 0.658 m";
-    if (!same)
-      mm.push_back(r.anchors.empty() ? "robot.side = " + f(r.side) + " m (paper, " + std::to_string(n) + " cables: " + f(paper.side) + " m)"
-                                     : "robot.anchors are not " + shape);
-  }
-  real("robot.mass", r.mass, 1.0, " kg");
-  pt("robot.gravity", r.gravity, {0, 0}, " m/s&sup2;");
-  pt("robot.external_force", r.external_force, {0, 0}, " N");
-  real("robot.pulley.radius", r.pulley.radius, 0.05, " m");
-  real("robot.pulley.inertia", r.pulley.inertia, 0.0008, " kg m&sup2;");
-  real("robot.pulley.damping", r.pulley.damping, 0.01, " N m s");
-  real("robot.pulley.coulomb", r.pulley.coulomb, 0.0, " N m");
-  word("robot.cable.model", r.cable.model, "rigid");
-
-  const auto& t = s.trajectory;
-  word("trajectory.type", t.type, "circle");
-  pt("trajectory.center", t.center, {0, 0}, " m");
-  real("trajectory.radius", t.radius, 0.2165, " m");
-  real("trajectory.period", t.period, 1.0, " s");
-  word("trajectory.profile", t.profile, "bang_bang");
-  real("trajectory.start_angle_deg", t.start_angle_deg, 0.0, "&deg;");
-  real("trajectory.revolutions", t.revolutions, 1.0, "");
-  // The paper starts on the reference: no initial position, or the circle's start.
-  if (!(std::isnan(r.initial_position[0]) && std::isnan(r.initial_position[1])))
-    pt("robot.initial_position", r.initial_position, {0.2165, 0.0}, " m, the circle's start");
-
-  const auto& c = s.controller;
-  word("controller.law", c.law, "pd_feedforward");
-  real("controller.kp", c.kp, 2000.0, "");
-  real("controller.kd", c.kd, 10.0, "");
-  real("controller.rate_hz", c.rate_hz, 0.0, ", continuous");
-  word("controller.allocation", c.allocation, "static");
-  real("controller.tau_min", c.tau_min, -std::numeric_limits<double>::infinity(), " N m");
-  real("controller.tau_max", c.tau_max, std::numeric_limits<double>::infinity(), " N m");
-  if (c.encoder_counts != 0)
-    mm.push_back("controller.encoder_counts = " + std::to_string(c.encoder_counts) + " (paper: 0, ideal)");
-  real("controller.encoder_noise", c.encoder_noise, 0.0, " rad");
-  word("controller.rate_measurement", c.rate_measurement, "exact");
-
-  real("allocator.min_tension", s.allocator.min_tension, 1.0, " N");
-  real("allocator.max_tension", s.allocator.max_tension, std::numeric_limits<double>::infinity(), " N");
-  real("simulation.duration", s.simulation.duration, 1.0, " s");
-
-  pc.is = mm.empty();
-  if (pc.is) {
-    const char* fig = n == 3 ? (c.feedforward ? "Fig. 9" : "Fig. 8") : (c.feedforward ? "Fig. 11" : "Fig. 10");
-    pc.name = std::to_string(n) + "-cable, " + (c.feedforward ? "feedforward" : "no feedforward") + " (" + fig + ")" +
-              (c.virtual_input == "force" ? "" : ", " + esc(c.virtual_input) + " reading");
-  }
-  return pc;
-}
+using PaperCase = runfiles::SceneFile::PaperCase;
 
 /// The paper-case cell: its name, or why not (the first three reasons).
 std::string paperCaseCell(const PaperCase& pc) {
-  if (pc.is) return "<td class=\"ok\">yes: " + pc.name + "</td>";
+  if (pc.is) return "<td class=\"ok\">yes: " + esc(pc.name) + "</td>";
   std::string h = "<td>no: ";
   const std::size_t shown = std::min<std::size_t>(pc.mismatches.size(), 3);
-  for (std::size_t i = 0; i < shown; ++i) h += (i ? "; " : "") + pc.mismatches[i];
+  for (std::size_t i = 0; i < shown; ++i) h += (i ? "; " : "") + esc(pc.mismatches[i]);
   if (shown < pc.mismatches.size()) h += "; and " + std::to_string(pc.mismatches.size() - shown) + " more";
   return h + "</td>";
 }
@@ -535,7 +353,7 @@ void flatten(const YAML::Node& n, const std::string& path, KeyValues& out, int d
 }
 
 KeyValues scenarioKeys(const std::string& run_dir) {
-  const std::string file = (fs::path(run_dir) / "scenario.yaml").string();
+  const std::string file = (fs::path(run_dir) / runfiles::kScenario).string();
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
@@ -643,7 +461,7 @@ std::string verdictCell(int state) {
 /// A run's column header: its label (linked to its report), flagged with the
 /// failure text when it did not complete.
 std::string runHeader(const Run& r, const fs::path& out) {
-  const fs::path rep = fs::path(r.dir) / "report.html";
+  const fs::path rep = fs::path(r.dir) / runfiles::kReport;
   std::string h = r.sum.completed ? "<th>" : "<th class=\"fail\">";
   h += fs::exists(rep) ? "<a href=\"" + esc(rel(rep, out)) + "\">" + esc(r.label) + "</a>" : esc(r.label);
   if (!r.sum.completed) h += "<br><span class=\"bad\">did not complete</span> &mdash; " + esc(r.failure);
@@ -669,7 +487,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   std::vector<PaperCase> cases;
   std::vector<KeyValues> keys;
   for (const auto& r : runs) {
-    cases.push_back(paperCase(r.sc));
+    cases.push_back(r.sc.paper);
     keys.push_back(scenarioKeys(r.dir));
   }
   // The paper's statements are checked on the completed paper-case runs only.
@@ -680,8 +498,8 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
 
   // Each run's own plots, if missing.
   for (const auto& r : runs)
-    if (r.has_ts && !fs::exists(fs::path(r.dir) / "plots" / "tracking_error.png"))
-      for (auto& f : writeRunPlots((fs::path(r.dir) / "plots").string(), r.sc, r.ts, &r.sum)) files.push_back(f);
+    if (r.has_ts && !fs::exists(fs::path(r.dir) / runfiles::kPlots / "tracking_error.png"))
+      for (auto& f : writeRunPlots((fs::path(r.dir) / runfiles::kPlots).string(), r.sc, r.ts, &r.sum)) files.push_back(f);
 
   // Overlay plots of the error (Figs. 8-11a) and of the sign checks.
   std::vector<OverlayRun> ov;
@@ -704,7 +522,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
 
   // The paper's statements (Section 5) against the paper-case runs.
   auto cm = [](double m) { return num(100 * m, "%.2f") + " cm"; };
-  auto reading = [](const Run& r) { return r.reading() == "force" ? std::string() : " (" + esc(r.reading()) + " reading)"; };
+  auto reading = [](const Run& r) { return r.torqueReading() ? std::string(" (torque reading)") : std::string(); };
   auto find = [&](int n, bool ff) {
     std::vector<const Run*> v;
     for (const Run* r : paper)
@@ -712,7 +530,9 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
     return v;
   };
   // Runs compared with each other: same cables or feedforward as asked, same plant and reading.
-  auto comparable = [](const Run& a, const Run& b) { return a.plant() == b.plant() && a.reading() == b.reading(); };
+  auto comparable = [](const Run& a, const Run& b) {
+    return a.plant() == b.plant() && a.torqueReading() == b.torqueReading();
+  };
   // Which two runs a paired line compares (several runs may share cables and plant).
   auto pair = [](const Run& a, const Run& b) { return " <span class=\"na\">(" + esc(a.label) + " / " + esc(b.label) + ")</span>"; };
   struct S { std::string paper; Verdict v; std::string criterion; };
@@ -729,7 +549,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   {
     Verdict v{"", -1};
     for (const Run* r : paper) {
-      const double half = 0.5 * r->sc.trajectory.period * r->sc.trajectory.revolutions;
+      const double half = r->sc.half_motion_s;
       v.add(esc(r->label) + ": t<sub>peak</sub> = " + num(r->sum.t_peak_s, "%.3f") + " s (half: " + num(half, "%.3f") + " s)",
             r->sum.t_peak_s > half);
     }
@@ -887,7 +707,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
     h << "<h2>Side by side: " << p.caption << "</h2>\n<div class=\"cmp\" style=\"grid-template-columns:repeat("
       << std::min<std::size_t>(runs.size(), 2) << ",1fr)\">\n";
     for (const auto& r : runs) {
-      const fs::path img = fs::path(r.dir) / "plots" / p.file;
+      const fs::path img = fs::path(r.dir) / runfiles::kPlots / p.file;
       if (!fs::exists(img)) continue;
       h << "<figure" << (r.sum.completed ? "" : " class=\"fail\"") << "><img src=\"" << esc(rel(img, out)) << "\" alt=\""
         << esc(r.label) << "\"><figcaption>" << esc(r.label)
@@ -898,7 +718,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   }
   h << "<h2>Runs</h2>\n<ul>\n";
   for (const auto& r : runs) {
-    const fs::path rep = fs::path(r.dir) / "report.html";
+    const fs::path rep = fs::path(r.dir) / runfiles::kReport;
     h << "<li>" << esc(r.label) << ": " << esc(r.sc.description) << " &mdash; "
       << (fs::exists(rep) ? "<a href=\"" + esc(rel(rep, out)) + "\">report</a>" : std::string("<code>") + esc(r.dir) + "</code>")
       << (r.sum.completed ? "" : " &mdash; <span class=\"bad\">did not complete: " + esc(r.failure) + "</span>") << "</li>\n";

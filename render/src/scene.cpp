@@ -1,6 +1,6 @@
 #include "cddr/render/scene.hpp"
 
-#include "scenario.hpp"
+#include "scene_file.hpp"
 
 #include <cddr/pulley_exit.hpp>
 
@@ -46,21 +46,6 @@ Viewport fitViewport(const Scene& scene, int width_px, int height_px) {
   v.offset_x_px = 0.5 * v.area_width_px - cx * v.scale_px_per_m;
   v.offset_y_px = 0.5 * height_px + cy * v.scale_px_per_m;
   return v;
-}
-
-namespace {
-void addMarkers(const scenario::TrajectoryConfig& t, std::vector<Vec2>& out) {
-  if (t.type == "waypoints" || t.type == "lines")
-    for (const auto& p : t.points) out.push_back({p[0], p[1]});
-  if (t.type == "sequence")
-    for (const auto& piece : t.segments) addMarkers(piece, out);  // a piece's end is the next one's start
-}
-}  // namespace
-
-std::vector<Vec2> waypointMarkers(const scenario::Scenario& sc) {
-  std::vector<Vec2> out;
-  addMarkers(sc.trajectory, out);
-  return out;
 }
 
 std::vector<WaypointLabel> waypointLabels(const std::vector<Vec2>& w, double same_m) {
@@ -155,29 +140,25 @@ ScenePlatform placePlatform(const SceneContext& c, const Vec2& X, double theta) 
   return p;
 }
 
-SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts) {
+SceneContext makeSceneContext(const runfiles::SceneFile& sc, const TimeSeries& ts) {
   SceneContext c;
-  for (const auto& a : scenario::anchorPositions(sc.robot)) c.anchors_m.push_back({a[0], a[1]});
+  c.anchors_m = sc.anchors_m;
   if (int(c.anchors_m.size()) != ts.numCables())
     throw std::runtime_error(ts.origin() + ": " + std::to_string(ts.numCables()) +
-                             " cable tension columns but the scenario has " +
-                             std::to_string(c.anchors_m.size()) + " anchors");
-  c.pulley_radius_m = sc.robot.pulley.radius;
-  if (scenario::choiceValue(scenario::pulleyExits(), "robot.pulley.exit", sc.robot.pulley.exit) == Exit::Tangent)
-    for (std::size_t i = 0; i < c.anchors_m.size(); ++i)
-      c.tangent_wraps.push_back(
-          scenario::choiceValue(scenario::pulleyWraps(), "robot.pulley.wrap", sc.robot.pulley.wrapOf(i)) == Wrap::Ccw ? 1
-                                                                                                                : -1);
+                             " cable tension columns but the scene has " + std::to_string(c.anchors_m.size()) +
+                             " anchors");
+  c.pulley_radii_m = sc.pulley_radius_m;
+  c.tangent_wraps = sc.tangent_wrap;
   c.title = sc.name;
-  // A platform: robot.platform.attachments (through the loader), and the
-  // orientation columns that go with it.
-  const auto& attachments = sc.robot.platform.attachments;
+  c.waypoints_m = sc.markers_m;
+  // A platform: its attachments, and the orientation columns that go with them.
+  const auto& attachments = sc.attachments_m;
   if (attachments.empty() == ts.platform())
     throw std::runtime_error(ts.origin() + (ts.platform() ? ": has the platform's orientation columns (" +
                                                                 runfiles::columnName(Col::Theta) +
-                                                                ", ...) but the scenario has no robot.platform"
+                                                                ", ...) but the scene has no platform"
                                                           : ": has no orientation column " + runfiles::columnName(Col::Theta) +
-                                                                " but the scenario has robot.platform.attachments"));
+                                                                " but the scene has a platform"));
   double platform_radius_m = 0;   // the outline's reach from X, for the view
   if (!attachments.empty()) {
     double base_m = 0;
@@ -199,7 +180,6 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
   std::size_t step = std::max<std::size_t>(1, xr.size() / 2000);
   for (std::size_t i = 0; i < xr.size(); i += step) c.reference_path_m.push_back({xr[i], yr[i]});
   c.reference_path_m.push_back({xr.back(), yr.back()});
-  c.waypoints_m = waypointMarkers(sc);
   // Colour-map top: the largest actual or commanded tension of the run.
   double tmax = 1.0;
   for (int i = 1; i <= ts.numCables(); ++i)
@@ -213,7 +193,7 @@ SceneContext makeSceneContext(const scenario::Scenario& sc, const TimeSeries& ts
     x0 = std::min(x0, x - r); y0 = std::min(y0, y - r);
     x1 = std::max(x1, x + r); y1 = std::max(y1, y + r);
   };
-  for (const auto& a : c.anchors_m) grow(a[0], a[1], c.pulley_radius_m);
+  for (std::size_t i = 0; i < c.anchors_m.size(); ++i) grow(c.anchors_m[i][0], c.anchors_m[i][1], c.pulley_radii_m[i]);
   const auto& x = ts.column(Col::X);
   const auto& y = ts.column(Col::Y);
   for (std::size_t i = 0; i < x.size(); ++i)
@@ -253,19 +233,19 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
     const Vec2& a = c.anchors_m[i - 1];
     ScenePulley p;
     p.center_m = a;
-    p.radius_m = c.pulley_radius_m;
+    p.radius_m = c.pulley_radii_m[i - 1];
     p.angle_rad = lerp(ts.column(Cab::Angle, i));
     s.pulleys.push_back(p);
 
     SceneCable cab;
     cab.anchor_m = a;
     cab.end_m = s.platform ? s.platform->attachments_m[i - 1] : s.mass_m;   // P_i, or X
-    if (!c.tangent_wraps.empty()) {
+    if (c.tangent_wraps[i - 1] != 0) {
       // The free span starts at the tangent point E_i (cddr/pulley_exit.hpp).
       CableExit exit;
       exit.exit = Exit::Tangent;
       exit.centre_m = cddr::Vec2(a[0], a[1]);
-      exit.radius_m = c.pulley_radius_m;
+      exit.radius_m = c.pulley_radii_m[i - 1];
       exit.wrap = c.tangent_wraps[i - 1] > 0 ? Wrap::Ccw : Wrap::Cw;
       const cddr::Vec2 P(cab.end_m[0], cab.end_m[1]);
       if ((P - exit.centre_m).norm() > exit.radius_m) {  // else (a broken state): from the centre

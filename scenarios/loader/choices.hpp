@@ -5,10 +5,12 @@
 // error (ChoiceError) rather than a silent default.
 #pragma once
 
+#include <cddr/cable_model.hpp>
 #include <cddr/controller.hpp>
-#include <cddr/paths.hpp>
-#include <cddr/simbody_plant.hpp>
-#include <cddr/trajectory.hpp>
+#include <cddr/plants.hpp>
+#include <cddr/trajectory_spec.hpp>
+
+#include <optional>
 
 #include <stdexcept>
 #include <string>
@@ -55,12 +57,17 @@ std::string choiceName(const Choices<E>& table, const std::string& key, E value)
   throw ChoiceError(key + ": a value of the library has no name in the table of its choices");
 }
 
-// Choices that are the scenario's own (what to build), not a library enum.
-enum class TrajectoryType { Circle, Hold, Waypoints, Lines, Lissajous, File, Gcode, Sequence };
-enum class AllocatorMethod { Ipopt, Exact };
-enum class PlantModel { Simbody, Reduced };
-enum class Integrator { Auto, RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg };
-
+inline const Choices<Exit>& pulleyExits() {
+  static const Choices<Exit> c{
+      {"center", Exit::Center, "the paper: the cable leaves at the anchor A_i"},
+      {"tangent", Exit::Tangent, "tangentially off the drum of radius `radius` centred on A_i"}};
+  return c;
+}
+inline const Choices<Wrap>& pulleyWraps() {
+  static const Choices<Wrap> c{{"cw", Wrap::Cw, "clockwise round the drum, seen from +z"},
+                               {"ccw", Wrap::Ccw, "counter-clockwise"}};
+  return c;
+}
 inline const Choices<CableModel>& cableModels() {
   static const Choices<CableModel> c{{"rigid", CableModel::Rigid, ""}, {"elastic", CableModel::Elastic, ""}};
   return c;
@@ -127,16 +134,17 @@ inline const Choices<AllocatorMethod>& allocatorMethods() {
   return c;
 }
 /// Simbody's integrators worth offering (README, "Integrators": measured on
-/// the paper's cases against a tight reference run).
-inline const Choices<Integrator>& integrators() {
-  static const Choices<Integrator> c{
-      {"auto", Integrator::Auto,
+/// the paper's cases against a tight reference run); none: `auto`
+/// (cddr::recommendedIntegrator).
+inline const Choices<std::optional<SimbodyIntegrator>>& integrators() {
+  static const Choices<std::optional<SimbodyIntegrator>> c{
+      {"auto", std::nullopt,
        "`rk3` under sampled control at `rate_hz` >= 1000 with `accuracy` >= 1e-6, else `rk_merson` (the cheaper "
        "of the two there)"},
-      {"rk_merson", Integrator::RungeKuttaMerson, "Runge-Kutta-Merson 4(5): the cheapest under continuous control"},
-      {"rk3", Integrator::RungeKutta3,
+      {"rk_merson", SimbodyIntegrator::RungeKuttaMerson, "Runge-Kutta-Merson 4(5): the cheapest under continuous control"},
+      {"rk3", SimbodyIntegrator::RungeKutta3,
        "Runge-Kutta 3(2): the cheapest when control ticks bound the step (1 kHz sampled control)"},
-      {"rk_feldberg", Integrator::RungeKuttaFeldberg, "Runge-Kutta-Fehlberg 4(5)"}};
+      {"rk_feldberg", SimbodyIntegrator::RungeKuttaFeldberg, "Runge-Kutta-Fehlberg 4(5)"}};
   return c;
 }
 inline const Choices<PlantModel>& plantModels() {

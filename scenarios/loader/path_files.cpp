@@ -1,6 +1,7 @@
 // The CSV and G-code readers; see path_files.hpp.
 #include "path_files.hpp"
 
+#include <atomic>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -13,7 +14,10 @@
 namespace cddr::scenario {
 namespace {
 
+std::atomic<long> g_reads{0};
+
 std::string readWhole(const std::string& path, const char* what) {
+  ++g_reads;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the " + what);
   std::ostringstream text;
@@ -92,6 +96,8 @@ SampledPath parsePathCsv(const std::string& text, const std::string& origin) {
                              std::to_string(out.t_s.size()));
   return out;
 }
+
+long pathFileReads() { return g_reads.load(); }
 
 SampledPath readPathCsv(const std::string& path) { return parsePathCsv(readWhole(path, "path CSV"), path); }
 

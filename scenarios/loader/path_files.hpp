@@ -32,6 +32,10 @@ SampledPath parsePathCsv(const std::string& text, const std::string& origin);
 /// `offset_m` is where that origin is in the robot's frame. Z moves are
 /// rejected (a planar robot). Zero-length moves are skipped.
 std::vector<PathSegment> readGcode(const std::string& path, const Vec2& offset_m);
+
+/// How many path files (CSV or G-code) this process has read: a loaded
+/// model reads each of its files once (test_runner holds a run to it).
+long pathFileReads();
 std::vector<PathSegment> parseGcode(const std::string& text, const std::string& origin, const Vec2& offset_m);
 
 }  // namespace cddr::scenario

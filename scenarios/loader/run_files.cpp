@@ -1,5 +1,7 @@
 #include "run_files.hpp"
 
+#include "scene_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -11,7 +13,7 @@
 namespace cddr::runfiles {
 
 std::vector<std::string> runOutputs() {
-  return {kTimeSeries, kSummary, kScenario, kVideo, kReport, kPlots, kFrames};
+  return {kTimeSeries, kSummary, kScenario, kScene, kVideo, kReport, kPlots, kFrames};
 }
 
 std::string columnName(Column c, bool torque) {

@@ -4,6 +4,7 @@
 #include "scenario_text.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -48,24 +49,67 @@ Field declared(const std::string& path, Kind kind, const std::string& unit, cons
   return f;
 }
 
-template <class E>
-Field choice(const std::string& path, const Choices<E>& table, std::string& (*member)(Scenario&),
-             const std::string& meaning, const std::string& allowed = "") {
-  Field f = declared(path, Kind::Choice, "", meaning, allowed);
+// ---- bindings: a member of the library's structs, read and written as
+// the file has it. `at` is the member (CDDR_AT below); several members: the
+// key serves several parameter sets, and sets each of them.
+template <class T>
+using Member = T& (*)(Scenario&);
+
+template <class T, class... More>
+Binding<T> member(Member<T> first, More... more) {
+  Binding<T> b;
+  b.get = [first](const Scenario& s) { return first(const_cast<Scenario&>(s)); };
+  b.set = [first, more...](Scenario& s, const T& v) {
+    first(s) = v;
+    ((more(s) = v), ...);
+  };
+  return b;
+}
+
+/// An angle the file gives in degrees, held in radians.
+template <class... More>
+Binding<double> degrees(Member<double> first, More... more) {
+  Binding<double> b;
+  b.get = [first](const Scenario& s) { return text::degreesFromRadians(first(const_cast<Scenario&>(s))); };
+  b.set = [first, more...](Scenario& s, const double& deg) {
+    first(s) = text::radiansFromDegrees(deg);
+    ((more(s) = first(s)), ...);
+  };
+  return b;
+}
+
+/// An integer member of any integral type, read and written as long long.
+template <class I>
+Binding<long long> integral(Member<I> at) {
+  Binding<long long> b;
+  b.get = [at](const Scenario& s) { return static_cast<long long>(at(const_cast<Scenario&>(s))); };
+  b.set = [at](Scenario& s, const long long& v) { at(s) = static_cast<I>(v); };
+  return b;
+}
+
+template <class E, class... More>
+Field choice(const std::string& path, const Choices<E>& table, const std::string& meaning, Member<E> first,
+             More... more) {
+  Field f = declared(path, Kind::Choice, "", meaning, "");
   for (const Choice<E>& c : table) {
     f.choices.push_back(c.name);
     f.choice_docs.push_back(c.doc);
   }
-  f.text = member;
+  f.text.get = [&table, path, first](const Scenario& s) {
+    return choiceName(table, path, first(const_cast<Scenario&>(s)));
+  };
+  f.text.set = [&table, path, first, more...](Scenario& s, const std::string& name) {
+    first(s) = choiceValue(table, path, name);
+    ((more(s) = first(s)), ...);
+  };
   return f;
 }
 
-Field number(const std::string& path, double& (*member)(Scenario&), const std::string& unit,
-             const std::string& meaning, const std::string& allowed,
-             std::function<std::string(double)> check = {}) {
+Field number(const std::string& path, Binding<double> at, const std::string& unit, const std::string& meaning,
+             const std::string& allowed, std::function<std::string(double)> check = {}) {
   Field f = declared(path, Kind::Number, unit, meaning, allowed);
   f.check = std::move(check);
-  f.number = member;
+  f.number = std::move(at);
   return f;
 }
 
@@ -75,60 +119,70 @@ Field infinite(Field f, const std::string& note = "") {
   return f;
 }
 
-Field integer(const std::string& path, int& (*member)(Scenario&), const std::string& meaning,
-              const std::string& allowed, std::function<std::string(double)> check,
-              const std::string& unit = "") {
+Field integer(const std::string& path, Binding<long long> at, const std::string& meaning, const std::string& allowed,
+              std::function<std::string(double)> check, const std::string& unit = "") {
   Field f = declared(path, Kind::Integer, unit, meaning, allowed);
   f.check = std::move(check);
-  f.integer = member;
+  f.integer = std::move(at);
   return f;
 }
 
 /// One number, or a list of numbers (one per pose axis), each >= 0.
-Field gains(const std::string& path, double& (*scalar)(Scenario&), std::vector<double>& (*axes)(Scenario&),
-            const std::string& unit, const std::string& meaning) {
+Field gains(const std::string& path, Member<double> scalar, Member<std::vector<double>> axes, const std::string& unit,
+            const std::string& meaning) {
   Field f = declared(path, Kind::Gains, unit, meaning, "≥ 0 (each)");
   f.check = nonNegative();
-  f.number = scalar;
-  f.numbers = axes;
+  f.number = member(scalar);
+  f.numbers = member(axes);
   return f;
 }
 
-Field boolean(const std::string& path, bool& (*member)(Scenario&), const std::string& meaning) {
+Field boolean(const std::string& path, Binding<bool> at, const std::string& meaning) {
   Field f = declared(path, Kind::Bool, "", meaning, "`true`, `false`");
-  f.boolean = member;
+  f.boolean = std::move(at);
   return f;
 }
 
-Field point(const std::string& path, Point& (*member)(Scenario&), const std::string& unit,
-            const std::string& meaning, const std::string& allowed, bool optional = false) {
+Field point(const std::string& path, Binding<Vec2> at, const std::string& unit, const std::string& meaning,
+            const std::string& allowed, bool optional = false) {
   Field f = declared(path, optional ? Kind::OptionalPoint : Kind::Point, unit, meaning, allowed);
-  f.point = member;
+  f.point = std::move(at);
   return f;
 }
 
-Field textField(const std::string& path, std::string& (*member)(Scenario&), const std::string& meaning,
+Field points(const std::string& path, Binding<std::vector<Vec2>> at, const std::string& unit,
+             const std::string& meaning, const std::string& allowed, int min_items) {
+  Field f = declared(path, Kind::Points, unit, meaning, allowed);
+  f.min_items = min_items;
+  f.points = std::move(at);
+  return f;
+}
+
+Field textField(const std::string& path, Binding<std::string> at, const std::string& meaning,
                 const std::string& default_doc, const std::string& allowed) {
   Field f = declared(path, Kind::Text, "", meaning, allowed);
   f.default_doc = default_doc;
-  f.text = member;
+  f.text = std::move(at);
   return f;
 }
 
-#define CDDR_MEMBER(T, expr) +[](Scenario& s) -> T& { return s.expr; }
+#define CDDR_AT(T, expr) +[](Scenario& s) -> T& { return s.expr; }
+
+namespace k = keys;
 
 // controller.gravity_compensation when the key is absent: on when there is a
 // constant load (robot.gravity or robot.external_force non-zero), with a note
 // saying so; off, the paper's controller leaves the load to the PD term,
 // which holds it only with a steady tracking error.
 std::optional<std::string> gravityCompensationDefault(Scenario& s) {
-  const auto nonZero = [](const Point& p) { return p[0] != 0.0 || p[1] != 0.0; };
+  const auto nonZero = [](const Vec2& p) { return p[0] != 0.0 || p[1] != 0.0; };
   std::vector<std::string> set;
-  if (nonZero(s.robot.gravity)) set.push_back("robot.gravity is " + shortPoint(s.robot.gravity));
-  if (nonZero(s.robot.external_force)) set.push_back("robot.external_force is " + shortPoint(s.robot.external_force));
+  if (nonZero(s.robot.gravity_mps2)) set.push_back(k::robot::gravity + " is " + shortPoint(s.robot.gravity_mps2));
+  if (nonZero(s.robot.external_force_N))
+    set.push_back(k::robot::external_force + " is " + shortPoint(s.robot.external_force_N));
   s.controller.gravity_compensation = !set.empty();
   if (set.empty()) return std::nullopt;
-  return "controller.gravity_compensation: true by default because " +
+  return k::controller::gravity_compensation + ": true by default because " +
          (set.size() == 2 ? set[0] + " and " + set[1] : set[0]) +
          " (the controller adds -m g - F_ext to the cable wrench the allocator must "
          "produce; set it to false to leave the load to the PD term)";
@@ -140,248 +194,272 @@ std::optional<std::string> gravityCompensationDefault(Scenario& s) {
 // beyond/elastic_cables.yaml at 1e-6 is 2.8e-6 m and 0.53 N off a 1e-10 run,
 // at 1e-7 8.2e-8 m and 0.066 N.
 std::optional<std::string> accuracyDefault(Scenario& s) {
-  if (s.robot.cable.model != "elastic") return std::nullopt;
+  if (s.plant.simbody.cable.model != CableModel::Elastic) return std::nullopt;
   s.simulation.accuracy = kElasticAccuracy;
-  return "simulation.accuracy: 1e-7 by default for elastic cables (1e-6, the rigid cables' default, leaves "
+  return k::simulation::accuracy +
+         ": 1e-7 by default for elastic cables (1e-6, the rigid cables' default, leaves "
          "their stiff tensions ~0.5 N off)";
 }
 
 std::vector<Field> table() {
   std::vector<Field> t;
   // ------------------------------------------------------------- top level
-  t.push_back(textField("name", CDDR_MEMBER(std::string, name),
+  t.push_back(textField(k::name, member(CDDR_AT(std::string, name)),
                         "name of the run (for the report) and of its output folder `out/<name>`",
                         "the file's stem (`fig5.yaml` → `fig5`)",
                         "one folder name: not empty, not `.` or `..`, no `/` or `\\`, not starting with `-`, no "
                         "control characters, UTF-8, at most 245 bytes; the file's stem is checked the same way "
                         "when there is no `name`"));
-  t.push_back(textField("description", CDDR_MEMBER(std::string, description), "free text for the report", "`\"\"`",
+  t.push_back(textField(k::description, member(CDDR_AT(std::string, description)), "free text for the report", "`\"\"`",
                         "a string (block scalars `\\|` welcome)"));
 
   // ----------------------------------------------------------------- robot
   {
-    Field f = integer("robot.cables", CDDR_MEMBER(int, robot.cables),
+    Field f = integer(k::robot::cables, integral(CDDR_AT(int, frame.cables)),
                       "number of cables `n` (= pulleys = anchors) of the regular polygon frame",
                       "integer, 3 ≤ n ≤ 1000", [](double v) {
                         if (v < 3) return std::string("must be >= 3 (a planar robot needs at least 3 cables)");
                         if (v > kMaxCables) return "must be <= " + std::to_string(kMaxCables);
                         return std::string();
                       });
-    // With explicit anchors, their count (checkRelations makes them agree).
+    // With explicit anchors, their count (the relation checks make them agree).
     f.yaml = [](const Scenario& s) {
-      return std::to_string(s.robot.anchors.empty() ? s.robot.cables : static_cast<int>(s.robot.anchors.size()));
+      return std::to_string(s.frame.anchors_m.empty() ? s.frame.cables : static_cast<int>(s.frame.anchors_m.size()));
     };
     t.push_back(f);
   }
-  t.push_back(number("robot.side", CDDR_MEMBER(double, robot.side), "m", "side length `L_B` of the regular polygon frame",
-                     "> 0", positive()));
+  t.push_back(number(k::robot::side, member(CDDR_AT(double, frame.side_m)), "m",
+                     "side length `L_B` of the regular polygon frame", "> 0", positive()));
   {
-    Field f = declared("robot.anchors", Kind::Points, "m", "explicit anchor points `A_i`, one per cable",
-                       "a list of ≥ 3 points forming a convex polygon, counter-clockwise; or `~`");
-    f.min_items = 3;
+    Field f = points(k::robot::anchors, member(CDDR_AT(std::vector<Vec2>, frame.anchors_m)), "m",
+                     "explicit anchor points `A_i`, one per cable",
+                     "a list of ≥ 3 points forming a convex polygon, counter-clockwise; or `~`", 3);
     f.default_doc = "`~` (none: the regular polygon of `cables` and `side`)";
-    f.points = CDDR_MEMBER(std::vector<Point>, robot.anchors);
     f.yaml = [](const Scenario& s) {
-      if (!s.robot.anchors.empty()) return formatPoints(s.robot.anchors);
+      if (!s.frame.anchors_m.empty()) return formatPoints(s.frame.anchors_m);
       std::string out = "~  # the regular polygon of `cables` and `side`";
       try {
         std::string list;
-        for (const Point& p : anchorPositions(s.robot)) list += (list.empty() ? "" : ", ") + shortPoint(p);
+        for (const Vec2& p : regularPolygonAnchors(s.frame.cables, s.frame.side_m))
+          list += (list.empty() ? "" : ", ") + shortPoint(p);
         out += ": [" + list + "]";
-      } catch (const ScenarioError&) {
+      } catch (const std::invalid_argument&) {
       }
       return out;
     };
     t.push_back(f);
   }
-  t.push_back(number("robot.mass", CDDR_MEMBER(double, robot.mass), "kg", "end-effector mass `m`", "> 0", positive()));
-  t.push_back(point("robot.gravity", CDDR_MEMBER(Point, robot.gravity), "m/s²",
+  t.push_back(number(k::robot::mass, member(CDDR_AT(double, robot.mass_kg)), "kg", "end-effector mass `m`", "> 0",
+                     positive()));
+  t.push_back(point(k::robot::gravity, member(CDDR_AT(Vec2, robot.gravity_mps2)), "m/s²",
                     "gravitational acceleration in the plane (the paper: zero, a horizontal robot)", "a point"));
-  t.push_back(point("robot.external_force", CDDR_MEMBER(Point, robot.external_force), "N",
+  t.push_back(point(k::robot::external_force, member(CDDR_AT(Vec2, robot.external_force_N)), "N",
                     "constant force of the environment on the end effector, F_ext = −F_R (the companion paper's "
                     "F_R; zero in this paper)",
                     "a point"));
-  t.push_back(number("robot.pulley.radius", CDDR_MEMBER(double, robot.pulley.radius), "m", "pulley (drum) radius `r_i`",
-                     "> 0", positive()));
-  t.push_back(number("robot.pulley.inertia", CDDR_MEMBER(double, robot.pulley.inertia), "kg m²",
+  t.push_back(number(k::robot::pulley::radius, member(CDDR_AT(double, pulley.radius_m)), "m",
+                     "pulley (drum) radius `r_i`", "> 0", positive()));
+  t.push_back(number(k::robot::pulley::inertia, member(CDDR_AT(double, pulley.inertia_kgm2)), "kg m²",
                      "pulley + motor rotor inertia `J_i`", "> 0", positive()));
-  t.push_back(number("robot.pulley.damping", CDDR_MEMBER(double, robot.pulley.damping), "N m s",
+  t.push_back(number(k::robot::pulley::damping, member(CDDR_AT(double, pulley.damping_Nms)), "N m s",
                      "pulley viscous friction `c_i`", "≥ 0", nonNegative()));
-  t.push_back(number("robot.pulley.coulomb", CDDR_MEMBER(double, robot.pulley.coulomb), "N m",
+  t.push_back(number(k::robot::pulley::coulomb, member(CDDR_AT(double, pulley.coulomb_Nm)), "N m",
                      "pulley Coulomb friction level `τ_c`: τ_f = −τ_c tanh(β̇ / w_s)", "≥ 0", nonNegative()));
-  t.push_back(number("robot.pulley.coulomb_speed", CDDR_MEMBER(double, robot.pulley.coulomb_speed), "rad/s",
+  t.push_back(number(k::robot::pulley::coulomb_speed, member(CDDR_AT(double, pulley.coulomb_speed_radps)), "rad/s",
                      "regularisation speed `w_s` of the Coulomb friction (below it the friction acts as a viscous "
                      "law of slope τ_c / w_s)",
                      "> 0", positive()));
-  t.push_back(choice("robot.pulley.exit", pulleyExits(), CDDR_MEMBER(std::string, robot.pulley.exit),
+  t.push_back(choice(k::robot::pulley::exit, pulleyExits(),
                      "where each cable leaves its pulley. `tangent`: the anchors `A_i` are the drum centres, and a "
                      "cable's length is its free span from the tangent point plus the arc wrapped on the drum "
-                     "(beyond the paper)"));
+                     "(beyond the paper)",
+                     CDDR_AT(Exit, pulley.exit)));
   {
-    Field f = choice("robot.pulley.wrap", pulleyWraps(), CDDR_MEMBER(std::string, robot.pulley.wrap),
+    Field f = choice(k::robot::pulley::wrap, pulleyWraps(),
                      "`tangent` exits: the sense in which each cable runs round its drum, seen from +z, followed "
                      "from the drum onto the free span (it picks the side of the drum the cable leaves on)",
-                     "`cw`, `ccw`: one for every pulley, or a list with one per anchor");
-    f.texts = CDDR_MEMBER(std::vector<std::string>, robot.pulley.wraps);
+                     CDDR_AT(Wrap, pulley.wrap));
+    f.allowed = "`cw`, `ccw`: one for every pulley, or a list with one per anchor";
+    f.texts.get = [](const Scenario& s) {
+      std::vector<std::string> names;
+      for (Wrap w : s.wraps) names.push_back(choiceName(pulleyWraps(), k::robot::pulley::wrap, w));
+      return names;
+    };
+    f.texts.set = [](Scenario& s, const std::vector<std::string>& names) {
+      s.wraps.clear();
+      for (const std::string& n : names) s.wraps.push_back(choiceValue(pulleyWraps(), k::robot::pulley::wrap, n));
+    };
     t.push_back(f);
   }
-  t.push_back(choice("robot.cable.model", cableModels(), CDDR_MEMBER(std::string, robot.cable.model), "cable model"));
-  t.push_back(number("robot.cable.stiffness_EA", CDDR_MEMBER(double, robot.cable.stiffness_EA), "N",
+  t.push_back(choice(k::robot::cable::model, cableModels(), "cable model", CDDR_AT(CableModel, plant.simbody.cable.model)));
+  t.push_back(number(k::robot::cable::stiffness_EA, member(CDDR_AT(double, plant.simbody.cable.stiffness_EA_N)), "N",
                      "axial stiffness `EA` (elastic cables); spring rate = EA / free length",
                      "> 0 (checked even for rigid cables)", positive()));
-  t.push_back(number("robot.cable.damping", CDDR_MEMBER(double, robot.cable.damping), "N s/m",
+  t.push_back(number(k::robot::cable::damping, member(CDDR_AT(double, plant.simbody.cable.damping_Nspm)), "N s/m",
                      "axial damping (elastic cables)", "≥ 0", nonNegative()));
-  t.push_back(number("robot.platform.inertia", CDDR_MEMBER(double, robot.platform.inertia), "kg m²",
+  t.push_back(number(k::robot::platform::inertia, member(CDDR_AT(double, platform.inertia_kgm2)), "kg m²",
                      "the platform's rotational inertia `I_G` about its centre of mass (its mass is `robot.mass`)",
                      "≥ 0; > 0 with `attachments`", nonNegative()));
   {
-    Field f = declared("robot.platform.attachments", Kind::Points, "m",
-                       "a rigid platform (pose x, y, θ) in place of the point mass: the attachment point `b_i` of "
-                       "each cable in the platform frame (origin at the centre of mass)",
-                       "one point per anchor, each inside the anchors' polygon at q = 0; or `~`");
-    f.min_items = 3;
+    Field f = points(k::robot::platform::attachments, member(CDDR_AT(std::vector<Vec2>, platform.attachments_m)), "m",
+                     "a rigid platform (pose x, y, θ) in place of the point mass: the attachment point `b_i` of "
+                     "each cable in the platform frame (origin at the centre of mass)",
+                     "one point per anchor, each inside the anchors' polygon at q = 0; or `~`", 3);
     f.default_doc = "`~` (none: the paper's point mass)";
-    f.points = CDDR_MEMBER(std::vector<Point>, robot.platform.attachments);
     t.push_back(f);
   }
   {
-    Field f = point("robot.initial_position", CDDR_MEMBER(Point, robot.initial_position), "m",
+    Field f = point(k::robot::initial_position, member(CDDR_AT(Vec2, simulation.initial_position_m)), "m",
                     "end-effector position `X(0)`", "a point strictly inside the anchors' polygon, or `~`", true);
     f.default_doc = "`~` (the trajectory's start)";
     f.yaml = [](const Scenario& s) {
-      const Point& p = s.robot.initial_position;
+      const Vec2& p = s.simulation.initial_position_m;
       return std::isnan(p[0]) || std::isnan(p[1]) ? std::string("~  # the trajectory's start") : text::formatPoint(p);
     };
     t.push_back(f);
   }
 
   // ------------------------------------------------------------ trajectory
-  t.push_back(choice("trajectory.type", trajectoryTypes(), CDDR_MEMBER(std::string, trajectory.type), "reference path"));
-  t.push_back(point("trajectory.center", CDDR_MEMBER(Point, trajectory.center), "m", "circle centre, or the held point",
-                    "a point strictly inside the anchors' polygon"));
-  t.push_back(number("trajectory.radius", CDDR_MEMBER(double, trajectory.radius), "m", "circle radius",
+  t.push_back(choice(k::trajectory::type, trajectoryTypes(), "reference path", CDDR_AT(TrajectoryType, trajectory.type)));
+  t.push_back(point(k::trajectory::center,
+                    member(CDDR_AT(Vec2, trajectory.circle.center_m), CDDR_AT(Vec2, trajectory.hold.point_m),
+                         CDDR_AT(Vec2, trajectory.lissajous.center_m), CDDR_AT(Vec2, trajectory.gcode_origin_m)),
+                    "m", "circle centre, or the held point", "a point strictly inside the anchors' polygon"));
+  t.push_back(number(k::trajectory::radius, member(CDDR_AT(double, trajectory.circle.radius_m)), "m", "circle radius",
                      "> 0, and the circle inside the polygon (below)", positive()));
-  t.push_back(number("trajectory.period", CDDR_MEMBER(double, trajectory.period), "s",
+  t.push_back(number(k::trajectory::period, member(CDDR_AT(double, trajectory.circle.period_s)), "s",
                      "time for one revolution; the whole motion takes `period` × `revolutions`", "> 0", positive()));
-  t.push_back(choice("trajectory.profile", circleProfiles(), CDDR_MEMBER(std::string, trajectory.profile),
-                     "angle-versus-time profile"));
-  t.push_back(number("trajectory.start_angle_deg", CDDR_MEMBER(double, trajectory.start_angle_deg), "deg",
+  t.push_back(choice(k::trajectory::profile, circleProfiles(), "angle-versus-time profile",
+                     CDDR_AT(CircleProfile, trajectory.circle.profile)));
+  t.push_back(number(k::trajectory::start_angle_deg, degrees(CDDR_AT(double, trajectory.circle.start_angle_rad)), "deg",
                      "angle `φ(0)` of the start point on the circle", "any finite number"));
-  t.push_back(number("trajectory.revolutions", CDDR_MEMBER(double, trajectory.revolutions), "",
+  t.push_back(number(k::trajectory::revolutions, member(CDDR_AT(double, trajectory.circle.revolutions)), "",
                      "number of revolutions (the whole motion takes `period` × `revolutions`)",
                      "> 0 (need not be an integer)", positive()));
   {
-    Field f = declared("trajectory.points", Kind::Points, "m", "the waypoints (`waypoints`) or the polyline's corners (`lines`)",
-                       "a list of ≥ 2 points inside the anchors' polygon; `~` for the other types");
-    f.min_items = 2;
+    Field f = points(k::trajectory::points,
+                     member(CDDR_AT(std::vector<Vec2>, trajectory.waypoints.points_m),
+                          CDDR_AT(std::vector<Vec2>, trajectory.lines.points_m)),
+                     "m", "the waypoints (`waypoints`) or the polyline's corners (`lines`)",
+                     "a list of ≥ 2 points inside the anchors' polygon; `~` for the other types", 2);
     f.default_doc = "`~`";
-    f.points = CDDR_MEMBER(std::vector<Point>, trajectory.points);
     t.push_back(f);
   }
   {
-    Field f = declared("trajectory.times", Kind::Numbers, "s", "arrival time at each waypoint (`waypoints`)",
+    Field f = declared(k::trajectory::times, Kind::Numbers, "s", "arrival time at each waypoint (`waypoints`)",
                        "one per point, strictly increasing, the first 0; or `~`: timed from `max_speed` and "
                        "`max_acceleration`");
     f.default_doc = "`~`";
-    f.numbers = CDDR_MEMBER(std::vector<double>, trajectory.times);
+    f.numbers = member(CDDR_AT(std::vector<double>, trajectory.waypoints.times_s));
     t.push_back(f);
   }
-  t.push_back(choice("trajectory.interpolation", waypointInterpolations(),
-                     CDDR_MEMBER(std::string, trajectory.interpolation), "how `waypoints` joins its points"));
-  t.push_back(choice("trajectory.speed_profile", speedProfiles(), CDDR_MEMBER(std::string, trajectory.speed_profile),
-                     "speed along each piece of `lines`, from rest to rest"));
-  t.push_back(number("trajectory.max_speed", CDDR_MEMBER(double, trajectory.max_speed), "m/s",
-                     "speed limit (`lines`; `waypoints` without `times`)", "> 0", positive()));
-  t.push_back(number("trajectory.max_acceleration", CDDR_MEMBER(double, trajectory.max_acceleration), "m/s^2",
-                     "acceleration limit (as `max_speed`)", "> 0", positive()));
-  t.push_back(number("trajectory.max_jerk", CDDR_MEMBER(double, trajectory.max_jerk), "m/s^3",
-                     "jerk limit (`lines` with `s_curve`)", "> 0", positive()));
-  t.push_back(number("trajectory.blend_radius", CDDR_MEMBER(double, trajectory.blend_radius), "m",
+  t.push_back(choice(k::trajectory::interpolation, waypointInterpolations(), "how `waypoints` joins its points",
+                     CDDR_AT(WaypointInterpolation, trajectory.waypoints.interpolation)));
+  t.push_back(choice(k::trajectory::speed_profile, speedProfiles(), "speed along each piece of `lines`, from rest to rest",
+                     CDDR_AT(SpeedProfile, trajectory.lines.profile), CDDR_AT(SpeedProfile, trajectory.gcode.profile)));
+  t.push_back(number(k::trajectory::max_speed,
+                     member(CDDR_AT(double, trajectory.lines.limits.max_speed_mps),
+                          CDDR_AT(double, trajectory.waypoints.max_speed_mps),
+                          CDDR_AT(double, trajectory.gcode.limits.max_speed_mps)),
+                     "m/s", "speed limit (`lines`; `waypoints` without `times`)", "> 0", positive()));
+  t.push_back(number(k::trajectory::max_acceleration,
+                     member(CDDR_AT(double, trajectory.lines.limits.max_acceleration_mps2),
+                          CDDR_AT(double, trajectory.waypoints.max_acceleration_mps2),
+                          CDDR_AT(double, trajectory.gcode.limits.max_acceleration_mps2)),
+                     "m/s^2", "acceleration limit (as `max_speed`)", "> 0", positive()));
+  t.push_back(number(k::trajectory::max_jerk,
+                     member(CDDR_AT(double, trajectory.lines.limits.max_jerk_mps3),
+                          CDDR_AT(double, trajectory.gcode.limits.max_jerk_mps3)),
+                     "m/s^3", "jerk limit (`lines` with `s_curve`)", "> 0", positive()));
+  t.push_back(number(k::trajectory::blend_radius, member(CDDR_AT(double, trajectory.lines.blend_radius_m)), "m",
                      "corner blend radius of `lines` (needs `trapezoidal`): the path does not stop at corners",
                      "≥ 0; 0 = stop at every corner", nonNegative()));
-  t.push_back(point("trajectory.amplitude", CDDR_MEMBER(Point, trajectory.amplitude), "m",
+  t.push_back(point(k::trajectory::amplitude, member(CDDR_AT(Vec2, trajectory.lissajous.amplitude_m)), "m",
                     "half-widths `[A_x, A_y]` of the Lissajous figure about `center`", "≥ 0 each, inside the polygon"));
-  t.push_back(point("trajectory.frequency", CDDR_MEMBER(Point, trajectory.frequency), "Hz",
+  t.push_back(point(k::trajectory::frequency, member(CDDR_AT(Vec2, trajectory.lissajous.frequency_hz)), "Hz",
                     "frequencies `[f_x, f_y]` of the Lissajous figure", "> 0 each"));
-  t.push_back(number("trajectory.phase_deg", CDDR_MEMBER(double, trajectory.phase_deg), "deg",
+  t.push_back(number(k::trajectory::phase_deg, degrees(CDDR_AT(double, trajectory.lissajous.phase_rad)), "deg",
                      "phase of the x motion of the Lissajous figure", "any finite number"));
-  t.push_back(number("trajectory.ramp", CDDR_MEMBER(double, trajectory.ramp), "s",
-                     "smooth start and end of the Lissajous figure (its clock ramps up from rest and back down)", "≥ 0", nonNegative()));
-  t.push_back(number("trajectory.duration", CDDR_MEMBER(double, trajectory.duration), "s",
-                     "how long the Lissajous figure runs (then holds its end point)", "≥ 2 × `ramp`", positive()));
+  t.push_back(number(k::trajectory::ramp, member(CDDR_AT(double, trajectory.lissajous.ramp_s)), "s",
+                     "smooth start and end of the Lissajous figure (its clock ramps up from rest and back down)", "≥ 0",
+                     nonNegative()));
+  t.push_back(number(k::trajectory::duration,
+                     member(CDDR_AT(double, trajectory.lissajous.duration_s), CDDR_AT(double, trajectory.hold.duration_s)),
+                     "s", "how long the Lissajous figure runs (then holds its end point), or a hold in a sequence",
+                     "≥ 2 × `ramp`", positive()));
   {
-    Field f = declared("trajectory.segments", Kind::Segments, "",
+    Field f = declared(k::trajectory::segments, Kind::Segments, "",
                        "the pieces of a `sequence`, each a map of the trajectory keys above (`type` and its own "
                        "keys; a `hold` lasts its `duration`)",
                        "a list of ≥ 1 maps, none of type `sequence`; each piece starts where the one before "
                        "ended, with its velocity (checked to 1e-9 m, 1e-9 m/s when the run is built); `~` for "
                        "the other types");
     f.default_doc = "`~`";
-    f.segments = CDDR_MEMBER(std::vector<TrajectoryConfig>, trajectory.segments);
+    f.segments = member(CDDR_AT(std::vector<TrajectorySpec>, trajectory.pieces));
     t.push_back(f);
   }
-  t.push_back(textField("trajectory.file", CDDR_MEMBER(std::string, trajectory.file),
+  t.push_back(textField(k::trajectory::file, member(CDDR_AT(std::string, trajectory.source_file)),
                         "the path file of `file` (CSV rows t, x, y in s and m) or `gcode` (a G-code program, "
                         "placed with its origin at `center`)",
                         "`\"\"`", "a readable file, relative to the scenario file's folder; resolved to an "
                         "absolute path in the resolved scenario"));
-  t.push_back(choice("trajectory.orientation.profile", orientationProfiles(),
-                     CDDR_MEMBER(std::string, trajectory.orientation.profile),
+  t.push_back(choice(k::trajectory::orientation::profile, orientationProfiles(),
                      "a platform's orientation reference θ_R(t) beside the path, of the whole trajectory (not "
-                     "of a sequence's pieces)"));
-  t.push_back(number("trajectory.orientation.theta0_deg", CDDR_MEMBER(double, trajectory.orientation.theta0_deg),
+                     "of a sequence's pieces)",
+                     CDDR_AT(OrientationProfile, trajectory.orientation.profile)));
+  t.push_back(number(k::trajectory::orientation::theta0_deg, degrees(CDDR_AT(double, trajectory.orientation.theta0_rad)),
                      "deg", "θ_R at the start (platform)", "any finite number"));
-  t.push_back(number("trajectory.orientation.amplitude_deg",
-                     CDDR_MEMBER(double, trajectory.orientation.amplitude_deg), "deg",
+  t.push_back(number(k::trajectory::orientation::amplitude_deg,
+                     degrees(CDDR_AT(double, trajectory.orientation.amplitude_rad)), "deg",
                      "`follow_path`: the turn of θ_R over the whole path (θ_R = theta0 + amplitude s(t)/s_total, s "
                      "the arc length)",
                      "any finite number"));
 
   // ------------------------------------------------------------ controller
-  t.push_back(choice("controller.law", controlLaws(), CDDR_MEMBER(std::string, controller.law), "control law"));
-  t.push_back(gains("controller.kp", CDDR_MEMBER(double, controller.kp),
-                     CDDR_MEMBER(std::vector<double>, controller.kp_axes),
-                     "N/m (`force`), N m/m (`torque`); θ: N m/rad (× m under `torque`)",
-                     "proportional gain `K_P`: one number for x and y, or one per axis `[kx, ky]` (point mass) or "
-                     "`[kx, ky, kθ]` (a platform, which needs the list)"));
-  t.push_back(gains("controller.kd", CDDR_MEMBER(double, controller.kd),
-                     CDDR_MEMBER(std::vector<double>, controller.kd_axes),
-                     "N s/m (`force`), N m s/m (`torque`); θ: N m s/rad (× m under `torque`)",
-                     "derivative gain `K_D`, as `kp`"));
-  t.push_back(boolean("controller.feedforward", CDDR_MEMBER(bool, controller.feedforward),
+  t.push_back(choice(k::controller::law, controlLaws(), "control law", CDDR_AT(ControlLaw, controller.law)));
+  t.push_back(gains(k::controller::kp, CDDR_AT(double, controller.kp), CDDR_AT(std::vector<double>, controller.kp_axes),
+                    "N/m (`force`), N m/m (`torque`); θ: N m/rad (× m under `torque`)",
+                    "proportional gain `K_P`: one number for x and y, or one per axis `[kx, ky]` (point mass) or "
+                    "`[kx, ky, kθ]` (a platform, which needs the list)"));
+  t.push_back(gains(k::controller::kd, CDDR_AT(double, controller.kd), CDDR_AT(std::vector<double>, controller.kd_axes),
+                    "N s/m (`force`), N m s/m (`torque`); θ: N m s/rad (× m under `torque`)",
+                    "derivative gain `K_D`, as `kp`"));
+  t.push_back(boolean(k::controller::feedforward, member(CDDR_AT(bool, controller.feedforward)),
                       "include the `M_eq(X_R) Ẍ_R` term of eq. 14"));
-  t.push_back(choice("controller.virtual_input", virtualInputs(), CDDR_MEMBER(std::string, controller.virtual_input),
+  t.push_back(choice(k::controller::virtual_input, virtualInputs(),
                      "the space the PD term acts in: `force` = a Cartesian force on the end effector, `torque` = "
-                     "motor torques (hence the gains' units)"));
-  t.push_back(number("controller.rate_hz", CDDR_MEMBER(double, controller.rate_hz), "Hz",
+                     "motor torques (hence the gains' units)",
+                     CDDR_AT(VirtualInput, controller.virtual_input)));
+  t.push_back(number(k::controller::rate_hz, member(CDDR_AT(double, controller.rate_hz)), "Hz",
                      "controller rate: `0` = continuous, else sample-and-hold at this rate", "≥ 0", nonNegative()));
-  t.push_back(choice("controller.allocation", allocations(), CDDR_MEMBER(std::string, controller.allocation),
+  t.push_back(choice(k::controller::allocation, allocations(),
                      "how F_V becomes torques: `static` = the paper (S T = F_V, τ = r T); `dynamic` = T for the "
                      "commanded acceleration, τ = r T + J β̈_cmd + C β̇ − τ_f, with the torque limits as constraints "
-                     "and the closest feasible acceleration when they bind"));
-  t.push_back(infinite(number("controller.tau_min", CDDR_MEMBER(double, controller.tau_min), "N m",
+                     "and the closest feasible acceleration when they bind",
+                     CDDR_AT(Allocation, controller.allocation)));
+  t.push_back(infinite(number(k::controller::tau_min, member(CDDR_AT(double, controller.tau_min_Nm)), "N m",
                               "lowest motor torque, every motor (`static`: τ is clipped; `dynamic`: a constraint)",
                               "< `tau_max`; `-.inf` allowed")));
-  t.push_back(infinite(number("controller.tau_max", CDDR_MEMBER(double, controller.tau_max), "N m",
+  t.push_back(infinite(number(k::controller::tau_max, member(CDDR_AT(double, controller.tau_max_Nm)), "N m",
                               "highest motor torque, every motor", "> `tau_min`; `.inf` allowed")));
   {
-    Field f = integer("controller.encoder_counts", CDDR_MEMBER(int, controller.encoder_counts),
+    Field f = integer(k::controller::encoder_counts, integral(CDDR_AT(long, controller.encoder_counts_per_rev)),
                       "encoder counts per pulley revolution; angles are rounded to the nearest count", "integer ≥ 0",
                       nonNegative(" (0 = ideal encoder)"));
     f.default_note = "(ideal)";
     t.push_back(f);
   }
-  t.push_back(number("controller.encoder_noise", CDDR_MEMBER(double, controller.encoder_noise), "rad",
+  t.push_back(number(k::controller::encoder_noise, member(CDDR_AT(double, controller.encoder_noise_rad)), "rad",
                      "standard deviation of Gaussian noise on each measured angle (before rounding)", "≥ 0, finite",
                      nonNegative()));
-  t.push_back(integer("controller.noise_seed", CDDR_MEMBER(int, controller.noise_seed),
+  t.push_back(integer(k::controller::noise_seed, integral(CDDR_AT(std::uint64_t, controller.noise_seed)),
                       "seed of the noise; the same seed gives the same run", "integer ≥ 0", nonNegative()));
-  t.push_back(choice("controller.rate_measurement", rateMeasurements(),
-                     CDDR_MEMBER(std::string, controller.rate_measurement),
+  t.push_back(choice(k::controller::rate_measurement, rateMeasurements(),
                      "pulley rates fed back: `exact` (an ideal tachometer, the paper) or `differenced` (backward "
-                     "difference of successive encoder readings)"));
+                     "difference of successive encoder readings)",
+                     CDDR_AT(RateMeasurement, controller.rate_measurement)));
   {
-    Field f = boolean("controller.gravity_compensation", CDDR_MEMBER(bool, controller.gravity_compensation),
+    Field f = boolean(k::controller::gravity_compensation, member(CDDR_AT(bool, controller.gravity_compensation)),
                       "add `−m g − F_ext` (`robot.gravity`, `robot.external_force`) to the cable wrench the "
                       "allocator must produce, so the cables hold the constant load and the PD term is left with "
                       "the tracking");
@@ -392,18 +470,19 @@ std::vector<Field> table() {
   }
 
   // ------------------------------------------------------------- allocator
-  t.push_back(choice("allocator.method", allocatorMethods(), CDDR_MEMBER(std::string, allocator.method),
-                     "tension distribution (allocation) algorithm"));
-  t.push_back(number("allocator.min_tension", CDDR_MEMBER(double, allocator.min_tension), "N",
+  t.push_back(choice(k::allocator::method, allocatorMethods(), "tension distribution (allocation) algorithm",
+                     CDDR_AT(AllocatorMethod, allocator.method)));
+  t.push_back(number(k::allocator::min_tension, member(CDDR_AT(double, allocator.limits.min_N)), "N",
                      "lower tension bound (cables must stay taut)", "≥ 0, finite", nonNegative()));
-  t.push_back(infinite(number("allocator.max_tension", CDDR_MEMBER(double, allocator.max_tension), "N",
+  t.push_back(infinite(number(k::allocator::max_tension, member(CDDR_AT(double, allocator.limits.max_N)), "N",
                               "upper tension bound", "> `min_tension`; `.inf` allowed"),
                        "(unbounded)"));
-  t.push_back(boolean("allocator.ipopt_seed_from_exact", CDDR_MEMBER(bool, allocator.ipopt_seed_from_exact),
+  t.push_back(boolean(k::allocator::ipopt_seed_from_exact, member(CDDR_AT(bool, allocator.ipopt.seed_from_exact)),
                       "`ipopt` only: start Ipopt at the exact solver's optimum (nudged inside the bounds); Ipopt "
                       "then verifies it and iterates on if it is not optimal. `false` = an independent cold start "
                       "(~60x slower, see the README's benchmarks)"));
-  t.push_back(boolean("allocator.anchor_per_step", CDDR_MEMBER(bool, allocator.anchor_per_step),
+  t.push_back(boolean(k::allocator::anchor_per_step,
+                      member(CDDR_AT(bool, plant.simbody.anchor_allocations), CDDR_AT(bool, plant.reduced.anchor_allocations)),
                       "`ipopt`, static allocation, continuous control, either plant: one full Ipopt "
                       "allocation at the start of each integrator step; the step's other evaluations reuse its "
                       "active set (which cables sit at a bound) where that passes the exact optimality test, "
@@ -411,39 +490,40 @@ std::vector<Field> table() {
                       "effect elsewhere. `false` = a full allocation at every evaluation"));
 
   // ------------------------------------------------------------ simulation
-  t.push_back(choice("simulation.model", plantModels(), CDDR_MEMBER(std::string, simulation.model), "plant"));
-  t.push_back(choice("simulation.integrator", integrators(), CDDR_MEMBER(std::string, simulation.integrator),
-                     "the Simbody plant's integrator (the reduced plant has its own Dormand-Prince 5(4))"));
-  t.push_back(number("simulation.duration", CDDR_MEMBER(double, simulation.duration), "s", "simulated time", "> 0",
-                     positive()));
+  t.push_back(choice(k::simulation::model, plantModels(), "plant", CDDR_AT(PlantModel, plant.model)));
+  t.push_back(choice(k::simulation::integrator, integrators(),
+                     "the Simbody plant's integrator (the reduced plant has its own Dormand-Prince 5(4))",
+                     CDDR_AT(std::optional<SimbodyIntegrator>, plant.integrator)));
+  t.push_back(number(k::simulation::duration, member(CDDR_AT(double, simulation.duration_s)), "s", "simulated time",
+                     "> 0", positive()));
   {
-    Field f = number("simulation.accuracy", CDDR_MEMBER(double, simulation.accuracy), "",
+    Field f = number(k::simulation::accuracy, member(CDDR_AT(double, simulation.accuracy)), "",
                      "integrator relative accuracy", "in (0, 1e-2]", leftOpen(0, kMaxAccuracy, "(0, 1e-2]"));
     f.default_doc = "`1.0e-6`; `1.0e-7` with `robot.cable.model: elastic` (a note says so)";
     f.resolve_absent = accuracyDefault;
     t.push_back(f);
   }
-  t.push_back(boolean("simulation.stop_outside", CDDR_MEMBER(bool, simulation.stop_outside),
+  t.push_back(boolean(k::simulation::stop_outside, member(CDDR_AT(bool, simulation.stop_outside)),
                       "end the run when the end effector leaves the anchors' polygon (where the cables can no "
                       "longer hold it); the run then counts as failed part-way, with `failure_kind` "
                       "`left_workspace` in the summary. `false`: the run goes on outside"));
 
   // ---------------------------------------------------------------- output
-  t.push_back(number("output.sample_hz", CDDR_MEMBER(double, output.sample_hz), "Hz",
+  t.push_back(number(k::output::sample_hz, member(CDDR_AT(double, simulation.sample_hz)), "Hz",
                      "rows per second of `timeseries.csv`: a row at every t = k / `sample_hz` from 0 up to "
                      "`duration`, and one at t = `duration`",
                      "≥ 1 / `simulation.duration` (at least 2 rows on the grid)", positive()));
-  t.push_back(boolean("output.video.enabled", CDDR_MEMBER(bool, output.video.enabled), "write `video.mp4` (H.264)"));
-  t.push_back(number("output.video.fps", CDDR_MEMBER(double, output.video.fps), "Hz",
+  t.push_back(boolean(k::output::video::enabled, member(CDDR_AT(bool, video.enabled)), "write `video.mp4` (H.264)"));
+  t.push_back(number(k::output::video::fps, member(CDDR_AT(double, video.fps)), "Hz",
                      "video frames per second of simulated time", "(0, 240]", leftOpen(0, 240, "(0, 240]")));
-  t.push_back(integer("output.video.width", CDDR_MEMBER(int, output.video.width), "video width", "even, 64..3840",
+  t.push_back(integer(k::output::video::width, integral(CDDR_AT(int, video.width)), "video width", "even, 64..3840",
                       evenPixels(64, 3840), "px"));
-  t.push_back(integer("output.video.height", CDDR_MEMBER(int, output.video.height), "video height", "even, 64..2160",
+  t.push_back(integer(k::output::video::height, integral(CDDR_AT(int, video.height)), "video height", "even, 64..2160",
                       evenPixels(64, 2160), "px"));
   return t;
 }
 
-#undef CDDR_MEMBER
+#undef CDDR_AT
 
 }  // namespace
 
@@ -462,51 +542,60 @@ const Field* find(const std::string& path) {
   return it == index.end() ? nullptr : it->second;
 }
 
-std::string yamlValue(const Field& f, const Scenario& scenario) {
-  if (f.yaml) return f.yaml(scenario);
-  Scenario& s = const_cast<Scenario&>(scenario);  // the member accessors only read here
+std::string yamlValue(const Field& f, const Scenario& s) {
+  if (f.yaml) return f.yaml(s);
   switch (f.kind) {
-    case Kind::Text: return text::quoted(f.text(s));
+    case Kind::Text: return text::quoted(f.text.get(s));
     case Kind::Choice: {
-      if (!f.texts || f.texts(s).empty())
-        return text::isPlainWord(f.text(s)) ? f.text(s) : text::quoted(f.text(s));
+      if (!f.texts || f.texts.get(s).empty()) {
+        const std::string name = f.text.get(s);
+        return text::isPlainWord(name) ? name : text::quoted(name);
+      }
       std::string out;  // names of a choice table are plain words
-      for (const std::string& name : f.texts(s)) out += (out.empty() ? "" : ", ") + name;
+      for (const std::string& name : f.texts.get(s)) out += (out.empty() ? "" : ", ") + name;
       return "[" + out + "]";
     }
-    case Kind::Number: return formatNumber(f.number(s));
-    case Kind::Integer: return std::to_string(f.integer(s));
-    case Kind::Bool: return f.boolean(s) ? "true" : "false";
+    case Kind::Number: return formatNumber(f.number.get(s));
+    case Kind::Integer: return std::to_string(f.integer.get(s));
+    case Kind::Bool: return f.boolean.get(s) ? "true" : "false";
     case Kind::Point:
     case Kind::OptionalPoint: {
-      const Point& p = f.point(s);
+      const Vec2 p = f.point.get(s);
       return std::isnan(p[0]) || std::isnan(p[1]) ? std::string("~") : text::formatPoint(p);
     }
-    case Kind::Points: return f.points(s).empty() ? std::string("~") : formatPoints(f.points(s));
+    case Kind::Points: {
+      const std::vector<Vec2> ps = f.points.get(s);
+      return ps.empty() ? std::string("~") : formatPoints(ps);
+    }
     case Kind::Segments: {
-      if (f.segments(s).empty()) return "~";
+      const std::vector<TrajectorySpec> pieces = f.segments.get(s);
+      if (pieces.empty()) return "~";
       // A flow list of flow maps: each piece with every trajectory key.
+      const std::string section = k::trajectory::type.substr(0, k::trajectory::type.find('.') + 1);
+      const std::string orientation = k::trajectory::orientation::profile.substr(
+          0, k::trajectory::orientation::profile.rfind('.') + 1);
       std::string out;
-      for (const TrajectoryConfig& piece : f.segments(s)) {
+      for (const TrajectorySpec& piece : pieces) {
         Scenario one;
         one.trajectory = piece;
         std::string map;
         for (const Field& g : fields()) {
-          if (g.path.rfind("trajectory.", 0) != 0 || g.kind == Kind::Segments) continue;
-          if (g.path.rfind("trajectory.orientation.", 0) == 0) continue;  // of the whole trajectory
-          map += (map.empty() ? "" : ", ") + g.path.substr(11) + ": " + yamlValue(g, one);
+          if (g.path.rfind(section, 0) != 0 || g.kind == Kind::Segments) continue;
+          if (g.path.rfind(orientation, 0) == 0) continue;  // of the whole trajectory
+          map += (map.empty() ? "" : ", ") + g.path.substr(section.size()) + ": " + yamlValue(g, one);
         }
         out += (out.empty() ? "" : ",\n    ") + ("{" + map + "}");
       }
       return "[" + out + "]";
     }
     case Kind::Gains:
-      if (f.numbers(s).empty()) return formatNumber(f.number(s));
+      if (f.numbers.get(s).empty()) return formatNumber(f.number.get(s));
       [[fallthrough]];
     case Kind::Numbers: {
-      if (f.numbers(s).empty()) return "~";
+      const std::vector<double> vs = f.numbers.get(s);
+      if (vs.empty()) return "~";
       std::string out;
-      for (double v : f.numbers(s)) out += (out.empty() ? "" : ", ") + formatNumber(v);
+      for (double v : vs) out += (out.empty() ? "" : ", ") + formatNumber(v);
       return "[" + out + "]";
     }
   }

@@ -5,12 +5,14 @@
 // driven by this table (scenario_schema.cpp). Checks that relate several keys
 // stay hand-written, in scenario.cpp's relation phase.
 //
-// Adding a key: a member in scenario.hpp (its default from the library's
-// struct when the library has the parameter), one entry in the table, the
-// code that uses the value, and a test.
+// Adding a key: its path in scenario_keys.hpp, one entry in the table bound
+// to the member of the library's struct it fills (its default is that
+// struct's), the code that uses the value, and a test.
 #pragma once
 
+#include "choices.hpp"
 #include "scenario.hpp"
+#include "scenario_keys.hpp"
 
 #include <functional>
 #include <optional>
@@ -42,8 +44,21 @@ enum class Kind {
                   ///< numbers, one per pose axis (into `numbers`): controller.kp, kd
 };
 
+/// How a field reads and writes its member: `get` gives the value as the
+/// YAML file has it (degrees, a choice's name, [x, y]), `set` converts it
+/// into the library's member (radians, the enum, a Vec2). A key that serves
+/// several parameter sets (trajectory.center: the circle's centre, the held
+/// point, the Lissajous centre, the G-code origin) sets each of them and
+/// reads the first.
+template <class T>
+struct Binding {
+  std::function<T(const Scenario&)> get;
+  std::function<void(Scenario&, const T&)> set;
+  explicit operator bool() const { return static_cast<bool>(get); }
+};
+
 struct Field {
-  std::string path;     ///< "robot.pulley.radius"
+  std::string path;     ///< "robot.pulley.radius" (keys:: in scenario_keys.hpp)
   Kind kind = Kind::Number;
   std::string unit;     ///< "" when dimensionless or not a number
   std::string meaning;  ///< one line for the key reference
@@ -61,18 +76,18 @@ struct Field {
   /// Number and Integer: the problem with a value ("" = fine), e.g. "must be > 0".
   std::function<std::string(double)> check;
 
-  // The member it fills; exactly the one of its kind is set.
-  double& (*number)(Scenario&) = nullptr;
-  int& (*integer)(Scenario&) = nullptr;
-  bool& (*boolean)(Scenario&) = nullptr;
-  std::string& (*text)(Scenario&) = nullptr;
-  /// Choice, optional: a list of names is accepted too, one per anchor, into
-  /// `texts` (one name: into `text`, `texts` emptied).
-  std::vector<std::string>& (*texts)(Scenario&) = nullptr;
-  cddr::scenario::Point& (*point)(Scenario&) = nullptr;
-  std::vector<cddr::scenario::Point>& (*points)(Scenario&) = nullptr;
-  std::vector<double>& (*numbers)(Scenario&) = nullptr;
-  std::vector<TrajectoryConfig>& (*segments)(Scenario&) = nullptr;
+  // The binding; the one of its kind is set (Gains: `number` and `numbers`).
+  Binding<double> number;
+  Binding<long long> integer;
+  Binding<bool> boolean;
+  Binding<std::string> text;                      ///< Text, and Choice as one name
+  /// Choice, optional: a list of names is accepted too, one per anchor
+  /// (one name: `text`, and the list emptied).
+  Binding<std::vector<std::string>> texts;
+  Binding<Vec2> point;                            ///< Point, OptionalPoint (NaN: ~)
+  Binding<std::vector<Vec2>> points;
+  Binding<std::vector<double>> numbers;           ///< Numbers, and Gains as a list
+  Binding<std::vector<TrajectorySpec>> segments;
 
   /// Optional: the default when the key is absent, decided from the other
   /// keys; returns the note that tells the user (nullopt = no note).

@@ -27,6 +27,30 @@ std::string formatNumber(double v) {
   return "";  // not reached
 }
 
+double radiansFromDegrees(double deg) { return deg * M_PI / 180.0; }
+
+double degreesFromRadians(double rad) {
+  if (!std::isfinite(rad)) return rad;
+  const double approx = rad * 180.0 / M_PI;
+  char buf[64];
+  for (int precision = 1; precision <= 17; ++precision) {
+    auto r = std::to_chars(buf, buf + sizeof buf, approx, std::chars_format::general, precision);
+    double deg = 0;
+    std::from_chars(buf, r.ptr, deg);
+    if (radiansFromDegrees(deg) == rad) return deg;
+  }
+  // No decimal near rad * 180 / pi maps back exactly at any precision: a
+  // neighbouring double may (two roundings separate them).
+  double below = approx, above = approx;
+  for (int k = 0; k < 4; ++k) {
+    below = std::nextafter(below, -INFINITY);
+    above = std::nextafter(above, INFINITY);
+    if (radiansFromDegrees(below) == rad) return below;
+    if (radiansFromDegrees(above) == rad) return above;
+  }
+  return approx;
+}
+
 /// For messages: 6 significant digits.
 std::string shortNumber(double v) {
   if (!std::isfinite(v)) return formatNumber(v);
@@ -35,15 +59,15 @@ std::string shortNumber(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string shortPoint(const Point& p) {
+std::string shortPoint(const Vec2& p) {
   return "[" + shortNumber(p[0]) + ", " + shortNumber(p[1]) + "]";
 }
 
-std::string formatPoint(const Point& p) {
+std::string formatPoint(const Vec2& p) {
   return "[" + formatNumber(p[0]) + ", " + formatNumber(p[1]) + "]";
 }
 
-std::string formatPoints(const std::vector<Point>& ps) {
+std::string formatPoints(const std::vector<Vec2>& ps) {
   std::string s = "[";
   for (std::size_t i = 0; i < ps.size(); ++i) s += (i ? ", " : "") + formatPoint(ps[i]);
   return s + "]";

@@ -15,9 +15,15 @@ namespace cddr::scenario::text {
 std::string formatNumber(double v);
 /// 6 significant digits, for messages.
 std::string shortNumber(double v);
-std::string shortPoint(const Point& p);
-std::string formatPoint(const Point& p);
-std::string formatPoints(const std::vector<Point>& ps);
+std::string shortPoint(const Vec2& p);
+std::string formatPoint(const Vec2& p);
+std::string formatPoints(const std::vector<Vec2>& ps);
+/// Degrees (as the file writes angles) to radians (as the library holds
+/// them): deg * pi / 180.
+double radiansFromDegrees(double deg);
+/// The shortest decimal number of degrees that radiansFromDegrees turns back
+/// into exactly `rad` (so a written scenario reloads to the same radians).
+double degreesFromRadians(double rad);
 /// A YAML double-quoted string.
 std::string quoted(const std::string& s);
 /// A name YAML reads back as the same plain string (not a bool or null).

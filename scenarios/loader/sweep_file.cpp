@@ -8,6 +8,7 @@
 #include "scenario_schema.hpp"
 #include "scenario_text.hpp"
 #include "scenario_yaml.hpp"
+#include "key_tree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,7 +58,7 @@ std::string suggestion(const std::string& name, const std::vector<std::string>& 
   std::size_t best = std::string::npos;
   std::string pick;
   for (const std::string& k : known) {
-    const std::size_t d = y::editDistance(name, k);
+    const std::size_t d = scenario::tree::editDistance(name, k);
     if (d < best) best = d, pick = k;
   }
   const std::size_t threshold = name.size() <= 3 ? 1 : std::max<std::size_t>(2, name.size() / 3);
@@ -521,21 +522,21 @@ class SweepLoader {
     if (!any) return;
     scenario::Scenario base;
     try {
-      base = scenario::loadScenario(s.base, s.set);
+      base = scenario::load(s.base, s.set).scenario;
     } catch (const std::exception& e) {
       throw SweepError(y::printable(origin_, 4096) + ": base: the base scenario (with `set:`) is rejected:\n" + e.what());
     }
     for (Axis& a : s.axes) {
       if (a.kind != AxisKind::Random || a.distribution != Distribution::Relative) continue;
       const scenario::schema::Field* f = scenario::schema::find(a.key);
-      if (f->kind == scenario::schema::Kind::Gains && !f->numbers(base).empty()) {
+      if (f->kind == scenario::schema::Kind::Gains && !f->numbers.get(base).empty()) {
         fail(YAML::Mark::null_mark(), a.key,
              "the base gives one gain per axis; a relative draw needs a single number (line " +
                  std::to_string(a.line) + ")",
              "");
         continue;
       }
-      a.b = f->number(base);
+      a.b = f->number.get(base);
       if (a.b == 0 || !std::isfinite(a.b))
         fail(YAML::Mark::null_mark(), a.key,
              "a relative draw around the base value " + scenario::text::shortNumber(a.b) +
@@ -657,7 +658,7 @@ void validateCases(const SweepFile& s, const std::vector<Case>& cases) {
   std::size_t rejected = 0;
   for (const Case& c : cases) {
     try {
-      (void)scenario::parseScenario(text.str(), s.base, c.overrides);
+      (void)scenario::parse(text.str(), s.base, c.overrides);
     } catch (const std::exception& e) {
       if (++rejected > kShownBadCases) continue;
       std::string swept;

@@ -93,16 +93,17 @@ void printPreflight(const cddr::PreflightReport& r, const char* lead, const char
 /// 1 when the pre-flight fails, 2 on a bad scenario.
 int runCheck(const CheckArgs& a) {
   using namespace cddr;
-  scenario::Scenario s;
+  scenario::Model m;
   PreflightReport r;
   try {
-    s = scenario::loadScenario(a.file, a.overrides);
-    for (const std::string& note : s.notes) std::cerr << "cddr: note: " << note << "\n";
-    r = runner::preflightScenario(s);
+    m = scenario::load(a.file, a.overrides);
+    for (const std::string& note : m.scenario.notes) std::cerr << "cddr: note: " << note << "\n";
+    r = runner::preflightScenario(m);
   } catch (const std::exception& e) {
     std::cerr << "cddr: " << e.what() << "\n";
     return 2;
   }
+  const scenario::Scenario& s = m.scenario;
   if (r.ok()) {
     std::printf("%s: scenario ok; pre-flight ok (%ld reference samples, every %g ms)\n", s.name.c_str(), r.samples,
                 1e3 * r.step_s);
@@ -168,18 +169,21 @@ int runWorkspace(WorkspaceArgs a) {
     if (a.moment->count() > 0) a.request.moment_Nm = a.moment_Nm;
     if (a.theta_max->count() > 0) a.request.theta_max_deg = a.theta_max_deg;
     if (a.theta_step->count() > 0) a.request.theta_step_deg = a.theta_step_deg;
-    const auto s = cddr::scenario::loadScenario(a.file, a.overrides);
+    const auto m = cddr::scenario::load(a.file, a.overrides);
+    const auto& s = m.scenario;
     if (a.out_dir.empty()) a.out_dir = "out/" + s.name + "_workspace";
-    const auto r = cddr::runner::writeWorkspaceMap(s, a.request, a.out_dir);
+    const auto r = cddr::runner::writeWorkspaceMap(m, a.request, a.out_dir);
     if (r.platform) {
       printPlatformWorkspace(s, r, cddr::runner::writePlatformWorkspacePlots(s, r, a.out_dir));
       return 0;
     }
     std::ostringstream title;
     title << s.name << ": " << a.request.force_N << " N in " << a.request.directions << " directions, T in ["
-          << s.allocator.min_tension << ", " << s.allocator.max_tension << "] N";
-    const auto png = cddr::runner::renderModule().write_workspace_plot(
-        a.out_dir, cddr::scenario::anchorPositions(s.robot), title.str(), cddr::render::PlotOptions{});
+          << s.allocator.limits.min_N << ", " << s.allocator.limits.max_N << "] N";
+    std::vector<std::array<double, 2>> anchors;
+    for (const auto& A : s.robot.anchors_m) anchors.push_back({A.x(), A.y()});
+    const auto png = cddr::runner::renderModule().write_workspace_plot(a.out_dir, anchors, title.str(),
+                                                                       cddr::render::PlotOptions{});
     std::printf("%s: %d of %d grid points inside the base polygon are feasible (%.1f %%)\n  %s\n  %s\n",
                 s.name.c_str(), r.feasible, r.inside, 100 * r.fraction, r.csv_path.c_str(), png.c_str());
     return 0;
@@ -204,13 +208,14 @@ int runReport(const ReportArgs& a) {
 /// `cddr run`: load, simulate (streaming the outputs), summarise, render.
 int runScenarioCommand(RunArgs a) {
   using namespace cddr;
-  scenario::Scenario s;
+  scenario::Model model;
   try {
-    s = scenario::loadScenario(a.file, a.overrides);
+    model = scenario::load(a.file, a.overrides);
   } catch (const std::exception& e) {
     std::cerr << "cddr: " << e.what() << "\n";
     return 2;
   }
+  const scenario::Scenario& s = model.scenario;
   for (const std::string& note : s.notes) std::cerr << "cddr: note: " << note << "\n";
   std::string& outDir = a.out_dir;
   if (outDir.empty()) outDir = "out/" + s.name;
@@ -219,7 +224,7 @@ int runScenarioCommand(RunArgs a) {
     std::fprintf(stderr,
                  "cddr: warning: timeseries.csv will take about %.1f GB (%.0f s at %g samples/s); "
                  "lower output.sample_hz to shrink it\n",
-                 csvBytes / 1e9, s.simulation.duration, s.output.sample_hz);
+                 csvBytes / 1e9, s.simulation.duration_s, s.simulation.sample_hz);
 
   // The output folder is checked (and an earlier run's outputs removed)
   // before anything is simulated, so an unwritable --out loses no work.
@@ -235,7 +240,7 @@ int runScenarioCommand(RunArgs a) {
   // batch job) a plain line every 5 s of wall time. Both with an ETA from
   // the simulated-time rate so far.
   const bool tty = !a.quiet && isatty(STDERR_FILENO);
-  const double duration = s.simulation.duration;
+  const double duration = s.simulation.duration_s;
   const auto started = std::chrono::steady_clock::now();
   auto lastReport = started;
   auto progress = [&](const PlantSample& row) {
@@ -262,7 +267,7 @@ int runScenarioCommand(RunArgs a) {
   // The pre-flight check of the reference, before anything is simulated.
   PreflightReport pre;
   try {
-    pre = runner::preflightScenario(s);
+    pre = runner::preflightScenario(model);
   } catch (const std::exception& e) {
     std::cerr << "cddr: " << a.file << ": cannot set up the run: " << e.what() << "\n";
     return 2;
@@ -279,7 +284,7 @@ int runScenarioCommand(RunArgs a) {
   options.on_sample = progress;
   options.writer = writer.get();
   try {
-    out = runner::runScenario(s, options);
+    out = runner::runScenario(model, options);
   } catch (const std::invalid_argument& e) {
     std::cerr << "cddr: " << a.file << ": " << e.what() << "\n";
     return 2;
@@ -305,9 +310,9 @@ int runScenarioCommand(RunArgs a) {
   }
   const auto& m = out.summary;
   std::printf("%s (%s plant): peak error %.2f mm at t = %.3f s, rms %.2f mm, final %.2f mm\n", s.name.c_str(),
-              s.simulation.model.c_str(), 1e3 * m.peak_error_m, m.t_peak_s, 1e3 * m.rms_error_m,
+              m.plant.c_str(), 1e3 * m.peak_error_m, m.t_peak_s, 1e3 * m.rms_error_m,
               1e3 * m.final_error_m);
-  if (!s.robot.platform.attachments.empty())
+  if (s.robot.platform)
     std::printf("  orientation: peak error %.3f deg, rms %.3f deg, final %.3f deg\n", m.peak_error_theta_rad * 180 / M_PI,
                 m.rms_error_theta_rad * 180 / M_PI, m.final_error_theta_rad * 180 / M_PI);
   std::printf("  tensions %.2f .. %.2f N, torques %.3f .. %.3f N m, slack events %d (%.1f ms), allocator failures %d\n",

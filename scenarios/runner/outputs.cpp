@@ -1,5 +1,5 @@
 // A run's output folder (run_files.hpp): timeseries.csv streamed row by
-// row, summary.json and the resolved scenario, each written under a
+// row, summary.json, the resolved scenario and scene.json, each written under a
 // temporary name and renamed when complete (no half-written outputs).
 #include "run.hpp"
 
@@ -107,10 +107,9 @@ RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s) : 
   m_csvPart = (dir / (runfiles::kTimeSeries + ".part")).string();
   m_csv = std::fopen(m_csvPart.c_str(), "wb");
   if (!m_csv) throw std::runtime_error("cannot write in " + dir.string() + ": " + std::strerror(errno));
-  const int cables = static_cast<int>(scenario::anchorPositions(s.robot).size());
-  const bool torque = scenario::choiceValue(scenario::virtualInputs(), "controller.virtual_input",
-                                            s.controller.virtual_input) == VirtualInput::Torque;
-  const bool platform = !s.robot.platform.attachments.empty();
+  const int cables = static_cast<int>(s.robot.anchors_m.size());
+  const bool torque = s.controller.virtual_input == VirtualInput::Torque;
+  const bool platform = s.robot.platform.has_value();
   m_layout = runfiles::layout(cables, platform);
   std::string header;
   for (const std::string& name : runfiles::header(cables, torque, platform)) header += (header.empty() ? "" : ",") + name;
@@ -143,7 +142,8 @@ void RunWriter::add(const PlantSample& row) {
 
 std::vector<std::string> RunWriter::finish(const RunOutput& run) {
   const fs::path dir(m_dir);
-  const fs::path ts = dir / runfiles::kTimeSeries, sj = dir / runfiles::kSummary, sc = dir / runfiles::kScenario;
+  const fs::path ts = dir / runfiles::kTimeSeries, sj = dir / runfiles::kSummary, sc = dir / runfiles::kScenario,
+                 scene = dir / runfiles::kScene;
   if (m_csv) {
     const bool ok = std::fflush(m_csv) == 0;
     std::fclose(m_csv);
@@ -153,7 +153,8 @@ std::vector<std::string> RunWriter::finish(const RunOutput& run) {
   }
   writeAtomically(sj, summaryJson(run));
   writeAtomically(sc, scenario::toYaml(run.scenario));
-  return {ts.string(), sj.string(), sc.string()};
+  writeAtomically(scene, runfiles::sceneJson(run.scene));
+  return {ts.string(), sj.string(), sc.string(), scene.string()};
 }
 
 void writeSummary(const std::string& dir, const RunOutput& run) {

@@ -1,9 +1,10 @@
-// The runner: wires a Scenario to the plugin library, runs it, and
-// summarises the result. Knows nothing of rendering.
+// The runner: runs a loaded model (scenario::Model) on its plant, writes
+// the run's outputs and summarises the result. Knows nothing of rendering.
 #pragma once
 
 #include "run_files.hpp"
 #include "scenario.hpp"
+#include "scene_file.hpp"
 
 #include <cddr/plant.hpp>
 #include <cddr/preflight.hpp>
@@ -21,7 +22,7 @@ using Summary = runfiles::Summary;
 /// The summary built one row at a time, so that a run need not keep its rows.
 class SummaryAccumulator {
  public:
-  explicit SummaryAccumulator(const scenario::Scenario& s);
+  explicit SummaryAccumulator(const scenario::Model& m);
   void add(const PlantSample& row);
   /// The summary of the rows added, with the run's events and status.
   Summary finish(const SimulationResult& r, double wall_time_s) const;
@@ -37,7 +38,7 @@ class SummaryAccumulator {
   Vec2 m_lastError = Vec2::Zero();
   double m_lastErrorTheta = 0;
   std::vector<int> m_lastSlack;
-  double m_radius_m = 0;                  ///< r_i (one radius for every pulley)
+  VecN m_radius_m;                        ///< r_i, m
   VecN m_sumSqTorque, m_sumPower, m_lastTension;  ///< per motor: sum tau_i^2, sum tau_i betad_i; last t_i
   double m_slackTimeFromFlags = 0;
   int m_slackEventsFromFlags = 0;
@@ -49,6 +50,7 @@ constexpr int kMaxConsecutiveAllocatorFailures = 100;
 
 struct RunOutput {
   scenario::Scenario scenario;
+  runfiles::SceneFile scene;  ///< what the renderer needs of the model (scene.json)
   SimulationResult result;  ///< samples empty when the run streamed them (RunOptions)
   Summary summary;
 };
@@ -68,7 +70,7 @@ class RunWriter {
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
   void add(const PlantSample& row);
-  /// Closes timeseries.csv and writes summary.json and scenario.yaml.
+  /// Closes timeseries.csv and writes summary.json, scenario.yaml and scene.json.
   /// Returns the paths written.
   std::vector<std::string> finish(const RunOutput& run);
   const std::string& dir() const { return m_dir; }
@@ -97,41 +99,27 @@ struct RunOptions {
   const PreflightReport* preflight = nullptr;
 };
 
-/// Build the robot, trajectory, allocator, controller and plant of a scenario.
-/// Throws std::invalid_argument from the library's constructors.
-std::shared_ptr<const CartesianController> makeController(const scenario::Scenario& s);
-std::unique_ptr<Plant> makePlant(const scenario::Scenario& s,
-                                 std::shared_ptr<const CartesianController> controller);
-/// The Simbody integrator that simulation.integrator names, `auto` resolved
-/// (README, "Integrators": RungeKutta3 when 1 kHz or faster control ticks
-/// bound its steps at accuracy 1e-6 or looser, else RungeKuttaMerson).
-SimbodyIntegrator simbodyIntegrator(const scenario::Scenario& s);
-/// Its scenario name ("rk3", ...), or "dormand_prince" for the reduced plant:
-/// the summary's `integrator`.
-std::string integratorName(const scenario::Scenario& s);
-
-/// The pre-flight check of a scenario's reference (cddr/preflight.hpp),
-/// every 1 ms over simulation.duration, with the scenario's controller.
-PreflightReport preflightScenario(const scenario::Scenario& s);
+/// The pre-flight check of a model's reference (cddr/preflight.hpp), every
+/// 1 ms over simulation.duration, with the model's controller.
+PreflightReport preflightScenario(const scenario::Model& m);
 /// "wrench at t = 0.123 s, X_R = (0.1, 0.2) m" for the report's first
 /// failure ("" when it passes).
 std::string preflightText(const PreflightReport& r);
 /// The report's results into a summary's preflight fields.
 void recordPreflight(const PreflightReport& r, Summary& summary);
 
-/// Run a scenario (see RunOptions). The run also stops, keeping the samples
-/// so far, on a non-finite sample, on more than
+/// Run a loaded model (see RunOptions). The run also stops, keeping the
+/// samples so far, on a non-finite sample, on more than
 /// kMaxConsecutiveAllocatorFailures consecutive non-Optimal allocations, when
 /// the end effector leaves the anchors' polygon under simulation.stop_outside,
 /// and on an exception thrown while simulating. Throws std::invalid_argument
-/// only when the robot, controller or plant cannot be built.
-RunOutput runScenario(const scenario::Scenario& s, const RunOptions& options);
+/// only when the plant cannot be built.
+RunOutput runScenario(const scenario::Model& m, const RunOptions& options);
 /// The same, keeping every row in memory.
-RunOutput runScenario(const scenario::Scenario& s,
-                      std::function<bool(const PlantSample&)> on_sample = {});
+RunOutput runScenario(const scenario::Model& m, std::function<bool(const PlantSample&)> on_sample = {});
 
 /// The summary of a run that kept its rows (SummaryAccumulator over them).
-Summary summarize(const scenario::Scenario& s, const SimulationResult& r, double wall_time_s);
+Summary summarize(const scenario::Model& m, const SimulationResult& r, double wall_time_s);
 
 /// Write the outputs of a run that kept its rows into `dir` (RunWriter).
 std::vector<std::string> writeOutputs(const std::string& dir, const RunOutput& run);

@@ -132,7 +132,7 @@ WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& r
   r.wrenches = static_cast<int>(p.wrenches.size());
 
   fs::create_directories(dir);
-  const TensionLimits box{s.allocator.min_tension, s.allocator.max_tension};
+  const TensionLimits box = s.allocator.limits;
   if (std::isfinite(box.max_N)) r.maps.push_back(platformMap(robot, box, "bounded", p, dir));
   r.maps.push_back(platformMap(robot, TensionLimits{box.min_N, std::numeric_limits<double>::infinity()},
                                "unbounded", p, dir));
@@ -172,8 +172,9 @@ WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& r
 
 }  // namespace
 
-WorkspaceMapResult writeWorkspaceMap(const scenario::Scenario& s, const WorkspaceRequest& request,
+WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const WorkspaceRequest& request,
                                      const std::string& dir) {
+  const scenario::Scenario& s = model.scenario;
   if (!(request.force_N > 0) || !std::isfinite(request.force_N))
     throw std::invalid_argument("workspace: --force = " + std::to_string(request.force_N) +
                                 " N must be finite and > 0");
@@ -183,8 +184,7 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Scenario& s, const Workspac
   if (request.grid < 2 || request.grid > 2001)
     throw std::invalid_argument("workspace: --grid = " + std::to_string(request.grid) +
                                 " must be in [2, 2001]");
-  const auto controller = makeController(s);  // validated robot of the scenario
-  const Robot& robot = controller->robot();
+  const Robot& robot = *model.robot;
   if (robot.hasPlatform() && !robot.momentless()) return writePlatformMaps(s, robot, request, dir);
   for (const auto& [option, given] :
        {std::pair{"--theta", request.theta_deg.has_value()}, std::pair{"--moment", request.moment_Nm.has_value()},
@@ -195,7 +195,7 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Scenario& s, const Workspac
                                   s.name + "'s cables " +
                                   (robot.hasPlatform() ? "all meet at the platform's centre (no moment)"
                                                        : "meet at a point mass (no robot.platform)"));
-  const auto allocator = makeExactAllocator({s.allocator.min_tension, s.allocator.max_tension});
+  const auto allocator = makeExactAllocator(s.allocator.limits);
   WorkspaceGridParams p;
   p.nx = p.ny = request.grid;
   p.forces_N = forceDirections(request.directions, request.force_N);
@@ -262,7 +262,7 @@ std::vector<std::string> writePlatformWorkspacePlots(const scenario::Scenario& s
                                                      const std::string& dir) {
   if (!r.platform) throw std::invalid_argument("workspace plots: not a platform's maps");
   std::ostringstream polygon;  // the base polygon, closed
-  const auto anchors = scenario::anchorPositions(s.robot);
+  const auto& anchors = s.robot.anchors_m;
   for (const auto& a : anchors) polygon << a[0] << "," << a[1] << "\n";
   if (!anchors.empty()) polygon << anchors.front()[0] << "," << anchors.front()[1] << "\n";
   std::vector<std::string> pngs;

@@ -82,7 +82,7 @@ struct WorkspaceMapResult {
 /// range_deg, range_pos_deg, range_neg_deg: the orientation range, -1 where
 /// theta = 0 is infeasible) and DIR/workspace_summary.json instead.
 /// Throws std::invalid_argument on a bad request (naming the option).
-WorkspaceMapResult writeWorkspaceMap(const scenario::Scenario& s, const WorkspaceRequest& request,
+WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const WorkspaceRequest& request,
                                      const std::string& dir);
 
 /// A platform's images, per map: DIR/workspace_<tensions>.png (the feasible

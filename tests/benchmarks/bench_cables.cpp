@@ -30,8 +30,8 @@ std::string sourceDir() {
   return dir ? dir : CDDR_SOURCE_DIR_DEFAULT;
 }
 
-cddr::scenario::Scenario polygonScenario(bool simbody, long cables, double duration_s) {
-  return cddr::scenario::loadScenario(
+cddr::scenario::Model polygonScenario(bool simbody, long cables, double duration_s) {
+  return cddr::scenario::load(
       sourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
       {std::string("simulation.model=") + (simbody ? "simbody" : "reduced"), "allocator.method=exact",
        "controller.rate_hz=1000", "robot.cables=" + std::to_string(cables), "allocator.min_tension=2",
@@ -40,7 +40,7 @@ cddr::scenario::Scenario polygonScenario(bool simbody, long cables, double durat
 }
 
 /// Wall time of one run of `s`, s.
-double timedRun(const cddr::scenario::Scenario& s, benchmark::State* state) {
+double timedRun(const cddr::scenario::Model& s, benchmark::State* state) {
   const auto start = std::chrono::steady_clock::now();
   const auto out = cddr::runner::runScenario(s);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -22,10 +22,10 @@ void BM_ControlStep(benchmark::State& state) {
   const int method = static_cast<int>(state.range(1));
   const std::string file = sourceDir() + "/scenarios/paper/" + (n == 3 ? "three" : "four") +
                            "_cable_feedforward.yaml";
-  const auto s = cddr::scenario::loadScenario(
+  const auto s = cddr::scenario::load(
       file, {std::string("allocator.method=") + (method == 0 ? "exact" : "ipopt"),
              std::string("allocator.ipopt_seed_from_exact=") + (method == 1 ? "true" : "false")});
-  const auto controller = cddr::runner::makeController(s);
+  const auto controller = s.controller;
   const cddr::Robot& robot = controller->robot();
   // Encoder readings along the reference circle, slightly off it (1 mm) so
   // the feedback terms are active; 1000 poses, one per millisecond.

@@ -52,8 +52,8 @@ struct Case {
   long rate_hz;      // 0: continuous
 };
 
-cddr::scenario::Scenario scenarioOf(const Case& c) {
-  return cddr::scenario::loadScenario(sourceDir() + "/scenarios/paper/" + c.name + "_cable_feedforward.yaml",
+cddr::scenario::Model scenarioOf(const Case& c) {
+  return cddr::scenario::load(sourceDir() + "/scenarios/paper/" + c.name + "_cable_feedforward.yaml",
                                       {"simulation.model=simbody", "allocator.method=exact",
                                        "controller.rate_hz=" + std::to_string(c.rate_hz)});
 }
@@ -62,10 +62,10 @@ SimulationResult simulate(const Case& c, SimbodyIntegrator integrator, double ac
   const auto s = scenarioOf(c);
   cddr::SimbodyPlantOptions options;
   options.integrator = integrator;
-  const cddr::SimbodyPlant plant(cddr::runner::makeController(s), options);
+  const cddr::SimbodyPlant plant(s.controller, options);
   cddr::SimulationOptions opt;
-  opt.duration_s = s.simulation.duration;
-  opt.sample_hz = s.output.sample_hz;
+  opt.duration_s = s.scenario.simulation.duration_s;
+  opt.sample_hz = s.scenario.simulation.sample_hz;
   opt.accuracy = accuracy;
   return plant.simulate(opt);
 }

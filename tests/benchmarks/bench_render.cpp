@@ -15,6 +15,7 @@
 
 #include "run.hpp"
 #include "scenario.hpp"
+#include "scene_file.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -29,7 +30,7 @@ const std::string& paperRunDir() {
   static const std::string dir = [] {
     const char* src = std::getenv("CDDR_SOURCE_DIR");
     const std::string root = src ? src : ".";
-    const auto s = cddr::scenario::loadScenario(root + "/scenarios/paper/three_cable_feedforward.yaml",
+    const auto s = cddr::scenario::load(root + "/scenarios/paper/three_cable_feedforward.yaml",
                                                 {"simulation.model=reduced", "allocator.method=exact"});
     const auto out = (fs::temp_directory_path() / "cddr_bench_render_paper").string();
     cddr::runner::writeOutputs(out, cddr::runner::runScenario(s));
@@ -39,11 +40,11 @@ const std::string& paperRunDir() {
 }
 
 struct PaperFrames {
-  cddr::scenario::Scenario scenario;
+  cddr::runfiles::SceneFile scenario;
   cddr::render::TimeSeries series;
   cddr::render::SceneContext context;
   PaperFrames()
-      : scenario(cddr::scenario::loadScenario(paperRunDir() + "/scenario.yaml")),
+      : scenario(cddr::runfiles::loadScene(paperRunDir() + "/" + cddr::runfiles::kScene)),
         series(cddr::render::TimeSeries::load(paperRunDir() + "/timeseries.csv")),
         context(cddr::render::makeSceneContext(scenario, series)) {}
 };

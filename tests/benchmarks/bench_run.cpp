@@ -34,7 +34,7 @@ void BM_PaperRun(benchmark::State& state) {
   const long rate = state.range(2);
   const std::string file = sourceDir() + "/scenarios/paper/" +
                            (state.range(3) == 3 ? "three" : "four") + "_cable_feedforward.yaml";
-  const auto s = cddr::scenario::loadScenario(
+  const auto s = cddr::scenario::load(
       file, {std::string("simulation.model=") + plant, std::string("allocator.method=") + method,
              "controller.rate_hz=" + std::to_string(rate)});
   long evaluations = 0;
@@ -50,7 +50,7 @@ void BM_PaperRun(benchmark::State& state) {
   state.SetLabel(std::string(plant) + ", " + method + ", " +
                  (rate ? std::to_string(rate) + " Hz" : "continuous"));
   state.counters["realtime"] = benchmark::Counter(
-      s.simulation.duration * state.iterations(), benchmark::Counter::kIsRate);
+      s.scenario.simulation.duration_s * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["control_evals"] = static_cast<double>(evaluations);
   // Wall time of the whole run per controller evaluation: an Ipopt row minus
   // the exact row of the same case is what one Ipopt solve costs inside a
@@ -83,7 +83,7 @@ void BM_ShippedPaperCase(benchmark::State& state) {
       "torque/four_cable_feedforward_torque",  "torque/four_cable_no_feedforward_torque"};
   const std::string name = kCases[state.range(0)];
   const long mode = state.range(1);
-  const auto s = cddr::scenario::loadScenario(
+  const auto s = cddr::scenario::load(
       sourceDir() + "/scenarios/paper/" + name + ".yaml",
       {std::string("allocator.method=") + (mode ? "ipopt" : "exact"),
        std::string("allocator.anchor_per_step=") + (mode == 2 ? "false" : "true")});
@@ -97,7 +97,7 @@ void BM_ShippedPaperCase(benchmark::State& state) {
   }
   state.SetLabel(name + (mode == 0 ? ", exact" : mode == 1 ? ", ipopt anchored" : ", ipopt every evaluation"));
   state.counters["realtime"] = benchmark::Counter(
-      s.simulation.duration * state.iterations(), benchmark::Counter::kIsRate);
+      s.scenario.simulation.duration_s * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["control_evals"] = static_cast<double>(evaluations);
   state.counters["solves"] = static_cast<double>(evaluations - continued);
 }

@@ -48,8 +48,8 @@ std::string stagesSourceDir() {
 #endif
 }
 
-cddr::scenario::Scenario paperScenario() {
-  return cddr::scenario::loadScenario(stagesSourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
+cddr::scenario::Model paperScenario() {
+  return cddr::scenario::load(stagesSourceDir() + "/scenarios/paper/three_cable_feedforward.yaml",
                                       {"simulation.model=simbody", "allocator.method=exact",
                                        "controller.rate_hz=1000"});
 }
@@ -112,19 +112,20 @@ class TimingAllocator final : public cddr::TensionAllocator {
 
 // The scenario's plant and controller, with the allocator behind a timer.
 struct TimedRun {
-  cddr::scenario::Scenario scenario = paperScenario();
-  std::shared_ptr<const cddr::CartesianController> base = cddr::runner::makeController(scenario);
+  cddr::scenario::Model model = paperScenario();
+  std::shared_ptr<const cddr::CartesianController> base = model.controller;
   std::shared_ptr<TimingAllocator> timer = std::make_shared<TimingAllocator>(base->allocator());
   std::shared_ptr<const cddr::CartesianController> controller = std::make_shared<const cddr::CartesianController>(
       std::shared_ptr<const cddr::Robot>(base, &base->robot()),
       std::shared_ptr<const cddr::Trajectory>(base, &base->trajectory()), timer, base->params());
-  std::unique_ptr<cddr::Plant> plant = cddr::runner::makePlant(scenario, controller);
+  std::unique_ptr<cddr::Plant> plant =
+      cddr::makePlant(controller, model.scenario.plant, model.scenario.simulation.accuracy);
 
   cddr::SimulationResult simulate() const {
     cddr::SimulationOptions opt;
-    opt.duration_s = scenario.simulation.duration;
-    opt.sample_hz = scenario.output.sample_hz;
-    opt.accuracy = scenario.simulation.accuracy;
+    opt.duration_s = model.scenario.simulation.duration_s;
+    opt.sample_hz = model.scenario.simulation.sample_hz;
+    opt.accuracy = model.scenario.simulation.accuracy;
     return plant->simulate(opt);
   }
 };
@@ -146,7 +147,7 @@ void BM_Stage_Simulate(benchmark::State& state) {
   const double n = static_cast<double>(state.iterations());
   state.SetLabel("simbody, exact, 1000 Hz");
   state.counters["realtime"] =
-      benchmark::Counter(run.scenario.simulation.duration * n, benchmark::Counter::kIsRate);
+      benchmark::Counter(run.model.scenario.simulation.duration_s * n, benchmark::Counter::kIsRate);
   state.counters["allocate_ms"] = 1e3 * allocSeconds / n;
   state.counters["allocate_share"] = wall > 0 ? allocSeconds / wall : 0.0;
   state.counters["allocator_calls"] = static_cast<double>(calls);

@@ -14,12 +14,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto in = cddr::fuzz::splitOverridesInput(std::string(reinterpret_cast<const char*>(data), size));
   try {
-    const auto s = cddr::scenario::parseScenario(in.base, "base.yaml", in.overrides);
+    const auto s = cddr::scenario::parse(in.base, "base.yaml", in.overrides).scenario;
     // What parsed must round-trip through toYaml.
-    (void)cddr::scenario::parseScenario(cddr::scenario::toYaml(s), "again.yaml");
+    (void)cddr::scenario::parse(cddr::scenario::toYaml(s), "again.yaml");
   } catch (const cddr::scenario::ScenarioError& e) {
     const std::string m = e.what();
-    // the safety net of parseScenario fired: an exception the loader missed
+    // the safety net of scenario::parse fired: an exception the loader missed
     const bool internal = m.rfind("base.yaml: internal error", 0) == 0 || m.rfind("again.yaml: internal error", 0) == 0;
     if (m.empty() || internal) {
       std::fprintf(stderr, "bad ScenarioError: `%s`\n", m.c_str());

@@ -12,13 +12,13 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const auto s = cddr::scenario::parseScenario(text, "fuzz.yaml");
+    const auto s = cddr::scenario::parse(text, "fuzz.yaml").scenario;
     // What parsed must round-trip through toYaml.
-    const auto again = cddr::scenario::parseScenario(cddr::scenario::toYaml(s), "fuzz.yaml");
+    const auto again = cddr::scenario::parse(cddr::scenario::toYaml(s), "fuzz.yaml").scenario;
     (void)again;
   } catch (const cddr::scenario::ScenarioError& e) {
     const std::string m = e.what();
-    // the safety net of parseScenario fired: an exception the loader missed
+    // the safety net of scenario::parse fired: an exception the loader missed
     const bool internal = m.rfind("fuzz.yaml: internal error", 0) == 0;
     if (m.empty() || internal) {
       std::fprintf(stderr, "bad ScenarioError: `%s`\n", m.c_str());

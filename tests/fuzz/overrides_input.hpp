@@ -1,4 +1,4 @@
-// How a fuzz_overrides input becomes a parseScenario call: shared by the
+// How a fuzz_overrides input becomes a scenario::parse call: shared by the
 // fuzz target and the corpus replay in tests/test_scenario.cpp.
 //
 // The input is split at newlines. The first byte of the first line picks one

@@ -1,6 +1,6 @@
 // A tiny synthetic run directory for the render tests: scenario.yaml (the
-// resolved defaults with a few overrides), timeseries.csv with every column
-// the runner writes, and summary.json. The mass goes once around a circle of
+// resolved defaults with a few overrides) and its scene.json, timeseries.csv
+// with every column the runner writes, and summary.json. The mass goes once around a circle of
 // radius 0.2 m in `duration_s`; cable 2 is slack for t in [0.10, 0.15) s.
 // paperCase() gives the paper's setup (1 s circle of radius 0.2165 m, every
 // other key at the paper's value), `overrides` change any key after that, and
@@ -14,6 +14,7 @@
 #pragma once
 
 #include "run_files.hpp"
+#include "describe.hpp"
 #include "scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -90,12 +91,14 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
                              "controller.kp=[2000, 2000, 50]", "controller.kd=[10, 10, 1]"});
   }
   keys.insert(keys.end(), p.overrides.begin(), p.overrides.end());
-  const auto sc = cddr::scenario::parseScenario("", p.name, keys);
-  std::ofstream(dir / "scenario.yaml") << cddr::scenario::toYaml(sc);
+  const auto model = cddr::scenario::parse("", p.name, keys);
+  const auto& sc = model.scenario;
+  std::ofstream(dir / runfiles::kScenario) << cddr::scenario::toYaml(sc);
+  std::ofstream(dir / runfiles::kScene) << runfiles::sceneJson(cddr::scenario::describe(model));
 
   const int n = p.cables;
   // Every column of the run-output contract, in its order.
-  const bool torque = sc.controller.virtual_input == "torque";
+  const bool torque = sc.controller.virtual_input == VirtualInput::Torque;
   const auto columns = runfiles::layout(n, platform);
   std::ofstream csv(dir / runfiles::kTimeSeries);
   const auto names = runfiles::header(n, torque, platform);

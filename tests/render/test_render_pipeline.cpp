@@ -203,7 +203,7 @@ TEST(Errors, MissingOrBadInputNamesTheFile) {
     renderRun(dir.string(), {});
     FAIL() << "expected an error for an empty run directory";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find((dir / "scenario.yaml").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find((dir / cddr::runfiles::kScene).string()), std::string::npos) << e.what();
   }
   t::SyntheticRun p;
   p.duration_s = 0.1;
@@ -314,7 +314,7 @@ TEST(Reports, PlatformRunShowsItsOrientationAndMomentPlotsAndGeometry) {
     expectNonEmpty(fs::path(dir) / "plots" / png);
   }
   EXPECT_NE(html.find("platform attachments b<sub>i</sub>"), std::string::npos);
-  EXPECT_NE(html.find("b3 (0, 0.05)"), std::string::npos) << "the scenario's attachments, through the loader";
+  EXPECT_NE(html.find("b3 (0, 0.05)"), std::string::npos) << "the scenario's attachments, as the run described them";
   EXPECT_NE(html.find("K<sub>P</sub> [2000, 2000, 50]"), std::string::npos) << "per-axis gains";
   EXPECT_NE(html.find("on a rigid platform"), std::string::npos);
   for (const auto& ref : references(r.report_path))

@@ -26,11 +26,11 @@ struct Plotted {
   fs::path dir;         ///< the plots folder
 };
 
-/// Make a synthetic run with `p`, then plot it as renderRun does: the
-/// scenario through the loader, summary.json through run_files.
+/// Make a synthetic run with `p`, then plot it as renderRun does: scene.json
+/// and summary.json through the run-output contract.
 Plotted plot(const std::string& name, const t::SyntheticRun& p, bool with_summary = true) {
   const auto run = t::makeRun(t::scratchDir(name), p);
-  const auto sc = cddr::scenario::loadScenario(run + "/" + cddr::runfiles::kScenario);
+  const auto sc = cddr::runfiles::loadScene(run + "/" + cddr::runfiles::kScene);
   const auto ts = TimeSeries::load(run + "/" + cddr::runfiles::kTimeSeries);
   const auto sum = loadSummary(run + "/" + cddr::runfiles::kSummary);
   Plotted out;

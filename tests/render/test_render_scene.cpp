@@ -92,10 +92,10 @@ TEST(TimeSeries, ErrorsNameFileLineColumnAndValue) {
 TEST(Scene, MassCablesPulleysAndSlackFromTheSeries) {
   namespace t = cddr::render::test;
   const auto dir = t::makeRun(t::scratchDir("scene"), {});
-  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const auto ts = TimeSeries::load(dir + "/timeseries.csv");
   const auto ctx = makeSceneContext(sc, ts);
-  const auto anchors = cddr::scenario::anchorPositions(sc.robot);
+  const auto anchors = sc.anchors_m;
 
   const double t_s = 0.1234;   // between rows: interpolated
   const Scene s = buildScene(ctx, ts, t_s);
@@ -110,7 +110,7 @@ TEST(Scene, MassCablesPulleysAndSlackFromTheSeries) {
     EXPECT_EQ(s.cables[i].anchor_m[0], anchors[i][0]);
     EXPECT_EQ(s.cables[i].end_m[1], s.mass_m[1]);
     EXPECT_NEAR(s.pulleys[i].angle_rad, ts.interpolate("beta" + std::to_string(i + 1) + "_rad", t_s), kInterpTol);
-    EXPECT_EQ(s.pulleys[i].radius_m, sc.robot.pulley.radius);
+    EXPECT_EQ(s.pulleys[i].radius_m, sc.pulley_radius_m[i]);
   }
   EXPECT_TRUE(s.cables[1].slack) << "cable 2 is slack for t in [0.10, 0.15)";
   EXPECT_FALSE(s.cables[0].slack);
@@ -169,19 +169,22 @@ TEST(Scene, WaypointsAndLinesMarkTheirPointsOtherTypesNone) {
   };
   for (const auto& c : cases) {
     const auto dir = t::makeRun(t::scratchDir("scene_waypoints"), withTrajectory(c.keys));
-    const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+    const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
     const auto ts = TimeSeries::load(dir + "/timeseries.csv");
     const auto ctx = makeSceneContext(sc, ts);
     const Scene s = buildScene(ctx, ts, 0.2);
+    const std::string type = ::testing::PrintToString(c.keys);
     if (!c.marked) {
-      EXPECT_TRUE(s.waypoints_m.empty()) << sc.trajectory.type;
+      EXPECT_TRUE(s.waypoints_m.empty()) << type;
       continue;
     }
-    ASSERT_EQ(s.waypoints_m.size(), sc.trajectory.points.size()) << sc.trajectory.type;
+    // The scenario's points (trajectory.points, as loaded from scenario.yaml).
+    const auto points = cddr::scenario::load(dir + "/scenario.yaml").scenario.trajectory.waypoints.points_m;
+    ASSERT_EQ(s.waypoints_m.size(), points.size()) << type;
     for (std::size_t i = 0; i < s.waypoints_m.size(); ++i) {
       // The scenario's numbers, copied: exact.
-      EXPECT_EQ(s.waypoints_m[i][0], sc.trajectory.points[i][0]) << sc.trajectory.type << " point " << i + 1;
-      EXPECT_EQ(s.waypoints_m[i][1], sc.trajectory.points[i][1]) << sc.trajectory.type << " point " << i + 1;
+      EXPECT_EQ(s.waypoints_m[i][0], points[i][0]) << type << " point " << i + 1;
+      EXPECT_EQ(s.waypoints_m[i][1], points[i][1]) << type << " point " << i + 1;
       EXPECT_GE(s.waypoints_m[i][0], s.view_m[0]);
       EXPECT_LE(s.waypoints_m[i][0], s.view_m[2]);
     }
@@ -200,7 +203,7 @@ TEST(Scene, WaypointLabelsNumberFromOneAndJoinPointsThatComeBack) {
 
 TEST(Overlay, NumbersEachWaypointBesideItsMarkerAndAddsALegendEntry) {
   const auto dir = t::makeRun(t::scratchDir("overlay_waypoints"), withTrajectory({"trajectory.type=waypoints", kPointsYaml}));
-  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const auto ts = TimeSeries::load(dir + "/timeseries.csv");
   const Scene with = buildScene(makeSceneContext(sc, ts), ts, 0.2);
   Scene without = with;
@@ -254,13 +257,13 @@ t::SyntheticRun platformRun() {
 /// The simulator's own attachment points P_i (cddr::Robot, the library the
 /// plants use), for the scene's scenario at pose (x, y, theta): an
 /// independent computation of what the scene draws.
-cddr::Robot robotOf(const cddr::scenario::Scenario& sc) {
+cddr::Robot robotOf(const cddr::runfiles::SceneFile& sc) {
   cddr::RobotParams rp;
-  for (const auto& a : cddr::scenario::anchorPositions(sc.robot)) rp.anchors_m.emplace_back(a[0], a[1]);
+  for (const auto& a : sc.anchors_m) rp.anchors_m.emplace_back(a[0], a[1]);
   rp.pulleys.assign(rp.anchors_m.size(), cddr::Pulley{});
   cddr::PlatformParams pf;
-  pf.inertia_kgm2 = sc.robot.platform.inertia;
-  for (const auto& b : sc.robot.platform.attachments) pf.attachments_m.emplace_back(b[0], b[1]);
+  pf.inertia_kgm2 = 1.0;  // any: only the attachment points are compared
+  for (const auto& b : sc.attachments_m) pf.attachments_m.emplace_back(b[0], b[1]);
   rp.platform = pf;
   return cddr::Robot(rp);
 }
@@ -336,11 +339,11 @@ TEST(PlatformOutline, CollinearGivesARectangleAlongThemAndCoincidentASquareAroun
 
 TEST(ScenePlatform, PolygonAndCableEndsAtThePoseAgreeWithTheLibrary) {
   const auto dir = t::makeRun(t::scratchDir("scene_platform"), platformRun());
-  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const auto ts = TimeSeries::load(dir + "/timeseries.csv");
   ASSERT_TRUE(ts.platform());
   const auto ctx = makeSceneContext(sc, ts);
-  const auto anchors = cddr::scenario::anchorPositions(sc.robot);
+  const auto anchors = sc.anchors_m;
   const cddr::Robot robot = robotOf(sc);
   using Col = cddr::runfiles::Column;
   // At a row (t = 0.2 s: row 200 of the 1 kHz series) the pose is the CSV's
@@ -389,7 +392,7 @@ TEST(ScenePlatform, QuarterTurnByHand) {
   // so P_1 = (0.1 + 0.04, -0.05 - 0.06) and so on; cos(pi/2) = 6e-17 in
   // doubles, far below the tolerance.
   const auto dir = t::makeRun(t::scratchDir("scene_platform_quarter"), platformRun());
-  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const auto names = cddr::runfiles::header(4, false, /*platform=*/true);
   std::string text = joined(names);
   for (const double t : {0.0, 1.0}) {
@@ -419,7 +422,7 @@ TEST(ScenePlatform, QuarterTurnByHand) {
 
 TEST(ScenePlatform, TheViewHoldsThePlatformAlongItsPath) {
   const auto dir = t::makeRun(t::scratchDir("scene_platform_view"), platformRun());
-  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const auto ts = TimeSeries::load(dir + "/timeseries.csv");
   const auto ctx = makeSceneContext(sc, ts);
   for (double t_s = 0; t_s <= 0.5; t_s += 0.05) {
@@ -437,13 +440,13 @@ TEST(ScenePlatform, ScenarioAndColumnsMustAgree) {
   point_mass.cables = 4;   // as many cables as the platform's run: only the platform differs
   const auto pm = t::makeRun(t::scratchDir("scene_agree_point"), point_mass);
   const auto pf = t::makeRun(t::scratchDir("scene_agree_platform"), platformRun());
-  const auto sc_pm = cddr::scenario::loadScenario(pm + "/scenario.yaml");
-  const auto sc_pf = cddr::scenario::loadScenario(pf + "/scenario.yaml");
+  const auto sc_pm = cddr::runfiles::loadScene(pm + "/" + cddr::runfiles::kScene);
+  const auto sc_pf = cddr::runfiles::loadScene(pf + "/" + cddr::runfiles::kScene);
   const auto ts_pm = TimeSeries::load(pm + "/timeseries.csv");
   const auto ts_pf = TimeSeries::load(pf + "/timeseries.csv");
   for (const auto& [sc, ts, expect] :
-       {std::tuple{&sc_pf, &ts_pm, "has no orientation column theta_rad but the scenario has robot.platform"},
-        std::tuple{&sc_pm, &ts_pf, "has the platform's orientation columns (theta_rad, ...) but the scenario has no"}}) {
+       {std::tuple{&sc_pf, &ts_pm, "has no orientation column theta_rad but the scene has a platform"},
+        std::tuple{&sc_pm, &ts_pf, "has the platform's orientation columns (theta_rad, ...) but the scene has no"}}) {
     try {
       makeSceneContext(*sc, *ts);
       FAIL() << "expected a refusal: " << expect;
@@ -462,11 +465,11 @@ TEST(ScenePlatform, TangentExitsDrawTheFreeSpanFromTheTangentPoint) {
   // (((E - C) x (P - E)) . z > 0 for ccw).
   const auto dir = t::makeRun(t::scratchDir("scene_tangent"), platformRun());
   const std::vector<std::string> wraps = {"ccw", "cw", "ccw", "cw"};
-  const auto sc = cddr::scenario::loadScenario(
-      dir + "/scenario.yaml", {"robot.pulley.exit=tangent", "robot.pulley.wrap=[ccw, cw, ccw, cw]"});
+  const auto sc = cddr::scenario::describe(cddr::scenario::load(
+      dir + "/scenario.yaml", {"robot.pulley.exit=tangent", "robot.pulley.wrap=[ccw, cw, ccw, cw]"}));
   const auto ts = TimeSeries::load(dir + "/timeseries.csv");
-  const auto anchors = cddr::scenario::anchorPositions(sc.robot);
-  const double r = sc.robot.pulley.radius;
+  const auto anchors = sc.anchors_m;
+  const double r = sc.pulley_radius_m[0];
   constexpr double kTol_m = 1e-12;  // a few operations on lengths of order 1 m
   for (const double t_s : {0.0, 0.1234, 0.3}) {
     const Scene s = buildScene(makeSceneContext(sc, ts), ts, t_s);
@@ -484,7 +487,7 @@ TEST(ScenePlatform, TangentExitsDrawTheFreeSpanFromTheTangentPoint) {
     }
   }
   // Centre exits (the scenario as written): every cable from its anchor.
-  const auto centre = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto centre = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const Scene s = buildScene(makeSceneContext(centre, ts), ts, 0.3);
   for (std::size_t i = 0; i < anchors.size(); ++i)
     EXPECT_EQ(s.cables[i].anchor_m, (Vec2{anchors[i][0], anchors[i][1]})) << "cable " << i + 1;
@@ -492,7 +495,7 @@ TEST(ScenePlatform, TangentExitsDrawTheFreeSpanFromTheTangentPoint) {
 
 TEST(ScenePlatform, PointMassSceneHasNoPlatformAndItsCablesEndAtX) {
   const auto dir = t::makeRun(t::scratchDir("scene_point_mass"), {});
-  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const auto ts = TimeSeries::load(dir + "/timeseries.csv");
   EXPECT_FALSE(ts.platform());
   const auto ctx = makeSceneContext(sc, ts);
@@ -505,7 +508,7 @@ TEST(ScenePlatform, PointMassSceneHasNoPlatformAndItsCablesEndAtX) {
 
 TEST(Overlay, PlatformShowsThetaAndItsErrorBesideThePositionError) {
   const auto dir = t::makeRun(t::scratchDir("overlay_platform"), platformRun());
-  const auto sc = cddr::scenario::loadScenario(dir + "/scenario.yaml");
+  const auto sc = cddr::runfiles::loadScene(dir + "/" + cddr::runfiles::kScene);
   const auto ts = TimeSeries::load(dir + "/timeseries.csv");
   const Scene with = buildScene(makeSceneContext(sc, ts), ts, 0.2);
   Scene without = with;

@@ -159,4 +159,14 @@ struct IpoptSettings {
 std::unique_ptr<TensionAllocator> makeIpoptAllocator(const TensionLimits& limits,
                                                      const IpoptSettings& settings = {});
 
+/// The allocators, by method.
+enum class AllocatorMethod {
+  Ipopt,  ///< makeIpoptAllocator
+  Exact   ///< makeExactAllocator
+};
+
+/// The allocator of `method` (`ipopt` is used by Ipopt only).
+std::unique_ptr<TensionAllocator> makeAllocator(AllocatorMethod method, const TensionLimits& limits,
+                                                const IpoptSettings& ipopt = {});
+
 }  // namespace cddr

@@ -36,8 +36,8 @@ struct WaypointParams {
   /// the other interpolations take the same times.
   std::vector<double> times_s;
   WaypointInterpolation interpolation = WaypointInterpolation::Cubic;
-  double max_speed_mps = 0;            ///< > 0 when times_s is empty
-  double max_acceleration_mps2 = 0;    ///< > 0 when times_s is empty
+  double max_speed_mps = 0.5;          ///< > 0 when times_s is empty
+  double max_acceleration_mps2 = 5.0;  ///< > 0 when times_s is empty
 };
 
 /// Throws std::invalid_argument naming the field and value: fewer than 2
@@ -52,10 +52,11 @@ enum class SpeedProfile {
   SCurve        ///< jerk-limited: seven phases of constant jerk (+j, 0, -j, 0, -j, 0, +j)
 };
 
+/// The defaults suit a bench-top robot of about a metre (the scenario's).
 struct MotionLimits {
-  double max_speed_mps = 0;          ///< > 0
-  double max_acceleration_mps2 = 0;  ///< > 0
-  double max_jerk_mps3 = 0;          ///< > 0 for SCurve (unused by Trapezoidal)
+  double max_speed_mps = 0.5;          ///< > 0
+  double max_acceleration_mps2 = 5.0;  ///< > 0
+  double max_jerk_mps3 = 100.0;        ///< > 0 for SCurve (unused by Trapezoidal)
 };
 
 // ------------------------------------------------------- lines and arcs

@@ -18,6 +18,7 @@
 
 #include "cddr/controller.hpp"
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -52,5 +53,17 @@ struct PreflightReport {
 /// Samples t = k step_s for k = 0 .. floor(duration_s / step_s), and
 /// duration_s. Throws std::invalid_argument when duration_s or step_s is not > 0.
 PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s = 1e-3);
+
+/// Visits the reference of `trajectory` in time order at the pre-flight's
+/// sample times (t = k step_s for k = 0 .. floor(duration_s / step_s), and
+/// duration_s), and, where X_R moves further than max_move_m from one of
+/// them to the next, at evenly spaced times between them so that no two
+/// visits are further apart than that (judged by the two samples' distance;
+/// at most 1000 between two samples). `visit(t_s, ref)` returns false to
+/// stop. With max_move_m infinite it visits the pre-flight's samples alone.
+/// Throws std::invalid_argument when duration_s or step_s is not > 0 or
+/// max_move_m is not > 0.
+void visitReference(const Trajectory& trajectory, double duration_s, double step_s, double max_move_m,
+                    const std::function<bool(double t_s, const Reference& ref)>& visit);
 
 }  // namespace cddr

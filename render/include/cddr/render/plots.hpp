@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace cddr::scenario { struct Scenario; }
+namespace cddr::runfiles { struct SceneFile; }
 
 namespace cddr::render {
 
@@ -46,7 +46,7 @@ struct PlotOptions {
 /// every plot over time. Throws std::runtime_error if gnuplot fails (with its
 /// stderr) or a PNG is missing afterwards.
 std::vector<std::string> writeRunPlots(const std::string& plots_dir,
-                                       const scenario::Scenario& scenario,
+                                       const runfiles::SceneFile& scene,
                                        const TimeSeries& series,
                                        const RunSummary* summary = nullptr,
                                        const PlotOptions& options = {});

@@ -1,13 +1,14 @@
 // cddr_render's public entry points: turn a run's output directory
-// (scenario.yaml, timeseries.csv, summary.json, written by `cddr run`) into a
+// (timeseries.csv, summary.json, scene.json, written by `cddr run`) into a
 // video, plots and an HTML report. Rendering never touches the simulation.
 //
 //   cddr::render::RenderOptions o;           // video + plots + report
 //   o.progress = [](const std::string& stage, double f) { ... };
 //   auto r = cddr::render::renderRun("out/three_cable", o);
 //
-// Frame rate and size come from scenario.yaml's output.video (fps, width,
-// height); output.video.enabled = false skips the video like video = false.
+// Frame rate and size come from scene.json's video (the scenario's
+// output.video: fps, width, height); enabled = false skips the video like
+// video = false.
 #pragma once
 
 #include "cddr/render/backend.hpp"

@@ -18,9 +18,8 @@ std::string writeRunReport(const std::string& run_dir);
 /// identical keys are counted, not listed), and overlay plots of the tracking
 /// error across runs (out_dir/plots/). The paper's Section 5 statements, each
 /// beside what the runs show, appear only when some completed run is one of
-/// the paper's cases; whether it is is decided from its resolved scenario
-/// (loadScenario) against the paper's setup (report.cpp, kPaperCaseRule,
-/// names what may differ). Runs whose summary.json says `completed: false`
+/// the paper's cases; whether it is the run decided from its model against
+/// the paper's setup and wrote in scene.json (scenario::paperCase). Runs whose summary.json says `completed: false`
 /// are marked with their failure_kind and failure in their column headers,
 /// legends and captions, and left out of the paper's verdicts; such a run is
 /// kept even if its time series is too short to read. Plots a run's own

@@ -6,9 +6,9 @@
 // a pulley at each anchor with a radial mark at its angle beta_i (Fig. 3),
 // each cable from A_i to the mass coloured by its tension t_i (slack cables
 // grey, thin and dashed), the reference circle (Figs. 5, 6), the path traced
-// so far, the reference point X_R(t) and the point mass X(t); for the
-// `waypoints` and `lines` trajectories, a marker at each of trajectory.points
-// (numbered by the overlay).
+// so far, the reference point X_R(t) and the point mass X(t); a marker at
+// each of the trajectory's markers (waypoints, corners, the ends of a
+// program's moves; numbered by the overlay).
 //
 // A rigid platform (robot.platform, beyond the paper) replaces the point
 // mass by its outline at the pose (x, y, theta) of the time series, with its
@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-namespace cddr::scenario { struct Scenario; }
+namespace cddr::runfiles { struct SceneFile; }
 
 namespace cddr::render {
 
@@ -109,14 +109,14 @@ Viewport fitViewport(const Scene& scene, int width_px, int height_px);
 /// Everything buildScene needs that does not change from frame to frame.
 struct SceneContext {
   std::vector<Vec2> anchors_m;
-  double pulley_radius_m = 0.05;
-  /// robot.pulley.exit tangent: the wrap of each cable (+1 ccw, -1 cw), its
-  /// free span drawn from the tangent point; empty: every cable leaves at
-  /// its anchor (the paper's centre exit).
+  std::vector<double> pulley_radii_m;    ///< r_i, one per anchor
+  /// Where each cable leaves its pulley (scene.json's tangent_wrap): 0 at
+  /// its anchor (the paper's centre exit); +1 / -1 a tangent exit wrapped
+  /// counter-clockwise / clockwise, its free span drawn from the tangent point.
   std::vector<int> tangent_wraps;
   std::string title;
   std::vector<Vec2> reference_path_m;    ///< from the xr_m, yr_m columns
-  std::vector<Vec2> waypoints_m;         ///< waypointMarkers(scenario)
+  std::vector<Vec2> waypoints_m;         ///< the trajectory's markers (scene.json)
   double tension_scale_N = 1;            ///< max actual/commanded tension of the run
   std::array<double, 4> view_m{-1, -1, 1, 1};
   /// A platform's run: the attachments b_i (platform frame, cable order),
@@ -142,11 +142,6 @@ Vec2 platformToWorld(const Vec2& X_m, double theta_rad, const Vec2& p_m);
 /// The context's platform placed at (X, theta).
 ScenePlatform placePlatform(const SceneContext& context, const Vec2& X_m, double theta_rad);
 
-/// The points to mark on the drawings of a run: trajectory.points when
-/// trajectory.type is `waypoints` or `lines`, else none. The frames and the
-/// XY path plot both use it.
-std::vector<Vec2> waypointMarkers(const scenario::Scenario& scenario);
-
 /// A marker's label: the 1-based numbers of the waypoints at that point.
 struct WaypointLabel {
   Vec2 at_m{};
@@ -156,12 +151,12 @@ struct WaypointLabel {
 /// an earlier one joining its label instead of getting their own.
 std::vector<WaypointLabel> waypointLabels(const std::vector<Vec2>& waypoints_m, double same_m);
 
-/// Build the context from the scenario (anchors, pulley radius, name,
-/// waypoint markers, a platform's attachments) and the series (reference
-/// path, tension scale). Throws if the anchor count differs from the number
-/// of t<i>_N columns, or if the scenario has a platform and the series no
-/// orientation columns, or the other way round.
-SceneContext makeSceneContext(const scenario::Scenario& scenario, const TimeSeries& series);
+/// Build the context from the run's scene (anchors, pulleys, name, the
+/// trajectory's markers, a platform's attachments) and the series
+/// (reference path, tension scale). Throws if the anchor count differs from
+/// the number of t<i>_N columns, or if the scene has a platform and the
+/// series no orientation columns, or the other way round.
+SceneContext makeSceneContext(const runfiles::SceneFile& scene, const TimeSeries& series);
 
 /// The scene at time t_s: continuous columns interpolated linearly between
 /// rows, slack flags from the nearest row, traced path = all rows up to t_s
