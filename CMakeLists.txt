@@ -72,8 +72,27 @@ target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 # The files of a run folder and of a sweep folder (their columns, figures
 # and the scene), written by the program and read by the renderer: one
 # definition for both. Knows nothing of the library's objects.
+# The paper's cases (scenarios/paper/paper.json and its four scenario files)
+# are built in, so that the classifier, the report and the tests read one
+# definition wherever the program runs.
+set(CDDR_PAPER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper)
+file(READ ${CDDR_PAPER_DIR}/paper.json CDDR_PAPER_JSON)
+string(JSON CDDR_PAPER_CASES LENGTH "${CDDR_PAPER_JSON}" cases)
+math(EXPR CDDR_PAPER_LAST "${CDDR_PAPER_CASES} - 1")
+set(CDDR_PAPER_SCENARIOS "")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CDDR_PAPER_DIR}/paper.json)
+foreach(i RANGE ${CDDR_PAPER_LAST})
+  string(JSON file GET "${CDDR_PAPER_JSON}" cases ${i} scenario)
+  file(READ ${CDDR_PAPER_DIR}/${file} text)
+  string(APPEND CDDR_PAPER_SCENARIOS "  if (file == \"${file}\") return R\"cddr_yaml(${text})cddr_yaml\";\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CDDR_PAPER_DIR}/${file})
+endforeach()
+configure_file(scenarios/loader/paper_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_texts.cpp @ONLY)
+
 add_library(cddr_runfiles scenarios/loader/run_files.cpp scenarios/loader/scene_file.cpp
-  scenarios/loader/sweep_table.cpp scenarios/loader/scenario_text.cpp)
+  scenarios/loader/sweep_table.cpp scenarios/loader/scenario_text.cpp scenarios/loader/paper.cpp
+  scenarios/loader/workspace_file.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_texts.cpp)
 target_include_directories(cddr_runfiles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
 target_link_libraries(cddr_runfiles PUBLIC Eigen3::Eigen cddr_geometry yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runfiles PRIVATE -Wall -Wextra)
@@ -112,10 +131,17 @@ add_subdirectory(render)
 # The program does not link cddr_render: it dlopens cddr_render_module when
 # it renders (scenarios/runner/render_module.cpp), so a --no-render run does
 # not load OSMesa (-> LLVM) and libav* (~0.15 s of start-up each time).
-add_executable(cddr scenarios/runner/main.cpp scenarios/runner/render_module.cpp)
-target_link_libraries(cddr PRIVATE cddr_runner cddr_render_api CLI11::CLI11 ${CMAKE_DL_LIBS} cddr_program_allocator)
-target_compile_definitions(cddr PRIVATE CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
-add_dependencies(cddr cddr_render_module)
+# The subcommands (one file each), a library so that tests run the program
+# in-process; main.cpp is only its entry point.
+add_library(cddr_cli scenarios/runner/cli.cpp scenarios/runner/console.cpp scenarios/runner/command_run.cpp
+  scenarios/runner/command_check.cpp scenarios/runner/command_workspace.cpp scenarios/runner/command_sweep.cpp
+  scenarios/runner/render_module.cpp)
+target_link_libraries(cddr_cli PUBLIC cddr_runner cddr_render_api CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_compile_definitions(cddr_cli PRIVATE CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
+target_compile_options(cddr_cli PRIVATE -Wall -Wextra)
+add_dependencies(cddr_cli cddr_render_module)
+add_executable(cddr scenarios/runner/main.cpp)
+target_link_libraries(cddr PRIVATE cddr_cli cddr_program_allocator)
 # The program is build/cddr, whatever the generator. Installed, it keeps the
 # run-time path to libraries outside the system's folders: a Simbody from
 # CDDR_SIMBODY_PREFIX (built with NDEBUG) must not be swapped for Debian's at

@@ -19,6 +19,7 @@ add_library(cddr_render
   src/png_io.cpp
   src/video.cpp
   src/plots.cpp
+  src/workspace_plots.cpp
   src/report.cpp
   src/sweep_report.cpp
   src/render.cpp

@@ -33,7 +33,7 @@ cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
 cddr_test(test_preflight  SOURCES test_preflight.cpp  LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
 cddr_test(test_path_files SOURCES test_path_files.cpp LIBS cddr_scenario cddr::plugin GTest::gmock)
-cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_runner cddr_render nlohmann_json::nlohmann_json GTest::gmock)
+cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_cli cddr_runner cddr_render nlohmann_json::nlohmann_json GTest::gmock)
 # The CLI tests run the program itself.
 target_compile_definitions(test_runner PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
   CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")

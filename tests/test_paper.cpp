@@ -6,12 +6,14 @@
 // The paper's cases use Ipopt; these tests use the exact allocator on the
 // same problem (test_allocator holds the two to 1e-6 N of each other) to keep
 // the suite fast.
+#include "paper.hpp"
 #include "run.hpp"
 
 #include <cddr/robot.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -51,7 +53,7 @@ const char* kPlants[] = {"reduced", "simbody"};
 // read generously, still far from the ratio 1 of no effect. Measured: 3.3
 // (3 cables) and 2.5 (4 cables) on both plants.
 TEST(Paper, FeedforwardCutsThePeakError) {
-  constexpr double kMinRatio = 1.5;
+  const double kMinRatio = runfiles::paperData().feedforward_ratio_min;  // paper.json: 1.5
   for (const char* plant : kPlants)
     for (int n : {3, 4}) {
       const double with = paperRun(n, true, plant).summary.peak_error_m;
@@ -89,15 +91,21 @@ TEST(Paper, PeakErrorComesAfterTheHalfwayPoint) {
 }
 
 // "Without feedforward the peak errors were approximately +-4 cm" (3 cables,
-// Fig. 8). The band [3, 5] cm is what "approximately 4 cm" read off a plot
-// allows. Here the magnitude |e| peaks at 40.5 mm; per axis the peak is
-// 29.8 mm (e_x and e_y peak at different times), so the band is asserted on
-// |e|. (With feedforward the paper reads ~2 cm; this model gives 12 mm, see
-// the README's reproduction table.)
+// Fig. 8): the larger per-axis peak within the band of paper.json (the
+// comparison report's criterion), 29.8 mm against [28, 52] mm. The
+// magnitude |e| peaks at 40.5 mm: e_x and e_y peak at different times.
+// (With feedforward the paper reads ~2 cm; this model gives 9 mm per axis,
+// 12 mm in |e|: the README's reproduction table says so, and the report
+// shows that statement as differing.)
 TEST(Paper, ThreeCablePeakErrorWithoutFeedforwardIsAboutFourCentimetres) {
+  const runfiles::PaperData& paper = runfiles::paperData();
+  const runfiles::PaperCase* c = paper.find(3, false);
+  ASSERT_NE(c, nullptr);
   const auto& s = paperRun(3, false, "reduced").summary;
-  EXPECT_GE(s.peak_error_m, 0.030) << "peak |e| " << s.peak_error_m << " m, band [0.03, 0.05] m";
-  EXPECT_LE(s.peak_error_m, 0.050) << "peak |e| " << s.peak_error_m << " m, band [0.03, 0.05] m";
+  const double peak = std::max(s.peak_error_x_m, s.peak_error_y_m);
+  EXPECT_NEAR(peak, c->peak_error_m, paper.peak_error_band * c->peak_error_m)
+      << "larger per-axis peak " << peak << " m; paper " << c->peak_error_m << " m, band +-"
+      << 100 * paper.peak_error_band << " %";
 }
 
 // "All three cable tensions dip below zero in Fig. 9c ... Note that all

@@ -1,7 +1,9 @@
 // The runner (scenarios/runner/run.hpp) and the program build/cddr: the
 // summary's figures from a known time series, the files a run writes,
 // determinism, and exit codes with messages for rejected input.
+#include "commands.hpp"
 #include "describe.hpp"
+#include "path_files.hpp"
 #include "run.hpp"
 #include "scenario_schema.hpp"
 
@@ -1235,6 +1237,37 @@ TEST(Runner, EveryPathScenarioRunsOnTheReducedPlantToo) {
     const auto run = runner::runScenario(s);
     EXPECT_TRUE(run.summary.completed) << e.path() << ": " << run.summary.failure;
     EXPECT_LT(run.summary.peak_error_m, 0.020) << e.path();
+  }
+}
+
+}  // namespace
+}  // namespace cddr
+
+namespace cddr {
+namespace {
+
+/// `cddr ARGS` in this process (cli::main, the program's own entry point).
+int runInProcess(std::vector<std::string> args) {
+  args.insert(args.begin(), "cddr");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  return cli::main(static_cast<int>(argv.size()), argv.data());
+}
+
+TEST(NothingTwice, ARunReadsItsPathFileOnceAndBuildsOneController) {
+  // Loading builds the model, and the pre-flight, the run and the scene all
+  // use it: one read of the path file and one controller per `cddr run`
+  // (the pre-flight's ideal-sensing variants share its robot and
+  // trajectory). Counted for a CSV path and a G-code program.
+  for (const char* file : {"scenarios/paths/spiral_csv.yaml", "scenarios/paths/letter_d.yaml"}) {
+    const fs::path out = freshDir("nothing_twice");
+    const long reads = scenario::pathFileReads(), builds = scenario::controllersBuilt();
+    const int rc = runInProcess({"run", sourceDir() + "/" + file, "--out", out.string(), "--no-render", "--quiet",
+                                 "--set", "simulation.duration=0.05"});
+    EXPECT_EQ(rc, 0) << file;
+    EXPECT_EQ(scenario::pathFileReads() - reads, 1) << file << ": path file reads in one run";
+    EXPECT_EQ(scenario::controllersBuilt() - builds, 1) << file << ": controllers built in one run";
+    fs::remove_all(out);
   }
 }
 

@@ -1,5 +1,7 @@
 // Scenario loading: defaults, every key, round trip, strict rejections (each
 // message must name origin, line, key and value), anchor polygons, overrides.
+#include "describe.hpp"
+#include "paper.hpp"
 #include "scenario.hpp"
 #include "scenario_schema.hpp"
 #include "scenario_text.hpp"
@@ -1981,6 +1983,32 @@ TEST(ScenarioPaths, APlatformFollowsASequence) {
               "  platform: {inertia: 0.05, attachments: [[-0.15, -0.1], [0.15, -0.1], [0.15, 0.1], [-0.15, 0.1]]}\n"
               "trajectory:\n  type: sequence\n  segments:\n    - {type: lines, points: [[0, 0], [0.2, 0]]}\n",
               {"controller.kp: a platform needs one gain per axis"});
+}
+
+}  // namespace
+}  // namespace cddr::scenario
+
+namespace cddr::scenario {
+namespace {
+
+TEST(PaperCases, EachShippedPaperScenarioIsItsOwnCaseAndAChangedKeyIsNot) {
+  // scenarios/paper/paper.json names the paper's four scenario files: each,
+  // loaded as a user would, is classified as that case (its figure); a key
+  // outside `may_differ` changed makes it another robot, and one inside
+  // does not.
+  const runfiles::PaperData& paper = runfiles::paperData();
+  ASSERT_EQ(paper.cases.size(), 4u);
+  for (const runfiles::PaperCase& c : paper.cases) {
+    const std::string file = sourceDir() + "/scenarios/paper/" + c.scenario;
+    const auto pc = paperCase(load(file));
+    EXPECT_TRUE(pc.is) << c.scenario << ": " << ::testing::PrintToString(pc.mismatches);
+    EXPECT_THAT(pc.name, HasSubstr(c.figure)) << c.scenario;
+    const auto heavier = paperCase(load(file, {keys::robot::mass + "=1.5"}));
+    EXPECT_FALSE(heavier.is) << c.scenario;
+    EXPECT_THAT(::testing::PrintToString(heavier.mismatches), HasSubstr(keys::robot::mass + " = 1.5"));
+    EXPECT_TRUE(paper.mayDiffer(keys::simulation::model));
+    EXPECT_TRUE(paperCase(load(file, {keys::simulation::model + "=reduced"})).is) << c.scenario;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // scenario's robot, and the companion paper's claim that the whole base
 // polygon of a regular CDDR is in its statics workspace when tensions are
 // unbounded above.
+#include "workspace_file.hpp"
 #include "workspace_map.hpp"
 
 #include <cddr/render/plots.hpp>
@@ -46,9 +47,7 @@ TEST(WorkspaceMap, WholeBasePolygonIsFeasibleWithUnboundedTensions) {
     int rows = -1;
     while (std::getline(csv, line)) ++rows;
     EXPECT_EQ(rows, 41 * 41);
-    std::vector<std::array<double, 2>> anchors;
-    for (const Vec2& a : paper(n).scenario.robot.anchors_m) anchors.push_back({a.x(), a.y()});
-    const auto png = render::writeWorkspacePlot(dir.string(), anchors, "test");
+    const auto png = render::writeWorkspacePlots(dir.string()).at(0);
     EXPECT_GT(fs::file_size(png), 1000u);
     fs::remove_all(dir);
   }
@@ -169,7 +168,7 @@ TEST(WorkspaceMap, APlatformGetsBothTensionCasesWithTheirOrientationRanges) {
   EXPECT_LT(r.maps[0].fraction, r.maps[1].fraction) << "premise: T_max = 60 N matters";
   EXPECT_LE(r.maps[0].range_mean_deg, r.maps[1].range_mean_deg + tol_deg);
 
-  const auto pngs = runner::writePlatformWorkspacePlots(s.scenario, r, dir.string());
+  const auto pngs = render::writeWorkspacePlots(dir.string());
   ASSERT_EQ(pngs.size(), 4u);
   EXPECT_EQ(fs::path(pngs[0]).filename(), "workspace_bounded.png");
   EXPECT_EQ(fs::path(pngs[1]).filename(), "orientation_range_bounded.png");
@@ -240,7 +239,8 @@ TEST(WorkspaceMap, PlatformOptionsAreRefusedForAPointMass) {
     EXPECT_NE(m.find(o + " applies to a rigid platform"), std::string::npos) << m;
     EXPECT_NE(m.find("point mass"), std::string::npos) << m;
   }
-  // Without them a point mass writes today's file, and only it.
+  // Without them a point mass writes its map and the summary the renderer
+  // draws it from, and no platform file.
   const fs::path dir = fs::temp_directory_path() / ("cddr_ws_point_" + std::to_string(::getpid()));
   runner::WorkspaceRequest req;
   req.grid = 5;
@@ -248,7 +248,11 @@ TEST(WorkspaceMap, PlatformOptionsAreRefusedForAPointMass) {
   EXPECT_FALSE(r.platform);
   EXPECT_TRUE(r.maps.empty());
   EXPECT_EQ(csvRows(r.csv_path).front(), "x_m,y_m,inside,feasible,forces_feasible");
-  EXPECT_FALSE(fs::exists(dir / "workspace_summary.json"));
+  const auto summary = runfiles::loadWorkspace((dir / runfiles::kWorkspaceSummary).string());
+  EXPECT_FALSE(summary.platform);
+  ASSERT_EQ(summary.maps.size(), 1u);
+  EXPECT_EQ(summary.maps[0].csv, "workspace.csv");
+  EXPECT_EQ(summary.maps[0].feasible, r.feasible);
   EXPECT_FALSE(fs::exists(dir / "workspace_unbounded.csv"));
   fs::remove_all(dir);
   // A platform whose attachments are all at its centre exerts no moment.

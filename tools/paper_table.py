@@ -5,21 +5,20 @@ the README's reproduction table (markdown). Standard library only.
     tools/paper_table.py [--cddr build/cddr] [--out out/paper]
 """
 import argparse
+import json
 import os
 import sys
 
 from cddr_runs import run_summary
 
-CASES = [("three_cable_no_feedforward", "3 cables, no feedforward"),
-         ("three_cable_feedforward", "3 cables, feedforward"),
-         ("four_cable_no_feedforward", "4 cables, no feedforward"),
-         ("four_cable_feedforward", "4 cables, feedforward")]
-PAPER = {
-    "three_cable_no_feedforward": "peak ~±4 cm after halfway (Fig. 8)",
-    "three_cable_feedforward": "peak ~±2 cm after halfway, ~0 at the end; all 3 tensions dip below 0; torques > 0 (Figs. 9a-d)",
-    "four_cable_no_feedforward": "worse than 3 cables (Fig. 10)",
-    "four_cable_feedforward": "worse than 3 cables, FF halves error; some tensions < 0; torques > 0 (Figs. 11a-d)",
-}
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# The paper's cases and what it says of each: scenarios/paper/paper.json, the
+# same data the comparison report and test_paper use.
+with open(os.path.join(ROOT, "scenarios", "paper", "paper.json"), encoding="utf-8") as f:
+    PAPER_DATA = json.load(f)
+CASES = [(c["scenario"][:-len(".yaml")],
+          f"{c['cables']} cables, {'feedforward' if c['feedforward'] else 'no feedforward'}",
+          f"{c['paper']} ({c['figure']})") for c in PAPER_DATA["cases"]]
 
 
 def run(cddr, scenario, reading, plant, out):
@@ -42,16 +41,16 @@ def main():
     ap.add_argument("--cddr", default="build/cddr")
     ap.add_argument("--out", default="out/paper")
     a = ap.parse_args()
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    root = ROOT
     print("| case | paper | reading | reduced model (eq. 11) | Simbody model |")
     print("|---|---|---|---|---|")
-    for name, label in CASES:
+    for name, label, says in CASES:
         for reading in ("force", "torque"):
             path = os.path.join(root, "scenarios", "paper",
                                 f"{name}.yaml" if reading == "force" else f"torque/{name}_torque.yaml")
             red = run(a.cddr, path, reading, "reduced", a.out)
             sim = run(a.cddr, path, reading, "simbody", a.out)
-            paper = PAPER[name] if reading == "force" else "″"
+            paper = says if reading == "force" else "″"
             print(f"| {label} | {paper} | {reading} | {cell(red)} | {cell(sim)} |")
             sys.stdout.flush()
 

@@ -11,7 +11,7 @@ const cddr::render::ModuleV1 kModule = {
     cddr::render::kModuleAbiVersion,
     cddr::render::kModuleLayout,
     &cddr::render::renderRun,
-    &cddr::render::writeWorkspacePlot,
+    &cddr::render::writeWorkspacePlots,
     &cddr::render::writeComparisonReport,
     &cddr::render::writeSweepReport,
 };

@@ -6,6 +6,7 @@
 #include "cddr/render/plots.hpp"
 #include "cddr/render/timeseries.hpp"
 
+#include "paper.hpp"
 #include "run_files.hpp"
 #include "scene_file.hpp"
 
@@ -295,24 +296,6 @@ std::string writeRunReport(const std::string& run_dir) {
 
 namespace {
 
-const char* kPaperCaseRule =
-    "A run is one of the paper's cases (Section 5) when its resolved scenario has: the regular triangle of side 1 m "
-    "(3 cables) or the square of side 0.658 m (4 cables), as <code>robot.side</code> or as the same explicit anchors; "
-    "m = 1 kg; J = 0.0008 kg m&sup2;; c = 0.01 N m s; r = 0.05 m; no Coulomb friction; no gravity; no external force; "
-    "rigid cables; the start on the reference; a circle of centre (0, 0), radius 0.2165 m, period 1 s, bang_bang "
-    "profile, 1 revolution from 0&deg;; the pd_feedforward law with K<sub>P</sub> = 2000, K<sub>D</sub> = 10, "
-    "continuous control (rate_hz 0), static allocation, no torque limits, ideal encoders and exact rates; "
-    "tensions from 1 N with no maximum; 1 s simulated. Floating values match within 1e-9 relative "
-    "(1e-12 absolute where the paper's value is 0; anchors within 1e-9 &times; the side). "
-    "<b>May differ</b>, since they leave the paper's setup as it is: <code>controller.feedforward</code> (it tells the "
-    "cases apart), <code>controller.virtual_input</code> (force or torque reading of eq. 14; runs are paired only "
-    "with runs of the same reading), <code>simulation.model</code> (plant) and <code>simulation.accuracy</code>, "
-    "<code>allocator.method</code> and <code>allocator.ipopt_seed_from_exact</code>, <code>allocator.anchor_per_step</code>, everything under "
-    "<code>output</code> (sample rate, video), <code>name</code>, <code>description</code>, and keys without effect "
-    "here: <code>robot.cable.stiffness_EA</code> and <code>damping</code> (rigid cables), "
-    "<code>robot.pulley.coulomb_speed</code> (no Coulomb friction), <code>controller.noise_seed</code> (no noise). "
-    "Runs that did not complete are left out of the verdicts.";
-
 using PaperCase = runfiles::SceneFile::PaperCase;
 
 /// The paper-case cell: its name, or why not (the first three reasons).
@@ -521,6 +504,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
     }
 
   // The paper's statements (Section 5) against the paper-case runs.
+  const runfiles::PaperData& claims = runfiles::paperData();
   auto cm = [](double m) { return num(100 * m, "%.2f") + " cm"; };
   auto reading = [](const Run& r) { return r.torqueReading() ? std::string(" (torque reading)") : std::string(); };
   auto find = [&](int n, bool ff) {
@@ -537,15 +521,19 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
   auto pair = [](const Run& a, const Run& b) { return " <span class=\"na\">(" + esc(a.label) + " / " + esc(b.label) + ")</span>"; };
   struct S { std::string paper; Verdict v; std::string criterion; };
   std::vector<S> st;
-  auto near = [&](int n, bool ff, double paper_m, const std::string& text) {
+  // The paper's peak errors (paper.json), each within its band.
+  for (const runfiles::PaperCase& c : claims.cases) {
+    if (std::isnan(c.peak_error_m)) continue;
     Verdict v{"", -1};
-    for (const Run* r : find(n, ff))
+    for (const Run* r : find(c.cables, c.feedforward))
       v.add(esc(r->label) + ": peak e<sub>x</sub> " + cm(r->sum.peak_error_x_m) + ", e<sub>y</sub> " + cm(r->sum.peak_error_y_m),
-            std::abs(r->peak_m() - paper_m) <= 0.3 * paper_m);
-    st.push_back({text, v, "larger peak of |e<sub>x</sub>|, |e<sub>y</sub>| within &plusmn;30% of " + cm(paper_m)});
-  };
-  near(3, false, 0.04, "3-cable, without feedforward: peak errors approximately &plusmn;4 cm (Fig. 8)");
-  near(3, true, 0.02, "3-cable, with feedforward: peak errors approximately &plusmn;2 cm (Fig. 9a)");
+            std::abs(r->peak_m() - c.peak_error_m) <= claims.peak_error_band * c.peak_error_m);
+    st.push_back({std::to_string(c.cables) + "-cable, " + (c.feedforward ? "with" : "without") + " feedforward: " +
+                      esc(c.paper) + " (" + esc(c.figure) + ")",
+                  v,
+                  "larger peak of |e<sub>x</sub>|, |e<sub>y</sub>| within &plusmn;" + num(100 * claims.peak_error_band, "%.0f") +
+                      "% of " + cm(c.peak_error_m)});
+  }
   {
     Verdict v{"", -1};
     for (const Run* r : paper) {
@@ -563,10 +551,11 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
         if (!a->ff() && b->ff() && a->cables() == b->cables() && comparable(*a, *b)) {
           const double ratio = a->peak_m() / b->peak_m();
           v.add(std::to_string(a->cables()) + "-cable " + esc(a->plant()) + reading(*a) + ": peak without / with = " + num(ratio, "%.2f") + pair(*a, *b),
-                ratio >= 1.5);
+                ratio >= claims.feedforward_ratio_min);
         }
     st.push_back({"The feedforward term cuts the tracking error nearly in half (3- and 4-cable)", v,
-                  "peak error ratio without/with feedforward &ge; 1.5 (same cables, plant, reading)"});
+                  "peak error ratio without/with feedforward &ge; " + num(claims.feedforward_ratio_min, "%g") +
+                      " (same cables, plant, reading)"});
   }
   {
     Verdict v{"", -1};
@@ -633,7 +622,7 @@ std::vector<std::string> writeComparisonReport(const std::string& out_dir, const
     if (!paper_incomplete.empty()) h << "; " << paper_incomplete.size() << " paper-case run(s) did not complete and are left out";
     h << "); see &ldquo;paper case&rdquo; in the summary figures.</p>\n";
   }
-  h << "<details><summary>which runs are the paper's cases</summary><p>" << kPaperCaseRule << "</p></details>\n";
+  h << "<details><summary>which runs are the paper's cases</summary><p>" << esc(claims.rule()) << "</p></details>\n";
 
   h << "<h2>Summary figures</h2>\n<table id=\"summary\"><tr><th></th>";
   for (const auto& r : runs) h << runHeader(r, out);

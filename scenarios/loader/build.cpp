@@ -93,7 +93,6 @@ bool Loader::readPathFile(Scenario& s) {
 }
 
 Model Loader::build(Scenario s) {
-  resolveRobot(s);
   if (!readPathFile(s)) flush();
   Model m;
   const std::string robotSection = sectionOf(k::robot::mass), trajectorySection = sectionOf(k::trajectory::type),

@@ -1,6 +1,7 @@
 // The model described for the renderer; see describe.hpp.
 #include "describe.hpp"
 
+#include "paper.hpp"
 #include "scenario_keys.hpp"
 #include "scenario_schema.hpp"
 #include "scenario_text.hpp"
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 namespace cddr::scenario {
 namespace {
@@ -194,116 +196,83 @@ runfiles::SceneFile::Limits limitsOf(const TrajectorySpec& t) {
   return l;
 }
 
-// ---------------------------------------------------------------------------
-// Which runs are the paper's cases, key by key against the setup of the
-// paper's Section 5.
-
-/// Relative tolerance of a floating parameter against the paper's value:
-/// scenario.yaml holds the shortest text that reads back exactly, so any
-/// deliberate change is far larger, and 1e-9 still forgives a hand-written
-/// value rounded at the tenth digit.
-constexpr double kPaperRelTol = 1e-9;
-/// Absolute tolerance where the paper's value is zero (gravity in m/s^2,
-/// external force in N, Coulomb torque in N m, encoder noise in rad).
-constexpr double kPaperZeroTol = 1e-12;
-
-bool matchesPaper(double v, double paper) {
-  if (std::isinf(paper)) return v == paper;
-  if (paper == 0) return std::abs(v) <= kPaperZeroTol;
-  return std::abs(v - paper) <= kPaperRelTol * std::abs(paper);
-}
-
 }  // namespace
 
 runfiles::SceneFile::PaperCase paperCase(const Model& m) {
-  runfiles::SceneFile::PaperCase pc;
+  // Against the paper's case of the same cables and feedforward
+  // (paper.json), key by key through the schema: a number within the data's
+  // tolerances, anything else as the resolved file writes it; the anchors
+  // as points (a regular polygon or the same explicit list).
+  const runfiles::PaperData& paper = runfiles::paperData();
   const Scenario& s = m.scenario;
+  runfiles::SceneFile::PaperCase pc;
   auto& mm = pc.mismatches;
-  // Enough digits to show any difference beyond kPaperRelTol.
+  const int n = static_cast<int>(s.robot.anchors_m.size());
+  const runfiles::PaperCase* c = paper.find(n, s.controller.feedforward);
+  if (!c) {
+    mm.push_back(k::robot::cables + " = " + std::to_string(n) + " (paper: 3 or 4)");
+    return pc;
+  }
+  static const std::map<std::string, Scenario> loaded = [&paper] {  // the paper's scenarios, loaded once
+    std::map<std::string, Scenario> all;
+    for (const runfiles::PaperCase& pcase : paper.cases)
+      all.emplace(pcase.scenario, parseValues(pcase.yaml, pcase.scenario));
+    return all;
+  }();
+  const Scenario& p = loaded.at(c->scenario);
+  auto same = [&](double v, double want) {
+    if (std::isinf(want) || std::isnan(want)) return v == want || (std::isnan(v) && std::isnan(want));
+    if (want == 0) return std::abs(v) <= paper.same_absolute;
+    return std::abs(v - want) <= paper.same_relative * std::abs(want);
+  };
+  // Enough digits to show any difference beyond same_relative.
   auto f = [](double v) {
     char b[64];
     std::snprintf(b, sizeof b, "%.12g", v);
     return std::string(b);
   };
-  auto fp = [&](const Vec2& p) { return "(" + f(p[0]) + ", " + f(p[1]) + ")"; };
-  auto real = [&](const std::string& key, double v, double paper, const std::string& unit) {
-    if (!matchesPaper(v, paper)) mm.push_back(key + " = " + f(v) + " (paper: " + f(paper) + unit + ")");
-  };
-  auto pt2 = [&](const std::string& key, const Vec2& v, const Vec2& paper, const std::string& unit) {
-    if (!matchesPaper(v[0], paper[0]) || !matchesPaper(v[1], paper[1]))
-      mm.push_back(key + " = " + fp(v) + " (paper: " + fp(paper) + unit + ")");
-  };
-  auto same = [&](const std::string& key, const std::string& v, const std::string& paper) {
-    if (v != paper) mm.push_back(key + " = " + v + " (paper: " + paper + ")");
-  };
-  const RobotParams& r = s.robot;
-  const int n = static_cast<int>(r.anchors_m.size());
-  if (n != 3 && n != 4) {
-    mm.push_back(k::robot::cables + " = " + std::to_string(n) + " (paper: 3 or 4)");
-  } else {
-    const double side = n == 3 ? 1.0 : 0.658;
-    const std::vector<Vec2> pa = regularPolygonAnchors(n, side);
-    bool equal = true;
-    for (int i = 0; i < n; ++i) equal = equal && (r.anchors_m[i] - pa[i]).lpNorm<Eigen::Infinity>() <= kPaperRelTol * side;
-    const std::string shape = n == 3 ? "the regular triangle of side 1 m" : "the square of side 0.658 m";
-    if (!equal)
-      mm.push_back(s.frame.anchors_m.empty() ? k::robot::side + " = " + f(s.frame.side_m) + " m (paper, " +
-                                                   std::to_string(n) + " cables: " + f(side) + " m)"
-                                             : k::robot::anchors + " are not " + shape);
+  for (const schema::Field& field : schema::fields()) {
+    if (paper.mayDiffer(field.path)) continue;
+    // (A gain's unit depends on the reading: left out.)
+    const std::string unit = field.unit.empty() || field.kind == schema::Kind::Gains ? "" : " " + field.unit;
+    const bool numbers = field.kind == schema::Kind::Number ||
+                         (field.kind == schema::Kind::Gains && field.numbers.get(s).empty() && field.numbers.get(p).empty());
+    if (numbers) {
+      if (!same(field.number.get(s), field.number.get(p)))
+        mm.push_back(field.path + " = " + f(field.number.get(s)) + " (paper: " + f(field.number.get(p)) + unit + ")");
+    } else if (field.kind == schema::Kind::Point) {
+      const Vec2 v = field.point.get(s), w = field.point.get(p);
+      if (!same(v[0], w[0]) || !same(v[1], w[1]))
+        mm.push_back(field.path + " = (" + f(v[0]) + ", " + f(v[1]) + ") (paper: (" + f(w[0]) + ", " + f(w[1]) + ")" +
+                     unit + ")");
+    } else {
+      const std::string v = schema::yamlValue(field, s), w = schema::yamlValue(field, p);
+      if (v != w) mm.push_back(field.path + " = " + v + " (paper: " + w + ")");
+    }
   }
-  real(k::robot::mass, r.mass_kg, 1.0, " kg");
-  pt2(k::robot::gravity, r.gravity_mps2, Vec2::Zero(), " m/s²");
-  pt2(k::robot::external_force, r.external_force_N, Vec2::Zero(), " N");
-  real(k::robot::pulley::radius, s.pulley.radius_m, 0.05, " m");
-  real(k::robot::pulley::inertia, s.pulley.inertia_kgm2, 0.0008, " kg m²");
-  real(k::robot::pulley::damping, s.pulley.damping_Nms, 0.01, " N m s");
-  real(k::robot::pulley::coulomb, s.pulley.coulomb_Nm, 0.0, " N m");
-  same(k::robot::cable::model, name(cableModels(), k::robot::cable::model, s.plant.simbody.cable.model),
-       name(cableModels(), k::robot::cable::model, CableModel::Rigid));
-
-  const TrajectorySpec& t = s.trajectory;
-  same(k::trajectory::type, name(trajectoryTypes(), k::trajectory::type, t.type),
-       name(trajectoryTypes(), k::trajectory::type, TrajectoryType::Circle));
-  pt2(k::trajectory::center, t.circle.center_m, Vec2::Zero(), " m");
-  real(k::trajectory::radius, t.circle.radius_m, 0.2165, " m");
-  real(k::trajectory::period, t.circle.period_s, 1.0, " s");
-  same(k::trajectory::profile, name(circleProfiles(), k::trajectory::profile, t.circle.profile),
-       name(circleProfiles(), k::trajectory::profile, CircleProfile::BangBang));
-  real(k::trajectory::start_angle_deg, text::degreesFromRadians(t.circle.start_angle_rad), 0.0, "°");
-  real(k::trajectory::revolutions, t.circle.revolutions, 1.0, "");
+  const double side = p.frame.side_m;
+  bool anchors = true;
+  for (int i = 0; i < n; ++i)
+    anchors = anchors && (s.robot.anchors_m[i] - p.robot.anchors_m[i]).lpNorm<Eigen::Infinity>() <=
+                             paper.same_relative * side;
+  if (!anchors)
+    mm.push_back(s.frame.anchors_m.empty()
+                     ? k::robot::side + " = " + f(s.frame.side_m) + " m (paper, " + std::to_string(n) +
+                           " cables: " + f(side) + " m)"
+                     : k::robot::anchors + " are not the regular " + std::to_string(n) + "-gon of side " + f(side) +
+                           " m");
   // The paper starts on the reference: no initial position, or the circle's start.
   const Vec2& X0 = s.simulation.initial_position_m;
-  if (!(std::isnan(X0[0]) && std::isnan(X0[1])))
-    pt2(k::robot::initial_position, X0, Vec2(0.2165, 0.0), " m, the circle's start");
-
-  const ControllerParams& c = s.controller;
-  same(k::controller::law, name(controlLaws(), k::controller::law, c.law),
-       name(controlLaws(), k::controller::law, ControlLaw::PdFeedforward));
-  real(k::controller::kp, c.kp, 2000.0, "");
-  real(k::controller::kd, c.kd, 10.0, "");
-  real(k::controller::rate_hz, c.rate_hz, 0.0, ", continuous");
-  same(k::controller::allocation, name(allocations(), k::controller::allocation, c.allocation),
-       name(allocations(), k::controller::allocation, Allocation::Static));
-  real(k::controller::tau_min, c.tau_min_Nm, -std::numeric_limits<double>::infinity(), " N m");
-  real(k::controller::tau_max, c.tau_max_Nm, std::numeric_limits<double>::infinity(), " N m");
-  if (c.encoder_counts_per_rev != 0)
-    mm.push_back(k::controller::encoder_counts + " = " + std::to_string(c.encoder_counts_per_rev) + " (paper: 0, ideal)");
-  real(k::controller::encoder_noise, c.encoder_noise_rad, 0.0, " rad");
-  same(k::controller::rate_measurement, name(rateMeasurements(), k::controller::rate_measurement, c.rate_measurement),
-       name(rateMeasurements(), k::controller::rate_measurement, RateMeasurement::Exact));
-
-  real(k::allocator::min_tension, s.allocator.limits.min_N, 1.0, " N");
-  real(k::allocator::max_tension, s.allocator.limits.max_N, std::numeric_limits<double>::infinity(), " N");
-  real(k::simulation::duration, s.simulation.duration_s, 1.0, " s");
-
+  const Vec2 start = m.trajectory->at(0).X;
+  if (!std::isnan(X0[0]) && !(same(X0[0], start[0]) && same(X0[1], start[1])))
+    mm.push_back(k::robot::initial_position + " = (" + f(X0[0]) + ", " + f(X0[1]) + ") m (paper: the circle's start)");
   pc.is = mm.empty();
-  if (pc.is) {
-    const char* fig = n == 3 ? (c.feedforward ? "Fig. 9" : "Fig. 8") : (c.feedforward ? "Fig. 11" : "Fig. 10");
-    pc.name = std::to_string(n) + "-cable, " + (c.feedforward ? "feedforward" : "no feedforward") + " (" + fig + ")" +
-              (c.virtual_input == VirtualInput::Force
+  if (pc.is)
+    pc.name = std::to_string(n) + "-cable, " + (c->feedforward ? "feedforward" : "no feedforward") + " (" + c->figure +
+              ")" +
+              (s.controller.virtual_input == VirtualInput::Force
                    ? ""
-                   : ", " + name(virtualInputs(), k::controller::virtual_input, c.virtual_input) + " reading");
-  }
+                   : ", " + name(virtualInputs(), k::controller::virtual_input, s.controller.virtual_input) + " reading");
   return pc;
 }
 

@@ -54,6 +54,8 @@ class Loader {
 
   /// Phases 0-4 on a scenario text.
   Model run(const std::string& text, const std::vector<std::string>& overrides);
+  /// Phases 0-3 on a scenario text, the robot resolved (parseValues).
+  Scenario runValues(const std::string& text, const std::vector<std::string>& overrides);
   /// Phases 1-3 on a tree already parsed (a piece of trajectory.segments
   /// with the robot of its scenario).
   Scenario runOn(const YAML::Node& root);

@@ -81,6 +81,10 @@ Scenario Loader::runOn(const YAML::Node& root) {
 }
 
 Model Loader::run(const std::string& text, const std::vector<std::string>& overrides) {
+  return build(runValues(text, overrides));
+}
+
+Scenario Loader::runValues(const std::string& text, const std::vector<std::string>& overrides) {
   parse(text);
   for (const std::string& o : overrides) applyOverride(o);
   if (root_.IsDefined() && !root_.IsNull() && !root_.IsMap())
@@ -91,7 +95,8 @@ Model Loader::run(const std::string& text, const std::vector<std::string>& overr
   flush();  // every override, structure and value error, in one message
   checkRelations(s);
   flush();
-  return build(std::move(s));
+  resolveRobot(s);
+  return s;
 }
 
 // ---------------------------------------------------------------- messages
@@ -774,6 +779,11 @@ Model parse(const std::string& yaml_text, const std::string& origin, const std::
   } catch (const std::exception& e) {
     throw ScenarioError(shownOrigin + ": internal error while reading the scenario (" + printable(e.what(), 200) + ")");
   }
+}
+
+Scenario parseValues(const std::string& yaml_text, const std::string& origin,
+                     const std::vector<std::string>& overrides) {
+  return Loader(origin).runValues(yaml_text, overrides);
 }
 
 std::string keyPathProblem(const std::string& key_path) {

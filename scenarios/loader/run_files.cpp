@@ -1,6 +1,7 @@
 #include "run_files.hpp"
 
 #include "scene_file.hpp"
+#include "scenario_keys.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -261,7 +262,8 @@ const std::vector<SummaryNumber>& summaryNumbers() {
     real("peak_tension_rate_Nps", "N/s", "largest tension rate over the cables (between consecutive samples)",
          &Summary::peak_tension_rate_Nps);
     n.push_back({"control_evaluations", "",
-                 "controller evaluations (with allocator.anchor_per_step on the Simbody plant, one more per "
+                 "controller evaluations (with " + scenario::keys::allocator::anchor_per_step +
+                     " on the Simbody plant, one more per "
                  "integrator step unless the step's start had a full allocation)",
                  nullptr, nullptr, &Summary::control_evaluations});
     n.push_back({"continued_allocations", "",

@@ -133,6 +133,12 @@ Model load(const std::string& path, const std::vector<std::string>& overrides = 
 Model parse(const std::string& yaml_text, const std::string& origin,
             const std::vector<std::string>& overrides = {});
 
+/// The checked, resolved values of a scenario text without the model built
+/// (no controller, no path file read, the reference not sampled): for
+/// callers that compare scenarios, such as the paper-case classifier.
+Scenario parseValues(const std::string& yaml_text, const std::string& origin,
+                     const std::vector<std::string>& overrides = {});
+
 /// Why `key_path` ("controller.kp") is not a key of a scenario, as the
 /// message of a bad `--set` path ("unknown key `controller.kpp` (did you
 /// mean `controller.kp`?)"), or "" when it is one (a value or a section).

@@ -298,7 +298,7 @@ std::vector<Field> table() {
   t.push_back(number(k::robot::cable::damping, member(CDDR_AT(double, plant.simbody.cable.damping_Nspm)), "N s/m",
                      "axial damping (elastic cables)", "≥ 0", nonNegative()));
   t.push_back(number(k::robot::platform::inertia, member(CDDR_AT(double, platform.inertia_kgm2)), "kg m²",
-                     "the platform's rotational inertia `I_G` about its centre of mass (its mass is `robot.mass`)",
+                     "the platform's rotational inertia `I_G` about its centre of mass (its mass is `" + k::robot::mass + "`)",
                      "≥ 0; > 0 with `attachments`", nonNegative()));
   {
     Field f = points(k::robot::platform::attachments, member(CDDR_AT(std::vector<Vec2>, platform.attachments_m)), "m",
@@ -460,11 +460,12 @@ std::vector<Field> table() {
                      CDDR_AT(RateMeasurement, controller.rate_measurement)));
   {
     Field f = boolean(k::controller::gravity_compensation, member(CDDR_AT(bool, controller.gravity_compensation)),
-                      "add `−m g − F_ext` (`robot.gravity`, `robot.external_force`) to the cable wrench the "
+                      "add `−m g − F_ext` (`" + k::robot::gravity + "`, `" + k::robot::external_force +
+                          "`) to the cable wrench the "
                       "allocator must produce, so the cables hold the constant load and the PD term is left with "
                       "the tracking");
-    f.default_doc = "`true` if `robot.gravity` or `robot.external_force` is non-zero, else `false` (a note says so "
-                    "when it is `true` by default)";
+    f.default_doc = "`true` if `" + k::robot::gravity + "` or `" + k::robot::external_force +
+                    "` is non-zero, else `false` (a note says so when it is `true` by default)";
     f.resolve_absent = gravityCompensationDefault;
     t.push_back(f);
   }
@@ -499,7 +500,8 @@ std::vector<Field> table() {
   {
     Field f = number(k::simulation::accuracy, member(CDDR_AT(double, simulation.accuracy)), "",
                      "integrator relative accuracy", "in (0, 1e-2]", leftOpen(0, kMaxAccuracy, "(0, 1e-2]"));
-    f.default_doc = "`1.0e-6`; `1.0e-7` with `robot.cable.model: elastic` (a note says so)";
+    f.default_doc = "`1.0e-6`; `1.0e-7` with `" + k::robot::cable::model + ": " +
+                    choiceName(cableModels(), k::robot::cable::model, CableModel::Elastic) + "` (a note says so)";
     f.resolve_absent = accuracyDefault;
     t.push_back(f);
   }
@@ -512,7 +514,7 @@ std::vector<Field> table() {
   t.push_back(number(k::output::sample_hz, member(CDDR_AT(double, simulation.sample_hz)), "Hz",
                      "rows per second of `timeseries.csv`: a row at every t = k / `sample_hz` from 0 up to "
                      "`duration`, and one at t = `duration`",
-                     "≥ 1 / `simulation.duration` (at least 2 rows on the grid)", positive()));
+                     "≥ 1 / `" + k::simulation::duration + "` (at least 2 rows on the grid)", positive()));
   t.push_back(boolean(k::output::video::enabled, member(CDDR_AT(bool, video.enabled)), "write `video.mp4` (H.264)"));
   t.push_back(number(k::output::video::fps, member(CDDR_AT(double, video.fps)), "Hz",
                      "video frames per second of simulated time", "(0, 240]", leftOpen(0, 240, "(0, 240]")));

@@ -5,6 +5,7 @@
 #include "sweep_file.hpp"
 
 #include "run_files.hpp"
+#include "scenario_keys.hpp"
 #include "scenario_schema.hpp"
 #include "scenario_text.hpp"
 #include "scenario_yaml.hpp"
@@ -338,7 +339,7 @@ class SweepLoader {
       if (!keyPath(k)) continue;
       const scenario::schema::Field* f = scenario::schema::find(k.name);
       if (!f || !(f->kind == scenario::schema::Kind::Number || f->kind == scenario::schema::Kind::Gains)) {
-        fail(k.key.Mark(), k.path, "a random axis needs a key holding one real number (as robot.mass)", "");
+        fail(k.key.Mark(), k.path, "a random axis needs a key holding one real number (as " + scenario::keys::robot::mass + ")", "");
         continue;
       }
       Axis a;

@@ -44,7 +44,7 @@ const render::ModuleV1* tryLoad(const fs::path& path, std::string& why) {
     why = "ABI version " + std::to_string(module->abi_version) + " layout " + std::to_string(module->layout) +
           ", this program needs version " + std::to_string(render::kModuleAbiVersion) + " layout " +
           std::to_string(render::kModuleLayout) + " (module from another build?)";
-  } else if (!module->render_run || !module->write_workspace_plot || !module->write_comparison_report ||
+  } else if (!module->render_run || !module->write_workspace_plots || !module->write_comparison_report ||
              !module->write_sweep_report) {
     why = "incomplete entry table";
   } else {

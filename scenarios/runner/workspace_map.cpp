@@ -4,7 +4,7 @@
 
 #include <cddr/workspace.hpp>
 
-#include <nlohmann/json.hpp>
+#include "workspace_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -106,6 +106,23 @@ PlatformMapFigures platformMap(const Robot& robot, const TensionLimits& limits, 
   return f;
 }
 
+/// The summary's scenario, polygon and request (the maps are the caller's).
+runfiles::WorkspaceFile summaryOf(const scenario::Scenario& s, const WorkspaceMapResult& r, int grid) {
+  runfiles::WorkspaceFile w;
+  w.scenario = s.name;
+  for (const Vec2& a : s.robot.anchors_m) w.anchors_m.push_back({a.x(), a.y()});
+  w.platform = r.platform;
+  w.force_N = r.force_N;
+  w.directions = r.directions;
+  w.grid = grid;
+  w.moment_Nm = r.moment_Nm;
+  w.theta_deg = r.theta_deg;
+  w.theta_max_deg = r.theta_max_deg;
+  w.theta_step_deg = r.theta_step_deg;
+  w.wrenches = r.wrenches;
+  return w;
+}
+
 /// The platform maps of a validated request: "bounded" when max_tension is
 /// finite, then "unbounded"; DIR/workspace_summary.json.
 WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& robot, const WorkspaceRequest& req,
@@ -141,32 +158,28 @@ WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& r
   r.fraction = r.maps.front().fraction;
   r.csv_path = r.maps.front().csv_path;
 
-  nlohmann::ordered_json j;
-  j["scenario"] = s.name;
-  j["request"] = {{"force_N", req.force_N},         {"directions", req.directions},
-                  {"moment_Nm", r.moment_Nm},       {"wrenches", r.wrenches},
-                  {"grid", req.grid},               {"theta_deg", r.theta_deg},
-                  {"theta_max_deg", r.theta_max_deg}, {"theta_step_deg", r.theta_step_deg},
-                  {"bisections", kOrientationBisections}};
-  j["static_load"] = {p.static_load.x(), p.static_load.y(), p.static_load.z()};
+  runfiles::WorkspaceFile w = summaryOf(s, r, req.grid);
+  w.static_load = {p.static_load.x(), p.static_load.y(), p.static_load.z()};
+  w.bisections = kOrientationBisections;
   for (const PlatformMapFigures& f : r.maps) {
-    nlohmann::ordered_json m;
-    m["min_tension_N"] = f.min_tension_N;
-    m["max_tension_N"] = std::isfinite(f.max_tension_N) ? nlohmann::ordered_json(f.max_tension_N) : nullptr;
-    m["inside"] = f.inside;
-    m["pose_inside"] = f.pose_inside;
-    m["feasible"] = f.feasible;
-    m["feasible_fraction"] = f.fraction;
-    m["range_defined"] = f.range_defined;
-    m["range_mean_deg"] = f.range_mean_deg;
-    m["range_median_deg"] = f.range_median_deg;
-    m["range_max_deg"] = f.range_max_deg;
-    m["range_at_theta_max"] = f.range_at_max;
-    m["csv"] = fs::path(f.csv_path).filename().string();
-    j["maps"][f.tensions] = m;
+    runfiles::WorkspaceFile::Map m;
+    m.tensions = f.tensions;
+    m.min_tension_N = f.min_tension_N;
+    m.max_tension_N = f.max_tension_N;
+    m.inside = f.inside;
+    m.pose_inside = f.pose_inside;
+    m.feasible = f.feasible;
+    m.fraction = f.fraction;
+    m.range_defined = f.range_defined;
+    m.range_mean_deg = f.range_mean_deg;
+    m.range_median_deg = f.range_median_deg;
+    m.range_max_deg = f.range_max_deg;
+    m.range_at_max = f.range_at_max;
+    m.csv = fs::path(f.csv_path).filename().string();
+    w.maps.push_back(m);
   }
-  r.summary_path = (fs::path(dir) / "workspace_summary.json").string();
-  writeAtomically(r.summary_path, j.dump(2) + "\n");
+  r.summary_path = (fs::path(dir) / runfiles::kWorkspaceSummary).string();
+  writeAtomically(r.summary_path, runfiles::workspaceJson(w));
   return r;
 }
 
@@ -221,114 +234,23 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const Workspa
     if (!out) throw std::runtime_error("cannot write " + part);
   }
   std::filesystem::rename(part, r.csv_path);
+  r.force_N = request.force_N;
+  r.directions = request.directions;
+  r.wrenches = request.directions;
+  runfiles::WorkspaceFile w = summaryOf(s, r, request.grid);
+  w.static_load = {p.static_load_N.x(), p.static_load_N.y(), 0.0};
+  runfiles::WorkspaceFile::Map m;
+  m.tensions = "bounded";
+  m.min_tension_N = s.allocator.limits.min_N;
+  m.max_tension_N = s.allocator.limits.max_N;
+  m.inside = m.pose_inside = r.inside;
+  m.feasible = r.feasible;
+  m.fraction = r.fraction;
+  m.csv = fs::path(r.csv_path).filename().string();
+  w.maps.push_back(m);
+  r.summary_path = (fs::path(dir) / runfiles::kWorkspaceSummary).string();
+  writeAtomically(r.summary_path, runfiles::workspaceJson(w));
   return r;
-}
-
-// ------------------------------------------------------------ platform plots
-
-namespace {
-
-/// A string for a gnuplot double-quoted literal (noenhanced text; a
-/// newline becomes gnuplot's \n).
-std::string gpQuoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string shellQuoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string tensionText(const PlatformMapFigures& f) {
-  char buf[96];
-  if (std::isfinite(f.max_tension_N)) std::snprintf(buf, sizeof buf, "T in [%g, %g] N", f.min_tension_N, f.max_tension_N);
-  else std::snprintf(buf, sizeof buf, "T >= %g N, no upper limit", f.min_tension_N);
-  return buf;
-}
-
-}  // namespace
-
-std::vector<std::string> writePlatformWorkspacePlots(const scenario::Scenario& s, const WorkspaceMapResult& r,
-                                                     const std::string& dir) {
-  if (!r.platform) throw std::invalid_argument("workspace plots: not a platform's maps");
-  std::ostringstream polygon;  // the base polygon, closed
-  const auto& anchors = s.robot.anchors_m;
-  for (const auto& a : anchors) polygon << a[0] << "," << a[1] << "\n";
-  if (!anchors.empty()) polygon << anchors.front()[0] << "," << anchors.front()[1] << "\n";
-  std::vector<std::string> pngs;
-  std::ostringstream g;
-  g << "# generated by cddr workspace: a platform's wrench-feasible maps\n"
-    << "set terminal pngcairo size 860,600 font 'DejaVu Sans,11' background rgb '#ffffff'\n"
-    << "set datafile separator ','\nset size ratio -1\nset key below\n"
-    << "set xlabel 'x (m)'\nset ylabel 'y (m)'\n"
-    << "$polygon << EOD\n" << polygon.str() << "EOD\n";
-  for (const PlatformMapFigures& f : r.maps) {
-    const std::string csv = fs::path(f.csv_path).filename().string();
-    const std::string map_png = "workspace_" + f.tensions + ".png";
-    const std::string range_png = "orientation_range_" + f.tensions + ".png";
-    char head[400];
-    std::snprintf(head, sizeof head, "%s, %s (%s)\n%g N in %d directions, each with M = +-%g N m", s.name.c_str(),
-                  f.tensions.c_str(), tensionText(f).c_str(), r.force_N, r.directions, r.moment_Nm);
-    char line2[200];
-    std::snprintf(line2, sizeof line2, "theta = %g deg: %.1f %% of the inside points feasible", r.theta_deg,
-                  100 * f.fraction);
-    // Classes: 0 X outside, 1 the platform leaves the frame, 2 some wrench
-    // infeasible, 3 every wrench feasible (inside + pose_inside + feasible).
-    g << "set output '" << map_png << "'\n"
-      << "set title " << gpQuoted(std::string(head) + "\n" + line2) << " noenhanced\n"
-      << "unset colorbox\nset palette defined (0 '#ffffff', 1 '#b0b0b0', 2 '#e4572e', 3 '#4caf50')\n"
-      << "set cbrange [0:3]\n"
-      << "plot '" << csv << "' skip 1 using 1:2:($3 + $4 + $5) with image notitle, \\\n"
-      << "  NaN with boxes fs solid lc rgb '#4caf50' title 'every wrench feasible', \\\n"
-      << "  NaN with boxes fs solid lc rgb '#e4572e' title 'some wrench infeasible', \\\n"
-      << "  NaN with boxes fs solid lc rgb '#b0b0b0' title 'platform outside the frame', \\\n"
-      << "  $polygon using 1:2 with linespoints lw 2 pt 7 lc rgb '#333333' title 'base polygon (anchors)'\n";
-    char line3[200];
-    std::snprintf(line3, sizeof line3, "orientation range |theta| (deg): mean %.1f, median %.1f over %d points",
-                  f.range_mean_deg, f.range_median_deg, f.range_defined);
-    g << "set output '" << range_png << "'\n"
-      << "set title " << gpQuoted(std::string(head) + "\n" + line3) << " noenhanced\n"
-      << "set colorbox\nset cblabel 'largest |theta| with [-|theta|, |theta|] feasible (deg)'\n"
-      << "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n"
-      // The colour bar up to the largest range, in whole degrees (so a map
-      // of 3-degree ranges is not one dark colour on a 90-degree scale).
-      << "set cbrange [0:" << std::min(r.theta_max_deg, std::max(1.0, std::ceil(f.range_max_deg))) << "]\n"
-      << "plot '" << csv << "' skip 1 using 1:2:($7 < 0 ? NaN : $7) with image notitle, \\\n"
-      << "  $polygon using 1:2 with linespoints lw 2 pt 7 lc rgb '#333333' title 'base polygon (anchors); "
-      << "white: infeasible at theta = 0'\n"
-      << "unset cblabel\n";
-    pngs.push_back((fs::path(dir) / map_png).string());
-    pngs.push_back((fs::path(dir) / range_png).string());
-  }
-  const std::string script = "workspace_platform.gp";
-  writeAtomically((fs::path(dir) / script).string(), g.str());
-  const std::string cmd =
-      "cd " + shellQuoted(dir) + " && gnuplot " + script + " > /dev/null 2> workspace_gnuplot.log";
-  const int rc = std::system(cmd.c_str());
-  const fs::path log = fs::path(dir) / "workspace_gnuplot.log";
-  std::ifstream in(log);
-  std::stringstream err;
-  err << in.rdbuf();
-  in.close();
-  if (rc != 0)
-    throw std::runtime_error("gnuplot failed on " + (fs::path(dir) / script).string() + " (exit " +
-                             std::to_string(rc) + "; Debian package gnuplot-nox): " + err.str());
-  std::error_code ec;
-  fs::remove(log, ec);
-  for (const std::string& png : pngs)
-    if (!fs::is_regular_file(png) || fs::file_size(png) == 0)
-      throw std::runtime_error("workspace plots: gnuplot wrote no " + png);
-  return pngs;
 }
 
 }  // namespace cddr::runner

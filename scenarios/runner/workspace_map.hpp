@@ -64,6 +64,7 @@ struct WorkspaceMapResult {
   int feasible = 0;        ///< of those, points where every force is feasible
   double fraction = 0;     ///< feasible / inside
   std::string csv_path;    ///< DIR/workspace.csv
+  std::string summary_path;  ///< DIR/workspace_summary.json
   // A platform's maps (platform = true; the fields above are then the
   // first map's, at theta).
   bool platform = false;
@@ -72,7 +73,6 @@ struct WorkspaceMapResult {
   double theta_deg = 0, moment_Nm = 0, theta_max_deg = 0, theta_step_deg = 0;
   int wrenches = 0;                       ///< K, the size of the test set
   std::vector<PlatformMapFigures> maps;   ///< "bounded" (when max_tension is finite), then "unbounded"
-  std::string summary_path;               ///< DIR/workspace_summary.json
 };
 
 /// Compute the map with the exact allocator and write DIR/workspace.csv
@@ -80,16 +80,10 @@ struct WorkspaceMapResult {
 /// For a platform, DIR/workspace_bounded.csv and DIR/workspace_unbounded.csv
 /// (x_m, y_m, inside, pose_inside, feasible, wrenches_feasible at theta;
 /// range_deg, range_pos_deg, range_neg_deg: the orientation range, -1 where
-/// theta = 0 is infeasible) and DIR/workspace_summary.json instead.
+/// theta = 0 is infeasible) instead; and DIR/workspace_summary.json
+/// (runfiles::WorkspaceFile), which the renderer draws the maps from.
 /// Throws std::invalid_argument on a bad request (naming the option).
 WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const WorkspaceRequest& request,
                                      const std::string& dir);
-
-/// A platform's images, per map: DIR/workspace_<tensions>.png (the feasible
-/// region at theta) and DIR/orientation_range_<tensions>.png (the range in
-/// degrees, with a colour bar). Returns their paths in that order; throws
-/// std::runtime_error when gnuplot (Debian package gnuplot-nox) fails.
-std::vector<std::string> writePlatformWorkspacePlots(const scenario::Scenario& s, const WorkspaceMapResult& r,
-                                                     const std::string& dir);
 
 }  // namespace cddr::runner

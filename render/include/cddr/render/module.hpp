@@ -21,7 +21,7 @@
 namespace cddr::render {
 
 /// Bump when a signature below, or the meaning of a field, changes.
-constexpr std::uint32_t kModuleAbiVersion = 2;  ///< 2: write_sweep_report
+constexpr std::uint32_t kModuleAbiVersion = 3;  ///< 3: write_workspace_plots from the run's summary
 
 /// Sizes of the structs passed by reference: a field added without bumping
 /// kModuleAbiVersion still makes the program refuse the module.
@@ -30,15 +30,13 @@ constexpr std::uint64_t kModuleLayout = (std::uint64_t(sizeof(RenderOptions)) <<
                                         std::uint64_t(sizeof(PlotOptions));
 
 /// The entry points the program uses (same contracts as renderRun,
-/// writeWorkspacePlot, writeComparisonReport and writeSweepReport; they
+/// writeWorkspacePlots, writeComparisonReport and writeSweepReport; they
 /// throw on failure).
 struct ModuleV1 {
   std::uint32_t abi_version;
   std::uint64_t layout;
   RenderResult (*render_run)(const std::string& run_dir, const RenderOptions& options);
-  std::string (*write_workspace_plot)(const std::string& dir,
-                                      const std::vector<std::array<double, 2>>& anchors_m,
-                                      const std::string& title, const PlotOptions& options);
+  std::vector<std::string> (*write_workspace_plots)(const std::string& dir, const PlotOptions& options);
   std::vector<std::string> (*write_comparison_report)(const std::string& out_dir,
                                                       const std::vector<std::string>& run_dirs);
   std::vector<std::string> (*write_sweep_report)(const std::string& sweep_dir, const PlotOptions& options);

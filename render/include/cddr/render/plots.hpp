@@ -70,12 +70,14 @@ void writeOverlayPlot(const std::string& png_path, OverlayQuantity quantity,
                       const std::vector<OverlayRun>& runs, const std::string& title,
                       const PlotOptions& options = {});
 
-/// DIR/workspace.png from DIR/workspace.csv (written by the runner's
-/// writeWorkspaceMap: x_m, y_m, inside, feasible, forces_feasible): feasible
-/// points green, inside but infeasible red, the base polygon outlined.
-/// Returns the PNG path; throws std::runtime_error if gnuplot fails.
-std::string writeWorkspacePlot(const std::string& dir,
-                               const std::vector<std::array<double, 2>>& anchors_m,
-                               const std::string& title, const PlotOptions& options = {});
+/// The maps of `cddr workspace` in DIR, from its workspace_summary.json
+/// (runfiles::WorkspaceFile) and CSVs. The point mass: DIR/workspace.png,
+/// feasible points green, inside but infeasible red, the base polygon
+/// outlined. A platform, per map ("bounded", "unbounded"):
+/// DIR/workspace_<tensions>.png (the feasible region at theta) and
+/// DIR/orientation_range_<tensions>.png (the range in degrees, with a colour
+/// bar). Returns the PNG paths in that order; throws std::runtime_error if a
+/// file is missing or gnuplot (Debian package gnuplot-nox) fails.
+std::vector<std::string> writeWorkspacePlots(const std::string& dir, const PlotOptions& options = {});
 
 }  // namespace cddr::render
