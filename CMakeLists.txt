@@ -38,6 +38,7 @@ add_library(cddr_plugin
   plugin/src/trajectory.cpp
   plugin/src/trajectory_spec.cpp
   plugin/src/paths.cpp
+  plugin/src/paths_figures.cpp
   plugin/src/plants.cpp
   plugin/src/controller.cpp
   plugin/src/controller_stages.cpp
@@ -105,9 +106,9 @@ set_target_properties(cddr_runfiles PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # model built once, the resolved YAML and the scene description.
 add_library(cddr_scenario
   scenarios/loader/key_tree.cpp scenarios/loader/yaml_text.cpp scenarios/loader/scenario_schema.cpp
-  scenarios/loader/reader.cpp scenarios/loader/relations.cpp scenarios/loader/build.cpp
+  scenarios/loader/reader.cpp scenarios/loader/values.cpp scenarios/loader/relations.cpp scenarios/loader/build.cpp
   scenarios/loader/writer.cpp scenarios/loader/describe.cpp scenarios/loader/path_files.cpp
-  scenarios/loader/sweep_file.cpp)
+  scenarios/loader/sweep_file.cpp scenarios/loader/sweep_cases.cpp)
 target_include_directories(cddr_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
 target_link_libraries(cddr_scenario PUBLIC yaml-cpp cddr_runfiles cddr::plugin PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)

@@ -20,7 +20,10 @@ add_library(cddr_render
   src/video.cpp
   src/plots.cpp
   src/workspace_plots.cpp
-  src/report.cpp
+  src/html.cpp
+  src/run_report.cpp
+  src/comparison.cpp
+  src/scenario_diff.cpp
   src/sweep_report.cpp
   src/render.cpp
 )

@@ -20,7 +20,7 @@ import sys
 
 ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
 KEYS_FILE = os.path.join("scenarios", "loader", "scenario_keys.hpp")
-YAML_EDGE = {os.path.join("scenarios", "loader", f) for f in ("yaml_text.cpp", "reader.cpp")}
+YAML_EDGE = {os.path.join("scenarios", "loader", f) for f in ("yaml_text.cpp", "reader.cpp", "values.cpp")}
 CODE_DIRS = ["plugin", "scenarios", "render", "tools", "examples"]
 SOURCE_DIRS = CODE_DIRS + ["tests", "cmake", ".ci"]
 SOURCE_EXT = (".cpp", ".hpp", ".h", ".py", ".sh", ".cmake", ".txt")

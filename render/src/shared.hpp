@@ -1,6 +1,6 @@
-// The plot and page helpers of plots.cpp and report.cpp, for the other
-// pages of render/ (the sweep's, sweep_report.cpp), so every plot and page
-// of the project looks alike. Internal to render/src/.
+// The plot and page helpers of render/ (plots.cpp, html.cpp), for every
+// plot and page of the project (the runs' and the sweep's), so they look
+// alike. Internal to render/src/.
 #pragma once
 
 #include "cddr/render/plots.hpp"
@@ -20,13 +20,16 @@ std::string text(const std::string& s);
 const char* color(int i);
 }  // namespace gnuplot
 
+// The HTML kit of every page (html.cpp).
 namespace html {
+/// Text with <, >, & and " escaped.
 std::string escape(const std::string& s);
 /// "<!DOCTYPE html>..." with the reports' inline CSS, up to <main>.
 std::string pageStart(const std::string& title);
 std::string pageEnd();
-/// A number for a table cell (4 significant digits, n/a for NaN).
-std::string number(double v);
+/// A number for a table cell (printf `format`, 4 significant digits by
+/// default; n/a for NaN, the infinity sign for infinities).
+std::string number(double v, const char* format = "%.4g");
 }  // namespace html
 
 }  // namespace cddr::render

@@ -1,4 +1,9 @@
 // The table of scenario_schema.hpp: every key of a scenario, once.
+//
+// Longer than 600 lines: it declares every key (75, about eight lines
+// each, with its binding, unit, meaning and check) in one table, which the
+// reader, toYaml and the key reference of scenarios/README.md walk in order;
+// split by section it would no longer be one declaration.
 #include "scenario_schema.hpp"
 
 #include "scenario_text.hpp"

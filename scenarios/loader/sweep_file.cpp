@@ -1,7 +1,7 @@
 // Strict loading of sweep files (see sweep_file.hpp). Like the scenario
 // loader: every problem of the file is collected and thrown together, one
-// per line, "<file>:<line>: <key>: <problem> (found `<value>`)"; then, when
-// the file is sound, every case's scenario is loaded (validateCases).
+// per line, "<file>:<line>: <key>: <problem> (found `<value>`)". Expanding
+// the cases and loading each one's scenario is sweep_cases.cpp.
 #include "sweep_file.hpp"
 
 #include "run_files.hpp"
@@ -30,8 +30,6 @@ namespace y = scenario::yaml;
 
 /// More cases than this is a typo (a linspace of 1e6 points), not a study.
 constexpr long kMaxCases = 100000;
-/// Bad cases shown in full before "... and N more".
-constexpr std::size_t kShownBadCases = 10;
 constexpr std::size_t kMaxErrors = 25;
 
 const std::vector<std::string> kTopKeys = {"name", "description", "base", "set", "axes", "render", "plots", "scatter"};
@@ -551,24 +549,8 @@ class SweepLoader {
   std::vector<Entry> axisKeys_, setKeys_;
 };
 
-/// Uniform in [0, 1) from 53 bits of the engine (exact, portable).
-double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
 }  // namespace
-
-std::string numberText(double v) {
-  std::string t = scenario::text::formatNumber(v);
-  if (t.size() > 2 && t.compare(t.size() - 2, 2, ".0") == 0 && t.find_first_of("eE") == std::string::npos)
-    t.resize(t.size() - 2);
-  return t;
-}
-
-std::string caseId(int index, int count) {
-  int digits = 4;
-  for (int n = count - 1; n >= 10000; n /= 10) ++digits;
-  std::string s = std::to_string(index);
-  return std::string(s.size() < std::size_t(digits) ? digits - s.size() : 0, '0') + s;
-}
 
 SweepFile parseSweepFile(const std::string& yaml_text, const std::string& origin) {
   try {
@@ -590,91 +572,6 @@ SweepFile loadSweepFile(const std::string& path) {
   text << in.rdbuf();
   if (!in && !in.eof()) throw SweepError(path + ": cannot read the sweep file");
   return parseSweepFile(text.str(), path);
-}
-
-std::vector<Case> expand(const SweepFile& s) {
-  std::vector<const Axis*> grid, zip, random;
-  for (const Axis& a : s.axes)
-    (a.kind == AxisKind::Grid ? grid : a.kind == AxisKind::Zip ? zip : random).push_back(&a);
-  const int samples = random.empty() ? 1 : s.samples;
-  const std::size_t zipN = zip.empty() ? 1 : zip.front()->values.size();
-
-  // The random values, sample by sample, keys in file order.
-  std::vector<std::vector<std::string>> draws(samples, std::vector<std::string>(random.size()));
-  std::mt19937_64 g(s.seed);
-  for (int k = 0; k < samples && !random.empty(); ++k)
-    for (std::size_t j = 0; j < random.size(); ++j) {
-      const Axis& a = *random[j];
-      double v = 0;
-      switch (a.distribution) {
-        case Distribution::Uniform: v = a.a + (a.b - a.a) * uniform01(g); break;
-        case Distribution::Relative: v = a.b * (1 + a.a / 100 * (2 * uniform01(g) - 1)); break;
-        case Distribution::Normal: {  // Box-Muller: u1 in (0, 1] keeps the log finite
-          const double u1 = 1 - uniform01(g), u2 = uniform01(g);
-          v = a.a + a.b * std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-          break;
-        }
-      }
-      draws[k][j] = numberText(v);
-    }
-
-  std::size_t gridN = 1;
-  for (const Axis* a : grid) gridN *= a->values.size();
-  const int total = static_cast<int>(gridN * zipN * samples);
-  std::vector<Case> cases;
-  cases.reserve(total);
-  for (std::size_t gi = 0; gi < gridN; ++gi)
-    for (std::size_t zi = 0; zi < zipN; ++zi)
-      for (int si = 0; si < samples; ++si) {
-        Case c;
-        c.index = static_cast<int>(cases.size());
-        c.id = caseId(c.index, total);
-        c.render = s.render.mode == RenderSelection::Mode::All;
-        // Grid digits: the last axis fastest.
-        std::vector<std::size_t> digit(grid.size());
-        std::size_t rest = gi;
-        for (std::size_t j = grid.size(); j-- > 0;) {
-          digit[j] = rest % grid[j]->values.size();
-          rest /= grid[j]->values.size();
-        }
-        std::size_t gj = 0, zj = 0, rj = 0;
-        for (const Axis& a : s.axes) {
-          if (a.kind == AxisKind::Grid) c.values.push_back(a.values[digit[gj++]]);
-          else if (a.kind == AxisKind::Zip) c.values.push_back(a.values[zi]), ++zj;
-          else c.values.push_back(draws[si][rj++]);
-        }
-        c.overrides = s.set;
-        for (std::size_t j = 0; j < s.axes.size(); ++j) c.overrides.push_back(s.axes[j].key + "=" + c.values[j]);
-        cases.push_back(std::move(c));
-      }
-  return cases;
-}
-
-void validateCases(const SweepFile& s, const std::vector<Case>& cases) {
-  std::ifstream in(s.base, std::ios::binary);
-  if (!in) throw SweepError(s.source_file + ": base: cannot read the base scenario `" + s.base + "`");
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::vector<std::string> bad;
-  std::size_t rejected = 0;
-  for (const Case& c : cases) {
-    try {
-      (void)scenario::parse(text.str(), s.base, c.overrides);
-    } catch (const std::exception& e) {
-      if (++rejected > kShownBadCases) continue;
-      std::string swept;
-      for (std::size_t j = 0; j < s.axes.size(); ++j) swept += (j ? ", " : "") + s.axes[j].key + "=" + c.values[j];
-      std::string why = e.what();
-      for (std::size_t p = 0; (p = why.find('\n', p)) != std::string::npos; p += 3) why.replace(p, 1, "\n    ");
-      bad.push_back("case " + std::to_string(c.index) + " (" + swept + "): " + why);
-    }
-  }
-  if (bad.empty()) return;
-  std::string m = s.source_file + ": " + std::to_string(rejected) + " of " + std::to_string(cases.size()) +
-                  " cases are rejected, so nothing was run:";
-  for (const std::string& b : bad) m += "\n  " + b;
-  if (rejected > bad.size()) m += "\n  ... and " + std::to_string(rejected - bad.size()) + " more cases";
-  throw SweepError(m);
 }
 
 }  // namespace cddr::sweep
