@@ -704,15 +704,15 @@ PlantSample distinctRow(int n, double t) {
 /// row's fields (not through the writer's own mapping).
 double expectedValue(const runfiles::ColumnRef& c, const PlantSample& r) {
   using Col = runfiles::Column;
-  using Cab = runfiles::CableColumn;
+  using CableCol = runfiles::CableColumn;
   if (c.per_cable) {
     const int i = c.cable - 1;
-    const std::map<Cab, double> cable = {{Cab::TensionCmd, r.control.tension_cmd_N[i]},
-                                         {Cab::Tension, r.tension_N[i]},
-                                         {Cab::Torque, r.control.tau_Nm[i]},
-                                         {Cab::Angle, r.beta_rad[i]},
-                                         {Cab::Rate, r.betad_radps[i]},
-                                         {Cab::Slack, double(r.slack[i])}};
+    const std::map<CableCol, double> cable = {{CableCol::TensionCmd, r.control.tension_cmd_N[i]},
+                                         {CableCol::Tension, r.tension_N[i]},
+                                         {CableCol::Torque, r.control.tau_Nm[i]},
+                                         {CableCol::Angle, r.beta_rad[i]},
+                                         {CableCol::Rate, r.betad_radps[i]},
+                                         {CableCol::Slack, double(r.slack[i])}};
     return cable.at(c.cable_column);
   }
   const std::map<Col, double> scalar = {

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 namespace cddr::render {
 
 using Col = runfiles::Column;
-using Cab = runfiles::CableColumn;
+using CableCol = runfiles::CableColumn;
 namespace {
 
 // One colour per cable (and per run in overlays), the same in every plot.
@@ -97,7 +97,7 @@ struct Interval { double t0, t1; };
 /// Slack intervals of cable i from its slack column (gaps under 2 ms merged,
 /// so a chattering cable does not add hundreds of rectangles).
 std::vector<Interval> slackIntervals(const TimeSeries& ts, int cable) {
-  const auto& s = ts.column(Cab::Slack, cable);
+  const auto& s = ts.column(CableCol::Slack, cable);
   const auto& t = ts.time_s();
   std::vector<Interval> out;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -150,9 +150,9 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const runfi
     if (!d) throw std::runtime_error("cannot write '" + (fs::path(plots_dir) / "plots.dat").string() + "'");
     d << "# t_s xr_m yr_m xrdd_mps2 yrdd_mps2 ex_mm ey_mm " << runfiles::columnName(Col::FVx, ts.torqueReading()) << " "
       << runfiles::columnName(Col::FVy, ts.torqueReading()) << " x_m y_m";
-    for (Cab p : {Cab::Tension, Cab::TensionCmd})
+    for (CableCol p : {CableCol::Tension, CableCol::TensionCmd})
       for (int i = 1; i <= n; ++i) d << " " << runfiles::columnName(p, i);
-    for (int i = 1; i <= n; ++i) d << " " << runfiles::columnName(Cab::Torque, i);
+    for (int i = 1; i <= n; ++i) d << " " << runfiles::columnName(CableCol::Torque, i);
     d << " speed_r_mps accel_r_mps2 t_mid_s jerk_r_fd_mps3";
     if (platform)
       d << " theta_deg thetar_deg etheta_deg " << runfiles::columnName(Col::FVm, ts.torqueReading()) << " "
@@ -162,9 +162,9 @@ std::vector<std::string> writeRunPlots(const std::string& plots_dir, const runfi
         &ts.column(Col::Time), &ts.column(Col::XR), &ts.column(Col::YR), &ts.column(Col::XRdd),
         &ts.column(Col::YRdd), &ts.column(Col::Ex), &ts.column(Col::Ey), &ts.column(Col::FVx),
         &ts.column(Col::FVy), &ts.column(Col::X), &ts.column(Col::Y)};
-    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(Cab::Tension, i));
-    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(Cab::TensionCmd, i));
-    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(Cab::Torque, i));
+    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(CableCol::Tension, i));
+    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(CableCol::TensionCmd, i));
+    for (int i = 1; i <= n; ++i) cols.push_back(&ts.column(CableCol::Torque, i));
     const auto &t = ts.column(Col::Time), &vx = ts.column(Col::VxR), &vy = ts.column(Col::VyR);
     const auto &ax = ts.column(Col::XRdd), &ay = ts.column(Col::YRdd);
     char buf[32];
@@ -450,8 +450,8 @@ void writeOverlayPlot(const std::string& png_path, OverlayQuantity q, const std:
           case OverlayQuantity::MinTorque_Nm:
             v = 1e300;
             for (int i = 1; i <= ts.numCables(); ++i)
-              v = std::min(v, q == OverlayQuantity::MinTension_N ? ts.column(Cab::Tension, i)[r]
-                                                                 : ts.column(Cab::Torque, i)[r]);
+              v = std::min(v, q == OverlayQuantity::MinTension_N ? ts.column(CableCol::Tension, i)[r]
+                                                                 : ts.column(CableCol::Torque, i)[r]);
             break;
         }
         char buf[64];

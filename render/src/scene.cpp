@@ -11,7 +11,7 @@
 namespace cddr::render {
 
 using Col = runfiles::Column;
-using Cab = runfiles::CableColumn;
+using CableCol = runfiles::CableColumn;
 
 Color tensionColor(double tension_N, double max_N) {
   // A compact "viridis-like" ramp with a red top, so the most loaded cable
@@ -183,7 +183,7 @@ SceneContext makeSceneContext(const runfiles::SceneFile& sc, const TimeSeries& t
   // Colour-map top: the largest actual or commanded tension of the run.
   double tmax = 1.0;
   for (int i = 1; i <= ts.numCables(); ++i)
-    for (Cab p : {Cab::Tension, Cab::TensionCmd})
+    for (CableCol p : {CableCol::Tension, CableCol::TensionCmd})
       for (double v : ts.column(p, i))
         if (std::isfinite(v)) tmax = std::max(tmax, v);
   c.tension_scale_N = tmax;
@@ -234,7 +234,7 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
     ScenePulley p;
     p.center_m = a;
     p.radius_m = c.pulley_radii_m[i - 1];
-    p.angle_rad = lerp(ts.column(Cab::Angle, i));
+    p.angle_rad = lerp(ts.column(CableCol::Angle, i));
     s.pulleys.push_back(p);
 
     SceneCable cab;
@@ -253,11 +253,11 @@ Scene buildScene(const SceneContext& c, const TimeSeries& ts, double t_s) {
         cab.anchor_m = {E.x(), E.y()};
       }
     }
-    cab.tension_N = lerp(ts.column(Cab::Tension, i));
-    cab.commanded_N = lerp(ts.column(Cab::TensionCmd, i));
+    cab.tension_N = lerp(ts.column(CableCol::Tension, i));
+    cab.commanded_N = lerp(ts.column(CableCol::TensionCmd, i));
     // Slack: the plant's flag, or a non-positive tension (the reduced plant
     // reports negative tensions instead of going slack, Fig. 9c).
-    cab.slack = ts.column(Cab::Slack, i)[nearest] > 0.5 || cab.tension_N <= 0;
+    cab.slack = ts.column(CableCol::Slack, i)[nearest] > 0.5 || cab.tension_N <= 0;
     cab.color = cab.slack ? Color{0.55f, 0.55f, 0.55f, 1} : tensionColor(cab.tension_N, c.tension_scale_N);
     s.cables.push_back(cab);
   }

@@ -206,11 +206,11 @@ runfiles::SceneFile::PaperCase paperCase(const Model& m) {
   const runfiles::PaperData& paper = runfiles::paperData();
   const Scenario& s = m.scenario;
   runfiles::SceneFile::PaperCase pc;
-  auto& mm = pc.mismatches;
+  auto& mismatches = pc.mismatches;
   const int n = static_cast<int>(s.robot.anchors_m.size());
   const runfiles::PaperCase* c = paper.find(n, s.controller.feedforward);
   if (!c) {
-    mm.push_back(k::robot::cables + " = " + std::to_string(n) + " (paper: 3 or 4)");
+    mismatches.push_back(k::robot::cables + " = " + std::to_string(n) + " (paper: 3 or 4)");
     return pc;
   }
   static const std::map<std::string, Scenario> loaded = [&paper] {  // the paper's scenarios, loaded once
@@ -226,7 +226,7 @@ runfiles::SceneFile::PaperCase paperCase(const Model& m) {
     return std::abs(v - want) <= paper.same_relative * std::abs(want);
   };
   // Enough digits to show any difference beyond same_relative.
-  auto f = [](double v) {
+  auto digits = [](double v) {
     char b[64];
     std::snprintf(b, sizeof b, "%.12g", v);
     return std::string(b);
@@ -239,15 +239,15 @@ runfiles::SceneFile::PaperCase paperCase(const Model& m) {
                          (field.kind == schema::Kind::Gains && field.numbers.get(s).empty() && field.numbers.get(p).empty());
     if (numbers) {
       if (!same(field.number.get(s), field.number.get(p)))
-        mm.push_back(field.path + " = " + f(field.number.get(s)) + " (paper: " + f(field.number.get(p)) + unit + ")");
+        mismatches.push_back(field.path + " = " + digits(field.number.get(s)) + " (paper: " + digits(field.number.get(p)) + unit + ")");
     } else if (field.kind == schema::Kind::Point) {
       const Vec2 v = field.point.get(s), w = field.point.get(p);
       if (!same(v[0], w[0]) || !same(v[1], w[1]))
-        mm.push_back(field.path + " = (" + f(v[0]) + ", " + f(v[1]) + ") (paper: (" + f(w[0]) + ", " + f(w[1]) + ")" +
+        mismatches.push_back(field.path + " = (" + digits(v[0]) + ", " + digits(v[1]) + ") (paper: (" + digits(w[0]) + ", " + digits(w[1]) + ")" +
                      unit + ")");
     } else {
       const std::string v = schema::yamlValue(field, s), w = schema::yamlValue(field, p);
-      if (v != w) mm.push_back(field.path + " = " + v + " (paper: " + w + ")");
+      if (v != w) mismatches.push_back(field.path + " = " + v + " (paper: " + w + ")");
     }
   }
   const double side = p.frame.side_m;
@@ -256,17 +256,17 @@ runfiles::SceneFile::PaperCase paperCase(const Model& m) {
     anchors = anchors && (s.robot.anchors_m[i] - p.robot.anchors_m[i]).lpNorm<Eigen::Infinity>() <=
                              paper.same_relative * side;
   if (!anchors)
-    mm.push_back(s.frame.anchors_m.empty()
-                     ? k::robot::side + " = " + f(s.frame.side_m) + " m (paper, " + std::to_string(n) +
-                           " cables: " + f(side) + " m)"
-                     : k::robot::anchors + " are not the regular " + std::to_string(n) + "-gon of side " + f(side) +
+    mismatches.push_back(s.frame.anchors_m.empty()
+                     ? k::robot::side + " = " + digits(s.frame.side_m) + " m (paper, " + std::to_string(n) +
+                           " cables: " + digits(side) + " m)"
+                     : k::robot::anchors + " are not the regular " + std::to_string(n) + "-gon of side " + digits(side) +
                            " m");
   // The paper starts on the reference: no initial position, or the circle's start.
   const Vec2& X0 = s.simulation.initial_position_m;
   const Vec2 start = m.trajectory->at(0).X;
   if (!std::isnan(X0[0]) && !(same(X0[0], start[0]) && same(X0[1], start[1])))
-    mm.push_back(k::robot::initial_position + " = (" + f(X0[0]) + ", " + f(X0[1]) + ") m (paper: the circle's start)");
-  pc.is = mm.empty();
+    mismatches.push_back(k::robot::initial_position + " = (" + digits(X0[0]) + ", " + digits(X0[1]) + ") m (paper: the circle's start)");
+  pc.is = mismatches.empty();
   if (pc.is)
     pc.name = std::to_string(n) + "-cable, " + (c->feedforward ? "feedforward" : "no feedforward") + " (" + c->figure +
               ")" +

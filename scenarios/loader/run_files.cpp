@@ -380,7 +380,7 @@ Summary parseSummary(const std::string& text, const std::string& origin) {
   Summary s;
   s.scenario = string("scenario");
   s.plant = string("plant");
-  s.integrator = j.contains("integrator") ? string("integrator") : "";  // absent before issue 15
+  s.integrator = j.contains("integrator") ? string("integrator") : "";  // absent in older versions' files
   if (!need("completed").is_boolean()) throw std::runtime_error(origin + ": 'completed' is not true or false");
   s.completed = j["completed"].get<bool>();
   if (!s.completed) {

@@ -30,16 +30,16 @@ void writeAtomically(const fs::path& path, const std::string& text) {
 /// The value of one column of the contract in one row.
 double columnValue(const runfiles::ColumnRef& c, const PlantSample& row) {
   using Col = runfiles::Column;
-  using Cab = runfiles::CableColumn;
+  using CableCol = runfiles::CableColumn;
   if (c.per_cable) {
     const int i = c.cable - 1;
     switch (c.cable_column) {
-      case Cab::TensionCmd: return row.control.tension_cmd_N[i];
-      case Cab::Tension: return row.tension_N[i];
-      case Cab::Torque: return row.control.tau_Nm[i];
-      case Cab::Angle: return row.beta_rad[i];
-      case Cab::Rate: return row.betad_radps[i];
-      case Cab::Slack: return row.slack[i] ? 1 : 0;
+      case CableCol::TensionCmd: return row.control.tension_cmd_N[i];
+      case CableCol::Tension: return row.tension_N[i];
+      case CableCol::Torque: return row.control.tau_Nm[i];
+      case CableCol::Angle: return row.beta_rad[i];
+      case CableCol::Rate: return row.betad_radps[i];
+      case CableCol::Slack: return row.slack[i] ? 1 : 0;
     }
   }
   const ControlOutput& u = row.control;
@@ -125,8 +125,8 @@ RunWriter::~RunWriter() {
 void RunWriter::add(const PlantSample& row) {
   // %.10g keeps the files byte-identical across runs and readable;
   // std::to_chars with chars_format::general and precision 10 is defined as
-  // printf's %.10g in the "C" locale, without printf's format parsing (which
-  // was 8 % of a 1 kHz paper run's instructions).
+  // printf's %.10g in the "C" locale, without printf's format parsing (8 %
+  // of a 1 kHz paper run's instructions, measured with callgrind).
   m_line.clear();
   char buf[32];
   for (size_t c = 0; c < m_layout.size(); ++c) {

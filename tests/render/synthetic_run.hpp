@@ -107,20 +107,20 @@ inline std::string makeRun(const std::filesystem::path& dir, const SyntheticRun&
   const int rows = int(std::lround(p.duration_s * p.sample_hz)) + 1;
   csv.precision(10);
   using Col = runfiles::Column;
-  using Cab = runfiles::CableColumn;
+  using CableCol = runfiles::CableColumn;
   for (int k = 0; k < rows; ++k) {
     const double t = k / p.sample_hz, w = 2 * M_PI / p.duration_s, ph = w * t;
     const double xr = 0.2 * std::cos(ph), yr = 0.2 * std::sin(ph);
     const double ex = p.error_scale_m * std::sin(ph), ey = -p.error_scale_m * std::sin(2 * ph);
     const bool slack2 = t >= 0.10 && t < 0.15;
-    auto cableValue = [&](Cab c, int i) -> double {
+    auto cableValue = [&](CableCol c, int i) -> double {
       switch (c) {
-        case Cab::TensionCmd: return 5 + 3 * std::sin(ph + i);
-        case Cab::Tension: return i == 2 && slack2 ? -0.5 : 5 + 3 * std::sin(ph + i);
-        case Cab::Torque: return 0.05 * (5 + 3 * std::sin(ph + i));
-        case Cab::Angle: return 0.5 * i * std::sin(ph);
-        case Cab::Rate: return 0.5 * i * w * std::cos(ph);
-        case Cab::Slack: return i == 2 && slack2 ? 1 : 0;
+        case CableCol::TensionCmd: return 5 + 3 * std::sin(ph + i);
+        case CableCol::Tension: return i == 2 && slack2 ? -0.5 : 5 + 3 * std::sin(ph + i);
+        case CableCol::Torque: return 0.05 * (5 + 3 * std::sin(ph + i));
+        case CableCol::Angle: return 0.5 * i * std::sin(ph);
+        case CableCol::Rate: return 0.5 * i * w * std::cos(ph);
+        case CableCol::Slack: return i == 2 && slack2 ? 1 : 0;
       }
       return 0;
     };

@@ -91,7 +91,7 @@ struct SimulationResult {
   /// without a solve (SimbodyPlantOptions / ReducedPlantOptions::
   /// anchor_allocations; else 0).
   long continued_allocations = 0;
-  /// The integrator's work (issue 15's study): steps taken, and evaluations
+  /// The integrator's work: steps taken, and evaluations
   /// of the equations of motion (Simbody: realizations through Acceleration
   /// asked for by its integrator, not counting the samples'; the reduced
   /// plant: right-hand sides of eq. (11')).
