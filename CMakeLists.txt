@@ -35,6 +35,9 @@ add_library(cddr_plugin
   plugin/src/allocator_exact.cpp
   plugin/src/allocator_ipopt.cpp
   plugin/src/robot.cpp
+  plugin/src/robot_kinematics.cpp
+  plugin/src/robot_dynamics.cpp
+  plugin/src/robot_estimation.cpp
   plugin/src/trajectory.cpp
   plugin/src/trajectory_spec.cpp
   plugin/src/paths.cpp

@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
     //   (M + m_b) x'' + m_b l theta'' + K x = 0,  x'' + l theta'' + g theta = 0
     // whose lower frequency solves M l w^4 - (K l + (M + m_b) g) w^2 + K g = 0;
     // theta0^2 / 16 is the finite-amplitude lengthening of the period.
-    const double M = robot->massMatrix(X0)(0, 0), K = controller->params().kp;
+    const double M = robot->massMatrix(robot->pose(X0))(0, 0), K = controller->params().kp;
     const double b = K * kRod + (M + kBobMass) * kG;
     const double w2 = (b - std::sqrt(b * b - 4 * M * kRod * K * kG)) / (2 * M * kRod);
     std::printf("period_s %.9g\nfixed_pivot_period_s %.9g\nheld_pivot_period_s %.9g\n", period,
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
     const SimTK::Vec3 X = mass.getBodyOriginLocation(end);
     const cddr::Vec2 Xe(X[0], X[1]);
     const cddr::Vec2 W = -(params.mass_kg + kBobMass) * params.gravity_mps2;
-    const auto statics = controller->allocator().allocate(robot->structureMatrix(Xe), W);
+    const auto statics = controller->allocator().allocate(cddr::Mat2N(robot->structureMatrix(robot->pose(Xe))), W);
     double diff = 0;
     for (int i = 0; i < 4; ++i) {
       std::printf("tension_%d_N %.9g\nstatics_%d_N %.9g\n", i + 1, cables.getTension(end, i), i + 1,

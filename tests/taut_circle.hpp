@@ -85,7 +85,7 @@ inline EnergyAudit energyAudit(const Robot& robot, const VecN& tau, const Simula
   const PlantSample &first = r.samples.front(), &last = r.samples.back();
   a.kinetic_change_J = kinetic(last) - kinetic(first);
   a.motor_work_J = tau.dot(last.beta_rad - first.beta_rad);
-  a.load_work_J = robot.knownForce().dot(last.X - first.X);
+  a.load_work_J = robot.knownWrench().head<2>().dot(last.X - first.X);
   for (size_t k = 1; k < r.samples.size(); ++k) {
     const PlantSample &p = r.samples[k - 1], &q = r.samples[k];
     const double h = q.t_s - p.t_s;

@@ -96,15 +96,15 @@ TEST(Controller, DefaultsAreEquation14WithStaticAllocationBitForBit) {
   const Robot& robot = ctrl->robot();
   auto alloc = makeExactAllocator(TensionLimits{1.0, 1e9});
   const Vec2 X(0.05, -0.03), Xd(0.4, 0.2);
-  const VecN beta = robot.pulleyAngles(X), betad = robot.dBetadX(X) * Xd;
+  const VecN beta = robot.pulleyAngles(robot.pose(X)), betad = robot.dBetadq(robot.pose(X)) * Xd;
   for (double t : {0.0, 0.3, 0.77}) {
     const ControlOutput out = ctrl->compute(t, beta, betad);
-    const Vec2 Xh = robot.forwardKinematics(robot.lengthsFromAngles(beta));
-    const Vec2 Xdh = robot.velocityFromRates(Xh, betad);
+    const Vec2 Xh = robot.estimatePose(robot.lengthsFromAngles(beta), robot.pose(Vec2::Zero())).q;
+    const Vec2 Xdh = robot.velocityFromRates(robot.pose(Xh), betad);
     const Reference ref = ctrl->trajectory().at(t);
     Vec2 F_V = 2000.0 * (ref.X - Xh) + 10.0 * (ref.Xd - Xdh);
-    F_V += robot.massMatrix(ref.X) * ref.Xdd;
-    const AllocationResult a = alloc->allocate(robot.structureMatrix(Xh), F_V);
+    F_V += robot.massMatrix(robot.pose(ref.X)) * ref.Xdd;
+    const AllocationResult a = alloc->allocate(Mat2N(robot.structureMatrix(robot.pose(Xh))), F_V);
     EXPECT_TRUE((out.F_V.array() == F_V.array()).all());
     EXPECT_TRUE((out.tau_Nm.array() == robot.radii().cwiseProduct(a.tensions_N).array()).all());
     EXPECT_FALSE(out.saturated);
@@ -300,16 +300,16 @@ TEST(Controller, WhenNoTensionsMeetTheLimitsTheyAreRelaxedConsistently) {
   auto ctrl = paperController(cp);
   const Robot& robot = ctrl->robot();
   const Vec2 X(0.01, 0.02);
-  const VecN beta = robot.pulleyAngles(X), betad = VecN::Zero(3);
+  const VecN beta = robot.pulleyAngles(robot.pose(X)), betad = VecN::Zero(3);
   const ControlOutput out = ctrl->compute(0.0, beta, betad);
   EXPECT_EQ(out.status, AllocationStatus::Infeasible);
   EXPECT_LE(out.tau_Nm.maxCoeff(), cp.tau_max_Nm + kModelTol_Nm);
   EXPECT_GT(out.tension_cmd_N.minCoeff(), 0.0);
   EXPECT_LT(out.tension_cmd_N.minCoeff(), 1.0);
-  const Mat2N S = robot.structureMatrix(X);
+  const Mat2N S = robot.structureMatrix(robot.pose(X));
   const Vec2 a = S * out.tension_cmd_N / robot.params().mass_kg;
   const VecN model = robot.radii().cwiseProduct(out.tension_cmd_N) +
-                     robot.inertias().cwiseProduct(robot.dBetadX(X) * a);  // betad = 0
+                     robot.inertias().cwiseProduct(robot.dBetadq(robot.pose(X)) * a);  // betad = 0
   EXPECT_LE((model - out.tau_Nm).cwiseAbs().maxCoeff(), kModelTol_Nm)
       << "expected " << model.transpose() << ", found " << out.tau_Nm.transpose();
 }
@@ -331,19 +331,20 @@ TEST(Controller, LimitedAccelerationIsTheClosestTheLimitsAllow) {
   // K_P e = 40 N more than the limits can give.
   const Reference ref = ctrl->trajectory().at(0.42);
   const Vec2 X = ref.X + Vec2(0.02, 0.0);
-  const VecN beta = robot.pulleyAngles(X), betad = robot.dBetadX(X) * ref.Xd;
+  const VecN beta = robot.pulleyAngles(robot.pose(X)), betad = robot.dBetadq(robot.pose(X)) * ref.Xd;
   const ControlOutput out = ctrl->compute(0.42, beta, betad);
   const ControlOutput law = free_ctrl->compute(0.42, beta, betad);
   ASSERT_GT(out.acceleration_shortfall_mps2, 0.0) << "premise: the limits must bind here";
   ASSERT_EQ(out.status, AllocationStatus::Optimal);
   EXPECT_NEAR(out.acceleration_shortfall_mps2, (out.Xdd_cmd - law.Xdd_cmd).norm(), 1e-12);
-  const Mat2N S = robot.structureMatrix(X);
+  const Mat2N S = robot.structureMatrix(robot.pose(X));
   const double m = robot.params().mass_kg;
   const Vec2 W_law = m * law.Xdd_cmd;
   auto torques = [&](const VecN& T) {  // tau = R T + J betadd(a(T)) + C betad, a(T) = S T / m
     const Vec2 a = S * T / m;
     return VecN(robot.radii().cwiseProduct(T) +
-                robot.inertias().cwiseProduct(robot.dBetadX(X) * a + robot.dBetadXDot(X, ref.Xd) * ref.Xd) +
+                robot.inertias().cwiseProduct(robot.dBetadq(robot.pose(X)) * a +
+                                              robot.dBetadqDot(robot.pose(X), robot.dofVector(ref.Xd)) * ref.Xd) +
                 robot.dampings().cwiseProduct(betad));
   };
   const VecN tau = torques(out.tension_cmd_N);
@@ -374,8 +375,8 @@ TEST(Controller, DynamicAllocationAtLimitsAlwaysFindsItsAnswer) {
   // together and leaves the QP's H = S^T S + eps I ill-conditioned on the
   // working set: every allocation must end Optimal or (no tensions meet the
   // limits) Infeasible, never SolverFailed, and the limited ones must meet
-  // the torque limits. Before the fix the active-set iteration stalled
-  // there (measured: 53 of 20000 states with 4 cables, 2074 with 6).
+  // the torque limits: the states where an active-set iteration can stall
+  // on its working set.
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int limited = 0, failed = 0, outside = 0;
@@ -391,7 +392,8 @@ TEST(Controller, DynamicAllocationAtLimitsAlwaysFindsItsAnswer) {
     for (int k = 0; k < 2500; ++k) {
       const Vec2 X(0.3 * u(rng), 0.3 * u(rng)), Xd(3.0 * u(rng), 3.0 * u(rng));
       if (!robot->isInside(X, 0.05)) continue;
-      const ControlOutput out = ctrl->compute(0.5 + 0.5 * u(rng), robot->pulleyAngles(X), robot->dBetadX(X) * Xd);
+      const ControlOutput out =
+          ctrl->compute(0.5 + 0.5 * u(rng), robot->pulleyAngles(robot->pose(X)), robot->dBetadq(robot->pose(X)) * Xd);
       if (out.status == AllocationStatus::SolverFailed) ++failed;
       if (out.acceleration_shortfall_mps2 > 0) {
         ++limited;
@@ -528,11 +530,11 @@ TEST(Controller, EncoderQuantisationErrorIsAtMostHalfACount) {
     for (double y = -0.2; y <= 0.3; y += 0.01) {
       const Vec2 X(x, y);
       if (!robot.isInside(X, 0.05)) continue;
-      const VecN beta = robot.pulleyAngles(X);
+      const VecN beta = robot.pulleyAngles(robot.pose(X));
       const VecN q = ctrl->measureAngles(0.0, beta);
       worst_angle = std::max(worst_angle, (q - beta).cwiseAbs().maxCoeff());
       const ControlOutput out = ctrl->compute(0.0, beta, VecN::Zero(3));
-      const MatN2 U = robot.unitVectors(X);
+      const MatN2 U = robot.lengthJacobian(robot.pose(X));
       const Eigen::MatrixXd pinv = (U.transpose() * U).inverse() * U.transpose();
       const double bound = pinv.norm() * std::sqrt(3.0) * 0.05 * half_count;  // Frobenius >= 2-norm
       worst_ratio = std::max(worst_ratio, (out.X_hat - X).norm() / bound);
@@ -592,7 +594,7 @@ TEST(Controller, DifferencedRatesAreTheBackwardDifferenceOfTheReadings) {
   auto ctrl = paperController(cp);
   const Robot& robot = ctrl->robot();
   const Vec2 X0(0.05, -0.03), X1(0.0512, -0.0297);
-  const VecN beta0 = robot.pulleyAngles(X0), beta1 = robot.pulleyAngles(X1);
+  const VecN beta0 = robot.pulleyAngles(robot.pose(X0)), beta1 = robot.pulleyAngles(robot.pose(X1));
   const VecN bogus = VecN::Constant(3, 123.0);  // true rates: must not be used
   const ControlOutput first = ctrl->compute(0.100, beta0, bogus, nullptr);
   EXPECT_TRUE((first.betad_measured_radps.array() == 0.0).all());
@@ -600,7 +602,7 @@ TEST(Controller, DifferencedRatesAreTheBackwardDifferenceOfTheReadings) {
   const VecN expected = (ctrl->measureAngles(0.101, beta1) - ctrl->measureAngles(0.100, beta0)) / (0.101 - 0.100);
   EXPECT_TRUE((next.betad_measured_radps.array() == expected.array()).all())
       << "expected " << expected.transpose() << ", found " << next.betad_measured_radps.transpose();
-  EXPECT_LE((next.Xd_hat - robot.velocityFromRates(next.X_hat, expected)).norm(), 1e-15);
+  EXPECT_LE((next.Xd_hat - robot.velocityFromRates(robot.pose(next.X_hat), expected)).norm(), 1e-15);
   // A continuous controller cannot difference.
   cp.rate_hz = 0;
   EXPECT_THROW(paperController(cp), std::invalid_argument);
@@ -667,7 +669,7 @@ TEST(Controller, ComputedTorqueCompensatesAKnownExternalForce) {
   auto without = paperController(ct, triangle());
   const Robot& robot = with->robot();
   const Vec2 X(0.02, 0.01);
-  const VecN beta = robot.pulleyAngles(X), betad = VecN::Zero(3);
+  const VecN beta = robot.pulleyAngles(robot.pose(X)), betad = VecN::Zero(3);
   const Vec2 d = with->compute(0.2, beta, betad).F_V - without->compute(0.2, beta, betad).F_V;
   EXPECT_NEAR((d + F_ext).norm(), 0.0, 1e-12);
   RobotParams bad = robot.params();
@@ -705,7 +707,9 @@ TEST(Controller, GravityCompensationHoldsAVerticalRobotAtTheReference) {
   RobotParams p = triangle()->params();
   const Robot robot(p);
   const VecN statics =
-      makeExactAllocator(TensionLimits{1.0, 1e9})->allocate(robot.structureMatrix(point), Vec2(0, 9.81)).tensions_N;
+      makeExactAllocator(TensionLimits{1.0, 1e9})
+          ->allocate(Mat2N(robot.structureMatrix(robot.pose(point))), Vec2(0, 9.81))
+          .tensions_N;
   for (const PlantSample& row : r.samples) {
     EXPECT_LT((row.X - point).norm(), 1e-7) << "t = " << row.t_s << ": X = " << row.X.transpose();
     for (int i = 0; i < 3; ++i)
@@ -739,7 +743,7 @@ TEST(Controller, TorqueReadingIsTheForceReadingWithGainsTimesR) {
   const double r = 0.05;
   const auto robot = triangle();
   const Vec2 X(0.05, -0.03), Xd(0.4, 0.2);
-  const VecN beta = robot->pulleyAngles(X), betad = robot->dBetadX(X) * Xd;
+  const VecN beta = robot->pulleyAngles(robot->pose(X)), betad = robot->dBetadq(robot->pose(X)) * Xd;
   for (ControlLaw law : {ControlLaw::PdFeedforward, ControlLaw::ComputedTorque}) {
     ControllerParams force;
     force.law = law;
@@ -771,19 +775,21 @@ TEST(Controller, CommandedAccelerationIsEquation11SolvedForTheCableForce) {
   for (auto& pulley : p.pulleys) pulley.coulomb_Nm = 0.02, pulley.coulomb_speed_radps = 0.5;
   const auto robot = std::make_shared<const Robot>(p);
   const Vec2 X(0.05, -0.03), Xd(0.4, 0.2);
-  const VecN beta = robot->pulleyAngles(X), betad = robot->dBetadX(X) * Xd;
+  const VecN beta = robot->pulleyAngles(robot->pose(X)), betad = robot->dBetadq(robot->pose(X)) * Xd;
 
   ControllerParams ct;
   ct.law = ControlLaw::ComputedTorque;
   const ControlOutput c = paperController(ct, robot)->compute(0.3, beta, betad);
-  EXPECT_EQ(c.Xdd_cmd, robot->acceleration(c.X_hat, c.Xd_hat, c.wrench_N));
+  EXPECT_EQ(c.Xdd_cmd,
+            Vec2(robot->acceleration(robot->pose(c.X_hat), robot->dofVector(c.Xd_hat), robot->dofVector(c.wrench_N))));
 
   const ControlOutput d = paperController(dynamicParams(), robot)->compute(0.3, beta, betad);
   ASSERT_EQ(d.status, AllocationStatus::Optimal);
-  const Vec2 Xdd = robot->accelerationFromTorques(X, Xd, d.tau_Nm);
+  const Vec2 Xdd = robot->accelerationFromTorques(robot->pose(X), robot->dofVector(Xd), d.tau_Nm);
   EXPECT_LT((Xdd - d.Xdd_cmd).norm(), kTol) << "eq. (11'): " << Xdd.transpose() << ", commanded "
                                             << d.Xdd_cmd.transpose();
-  const VecN betadd = robot->dBetadXDot(X, Xd) * Xd + robot->dBetadX(X) * d.Xdd_cmd;
+  const VecN betadd =
+      robot->dBetadqDot(robot->pose(X), robot->dofVector(Xd)) * Xd + robot->dBetadq(robot->pose(X)) * d.Xdd_cmd;
   const VecN T = robot->tensionsFromTorques(d.tau_Nm, betad, betadd);
   EXPECT_LT((T - d.tension_cmd_N).cwiseAbs().maxCoeff(), kTol) << "eq. (4): " << T.transpose() << ", allocated "
                                                                << d.tension_cmd_N.transpose();

@@ -161,7 +161,7 @@ TEST(Paper, SimbodyCableInvariantsHoldAtEverySample) {
       const RunOutput& run = paperRun(n, ff, "simbody");
       const Robot robot(run.scenario.robot);
       for (const auto& row : run.result.samples) {
-        const VecN d = robot.cableLengths(row.X) + robot.radii().cwiseProduct(row.beta_rad);
+        const VecN d = robot.cableLengths(robot.pose(row.X)) + robot.radii().cwiseProduct(row.beta_rad);
         for (int i = 0; i < n; ++i) {
           const double gap = robot.initialLengths()[i] - d[i];
           if (row.slack[i]) {

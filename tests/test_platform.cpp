@@ -6,11 +6,12 @@
 #include "cddr/robot.hpp"
 #include "cddr/trajectory.hpp"
 
+#include "jacobian_checks.hpp"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 #include <random>
 
 namespace cddr {
@@ -49,31 +50,17 @@ VecQ randomPose(std::mt19937& rng) {
 Vec2 rotated(double theta, const Vec2& b) { return Eigen::Rotation2Dd(theta) * b; }
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-/// dL/dq, and d/dt dL/dq along q(t) = q + qd t, of `robot` against central
-/// differences with h = 1e-6 (m and rad) at 30 random poses drawn from
-/// `seed`: truncation ~h^2 |d3L/dq3| ~ 1e-12, round-off ~eps |L| / h ~ 2e-10,
-/// so kTol = 1e-8 leaves room for both. `also` runs at each pose with q and dL/dq.
-void expectLengthJacobiansMatchFiniteDifferences(const Robot& robot, unsigned seed,
-                                                 const std::function<void(const VecQ&, const MatNQ&)>& also = {}) {
-  constexpr double h = 1e-6, kTol = 1e-8;
+/// A random pose (randomPose) and velocity (the same ranges, m/s and rad/s).
+cddr_test::PoseAndVelocity randomState(std::mt19937& rng) {
+  const VecQ q = randomPose(rng);
+  return {q, VecD(randomPose(rng))};
+}
+
+/// dL/dq, dbeta/dq and their rates along v of `robot` against finite
+/// differences (jacobian_checks.hpp) at 30 random states drawn from `seed`.
+void expectJacobiansMatchFiniteDifferences(const Robot& robot, unsigned seed) {
   std::mt19937 rng(seed);
-  for (int trial = 0; trial < 30; ++trial) {
-    const VecQ q = randomPose(rng);
-    const VecQ qd = randomPose(rng);
-    const MatNQ D = robot.lengthJacobian(q);
-    for (int j = 0; j < 3; ++j) {
-      VecQ e = VecQ::Zero(3);
-      e[j] = h;
-      const VecN fd = (robot.cableLengths(VecQ(q + e)) - robot.cableLengths(VecQ(q - e))) / (2 * h);
-      ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dL/dq column " << j << "\nanalytic " << D.col(j).transpose()
-                                              << "\nfinite difference " << fd.transpose() << "\ntolerance " << kTol;
-    }
-    const MatNQ Dd = robot.lengthJacobianDot(q, qd);
-    const MatNQ fd = (robot.lengthJacobian(VecQ(q + h * qd)) - robot.lengthJacobian(VecQ(q - h * qd))) / (2 * h);
-    ASSERT_LT((Dd - fd).norm(), kTol) << "d/dt dL/dq\nanalytic\n" << Dd << "\nfinite difference\n" << fd
-                                      << "\ntolerance " << kTol;
-    if (also) also(q, D);
-  }
+  cddr_test::expectJacobiansMatchFiniteDifferences(robot, rng, 30, randomState);
 }
 
 TEST(PlatformKinematics, LengthsAreTheDistancesFromTheAnchorsToTheRotatedAttachments) {
@@ -94,13 +81,9 @@ TEST(PlatformKinematics, LengthsAreTheDistancesFromTheAnchorsToTheRotatedAttachm
 }
 
 TEST(PlatformKinematics, JacobianAndItsRateMatchFiniteDifferences) {
-  for (bool crossed : {false, true}) {
-    const Robot robot = rectangularPlatform(crossed);
-    expectLengthJacobiansMatchFiniteDifferences(robot, crossed ? 5 : 4, [&](const VecQ& q, const MatNQ& D) {
-      // dbeta/dq = -R^-1 dL/dq (the same arithmetic up to round-off).
-      ASSERT_LT((robot.dBetadq(q) + robot.radii().cwiseInverse().asDiagonal() * D).norm(), 1e-13);
-    });
-  }
+  for (bool crossed : {false, true}) expectJacobiansMatchFiniteDifferences(rectangularPlatform(crossed), crossed ? 5 : 4);
+  // The 8-cable platform, whose cables come in pairs from neighbouring anchors.
+  expectJacobiansMatchFiniteDifferences(rectangularPlatform(true, 8), 6);
 }
 
 TEST(PlatformKinematics, StructureMatrixHoldsEachCablesForceAndMomentAboutTheCentreOfMass) {
@@ -111,7 +94,7 @@ TEST(PlatformKinematics, StructureMatrixHoldsEachCablesForceAndMomentAboutTheCen
   std::mt19937 rng(6);
   for (int trial = 0; trial < 30; ++trial) {
     const VecQ q = randomPose(rng);
-    const MatQN S = robot.structureMatrix(q);
+    const MatDN S = robot.structureMatrix(q);
     ASSERT_EQ(S.rows(), 3);
     for (int i = 0; i < 4; ++i) {
       const Vec2 arm = rotated(q[2], robot.params().platform->attachments_m[i]);
@@ -131,7 +114,8 @@ TEST(PlatformDynamics, MassMatrixGivesTheKineticEnergyOfPlatformAndPulleys) {
   const double m = robot.params().mass_kg, I = robot.params().platform->inertia_kgm2;
   std::mt19937 rng(7);
   for (int trial = 0; trial < 30; ++trial) {
-    const VecQ q = randomPose(rng), qd = randomPose(rng);
+    const VecQ q = randomPose(rng);
+    const VecD qd = randomPose(rng);
     const VecN betad = robot.dBetadq(q) * qd;
     const double expected = 0.5 * m * qd.head<2>().squaredNorm() + 0.5 * I * qd[2] * qd[2] +
                             0.5 * robot.inertias().dot(betad.cwiseProduct(betad));
@@ -154,11 +138,12 @@ TEST(PlatformDynamics, AccelerationSatisfiesNewtonEulerWithTheCableTensionsOfEqu
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> torque(0.5, 3.0);
   for (int trial = 0; trial < 30; ++trial) {
-    const VecQ q = randomPose(rng), qd = randomPose(rng);
+    const VecQ q = randomPose(rng);
+    const VecD qd = randomPose(rng);
     VecN tau(4);
     for (int i = 0; i < 4; ++i) tau[i] = torque(rng);
-    const VecQ qdd = robot.accelerationFromTorques(q, qd, tau);
-    const MatNQ dBeta = robot.dBetadq(q);
+    const VecD qdd = robot.accelerationFromTorques(q, qd, tau);
+    const MatND dBeta = robot.dBetadq(q);
     const VecN betad = dBeta * qd;
     const VecN betadd = robot.dBetadqDot(q, qd) * qd + dBeta * qdd;
     const VecN T = robot.tensionsFromTorques(tau, betad, betadd);
@@ -240,8 +225,30 @@ TEST(PlatformRobot, RejectsBadPlatformParameters) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("3 attachments for 4 cables"), std::string::npos) << e.what();
   }
-  // The point-mass functions are not the platform's.
-  EXPECT_THROW(rectangularPlatform(false).cableLengths(Vec2::Zero()), std::logic_error);
+}
+
+TEST(PlatformRobot, PosesAndDofVectorsHaveThreeCoordinatesAndWrongSizesAreRefused) {
+  const Robot robot = rectangularPlatform(false);
+  EXPECT_EQ(robot.dofs(), 3);
+  EXPECT_EQ(robot.poseSize(), 3);
+  VecQ q(3);
+  q << 0.1, -0.2, 0.7;
+  EXPECT_EQ(robot.pose(Vec2(0.1, -0.2), 0.7), q);
+  EXPECT_EQ(robot.dofVector(Vec2(0.1, -0.2), 0.7), VecD(q));
+  VecD inertia(3);
+  inertia << 2.0, 2.0, 0.05;
+  EXPECT_EQ(robot.rigidInertia(), inertia) << "diag(m, m, I_G)";
+  const VecQ X = Vec2::Zero();
+  try {
+    robot.cableLengths(X);
+    FAIL() << "a pose of 2 coordinates accepted by a platform";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cableLengths was given a pose of 2 coordinates; this robot's poses have 3"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(robot.estimatePose(robot.initialLengths(), X), std::invalid_argument) << "a 2-coordinate seed";
+  EXPECT_THROW(robot.nonlinearForce(q, VecD(Vec2::Zero())), std::invalid_argument) << "a 2-coordinate velocity";
 }
 
 TEST(OrientationReference, FollowPathTurnsWithTheArcLengthAndItsDerivativesAgree) {
@@ -321,7 +328,7 @@ TEST(PlatformTangentExit, LengthsAndDirectionsLeaveTheDrumOnTheAnchorAtTheRotate
   for (int trial = 0; trial < 50; ++trial) {
     const VecQ q = randomPose(rng);
     const VecN L = robot.cableLengths(q), l = robot.freeLengths(q);
-    const MatQN S = robot.structureMatrix(q);
+    const MatDN S = robot.structureMatrix(q);
     for (int i = 0; i < 4; ++i) {
       const ExitGeometry g = exitOf(robot, q, i);
       EXPECT_NEAR(L[i], g.L_m, kTol) << "cable " << i + 1;
@@ -342,8 +349,7 @@ TEST(PlatformTangentExit, JacobianAndItsRateMatchFiniteDifferences) {
   // As for centre exits (same step and tolerance: the derivatives have the
   // same sizes), on the path lengths L_i(q) = l_i + r phi_i; the rate divides
   // by the free length l_i.
-  for (bool crossed : {false, true})
-    expectLengthJacobiansMatchFiniteDifferences(tangentPlatform(crossed), crossed ? 33 : 32);
+  for (bool crossed : {false, true}) expectJacobiansMatchFiniteDifferences(tangentPlatform(crossed), crossed ? 33 : 32);
 }
 
 TEST(PlatformTangentExit, ForwardKinematicsRecoversThePoseFromANearbySeed) {
@@ -355,14 +361,16 @@ TEST(PlatformTangentExit, ForwardKinematicsRecoversThePoseFromANearbySeed) {
     std::mt19937 rng(35);
     std::normal_distribution<double> off(0.0, 0.03);
     for (int trial = 0; trial < 50; ++trial) {
-      const VecQ q = randomPose(rng), qd = randomPose(rng);
+      const VecQ q = randomPose(rng);
+      const VecD qd = randomPose(rng);
       VecQ seed = q;
       for (int k = 0; k < 3; ++k) seed[k] += off(rng);
       const PoseEstimate est = robot.estimatePose(robot.lengthsFromAngles(robot.pulleyAngles(q)), seed);
       ASSERT_EQ(est.status, PoseStatus::Ok) << toString(est.status) << ", " << cables << " cables";
       ASSERT_LT((est.q - q).norm(), kTol) << cables << " cables, expected " << q.transpose() << ", found "
                                           << est.q.transpose() << " after " << est.iterations << " iterations";
-      const VecQ back = robot.velocityFromRates(q, robot.dBetadq(q) * qd);
+      const VecD back = robot.velocityFromRates(q, robot.dBetadq(q) * qd);
+
       ASSERT_LT((back - qd).norm(), kTol) << back.transpose() << " vs " << qd.transpose();
     }
   }

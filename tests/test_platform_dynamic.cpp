@@ -1,4 +1,4 @@
-// Dynamic (dynamics-aware) allocation for a rigid platform (issue 13):
+// Dynamic (dynamics-aware) allocation for a rigid platform:
 // S T = diag(m, m, I_G) qdd - {m g + F_ext; 0} with the 3 x n structure
 // matrix, the pulley torques b(qdd) = J betadd(qdd) + C betad - tau_f of
 // eq. (2) and (8) on dbeta/dq, the torque limits as tension bounds, and the
@@ -73,27 +73,30 @@ std::shared_ptr<const TensionAllocator> allocatorNamed(const std::string& name) 
 /// qd_R(t) + dqd, as the encoders read it (exact rates, ideal encoders).
 struct Instant {
   double t_s;
-  VecQ q, qd;
+  VecQ q;
+  VecD qd;
   VecN beta, betad;
 };
 
 Instant offReference(const Robot& robot, const Trajectory& path, double t, const Eigen::Vector3d& dq,
                      const Eigen::Vector3d& dqd) {
   const Reference ref = path.at(t);
-  Instant s{t, robot.pose(ref.X, ref.theta) + VecQ(dq), robot.pose(ref.Xd, ref.thetad) + VecQ(dqd), {}, {}};
+  Instant s{t, robot.pose(ref.X, ref.theta) + VecQ(dq), robot.dofVector(ref.Xd, ref.thetad) + VecD(dqd), {}, {}};
   s.beta = robot.pulleyAngles(s.q);
   s.betad = robot.dBetadq(s.q) * s.qd;
   return s;
 }
 
 VecQ poseOf(const Robot& robot, const ControlOutput& out) { return robot.pose(out.X_hat, out.theta_hat_rad); }
-VecQ rateOf(const Robot& robot, const ControlOutput& out) { return robot.pose(out.Xd_hat, out.thetad_hat_radps); }
-VecQ accelerationOf(const Robot& robot, const ControlOutput& out) { return robot.pose(out.Xdd_cmd, out.thetadd_cmd); }
+VecD rateOf(const Robot& robot, const ControlOutput& out) { return robot.dofVector(out.Xd_hat, out.thetad_hat_radps); }
+VecD accelerationOf(const Robot& robot, const ControlOutput& out) {
+  return robot.dofVector(out.Xdd_cmd, out.thetadd_cmd);
+}
 
 /// eq. (4) inverted with eq. (8) on dbeta/dq: the motor torques that leave
 /// tensions T while the platform accelerates at qdd,
 ///   tau = R T + J (dbeta/dq qdd + d/dt(dbeta/dq) qd) + C betad (no friction here).
-VecN torquesFor(const Robot& robot, const VecQ& q, const VecQ& qd, const VecN& betad, const VecN& T, const VecQ& qdd) {
+VecN torquesFor(const Robot& robot, const VecQ& q, const VecD& qd, const VecN& betad, const VecN& T, const VecD& qdd) {
   const VecN betadd = robot.dBetadq(q) * qdd + robot.dBetadqDot(q, qd) * qd;
   return robot.radii().cwiseProduct(T) + robot.inertias().cwiseProduct(betadd) + robot.dampings().cwiseProduct(betad);
 }
@@ -126,16 +129,17 @@ TEST(PlatformDynamicAllocation, WithGenerousLimitsDeliversTheLawsAccelerationExa
           offReference(*robot, *path, t, Eigen::Vector3d(0.02, 0.01, 0.035), Eigen::Vector3d(0.1, -0.05, 0.5));
       const ControlOutput out = dynamic->compute(t, s.beta, s.betad);
       const ControlOutput law = fixed->compute(t, s.beta, s.betad);  // the law's W, and its estimate
-      const VecQ q = poseOf(*robot, law), qd = rateOf(*robot, law);
-      const VecQ W_law = robot->pose(law.wrench_N, law.moment_N);
-      const VecQ a_law = robot->acceleration(q, qd, W_law);
+      const VecQ q = poseOf(*robot, law);
+      const VecD qd = rateOf(*robot, law);
+      const VecD W_law = robot->dofVector(law.wrench_N, law.moment_N);
+      const VecD a_law = robot->acceleration(q, qd, W_law);
       ASSERT_EQ(out.status, AllocationStatus::Optimal) << name << " t = " << t;
       EXPECT_EQ(out.acceleration_shortfall_mps2, 0.0) << name << " t = " << t;
       const double da = (accelerationOf(*robot, out) - a_law).cwiseAbs().maxCoeff();
       EXPECT_LE(da, kAccelTol) << name << " t = " << t << ": expected qdd " << a_law.transpose() << ", found "
                                << accelerationOf(*robot, out).transpose() << ", tolerance " << kAccelTol;
       // The static 3-row allocation of the rigid body's share of the wrench.
-      const VecQ W_rigid = robot->rigidInertia().cwiseProduct(a_law) - robot->knownWrench();
+      const VecD W_rigid = robot->rigidInertia().cwiseProduct(a_law) - robot->knownWrench();
       const AllocationResult statics = allocator->allocate(
           TensionAllocator::StructureMatrix3(robot->structureMatrix(q)), Eigen::Vector3d(W_rigid));
       ASSERT_EQ(statics.status, AllocationStatus::Optimal) << name << " t = " << t;
@@ -146,7 +150,7 @@ TEST(PlatformDynamicAllocation, WithGenerousLimitsDeliversTheLawsAccelerationExa
       const double dtau = (out.tau_Nm - tau).cwiseAbs().maxCoeff();
       EXPECT_LE(dtau, kTorqueTol_Nm) << name << " t = " << t << ": expected tau " << tau.transpose() << ", found "
                                      << out.tau_Nm.transpose() << ", tolerance " << kTorqueTol_Nm;
-      const VecQ delivered = robot->accelerationFromTorques(q, qd, out.tau_Nm);
+      const VecD delivered = robot->accelerationFromTorques(q, qd, out.tau_Nm);
       EXPECT_LE((delivered - a_law).cwiseAbs().maxCoeff(), kAccelTol)
           << name << " t = " << t << ": the full model with these torques gives " << delivered.transpose()
           << ", expected " << a_law.transpose() << ", tolerance " << kAccelTol;
@@ -235,7 +239,8 @@ TEST(PlatformDynamicAllocation, ABindingTorqueLimitGivesTheClosestFeasibleAccele
           << where << ": expected tau >= " << limited.tau_min_Nm << ", found " << out.tau_Nm.minCoeff();
       EXPECT_GE(out.tension_cmd_N.minCoeff(), kMinTension_N - kTensionTol_N) << where;
 
-      const VecQ q = poseOf(*robot, out), qd = rateOf(*robot, out);
+      const VecQ q = poseOf(*robot, out);
+      const VecD qd = rateOf(*robot, out);
       const Eigen::Matrix<double, 3, Eigen::Dynamic> S = robot->structureMatrix(q);
       const Eigen::Vector3d Mr = robot->rigidInertia(), known = robot->knownWrench();
       const Eigen::Vector3d qdd = accelerationOf(*robot, out);
@@ -343,7 +348,7 @@ TEST(PlatformDynamicAllocation, AMomentlessPlatformIsAllocatedAsThePointMass) {
   for (const double t : {0.3, 1.0}) {
     const Reference ref = circle->at(t);
     const Vec2 X = ref.X + Vec2(0.03, -0.02);
-    const VecN beta = point->pulleyAngles(X), betad = point->dBetadX(X) * ref.Xd;
+    const VecN beta = point->pulleyAngles(point->pose(X)), betad = point->dBetadq(point->pose(X)) * ref.Xd;
     const ControlOutput pa = a.compute(t, beta, betad), pb = b.compute(t, beta, betad);
     ASSERT_EQ(pa.status, pb.status) << "t = " << t;
     for (const auto& [what, x, y] : {std::tuple{"T", VecN(pa.tension_cmd_N), VecN(pb.tension_cmd_N)},

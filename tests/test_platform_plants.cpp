@@ -75,7 +75,7 @@ TEST(PlatformSimbody, HoldsItsWeightInAVerticalPlaneWithThe3RowStatics) {
   const VecQ q0 = VecQ::Zero(3);
   const VecN T = staticTensions(robot, q0, 5.0);
   // The 3-row statics: force and moment balance of the tensions themselves.
-  const VecQ balance = robot.structureMatrix(q0) * T + robot.knownWrench();
+  const VecD balance = robot.structureMatrix(q0) * T + robot.knownWrench();
   ASSERT_LT(balance.norm(), 1e-12) << balance.transpose();
   SimulationOptions opt;
   opt.duration_s = 0.5;
@@ -159,7 +159,7 @@ TEST(PlatformSimbody, EnergyBalancesUnderConstantTorques) {
   const PlantSample &first = r.samples.front(), &last = r.samples.back();
   const double dKE = kinetic(last) - kinetic(first);
   const double motor = tau.dot(last.beta_rad - first.beta_rad);
-  const double load = robot.knownForce().dot(last.X - first.X);
+  const double load = robot.knownWrench().head<2>().dot(last.X - first.X);
   ASSERT_GT(dKE, 1e-3) << "the platform must actually move";
   ASSERT_GT(std::abs(last.theta_rad), 1e-3) << "and turn";
   std::printf("platform energy: dKE = %.9g J, motor work = %.9g J, gravity work = %.9g J, residual = %.3g J\n", dKE,

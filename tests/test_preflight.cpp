@@ -45,8 +45,9 @@ TEST(Preflight, AFastCircleWithATensionCapFailsWhereTheAllocatorDoes) {
   for (long k = 0; k <= 500; ++k) {
     const double t = k * 1e-3;
     const Reference ref = c.trajectory().at(t);
-    const Vec2 W = robot.massMatrix(ref.X) * ref.Xdd;
-    if (exact->allocate(robot.structureMatrix(ref.X), W).status != AllocationStatus::Optimal) {
+    const Vec2 W = robot.massMatrix(robot.pose(ref.X)) * ref.Xdd;
+    const Mat2N S = robot.structureMatrix(robot.pose(ref.X));
+    if (exact->allocate(S, W).status != AllocationStatus::Optimal) {
       ++failing;
       if (std::isnan(first)) first = t;
     }

@@ -38,7 +38,7 @@ TEST(ReducedPlant, TensionsOfEquation4ProduceTheMotion) {
     const auto& row = r.samples[k];
     if (std::abs(row.t_s - 0.5) < 3 * h) continue;
     const Vec2 Xdd = (r.samples[k + 1].Xd - r.samples[k - 1].Xd) / (2 * h);
-    const Vec2 ST = ctrl->robot().structureMatrix(row.X) * row.tension_N;
+    const Vec2 ST = Mat2N(ctrl->robot().structureMatrix(ctrl->robot().pose(row.X))) * row.tension_N;
     ASSERT_LT((Xdd - ST).norm(), kTol_N) << "t = " << row.t_s << ": m Xdd = " << Xdd.transpose()
                                         << ", S T = " << ST.transpose();
   }

@@ -1,6 +1,9 @@
-// Kinematics and dynamics terms of cddr::Robot against the paper's
-// equations and against finite differences.
+// Kinematics and dynamics terms of cddr::Robot's point mass against the
+// paper's equations and against finite differences, through the pose API
+// (q = X, v = Xd).
 #include "cddr/robot.hpp"
+
+#include "jacobian_checks.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -25,6 +28,15 @@ Robot paperRobot(int n) {
 Vec2 randomPoint(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-0.17, 0.17);
   return Vec2(u(rng), u(rng));
+}
+
+/// The estimate of forward kinematics (Robot::estimatePose) from lengths L,
+/// which for the point mass needs no seed and always converges.
+Vec2 forwardKinematics(const Robot& robot, const VecN& L) {
+  const PoseEstimate est = robot.estimatePose(L, robot.pose(Vec2::Zero()));
+  EXPECT_EQ(est.status, PoseStatus::Ok) << toString(est.status);
+  EXPECT_EQ(est.q.size(), 2);
+  return est.q.head<2>();
 }
 
 TEST(RegularPolygon, TriangleAndSquareMatchThePaperLayout) {
@@ -53,7 +65,7 @@ TEST(Kinematics, InverseThenForwardKinematicsRoundTrip) {
     const Robot robot = paperRobot(n);
     for (int trial = 0; trial < 200; ++trial) {
       const Vec2 X = randomPoint(rng);
-      const Vec2 back = robot.forwardKinematics(robot.lengthsFromAngles(robot.pulleyAngles(X)));
+      const Vec2 back = forwardKinematics(robot, robot.lengthsFromAngles(robot.pulleyAngles(robot.pose(X))));
       ASSERT_LT((back - X).norm(), kTol_m) << "n = " << n << ", X = " << X.transpose() << ", found "
                                            << back.transpose();
     }
@@ -69,50 +81,88 @@ TEST(Kinematics, ForwardKinematicsIsLeastSquaresForInconsistentLengths) {
   const Robot robot = paperRobot(4);
   for (int trial = 0; trial < 100; ++trial) {
     const Vec2 X = randomPoint(rng);
-    VecN L = robot.cableLengths(X);
+    VecN L = robot.cableLengths(robot.pose(X));
     for (int i = 0; i < L.size(); ++i) L[i] += noise(rng);
-    const Vec2 est = robot.forwardKinematics(L);
-    const Vec2 grad = robot.unitVectors(est).transpose() * (robot.cableLengths(est) - L);
+    const VecQ est = robot.pose(forwardKinematics(robot, L));
+    const VecD grad = robot.lengthJacobian(est).transpose() * (robot.cableLengths(est) - L);
     ASSERT_LT(grad.norm(), kGradTol) << "gradient " << grad.transpose();
+    // The estimate reports the rms of those length errors: two sums of the
+    // same squares, round-off of ~1e-3 m.
+    const double rms = std::sqrt((robot.cableLengths(est) - L).squaredNorm() / L.size());
+    EXPECT_NEAR(robot.estimatePose(L, est).residual_m, rms, 1e-15);
   }
 }
 
 TEST(Kinematics, PulleyAnglesFollowEquation7) {
   const Robot robot = paperRobot(3);
   // beta = 0 at the origin, by definition.
-  EXPECT_LT(robot.pulleyAngles(Vec2::Zero()).norm(), 1e-15);
+  EXPECT_LT(robot.pulleyAngles(robot.pose(Vec2::Zero())).norm(), 1e-15);
   // Moving towards anchor 1 shortens cable 1: beta_1 > 0 (positive beta shortens).
   const Vec2 towards = 0.1 * robot.params().anchors_m[0].normalized();
-  const VecN beta = robot.pulleyAngles(towards);
+  const VecN beta = robot.pulleyAngles(robot.pose(towards));
   EXPECT_NEAR(beta[0], 0.1 / 0.05, 1e-12) << "cable 1 shortens by 0.1 m on a 0.05 m pulley";
 }
 
-/// dbeta/dX (eq. 9) and its rate against central differences of beta(X)
-/// (eq. 7) and of dbeta/dX along X + Xd t, at `trials` random states. Step
-/// h = 1e-6: truncation O(h^2 beta''') ~ 1e-10 and round-off O(eps beta / h)
-/// ~ 1e-9 relative to entries of order 20 rad/m; 1e-7 (the rate: 1e-6).
-void expectDBetaMatchesFiniteDifferences(const Robot& robot, std::mt19937& rng, int trials) {
-  constexpr double h = 1e-6;
-  constexpr double kTol = 1e-7;
+/// A random state of the point mass: X by randomPoint, Xd up to 3 m/s per axis.
+cddr_test::PoseAndVelocity randomState(const Robot& robot, std::mt19937& rng) {
   std::uniform_real_distribution<double> v(-3, 3);
-  for (int trial = 0; trial < trials; ++trial) {
-    const Vec2 X = randomPoint(rng), Xd(v(rng), v(rng));
-    const MatN2 D = robot.dBetadX(X);
-    for (int j = 0; j < 2; ++j) {
-      const Vec2 e = Vec2::Unit(j) * h;
-      const VecN fd = (robot.pulleyAngles(X + e) - robot.pulleyAngles(X - e)) / (2 * h);
-      ASSERT_LT((D.col(j) - fd).norm(), kTol) << "dbeta/dX column " << j << "\nanalytic " << D.col(j).transpose()
-                                              << "\nfinite difference " << fd.transpose();
-    }
-    const MatN2 Ddot = robot.dBetadXDot(X, Xd);
-    const MatN2 fdDot = (robot.dBetadX(X + h * Xd) - robot.dBetadX(X - h * Xd)) / (2 * h);
-    ASSERT_LT((Ddot - fdDot).norm(), kTol * 10) << "d/dt dbeta/dX\nanalytic\n" << Ddot << "\nfd\n" << fdDot;
-  }
+  const Vec2 X = randomPoint(rng);
+  return {robot.pose(X), robot.dofVector(Vec2(v(rng), v(rng)))};
 }
 
 TEST(Kinematics, JacobianAndItsRateMatchFiniteDifferences) {
+  // dL/dq (rows u_i^T), dbeta/dq (eq. 9) and their rates, by the check of
+  // jacobian_checks.hpp.
   std::mt19937 rng(3);
-  for (int n : {3, 4}) expectDBetaMatchesFiniteDifferences(paperRobot(n), rng, 50);
+  for (int n : {3, 4}) {
+    const Robot robot = paperRobot(n);
+    cddr_test::expectJacobiansMatchFiniteDifferences(robot, rng, 50,
+                                                     [&](std::mt19937& g) { return randomState(robot, g); });
+  }
+}
+
+TEST(Kinematics, StructureMatrixIsMinusTheUnitVectors) {
+  // eq. (6): column i of S is -u_i = (A_i - X) / |A_i - X|, and S = -(dL/dq)^T;
+  // the same arithmetic to round-off, 1e-15 on unit vectors.
+  constexpr double kTol = 1e-15;
+  const Robot robot = paperRobot(4);
+  std::mt19937 rng(30);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vec2 X = randomPoint(rng);
+    const MatDN S = robot.structureMatrix(robot.pose(X));
+    ASSERT_EQ(S.rows(), 2);
+    EXPECT_LT((S + robot.lengthJacobian(robot.pose(X)).transpose()).norm(), kTol);
+    for (int i = 0; i < 4; ++i)
+      EXPECT_LT((S.col(i) - (robot.params().anchors_m[i] - X).normalized()).norm(), kTol) << "cable " << i + 1;
+  }
+}
+
+TEST(Robot, PosesAndDofVectorsHaveThePointMassSizesAndWrongSizesAreRefused) {
+  const Robot robot = paperRobot(3);
+  EXPECT_EQ(robot.dofs(), 2);
+  EXPECT_EQ(robot.poseSize(), 2);
+  EXPECT_EQ(robot.pose(Vec2(0.1, -0.2), 0.7), VecQ(Vec2(0.1, -0.2))) << "the point mass has no theta";
+  EXPECT_EQ(robot.dofVector(Vec2(3, 4), 5), VecD(Vec2(3, 4)));
+  EXPECT_EQ(robot.rigidInertia(), VecD(Vec2(1.0, 1.0)));
+  VecQ three(3);
+  three << 0.1, 0.0, 0.2;
+  try {
+    robot.cableLengths(three);
+    FAIL() << "a pose of 3 coordinates accepted by a point mass";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cableLengths was given a pose of 3 coordinates; this robot's poses have 2"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    robot.acceleration(robot.pose(Vec2::Zero()), VecD(three), robot.dofVector(Vec2::Zero()));
+    FAIL() << "a velocity of 3 coordinates accepted by a point mass";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("acceleration was given a velocity of 3 coordinates; this robot has 2 "
+                                         "degrees of freedom"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Dynamics, MassMatrixAndNonlinearTermsReproduceTheComponentModels) {
@@ -132,16 +182,17 @@ TEST(Dynamics, MassMatrixAndNonlinearTermsReproduceTheComponentModels) {
     const Robot robot = paperRobot(n);
     for (int trial = 0; trial < 50; ++trial) {
       const Vec2 X = randomPoint(rng), Xd(v(rng), v(rng)), Xdd(a(rng), a(rng));
-      auto path = [&](double t) { return Vec2(X + Xd * t + 0.5 * Xdd * t * t); };
+      auto path = [&](double t) { return robot.pose(X + Xd * t + 0.5 * Xdd * t * t); };
       const VecN bp = robot.pulleyAngles(path(h)), b0 = robot.pulleyAngles(path(0)), bm = robot.pulleyAngles(path(-h));
       const VecN betad = (bp - bm) / (2 * h);
       const VecN betadd = (bp - 2 * b0 + bm) / (h * h);
-      const Mat2N S = robot.structureMatrix(X);
+      const VecQ q = robot.pose(X);
+      const MatDN S = robot.structureMatrix(q);
       const VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(robot.params().mass_kg * Xdd);
       const VecN tau = robot.inertias().cwiseProduct(betadd) + robot.dampings().cwiseProduct(betad) +
                        robot.radii().cwiseProduct(T);
-      const Vec2 lhs = robot.massMatrix(X) * Xdd + robot.nonlinearForce(X, Xd);
-      const Vec2 rhs = S * tau.cwiseQuotient(robot.radii());
+      const VecD lhs = robot.massMatrix(q) * Xdd + robot.nonlinearForce(q, robot.dofVector(Xd));
+      const VecD rhs = S * tau.cwiseQuotient(robot.radii());
       ASSERT_LT((lhs - rhs).norm(), kTol_N) << "n = " << n << "\nM Xdd + N = " << lhs.transpose()
                                             << "\nS R^-1 tau = " << rhs.transpose();
     }
@@ -151,14 +202,16 @@ TEST(Dynamics, MassMatrixAndNonlinearTermsReproduceTheComponentModels) {
 TEST(Dynamics, EqualRadiiMassMatrixIsEquation11aOverR) {
   // eq. (11a): M_eq = r m + S J dbeta/dX; ours is divided by r.
   const Robot robot = paperRobot(3);
-  const Vec2 X(0.1, -0.05);
+  const VecQ q = robot.pose(Vec2(0.1, -0.05));
   const double r = 0.05;
-  const Mat2 Meq = r * robot.params().mass_kg * Mat2::Identity() +
-                   robot.structureMatrix(X) * robot.inertias().asDiagonal() * robot.dBetadX(X);
-  EXPECT_LT((Meq - r * robot.massMatrix(X)).norm(), 1e-14);
+  const MatD Meq = r * robot.params().mass_kg * Mat2::Identity() +
+                   robot.structureMatrix(q) * robot.inertias().asDiagonal() * robot.dBetadq(q);
+  EXPECT_LT((Meq - r * robot.massMatrix(q)).norm(), 1e-14);
   // At the centre of the regular triangle, S S^T = (3/2) I, so
   // M = m + (J / r^2)(3/2) = 1 + 0.32 * 1.5 = 1.48 kg on the diagonal.
-  const Mat2 M0 = robot.massMatrix(Vec2::Zero());
+  const MatD M0 = robot.massMatrix(robot.pose(Vec2::Zero()));
+  ASSERT_EQ(M0.rows(), 2);
+  ASSERT_EQ(M0.cols(), 2);
   EXPECT_NEAR(M0(0, 0), 1.48, 1e-12);
   EXPECT_NEAR(M0(1, 1), 1.48, 1e-12);
   EXPECT_NEAR(M0(0, 1), 0.0, 1e-12);
@@ -174,12 +227,14 @@ Robot loadedRobot(int n) {
   return Robot(p);
 }
 
-TEST(Dynamics, KnownForceIsWeightPlusEnvironmentForce) {
+TEST(Dynamics, KnownWrenchIsWeightPlusEnvironmentForce) {
   // m g + F_ext; m = 1 kg: (0.5 + 3, -9.81 - 4) N to round-off.
   const Robot robot = loadedRobot(3);
-  EXPECT_LT((robot.knownForce() - Vec2(3.5, -13.81)).norm(), 1e-14) << robot.knownForce().transpose();
-  EXPECT_EQ(paperRobot(3).knownForce(), Vec2::Zero()) << "the paper has neither";
+  ASSERT_EQ(robot.knownWrench().size(), 2);
+  EXPECT_LT((robot.knownWrench() - Vec2(3.5, -13.81)).norm(), 1e-14) << robot.knownWrench().transpose();
+  EXPECT_EQ(paperRobot(3).knownWrench(), VecD(Vec2::Zero())) << "the paper has neither";
 }
+
 
 TEST(Dynamics, TensionsFromTorquesAndTorquesFromTensionsRoundTrip) {
   // eq. (4), T = R^-1 (tau + tau_f - J betadd - C betad), and its inverse
@@ -205,29 +260,31 @@ TEST(Dynamics, TensionsFromTorquesAndTorquesFromTensionsRoundTrip) {
   }
 }
 
-/// A random state X (m), Xd (up to 3 m/s per axis) and motor torques tau in
-/// [0, 3] N m (the paper's runs stay below 3.4 N m) for n cables.
+/// A random state q = X (m), v = Xd (up to 3 m/s per axis) and motor torques
+/// tau in [0, 3] N m (the paper's runs stay below 3.4 N m) for `robot`.
 struct DrivenState {
-  Vec2 X, Xd;
+  VecQ q;
+  VecD v;
   VecN tau;
 };
-DrivenState randomDrivenState(std::mt19937& rng, int n) {
+DrivenState randomDrivenState(const Robot& robot, std::mt19937& rng) {
   std::uniform_real_distribution<double> v(-3, 3), torque(0.0, 3.0);
-  DrivenState s{randomPoint(rng), Vec2::Zero(), VecN(n)};
-  s.Xd = Vec2(v(rng), v(rng));
+  const int n = robot.numCables();
+  DrivenState s{robot.pose(randomPoint(rng)), VecD(), VecN(n)};
+  s.v = robot.dofVector(Vec2(v(rng), v(rng)));
   for (int i = 0; i < n; ++i) s.tau[i] = torque(rng);
   return s;
 }
 
 /// Pulley rates (rad/s) and accelerations (rad/s^2) along the motion
-/// X(t) = X + Xd t + Xdd t^2 / 2 by central differences (step h, s) of
+/// q(t) = q + v t + a t^2 / 2 by central differences (step h, s) of
 /// eq. (7) alone, independent of eq. (8)-(9).
 struct PulleyMotion {
   VecN betad, betadd;
 };
-PulleyMotion finiteDifferencePulleyMotion(const Robot& robot, const Vec2& X, const Vec2& Xd, const Vec2& Xdd,
+PulleyMotion finiteDifferencePulleyMotion(const Robot& robot, const VecQ& q, const VecD& v, const VecD& a,
                                           double h) {
-  auto beta = [&](double t) { return robot.pulleyAngles(X + Xd * t + 0.5 * Xdd * t * t); };
+  auto beta = [&](double t) { return robot.pulleyAngles(q + v * t + 0.5 * a * t * t); };
   const VecN plus = beta(h), zero = beta(0), minus = beta(-h);
   return {(plus - minus) / (2 * h), (plus - 2 * zero + minus) / (h * h)};
 }
@@ -247,15 +304,15 @@ TEST(Dynamics, AccelerationOfEquation11MovesTheComponentModelsConsistently) {
   for (int n : {3, 4}) {
     const Robot robot = loadedRobot(n);
     for (int trial = 0; trial < 50; ++trial) {
-      const auto [X, Xd, tau] = randomDrivenState(rng, n);
-      const Vec2 Xdd = robot.accelerationFromTorques(X, Xd, tau);
-      const PulleyMotion fd = finiteDifferencePulleyMotion(robot, X, Xd, Xdd, h);
+      const auto [q, v, tau] = randomDrivenState(robot, rng);
+      const VecD Xdd = robot.accelerationFromTorques(q, v, tau);
+      const PulleyMotion fd = finiteDifferencePulleyMotion(robot, q, v, Xdd, h);
       const VecN T = robot.tensionsFromTorques(tau, fd.betad, fd.betadd);
-      const Vec2 residual = robot.structureMatrix(X) * T + robot.knownForce() - robot.params().mass_kg * Xdd;
+      const VecD residual = robot.structureMatrix(q) * T + robot.knownWrench() - robot.params().mass_kg * Xdd;
       ASSERT_LT(residual.norm(), kTol_N) << "n = " << n << ", Xdd = " << Xdd.transpose() << " m/s^2, T = "
                                          << T.transpose() << " N: S T + m g + F_ext - m Xdd = " << residual.transpose();
       // The torque form is the force form with F = S R^-1 tau (to round-off).
-      const Vec2 viaForce = robot.acceleration(X, Xd, Vec2(robot.structureMatrix(X) * tau.cwiseQuotient(robot.radii())));
+      const VecD viaForce = robot.acceleration(q, v, robot.structureMatrix(q) * tau.cwiseQuotient(robot.radii()));
       ASSERT_LT((viaForce - Xdd).norm(), 1e-12 * Xdd.norm()) << viaForce.transpose() << " vs " << Xdd.transpose();
     }
   }
@@ -274,13 +331,13 @@ TEST(Dynamics, AccelerationBalancesThePower) {
   for (int n : {3, 4, 5}) {
     const Robot robot = loadedRobot(n);
     for (int trial = 0; trial < 50; ++trial) {
-      const auto [X, Xd, tau] = randomDrivenState(rng, n);
-      const Vec2 Xdd = robot.accelerationFromTorques(X, Xd, tau);
-      const VecN betad = robot.dBetadX(X) * Xd;
-      const VecN betadd = robot.dBetadXDot(X, Xd) * Xd + robot.dBetadX(X) * Xdd;
+      const auto [q, Xd, tau] = randomDrivenState(robot, rng);
+      const VecD Xdd = robot.accelerationFromTorques(q, Xd, tau);
+      const VecN betad = robot.dBetadq(q) * Xd;
+      const VecN betadd = robot.dBetadqDot(q, Xd) * Xd + robot.dBetadq(q) * Xdd;
       const double kinetic = robot.params().mass_kg * Xd.dot(Xdd) + betad.dot(robot.inertias().cwiseProduct(betadd));
       const double motors = tau.dot(betad), damping = -betad.dot(robot.dampings().cwiseProduct(betad));
-      const double friction = robot.frictionTorques(betad).dot(betad), known = robot.knownForce().dot(Xd);
+      const double friction = robot.frictionTorques(betad).dot(betad), known = robot.knownWrench().dot(Xd);
       const double scale = std::max({std::abs(kinetic), std::abs(motors), std::abs(damping), std::abs(known)});
       ASSERT_LT(std::abs(kinetic - (motors + damping + friction + known)), kRelTol * scale)
           << "n = " << n << ": dKE/dt = " << kinetic << " W, motors " << motors << ", damping " << damping
@@ -327,8 +384,8 @@ TEST(Geometry, ConvexPolygonCheckNamesWhatIsWrong) {
   const std::vector<Vec2> square = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
   EXPECT_TRUE(checkConvexPolygon(square).ok());
   // A pulley in the middle of a side: three consecutive collinear vertices
-  // are a convex polygon (the loader documents it; the robot accepted only
-  // strictly convex lists before).
+  // are a convex polygon (the loader documents it).
+
   EXPECT_TRUE(checkConvexPolygon({{-1, -1}, {0, -1}, {1, -1}, {1, 1}, {-1, 1}}).ok());
   EXPECT_EQ(checkConvexPolygon({{-1, -1}, {-1, 1}, {1, 1}, {1, -1}}).problem, P::Clockwise);
   const auto dent = checkConvexPolygon({{-1, -1}, {1, -1}, {0, -0.5}, {1, 1}, {-1, 1}});
@@ -433,8 +490,8 @@ TEST(TangentExit, LengthsDirectionsAndAnglesAreTheGeometricConstruction) {
     const auto& A = robot.params().anchors_m;
     for (int trial = 0; trial < 50; ++trial) {
       const Vec2 X = randomPoint(rng);
-      const VecN L = robot.cableLengths(X), beta = robot.pulleyAngles(X);
-      const MatN2 U = robot.unitVectors(X);
+      const VecN L = robot.cableLengths(robot.pose(X)), beta = robot.pulleyAngles(robot.pose(X));
+      const MatND U = robot.lengthJacobian(robot.pose(X));
       for (int i = 0; i < n; ++i) {
         const double r = robot.radii()[i];
         const Wrap wrap = robot.params().pulleys[i].wrap;
@@ -450,7 +507,7 @@ TEST(TangentExit, LengthsDirectionsAndAnglesAreTheGeometricConstruction) {
         EXPECT_NEAR(beta[i], expectedBeta, kTol / r) << "cable " << i + 1 << " at X = " << X.transpose();
       }
     }
-    EXPECT_LT(robot.pulleyAngles(Vec2::Zero()).norm(), 1e-15) << "beta = 0 at X = 0";
+    EXPECT_LT(robot.pulleyAngles(robot.pose(Vec2::Zero())).norm(), 1e-15) << "beta = 0 at X = 0";
     EXPECT_TRUE(robot.hasTangentExits());
   }
 }
@@ -461,26 +518,23 @@ TEST(TangentExit, TheCentreExitCablesOfAMixedRobotAreThePapers) {
   RobotParams p = paperRobot(3).params();
   p.pulleys[0].exit = Exit::Tangent;
   const Robot mixed(p), paper = paperRobot(3);
-  const Vec2 X(0.1, -0.07);
+  const VecQ X = paper.pose(Vec2(0.1, -0.07));
   for (int i : {1, 2}) {
     EXPECT_EQ(mixed.cableLengths(X)[i], paper.cableLengths(X)[i]) << "cable " << i + 1;
-    EXPECT_EQ(mixed.unitVectors(X).row(i), paper.unitVectors(X).row(i)) << "cable " << i + 1;
+    EXPECT_EQ(mixed.lengthJacobian(X).row(i), paper.lengthJacobian(X).row(i)) << "cable " << i + 1;
   }
   EXPECT_GT(std::abs(mixed.cableLengths(X)[0] - paper.cableLengths(X)[0]), 1e-3);
   EXPECT_FALSE(paper.hasTangentExits());
 }
 
 TEST(TangentExit, JacobianAndItsRateMatchFiniteDifferences) {
-  // dbeta/dX = -R^-1 U with u_i from the tangent point, and its rate with
-  // du/dt = (I - u u^T) Xd / l (l the FREE length), by the centre exit's
-  // check and tolerances (the derivatives have the same sizes).
+  // dL/dq = U with u_i from the tangent point, dbeta/dq = -R^-1 U, and their
+  // rates with du/dt = (I - u u^T) Xd / l (l the FREE length), by the centre
+  // exit's check and tolerances (the derivatives have the same sizes).
   std::mt19937 rng(22);
-  for (const Robot& robot : tangentRobots()) {
-    expectDBetaMatchesFiniteDifferences(robot, rng, 50);
-    // The pose function is the same for the point mass.
-    const Vec2 X = randomPoint(rng);
-    ASSERT_TRUE(robot.lengthJacobian(VecQ(X)) == MatNQ(robot.unitVectors(X)));
-  }
+  for (const Robot& robot : tangentRobots())
+    cddr_test::expectJacobiansMatchFiniteDifferences(robot, rng, 50,
+                                                     [&](std::mt19937& g) { return randomState(robot, g); });
 }
 
 TEST(TangentExit, TheTermsOfEquation11ReproduceTheComponentModels) {
@@ -494,13 +548,14 @@ TEST(TangentExit, TheTermsOfEquation11ReproduceTheComponentModels) {
   std::uniform_real_distribution<double> v(-3, 3), a(-40, 40);
   for (const Robot& robot : tangentRobots()) {
     for (int trial = 0; trial < 50; ++trial) {
-      const Vec2 X = randomPoint(rng), Xd(v(rng), v(rng)), Xdd(a(rng), a(rng));
-      const PulleyMotion fd = finiteDifferencePulleyMotion(robot, X, Xd, Xdd, h);
-      const Mat2N S = robot.structureMatrix(X);
+      const VecQ q = robot.pose(randomPoint(rng));
+      const VecD Xd = robot.dofVector(Vec2(v(rng), v(rng))), Xdd = robot.dofVector(Vec2(a(rng), a(rng)));
+      const PulleyMotion fd = finiteDifferencePulleyMotion(robot, q, Xd, Xdd, h);
+      const MatDN S = robot.structureMatrix(q);
       const VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(robot.params().mass_kg * Xdd);
       const VecN tau = robot.torquesFromTensions(T, fd.betad, fd.betadd);
-      const Vec2 lhs = robot.massMatrix(X) * Xdd + robot.nonlinearForce(X, Xd);
-      const Vec2 rhs = S * tau.cwiseQuotient(robot.radii());
+      const VecD lhs = robot.massMatrix(q) * Xdd + robot.nonlinearForce(q, Xd);
+      const VecD rhs = S * tau.cwiseQuotient(robot.radii());
       ASSERT_LT((lhs - rhs).norm(), kTol_N) << "M Xdd + N = " << lhs.transpose()
                                             << "\nS R^-1 tau = " << rhs.transpose();
     }
@@ -518,16 +573,17 @@ TEST(TangentExit, ForwardKinematicsRoundTripsAndIsLeastSquares) {
   for (const Robot& robot : tangentRobots()) {
     for (int trial = 0; trial < 100; ++trial) {
       const Vec2 X = randomPoint(rng);
-      const Vec2 back = robot.forwardKinematics(robot.lengthsFromAngles(robot.pulleyAngles(X)));
+      const VecQ q = robot.pose(X);
+      const Vec2 back = forwardKinematics(robot, robot.lengthsFromAngles(robot.pulleyAngles(q)));
       ASSERT_LT((back - X).norm(), kTol_m) << "X = " << X.transpose() << ", found " << back.transpose();
-      VecN L = robot.cableLengths(X);
+      VecN L = robot.cableLengths(q);
       for (int i = 0; i < L.size(); ++i) L[i] += noise(rng);
-      const Vec2 est = robot.forwardKinematics(L);
-      const Vec2 grad = robot.unitVectors(est).transpose() * (robot.cableLengths(est) - L);
+      const VecQ est = robot.pose(forwardKinematics(robot, L));
+      const VecD grad = robot.lengthJacobian(est).transpose() * (robot.cableLengths(est) - L);
       ASSERT_LT(grad.norm(), kGradTol) << "gradient " << grad.transpose();
       // Xd from the pulley rates (eq. 8 by least squares) is exact for consistent rates.
-      const Vec2 Xd(0.3, -1.1);
-      const Vec2 XdBack = robot.velocityFromRates(X, robot.dBetadX(X) * Xd);
+      const VecD Xd = robot.dofVector(Vec2(0.3, -1.1));
+      const VecD XdBack = robot.velocityFromRates(q, robot.dBetadq(q) * Xd);
       ASSERT_LT((XdBack - Xd).norm(), 1e-12) << XdBack.transpose();
     }
   }
@@ -552,7 +608,8 @@ TEST(TangentExit, AnAttachmentInsideItsDrumIsRefusedByName) {
   // A point inside a drum has no length: the functions say so.
   p.pulleys[0].radius_m = 0.05;
   const Robot robot(p);
-  EXPECT_THROW(robot.cableLengths(Vec2(-0.035, -0.035)), std::invalid_argument);
+  EXPECT_THROW(robot.cableLengths(robot.pose(Vec2(-0.035, -0.035))), std::invalid_argument);
+
 }
 
 }  // namespace

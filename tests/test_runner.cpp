@@ -1181,8 +1181,9 @@ TEST(Runner, ThePreflightOfTheShippedInfeasiblePathFailsWhereTheAllocatorFirstDo
   long failing = 0;
   for (long k = 0; k <= 1000; ++k) {
     const Reference ref = c->trajectory().at(k * 1e-3);
-    const Vec2 W = c->robot().massMatrix(ref.X) * ref.Xdd;
-    if (exact->allocate(c->robot().structureMatrix(ref.X), W).status != AllocationStatus::Optimal) {
+    const Vec2 W = c->robot().massMatrix(c->robot().pose(ref.X)) * ref.Xdd;
+    const Mat2N S = c->robot().structureMatrix(c->robot().pose(ref.X));
+    if (exact->allocate(S, W).status != AllocationStatus::Optimal) {
       ++failing;
       if (std::isnan(first)) first = k * 1e-3;
     }

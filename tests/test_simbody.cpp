@@ -31,7 +31,7 @@ Robot paperTriangle(Vec2 gravity = Vec2::Zero()) {
 /// the mass: gravity m g plus F_ext) at the centroid, lifted so the smallest
 /// is 2 N (the null space of S there is (1, 1, 1)).
 VecN staticTensions(const Robot& robot, const Vec2& F_N) {
-  const Mat2N S = robot.structureMatrix(Vec2::Zero());
+  const Mat2N S = robot.structureMatrix(robot.pose(Vec2::Zero()));
   VecN T = S.transpose() * (S * S.transpose()).ldlt().solve(-F_N);
   T.array() += 2.0 - T.minCoeff();
   return T;
@@ -300,7 +300,8 @@ TEST(SimbodyPlant, TangentExitsHoldAWeightWithTheStaticTensionsOfEquation5) {
   // constraint forces) must pull along the robot's u_i, or the mass moves
   // and the multipliers differ. Tolerances of expectStaticHold.
   const Robot robot = tangentTriangle(Vec2(0, -9.81));
-  ASSERT_GT((robot.structureMatrix(Vec2::Zero()) - paperTriangle().structureMatrix(Vec2::Zero())).norm(), 0.05)
+  const VecQ origin = robot.pose(Vec2::Zero());
+  ASSERT_GT((robot.structureMatrix(origin) - paperTriangle().structureMatrix(origin)).norm(), 0.05)
       << "premise: the tangent directions differ from the centre ones";
   const auto result = expectStaticHold(robot, staticTensions(robot, Vec2(0, -9.81)));
   EXPECT_TRUE(result.events.empty());

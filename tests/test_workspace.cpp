@@ -90,7 +90,7 @@ TEST(Workspace, FiniteTmaxShrinksTheFeasibleRegion) {
 /// of one sign inside the triangle). W is feasible when some lambda puts every
 /// T_i in [T_min, T_max]: an interval intersection, no allocator involved.
 bool threeCableStaticsFeasible(const Robot& robot, const Vec2& X, const Vec2& W, double Tmin, double Tmax) {
-  const Mat2N S = robot.structureMatrix(X);
+  const Mat2N S = robot.structureMatrix(robot.pose(X));
   const VecN Tp = S.transpose() * (S * S.transpose()).inverse() * W;
   const Eigen::Vector3d n = Eigen::Vector3d(S.col(0).x(), S.col(1).x(), S.col(2).x())
                                 .cross(Eigen::Vector3d(S.col(0).y(), S.col(1).y(), S.col(2).y()));

@@ -90,14 +90,10 @@ ControlOutput CartesianController::compute(double t, const VecN& beta_true, cons
   detail::trackReference(ref, out);                             // e = X_R - X^, edot
   stage.law->apply(robot, out);                                 // F_V, and W for the allocator
   if (stage.commandsAcceleration) {                             // eq. (11') solved for Xdd
-    if (robot.hasPlatform()) {
-      const VecQ qdd = robot.acceleration(detail::estimatedPose(robot, out), detail::estimatedRate(robot, out),
-                                          detail::requestedWrench(robot, out));
-      out.Xdd_cmd = qdd.head<2>();
-      out.thetadd_cmd = qdd[2];
-    } else {
-      out.Xdd_cmd = robot.acceleration(out.X_hat, out.Xd_hat, out.wrench_N);
-    }
+    const VecD qdd = robot.acceleration(detail::estimatedPose(robot, out), detail::estimatedRate(robot, out),
+                                        detail::requestedWrench(robot, out));
+    out.Xdd_cmd = qdd.head<2>();
+    if (robot.hasPlatform()) out.thetadd_cmd = qdd[2];
   }
   if (stage.allocation == Allocation::Static)                   // W -> T, tau
     detail::allocateStatic(robot, *m_allocator, out, near);

@@ -75,21 +75,17 @@ void Encoders::read(double t, const VecN& beta_true, const VecN& betad_true, con
 void estimateState(const Robot& robot, const Reference& ref, const ControlOutput* previous, ControlOutput& out) {
   // Sec. 4: encoder angles -> cable lengths -> forward kinematics.
   const VecN lengths = robot.lengthsFromAngles(out.beta_measured_rad);
-  if (!robot.hasPlatform()) {
-    out.X_hat = robot.forwardKinematics(lengths);
-    out.Xd_hat = robot.velocityFromRates(out.X_hat, out.betad_measured_radps);
-    return;
-  }
-  const VecQ fromReference = robot.pose(ref.X, ref.theta);
+  const VecQ fromReference = referencePose(robot, ref);
   const bool hasPrevious = previous && previous->beta_measured_rad.size() == lengths.size();
-  PoseEstimate est = robot.estimatePose(
-      lengths, hasPrevious ? robot.pose(previous->X_hat, previous->theta_hat_rad) : fromReference);
+  PoseEstimate est = robot.estimatePose(lengths, hasPrevious ? estimatedPose(robot, *previous) : fromReference);
   if (est.status != PoseStatus::Ok && hasPrevious) est = robot.estimatePose(lengths, fromReference);
-  const VecQ qd = robot.velocityFromRates(est.q, out.betad_measured_radps);
+  const VecD v = robot.velocityFromRates(est.q, out.betad_measured_radps);
   out.X_hat = est.q.head<2>();
-  out.theta_hat_rad = est.q[2];
-  out.Xd_hat = qd.head<2>();
-  out.thetad_hat_radps = qd[2];
+  out.Xd_hat = v.head<2>();
+  if (robot.hasPlatform()) {
+    out.theta_hat_rad = est.q[2];
+    out.thetad_hat_radps = v[2];
+  }
   out.estimate = est.status;
 }
 
@@ -102,17 +98,19 @@ void trackReference(const Reference& ref, ControlOutput& out) {
 }
 
 VecQ estimatedPose(const Robot& robot, const ControlOutput& out) { return robot.pose(out.X_hat, out.theta_hat_rad); }
-VecQ estimatedRate(const Robot& robot, const ControlOutput& out) {
-  return robot.pose(out.Xd_hat, out.thetad_hat_radps);
+VecD estimatedRate(const Robot& robot, const ControlOutput& out) {
+  return robot.dofVector(out.Xd_hat, out.thetad_hat_radps);
 }
 VecQ referencePose(const Robot& robot, const Reference& ref) { return robot.pose(ref.X, ref.theta); }
-VecQ referenceAcceleration(const Robot& robot, const Reference& ref) { return robot.pose(ref.Xdd, ref.thetadd); }
-VecQ requestedWrench(const Robot& robot, const ControlOutput& out) { return robot.pose(out.wrench_N, out.moment_N); }
+VecD referenceAcceleration(const Robot& robot, const Reference& ref) { return robot.dofVector(ref.Xdd, ref.thetadd); }
+VecD requestedWrench(const Robot& robot, const ControlOutput& out) {
+  return robot.dofVector(out.wrench_N, out.moment_N);
+}
 
 namespace {
 
-/// Stores F_V and W (pose vectors) in out's fields.
-void storeLawOutput(const VecQ& F_V, const VecQ& W, ControlOutput& out) {
+/// Stores F_V and W (d-vectors) in out's fields.
+void storeLawOutput(const VecD& F_V, const VecD& W, ControlOutput& out) {
   out.F_V = F_V.head<2>();
   out.wrench_N = W.head<2>();
   if (F_V.size() == 3) {
@@ -123,8 +121,8 @@ void storeLawOutput(const VecQ& F_V, const VecQ& W, ControlOutput& out) {
 
 /// The gains of one kind: diag(axes) when given, else the scalar on x and y
 /// (and zero on theta, which the controller's constructor does not allow).
-VecQ gainsOf(const Robot& robot, const std::vector<double>& axes, double scalar) {
-  VecQ k = VecQ::Zero(robot.dofs());
+VecD gainsOf(const Robot& robot, const std::vector<double>& axes, double scalar) {
+  VecD k = VecD::Zero(robot.dofs());
   if (axes.empty()) {
     k.head<2>().setConstant(scalar);
   } else {
@@ -158,17 +156,17 @@ class LawBase : public Law {
 
  protected:
   /// K_P e + K_D edot, in the units of F_V (diagonal gains, per axis).
-  VecQ pd(const Robot& robot, const ControlOutput& out) const {
-    return m_kp.cwiseProduct(robot.pose(out.error, out.theta_error_rad)) +
-           m_kd.cwiseProduct(robot.pose(out.error_rate, out.thetad_error_radps));
+  VecD pd(const Robot& robot, const ControlOutput& out) const {
+    return m_kp.cwiseProduct(robot.dofVector(out.error, out.theta_error_rad)) +
+           m_kd.cwiseProduct(robot.dofVector(out.error_rate, out.thetad_error_radps));
   }
   /// What the cables must add to hold the known forces, -{m g + F_ext; 0}
   /// (gravity compensation), or zero.
-  VecQ compensation(const Robot& robot) const {
-    return m_compensate ? VecQ(-robot.knownWrench()) : VecQ(VecQ::Zero(robot.dofs()));
+  VecD compensation(const Robot& robot) const {
+    return m_compensate ? VecD(-robot.knownWrench()) : VecD(VecD::Zero(robot.dofs()));
   }
 
-  VecQ m_kp, m_kd;
+  VecD m_kp, m_kd;
   bool m_feedforward;
   VirtualInputScale m_scale;
 
@@ -183,7 +181,7 @@ class PdFeedforwardLaw final : public LawBase {
  public:
   using LawBase::LawBase;
   void apply(const Robot& robot, ControlOutput& out) const override {
-    VecQ F_V = pd(robot, out);
+    VecD F_V = pd(robot, out);
     if (m_feedforward)
       F_V += m_scale.toVirtual(robot.massMatrix(referencePose(robot, out.ref))) * referenceAcceleration(robot, out.ref);
     storeLawOutput(F_V, m_scale.toNewtons(F_V) + compensation(robot), out);
@@ -199,10 +197,12 @@ class ComputedTorqueLaw final : public LawBase {
  public:
   using LawBase::LawBase;
   void apply(const Robot& robot, ControlOutput& out) const override {
-    VecQ a = m_scale.accelerationOf(pd(robot, out), robot.rigidInertia());
+    VecD a = m_scale.accelerationOf(pd(robot, out), robot.rigidInertia());
     if (m_feedforward) a += referenceAcceleration(robot, out.ref);
     const VecQ q = estimatedPose(robot, out);
-    const VecQ W = robot.massMatrix(q) * a + robot.nonlinearForce(q, estimatedRate(robot, out)) + compensation(robot);
+    VecD W = robot.massMatrix(q) * a;  // M(q^) a + N(q^, v^) + compensation
+    W += robot.nonlinearForce(q, estimatedRate(robot, out));
+    W += compensation(robot);
     storeLawOutput(m_scale.toVirtual(W), W, out);
   }
   bool commandsAcceleration() const override { return true; }
@@ -223,13 +223,14 @@ std::unique_ptr<const Law> makeLaw(const Robot& robot, const ControllerParams& p
 void allocateStatic(const Robot& robot, const TensionAllocator& allocator, ControlOutput& out,
                     const AllocationResult* near) {
   AllocationResult alloc;
-  if (robot.hasPlatform()) {
-    const TensionAllocator::StructureMatrix3 S(robot.structureMatrix(estimatedPose(robot, out)));
+  const MatDN S = robot.structureMatrix(estimatedPose(robot, out));
+  if (S.rows() == 3) {
+    const TensionAllocator::StructureMatrix3 S3(S);
     const Eigen::Vector3d W(out.wrench_N.x(), out.wrench_N.y(), out.moment_N);
-    alloc = near ? allocator.allocate(S, W, *near) : allocator.allocate(S, W);
+    alloc = near ? allocator.allocate(S3, W, *near) : allocator.allocate(S3, W);
   } else {
-    const auto S = robot.structureMatrix(out.X_hat);
-    alloc = near ? allocator.allocate(S, out.wrench_N, *near) : allocator.allocate(S, out.wrench_N);
+    const Mat2N S2(S);
+    alloc = near ? allocator.allocate(S2, out.wrench_N, *near) : allocator.allocate(S2, out.wrench_N);
   }
   out.status = alloc.status;
   out.allocation_continued = alloc.continued;
@@ -239,17 +240,17 @@ void allocateStatic(const Robot& robot, const TensionAllocator& allocator, Contr
 
 namespace {
 
-/// allocateDynamic for a pose of Rows coordinates: q, qd the estimate and
-/// a_law the law's acceleration (m/s^2[, rad/s^2]).
+/// allocateDynamic on Rows rows of the estimate's structure matrix S: a_law
+/// is the law's acceleration of those rows (m/s^2[, rad/s^2]).
 template <int Rows>
 void allocateDynamicFor(const Robot& robot, const TensionAllocator& allocator, const ControllerParams& params,
-                        const Eigen::Matrix<double, Rows, Eigen::Dynamic>& S,
-                        const Eigen::Matrix<double, Rows, 1>& q, const Eigen::Matrix<double, Rows, 1>& qd,
-                        const Eigen::Matrix<double, Rows, 1>& a_law, ControlOutput& out) {
+                        const Eigen::Matrix<double, Rows, Eigen::Dynamic>& S, const Eigen::Matrix<double, Rows, 1>& a_law,
+                        ControlOutput& out) {
   using Problem = DynamicAllocation<Rows>;
-  const Problem problem(robot, params, allocator.limits(), S, q, qd, out.betad_measured_radps);
-  typename Problem::Solution chosen = problem.forAcceleration(allocator, a_law);
-  if (!chosen.ok()) {
+  const Problem problem(robot, params, allocator.limits(), S, estimatedPose(robot, out), estimatedRate(robot, out),
+                        out.betad_measured_radps);
+  typename Problem::Solution delivered = problem.forAcceleration(allocator, a_law);
+  if (!delivered.ok()) {
     // The limits cannot deliver the law's acceleration: deliver the closest
     // one they can, keeping the cables taut while the motors saturate (and,
     // when no tensions meet every limit, the tension limits relaxed as
@@ -257,22 +258,22 @@ void allocateDynamicFor(const Robot& robot, const TensionAllocator& allocator, c
     typename Problem::Solution limited = problem.closestFeasible(allocator, a_law);
     if (limited.status != AllocationStatus::SolverFailed) {
       out.acceleration_shortfall_mps2 = problem.accelerationNorm(limited.qdd - a_law);
-      chosen = std::move(limited);
+      delivered = std::move(limited);
     } else {
       // Kept for want of better, but its torques assume the law's
       // acceleration, which its tensions do not give: not an answer.
-      chosen.status = AllocationStatus::SolverFailed;
+      delivered.status = AllocationStatus::SolverFailed;
     }
   }
-  out.Xdd_cmd = chosen.qdd.template head<2>();
-  out.wrench_N = chosen.W.template head<2>();
+  out.Xdd_cmd = delivered.qdd.template head<2>();
+  out.wrench_N = delivered.W.template head<2>();
   if constexpr (Rows == 3) {
-    out.thetadd_cmd = chosen.qdd[2];
-    out.moment_N = chosen.W[2];
+    out.thetadd_cmd = delivered.qdd[2];
+    out.moment_N = delivered.W[2];
   }
-  out.status = chosen.status;
-  out.tension_cmd_N = std::move(chosen.T);
-  out.tau_Nm = std::move(chosen.tau);
+  out.status = delivered.status;
+  out.tension_cmd_N = std::move(delivered.T);
+  out.tau_Nm = std::move(delivered.tau);
 }
 
 }  // namespace
@@ -280,10 +281,9 @@ void allocateDynamicFor(const Robot& robot, const TensionAllocator& allocator, c
 void allocateDynamic(const Robot& robot, const TensionAllocator& allocator, const ControllerParams& params,
                      ControlOutput& out) {
   // What the law's W commands on eq. (11'): out.Xdd_cmd (and thetadd_cmd).
+  const MatDN S = robot.structureMatrix(estimatedPose(robot, out));
   if (robot.hasPlatform() && !robot.momentless()) {
-    const VecQ q = estimatedPose(robot, out);
-    allocateDynamicFor<3>(robot, allocator, params, TensionAllocator::StructureMatrix3(robot.structureMatrix(q)),
-                          Eigen::Vector3d(q), Eigen::Vector3d(estimatedRate(robot, out)),
+    allocateDynamicFor<3>(robot, allocator, params, TensionAllocator::StructureMatrix3(S),
                           Eigen::Vector3d(out.Xdd_cmd.x(), out.Xdd_cmd.y(), out.thetadd_cmd), out);
     return;
   }
@@ -292,8 +292,7 @@ void allocateDynamic(const Robot& robot, const TensionAllocator& allocator, cons
   // is the point mass's 2-row problem, and the cables give theta no
   // angular acceleration (I_G thetadd = 0).
   if (robot.hasPlatform()) out.thetadd_cmd = 0, out.moment_N = 0;
-  allocateDynamicFor<2>(robot, allocator, params, robot.structureMatrix(out.X_hat), out.X_hat, out.Xd_hat,
-                        out.Xdd_cmd, out);
+  allocateDynamicFor<2>(robot, allocator, params, Mat2N(S.topRows<2>()), out.Xdd_cmd, out);
 }
 
 // ------------------------------------------------------------------- limits

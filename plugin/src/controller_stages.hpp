@@ -60,14 +60,15 @@ void estimateState(const Robot& robot, const Reference& ref, const ControlOutput
 /// Xd_R - Xd^ (m/s), the summing junction of Fig. 4 (and theta's).
 void trackReference(const Reference& ref, ControlOutput& out);
 
-// The pose vectors (size robot.dofs(): x, y[, theta]) of a ControlOutput's
-// fields, for the laws and the allocation.
-VecQ estimatedPose(const Robot& robot, const ControlOutput& out);   ///< q^
-VecQ estimatedRate(const Robot& robot, const ControlOutput& out);   ///< qd^
-VecQ referencePose(const Robot& robot, const Reference& ref);        ///< q_R
-VecQ referenceAcceleration(const Robot& robot, const Reference& ref);  ///< qdd_R
+// The poses q (Robot::pose) and d-vectors (Robot::dofVector: x, y[, theta])
+// of a ControlOutput's and a Reference's fields, for the laws and the
+// allocation.
+VecQ estimatedPose(const Robot& robot, const ControlOutput& out);      ///< q^
+VecD estimatedRate(const Robot& robot, const ControlOutput& out);      ///< v^
+VecQ referencePose(const Robot& robot, const Reference& ref);          ///< q_R
+VecD referenceAcceleration(const Robot& robot, const Reference& ref);  ///< qdd_R
 /// The wrench W = {F; M} asked of the allocator, N[, N m].
-VecQ requestedWrench(const Robot& robot, const ControlOutput& out);
+VecD requestedWrench(const Robot& robot, const ControlOutput& out);
 
 // -------------------------------------------------------------------- laws
 
@@ -81,15 +82,15 @@ class VirtualInputScale {
   /// Throws std::invalid_argument for the torque reading with unequal radii.
   VirtualInputScale(VirtualInput input, const Robot& robot);
   /// W (N[, N m]) -> F_V (N or N m[, N m or N m^2]).
-  VecQ toVirtual(const VecQ& W_N) const { return m_s * W_N; }
+  VecD toVirtual(const VecD& W_N) const { return m_s * W_N; }
   /// The mass matrix of eq. (11') (kg[, kg m^2]) in the units of F_V per
   /// pose acceleration: M under Force, M_eq = r M of eq. (11a) under Torque.
-  MatQ toVirtual(const MatQ& M_kg) const { return m_s * M_kg; }
+  MatD toVirtual(const MatD& M_kg) const { return m_s * M_kg; }
   /// F_V -> W (N[, N m]).
-  VecQ toNewtons(const VecQ& F_V) const { return F_V / m_s; }
+  VecD toNewtons(const VecD& F_V) const { return F_V / m_s; }
   /// The acceleration that F_V gives the rigid inertia diag(m, m[, I_G]):
   /// F_V_k / (s m_k), m/s^2[, rad/s^2].
-  VecQ accelerationOf(const VecQ& F_V, const VecQ& inertia) const {
+  VecD accelerationOf(const VecD& F_V, const VecD& inertia) const {
     return F_V.cwiseQuotient(m_s * inertia);
   }
 

@@ -30,9 +30,11 @@ namespace cddr::detail {
 //   (betad: the measured rates);
 //   motor torques tau = R T + b(a) (eq. 4 inverted, Robot::torquesFromTensions);
 //   limits T_min <= T_i <= T_max and tau_min <= tau_i <= tau_max.
-// Rows = 2 is the point-mass code of before, operation for operation (its
-// timeseries are unchanged bit for bit); a momentless platform (no moment
-// arm, Robot::momentless()) also takes Rows = 2, as its cables see only X.
+// Rows = 2 serves the point mass and a momentless platform (no moment arm,
+// Robot::momentless()), whose cables see only X: the first two columns of
+// the robot's Jacobians and d-vectors. Where the two row counts compute a
+// term in a different order of operations, each keeps its own (the comments
+// say which), so that the point mass's arithmetic is the 2-row one of eq. (11').
 template <int Rows>
 class DynamicAllocation {
  public:
@@ -50,15 +52,16 @@ class DynamicAllocation {
     bool ok() const { return status == AllocationStatus::Optimal && !conflict; }
   };
 
-  /// S = S(q) (Robot::structureMatrix), q and qd the estimated pose and its
-  /// rate, betad the measured pulley rates (rad/s).
+  /// S: the first Rows rows of S(q) (Robot::structureMatrix); q and v the
+  /// estimated pose and velocity (the robot's sizes), betad the measured
+  /// pulley rates (rad/s).
   DynamicAllocation(const Robot& robot, const ControllerParams& params, const TensionLimits& limits,
-                    const MatS& S, const VecW& q, const VecW& qd, const VecN& betad)
+                    const MatS& S, const VecQ& q, const VecD& v, const VecN& betad)
       : m_robot(robot), m_params(params), m_limits(limits), m_S(S), m_n(robot.numCables()),
-        m_inertia(rigidInertia(robot)),
-        m_known(knownWrench(robot)),
-        m_dBeta(dBetadq(robot, q)),
-        m_betaddVelocity(dBetadqDot(robot, q, qd) * qd),
+        m_inertia(robot.rigidInertia().head<Rows>()),
+        m_known(robot.knownWrench().head<Rows>()),
+        m_dBeta(robot.dBetadq(q).leftCols<Rows>()),
+        m_betaddVelocity(MatNR(robot.dBetadqDot(q, v).leftCols<Rows>()) * VecW(v.head<Rows>())),
         m_wrenchWeight(wrenchWeight(m_inertia)),
         m_betad(betad) {}
 
@@ -166,8 +169,8 @@ class DynamicAllocation {
 
   /// The size of an acceleration difference da in the metric closestFeasible
   /// minimises, m/s^2: ||D M_r da|| / m = sqrt(|da_X|^2 + (k_G da_theta)^2),
-  /// the translational size plus theta's at the radius of gyration (|da|
-  /// for the point mass, bit for bit).
+  /// the translational size plus theta's at the radius of gyration (the
+  /// 2-norm |da| for 2 rows).
   double accelerationNorm(const VecW& da) const {
     VecW k = VecW::Ones();
     if constexpr (Rows == 3) k[2] = 1.0 / m_wrenchWeight[2];  // k_G, m
@@ -217,8 +220,8 @@ class DynamicAllocation {
   /// b(a) = J betadd(a) + C betad - tau_f(betad), N m.
   VecN pulleyTorque(const VecW& a) const { return m_robot.pulleyTorques(m_betad, betadd(a)); }
 
-  /// B = db/dT = J dbeta/dq M_r^-1 S, m (n x n). The point mass keeps its
-  /// original order of operations (divide by m last), for bit-identical runs.
+  /// B = db/dT = J dbeta/dq M_r^-1 S, m (n x n). With 2 rows M_r = m I and
+  /// the product is divided by m last; with 3 rows M_r^-1 is applied inside.
   Eigen::MatrixXd pulleyTorquePerTension() const {
     const auto J = m_robot.inertias().asDiagonal();
     if constexpr (Rows == 2) {
@@ -228,43 +231,12 @@ class DynamicAllocation {
     }
   }
   /// J dbeta/dq M_r^-1 W_known, N m: the pulley torque of the acceleration the
-  /// known wrench alone gives (same remark on the order of operations).
+  /// known wrench alone gives (the same orders of operations as B).
   VecN pulleyTorqueOfKnownWrench() const {
     if constexpr (Rows == 2) {
       return m_robot.inertias().cwiseProduct(m_dBeta * m_known) / m_inertia[0];
     } else {
       return m_robot.inertias().cwiseProduct(m_dBeta * m_known.cwiseQuotient(m_inertia));
-    }
-  }
-
-  // The robot's terms for Rows coordinates: the point-mass functions for
-  // Rows = 2 (also valid for a momentless platform), the pose functions for 3.
-  static VecW rigidInertia(const Robot& robot) {
-    if constexpr (Rows == 2) {
-      return VecW::Constant(robot.params().mass_kg);
-    } else {
-      return robot.rigidInertia();
-    }
-  }
-  static VecW knownWrench(const Robot& robot) {
-    if constexpr (Rows == 2) {
-      return robot.knownForce();
-    } else {
-      return robot.knownWrench();
-    }
-  }
-  static MatNR dBetadq(const Robot& robot, const VecW& q) {
-    if constexpr (Rows == 2) {
-      return robot.dBetadX(q);
-    } else {
-      return robot.dBetadq(VecQ(q));
-    }
-  }
-  static MatNR dBetadqDot(const Robot& robot, const VecW& q, const VecW& qd) {
-    if constexpr (Rows == 2) {
-      return robot.dBetadXDot(q, qd);
-    } else {
-      return robot.dBetadqDot(VecQ(q), VecQ(qd));
     }
   }
 
@@ -278,8 +250,8 @@ class DynamicAllocation {
   /// of the attachment layout (the reach would make the trade between a
   /// force error and a moment error change when attachments move while the
   /// body, and so what an acceleration error costs, stays the same), it
-  /// keeps the theta row in force units (N m / m = N), and for the point
-  /// mass it is the identity: the objective of before, m^2 |a - a_law|^2.
+  /// keeps the theta row in force units (N m / m = N), and for 2 rows it is
+  /// the identity: the objective m^2 |a - a_law|^2.
   static VecW wrenchWeight(const VecW& inertia) {
     VecW D = VecW::Ones();
     if constexpr (Rows == 3) D[2] = 1.0 / std::sqrt(inertia[2] / inertia[0]);

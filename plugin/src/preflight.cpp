@@ -121,7 +121,7 @@ PreflightReport preflight(const CartesianController& controller, double duration
       // (a platform's reference pose q_R = X_R, theta_R).
       const VecQ q = robot.pose(ref.X, ref.theta);
       const VecN beta = robot.pulleyAngles(q);
-      const VecN betad = robot.dBetadq(q) * robot.pose(ref.Xd, ref.thetad);
+      const VecN betad = robot.dBetadq(q) * robot.dofVector(ref.Xd, ref.thetad);
       wrench = unlimited->compute(t, beta, betad).status != AllocationStatus::Optimal;
       if (report.torque.checked) {
         const ControlOutput out = ideal->compute(t, beta, betad);

@@ -15,8 +15,9 @@ namespace {
 /// {q, qd}: 2 d entries (d = 2 for the point mass, 3 for a platform).
 using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 
+/// q and v = dq/dt (planar robots: both of d entries).
 VecQ poseOf(const State& y) { return y.head(y.size() / 2); }
-VecQ rateOf(const State& y) { return y.tail(y.size() / 2); }
+VecD rateOf(const State& y) { return y.tail(y.size() / 2); }
 
 struct Measured {
   VecN beta, betad;
@@ -33,7 +34,7 @@ Measured measure(const Robot& robot, const State& y) {
 // in the paper; F_ext = -F_R, the environment's force on the end effector),
 // solved for qdd (Robot::accelerationFromTorques). N includes the pulley
 // friction -S R^-1 tau_f(betad) (Robot::nonlinearForce).
-VecQ acceleration(const Robot& robot, const State& y, const VecN& tau) {
+VecD acceleration(const Robot& robot, const State& y, const VecN& tau) {
   return robot.accelerationFromTorques(poseOf(y), rateOf(y), tau);
 }
 
@@ -41,9 +42,10 @@ VecQ acceleration(const Robot& robot, const State& y, const VecN& tau) {
 // J betadd - C betad); may be negative. tau_f is the pulley friction
 // (robot.hpp), zero when tau_c = 0.
 VecN tensions(const Robot& robot, const State& y, const VecN& tau) {
-  const VecQ q = poseOf(y), qd = rateOf(y);
-  const VecQ qdd = acceleration(robot, y, tau);
-  const MatNQ dBeta = robot.dBetadq(q);
+  const VecQ q = poseOf(y);
+  const VecD qd = rateOf(y);
+  const VecD qdd = acceleration(robot, y, tau);
+  const MatND dBeta = robot.dBetadq(q);
   const VecN betad = dBeta * qd;
   const VecN betadd = robot.dBetadqDot(q, qd) * qd + dBeta * qdd;
   return robot.tensionsFromTorques(tau, betad, betadd);

@@ -21,7 +21,10 @@ std::vector<Vec2> forceDirections(int count, double magnitude_N) {
 namespace {
 int countFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
                   const std::vector<Vec2>& forces, const Vec2& load) {
-  const Mat2N S = robot.structureMatrix(X);
+  if (robot.hasPlatform() && !robot.momentless())
+    throw std::logic_error("workspace: the force maps are the point mass's (or a momentless platform's); "
+                           "a platform with moment arms needs the platform maps");
+  const Mat2N S = robot.structureMatrix(robot.pose(X)).topRows<2>();
   int ok = 0;
   for (const Vec2& F : forces)
     if (allocator.allocate(S, F + load).status == AllocationStatus::Optimal) ++ok;
@@ -29,7 +32,7 @@ int countFeasible(const Robot& robot, const TensionAllocator& allocator, const V
 }
 }  // namespace
 
-Vec2 staticLoad(const Robot& robot) { return -robot.knownForce(); }
+Vec2 staticLoad(const Robot& robot) { return -robot.knownWrench().head<2>(); }
 
 bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
                     const std::vector<Vec2>& forces_N, const Vec2& static_load_N) {
@@ -104,7 +107,7 @@ std::vector<Wrench> testWrenches(const std::vector<Vec2>& forces_N, double momen
 }
 
 Wrench staticWrench(const Robot& robot) {
-  const Vec2 F = robot.knownForce();
+  const Vec2 F = robot.knownWrench().head<2>();
   return Wrench(0.0 - F.x(), 0.0 - F.y(), 0.0);  // 0.0 - 0.0 = +0: no "-0" in the outputs
 }
 

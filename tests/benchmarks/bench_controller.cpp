@@ -34,8 +34,8 @@ void BM_ControlStep(benchmark::State& state) {
     const double t = k * 1e-3;
     const auto ref = controller->trajectory().at(t);
     const cddr::Vec2 X = ref.X + cddr::Vec2(1e-3, -1e-3);
-    beta.push_back(robot.pulleyAngles(X));
-    betad.push_back(robot.dBetadX(X) * ref.Xd);
+    beta.push_back(robot.pulleyAngles(robot.pose(X)));
+    betad.push_back(robot.dBetadq(robot.pose(X)) * ref.Xd);
   }
   size_t k = 0;
   for (auto _ : state) {

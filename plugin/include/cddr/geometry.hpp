@@ -14,13 +14,6 @@ using Mat2 = Eigen::Matrix2d;
 using VecN = Eigen::VectorXd;
 using Mat2N = Eigen::Matrix<double, 2, Eigen::Dynamic>;  ///< 2 x n
 using MatN2 = Eigen::Matrix<double, Eigen::Dynamic, 2>;  ///< n x 2
-// The pose q of the end effector has d = 2 coordinates (x, y) for the
-// paper's point mass and d = 3 (x, y, theta) for a rigid platform; these
-// hold either without heap allocation (at most 3 rows).
-using VecQ = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;                           ///< d
-using MatQ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;              ///< d x d
-using MatQN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, Eigen::Dynamic>;  ///< d x n
-using MatNQ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, Eigen::Dynamic, 3>;  ///< n x d
 
 /// Signed distance of X from the edge lines of the convex polygon A (vertices
 /// counter-clockwise), m: the smallest of the signed distances to the edge

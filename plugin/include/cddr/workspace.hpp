@@ -70,12 +70,15 @@ struct WorkspaceGrid {
 };
 
 /// True when every force in `forces_N`, plus `static_load_N`, is produced at
-/// X within the allocator's limits.
+/// X within the allocator's limits. For the point mass and a momentless
+/// platform; throws std::logic_error for a platform with moment arms (the
+/// platform maps below are its).
 bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
                     const std::vector<Vec2>& forces_N, const Vec2& static_load_N = Vec2::Zero());
 
 /// The static load of a robot: what the cables must add to hold its weight
-/// and the environment's force, -(m g + F_ext) = -Robot::knownForce(), N.
+/// and the environment's force, -(m g + F_ext) (the force rows of
+/// -Robot::knownWrench()), N.
 Vec2 staticLoad(const Robot& robot);
 
 /// Throws std::invalid_argument on nx, ny < 2 or an empty force set.
