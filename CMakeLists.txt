@@ -33,6 +33,8 @@ set_target_properties(cddr_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(cddr_plugin
   plugin/src/allocator.cpp
   plugin/src/allocator_exact.cpp
+  plugin/src/allocator_exact_arrangement.cpp
+  plugin/src/allocator_exact_enumeration.cpp
   plugin/src/allocator_ipopt.cpp
   plugin/src/robot.cpp
   plugin/src/robot_kinematics.cpp

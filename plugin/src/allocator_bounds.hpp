@@ -14,6 +14,15 @@
 
 namespace cddr::detail {
 
+/// R x n structure matrix: R = 2 (point, eq. 6) or 3 (platform), and the
+/// R-vectors and R x R matrices that go with it.
+template <int R>
+using StructureMatrixR = Eigen::Matrix<double, R, Eigen::Dynamic>;
+template <int R>
+using VecR = Eigen::Matrix<double, R, 1>;
+template <int R>
+using MatR = Eigen::Matrix<double, R, R>;
+
 /// Throws std::invalid_argument unless lower and upper have one entry per cable.
 inline void requireBoundSizes(Eigen::Index cables, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   if (lower.size() != cables || upper.size() != cables)

@@ -78,13 +78,9 @@
 namespace cddr {
 namespace {
 
-/// R x n structure matrix: R = 2 (point, eq. 6) or 3 (platform).
-template <int R>
-using StructureMatrixR = Eigen::Matrix<double, R, Eigen::Dynamic>;
-template <int R>
-using VecR = Eigen::Matrix<double, R, 1>;
-template <int R>
-using MatR = Eigen::Matrix<double, R, R>;
+using detail::MatR;
+using detail::StructureMatrixR;
+using detail::VecR;
 using Ipopt::Index;
 using Ipopt::Number;
 
