@@ -50,6 +50,23 @@ VecD platformNonlinearForce(const Robot& robot, const MatND& dBeta, const MatND&
   return dBeta.transpose() * pulley;
 }
 
+/// eq. (11') solved for the point mass's Xdd, m/s^2, with F = S R^-1 tau (N):
+/// M(X)^-1 (F - N(X, Xd) + m g + F_ext), by LU of the 2 x 2 M.
+Vec2 pointAcceleration(const Robot& robot, const PointMassTerms& t, const MatN2& dBetaDot, const Vec2& Xd,
+                       const Vec2& F) {
+  const RobotParams& p = robot.params();
+  const Vec2 known = p.mass_kg * p.gravity_mps2 + p.external_force_N;
+  return pointMassMatrix(robot, t).partialPivLu().solve(F - pointNonlinearForce(robot, t, dBetaDot, Xd) + known);
+}
+
+/// eq. (11') solved for a platform's qdd: M(q)^-1 (W - N(q, v) + known
+/// wrench), by LDL^T of the symmetric M.
+VecD platformAcceleration(const Robot& robot, const MatND& dBeta, const MatND& dBetaDot, const VecD& v,
+                          const VecD& W) {
+  return platformMassMatrix(robot, dBeta).ldlt().solve(W - platformNonlinearForce(robot, dBeta, dBetaDot, v) +
+                                                       robot.knownWrench());
+}
+
 }  // namespace
 
 // ------------------------------------------------------------ eq. (11')
@@ -81,34 +98,25 @@ VecD Robot::acceleration(const VecQ& q, const VecD& v, const VecD& W) const {
   requireDofs(v, "velocity", "acceleration");
   requireDofs(W, "wrench", "acceleration");
   if (!hasPlatform()) {
-    const Vec2 X = q.head<2>(), Xd = v.head<2>(), F = W.head<2>();
-    const PointMassTerms t(pointUnitVectors(X), m_r);
-    const Vec2 known = m_params.mass_kg * m_params.gravity_mps2 + m_params.external_force_N;
-    return Vec2(pointMassMatrix(*this, t).partialPivLu().solve(
-        F - pointNonlinearForce(*this, t, pointDBetadXDot(X, Xd), Xd) + known));
+    const Vec2 X = q.head<2>(), Xd = v.head<2>();
+    return pointAcceleration(*this, PointMassTerms(pointUnitVectors(X), m_r), pointDBetadXDot(X, Xd), Xd,
+                             W.head<2>());
   }
-  const MatND dBeta = dBetadq(q);
-  return platformMassMatrix(*this, dBeta).ldlt().solve(
-      W - platformNonlinearForce(*this, dBeta, dBetadqDot(q, v), v) + knownWrench());
+  return platformAcceleration(*this, dBetadq(q), dBetadqDot(q, v), v, W);
 }
 
 VecD Robot::accelerationFromTorques(const VecQ& q, const VecD& v, const VecN& tau) const {
   requirePose(q, "accelerationFromTorques");
   requireDofs(v, "velocity", "accelerationFromTorques");
   if (!hasPlatform()) {
-    // F = S R^-1 tau, then eq. (11') as acceleration() solves it.
     const Vec2 X = q.head<2>(), Xd = v.head<2>();
     const PointMassTerms t(pointUnitVectors(X), m_r);
-    const Vec2 F = t.SRinv * tau;
-    const Vec2 known = m_params.mass_kg * m_params.gravity_mps2 + m_params.external_force_N;
-    return Vec2(pointMassMatrix(*this, t).partialPivLu().solve(
-        F - pointNonlinearForce(*this, t, pointDBetadXDot(X, Xd), Xd) + known));
+    const Vec2 F = t.SRinv * tau;  // S R^-1 tau
+    return pointAcceleration(*this, t, pointDBetadXDot(X, Xd), Xd, F);
   }
-  // W = S R^-1 tau = (dbeta/dq)^T tau
   const MatND dBeta = dBetadq(q);
-  const VecD W = dBeta.transpose() * tau;
-  return platformMassMatrix(*this, dBeta).ldlt().solve(
-      W - platformNonlinearForce(*this, dBeta, dBetadqDot(q, v), v) + knownWrench());
+  const VecD W = dBeta.transpose() * tau;  // S R^-1 tau = (dbeta/dq)^T tau
+  return platformAcceleration(*this, dBeta, dBetadqDot(q, v), v, W);
 }
 
 // ------------------------------------------------------- the pulleys, eq. (2)-(4)

@@ -25,8 +25,14 @@ PoseEstimate Robot::estimatePose(const VecN& L, const VecQ& seed) const {
   PoseEstimate est;
   const int n = numCables();
   if (!hasPlatform()) {
-    est.q = pointForwardKinematics(L);
-    est.residual_m = std::sqrt((pointLengths(est.q.head<2>()) - L).squaredNorm() / n);
+    const Vec2 X = pointForwardKinematics(L);
+    est.q = X;
+    double sum = 0;  // sum (L_i(X) - L_i)^2, without an n-vector: the controller's every sample
+    for (int i = 0; i < n; ++i) {
+      const double e = cableLength(i, X) - L[i];
+      sum += e * e;
+    }
+    est.residual_m = std::sqrt(sum / n);
     return est;
   }
   requirePose(seed, "estimatePose");

@@ -20,7 +20,11 @@ Vec2 rotate(double theta, const Vec2& b) {
 
 }  // namespace
 
-// ------------------------------------------------------- one cable's direction
+// ------------------------------------------------------------- one cable
+
+double Robot::cableLength(int i, const Vec2& P) const {
+  return m_tangent ? exitAt(i, P).L_m : (P - m_params.anchors_m[i]).norm();  // l_i + r_i phi_i, or |P - A_i|
+}
 
 Vec2 Robot::unitVector(int i, const Vec2& P) const {
   if (m_tangent) return exitAt(i, P).u;  // from the tangent point E_i
@@ -47,11 +51,7 @@ void Robot::unitVectorAndRate(int i, const Vec2& P, const Vec2& Pd, Vec2& u, Vec
 VecN Robot::pointLengths(const Vec2& X) const {
   const int n = numCables();
   VecN L(n);
-  if (m_tangent) {
-    for (int i = 0; i < n; ++i) L[i] = exitAt(i, X).L_m;  // l_i + r_i phi_i
-    return L;
-  }
-  for (int i = 0; i < n; ++i) L[i] = (X - m_params.anchors_m[i]).norm();
+  for (int i = 0; i < n; ++i) L[i] = cableLength(i, X);
   return L;
 }
 
@@ -93,10 +93,7 @@ VecN Robot::cableLengths(const VecQ& q) const {
   if (!hasPlatform()) return pointLengths(q.head<2>());
   const int n = numCables();
   VecN L(n);
-  for (int i = 0; i < n; ++i) {
-    const Vec2 P = attachmentPoint(q, i);
-    L[i] = m_tangent ? exitAt(i, P).L_m : (P - m_params.anchors_m[i]).norm();
-  }
+  for (int i = 0; i < n; ++i) L[i] = cableLength(i, attachmentPoint(q, i));
   return L;
 }
 

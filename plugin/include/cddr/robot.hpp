@@ -340,6 +340,9 @@ class Robot {
   /// drum (where L(q) is defined); always true for centre exits.
   bool outsideDrums(const VecQ& q) const;
 
+  /// L_i for cable i attached at P (m): |P - A_i|, or the path length of its
+  /// exit when the robot has tangent exits.
+  double cableLength(int i, const Vec2& P_m) const;
   /// u_i for cable i attached at P (m): from its anchor, or from its
   /// tangent point when the robot has tangent exits.
   Vec2 unitVector(int i, const Vec2& P_m) const;
