@@ -93,13 +93,13 @@ foreach(i RANGE ${CDDR_PAPER_LAST})
   string(APPEND CDDR_PAPER_SCENARIOS "  if (file == \"${file}\") return R\"cddr_yaml(${text})cddr_yaml\";\n")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CDDR_PAPER_DIR}/${file})
 endforeach()
-configure_file(scenarios/loader/paper_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_texts.cpp @ONLY)
+configure_file(scenarios/outputs/paper_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_texts.cpp @ONLY)
 
-add_library(cddr_runfiles scenarios/loader/run_files.cpp scenarios/loader/scene_file.cpp
-  scenarios/loader/sweep_table.cpp scenarios/loader/scenario_text.cpp scenarios/loader/paper.cpp
-  scenarios/loader/workspace_file.cpp
+add_library(cddr_runfiles scenarios/outputs/run_files.cpp scenarios/outputs/scene_file.cpp
+  scenarios/outputs/sweep_table.cpp scenarios/outputs/scenario_text.cpp scenarios/outputs/paper.cpp
+  scenarios/outputs/workspace_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_texts.cpp)
-target_include_directories(cddr_runfiles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
+target_include_directories(cddr_runfiles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/outputs)
 target_link_libraries(cddr_runfiles PUBLIC Eigen3::Eigen cddr_geometry yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(cddr_runfiles PRIVATE -Wall -Wextra)
 # Position-independent: cddr_render_module (render/) takes in a copy.
@@ -182,7 +182,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cddrConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cddrConfigVersion.cmake
   DESTINATION lib/cmake/cddr)
 install(TARGETS cddr RUNTIME DESTINATION bin)
-install(DIRECTORY scenarios/paper scenarios/beyond scenarios/paths scenarios/sweeps DESTINATION share/cddr/scenarios)
+install(DIRECTORY scenarios/paper scenarios/beyond scenarios/paths scenarios/platform scenarios/sweeps
+  DESTINATION share/cddr/scenarios)
 
 if(CDDR_BUILD_EXAMPLES)
   add_subdirectory(examples)

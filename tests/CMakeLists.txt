@@ -15,25 +15,28 @@ function(cddr_test name)
     PROPERTIES ENVIRONMENT "CDDR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
 
-cddr_test(test_allocator  SOURCES test_allocator.cpp  LIBS cddr::plugin)
-cddr_test(test_robot      SOURCES test_robot.cpp      LIBS cddr::plugin)
+cddr_test(test_allocator SOURCES test_allocator_point_mass.cpp test_allocator_seeding.cpp
+  test_allocator_platform.cpp LIBS cddr::plugin)
+cddr_test(test_robot      SOURCES test_robot.cpp test_robot_tangent_exit.cpp LIBS cddr::plugin)
 cddr_test(test_platform   SOURCES test_platform.cpp   LIBS cddr::plugin)
 cddr_test(test_pulley_exit SOURCES test_pulley_exit.cpp LIBS cddr::plugin)
 cddr_test(test_trajectory SOURCES test_trajectory.cpp LIBS cddr::plugin)
-cddr_test(test_paths      SOURCES test_paths.cpp      LIBS cddr::plugin)
+cddr_test(test_paths      SOURCES test_paths_profiles.cpp test_paths_shapes.cpp LIBS cddr::plugin)
 cddr_test(test_reduced    SOURCES test_reduced.cpp    LIBS cddr::plugin)
-cddr_test(test_controller SOURCES test_controller.cpp LIBS cddr::plugin)
+cddr_test(test_controller SOURCES test_controller_allocation.cpp test_controller_sensing.cpp LIBS cddr::plugin)
 cddr_test(test_workspace  SOURCES test_workspace.cpp  LIBS cddr::plugin)
 cddr_test(test_simbody    SOURCES test_simbody.cpp    LIBS cddr::plugin)
 cddr_test(test_platform_plants SOURCES test_platform_plants.cpp LIBS cddr::plugin)
 cddr_test(test_platform_dynamic SOURCES test_platform_dynamic.cpp LIBS cddr::plugin)
 cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
-cddr_test(test_simbody_components SOURCES test_simbody_components.cpp LIBS cddr::plugin SIMBODY)
+cddr_test(test_simbody_components SOURCES test_simbody_components.cpp test_simbody_tangent_exits.cpp LIBS cddr::plugin SIMBODY)
 cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
 cddr_test(test_preflight  SOURCES test_preflight.cpp  LIBS cddr::plugin)
-cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)
+cddr_test(test_scenario SOURCES test_scenario_parse.cpp test_scenario_reject.cpp test_scenario_robustness.cpp
+  test_scenario_docs.cpp LIBS cddr_scenario)
 cddr_test(test_path_files SOURCES test_path_files.cpp LIBS cddr_scenario cddr::plugin GTest::gmock)
-cddr_test(test_runner     SOURCES test_runner.cpp     LIBS cddr_cli cddr_runner cddr_render nlohmann_json::nlohmann_json GTest::gmock)
+cddr_test(test_runner     SOURCES test_runner_outputs.cpp test_runner_failures.cpp test_runner_figures.cpp
+  LIBS cddr_cli cddr_runner cddr_render nlohmann_json::nlohmann_json GTest::gmock)
 # The CLI tests run the program itself.
 target_compile_definitions(test_runner PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
   CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
@@ -102,3 +105,12 @@ cddr_test(test_sweep_file SOURCES test_sweep_file.cpp LIBS cddr_scenario GTest::
 cddr_test(test_sweep SOURCES test_sweep.cpp LIBS cddr_scenario GTest::gmock)
 target_compile_definitions(test_sweep PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>")
 add_dependencies(test_sweep cddr cddr_render_module)
+
+# Each thing defined in one place (tools/check_definitions.py): scenario keys
+# spelled only in scenarios/outputs/scenario_keys.hpp, no name comparisons of
+# trajectory types, no long file without a reason; and the premise that the
+# script finds each of those when they are planted.
+add_test(NAME Definitions.CheckScript
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_definitions.py ${CMAKE_SOURCE_DIR})
+add_test(NAME Definitions.TestPremiseTheCheckFindsWhatIsPlanted
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_definitions_premise.sh ${CMAKE_SOURCE_DIR})

@@ -1,5 +1,5 @@
 // Rigid-platform geometry for the 3-row allocator tests and benchmarks
-// (tests/test_allocator.cpp, tests/benchmarks/bench_allocator.cpp).
+// (tests/test_allocator_*.cpp, tests/benchmarks/bench_allocator.cpp).
 //
 // Column i of the 3 x n structure matrix is (-u_i, (R b_i) x (-u_i)): the
 // unit force of cable i on the platform and its moment about the platform's

@@ -193,7 +193,7 @@ TEST(ShippedSweeps, EveryShippedSweepLoadsAndEveryCaseValidates) {
       ADD_FAILURE() << e.path() << ": " << x.what();
     }
   }
-  EXPECT_EQ(found, 3) << "scenarios/sweeps/ ships the three sweeps of issue 14";
+  EXPECT_EQ(found, 3) << "scenarios/sweeps/ ships three sweeps: drivetrain sizing, a gain grid and a Monte Carlo";
 }
 
 TEST_F(SweepFileTest, NumberTextReadsBackExactly) {

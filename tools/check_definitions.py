@@ -2,7 +2,7 @@
 """Checks that each thing is defined in one place (run by ctest as
 Definitions.CheckScript):
 
-1. every dotted scenario key (scenarios/loader/scenario_keys.hpp, where each
+1. every dotted scenario key (scenarios/outputs/scenario_keys.hpp, where each
    is spelled once) appears in a string literal of non-test C++ only there:
    the schema and every message name keys through those constants;
 2. no `type == "..."` comparison of a choice's name remains outside the
@@ -19,7 +19,7 @@ import re
 import sys
 
 ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
-KEYS_FILE = os.path.join("scenarios", "loader", "scenario_keys.hpp")
+KEYS_FILE = os.path.join("scenarios", "outputs", "scenario_keys.hpp")
 YAML_EDGE = {os.path.join("scenarios", "loader", f) for f in ("yaml_text.cpp", "reader.cpp", "values.cpp")}
 CODE_DIRS = ["plugin", "scenarios", "render", "tools", "examples"]
 SOURCE_DIRS = CODE_DIRS + ["tests", "cmake", ".ci"]

@@ -5,7 +5,7 @@
 # Debian's patches) for speed and installs it into a prefix, by default
 # ${XDG_CACHE_HOME:-~/.cache}/cddr/simbody-3.7-release. Debian's binary package
 # is built without NDEBUG, which keeps Simbody's debug checks in every state
-# access (issue 15). Then configure cddr against it:
+# access. Then configure cddr against it:
 #
 #   cmake -S . -B build-fast -DCMAKE_BUILD_TYPE=Release -DCDDR_SIMBODY_PREFIX=<prefix>
 #

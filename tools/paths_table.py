@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Runs scenarios/paths/*.yaml (the trajectory types of issue 12) on the
+"""Runs scenarios/paths/*.yaml (the trajectory types beyond the circle) on the
 Simbody plant and prints the README's table of them (markdown): peak and RMS
 error, min tension, slack events, peak torque and the pre-flight result,
 read from each run's summary.json through cddr_runs.

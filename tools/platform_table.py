@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Runs scenarios/platform/*.yaml (rigid platforms, issue 13) on the Simbody
+"""Runs scenarios/platform/*.yaml (rigid platforms) on the Simbody
 and the reduced plant and prints the README's table of them (markdown):
 position and orientation errors, tensions, slack, and the largest difference
 between the two plants, read from each run's summary.json through cddr_runs.

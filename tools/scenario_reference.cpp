@@ -2,7 +2,7 @@
 // definition: the key tables of scenarios/README.md from the declared schema
 // (scenarios/loader/scenario_schema.hpp), the tables of timeseries.csv's
 // columns and summary.json's numbers in README.md from the run-output
-// contract (scenarios/loader/run_files.hpp):
+// contract (scenarios/outputs/run_files.hpp):
 //
 //   build/cddr_scenario_reference scenarios/README.md     rewrite the tables
 //   build/cddr_scenario_reference README.md

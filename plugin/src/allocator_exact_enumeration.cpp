@@ -222,12 +222,12 @@ AllocationResult enumerate(const Problem<R>& p, int prior_iterations) {
   }
   AllocationResult result;
   result.iterations = prior_iterations + static_cast<int>(patterns.size());
-  const Candidate& chosen = have_verified ? best_verified : best_any;
-  result.tensions_N = chosen.T;
-  result.wrench_residual_N = chosen.residual;
+  const Candidate& best = have_verified ? best_verified : best_any;
+  result.tensions_N = best.T;
+  result.wrench_residual_N = best.residual;
   if (!have_verified)
     result.status = AllocationStatus::SolverFailed;
-  else if (chosen.residual <= kFeasibleRelTol * p.wrenchScale(chosen.T))
+  else if (best.residual <= kFeasibleRelTol * p.wrenchScale(best.T))
     result.status = AllocationStatus::Optimal;
   else
     result.status = AllocationStatus::Infeasible;

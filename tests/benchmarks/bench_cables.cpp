@@ -1,4 +1,4 @@
-// Cost against the number of cables (issue 15): the paper's 3-cable robot
+// Cost against the number of cables: the paper's 3-cable robot
 // (scenarios/paper/three_cable_feedforward.yaml, exact allocator, 1 kHz
 // sampled control) on a regular n-gon of anchors, n = 3 .. 24, for each plant,
 // on a circle that keeps every cable taut (smooth profile, period 2 s,

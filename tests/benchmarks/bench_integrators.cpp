@@ -1,4 +1,4 @@
-// Simbody's integrators on the paper's cases (issue 15, item 2): cost and
+// Simbody's integrators on the paper's cases: cost and
 // accuracy of each at simulation.accuracy 1e-5 .. 1e-9, under 1 kHz sampled
 // control and continuous control, exact allocator (the allocator's cost is
 // not what is compared; an Ipopt run pays per controller evaluation, counter

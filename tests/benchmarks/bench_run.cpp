@@ -6,7 +6,7 @@
 // and continuous control (the controller at every integrator stage: counter
 // control_evals; one full Ipopt solve per integrator step, the stages
 // continuing its active set: allocator.anchor_per_step, counter solves).
-// Goal: those runs at >= 2x real time (issue 9). The machine is shared and
+// Goal: those runs at >= 2x real time. The machine is shared and
 // its load varies, so read an Ipopt row against the exact-allocator row of
 // the same case from the same run: they differ only in the allocator.
 // BM_ShippedPaperCase runs the eight shipped files as they are, with only

@@ -1,4 +1,4 @@
-// `cddr sweep` against the bare runs it stands for (issue 14, item 7):
+// `cddr sweep` against the bare runs it stands for:
 //
 //   BM_Sweep_BareRuns/N     N separate `cddr run CASE --no-render --quiet`
 //                           processes, one after the other: the cases alone.

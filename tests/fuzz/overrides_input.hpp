@@ -1,5 +1,5 @@
 // How a fuzz_overrides input becomes a scenario::parse call: shared by the
-// fuzz target and the corpus replay in tests/test_scenario.cpp.
+// fuzz target and the corpus replay in tests/test_scenario_robustness.cpp.
 //
 // The input is split at newlines. The first byte of the first line picks one
 // of a few base scenario texts; every further line is one `--set` override.

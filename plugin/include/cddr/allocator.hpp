@@ -21,7 +21,7 @@
 //   * ExactAllocator: an exact active-set solver for small n (no tolerance on
 //     the active set; the result satisfies the KKT conditions to round-off).
 //   * IpoptAllocator: the same problem handed to Ipopt (interior point).
-// They must agree; tests/test_allocator.cpp holds them to each other.
+// They must agree; tests/test_allocator_*.cpp holds them to each other.
 //
 // No Ipopt header appears here: the Ipopt problem lives in src/.
 #pragma once

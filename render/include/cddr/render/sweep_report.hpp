@@ -1,5 +1,5 @@
 // The plots and page of a sweep folder (`cddr sweep`), from its sweep.json
-// (scenarios/loader/sweep_table.hpp), drawn by gnuplot like a run's plots.
+// (scenarios/outputs/sweep_table.hpp), drawn by gnuplot like a run's plots.
 #pragma once
 
 #include "cddr/render/plots.hpp"

@@ -1,6 +1,6 @@
 // A run's stored outputs, read back for rendering: DIR/timeseries.csv (one
 // row per sample at output.sample_hz) and DIR/summary.json, through the
-// run-output contract (scenarios/loader/run_files.hpp). The renderer never
+// run-output contract (scenarios/outputs/run_files.hpp). The renderer never
 // touches the simulation; everything it draws comes from these files.
 #pragma once
 
@@ -13,7 +13,7 @@
 namespace cddr::render {
 
 /// timeseries.csv, column-major. Its columns are those of the run-output
-/// contract (scenarios/loader/run_files.hpp), found by their contract names.
+/// contract (scenarios/outputs/run_files.hpp), found by their contract names.
 class TimeSeries {
  public:
   /// Parse a CSV file. Throws std::runtime_error naming the file, the line

@@ -1,4 +1,5 @@
-// The key paths of a scenario, each written once: the schema's table
+// The key paths of a scenario, each written once (beside the run-output
+// contract, which names the scenario keys its files hold): the schema's table
 // (scenario_schema.cpp) declares each key with its path from here, and the
 // loader's checks and messages name keys through these constants, so a key
 // is spelled in one place (tools/check_definitions.py checks it).

@@ -1,9 +1,9 @@
 // How the scenario library writes values: in the resolved scenario (YAML
 // that reads back to the same double), in messages (short) and in the key
-// reference. Internal to scenarios/loader/.
+// reference. Shared by the loader, the run-output contract and the report.
 #pragma once
 
-#include "scenario.hpp"
+#include "cddr/geometry.hpp"
 
 #include <string>
 #include <vector>

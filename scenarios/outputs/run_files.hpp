@@ -241,7 +241,7 @@ std::string summaryJson(const Summary& s);
 /// Reads summary.json's text back; throws std::runtime_error naming `origin`
 /// and the key on bad JSON, a missing key or a value of the wrong type. The
 /// pre-flight keys are the exception: a summary.json without `preflight`
-/// (written before the pre-flight check existed) reads as preflight "" (not
+/// (as older versions wrote it) reads as preflight "" (not
 /// run) with the other pre-flight fields at their defaults; with it, all of
 /// them are required.
 Summary parseSummary(const std::string& json_text, const std::string& origin);

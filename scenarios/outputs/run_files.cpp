@@ -293,7 +293,7 @@ namespace {
 /// The wall-clock numbers, written after the cable events.
 bool isWallTime(const SummaryNumber& n) { return n.key == "wall_time_s" || n.key == "realtime_factor"; }
 /// The pre-flight check's numbers, absent from a summary.json written
-/// before the check existed.
+/// by older versions.
 bool isPreflight(const SummaryNumber& n) {
   return n.real == &Summary::preflight_failed_fraction || n.real == &Summary::preflight_first_failure_s;
 }
