@@ -166,9 +166,9 @@ void Loader::checkReference(const Model& m) {
   const double until = std::max(s.simulation.duration_s, m.trajectory->duration());
   visitReference(*m.trajectory, until, 1e-3, kReferenceSpacing_m,
                  [&](double t, const Reference& ref) {
-                   const std::string when = "the reference at t = " + shortNumber(t) + " s, X_R =";
-                   if (const std::string p = outsideProblem(A, ref.X, margin, when, polygon); !p.empty()) {
-                     valueError(keyAt(t), p, shortPoint(ref.X));
+                   if (insideDistance(A, ref.X) < margin) {  // the message is built only for a point outside
+                     const std::string when = "the reference at t = " + shortNumber(t) + " s, X_R =";
+                     valueError(keyAt(t), outsideProblem(A, ref.X, margin, when, polygon), shortPoint(ref.X));
                      return false;
                    }
                    if (!robot.hasTangentExits()) return true;

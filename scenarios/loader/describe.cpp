@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <mutex>
 
 namespace cddr::scenario {
 namespace {
@@ -213,13 +214,16 @@ runfiles::SceneFile::PaperCase paperCase(const Model& m) {
     mismatches.push_back(k::robot::cables + " = " + std::to_string(n) + " (paper: 3 or 4)");
     return pc;
   }
-  static const std::map<std::string, Scenario> loaded = [&paper] {  // the paper's scenarios, loaded once
-    std::map<std::string, Scenario> all;
-    for (const runfiles::PaperCase& pcase : paper.cases)
-      all.emplace(pcase.scenario, parseValues(pcase.yaml, pcase.scenario));
-    return all;
+  // The paper's scenario of this case, loaded once per process and only
+  // when asked for (a run compares itself with one case, not four).
+  static std::mutex mutex;
+  static std::map<std::string, Scenario> loaded;
+  const Scenario& p = [&]() -> const Scenario& {
+    const std::lock_guard<std::mutex> lock(mutex);
+    auto it = loaded.find(c->scenario);
+    if (it == loaded.end()) it = loaded.emplace(c->scenario, parseValues(c->yaml, c->scenario)).first;
+    return it->second;
   }();
-  const Scenario& p = loaded.at(c->scenario);
   auto same = [&](double v, double want) {
     if (std::isinf(want) || std::isnan(want)) return v == want || (std::isnan(v) && std::isnan(want));
     if (want == 0) return std::abs(v) <= paper.same_absolute;
