@@ -266,5 +266,66 @@ TEST(WorkspaceMap, PlatformOptionsAreRefusedForAPointMass) {
   EXPECT_NE(m.find("--moment applies to a rigid platform"), std::string::npos) << m;
 }
 
+// ------------------------------------------------------ torque limits, path
+
+TEST(WorkspaceMap, ATorqueLimitShrinksTheMapAndTheSummarySaysWhatItHonoured) {
+  // The paper's triangle with unbounded tensions is feasible everywhere
+  // (wrench closure); controller.tau_max = 1.5 N m on r = 0.05 m drums caps
+  // every cable at 30 N at rest, so part of the polygon must drop out. The
+  // summary records tau_max and the ceilings, and says which map is closure
+  // only.
+  const fs::path dir = fs::temp_directory_path() / ("cddr_ws_tau_" + std::to_string(::getpid()));
+  runner::WorkspaceRequest req;
+  req.grid = 41;
+  req.force_N = 10;  // in 8 directions; 30 N per cable holds them near the centre only
+  const auto open = runner::writeWorkspaceMap(paper(3), req, (dir / "open").string());
+  const auto capped = runner::writeWorkspaceMap(paper(3, {"controller.tau_max=1.5"}), req, (dir / "capped").string());
+  EXPECT_EQ(open.feasible, open.inside);
+  EXPECT_LT(capped.fraction, 0.9 * open.fraction) << "with the torque limit: " << capped.fraction;
+  EXPECT_GT(capped.feasible, 0);
+  const auto a = runfiles::loadWorkspace(open.summary_path);
+  const auto b = runfiles::loadWorkspace(capped.summary_path);
+  EXPECT_TRUE(a.maps.at(0).closure_only);
+  EXPECT_TRUE(std::isinf(a.tau_max_Nm));
+  EXPECT_TRUE(a.torque_ceilings_N.empty());
+  EXPECT_FALSE(b.maps.at(0).closure_only);
+  EXPECT_EQ(b.tau_max_Nm, 1.5);
+  ASSERT_EQ(b.torque_ceilings_N.size(), 3u);
+  for (double c : b.torque_ceilings_N) EXPECT_NEAR(c, 30.0, 1e-12) << "1.5 N m / 0.05 m";
+  EXPECT_GT(fs::file_size(render::writeWorkspacePlots((dir / "capped").string()).at(0)), 1000u);
+  fs::remove_all(dir);
+}
+
+TEST(WorkspaceMap, TheSummaryHoldsTheScenariosPathForTheMaps) {
+  // The paper's circle (radius 0.2165 m about the origin, 1 s), sampled over
+  // the run: every point on the circle (to round-off of cos/sin, 1e-12 m).
+  const fs::path dir = fs::temp_directory_path() / ("cddr_ws_path_" + std::to_string(::getpid()));
+  runner::WorkspaceRequest req;
+  req.grid = 11;
+  const auto m = paper(3);
+  const auto r = runner::writeWorkspaceMap(m, req, dir.string());
+  const auto w = runfiles::loadWorkspace(r.summary_path);
+  ASSERT_GE(w.path_m.size(), 100u);
+  const Vec2 start = m.trajectory->at(0).X;
+  EXPECT_NEAR(w.path_m.front()[0], start.x(), 1e-12);
+  EXPECT_NEAR(w.path_m.front()[1], start.y(), 1e-12);
+  for (const auto& p : w.path_m) EXPECT_NEAR(std::hypot(p[0], p[1]), 0.2165, 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST(WorkspaceMap, APlatformWithOnlyATorqueLimitGetsABoundedMap) {
+  // T_max infinite but tau_max finite: the torque limit alone bounds the
+  // cables, so the bounded map exists and is no larger than the unbounded.
+  const fs::path dir = fs::temp_directory_path() / ("cddr_ws_ptau_" + std::to_string(::getpid()));
+  const auto r = runner::writeWorkspaceMap(platformScenario({"allocator.max_tension=.inf", "controller.tau_max=2"}),
+                                           smallPlatformRequest(), dir.string());
+  ASSERT_EQ(r.maps.size(), 2u);
+  EXPECT_EQ(r.maps[0].tensions, "bounded");
+  EXPECT_LE(r.maps[0].feasible, r.maps[1].feasible);
+  EXPECT_FALSE(r.written.maps.at(0).closure_only);
+  EXPECT_TRUE(r.written.maps.at(1).closure_only);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace cddr

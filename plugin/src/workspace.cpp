@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +33,64 @@ int countFeasible(const Robot& robot, const TensionAllocator& allocator, const V
   return ok;
 }
 }  // namespace
+
+Eigen::VectorXd torqueTensionCeilings(const Robot& robot, double tau_max_Nm) {
+  if (!(tau_max_Nm > 0))
+    throw std::invalid_argument("workspace: tau_max = " + std::to_string(tau_max_Nm) + " N m must be > 0");
+  return (tau_max_Nm / robot.radii().array()).matrix();  // T_i <= tau_max / r_i (eq. 4 at rest)
+}
+
+namespace {
+/// TensionAllocator with per-cable ceilings (withTensionCeilings).
+class CeilingAllocator final : public TensionAllocator {
+ public:
+  CeilingAllocator(std::shared_ptr<const TensionAllocator> inner, Eigen::VectorXd max_tension_N)
+      : m_inner(std::move(inner)), m_max(std::move(max_tension_N)) {
+    if (!m_inner) throw std::invalid_argument("withTensionCeilings: no allocator");
+    for (Eigen::Index i = 0; i < m_max.size(); ++i)
+      if (std::isnan(m_max[i]))
+        throw std::invalid_argument("withTensionCeilings: the ceiling of cable " + std::to_string(i + 1) + " is NaN");
+  }
+  using TensionAllocator::allocate;
+  AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S, const Eigen::Vector2d& W) const override {
+    const auto [lo, hi] = bounds(S.cols());
+    return m_inner->allocate(S, W, lo, hi);
+  }
+  AllocationResult allocate(const Eigen::Matrix<double, 2, Eigen::Dynamic>& S, const Eigen::Vector2d& W,
+                            const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const override {
+    return m_inner->allocate(S, W, lower, upper.cwiseMin(ceilings(S.cols())));
+  }
+  AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W) const override {
+    const auto [lo, hi] = bounds(S.cols());
+    return m_inner->allocate(S, W, lo, hi);
+  }
+  AllocationResult allocate(const StructureMatrix3& S, const Eigen::Vector3d& W, const Eigen::VectorXd& lower,
+                            const Eigen::VectorXd& upper) const override {
+    return m_inner->allocate(S, W, lower, upper.cwiseMin(ceilings(S.cols())));
+  }
+  const TensionLimits& limits() const override { return m_inner->limits(); }
+  std::string name() const override { return m_inner->name(); }
+
+ private:
+  const Eigen::VectorXd& ceilings(Eigen::Index n) const {
+    if (n != m_max.size())
+      throw std::invalid_argument("withTensionCeilings: " + std::to_string(n) + " cables, but " +
+                                  std::to_string(m_max.size()) + " ceilings");
+    return m_max;
+  }
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> bounds(Eigen::Index n) const {
+    const TensionLimits& l = m_inner->limits();
+    return {Eigen::VectorXd::Constant(n, l.min_N), ceilings(n).cwiseMin(l.max_N)};
+  }
+  std::shared_ptr<const TensionAllocator> m_inner;
+  Eigen::VectorXd m_max;
+};
+}  // namespace
+
+std::unique_ptr<TensionAllocator> withTensionCeilings(std::shared_ptr<const TensionAllocator> inner,
+                                                      Eigen::VectorXd max_tension_N) {
+  return std::make_unique<CeilingAllocator>(std::move(inner), std::move(max_tension_N));
+}
 
 Vec2 staticLoad(const Robot& robot) { return -robot.knownWrench().head<2>(); }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,6 +22,9 @@ std::string workspaceJson(const WorkspaceFile& w) {
                   {"theta_max_deg", w.theta_max_deg}, {"theta_step_deg", w.theta_step_deg},
                   {"bisections", w.bisections}};
   j["static_load"] = w.static_load;
+  j["tau_max_Nm"] = std::isfinite(w.tau_max_Nm) ? nlohmann::ordered_json(w.tau_max_Nm) : nullptr;
+  j["torque_ceilings_N"] = w.torque_ceilings_N;
+  j["path_m"] = w.path_m;
   for (const WorkspaceFile::Map& m : w.maps) {
     nlohmann::ordered_json o;
     o["min_tension_N"] = m.min_tension_N;
@@ -36,6 +40,7 @@ std::string workspaceJson(const WorkspaceFile& w) {
     o["range_max_deg"] = m.range_max_deg;
     o["range_at_theta_max"] = m.range_at_max;
     o["csv"] = m.csv;
+    o["closure_only"] = m.closure_only;
     j["maps"][m.tensions] = o;
   }
   return j.dump(2) + "\n";
@@ -68,6 +73,10 @@ WorkspaceFile loadWorkspace(const std::string& path) {
     w.theta_step_deg = at(r, "theta_step_deg").get<double>();
     w.bisections = at(r, "bisections").get<int>();
     w.static_load = at(j, "static_load").get<std::array<double, 3>>();
+    const auto& tau = at(j, "tau_max_Nm");
+    w.tau_max_Nm = tau.is_null() ? std::numeric_limits<double>::infinity() : tau.get<double>();
+    w.torque_ceilings_N = at(j, "torque_ceilings_N").get<std::vector<double>>();
+    w.path_m = at(j, "path_m").get<std::vector<std::array<double, 2>>>();
     for (const auto& [tensions, o] : at(j, "maps").items()) {
       WorkspaceFile::Map m;
       m.tensions = tensions;
@@ -84,6 +93,7 @@ WorkspaceFile loadWorkspace(const std::string& path) {
       m.range_max_deg = at(o, "range_max_deg").get<double>();
       m.range_at_max = at(o, "range_at_theta_max").get<int>();
       m.csv = at(o, "csv").get<std::string>();
+      m.closure_only = at(o, "closure_only").get<bool>();
       w.maps.push_back(m);
     }
   } catch (const nlohmann::json::exception& e) {

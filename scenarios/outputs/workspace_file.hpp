@@ -23,6 +23,12 @@ struct WorkspaceFile {
   double moment_Nm = 0, theta_deg = 0, theta_max_deg = 0, theta_step_deg = 0;  ///< a platform's
   int wrenches = 0, bisections = 0;           ///< a platform's test set size, the range's refinement
   std::array<double, 3> static_load{};        ///< the load always held: -m g - F_ext (and 0 moment), N
+  /// The motor torque limit the maps honour, N m (+inf: none), and the
+  /// tension it leaves each cable at rest, tau_max / r_i (N; empty: none).
+  double tau_max_Nm = std::numeric_limits<double>::infinity();
+  std::vector<double> torque_ceilings_N;
+  /// The scenario's reference path, sampled (m; drawn over the maps).
+  std::vector<std::array<double, 2>> path_m;
   /// One map: the point mass's one (tensions "bounded"), or a platform's
   /// "bounded" (the scenario's limits) and "unbounded" (T >= T_min).
   struct Map {
@@ -35,6 +41,10 @@ struct WorkspaceFile {
     int range_defined = 0, range_at_max = 0;
     double range_mean_deg = 0, range_median_deg = 0, range_max_deg = 0;
     std::string csv;                          ///< its CSV, beside the summary
+    /// No upper bound on any cable (T_max and tau_max infinite): the map is
+    /// then wrench closure only (every force is feasible where the cables
+    /// positively span the plane), whatever the force's size.
+    bool closure_only = false;
   };
   std::vector<Map> maps;
 };

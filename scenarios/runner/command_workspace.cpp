@@ -4,7 +4,9 @@
 #include "render_module.hpp"
 #include "run.hpp"
 #include "workspace_map.hpp"
+#include "scenario_keys.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -49,6 +51,26 @@ void printPlatformWorkspace(const cddr::scenario::Scenario& s, const cddr::runne
   std::printf("  %s\n", r.summary_path.c_str());
 }
 
+/// What the maps honour beyond the tension limits, and a warning when no
+/// cable has an upper limit at all (the map is then wrench closure only).
+void printLimits(const cddr::runfiles::WorkspaceFile& w) {
+  if (!w.torque_ceilings_N.empty()) {
+    std::printf("  %s = %g N m: cable tensions at rest held to tau_max / r_i =", cddr::scenario::keys::controller::tau_max.c_str(),
+                w.tau_max_Nm);
+    for (std::size_t i = 0; i < w.torque_ceilings_N.size(); ++i)
+      std::printf("%s %g", i ? "," : "", w.torque_ceilings_N[i]);
+    std::printf(" N (eq. 4)\n");
+  }
+  const bool bounded = std::any_of(w.maps.begin(), w.maps.end(), [](const auto& m) { return !m.closure_only; });
+  if (!bounded)
+    std::fprintf(stderr,
+                 "cddr workspace: warning: no cable has an upper limit (%s and %s are infinite): the map shows "
+                 "wrench closure only, where every force of any size is feasible wherever the cables positively "
+                 "span the plane; set %s or %s for a map of the forces the robot can really produce\n",
+                 cddr::scenario::keys::allocator::max_tension.c_str(), cddr::scenario::keys::controller::tau_max.c_str(),
+                 cddr::scenario::keys::allocator::max_tension.c_str(), cddr::scenario::keys::controller::tau_max.c_str());
+}
+
 /// `cddr workspace`: the wrench-feasible map of a scenario's robot.
 int runWorkspace(WorkspaceArgs a) {
   try {
@@ -63,10 +85,12 @@ int runWorkspace(WorkspaceArgs a) {
     const auto pngs = cddr::runner::renderModule().write_workspace_plots(a.out_dir, cddr::render::PlotOptions{});
     if (r.platform) {
       printPlatformWorkspace(s, r, pngs);
+      printLimits(r.written);
       return 0;
     }
     std::printf("%s: %d of %d grid points inside the base polygon are feasible (%.1f %%)\n  %s\n  %s\n",
                 s.name.c_str(), r.feasible, r.inside, 100 * r.fraction, r.csv_path.c_str(), pngs.front().c_str());
+    printLimits(r.written);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "cddr workspace: " << e.what() << "\n";

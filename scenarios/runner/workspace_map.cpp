@@ -7,6 +7,8 @@
 #include "workspace_file.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -62,11 +64,41 @@ double median(std::vector<double> v) {
 
 double degOrMinusOne(double rad) { return rad < 0 ? -1.0 : rad / kDeg; }
 
+/// The exact allocator of `limits`, with each cable's tension also bounded
+/// by the motor torque limit at rest (tau_max / r_i, eq. 4) when tau_max is
+/// finite.
+std::shared_ptr<const TensionAllocator> mapAllocator(const Robot& robot, const TensionLimits& limits, double tau_max_Nm) {
+  std::shared_ptr<const TensionAllocator> exact = makeExactAllocator(limits);
+  if (!std::isfinite(tau_max_Nm)) return exact;
+  return withTensionCeilings(exact, torqueTensionCeilings(robot, tau_max_Nm));
+}
+
+/// Points drawn over the maps: the reference every 1/kPathSamples of the
+/// longer of the run and the path (the whole path, as the loader checks it).
+constexpr int kPathSamples = 1000;
+std::vector<std::array<double, 2>> samplePath(const scenario::Model& m) {
+  const double until = std::max(m.scenario.simulation.duration_s, m.trajectory->duration());
+  std::vector<std::array<double, 2>> path;
+  for (int k = 0; k <= kPathSamples; ++k) {
+    const Vec2 X = m.trajectory->at(until * k / kPathSamples).X;
+    path.push_back({X.x(), X.y()});
+  }
+  return path;
+}
+
+/// The torque limit's part of the summary: tau_max and each cable's ceiling.
+void recordTorqueLimit(const Robot& robot, double tau_max_Nm, runfiles::WorkspaceFile& w) {
+  w.tau_max_Nm = tau_max_Nm;
+  if (!std::isfinite(tau_max_Nm)) return;
+  const Eigen::VectorXd c = torqueTensionCeilings(robot, tau_max_Nm);
+  w.torque_ceilings_N.assign(c.data(), c.data() + c.size());
+}
+
 /// One platform map (at theta and the range) with one allocator, written
 /// to DIR/workspace_<tensions>.csv.
-PlatformMapFigures platformMap(const Robot& robot, const TensionLimits& limits, const std::string& tensions,
-                               const PlatformWorkspaceParams& p, const std::string& dir) {
-  const auto allocator = makeExactAllocator(limits);
+PlatformMapFigures platformMap(const Robot& robot, const TensionLimits& limits, double tau_max_Nm,
+                               const std::string& tensions, const PlatformWorkspaceParams& p, const std::string& dir) {
+  const auto allocator = mapAllocator(robot, limits, tau_max_Nm);
   const PlatformWorkspaceGrid g = platformWorkspace(robot, *allocator, p);
   const WorkspaceGrid& at = g.at_theta;
   PlatformMapFigures f;
@@ -125,9 +157,8 @@ runfiles::WorkspaceFile summaryOf(const scenario::Scenario& s, const WorkspaceMa
 
 /// The platform maps of a validated request: "bounded" when max_tension is
 /// finite, then "unbounded"; DIR/workspace_summary.json.
-WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& robot, const WorkspaceRequest& req,
-                                     const std::string& dir) {
-  WorkspaceMapResult r;
+runfiles::WorkspaceFile writePlatformMaps(const scenario::Scenario& s, const Robot& robot, const WorkspaceRequest& req,
+                                          const std::string& dir, WorkspaceMapResult& r) {
   r.platform = true;
   r.force_N = req.force_N;
   r.directions = req.directions;
@@ -150,9 +181,10 @@ WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& r
 
   fs::create_directories(dir);
   const TensionLimits box = s.allocator.limits;
-  if (std::isfinite(box.max_N)) r.maps.push_back(platformMap(robot, box, "bounded", p, dir));
-  r.maps.push_back(platformMap(robot, TensionLimits{box.min_N, std::numeric_limits<double>::infinity()},
-                               "unbounded", p, dir));
+  const double inf = std::numeric_limits<double>::infinity(), tau_max = s.controller.tau_max_Nm;
+  // "bounded": the scenario's limits, tension and torque; "unbounded": T >= T_min alone.
+  if (std::isfinite(box.max_N) || std::isfinite(tau_max)) r.maps.push_back(platformMap(robot, box, tau_max, "bounded", p, dir));
+  r.maps.push_back(platformMap(robot, TensionLimits{box.min_N, inf}, inf, "unbounded", p, dir));
   r.inside = r.maps.front().inside;
   r.feasible = r.maps.front().feasible;
   r.fraction = r.maps.front().fraction;
@@ -161,6 +193,7 @@ WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& r
   runfiles::WorkspaceFile w = summaryOf(s, r, req.grid);
   w.static_load = {p.static_load.x(), p.static_load.y(), p.static_load.z()};
   w.bisections = kOrientationBisections;
+  recordTorqueLimit(robot, tau_max, w);
   for (const PlatformMapFigures& f : r.maps) {
     runfiles::WorkspaceFile::Map m;
     m.tensions = f.tensions;
@@ -176,11 +209,10 @@ WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& r
     m.range_max_deg = f.range_max_deg;
     m.range_at_max = f.range_at_max;
     m.csv = fs::path(f.csv_path).filename().string();
+    m.closure_only = f.tensions == "unbounded";
     w.maps.push_back(m);
   }
-  r.summary_path = (fs::path(dir) / runfiles::kWorkspaceSummary).string();
-  writeAtomically(r.summary_path, runfiles::workspaceJson(w));
-  return r;
+  return w;
 }
 
 }  // namespace
@@ -198,7 +230,15 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const Workspa
     throw std::invalid_argument("workspace: --grid = " + std::to_string(request.grid) +
                                 " must be in [2, 2001]");
   const Robot& robot = *model.robot;
-  if (robot.hasPlatform() && !robot.momentless()) return writePlatformMaps(s, robot, request, dir);
+  WorkspaceMapResult r;
+  const std::string summaryPath = (fs::path(dir) / runfiles::kWorkspaceSummary).string();
+  if (robot.hasPlatform() && !robot.momentless()) {
+    r.written = writePlatformMaps(s, robot, request, dir, r);
+    r.written.path_m = samplePath(model);
+    r.summary_path = summaryPath;
+    writeAtomically(r.summary_path, runfiles::workspaceJson(r.written));
+    return r;
+  }
   for (const auto& [option, given] :
        {std::pair{"--theta", request.theta_deg.has_value()}, std::pair{"--moment", request.moment_Nm.has_value()},
         std::pair{"--theta-max", request.theta_max_deg.has_value()},
@@ -208,7 +248,7 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const Workspa
                                   s.name + "'s cables " +
                                   (robot.hasPlatform() ? "all meet at the platform's centre (no moment)"
                                                        : "meet at a point mass (no robot.platform)"));
-  const auto allocator = makeExactAllocator(s.allocator.limits);
+  const auto allocator = mapAllocator(robot, s.allocator.limits, s.controller.tau_max_Nm);
   WorkspaceGridParams p;
   p.nx = p.ny = request.grid;
   p.forces_N = forceDirections(request.directions, request.force_N);
@@ -216,7 +256,6 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const Workspa
   const WorkspaceGrid g = wrenchFeasibleWorkspace(robot, *allocator, p);
 
   std::filesystem::create_directories(dir);
-  WorkspaceMapResult r;
   r.inside = g.num_inside;
   r.feasible = g.num_feasible;
   r.fraction = g.feasibleFraction();
@@ -247,8 +286,12 @@ WorkspaceMapResult writeWorkspaceMap(const scenario::Model& model, const Workspa
   m.feasible = r.feasible;
   m.fraction = r.fraction;
   m.csv = fs::path(r.csv_path).filename().string();
+  m.closure_only = !std::isfinite(m.max_tension_N) && !std::isfinite(s.controller.tau_max_Nm);
   w.maps.push_back(m);
-  r.summary_path = (fs::path(dir) / runfiles::kWorkspaceSummary).string();
+  recordTorqueLimit(robot, s.controller.tau_max_Nm, w);
+  w.path_m = samplePath(model);
+  r.written = w;
+  r.summary_path = summaryPath;
   writeAtomically(r.summary_path, runfiles::workspaceJson(w));
   return r;
 }

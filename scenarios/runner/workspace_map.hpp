@@ -15,6 +15,8 @@
 //     --theta-step and refined by bisection.
 #pragma once
 
+#include "workspace_file.hpp"
+
 #include "scenario.hpp"
 
 #include <optional>
@@ -72,7 +74,10 @@ struct WorkspaceMapResult {
   int directions = 0;
   double theta_deg = 0, moment_Nm = 0, theta_max_deg = 0, theta_step_deg = 0;
   int wrenches = 0;                       ///< K, the size of the test set
-  std::vector<PlatformMapFigures> maps;   ///< "bounded" (when max_tension is finite), then "unbounded"
+  std::vector<PlatformMapFigures> maps;   ///< "bounded" (when max_tension or tau_max is finite), then "unbounded"
+  /// What DIR/workspace_summary.json holds (the torque ceilings, whether a
+  /// map is wrench closure only, the path drawn over the maps).
+  runfiles::WorkspaceFile written;
 };
 
 /// Compute the map with the exact allocator and write DIR/workspace.csv

@@ -31,6 +31,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace cddr {
@@ -75,6 +76,21 @@ struct WorkspaceGrid {
 /// platform maps below are its).
 bool wrenchFeasible(const Robot& robot, const TensionAllocator& allocator, const Vec2& X,
                     const std::vector<Vec2>& forces_N, const Vec2& static_load_N = Vec2::Zero());
+
+/// The largest tension each cable can hold at rest under a motor torque
+/// limit tau_max (N m): eq. (4) with beta_dot = beta_ddot = 0 leaves
+/// tau_i = r_i T_i, so T_i <= tau_max / r_i (N; +inf for tau_max = +inf).
+/// Throws std::invalid_argument for a tau_max that is NaN or <= 0.
+Eigen::VectorXd torqueTensionCeilings(const Robot& robot, double tau_max_Nm);
+
+/// `inner` with cable i also bounded above by max_tension_N[i] (N): every
+/// allocate() solves inside [T_min, min(T_max, max_tension_N[i])], so the
+/// maps below, given it, honour per-cable ceilings such as a torque limit's
+/// (torqueTensionCeilings). A ceiling below T_min leaves no tension for that
+/// cable: every wrench is then not Optimal. The problem's cable count must
+/// be max_tension_N.size() (else std::invalid_argument).
+std::unique_ptr<TensionAllocator> withTensionCeilings(std::shared_ptr<const TensionAllocator> inner,
+                                                      Eigen::VectorXd max_tension_N);
 
 /// The static load of a robot: what the cables must add to hold its weight
 /// and the environment's force, -(m g + F_ext) (the force rows of
