@@ -157,27 +157,28 @@ std::string writeRunReport(const std::string& run_dir) {
     h << "<tr><th>" << sr.label << "</th><td class=\"n\">" << scaled(r.sum, sr) << "</td><td>" << sr.unit << "</td></tr>\n";
   h << "</table>\n" << preflightParagraph(r.sum, fs::exists(d / runfiles::kPlots / "tracking_error.png"));
 
-  struct P { const char* file; const char* caption; };
-  const P plots[] = {{"tracking_error.png", "Tracking error e = X<sub>R</sub> &minus; X (Figs. 8&ndash;11a)"},
-                     {"cable_tensions.png", "Cable tensions, actual and commanded (Figs. 9c, 11c)"},
-                     {"motor_torques.png", "Actuator torques (Figs. 9d, 11d)"},
-                     {"virtual_force.png", "Virtual Cartesian force F<sub>V</sub> (Figs. 9b, 11b)"},
-                     {"reference_position.png", "Reference position (Fig. 7a)"},
-                     {"reference_acceleration.png", "Reference acceleration (Fig. 7b)"},
-                     {"path.png", "Path in the plane (Figs. 5, 6)"},
+  // The paper's figure numbers beside a caption only for one of its cases.
+  struct P { const char* file; const char* caption; const char* figures; };
+  const P plots[] = {{"tracking_error.png", "Tracking error e = X<sub>R</sub> &minus; X", "Figs. 8&ndash;11a"},
+                     {"cable_tensions.png", "Cable tensions, actual and commanded", "Figs. 9c, 11c"},
+                     {"motor_torques.png", "Actuator torques", "Figs. 9d, 11d"},
+                     {"virtual_force.png", "Virtual Cartesian force F<sub>V</sub>", "Figs. 9b, 11b"},
+                     {"reference_position.png", "Reference position", "Fig. 7a"},
+                     {"reference_acceleration.png", "Reference acceleration", "Fig. 7b"},
+                     {"path.png", "Path in the plane", "Figs. 5, 6"},
                      {"reference_limits.png", "Reference speed, acceleration and jerk (finite difference between "
-                                              "rows) against the trajectory's limits"},
-                     {"orientation.png", "Platform orientation &theta; and its reference &theta;<sub>R</sub>"},
-                     {"orientation_error.png", "Orientation error e<sub>&theta;</sub> = &theta;<sub>R</sub> &minus; &theta;"},
+                                              "rows) against the trajectory's limits", ""},
+                     {"orientation.png", "Platform orientation &theta; and its reference &theta;<sub>R</sub>", ""},
+                     {"orientation_error.png", "Orientation error e<sub>&theta;</sub> = &theta;<sub>R</sub> &minus; &theta;", ""},
                      {"moment.png", "Moment row of the virtual wrench F<sub>V</sub> and the moment asked of the "
-                                    "allocator"}};
+                                    "allocator", ""}};
   bool any = false;
   for (const auto& p : plots)
     if (fs::exists(d / runfiles::kPlots / p.file)) {
       if (!any) h << "<h2>Plots</h2>\n<div class=\"grid\">\n";
       any = true;
       h << "<figure><img src=\"plots/" << p.file << "\" alt=\"" << p.file << "\"><figcaption>" << p.caption
-        << "</figcaption></figure>\n";
+        << (r.sc.paper.is && *p.figures ? std::string(" (") + p.figures + ")" : std::string()) << "</figcaption></figure>\n";
     }
   if (any) h << "</div>\n";
 

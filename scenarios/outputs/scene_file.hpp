@@ -55,7 +55,7 @@ struct SceneFile {
     std::string label, value, unit;  ///< plain UTF-8 text
   };
   std::vector<Parameter> parameters;
-  /// Whether the run is one of the paper's cases (paper_cases.hpp).
+  /// Whether the run is one of the paper's cases (paper.hpp).
   struct PaperCase {
     bool is = false;
     std::string name;                     ///< "3-cable, feedforward (Fig. 9)", when `is`

@@ -171,6 +171,29 @@ TEST(Reports, RunReportAndPlotsExistAndEveryReferenceResolves) {
   EXPECT_NE(html.str().find("<video"), std::string::npos);
 }
 
+TEST(Reports, PaperFigureNumbersAppearOnlyForThePapersCases) {
+  // A user's robot (not the paper's: 5 kg) gets plain captions; the paper's
+  // 3-cable feedforward case gets its figure numbers (Figs. 8-11a, ...).
+  RenderOptions o;
+  o.backend = RenderOptions::Backend::NoOp;
+  auto reportOf = [&](const t::SyntheticRun& p, const std::string& name) {
+    const auto r = renderRun(t::makeRun(t::scratchDir(name), p), o);
+    std::ifstream in(r.report_path);
+    std::stringstream html;
+    html << in.rdbuf();
+    return html.str();
+  };
+  t::SyntheticRun mine = t::paperCase(3, true, "my_robot");
+  mine.overrides.push_back("robot.mass=5.0");
+  mine.duration_s = 0.2;
+  const t::SyntheticRun paper = t::paperCase(3, true, "paper3");  // 1 s: the paper's duration
+  const std::string a = reportOf(mine, "report_mine"), b = reportOf(paper, "report_paper");
+  EXPECT_EQ(a.find("Fig. "), std::string::npos) << "a user's robot's report cites the paper's figures";
+  EXPECT_EQ(a.find("Figs. "), std::string::npos);
+  EXPECT_NE(b.find("Tracking error e = X<sub>R</sub> &minus; X (Figs. 8&ndash;11a)"), std::string::npos)
+      << "the paper's case keeps its figure numbers";
+}
+
 TEST(Reports, ComparisonPageOverlaysRunsAndQuotesThePaper) {
   // The paper's 3-cable case with and without feedforward (the statements
   // are shown for paper cases only; test_render_compare covers the rest).
