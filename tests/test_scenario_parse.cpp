@@ -337,3 +337,26 @@ TEST(ScenarioRoundTrip, ToYamlResolvesCablesFromExplicitAnchors) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace scenario_test;
+
+TEST(ScenarioNotes, APathLongerThanTheRunIsNamedWithTheDurationThatRunsItAll) {
+  // A 2 s circle in a 1 s run: the note names the key, both times and the
+  // duration that runs the whole path plus the 0.5 s settling time.
+  const Scenario s = parseOk("trajectory: {period: 2.0}\nsimulation: {duration: 1.0}\n");
+  const auto note = std::find_if(s.notes.begin(), s.notes.end(),
+                                 [](const std::string& n) { return n.find("the path takes") != std::string::npos; });
+  ASSERT_NE(note, s.notes.end()) << "no note about the path's length";
+  EXPECT_THAT(*note, HasSubstr("simulation.duration"));
+  EXPECT_THAT(*note, HasSubstr("the path takes 2 s but the run lasts 1 s"));
+  EXPECT_THAT(*note, HasSubstr("`simulation.duration: 2.5`"));
+  for (const char* fits : {"trajectory: {period: 2.0}\nsimulation: {duration: 2.0}\n",
+                           "trajectory: {type: hold}\nsimulation: {duration: 0.5}\n"}) {
+    const Scenario t = parseOk(fits);
+    for (const std::string& n : t.notes) EXPECT_THAT(n, Not(HasSubstr("the path takes"))) << fits;
+  }
+}
+
+}  // namespace

@@ -30,6 +30,10 @@ std::atomic<long> g_controllers{0};
 /// of a path drawn by hand would be).
 constexpr double kReferenceSpacing_m = 1e-3;
 
+/// The time a suggested duration leaves after the path's end for the
+/// tracking error to settle, s.
+constexpr double kSettle_s = 0.5;
+
 /// The section of a key ("robot" of robot.mass).
 std::string sectionOf(const std::string& key) { return tree::split(key).front(); }
 
@@ -122,6 +126,15 @@ Model Loader::build(Scenario s) {
   } catch (const std::invalid_argument& e) {
     error(controllerSection, markOf(controllerSection), e.what(), "");
     flush();
+  }
+  // A path that outlasts the run is drawn only in part: say so (a hold lasts the run).
+  if (top.type != TrajectoryType::Hold && m.trajectory->duration() > s.simulation.duration_s * (1 + 1e-12)) {
+    const double path = m.trajectory->duration();
+    s.notes.push_back(where(k::simulation::duration, markOf(k::simulation::duration)) + "the path takes " +
+                      shortNumber(path) + " s but the run lasts " + shortNumber(s.simulation.duration_s) +
+                      " s: it ends before the path does (`" + k::simulation::duration + ": " +
+                      shortNumber(path + kSettle_s) + "` runs the whole path and " + shortNumber(kSettle_s) +
+                      " s after it)");
   }
   m.scenario = std::move(s);
   checkReference(m);

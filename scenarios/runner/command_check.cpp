@@ -31,12 +31,17 @@ int runCheck(const CheckArgs& a) {
     return 2;
   }
   const scenario::Scenario& s = m.scenario;
+  // How long the path takes beside the run (a held point lasts the run).
+  char times[160] = "";
+  if (s.trajectory.type != TrajectoryType::Hold)
+    std::snprintf(times, sizeof times, "  the path ends at t = %.6g s; the run lasts %.6g s\n", m.trajectory->duration(),
+                  s.simulation.duration_s);
   if (r.ok()) {
-    std::printf("%s: scenario ok; pre-flight ok (%ld reference samples, every %g ms)\n", s.name.c_str(), r.samples,
-                1e3 * r.step_s);
+    std::printf("%s: scenario ok; pre-flight ok (%ld reference samples, every %g ms)\n%s", s.name.c_str(), r.samples,
+                1e3 * r.step_s, times);
     return 0;
   }
-  std::printf("%s: scenario ok; pre-flight failed\n", s.name.c_str());
+  std::printf("%s: scenario ok; pre-flight failed\n%s", s.name.c_str(), times);
   for (const PreflightCondition* c : {&r.inside, &r.wrench, &r.torque}) {
     if (!c->checked) continue;
     std::printf("  %-6s %ld of %ld samples fail", c->name.c_str(), c->failed_samples, r.samples);
