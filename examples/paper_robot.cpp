@@ -1,8 +1,10 @@
 // The paper's 3-cable robot (Williams, Part II, Sec. 5, Fig. 9: feedforward,
 // K_P = 2000 N/m, K_D = 10 N s/m, min tension 1 N, Ipopt) assembled by hand
-// from cddr's public Simbody components, and run with Simbody's own
-// TimeStepper. Prints the peak tracking error and the slack events, which
-// equal those of `cddr run scenarios/paper/three_cable_feedforward.yaml`.
+// from cddr's public Simbody components, and stepped with Simbody's
+// Runge-Kutta-Merson integrator through simbody::CableEventStepper. Prints
+// the peak tracking error and the slack events, which equal those of
+// `cddr run scenarios/paper/three_cable_feedforward.yaml`.
+#include <cddr/simbody/cable_event_stepper.hpp>
 #include <cddr/simbody/cable_set.hpp>
 #include <cddr/simbody/controller_force.hpp>
 #include <cddr/simbody/pulleys.hpp>
@@ -62,36 +64,43 @@ int main() {
   SimTK::RungeKuttaMersonIntegrator integ(system);
   integ.setAccuracy(1e-6);  // as the scenario: simulation.accuracy 1e-6
   integ.setConstraintTolerance(1e-10);
-  integ.setReturnEveryInternalStep(true);  // for the dip guard, before each step
-  integ.initialize(state);
-  cddr::simbody::TensionDipGuard guard(cables);
+  // The cable set's stepping loop: Simbody's steps with the cable events
+  // (its witnesses at step ends, checks inside each step) handled, as in
+  // `cddr run`; 1 s is the integrator's step limit.
+  cddr::simbody::CableEventStepper stepper(system, integ, cables);
+  stepper.initialize(state);
+  SimTK::State sample;
   double peak_m = 0, peak_t = 0;
   for (int k = 0; k <= 1000; ++k) {  // samples at 1 kHz
-    // What SimTK::TimeStepper::stepTo does, with the end of the run (1 s)
-    // as the integrator's step limit, as in `cddr run`: the cable set's
-    // witnesses trigger events, which Simbody hands to the cable set; the
-    // guard shortens a step while a tension falls towards zero; beginStep
-    // makes one full Ipopt allocation per step, which the step's stages
-    // continue where it stays optimal (the same tensions, ~3x faster).
-    while (integ.getTime() < k / 1000.0) {
-      motors.beginStep(integ.getAdvancedState());
-      const double limit = std::min(1.0, integ.getAdvancedTime() + guard.nextStepLimit(integ.getAdvancedState()));
-      const auto status = integ.stepTo(k / 1000.0, limit);
-      if (status == SimTK::Integrator::ReachedEventTrigger) {
-        SimTK::HandleEventsResults results;
-        system.handleEvents(integ.updAdvancedState(), SimTK::Event::Cause::Triggered, integ.getTriggeredEvents(),
-                            SimTK::HandleEventsOptions(integ.getConstraintToleranceInUse()), results);
-        integ.reinitialize(results.getLowestModifiedStage(), false);
-        guard.reset();
+    const double t = k / 1000.0;
+    const SimTK::State* s = nullptr;
+    while (!s) {
+      // beginStep makes one full Ipopt allocation per step, which the
+      // step's stages continue where it stays optimal (the same tensions,
+      // ~3x faster).
+      while (stepper.getTime() < t) {
+        stepper.handlePendingEvent();
+        motors.beginStep(stepper.getState());
+        stepper.step(1.0);
+      }
+      if (t >= stepper.getTime()) {
+        s = &stepper.getState();
+      } else {
+        // Inside the last step: interpolated, unless a cable turns out to
+        // be inconsistent before t (the step is then cut back: step on).
+        sample = stepper.getState();
+        if (stepper.interpolate(t, sample)) s = &sample;
       }
     }
-    const SimTK::State& s = integ.getState();
-    const SimTK::Vec3 X = mass.getBodyOriginLocation(s);
-    const double e = (controller->trajectory().at(s.getTime()).X - cddr::Vec2(X[0], X[1])).norm();
-    if (e > peak_m) peak_m = e, peak_t = s.getTime();
+    system.realize(*s, SimTK::Stage::Position);
+    const SimTK::Vec3 X = mass.getBodyOriginLocation(*s);
+    const double e = (controller->trajectory().at(t).X - cddr::Vec2(X[0], X[1])).norm();
+    if (e > peak_m) peak_m = e, peak_t = t;
   }
+  stepper.handlePendingEvent();
+  const SimTK::State& end = stepper.getState();
   int slack = 0;
-  for (const cddr::CableEvent& e : cables.getEvents(integ.getState())) {
+  for (const cddr::CableEvent& e : cables.getEvents(end)) {
     slack += e.kind == cddr::CableEventKind::Slack;
     std::printf("event %d %s %.12g\n", e.cable + 1, e.kind == cddr::CableEventKind::Slack ? "slack" : "taut", e.t_s);
   }

@@ -29,6 +29,7 @@ cddr_test(test_platform_plants SOURCES test_platform_plants.cpp LIBS cddr::plugi
 cddr_test(test_platform_dynamic SOURCES test_platform_dynamic.cpp LIBS cddr::plugin)
 cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
 cddr_test(test_simbody_components SOURCES test_simbody_components.cpp LIBS cddr::plugin SIMBODY)
+cddr_test(test_slack_model SOURCES test_slack_model.cpp LIBS cddr::plugin SIMBODY)
 cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
 cddr_test(test_preflight  SOURCES test_preflight.cpp  LIBS cddr::plugin)
 cddr_test(test_scenario   SOURCES test_scenario.cpp   LIBS cddr_scenario)

@@ -39,15 +39,20 @@ struct CableLcpResult {
 /// `tension_tol_N`, `opening_tol_mps2`: round-off within which T_i >= 0 and
 /// w_i >= 0 count as met. `forced_slack[i]`: cable i is slack whatever its
 /// w_i (empty: none). `guess`: the first taut set (empty: every cable).
+/// `bilateral[i]`: cable i is taut whatever the sign of T_i, w_i = 0 (empty:
+/// none); the rest is still a P-matrix LCP (its Schur complement), so the
+/// solution stays unique.
 inline CableLcpResult solveCableLcp(const Eigen::MatrixXd& A, const Eigen::VectorXd& a0, double tension_tol_N,
                                     double opening_tol_mps2, const std::vector<bool>& forced_slack = {},
-                                    std::vector<bool> guess = {}) {
+                                    std::vector<bool> guess = {}, const std::vector<bool>& bilateral = {}) {
   const Eigen::Index k = a0.size();
-  auto forced = [&](Eigen::Index i) { return !forced_slack.empty() && forced_slack[i]; };
+  auto fixed = [&](Eigen::Index i) {  // its side is not the LCP's to choose
+    return (!forced_slack.empty() && forced_slack[i]) || (!bilateral.empty() && bilateral[i]);
+  };
   CableLcpResult r;
   r.taut = guess.empty() ? std::vector<bool>(k, true) : std::move(guess);
   for (Eigen::Index i = 0; i < k; ++i)
-    if (forced(i)) r.taut[i] = false;
+    if (fixed(i)) r.taut[i] = !bilateral.empty() && bilateral[i];
   Eigen::Index bestViolations = k + 1;
   int backups = 3;
   const int maxIterations = 10 + 4 * static_cast<int>(k);  // far above what is seen (1-3)
@@ -70,7 +75,7 @@ inline CableLcpResult solveCableLcp(const Eigen::MatrixXd& A, const Eigen::Vecto
     r.w = A * r.T - a0;
     std::vector<Eigen::Index> violating;
     for (Eigen::Index i = 0; i < k; ++i) {
-      if (forced(i)) continue;
+      if (fixed(i)) continue;
       if (r.taut[i] ? r.T[i] < -tension_tol_N : r.w[i] < -opening_tol_mps2) violating.push_back(i);
     }
     if (violating.empty()) {

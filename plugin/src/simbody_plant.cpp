@@ -4,7 +4,9 @@
 // catch-all comparison operator templates then capture Eigen expressions.
 #include "cddr/simbody_plant.hpp"
 
+#include "cddr/simbody/cable_event_stepper.hpp"
 #include "cddr/simbody/cable_set.hpp"
+#include "cddr/simbody/cable_time_stepper.hpp"
 #include "cddr/simbody/controller_force.hpp"
 #include "cddr/simbody/pulleys.hpp"
 #include "run_clock.hpp"
@@ -89,7 +91,10 @@ std::unique_ptr<RunSystem> build(const Robot& robot, const std::shared_ptr<const
   // on the robot's wrap side, and its path length is the robot's L_i: the
   // same exit, radius, wrap and reference of the wrapped angle, so that
   // L0_i (and with it beta = 0 at q = 0) means the same in both plants.
-  b->cables.emplace(b->system, b->matter, b->forces, options);
+  CableSetOptions cableOptions = options;
+  cableOptions.method = options.integrator == SimbodyIntegrator::TimeStepping ? RigidCableMethod::TimeStepping
+                                                                             : RigidCableMethod::EventDriven;
+  b->cables.emplace(b->system, b->matter, b->forces, cableOptions);
   for (int i = 0; i < n; ++i) {
     simbody::Cable c;
     c.anchor_G = toVec3(p.anchors_m[i]);
@@ -115,7 +120,9 @@ std::unique_ptr<RunSystem> build(const Robot& robot, const std::shared_ptr<const
   return b;
 }
 
-PlantSample sampleOf(const RunSystem& b, const State& s) {
+// The row of `s`; the tensions and slack flags from `cables` (default: s).
+PlantSample sampleOf(const RunSystem& b, const State& s, const State* cables = nullptr) {
+  const State& c = cables ? *cables : s;
   const int n = b.cables->getNumCables();
   PlantSample row;
   row.t_s = s.getTime();
@@ -130,8 +137,8 @@ PlantSample sampleOf(const RunSystem& b, const State& s) {
   row.tension_N = VecN::Zero(n);
   row.slack.assign(n, 0);
   for (int i = 0; i < n; ++i) {
-    row.tension_N[i] = b.cables->getTension(s, i);
-    row.slack[i] = b.cables->isSlack(s, i) ? 1 : 0;
+    row.tension_N[i] = b.cables->getTension(c, i);
+    row.slack[i] = b.cables->isSlack(c, i) ? 1 : 0;
   }
   if (b.controlled) row.control = b.motors.getOutput(s);
   return row;
@@ -146,8 +153,57 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(SimbodyIntegrator which, const
     case SimbodyIntegrator::Verlet: return std::make_unique<SimTK::VerletIntegrator>(system);
     case SimbodyIntegrator::SemiExplicitEuler2: return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
     case SimbodyIntegrator::CPodes: return std::make_unique<SimTK::CPodesIntegrator>(system);
+    case SimbodyIntegrator::TimeStepping: break;  // not an integrator: TimeSteppingRun
   }
   throw std::invalid_argument("simbody plant: unknown integrator " + std::to_string(static_cast<int>(which)));
+}
+
+// The initial state: at rest on the reference X_R(0) (or the options'
+// position), every cable at its length (beta from eq. 7); the held output
+// of sampled control at t = 0. The taut set is the method's to decide.
+State startState(RunSystem& b, const Robot& robot, const std::shared_ptr<const CartesianController>& controller,
+                 const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt) {
+  State state = b.system.getDefaultState();
+  // Start at rest with every cable at its length: beta from eq. (7).
+  const Reference start = controller ? controller->trajectory().at(0) : Reference{};
+  const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : start.X;
+  const double theta0 = std::isfinite(opt.initial_theta_rad) ? opt.initial_theta_rad : start.theta;
+  const VecQ q0 = robot.pose(X0, theta0);
+  if (b.platform) {
+    auto& planar = SimTK::MobilizedBody::Planar::updDowncast(b.effector);
+    planar.setAngle(state, theta0);
+    planar.setTranslation(state, SimTK::Vec2(X0.x(), X0.y()));
+  } else {
+    SimTK::MobilizedBody::Translation::updDowncast(b.effector).setQToFitTranslation(state, toVec3(X0));
+  }
+  VecN beta0 = robot.pulleyAngles(q0);
+  for (int i = 0; i < robot.numCables(); ++i) b.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
+  // Elastic cables start stretched to the tensions the controller
+  // allocates at t = 0 (at rest, so T = EA delta / (l - delta) with
+  // l = |X0 - A_i| the free length before winding in delta, the free span
+  // l_i = L_i - r_i phi_i for a tangent exit: delta = T l / (EA + T)),
+  // rather than at zero tension, flagged slack.
+  // The encoders see the wound-in pulleys, which moves the controller's
+  // estimate and so its tensions a little: a few fixed-point passes
+  // (each shrinks the change by ~T / EA) make the two agree.
+  if (controller && plantOptions.cable.model == CableModel::Elastic) {
+    const VecN L = robot.freeLengths(q0);
+    const VecN betaRigid = beta0;
+    VecN T = VecN::Zero(robot.numCables());
+    for (int pass = 0; pass < 8; ++pass) {
+      b.system.realize(state, Stage::Velocity);
+      const VecN next = b.motors.evaluate(state).tension_cmd_N.cwiseMax(0.0);
+      const bool settled = (next - T).cwiseAbs().maxCoeff() < 1e-12 * (1.0 + next.cwiseAbs().maxCoeff());
+      T = next;
+      for (int i = 0; i < robot.numCables(); ++i) {
+        beta0[i] = betaRigid[i] + T[i] * L[i] / (plantOptions.cable.stiffness_EA_N + T[i]) / robot.radii()[i];
+        b.pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
+      }
+      if (settled) break;
+    }
+  }
+  if (b.controlled && b.motors.isSampled()) b.motors.initializeHeld(state);
+  return state;
 }
 
 // One run of the model through the instants of a RunClock (run_clock.hpp).
@@ -156,142 +212,81 @@ class SimbodyRun final : public detail::SteppedPlant {
   SimbodyRun(const Robot& robot, const std::shared_ptr<const CartesianController>& controller, const VecN& tau,
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
       : m_b(build(robot, controller, tau, plantOptions)),
-        m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_guard(*m_b->cables),
+        m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_stepper(m_b->system, *m_integ, *m_b->cables),
         m_anchorAllocations(plantOptions.anchor_allocations && m_b->controlled) {
-    State state = m_b->system.getDefaultState();
-    // Start at rest with every cable at its length: beta from eq. (7).
-    const Reference start = controller ? controller->trajectory().at(0) : Reference{};
-    const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : start.X;
-    const double theta0 = std::isfinite(opt.initial_theta_rad) ? opt.initial_theta_rad : start.theta;
-    const VecQ q0 = robot.pose(X0, theta0);
-    if (m_b->platform) {
-      auto& planar = SimTK::MobilizedBody::Planar::updDowncast(m_b->effector);
-      planar.setAngle(state, theta0);
-      planar.setTranslation(state, SimTK::Vec2(X0.x(), X0.y()));
-    } else {
-      SimTK::MobilizedBody::Translation::updDowncast(m_b->effector).setQToFitTranslation(state, toVec3(X0));
-    }
-    VecN beta0 = robot.pulleyAngles(q0);
-    for (int i = 0; i < robot.numCables(); ++i) m_b->pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
-    // Elastic cables start stretched to the tensions the controller
-    // allocates at t = 0 (at rest, so T = EA delta / (l - delta) with
-    // l = |X0 - A_i| the free length before winding in delta, the free span
-    // l_i = L_i - r_i phi_i for a tangent exit: delta = T l / (EA + T)),
-    // rather than at zero tension, flagged slack.
-    // The encoders see the wound-in pulleys, which moves the controller's
-    // estimate and so its tensions a little: a few fixed-point passes
-    // (each shrinks the change by ~T / EA) make the two agree.
-    if (controller && plantOptions.cable.model == CableModel::Elastic) {
-      const VecN L = robot.freeLengths(q0);
-      const VecN betaRigid = beta0;
-      VecN T = VecN::Zero(robot.numCables());
-      for (int pass = 0; pass < 8; ++pass) {
-        m_b->system.realize(state, Stage::Velocity);
-        const VecN next = m_b->motors.evaluate(state).tension_cmd_N.cwiseMax(0.0);
-        const bool settled = (next - T).cwiseAbs().maxCoeff() < 1e-12 * (1.0 + next.cwiseAbs().maxCoeff());
-        T = next;
-        for (int i = 0; i < robot.numCables(); ++i) {
-          beta0[i] = betaRigid[i] + T[i] * L[i] / (plantOptions.cable.stiffness_EA_N + T[i]) / robot.radii()[i];
-          m_b->pulleys[i].setOneQ(state, MobilizerQIndex(0), beta0[i]);
-        }
-        if (settled) break;
-      }
-    }
-    if (m_b->controlled && m_b->motors.isSampled()) m_b->motors.initializeHeld(state);
+    State state = startState(*m_b, robot, controller, plantOptions, opt);
     // The cables that cannot start taut (their tension would be negative)
     // start slack: logged as slack events at t = 0.
     m_b->cables->resolve(state);
 
     m_integ->setAccuracy(opt.accuracy);
     m_integ->setConstraintTolerance(1e-10);
-    m_integ->setReturnEveryInternalStep(true);
-    m_integ->initialize(state);
+    m_stepper.initialize(state);
   }
 
-  double time() const override { return m_integ->getTime(); }
+  double time() const override { return m_stepper.getTime(); }
 
-  // Steps until the current step interval [m_prev.t, advanced time] holds
-  // t, never beyond `limit` (the next control tick, or the end). The
-  // integrator returns after every internal step (setReturnEveryInternalStep)
-  // and is never asked to stop at a sample: its steps are those it would
-  // take anyway (Simbody's step size depends on tMax = limit only), and
-  // sample() interpolates within the step itself, as Simbody would, but
-  // into a State it keeps rather than a fresh copy of the advanced state
-  // per sample (a State copy costs more than a step: 32 % of a continuous
-  // paper run's instructions, callgrind). Triggered (witness) events are
-  // handled as SimTK::TimeStepper does, once the samples before them are out.
+  // Steps until the current step [start, advanced time] holds t, never
+  // beyond `limit` (the next control tick, or the end). The integrator
+  // returns after every internal step and is never asked to stop at a
+  // sample: its steps are those it would take anyway (Simbody's step size
+  // depends on tMax = limit only), and sample() interpolates within the
+  // step itself, as Simbody would, but into a State it keeps rather than a
+  // fresh copy of the advanced state per sample (a State copy costs more
+  // than a step: 32 % of a continuous paper run's instructions, callgrind).
+  // Cable events (simbody::CableEventStepper) are handled as
+  // SimTK::TimeStepper does, once the samples before them are out.
   void advanceTo(double t, double limit) override {
     m_sampleT = t;
-    while (m_integ->getAdvancedTime() < t) {
-      handlePendingEvent();
-      keepStepStart();
-      const double guarded = m_integ->getAdvancedTime() + m_guard.nextStepLimit(m_integ->getAdvancedState());
-      const auto status = m_integ->stepTo(limit, std::min(limit, guarded));
-      if (status == SimTK::Integrator::ReachedEventTrigger) m_eventPending = true;
-      if (status == SimTK::Integrator::EndOfSimulation)
-        throw std::runtime_error(m_integ->getTerminationReasonString(m_integ->getTerminationReason()));
+    m_limit = limit;
+    while (m_stepper.getTime() < t) {
+      if (m_stepper.handlePendingEvent()) m_sampleStale = Stale::All;
+      if (m_anchorAllocations) m_b->motors.beginStep(m_stepper.getState());
+      m_stepper.step(limit);
     }
   }
 
   // Sample-and-hold control tick at the current state, which is the
   // integrator's advanced state (it stopped exactly at the tick): the held
   // output is written straight into it (ControllerForce::updateHeld, which
-  // re-resolves the cables if the torque step makes a taut one push) and the
-  // integrator restarted.
+  // re-resolves the cables if the torque step makes the taut set
+  // inconsistent) and the integrator restarted.
   void controlTick() override {
-    handlePendingEvent();
-    const Stage lowest = m_b->motors.updateHeld(m_integ->updAdvancedState());
-    m_integ->reinitialize(lowest, false);
+    if (m_stepper.handlePendingEvent()) m_sampleStale = Stale::All;
+    const Stage lowest = m_b->motors.updateHeld(m_stepper.updState());
+    m_stepper.reinitialize(lowest);
     // Usually only the held output changed; a re-resolved taut set (Instance)
     // needs the whole State.
     m_sampleStale = std::max(m_sampleStale, lowest <= Stage::Instance ? Stale::All : Stale::Held);
-    m_guard.reset();  // the torque step moves the tensions
   }
 
   PlantSample sample() override {
     // (An advanced state that the integrator backed up to a witness's
     // trigger time is realized only through Velocity.)
-    const State& advanced = m_integ->getAdvancedState();
+    const State& advanced = m_stepper.getState();
     m_b->system.realize(advanced, Stage::Acceleration);
     if (m_sampleT >= advanced.getTime()) return sampleOf(*m_b, advanced);
-    // Within the step [m_prev.t, advanced time]: Simbody's own interpolation
-    // (AbstractIntegratorRep::createInterpolatedState): cubic Hermite in y
-    // from the step's end values and derivatives, then the kinematics
-    // projected onto the constraint manifold (local only, at the
-    // integrator's constraint tolerance). The discrete variables (slack
-    // set, held torques, event log) are the advanced state's, copied only
-    // when an event or a tick has changed them: the whole State after an
-    // event, only the held output after a tick (a State copy costs ~0.4 M
-    // instructions, more than the rest of the sample: output faster than
-    // the ticks copied one per tick, callgrind).
+    // Within the step: the discrete variables (slack set, held torques,
+    // event log) are the advanced state's, copied only when an event or a
+    // tick has changed them: the whole State after an event, only the held
+    // output after a tick (a State copy costs ~0.4 M instructions, more than
+    // the rest of the sample: output faster than the ticks copied one per
+    // tick, callgrind).
     if (m_sampleStale == Stale::All) m_sample = advanced;
     else if (m_sampleStale == Stale::Held) m_b->motors.copyHeld(advanced, m_sample);
     m_sampleStale = Stale::None;
-    const double t0 = m_prev.t, t1 = advanced.getTime(), h = t1 - t0, d = (m_sampleT - t0) / h;
-    const double cy1 = d * d * (3 - 2 * d), cy0 = 1 - cy1;
-    const double hdd1 = h * d * (d - 1), cf1 = hdd1 * d, cf0 = cf1 - hdd1;
-    m_sample.updY() = cy0 * m_prev.y + cy1 * advanced.getY() + cf0 * m_prev.ydot + cf1 * advanced.getYDot();
-    m_sample.updTime() = m_sampleT;
-    const SimTK::System& system = m_b->system;
-    SimTK::ProjectOptions project(m_integ->getConstraintToleranceInUse());
-    project.setOption(SimTK::ProjectOptions::LocalOnly);
-    SimTK::ProjectResults results;
-    SimTK::Vector noErrorEstimate;
-    system.realize(m_sample, Stage::Time);
-    system.prescribeQ(m_sample);
-    system.realize(m_sample, Stage::Position);
-    system.projectQ(m_sample, noErrorEstimate, project, results);
-    system.prescribeU(m_sample);
-    system.realize(m_sample, Stage::Velocity);
-    results.clear();
-    system.projectU(m_sample, noErrorEstimate, project, results);
-    system.realize(m_sample, Stage::Acceleration);
+    // A cable inconsistent at the sample is an event before it, which the
+    // step has been cut back to: step on, then sample.
+    if (!m_stepper.interpolate(m_sampleT, m_sample)) {
+      advanceTo(m_sampleT, m_limit);
+      return sample();
+    }
     return sampleOf(*m_b, m_sample);
   }
 
   void finish(SimulationResult& result) {
-    handlePendingEvent();
-    result.events = m_b->cables->getEvents(m_integ->getState());
+    m_stepper.handlePendingEvent();
+    result.events = m_b->cables->getEvents(m_stepper.getState());
     result.control_evaluations = m_b->controlled ? m_b->motors.getNumEvaluations() : 0;
     result.continued_allocations = m_b->controlled ? m_b->motors.getNumContinuedAllocations() : 0;
     result.integrator_steps = m_integ->getNumStepsTaken();
@@ -299,53 +294,121 @@ class SimbodyRun final : public detail::SteppedPlant {
   }
 
  private:
-  void handlePendingEvent() {
-    if (!m_eventPending) return;
-    m_eventPending = false;
-    SimTK::HandleEventsOptions handleOpts(m_integ->getConstraintToleranceInUse());
-    SimTK::HandleEventsResults results;
-    m_b->system.handleEvents(m_integ->updAdvancedState(), SimTK::Event::Cause::Triggered,
-                             m_integ->getTriggeredEvents(), handleOpts, results);
-    m_integ->reinitialize(results.getLowestModifiedStage(),
-                         results.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate);
-    m_sampleStale = Stale::All;
-    m_guard.reset();
-  }
-  // The start of the next step: the advanced state's time, y and dy/dt
-  // (realized through Acceleration, as the integrator needs it anyway).
-  void keepStepStart() {
-    const State& s = m_integ->getAdvancedState();
-    if (m_anchorAllocations) m_b->motors.beginStep(s);
-    m_b->system.realize(s, Stage::Acceleration);
-    m_prev.t = s.getTime();
-    m_prev.y = s.getY();
-    m_prev.ydot = s.getYDot();
-  }
-
   std::unique_ptr<RunSystem> m_b;
   std::unique_ptr<SimTK::Integrator> m_integ;
-  struct {
-    double t = 0;
-    SimTK::Vector y, ydot;
-  } m_prev;                     // the current step's start
+  simbody::CableEventStepper m_stepper;
   double m_sampleT = 0;         // the time asked for by the last advanceTo
-  bool m_eventPending = false;  // a witness triggered at the advanced time, not yet handled
+  double m_limit = 0;           // and its limit
   State m_sample;               // the interpolated sample's state
   // Which of its discrete variables are out of date (ordered: All > Held).
   enum class Stale { None, Held, All };
   Stale m_sampleStale = Stale::All;
-  simbody::TensionDipGuard m_guard;  // a step limit for rigid cables
   bool m_anchorAllocations = false;  // SimbodyPlantOptions::anchor_allocations, with a controller
                                      // (beginStep itself does nothing where anchoring cannot help)
+};
+
+// The same model stepped by simbody::CableTimeStepper at the fixed step
+// SimbodyPlantOptions::time_step_s (cut short at the ticks and the end),
+// through the instants of a RunClock. Within a step q moves linearly and u,
+// the tensions and the applied torques are the step's: a sample inside a
+// step takes them so.
+class TimeSteppingRun final : public detail::SteppedPlant {
+ public:
+  TimeSteppingRun(const Robot& robot, const std::shared_ptr<const CartesianController>& controller, const VecN& tau,
+                  const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
+      : m_b(build(robot, controller, tau, plantOptions)), m_stepper(m_b->system, *m_b->cables),
+        m_h(plantOptions.time_step_s) {
+    if (!(m_h > 0) || !std::isfinite(m_h))
+      throw std::invalid_argument("simbody plant: time step = " + std::to_string(m_h) + " s must be finite and > 0");
+    m_stepper.initialize(startState(*m_b, robot, controller, plantOptions, opt));
+    keepApplied();
+  }
+
+  double time() const override { return m_stepper.getTime(); }
+
+  // Steps of h until the last step holds t, never beyond `limit`; a step
+  // that would end within round-off short of the limit ends on it.
+  void advanceTo(double t, double limit) override {
+    m_sampleT = t;
+    while (m_stepper.getTime() < t) {
+      const double t0 = m_stepper.getTime();
+      keepApplied();
+      if (limit - t0 <= m_h * (1 + 1e-9)) m_stepper.stepTo(limit);
+      else m_stepper.stepTo(t0 + m_h);
+      m_sampleStale = std::max(m_sampleStale, Stale::Step);
+    }
+  }
+
+  void controlTick() override {
+    const Stage lowest = m_b->motors.updateHeld(m_stepper.updState());
+    (void)lowest;  // the cable set decides nothing between steps
+    m_b->system.realize(m_stepper.getState(), Stage::Velocity);
+    m_sampleStale = Stale::All;
+  }
+
+  PlantSample sample() override {
+    const State& end = m_stepper.getState();
+    PlantSample row;
+    if (m_sampleT >= end.getTime() || m_stepper.getNumSteps() == 0) {
+      row = sampleOf(*m_b, end);
+    } else {
+      // Inside the last step: q linear, the rest the step's.
+      if (m_sampleStale == Stale::All) m_sample = end;
+      m_sampleStale = Stale::None;
+      m_sample.updTime() = m_sampleT;
+      m_sample.updQ() = m_stepper.getStepStartQ() + (m_sampleT - m_stepper.getStepStartTime()) * m_stepper.getStepQDot();
+      m_sample.updU() = end.getU();
+      m_b->system.realize(m_sample, Stage::Velocity);
+      row = sampleOf(*m_b, m_sample, &end);
+    }
+    // What the motors applied over the step: under continuous control the
+    // output at its start.
+    if (m_b->controlled && !m_b->motors.isSampled()) row.control = m_applied;
+    return row;
+  }
+
+  void finish(SimulationResult& result) {
+    result.events = m_b->cables->getEvents(m_stepper.getState());
+    result.control_evaluations = m_b->controlled ? m_b->motors.getNumEvaluations() : 0;
+    result.continued_allocations = m_b->controlled ? m_b->motors.getNumContinuedAllocations() : 0;
+    result.integrator_steps = m_stepper.getNumSteps();
+    result.integrator_evaluations = m_stepper.getNumSteps();
+  }
+
+ private:
+  // The controller's output at the next step's start, applied over it.
+  void keepApplied() {
+    if (!m_b->controlled) return;
+    m_b->system.realize(m_stepper.getState(), Stage::Velocity);
+    m_applied = m_b->motors.getOutput(m_stepper.getState());
+  }
+
+  std::unique_ptr<RunSystem> m_b;
+  simbody::CableTimeStepper m_stepper;
+  double m_h;
+  double m_sampleT = 0;
+  ControlOutput m_applied;
+  State m_sample;
+  // m_sample's discrete variables: All after a tick (the held output);
+  // Step: only the tensions changed, which a sample takes from the step.
+  enum class Stale { None, Step, All };
+  Stale m_sampleStale = Stale::All;
 };
 
 SimulationResult run(const Robot& robot, const std::shared_ptr<const CartesianController>& controller,
                      const VecN& tau, const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt) {
   const detail::RunClock clock(opt.duration_s, opt.sample_hz, controller ? controller->params().rate_hz : 0.0);
   SimulationResult result;
-  SimbodyRun plant(robot, controller, tau, plantOptions, opt);
-  detail::driveRun(plant, clock, robot, controller ? &controller->trajectory() : nullptr, opt, "simbody", result);
-  plant.finish(result);
+  const Trajectory* trajectory = controller ? &controller->trajectory() : nullptr;
+  if (plantOptions.integrator == SimbodyIntegrator::TimeStepping) {
+    TimeSteppingRun plant(robot, controller, tau, plantOptions, opt);
+    detail::driveRun(plant, clock, robot, trajectory, opt, "simbody", result);
+    plant.finish(result);
+  } else {
+    SimbodyRun plant(robot, controller, tau, plantOptions, opt);
+    detail::driveRun(plant, clock, robot, trajectory, opt, "simbody", result);
+    plant.finish(result);
+  }
   return result;
 }
 

@@ -18,16 +18,31 @@ struct CableParams {
   double damping_Nspm = 10.0;    ///< axial damping, N s/m (elastic)
 };
 
-/// The cable model and the impact rule of a cable set, shared by its cables.
+/// How rigid cables switch between slack and taut (README, "The slack
+/// model").
+enum class RigidCableMethod {
+  /// Event-driven: a taut cable is a constraint whose multiplier is its
+  /// tension, switched at the instants its witnesses localize, with the
+  /// complementarity problems at those instants (an error-controlled
+  /// integrator between them).
+  EventDriven,
+  /// Time stepping: no constraints; each fixed step of a
+  /// simbody::CableTimeStepper solves the cables' impulses (a velocity-level
+  /// complementarity problem), and a tension is its impulse over the step.
+  TimeStepping
+};
+
+/// The cable model and the switching rules of a cable set, shared by its cables.
 struct CableSetOptions {
   CableParams cable;  ///< rigid or elastic (EA, axial damping)
-  /// Capture speed, m/s. At a re-tightening impact, a touching cable whose
-  /// plastic impulse would have to pull (negative) stays taut when the
-  /// separation it prevents is below this; and a slack cable touching its
-  /// anchor side joins the impact unless it opens faster than this. Without
-  /// it, cables pulled in by their motors rattle in an endless chain of
-  /// micro-impacts (seen: 7051 events in 0.27 s on the 4-cable paper case).
-  /// The energy it can add per event is 1/2 m v^2 ~ 5e-7 J for 1 kg.
+  RigidCableMethod method = RigidCableMethod::EventDriven;  ///< rigid cables
+  /// Capture speed v_c, m/s: the Zeno rule of the event-driven method. At
+  /// an impact, a cable that the plastic impulses would leave separating
+  /// slower than this, and that would then carry tension at zero speed, is
+  /// held at its length with the others (it would come back within
+  /// 2 v / d'' and the impacts accumulate: thousands in a millisecond
+  /// without it). Never gains energy; removes at most 1/2 m_eff v_c^2 per
+  /// capture (5e-7 J for 1 kg), the separation energy the re-impact takes.
   double capture_speed_mps = 1e-3;
 };
 

@@ -39,8 +39,10 @@ namespace cddr {
 /// RungeKuttaMerson (the default) under continuous control and at control
 /// rates up to 500 Hz; RungeKutta3 when 1 kHz or faster ticks bound the
 /// steps, at accuracy 1e-6 or looser (the scenario runner's `auto`).
+/// TimeStepping is the other method for the cables (RigidCableMethod::
+/// TimeStepping): simbody::CableTimeStepper at the fixed step time_step_s.
 enum class SimbodyIntegrator { RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKutta2, Verlet,
-                               SemiExplicitEuler2, CPodes };
+                               SemiExplicitEuler2, CPodes, TimeStepping };
 
 /// The plant's options: those of its cable set and the integrator.
 struct SimbodyPlantOptions : CableSetOptions {
@@ -52,6 +54,9 @@ struct SimbodyPlantOptions : CableSetOptions {
   /// where CartesianController::usesNear() (Ipopt, static allocation); no
   /// effect elsewhere. False: a full allocation at every evaluation.
   bool anchor_allocations = true;
+  /// The step h of SimbodyIntegrator::TimeStepping, s (> 0; a step is cut
+  /// short where it would pass a control tick or the end).
+  double time_step_s = 1e-3;
 };
 
 class SimbodyPlant final : public Plant {

@@ -32,20 +32,29 @@ double dotProduct(const SimTK::Vector& a, const SimTK::Vector& b) {
   return sum;
 }
 
-// Multipliers of a just-captured cable sit at round-off (~1e-12 N); a
-// negative value smaller than this does not make a cable slack.
-constexpr double kRoundoffTension_N = 1e-9;
-// A cable whose witness fired goes slack unless its tension is above this:
-// the crossing is localized within 1e-9 s, over which the tension moves by
-// |dT/dt| 1e-9 s < 1e-6 N for the |dT/dt| < 1e3 N/s seen in the paper runs.
-constexpr double kFallingTension_N = 1e-6;
-// A slack cable in contact counts as opening when d'' is below this, m/s^2:
-// the acceleration a tension of kFallingTension_N gives a 1 kg mass.
-constexpr double kOpeningAccel_mps2 = 1e-6;
-// Touch tolerance of the slack witness, m: a slack cable counts as touching
-// when its gap is below this. Far below any tracking error of interest and
-// above the constraint projection tolerance of the cddr plants (1e-10 m).
-constexpr double kTouchGap_m = 1e-9;
+// The tolerances of the complementarity model (resolve()). A tension above
+// -kRoundoffTension_N counts as >= 0: the multipliers of a cable set solve a
+// well-conditioned system to ~1e-13 N at tensions of 10-100 N.
+constexpr double kRoundoffTension_N = 1e-10;
+// The witness of a taut cable is T + kTensionWitness_N: above the LCP's
+// round-off (so it starts positive after resolve()) and below the promised
+// floor of 1e-9 N on every reported tension.
+constexpr double kTensionWitness_N = 5e-10;
+// A slack cable at its length counts as opening when d'' is below this,
+// m/s^2: round-off of accelerations of up to 1e3 m/s^2.
+constexpr double kOpeningAccel_mps2 = 1e-9;
+// Speeds below this are zero at an impact, m/s: above the velocity error
+// the integrator's projection leaves (its tolerance 1e-10 of ~1 m/s).
+constexpr double kClosingSpeed_mps = 1e-9;
+// Round-off of an impulse, N s (kRoundoffTension_N over ~1 ms).
+constexpr double kRoundoffImpulse_Ns = 1e-13;
+// Contact distance, m: a slack cable whose gap is below this is at its
+// length. Far below any tracking error of interest and above the projection
+// tolerance below.
+constexpr double kContactGap_m = 1e-9;
+// Cables at their length are projected onto it to this, m (the plants'
+// constraint tolerance).
+constexpr double kProjectionTolerance_m = 1e-10;
 // A tangent exit's pin axis is +-z when its z component is within this of
 // 1: the round-off of a rotation matrix built from angles (~1e-16).
 constexpr double kAxisTolerance = 1e-12;
@@ -216,8 +225,14 @@ class CableSet::Impl {
   std::vector<CableExit> exits;                // exitOf(cables[i])
   std::vector<SimTK::Constraint> constraints;  // rigid model only
   mutable SimTK::DiscreteVariableIndex logIndex;  // set once in realizeTopology
+  mutable SimTK::DiscreteVariableIndex stepIndex;  // time stepping: the last step's tensions (ditto)
 
   bool rigid() const { return options.cable.model == CableModel::Rigid; }
+  // Rigid cables carried by a CableTimeStepper's impulses.
+  bool stepped() const { return rigid() && options.method == RigidCableMethod::TimeStepping; }
+  const std::vector<double>& stepTensions(const State& s) const {
+    return SimTK::Value<std::vector<double>>::downcast(forces.getDiscreteVariable(s, stepIndex)).get();
+  }
   int n() const { return static_cast<int>(cables.size()); }
 
   Vec3 station(const State& s, int i) const {
@@ -273,12 +288,43 @@ class CableSet::Impl {
     return SimTK::Value<std::vector<CableEvent>>::updDowncast(forces.updDiscreteVariable(s, logIndex)).upd();
   }
 
-  bool resolve(State& s, int falling) const;
+  // The lowest witness over the rigid cables (Stage::Acceleration).
+  double lowestWitness(const State& s) const {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n(); ++i) lowest = std::min(lowest, witness(s, i));
+    return lowest;
+  }
+  // The stepping loop's watch over the evaluations (watchEvaluations()):
+  // the earliest time of an evaluation with a witness below zero. Not part
+  // of any State.
+  mutable bool watching = false;
+  mutable double firstInconsistent = std::numeric_limits<double>::infinity();
+
+  // The event witness of rigid cable i (see CableWitness).
+  double witness(const State& s, int i) const {
+    if (taut(s, i)) return rigidTension(s, i) + kTensionWitness_N;
+    return cables[i].length_m - pathLength(s, i) + kContactGap_m;
+  }
+  // Whether the taut set of s is not the complementarity one at s: a taut
+  // cable pulls with T < 0, or a slack cable at its length closes (a torque
+  // step that the witnesses, continuous in time, cannot see). Acceleration.
+  bool inconsistent(const State& s) const;
+
+  bool resolve(State& s) const;
+  std::vector<double> stepImpulses(const State& s, SimTK::Vector& u, double h) const;
+  void recordStep(State& s, const std::vector<double>& T, const std::vector<double>& closing, double t) const;
 
  private:
-  void chooseTautSet(State& s, const std::vector<int>& contact, int falling) const;
+  struct ContactMatrix {
+    std::vector<SimTK::Vector> G, MinvGt;  // rows G_i, and M^-1 G_i^T
+    Eigen::MatrixXd A;                     // G M^-1 G^T
+  };
+  ContactMatrix contactMatrix(const State& s, const std::vector<int>& set) const;
+  void setEnabled(State& s, const std::vector<int>& on) const;
+  void projectContacts(State& s, const std::vector<int>& contact) const;
+  bool applyImpact(State& s, std::vector<int>& contact, std::vector<double>& impulse) const;
+  std::vector<bool> tautSet(State& s, const std::vector<int>& contact) const;
   SimTK::Vector gRow(const State& s, int i) const;
-  void applyImpulse(State& s, std::vector<int>& set) const;
 };
 
 namespace {
@@ -292,6 +338,8 @@ class CableSetForce final : public SimTK::Force::Custom::Implementation {
   void realizeTopology(State& s) const override {
     m_set->logIndex =
         m_set->forces.allocateDiscreteVariable(s, Stage::Report, new SimTK::Value<std::vector<CableEvent>>());
+    m_set->stepIndex = m_set->forces.allocateDiscreteVariable(
+        s, Stage::Report, new SimTK::Value<std::vector<double>>(std::vector<double>(m_set->n(), 0.0)));
   }
   void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobilityForces) const override {
@@ -316,13 +364,27 @@ class CableSetForce final : public SimTK::Force::Custom::Implementation {
     return energy;
   }
   bool dependsOnlyOnPositions() const override { return false; }
+  // Every evaluation of the equations of motion (the integrator's stages
+  // and error checks included) passes here once the multipliers are known:
+  // Simbody realizes the matter subsystem's accelerations before the force
+  // subsystems'. A rigid cable's witness below zero is noted for the
+  // stepping loop (CableSet::getFirstInconsistentEvaluation).
+  void realizeAcceleration(const State& s) const override {
+    if (!m_set->rigid() || !m_set->watching) return;
+    if (s.getTime() >= m_set->firstInconsistent) return;
+    if (m_set->lowestWitness(s) < 0) m_set->firstInconsistent = s.getTime();
+  }
 
  private:
   std::shared_ptr<const CableSet::Impl> m_set;
 };
 
-// Witness of rigid cable i: its tension while taut, L0 - d + touch while
-// slack. Both fall through zero when the cable changes state.
+// Witness of rigid cable i, positive while its mode is consistent: while
+// taut its tension plus kTensionWitness_N, while slack its gap L0 - d plus
+// the contact distance kContactGap_m. resolve() leaves every witness
+// positive (tensions >= -kRoundoffTension_N, gaps of slack cables in contact
+// projected to zero), so each crossing is seen: Simbody reports only
+// transitions that start from a positive value.
 class CableWitness final : public SimTK::TriggeredEventHandler {
  public:
   CableWitness(std::shared_ptr<const CableSet::Impl> set, int cable)
@@ -331,11 +393,10 @@ class CableWitness final : public SimTK::TriggeredEventHandler {
     getTriggerInfo().setTriggerOnFallingSignTransition(true);
     getTriggerInfo().setRequiredLocalizationTimeWindow(1e-9);
   }
-  Real getValue(const State& s) const override {
-    if (m_set->taut(s, m_i)) return m_set->rigidTension(s, m_i);
-    return m_set->cables[m_i].length_m - m_set->pathLength(s, m_i) + kTouchGap_m;
-  }
-  void handleEvent(State& s, Real, bool&) const override { m_set->resolve(s, m_set->taut(s, m_i) ? m_i : -1); }
+  Real getValue(const State& s) const override { return m_set->witness(s, m_i); }
+  // Every cable whose witness crossed in the same window is resolved by the
+  // first handler, together: the others then find a consistent state.
+  void handleEvent(State& s, Real, bool&) const override { m_set->resolve(s); }
 
  private:
   std::shared_ptr<const CableSet::Impl> m_set;
@@ -345,109 +406,265 @@ class CableWitness final : public SimTK::TriggeredEventHandler {
 }  // namespace
 
 // ------------------------------------------------------- slack and impacts
-// Brings the cables to a consistent set:
-//  1. Impact: slack cables that touch (gap ~ 0) and close faster than
-//     -capture speed join the taut set; one plastic, mass-weighted impulse
-//     vector Lambda >= 0 removes the closing speed of every cable in the set:
-//       (G M^-1 G^T) Lambda = G u,   u+ = u - M^-1 G^T Lambda,
-//     and a cable whose impulse would be negative leaves the set.
-//  2. Tensions: every cable now in contact (taut, or touching with no
-//     closing speed) is either taut with T_i >= 0 or slack with the gap
-//     opening, d_i'' <= 0. That is a linear complementarity problem in the
-//     accelerations with the positive-definite matrix G M^-1 G^T, so exactly
-//     one split is consistent; it is found by block principal pivoting
-//     (cable_lcp.hpp), polynomial in the number of cables per iteration,
-//     starting from the cables taut before. Dropping only the most negative
-//     tension instead leaves cables whose gap closes again at once, and
-//     several cables then chatter in an endless chain of events.
-// Simbody's own velocity projection is not mass-weighted, hence step 1.
-// `falling`: the cable whose tension witness just crossed zero (-1 if none).
-// The witness localizes the crossing to a window, so its tension here is
-// within round-off of zero on either side; it goes slack unless it is
-// clearly positive.
-bool CableSet::Impl::resolve(State& s, int falling) const {
+// The complementarity model of the rigid cables (README, "The slack model").
+// C is the set of cables at their length: taut, or slack with gap
+// g_i = L0_i - d_i <= kContactGap_m. With G_C the rows d(d_i)/dt = G_i u and
+// A = G_C M^-1 G_C^T (positive definite):
+//  1. Contact positions: the cables of C are projected onto their length (a
+//     correction below kContactGap_m), so that each slack cable's gap
+//     witness starts positive.
+//  2. Impact (velocity level), if a cable of C closes, v_i = G_i u >
+//     kClosingSpeed_mps: the impulses Lambda solve
+//        Lambda >= 0,  s = A Lambda - v >= 0,  Lambda^T s = 0,
+//     u+ = u - M^-1 G_C^T Lambda: plastic (a cable that pulls ends at zero
+//     closing speed), mass-weighted. A cable that separates (s_i >
+//     kClosingSpeed_mps) leaves C.
+//     Zeno rule (capture): a cable of C that the impulses would leave
+//     separating slower than the capture speed, s_i <= v_c, and that the
+//     tensions of step 3 would then hold taut at zero speed, is captured:
+//     its s_i = 0 is imposed with the others (Lambda_i of either sign, in a
+//     mixed LCP). Without it, such a cable comes back within 2 s_i / d_i''
+//     and the impacts accumulate (seen: thousands in a millisecond). A
+//     captured cable must carry tension afterwards; one that step 3 makes
+//     slack is released and the impact solved again, so a cable that would
+//     have separated for good keeps its separation speed.
+//     Either way Lambda^T (A Lambda - v) = 0, so the impact never gains
+//     energy: KE+ - KE = -Lambda^T v + 1/2 Lambda^T A Lambda
+//                      = -1/2 Lambda^T A Lambda <= 0,
+//     and the capture removes at most 1/2 s_K^T A_KK^-1 s_K, the separation
+//     energy that the plastic re-impact would take.
+//  3. Tensions (acceleration level): with a0_i = d_i'' at T = 0,
+//        T >= 0,  w = A T - a0 >= 0,  T^T w = 0
+//     (w_i = -d_i'', the gap's opening acceleration); unique for positive
+//     definite A, solved by block principal pivoting (cable_lcp.hpp). A cable
+//     is taut with T_i >= 0 or slack with its gap opening.
+// Several cables that change at one instant, slackening and tightening, are
+// one problem, never a sequence of handlers. Returns whether it changed s.
+bool CableSet::Impl::resolve(State& s) const {
   const int count = n();
   std::vector<bool> before(count);
   for (int i = 0; i < count; ++i) before[i] = taut(s, i);
 
+  system.realize(s, Stage::Position);
+  std::vector<int> contact;
+  for (int i = 0; i < count; ++i)
+    if (before[i] || cables[i].length_m - pathLength(s, i) <= kContactGap_m) contact.push_back(i);
+  setEnabled(s, contact);
+  projectContacts(s, contact);
   system.realize(s, Stage::Velocity);
-  std::vector<int> set;
-  std::vector<double> closing(count, 0.0);
-  bool impact = false;
-  for (int i = 0; i < count; ++i) {
-    closing[i] = pathRate(s, i);
-    const double gap = cables[i].length_m - pathLength(s, i);
-    if (before[i]) set.push_back(i);
-    else if (gap <= kTouchGap_m && closing[i] > -options.capture_speed_mps) { set.push_back(i); impact = true; }
-  }
-  if (impact) applyImpulse(s, set);
-  for (int i = 0; i < count; ++i) {
-    const bool inSet = std::find(set.begin(), set.end(), i) != set.end();
-    if (inSet && !taut(s, i)) constraints[i].enable(s);
-    if (!inSet && taut(s, i)) constraints[i].disable(s);
-  }
-  chooseTautSet(s, set, falling);
+  std::vector<double> closing(count, 0.0), impulse(count, 0.0);
+  for (int i = 0; i < count; ++i) closing[i] = pathRate(s, i);
+  const bool impact = applyImpact(s, contact, impulse);
+  setEnabled(s, contact);
+  const std::vector<bool> tautAfter = tautSet(s, contact);
+  for (int a = 0; a < static_cast<int>(contact.size()); ++a)
+    if (!tautAfter[a]) constraints[contact[a]].disable(s);
+  system.realize(s, Stage::Acceleration);
   bool changed = impact;
   for (int i = 0; i < count; ++i) {
     const bool after = taut(s, i);
-    if (after == before[i]) continue;
-    changed = true;
-    CableEvent e;
-    e.t_s = s.getTime();
-    e.cable = i;
-    e.kind = after ? CableEventKind::Taut : CableEventKind::Slack;
-    e.impact_speed_mps = after ? std::max(0.0, closing[i]) : 0.0;
-    updLog(s).push_back(e);
+    // A slack cable that takes an impulse tightens; it may then open again
+    // at once (a taut and a slack event at the same time).
+    const bool tightened = !before[i] && (after || impulse[i] > 0.0);
+    if (tightened) {
+      updLog(s).push_back(CableEvent{s.getTime(), i, CableEventKind::Taut, std::max(0.0, closing[i])});
+      changed = true;
+    }
+    if ((before[i] || tightened) && !after) {
+      updLog(s).push_back(CableEvent{s.getTime(), i, CableEventKind::Slack, 0.0});
+      changed = true;
+    }
   }
   return changed;
 }
 
-// Step 2 above. `contact`: the cables that are taut or touching without
-// closing speed. With every contact cable released, a0_i = d_i'' and
-// A = G M^-1 G^T (one M^-1 product per cable); the LCP gives the taut set.
-// The falling cable (its witness localized T_i = 0 within a window) is
-// taut only with a tension clearly above zero, else slack and the rest
-// re-solved; a slack cable whose d_i'' is within kOpeningAccel_mps2 of
-// closing counts as opening.
-void CableSet::Impl::chooseTautSet(State& s, const std::vector<int>& contact, int falling) const {
-  const int k = static_cast<int>(contact.size());
-  if (k == 0) {
-    system.realize(s, Stage::Acceleration);
-    return;
-  }
-  std::vector<bool> guess(k);
+// G rows of `set` and the k x k matrix A = G M^-1 G^T (one M^-1 product per
+// cable), symmetric to round-off. Needs Stage::Position.
+CableSet::Impl::ContactMatrix CableSet::Impl::contactMatrix(const State& s, const std::vector<int>& set) const {
+  const int k = static_cast<int>(set.size());
+  ContactMatrix m;
+  m.G.resize(k);
+  m.MinvGt.resize(k);
   for (int a = 0; a < k; ++a) {
-    guess[a] = taut(s, contact[a]);
-    if (guess[a]) constraints[contact[a]].disable(s);
+    m.G[a] = gRow(s, set[a]);
+    matter.multiplyByMInv(s, m.G[a], m.MinvGt[a]);
   }
+  m.A.resize(k, k);
+  for (int a = 0; a < k; ++a)
+    for (int c = 0; c < k; ++c) m.A(a, c) = dotProduct(m.G[a], m.MinvGt[c]);
+  m.A = 0.5 * (m.A + m.A.transpose()).eval();
+  return m;
+}
+
+// Exactly the cables of `on` enabled.
+void CableSet::Impl::setEnabled(State& s, const std::vector<int>& on) const {
+  for (int i = 0; i < n(); ++i) {
+    const bool wanted = std::find(on.begin(), on.end(), i) != on.end();
+    if (wanted && !taut(s, i)) constraints[i].enable(s);
+    if (!wanted && taut(s, i)) constraints[i].disable(s);
+  }
+}
+
+// Step 1 above: the enabled constraints are those of `contact`.
+void CableSet::Impl::projectContacts(State& s, const std::vector<int>& contact) const {
+  system.realize(s, Stage::Position);
+  bool off = false;
+  for (int i : contact) off = off || std::abs(cables[i].length_m - pathLength(s, i)) > kProjectionTolerance_m;
+  if (!off) return;
+  system.projectQ(s, kProjectionTolerance_m);
+  system.realize(s, Stage::Position);
+}
+
+// Step 2 above, at a state realized through Velocity. `contact` loses the
+// cables that separate; impulse[i] gets Lambda_i, N s. Returns whether
+// there was an impact (u changed).
+bool CableSet::Impl::applyImpact(State& s, std::vector<int>& contact, std::vector<double>& impulse) const {
+  const int k = static_cast<int>(contact.size());
+  Eigen::VectorXd v(k);
+  bool closes = false;
+  for (int a = 0; a < k; ++a) {
+    v[a] = pathRate(s, contact[a]);
+    closes = closes || v[a] > kClosingSpeed_mps;
+  }
+  if (!closes) {
+    // No impact: a cable opening faster than the velocity tolerance is
+    // leaving its length.
+    std::vector<int> staying;
+    for (int a = 0; a < k; ++a)
+      if (v[a] >= -kClosingSpeed_mps) staying.push_back(contact[a]);
+    contact.swap(staying);
+    return false;
+  }
+  const ContactMatrix m = contactMatrix(s, contact);
+  const SimTK::Vector u0 = s.getU();
+  std::vector<bool> guess(k), captured(k, false);
+  for (int a = 0; a < k; ++a) guess[a] = v[a] > 0;
+  detail::CableLcpResult lcp = detail::solveCableLcp(m.A, v, kRoundoffImpulse_Ns, kClosingSpeed_mps, {}, guess);
+  for (int a = 0; a < k; ++a)
+    captured[a] = lcp.w[a] > kClosingSpeed_mps && lcp.w[a] <= options.capture_speed_mps;
+  // Impose the impulses of `lcp`; `stays[a]`: cable a is still at its length.
+  std::vector<bool> stays(k);
+  auto apply = [&]() {
+    SimTK::Vector u = u0;
+    for (int a = 0; a < k; ++a) {
+      impulse[contact[a]] = lcp.T[a];
+      if (lcp.T[a] != 0.0) u -= lcp.T[a] * m.MinvGt[a];
+      stays[a] = captured[a] || lcp.w[a] <= kClosingSpeed_mps;
+    }
+    s.updU() = u;
+    system.realize(s, Stage::Velocity);
+  };
+  for (int round = 0; round <= k; ++round) {
+    if (std::find(captured.begin(), captured.end(), true) != captured.end())
+      lcp = detail::solveCableLcp(m.A, v, kRoundoffImpulse_Ns, kClosingSpeed_mps, {}, lcp.taut, captured);
+    apply();
+    if (std::find(captured.begin(), captured.end(), true) == captured.end()) break;
+    // A captured cable must carry tension at zero speed (step 3), or it is
+    // released with its separation speed.
+    std::vector<int> at;
+    for (int a = 0; a < k; ++a)
+      if (stays[a]) at.push_back(contact[a]);
+    setEnabled(s, at);
+    const std::vector<bool> holds = tautSet(s, at);
+    bool released = false;
+    for (size_t b = 0; b < at.size(); ++b) {
+      const auto a = static_cast<size_t>(std::find(contact.begin(), contact.end(), at[b]) - contact.begin());
+      if (captured[a] && !holds[b]) captured[a] = false, released = true;
+    }
+    if (!released) break;
+    lcp = detail::solveCableLcp(m.A, v, kRoundoffImpulse_Ns, kClosingSpeed_mps, {}, guess);
+    for (int a = 0; a < k; ++a) captured[a] = captured[a] && lcp.w[a] > kClosingSpeed_mps;
+  }
+  std::vector<int> staying;
+  for (int a = 0; a < k; ++a)
+    if (stays[a]) staying.push_back(contact[a]);
+  contact.swap(staying);
+  return true;
+}
+
+// Step 3 above: which cables of `contact` (enabled on entry; left so) are
+// taut. Leaves s realized through Stage::Acceleration with every contact
+// cable disabled.
+std::vector<bool> CableSet::Impl::tautSet(State& s, const std::vector<int>& contact) const {
+  const int k = static_cast<int>(contact.size());
+  if (k == 0) return {};
+  for (int i : contact) constraints[i].disable(s);
   system.realize(s, Stage::Acceleration);
   Eigen::VectorXd a0(k);
-  std::vector<SimTK::Vector> G(k), MinvGt(k);
-  for (int a = 0; a < k; ++a) {
-    a0[a] = pathAcceleration(s, contact[a]);
-    G[a] = gRow(s, contact[a]);
-    matter.multiplyByMInv(s, G[a], MinvGt[a]);
-  }
-  Eigen::MatrixXd A(k, k);
-  for (int a = 0; a < k; ++a)
-    for (int c = 0; c < k; ++c) A(a, c) = dotProduct(G[a], MinvGt[c]);
-  A = 0.5 * (A + A.transpose()).eval();  // symmetric to round-off
-  if (std::none_of(guess.begin(), guess.end(), [](bool b) { return b; })) guess.assign(k, true);
-  detail::CableLcpResult lcp = detail::solveCableLcp(A, a0, kRoundoffTension_N, kOpeningAccel_mps2, {}, guess);
-  const auto fallingAt = std::find(contact.begin(), contact.end(), falling);
-  if (fallingAt != contact.end()) {
-    const auto f = static_cast<size_t>(fallingAt - contact.begin());
-    if (lcp.taut[f] && lcp.T[static_cast<Eigen::Index>(f)] < kFallingTension_N) {
-      std::vector<bool> forced(k, false);
-      forced[f] = true;
-      lcp = detail::solveCableLcp(A, a0, kRoundoffTension_N, kOpeningAccel_mps2, forced, lcp.taut);
-    }
-  }
+  for (int a = 0; a < k; ++a) a0[a] = pathAcceleration(s, contact[a]);
+  const ContactMatrix m = contactMatrix(s, contact);
+  const detail::CableLcpResult lcp = detail::solveCableLcp(m.A, a0, kRoundoffTension_N, kOpeningAccel_mps2);
   // lcp.solved is false only if pivoting did not terminate, which Murty's
   // rule excludes for a positive definite A; the set it ends with is used.
-  for (int a = 0; a < k; ++a)
-    if (lcp.taut[a]) constraints[contact[a]].enable(s);
-  system.realize(s, Stage::Acceleration);
+  for (int i : contact) constraints[i].enable(s);
+  return lcp.taut;
+}
+
+// ------------------------------------------------------------- time stepping
+// The impulses of one step of h (Stewart and Trinkle's velocity-level
+// complementarity step, with Anitescu and Potra's linearized gap): at the
+// step's start q (Stage::Position), with `u` the end velocity that the
+// applied forces alone give, the impulses P >= 0 satisfy, for every rigid
+// cable,
+//     w = g / h - G (u - M^-1 G^T P) >= 0,   P >= 0,   P^T w = 0,
+// with g_i = L0_i - d_i(q) the gap: a cable ends the step no longer than
+// L0 to first order, pulls only if it is then at its length, and never
+// pushes. A cable that arrives closing is stopped plastically (its impulse
+// is the impact), and drift below its length is pulled back within the
+// step. The problem is over the cables that could bind: those the free
+// velocity would close (w_i <= 0), then any that the others' impulses
+// close, until none does. `u` becomes u - M^-1 G^T P. Returns P, N s.
+std::vector<double> CableSet::Impl::stepImpulses(const State& s, SimTK::Vector& u, double h) const {
+  const int count = n();
+  std::vector<double> P(count, 0.0);
+  std::vector<double> g(count);
+  std::vector<SimTK::Vector> G(count);
+  for (int i = 0; i < count; ++i) {
+    g[i] = cables[i].length_m - pathLength(s, i);
+    G[i] = gRow(s, i);
+  }
+  auto opening = [&](int i, const SimTK::Vector& v) { return g[i] / h - dotProduct(G[i], v); };
+  std::vector<int> set;
+  for (int i = 0; i < count; ++i)
+    if (opening(i, u) <= 0) set.push_back(i);
+  const SimTK::Vector uFree = u;
+  for (int round = 0; round <= count && !set.empty(); ++round) {
+    const int k = static_cast<int>(set.size());
+    const ContactMatrix m = contactMatrix(s, set);
+    Eigen::VectorXd b(k);
+    for (int a = 0; a < k; ++a) b[a] = -opening(set[a], uFree);
+    const detail::CableLcpResult lcp = detail::solveCableLcp(m.A, b, kRoundoffImpulse_Ns, kClosingSpeed_mps);
+    u = uFree;
+    std::fill(P.begin(), P.end(), 0.0);
+    for (int a = 0; a < k; ++a)
+      if (lcp.T[a] > 0) {
+        P[set[a]] = lcp.T[a];
+        u -= lcp.T[a] * m.MinvGt[a];
+      }
+    bool grown = false;
+    for (int i = 0; i < count; ++i)
+      if (std::find(set.begin(), set.end(), i) == set.end() && opening(i, u) < -kClosingSpeed_mps) {
+        set.push_back(i);
+        grown = true;
+      }
+    if (!grown) break;
+  }
+  return P;
+}
+
+// The step's tensions T (N, >= 0) into `s` (getTension, isSlack), and the
+// cables that began or stopped pulling logged at time t, a tightening with
+// its closing speed before the step (`closing`, m/s).
+void CableSet::Impl::recordStep(State& s, const std::vector<double>& T, const std::vector<double>& closing,
+                                double t) const {
+  std::vector<double>& now =
+      SimTK::Value<std::vector<double>>::updDowncast(forces.updDiscreteVariable(s, stepIndex)).upd();
+  for (int i = 0; i < n(); ++i) {
+    const bool was = now[i] > 0, is = T[i] > 0;
+    if (is && !was) updLog(s).push_back(CableEvent{t, i, CableEventKind::Taut, std::max(0.0, closing[i])});
+    if (was && !is) updLog(s).push_back(CableEvent{t, i, CableEventKind::Slack, 0.0});
+  }
+  now = T;
 }
 
 // G row of cable i over all mobilities (dd_i/dt = G_i u): J_p^T u_i for the
@@ -458,41 +675,6 @@ SimTK::Vector CableSet::Impl::gRow(const State& s, int i) const {
                                             span(s, i).u, g);
   g[cables[i].pulley.getFirstUIndex(s)] += cables[i].radius_m;
   return g;
-}
-
-void CableSet::Impl::applyImpulse(State& s, std::vector<int>& set) const {
-  for (int attempt = 0; attempt <= static_cast<int>(set.size()) && !set.empty(); ++attempt) {
-    const int k = static_cast<int>(set.size());
-    std::vector<SimTK::Vector> G(k), MinvGt(k);
-    for (int a = 0; a < k; ++a) {
-      G[a] = gRow(s, set[a]);
-      matter.multiplyByMInv(s, G[a], MinvGt[a]);
-    }
-    Eigen::MatrixXd A(k, k);
-    Eigen::VectorXd b(k);
-    const SimTK::Vector& u = s.getU();
-    for (int a = 0; a < k; ++a) {
-      b[a] = dotProduct(G[a], u);
-      for (int c = 0; c < k; ++c) A(a, c) = dotProduct(G[a], MinvGt[c]);
-    }
-    const Eigen::VectorXd Lambda = A.ldlt().solve(b);
-    int negative = -1;
-    // A negative impulse would pull a cable apart from its anchor side; it
-    // is dropped unless the separation it prevents is below the capture
-    // speed (Lambda_a A_aa is the speed change the impulse makes).
-    for (int a = 0; a < k; ++a)
-      if (Lambda[a] * A(a, a) < -options.capture_speed_mps && (negative < 0 || Lambda[a] < Lambda[negative]))
-        negative = a;
-    if (negative >= 0) {  // that cable would push: it leaves the set
-      set.erase(set.begin() + negative);
-      continue;
-    }
-    SimTK::Vector uNew = u;
-    for (int a = 0; a < k; ++a) uNew -= Lambda[a] * MinvGt[a];
-    s.updU() = uNew;
-    system.realize(s, Stage::Velocity);
-    return;
-  }
 }
 
 }  // namespace cddr::simbody
@@ -556,7 +738,7 @@ int CableSet::addCable(const Cable& c) {
   set.exits.push_back(exitOf(c));
   if (set.rigid()) {
     set.constraints.push_back(SimTK::Constraint::Custom(new RigidCableConstraint(set.matter, c, i, axis_G)));
-    set.system.addEventHandler(new CableWitness(m_impl, i));
+    if (!set.stepped()) set.system.addEventHandler(new CableWitness(m_impl, i));
   }
   return i;
 }
@@ -567,9 +749,11 @@ const CableSetOptions& CableSet::getOptions() const { return m_impl->options; }
 double CableSet::getPathLength(const State& s, int i) const { return m_impl->pathLength(s, i); }
 double CableSet::getPathRate(const State& s, int i) const { return m_impl->pathRate(s, i); }
 double CableSet::getTension(const State& s, int i) const {
+  if (m_impl->stepped()) return m_impl->stepTensions(s).at(static_cast<size_t>(i));
   return m_impl->rigid() ? m_impl->rigidTension(s, i) : m_impl->elasticTension(s, i);
 }
 bool CableSet::isSlack(const State& s, int i) const {
+  if (m_impl->stepped()) return !(m_impl->stepTensions(s).at(static_cast<size_t>(i)) > 0);
   return m_impl->rigid() ? !m_impl->taut(s, i) : m_impl->elasticTension(s, i) <= 0;
 }
 const std::vector<CableEvent>& CableSet::getEvents(const State& s) const { return m_impl->log(s); }
@@ -582,43 +766,56 @@ bool CableSet::resolve(State& s) const {
       m_impl->system.realize(s, Stage::Position);
       m_impl->span(s, i);  // throws, naming cable i and the distances
     }
-  if (!m_impl->rigid()) return false;
-  return m_impl->resolve(s, -1);
+  if (!m_impl->rigid() || m_impl->stepped()) return false;
+  return m_impl->resolve(s);
 }
+
+double CableSet::getLowestWitness(const State& s) const {
+  if (!m_impl->rigid() || m_impl->stepped()) return std::numeric_limits<double>::infinity();
+  m_impl->system.realize(s, Stage::Acceleration);
+  return m_impl->lowestWitness(s);
+}
+
+std::vector<double> CableSet::solveStepImpulses(const State& s, SimTK::Vector& u, double h) const {
+  if (!m_impl->stepped()) return std::vector<double>(static_cast<size_t>(m_impl->n()), 0.0);
+  return m_impl->stepImpulses(s, u, h);
+}
+
+void CableSet::recordStep(State& s, const std::vector<double>& T, const std::vector<double>& closing, double t) const {
+  if (!m_impl->stepped()) return;
+  m_impl->recordStep(s, T, closing, t);
+}
+
+double CableSet::getWitness(const State& s, int i) const {
+  if (!m_impl->rigid() || m_impl->stepped()) return std::numeric_limits<double>::infinity();
+  m_impl->system.realize(s, Stage::Acceleration);
+  return m_impl->witness(s, i);
+}
+
+void CableSet::watchEvaluations() const {
+  m_impl->watching = m_impl->rigid() && !m_impl->stepped();
+  m_impl->firstInconsistent = std::numeric_limits<double>::infinity();
+}
+
+double CableSet::getFirstInconsistentEvaluation() const { return m_impl->firstInconsistent; }
 
 bool CableSet::resolveIfPushing(State& s) const {
-  if (!m_impl->rigid()) return false;
-  m_impl->system.realize(s, Stage::Acceleration);
-  for (int i = 0; i < m_impl->n(); ++i)
-    if (m_impl->taut(s, i) && m_impl->rigidTension(s, i) < -kRoundoffTension_N) {
-      m_impl->resolve(s, -1);
-      return true;
-    }
-  return false;
+  if (!m_impl->rigid() || m_impl->stepped() || !m_impl->inconsistent(s)) return false;
+  m_impl->resolve(s);
+  return true;
 }
 
-double TensionDipGuard::nextStepLimit(const State& s) {
-  constexpr double kNoLimit = std::numeric_limits<double>::infinity();
-  if (m_cables->getOptions().cable.model != CableModel::Rigid) return kNoLimit;
-  const double t = s.getTime();
-  if (m_kept > 0 && t == m_t) return m_limit;
-  const int n = m_cables->getNumCables();
-  m_lastTension.swap(m_tension);
-  m_lastT = m_t;
-  m_tension.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i)
-    m_tension[static_cast<size_t>(i)] = m_cables->isSlack(s, i) ? kNoLimit : m_cables->getTension(s, i);
-  m_t = t;
-  m_kept = std::min(m_kept + 1, 2);
-  m_limit = kNoLimit;
-  if (m_kept < 2) return m_limit;
-  const double h = m_t - m_lastT;
-  for (size_t i = 0; i < m_tension.size(); ++i) {
-    const double T1 = m_tension[i], T0 = m_lastTension[i];
-    if (!std::isfinite(T1) || !std::isfinite(T0) || T1 <= 0 || T1 >= T0) continue;
-    m_limit = std::min(m_limit, std::max(kMinStep_s, 0.5 * T1 * h / (T0 - T1)));  // T1 / (fall rate) / 2
+bool CableSet::Impl::inconsistent(const State& s) const {
+  system.realize(s, Stage::Acceleration);
+  for (int i = 0; i < n(); ++i) {
+    if (taut(s, i)) {
+      if (rigidTension(s, i) < -kRoundoffTension_N) return true;
+    } else if (cables[i].length_m - pathLength(s, i) <= kContactGap_m &&
+               (pathRate(s, i) > kClosingSpeed_mps || pathAcceleration(s, i) > kOpeningAccel_mps2)) {
+      return true;
+    }
   }
-  return m_limit;
+  return false;
 }
 
 }  // namespace cddr::simbody

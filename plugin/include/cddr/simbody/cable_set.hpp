@@ -102,6 +102,7 @@ class CableSet {
   double getPathRate(const SimTK::State& s, int i) const;
   /// T_i, N: the multiplier of a taut rigid cable (Stage::Acceleration), the
   /// spring-damper law of an elastic one (Stage::Velocity); 0 when slack.
+  /// Time stepping: the last step's impulse over its length.
   double getTension(const SimTK::State& s, int i) const;
   /// Rigid: the constraint is off. Elastic: T_i = 0.
   bool isSlack(const SimTK::State& s, int i) const;
@@ -118,46 +119,50 @@ class CableSet {
   /// changed the state below Stage::Dynamics (the integrator must then be
   /// reinitialised from Stage::Instance).
   bool resolve(SimTK::State& s) const;
-  /// resolve() only if some taut rigid cable now pulls with T < 0 (the
-  /// check a torque step needs); false (and `s` unchanged) otherwise.
+  /// resolve() only if the taut set is not the complementarity one at `s`:
+  /// a taut rigid cable pulls with T < 0, or a slack one at its length
+  /// closes (the check a torque step needs, which no witness sees); false
+  /// (and `s` unchanged) otherwise.
   bool resolveIfPushing(SimTK::State& s) const;
+
+  /// Rigid cables: the lowest event witness at `s` (Stage::Acceleration),
+  /// below zero where the cables' state is not consistent: a taut cable with
+  /// T < -5e-10 N, or a slack one stretched beyond the contact distance
+  /// (1e-9 m). resolve() leaves every witness positive. Infinity for elastic
+  /// cables.
+  double getLowestWitness(const SimTK::State& s) const;
+  /// Rigid cable i's event witness at `s` (Stage::Acceleration): T_i +
+  /// 5e-10 N while taut, its gap L0_i - d_i + 1e-9 m while slack.
+  double getWitness(const SimTK::State& s, int i) const;
+  /// Rigid cables: from now on, note the earliest time of any evaluation of
+  /// the equations of motion (any realization through Stage::Acceleration,
+  /// an integrator's stages included) at which getLowestWitness() < 0. The
+  /// event witnesses see the step ends only; a stepping loop calls this
+  /// before each step, and getFirstInconsistentEvaluation() after it, to find
+  /// a tension dip inside the step (see SimbodyPlant).
+  void watchEvaluations() const;
+  /// The time noted since watchEvaluations(), s (infinity: none).
+  double getFirstInconsistentEvaluation() const;
+
+  /// Time stepping (CableSetOptions::method = TimeStepping; the parts of
+  /// simbody::CableTimeStepper that are the cables'). The impulses P >= 0
+  /// (N s, one per cable) of a step of h from `s` (Stage::Position) whose
+  /// end velocity under the applied forces alone is `u`:
+  ///   w = g / h - G (u - M^-1 G^T P) >= 0,  P >= 0,  P^T w = 0,
+  /// g_i = L0_i - d_i the gaps at s and G the rows d(d_i)/dt = G_i u; `u`
+  /// becomes u - M^-1 G^T P. All zero for the event-driven method.
+  std::vector<double> solveStepImpulses(const SimTK::State& s, SimTK::Vector& u, double h) const;
+  /// Time stepping: the step's tensions T_i = P_i / h >= 0 (N) into `s`, for
+  /// getTension() and isSlack(); the cables that began or stopped pulling
+  /// are logged at time t (a tightening with its closing speed before the
+  /// step, `closing`, m/s).
+  void recordStep(SimTK::State& s, const std::vector<double>& T, const std::vector<double>& closing,
+                  double t) const;
 
   class Impl;
 
  private:
   std::shared_ptr<Impl> m_impl;
-};
-
-/// A limit on the integrator's next step for a CableSet of rigid cables. The
-/// slack witness of a taut cable sees its tension at step ends only, so a
-/// dip below zero and back within one step goes unseen (the Monte Carlo
-/// sweep of scenarios/sweeps/ found up to -0.48 N for ~2 ms in 33 of 400
-/// runs at accuracy 1e-6). While a taut cable's tension falls towards zero,
-/// the next step is kept to half the time that the last step's rate of fall
-/// would take to reach zero, and never below kMinStep_s, so that a crossing
-/// ends a step on the far side and the witness triggers.
-///
-/// Use: before each internal step (Integrator::setReturnEveryInternalStep),
-///   integ.stepTo(report, std::min(limit, integ.getAdvancedTime() +
-///                                        guard.nextStepLimit(integ.getAdvancedState())));
-/// and reset() after an event or a sample-and-hold torque update.
-class TensionDipGuard {
- public:
-  static constexpr double kMinStep_s = 1e-4;
-  explicit TensionDipGuard(const CableSet& cables) : m_cables(&cables) {}
-  /// The longest next step, s (infinity: no limit; always for elastic
-  /// cables, whose law goes slack by itself), from the integrator's advanced
-  /// state at the step's start (realized through Stage::Acceleration).
-  /// Calls at the same time as the last one return the same limit.
-  double nextStepLimit(const SimTK::State& s);
-  /// Forgets the tension history (the tensions jumped).
-  void reset() { m_kept = 0; }
-
- private:
-  const CableSet* m_cables;
-  std::vector<double> m_tension, m_lastTension;  // infinity while slack
-  double m_t = 0, m_lastT = 0, m_limit = 0;
-  int m_kept = 0;  // observations since reset(), up to 2
 };
 
 }  // namespace cddr::simbody

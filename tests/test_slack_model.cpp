@@ -1,0 +1,300 @@
+// The slack/taut/impact model of rigid cables (README, "The slack model"),
+// on the public components: the complementarity problems at an event
+// (simbody::CableSet::resolve), the Zeno rule, the checks inside a step
+// (simbody::CableEventStepper) and the second method
+// (simbody::CableTimeStepper).
+//
+// The rig: a point mass m on a Translation mobilizer in the regular polygon
+// of n anchors (side 1 m), one pulley (r, J, c) per anchor, each driven by a
+// torque set per State (Force::MobilityDiscreteForce), optional gravity.
+// Cable i: d_i = |X - A_i| + r beta_i = L0_i = |A_i|, so G_i u = u_i . Xd +
+// r betad_i with u_i = (X - A_i) / |X - A_i|, and M = diag(m, m, m, J, ...).
+#include "cddr/simbody/cable_event_stepper.hpp"
+#include "cddr/simbody/cable_set.hpp"
+#include "cddr/simbody/cable_time_stepper.hpp"
+#include "cddr/simbody/pulleys.hpp"
+#include "cddr/simbody_plant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Simbody.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <random>
+#include <vector>
+
+namespace {
+
+using cddr::CableEventKind;
+using SimTK::Stage;
+using SimTK::State;
+
+struct Rig {
+  int n;
+  double m, r, J, c;
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::MobilizedBody::Translation mass;
+  std::vector<SimTK::MobilizedBody::Pin> pulleys;
+  std::vector<SimTK::Force::MobilityDiscreteForce> torques;
+  std::vector<cddr::Vec2> anchors;
+  std::unique_ptr<cddr::simbody::CableSet> cables;
+
+  Rig(int n_, const cddr::CableSetOptions& options, double gravity = 0.0, double m_ = 1.0, double r_ = 0.05,
+      double J_ = 0.0008, double c_ = 0.01)
+      : n(n_), m(m_), r(r_), J(J_), c(c_), anchors(cddr::regularPolygonAnchors(n_, 1.0)) {
+    SimTK::Body::Rigid body(SimTK::MassProperties(m, SimTK::Vec3(0), SimTK::Inertia(0)));
+    mass = SimTK::MobilizedBody::Translation(matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
+    if (gravity != 0) SimTK::Force::UniformGravity(forces, matter, SimTK::Vec3(0, -gravity, 0));
+    cables = std::make_unique<cddr::simbody::CableSet>(system, matter, forces, options);
+    for (int i = 0; i < n; ++i) {
+      const SimTK::Vec3 A(anchors[i].x(), anchors[i].y(), 0);
+      pulleys.push_back(cddr::simbody::addPulley(matter, forces, A, cddr::Pulley{r, J, c}));
+      torques.emplace_back(forces, pulleys.back(), SimTK::MobilizerUIndex(0), 0.0);
+      cddr::simbody::Cable cable;
+      cable.anchor_G = A;
+      cable.body = mass;
+      cable.pulley = pulleys.back();
+      cable.radius_m = r;
+      cable.length_m = A.norm();
+      cables->addCable(cable);
+    }
+    system.realizeTopology();
+  }
+
+  /// At rest at X with every cable at its length (beta from eq. 7).
+  State stateAt(const cddr::Vec2& X) {
+    State s = system.getDefaultState();
+    mass.setQToFitTranslation(s, SimTK::Vec3(X.x(), X.y(), 0));
+    for (int i = 0; i < n; ++i)
+      pulleys[i].setOneQ(s, 0, (anchors[i].norm() - (X - anchors[i]).norm()) / r);
+    system.realize(s, Stage::Velocity);
+    return s;
+  }
+  double kinetic(const State& s) {
+    system.realize(s, Stage::Velocity);
+    return matter.calcKineticEnergy(s);
+  }
+  /// A = G M^-1 G^T over `set` at s, computed here from the geometry.
+  Eigen::MatrixXd contactMatrix(const State& s, const std::vector<int>& set) {
+    system.realize(s, Stage::Position);
+    const SimTK::Vec3 X = mass.getBodyOriginLocation(s);
+    const int k = static_cast<int>(set.size());
+    Eigen::MatrixXd A(k, k);
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) {
+        const SimTK::Vec3 A_a(anchors[set[a]].x(), anchors[set[a]].y(), 0), A_b(anchors[set[b]].x(), anchors[set[b]].y(), 0);
+        const SimTK::Vec3 ua = (X - A_a) / (X - A_a).norm(), ub = (X - A_b) / (X - A_b).norm();
+        A(a, b) = SimTK::dot(ua, ub) / m + (set[a] == set[b] ? r * r / J : 0.0);
+      }
+    return A;
+  }
+};
+
+cddr::CableSetOptions rigid(double capture_mps = cddr::CableSetOptions{}.capture_speed_mps) {
+  cddr::CableSetOptions o;
+  o.capture_speed_mps = capture_mps;
+  return o;
+}
+
+/// A random state of `rig` with every cable at its length (all enabled: in
+/// contact), random velocities and torques: the input of an impact.
+State randomContact(Rig& rig, std::mt19937& rng) {
+  std::uniform_real_distribution<double> pos(-0.15, 0.15), speed(-1.0, 1.0), rate(-20.0, 20.0), torque(-1.0, 1.0);
+  State s = rig.stateAt(cddr::Vec2(pos(rng), pos(rng)));
+  rig.mass.setUToFitLinearVelocity(s, SimTK::Vec3(speed(rng), speed(rng), 0));
+  for (int i = 0; i < rig.n; ++i) {
+    rig.pulleys[i].setOneU(s, 0, rate(rng));
+    rig.torques[i].setMobilityForce(s, torque(rng));
+  }
+  return s;
+}
+
+// -------------------------------------------------------------- impacts
+
+TEST(SlackModel, ImpactsArePlasticNeverGainEnergyAndLeaveTheComplementarityConditions) {
+  // 600 random impacts on 3-, 4- and 6-cable rigs: every cable at its
+  // length, random closing and opening speeds (the mass up to 1 m/s, the
+  // pulleys up to 20 rad/s: cable speeds up to 1 m/s) and torques. After
+  // resolve(): kinetic energy no higher (round-off: 1e-12 relative of a few
+  // joules), every taut cable at zero closing speed and T >= -1e-10 N (the
+  // model's tolerances: 1e-9 m/s speeds, 1e-10 N tensions; 1e-8 m/s leaves
+  // the projection's round-off), no slack cable closing or stretched
+  // beyond the contact distance, and a slack cable still at its length
+  // opening (d'' <= 1e-9 m/s^2).
+  std::mt19937 rng(27);
+  int impacts = 0, mixed = 0, lossFree = 0;
+  double largestGain = -1e300;
+  for (int n : {3, 4, 6}) {
+    Rig rig(n, rigid());
+    for (int trial = 0; trial < 200; ++trial) {
+      State s = randomContact(rig, rng);
+      const double before = rig.kinetic(s);
+      rig.cables->resolve(s);
+      rig.system.realize(s, Stage::Acceleration);
+      const double after = rig.kinetic(s);
+      largestGain = std::max(largestGain, (after - before) / before);
+      EXPECT_LE(after, before * (1 + 1e-12)) << n << " cables, trial " << trial << ": KE " << before << " -> " << after
+                                             << " J (tolerance 1e-12 relative)";
+      int taut = 0;
+      for (int i = 0; i < n; ++i) {
+        const double rate = rig.cables->getPathRate(s, i), gap = rig.cables->getCable(i).length_m -
+                                                                 rig.cables->getPathLength(s, i);
+        if (!rig.cables->isSlack(s, i)) {
+          ++taut;
+          EXPECT_NEAR(rate, 0.0, 1e-8) << n << " cables, trial " << trial << ", taut cable " << i + 1;
+          EXPECT_GE(rig.cables->getTension(s, i), -1e-10) << n << " cables, trial " << trial << ", cable " << i + 1;
+        } else {
+          EXPECT_LE(rate, 1e-8) << n << " cables, trial " << trial << ", slack cable " << i + 1 << " closes";
+          EXPECT_GE(gap, -1e-9) << n << " cables, trial " << trial << ", slack cable " << i + 1 << " stretched";
+        }
+      }
+      ++impacts;
+      if (taut > 0 && taut < n) ++mixed;
+      if (after > before * (1 - 1e-9)) ++lossFree;
+    }
+  }
+  std::printf("[ metrics  ] %d impacts: %d leave taut and slack cables, %d lose no energy; largest KE change %.3g "
+              "(relative)\n", impacts, mixed, lossFree, largestGain);
+  EXPECT_GT(mixed, impacts / 4) << "premise: most impacts split the cables into taut and slack ones";
+}
+
+TEST(SlackModel, TheCaptureHoldsOnlyACableThatWouldComeBackAndLosesAtLeastWhatThePlasticImpactLoses) {
+  // The same kind of impacts, slowed down 1000 times (cable speeds up to
+  // 1 mm/s, where captures happen), resolved with the Zeno rule (capture
+  // speed v_c = 1e-3 m/s) and without it (v_c = 0). Where a cable that the
+  // plastic impulses leave separating at 1e-9 < s <= v_c ends taut with the
+  // rule, it was captured: held at its length because it carries tension at
+  // zero speed (it would have come back). Where nothing is captured, the two
+  // agree to round-off: a slow separation that would not come back keeps
+  // its speed. The captured impact never gains energy and never keeps more
+  // than the plastic one: the velocities are the kinetic-metric projection
+  // of the same u onto a smaller cone (round-off 1e-12 relative). How much
+  // more it takes, against the captured cables' separation energy
+  // 1/2 s^T A^-1 s (A from the geometry here), is printed.
+  std::mt19937 rng(2027);
+  int captures = 0, slowButReleased = 0;
+  double worstRatio = 0;
+  for (int n : {3, 4, 6}) {
+    Rig with(n, rigid(1e-3)), without(n, rigid(0.0));
+    for (int trial = 0; trial < 2000; ++trial) {
+      State a = randomContact(with, rng);
+      a.updU() *= 1e-3;
+      State b = without.system.getDefaultState();
+      b.updQ() = a.getQ();
+      b.updU() = a.getU();
+      for (int i = 0; i < n; ++i) without.torques[i].setMobilityForce(b, with.torques[i].getMobilityForce(a));
+      const double before = with.kinetic(a);
+      with.cables->resolve(a);
+      without.cables->resolve(b);
+      std::vector<int> captured, slow;
+      std::vector<double> separation;
+      for (int i = 0; i < n; ++i) {
+        const double sep = -without.cables->getPathRate(b, i);
+        if (!without.cables->isSlack(b, i) || !(sep > 1e-9 && sep <= 1e-3)) continue;
+        slow.push_back(i);
+        if (!with.cables->isSlack(a, i)) {
+          captured.push_back(i);
+          separation.push_back(sep);
+        }
+      }
+      const double kWith = with.kinetic(a), kWithout = without.kinetic(b);
+      EXPECT_LE(kWith, before * (1 + 1e-12)) << n << " cables, trial " << trial << ": the capture gained energy";
+      EXPECT_LE(kWith, kWithout + 1e-12 * before)
+          << n << " cables, trial " << trial << ": the capture kept more energy than the plastic impact";
+      if (captured.empty()) {
+        slowButReleased += static_cast<int>(slow.size());
+        EXPECT_NEAR(kWith, kWithout, 1e-12 * before) << n << " cables, trial " << trial;
+        for (int i : slow)
+          EXPECT_NEAR(with.cables->getPathRate(a, i), without.cables->getPathRate(b, i), 1e-12)
+              << n << " cables, trial " << trial << ": released cable " << i + 1 << " lost separation speed";
+        continue;
+      }
+      ++captures;
+      const Eigen::MatrixXd A = without.contactMatrix(b, captured);
+      const Eigen::VectorXd sK = Eigen::Map<const Eigen::VectorXd>(separation.data(), separation.size());
+      worstRatio = std::max(worstRatio, (kWithout - kWith) / (0.5 * sK.dot(A.ldlt().solve(sK))));
+    }
+  }
+  std::printf("[ metrics  ] %d impacts with a capture (it took up to %.3f times the captured cables' separation "
+              "energy beyond the plastic impact), %d slow separations released\n", captures, worstRatio,
+              slowButReleased);
+  EXPECT_GT(captures, 20) << "premise: captures happen";
+  EXPECT_GT(slowButReleased, 20) << "premise: slow separations that would not come back happen";
+}
+
+}  // namespace
+
+namespace {
+
+// ---------------------------------------------------------- whole runs
+
+/// A robot of scenarios/sweeps/stress (the sweep's base: the regular
+/// polygon of side 1 m, static allocation, exact allocator with
+/// T_min = 1 N, continuous control, a bang-bang circle about the centre).
+struct SweepCase {
+  int cables = 4;
+  double gravity = 9.81, mass = 1.0, radius = 0.05, inertia = 0.0008, damping = 0.01;
+  double kp = 2000, kd = 10, circle = 0.1, period = 1.0, rate_hz = 0;
+  cddr::CircleProfile profile = cddr::CircleProfile::BangBang;
+};
+
+cddr::SimulationResult runCase(const SweepCase& c, double duration, cddr::SimbodyPlantOptions plant = {}) {
+  cddr::RobotParams p;
+  p.anchors_m = cddr::regularPolygonAnchors(c.cables, 1.0);
+  p.pulleys.assign(static_cast<size_t>(c.cables), cddr::Pulley{c.radius, c.inertia, c.damping});
+  p.mass_kg = c.mass;
+  p.gravity_mps2 = cddr::Vec2(0, -c.gravity);
+  cddr::CircleParams circle;
+  circle.radius_m = c.circle;
+  circle.period_s = c.period;
+  circle.profile = c.profile;
+  cddr::ControllerParams gains;
+  gains.kp = c.kp;
+  gains.kd = c.kd;
+  gains.rate_hz = c.rate_hz;
+  const auto ctrl = std::make_shared<cddr::CartesianController>(
+      std::make_shared<const cddr::Robot>(cddr::Robot(p)), cddr::makeCircle(circle),
+      cddr::makeExactAllocator(cddr::TensionLimits{1.0, 1e9}), gains);
+  cddr::SimulationOptions opt;
+  opt.duration_s = duration;
+  opt.sample_hz = 500;
+  return cddr::SimbodyPlant(ctrl, plant).simulate(opt);
+}
+
+/// Case 88 of the reproduction sweep (README, "The slack model"):
+/// vertical, 4 cables, a 2.9 kg mass on a 56 mm circle in 1.14 s.
+SweepCase case88() {
+  SweepCase c;
+  c.mass = 2.884717893823121;
+  c.radius = 0.04390223072991943;
+  c.inertia = 0.0009233570141983252;
+  c.damping = 0.03025254676882137;
+  c.kp = 7163.152343417818;
+  c.kd = 40.20751777565594;
+  c.circle = 0.055765722601724424;
+  c.period = 1.1364886897659945;
+  return c;
+}
+
+TEST(SlackModel, WithoutTheCaptureTheImpactsOfARattlingCableAccumulate) {
+  for (double vc : {0.0, 1e-5, 1e-4, 1e-3}) {
+    cddr::SimbodyPlantOptions o;
+    o.capture_speed_mps = vc;
+    const auto r = runCase(case88(), 3.0, o);
+    std::vector<int> perTenth(30, 0);
+    for (const auto& e : r.events) ++perTenth[std::min(29, static_cast<int>(e.t_s * 10))];
+    std::printf("v_c %g: completed %d, %zu events, final X (%.9f, %.9f)\n", vc, r.completed, r.events.size(),
+                r.samples.back().X.x(), r.samples.back().X.y());
+    for (int k = 0; k < 30; ++k) if (perTenth[k]) std::printf("  [%.1f, %.1f): %d\n", k / 10.0, (k + 1) / 10.0, perTenth[k]);
+  }
+}
+
+}  // namespace
