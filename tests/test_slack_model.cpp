@@ -284,17 +284,4 @@ SweepCase case88() {
   return c;
 }
 
-TEST(SlackModel, WithoutTheCaptureTheImpactsOfARattlingCableAccumulate) {
-  for (double vc : {0.0, 1e-5, 1e-4, 1e-3}) {
-    cddr::SimbodyPlantOptions o;
-    o.capture_speed_mps = vc;
-    const auto r = runCase(case88(), 3.0, o);
-    std::vector<int> perTenth(30, 0);
-    for (const auto& e : r.events) ++perTenth[std::min(29, static_cast<int>(e.t_s * 10))];
-    std::printf("v_c %g: completed %d, %zu events, final X (%.9f, %.9f)\n", vc, r.completed, r.events.size(),
-                r.samples.back().X.x(), r.samples.back().X.y());
-    for (int k = 0; k < 30; ++k) if (perTenth[k]) std::printf("  [%.1f, %.1f): %d\n", k / 10.0, (k + 1) / 10.0, perTenth[k]);
-  }
-}
-
 }  // namespace

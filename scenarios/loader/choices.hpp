@@ -144,7 +144,10 @@ inline const Choices<std::optional<SimbodyIntegrator>>& integrators() {
       {"rk_merson", SimbodyIntegrator::RungeKuttaMerson, "Runge-Kutta-Merson 4(5): the cheapest under continuous control"},
       {"rk3", SimbodyIntegrator::RungeKutta3,
        "Runge-Kutta 3(2): the cheapest when control ticks bound the step (1 kHz sampled control)"},
-      {"rk_feldberg", SimbodyIntegrator::RungeKuttaFeldberg, "Runge-Kutta-Fehlberg 4(5)"}};
+      {"rk_feldberg", SimbodyIntegrator::RungeKuttaFeldberg, "Runge-Kutta-Fehlberg 4(5)"},
+      {"time_stepping", SimbodyIntegrator::TimeStepping,
+       "the other method for rigid cables: fixed steps of `time_step`, each a velocity-level complementarity "
+       "problem for the cables' impulses (first order; never stops, never a negative tension)"}};
   return c;
 }
 inline const Choices<PlantModel>& plantModels() {

@@ -93,6 +93,7 @@ namespace simulation {
   inline const std::string integrator = "simulation.integrator";
   inline const std::string duration = "simulation.duration";
   inline const std::string accuracy = "simulation.accuracy";
+  inline const std::string time_step = "simulation.time_step";
   inline const std::string stop_outside = "simulation.stop_outside";
 }  // namespace simulation
 namespace output {

@@ -510,6 +510,10 @@ std::vector<Field> table() {
     f.resolve_absent = accuracyDefault;
     t.push_back(f);
   }
+  t.push_back(number(k::simulation::time_step, member(CDDR_AT(double, plant.simbody.time_step_s)), "s",
+                     "the fixed step h of `integrator: time_stepping` (a step is cut short at a control tick and at "
+                     "the end)",
+                     "in (0, 0.01]", leftOpen(0, kMaxTimeStep_s, "(0, 0.01]")));
   t.push_back(boolean(k::simulation::stop_outside, member(CDDR_AT(bool, simulation.stop_outside)),
                       "end the run when the end effector leaves the anchors' polygon (where the cables can no "
                       "longer hold it); the run then counts as failed part-way, with `failure_kind` "

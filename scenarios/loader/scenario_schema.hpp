@@ -26,6 +26,10 @@ namespace cddr::scenario::schema {
 constexpr int kMaxCables = 1000;
 /// Loosest integrator accuracy accepted.
 constexpr double kMaxAccuracy = 1.0e-2;
+/// Longest fixed step of `integrator: time_stepping` accepted, s: ten times
+/// the default 1 ms. The method is first order, so a longer step only
+/// stops a typo (a step in ms) from giving a meaningless run.
+constexpr double kMaxTimeStep_s = 1.0e-2;
 /// simulation.accuracy when absent with elastic cables (accuracyDefault).
 constexpr double kElasticAccuracy = 1.0e-7;
 
