@@ -22,6 +22,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -246,7 +247,8 @@ struct SweepCase {
   cddr::CircleProfile profile = cddr::CircleProfile::BangBang;
 };
 
-cddr::SimulationResult runCase(const SweepCase& c, double duration, cddr::SimbodyPlantOptions plant = {}) {
+cddr::SimulationResult runCase(const SweepCase& c, double duration, cddr::SimbodyPlantOptions plant = {},
+                               std::function<bool(const cddr::PlantSample&)> on_sample = {}) {
   cddr::RobotParams p;
   p.anchors_m = cddr::regularPolygonAnchors(c.cables, 1.0);
   p.pulleys.assign(static_cast<size_t>(c.cables), cddr::Pulley{c.radius, c.inertia, c.damping});
@@ -266,22 +268,76 @@ cddr::SimulationResult runCase(const SweepCase& c, double duration, cddr::Simbod
   cddr::SimulationOptions opt;
   opt.duration_s = duration;
   opt.sample_hz = 500;
+  opt.on_sample = std::move(on_sample);
   return cddr::SimbodyPlant(ctrl, plant).simulate(opt);
 }
 
-/// Case 88 of the reproduction sweep (README, "The slack model"):
-/// vertical, 4 cables, a 2.9 kg mass on a 56 mm circle in 1.14 s.
-SweepCase case88() {
+/// Case 237 of the stress sweep (scenarios/sweeps/stress_rigid.yaml, seed
+/// 27): vertical, 6 cables, 250 Hz control, a 3.6 kg mass on a 55 mm
+/// bang-bang circle in 2.43 s; the sweep's most slack events (116 in 3 s).
+SweepCase case237() {
   SweepCase c;
-  c.mass = 2.884717893823121;
-  c.radius = 0.04390223072991943;
-  c.inertia = 0.0009233570141983252;
-  c.damping = 0.03025254676882137;
-  c.kp = 7163.152343417818;
-  c.kd = 40.20751777565594;
-  c.circle = 0.055765722601724424;
-  c.period = 1.1364886897659945;
+  c.cables = 6;
+  c.rate_hz = 250;
+  c.mass = 3.608344496076302;
+  c.radius = 0.05427204865478627;
+  c.inertia = 0.003844412814534098;
+  c.damping = 0.009037923511517016;
+  c.kp = 7502.721684745213;
+  c.kd = 6.211414765799818;
+  c.circle = 0.05533404163774451;
+  c.period = 2.430554968859992;
   return c;
+}
+
+/// The re-tightenings of `r` and the most of one cable within 1 ms.
+std::pair<int, int> retightenings(const cddr::SimulationResult& r) {
+  int worst = 0, taut = 0;
+  for (size_t a = 0; a < r.events.size(); ++a) {
+    if (r.events[a].kind != CableEventKind::Taut) continue;
+    ++taut;
+    int burst = 0;
+    for (size_t b = a; b < r.events.size() && r.events[b].t_s < r.events[a].t_s + 1e-3; ++b)
+      burst += r.events[b].kind == CableEventKind::Taut && r.events[b].cable == r.events[a].cable;
+    worst = std::max(worst, burst);
+  }
+  return {taut, worst};
+}
+
+TEST(SlackModel, ARattlingCableIsCapturedSoTheImpactsDoNotAccumulate) {
+  // Case 237 of the stress sweep, whose cables slacken and tighten again
+  // about 40 times a second. With the capture speed of 1 mm/s (the Zeno
+  // rule) the run completes with no negative tension, and no cable takes
+  // more than kMaxBurst re-tightenings within any 1 ms: a rattle is ended
+  // by a capture. kMaxBurst: a cable that tightens, slackens at once and
+  // tightens again for good counts 2; 8 leaves room for several genuine
+  // re-tightenings in a bang-bang reversal. Premise: without the rule
+  // (capture speed 0), the impacts of one cable accumulate far beyond
+  // kMaxBurst within a millisecond (measured: 43, and 5942 re-tightenings
+  // by kPremiseEnd_s = 1.5 s, where that run is cut; its first event is
+  // after 1.3 s, and by 1.58 s it has logged 41271).
+  constexpr int kMaxBurst = 8;
+  constexpr double kPremiseEnd_s = 1.5;
+  {
+    cddr::SimbodyPlantOptions o;
+    o.capture_speed_mps = 0;
+    const auto [taut, worst] = retightenings(runCase(case237(), kPremiseEnd_s, o));
+    EXPECT_GT(worst, kMaxBurst) << "premise: without the capture one cable rattles (" << taut
+                                << " re-tightenings by t = " << kPremiseEnd_s << " s)";
+    std::printf("[ metrics  ] capture speed 0, %.1f s: %d re-tightenings, at most %d of one cable within 1 ms\n",
+                kPremiseEnd_s, taut, worst);
+  }
+  const cddr::SimulationResult r = runCase(case237(), 3.0);
+  ASSERT_TRUE(r.completed) << r.failure;
+  double lowest = 1e300;
+  for (const auto& row : r.samples)
+    for (int i = 0; i < row.tension_N.size(); ++i) lowest = std::min(lowest, row.tension_N[i]);
+  EXPECT_GE(lowest, -1e-9) << "lowest sampled tension, N";
+  const auto [taut, worst] = retightenings(r);
+  EXPECT_LE(worst, kMaxBurst) << "most re-tightenings of one cable within 1 ms";
+  EXPECT_GT(taut, 50) << "premise: the cables tighten again and again";
+  std::printf("[ metrics  ] capture speed 1 mm/s, 3 s: %zu events (%d re-tightenings), at most %d of one cable "
+              "within 1 ms, lowest tension %.3g N\n", r.events.size(), taut, worst, lowest);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ CableEventStepper::CableEventStepper(const SimTK::System& system, SimTK::Integra
 void CableEventStepper::initialize(const State& s) {
   m_integ->initialize(s);
   m_triggered = m_crossing = false;
+  m_suspect = std::numeric_limits<double>::infinity();
   ++m_interval;
 }
 
@@ -54,7 +55,9 @@ void CableEventStepper::step(double tMax) {
   m_start.y = s.getY();
   m_start.ydot = s.getYDot();
   m_cables.watchEvaluations();
-  const auto status = m_integ->stepTo(tMax, std::min(tMax, m_start.t + crossingStepLimit()));
+  double limit = std::min(tMax, m_start.t + crossingStepLimit());
+  if (m_suspect > m_start.t) limit = std::min(limit, m_suspect);
+  const auto status = m_integ->stepTo(tMax, limit);
   if (status == SimTK::Integrator::EndOfSimulation)
     throw std::runtime_error(m_integ->getTerminationReasonString(m_integ->getTerminationReason()));
   if (status == SimTK::Integrator::StartOfContinuousInterval) return;  // no step: time did not move
@@ -87,7 +90,12 @@ double CableEventStepper::crossingStepLimit() {
 void CableEventStepper::checkEvaluations() {
   const double seen = m_cables.getFirstInconsistentEvaluation();
   m_cables.watchEvaluations();  // the checks below are not the integrator's
-  if (!(seen > m_start.t && seen < m_integ->getAdvancedTime())) return;
+  const double end = m_integ->getAdvancedTime();
+  if (m_suspect <= end) m_suspect = std::numeric_limits<double>::infinity();  // reached: its step end was seen
+  // Beyond the step: a rejected trial step evaluated there. The next steps
+  // end on it, where the step-end witnesses see it.
+  if (seen > end && std::isfinite(seen)) m_suspect = std::min(m_suspect, seen);
+  if (!(seen > m_start.t && seen < end)) return;
   m_inside = m_integ->getAdvancedState();
   interpolateOnly(seen, m_inside);
   if (m_cables.getLowestWitness(m_inside) < 0) cutAtCrossing(seen);

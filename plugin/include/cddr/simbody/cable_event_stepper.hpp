@@ -7,6 +7,9 @@
 //     checks) is watched (CableSet::watchEvaluations): a witness below zero
 //     there, confirmed on the step's interpolant, is an event inside the
 //     step, localized on the interpolant (Illinois method, to ~1e-14 s);
+//   * an evaluation beyond the accepted step's end (a rejected trial step's
+//     stage) with a witness below zero: the next steps end on its time, so
+//     that a step-end witness sees the dip a trial step ran into;
 //   * step control: a step may not reach beyond twice the time at which a
 //     falling witness would reach zero, extrapolated from the last two step
 //     ends, so that a crossing that keeps its trend ends a step on its far
@@ -23,6 +26,7 @@
 
 #include <Simbody.h>
 
+#include <limits>
 #include <vector>
 
 namespace cddr::simbody {
@@ -76,6 +80,10 @@ class CableEventStepper {
   } m_start;                     // the last step's start
   bool m_triggered = false;      // Simbody localized a trigger at the advanced state
   bool m_crossing = false;       // the checks cut the step back to a crossing
+  // The earliest time beyond the last step's end at which an evaluation (a
+  // rejected trial step's) found a witness below zero; the next steps end
+  // on it (infinity: none).
+  double m_suspect = std::numeric_limits<double>::infinity();
   SimTK::State m_inside;         // an interpolated state for the checks
   // crossingStepLimit()'s witnesses at the last two step ends, the later
   // one's time, and the continuous interval they belong to (counted up at
