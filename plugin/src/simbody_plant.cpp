@@ -321,6 +321,8 @@ class TimeSteppingRun final : public detail::SteppedPlant {
     if (!(m_h > 0) || !std::isfinite(m_h))
       throw std::invalid_argument("simbody plant: time step = " + std::to_string(m_h) + " s must be finite and > 0");
     m_stepper.initialize(startState(*m_b, robot, controller, plantOptions, opt));
+    // The sample at t = 0 shows the tensions of a first step of h.
+    m_stepper.primeTensions(m_h);
     keepApplied();
   }
 

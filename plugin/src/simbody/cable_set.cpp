@@ -654,13 +654,14 @@ std::vector<double> CableSet::Impl::stepImpulses(const State& s, SimTK::Vector& 
 
 // The step's tensions T (N, >= 0) into `s` (getTension, isSlack), and the
 // cables that began or stopped pulling logged at time t, a tightening with
-// its closing speed before the step (`closing`, m/s).
+// its closing speed before the step (`closing`, m/s; empty: log nothing).
 void CableSet::Impl::recordStep(State& s, const std::vector<double>& T, const std::vector<double>& closing,
                                 double t) const {
   std::vector<double>& now =
       SimTK::Value<std::vector<double>>::updDowncast(forces.updDiscreteVariable(s, stepIndex)).upd();
   for (int i = 0; i < n(); ++i) {
     const bool was = now[i] > 0, is = T[i] > 0;
+    if (closing.empty()) continue;  // no events: the start's tensions
     if (is && !was) updLog(s).push_back(CableEvent{t, i, CableEventKind::Taut, std::max(0.0, closing[i])});
     if (was && !is) updLog(s).push_back(CableEvent{t, i, CableEventKind::Slack, 0.0});
   }

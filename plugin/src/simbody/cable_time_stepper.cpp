@@ -11,6 +11,7 @@ namespace cddr::simbody {
 
 using SimTK::Stage;
 using SimTK::State;
+using SimTK::Vector;
 
 CableTimeStepper::CableTimeStepper(const SimTK::MultibodySystem& system, const CableSet& cables)
     : m_system(&system), m_cables(cables) {
@@ -35,6 +36,16 @@ void CableTimeStepper::initialize(const State& s) {
   m_steps = 0;
 }
 
+void CableTimeStepper::primeTensions(double h) {
+  if (!(h > 0))
+    throw std::invalid_argument("cable time stepper: prime with h = " + detail::formatValue(h) + " s: h must be > 0");
+  State trial = m_state;
+  Vector qdot;
+  const std::vector<double> T = advance(trial, trial.getTime() + h, qdot);
+  m_cables.recordStep(m_state, T, {}, m_state.getTime());
+  m_system->realize(m_state, Stage::Velocity);
+}
+
 void CableTimeStepper::step(double h) { stepTo(m_state.getTime() + h); }
 
 void CableTimeStepper::stepTo(double t_end) {
@@ -42,30 +53,41 @@ void CableTimeStepper::stepTo(double t_end) {
   if (!(h > 0))
     throw std::invalid_argument("cable time stepper: step to t = " + detail::formatValue(t_end) + " s from t = " +
                                 detail::formatValue(m_state.getTime()) + " s: h must be > 0");
-  const SimTK::SimbodyMatterSubsystem& matter = m_system->getMatterSubsystem();
   State& s = m_state;
   m_system->realize(s, Stage::Dynamics);
   const int n = m_cables.getNumCables();
   std::vector<double> closing(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) closing[static_cast<size_t>(i)] = m_cables.getPathRate(s, i);
-  // Free acceleration under the applied forces at the step's start.
-  SimTK::Vector udot;
-  SimTK::Vector_<SimTK::SpatialVec> A_GB;
-  matter.calcAccelerationIgnoringConstraints(s, m_system->getMobilityForces(s, Stage::Dynamics),
-                                             m_system->getRigidBodyForces(s, Stage::Dynamics), udot, A_GB);
-  SimTK::Vector u = s.getU() + h * udot;
-  const std::vector<double> P = m_cables.solveStepImpulses(s, u, h);
-  matter.multiplyByN(s, false, u, m_qdot);
   m_q0 = s.getQ();
   m_t0 = s.getTime();
-  std::vector<double> T(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) T[static_cast<size_t>(i)] = P[static_cast<size_t>(i)] / h;
-  s.updQ() = m_q0 + h * m_qdot;
-  s.updU() = u;
-  s.updTime() = t_end;
+  const std::vector<double> T = advance(s, t_end, m_qdot);
   m_cables.recordStep(s, T, closing, m_t0);
   m_system->realize(s, Stage::Velocity);
   ++m_steps;
+}
+
+// One step of `s` to t_end (the header's equations): q, u and t of `s`
+// advanced, N u+ into `qdot`; returns the tensions P / h, N. The cable
+// set's record of the step is the caller's.
+std::vector<double> CableTimeStepper::advance(State& s, double t_end, Vector& qdot) const {
+  const double h = t_end - s.getTime();
+  const SimTK::SimbodyMatterSubsystem& matter = m_system->getMatterSubsystem();
+  m_system->realize(s, Stage::Dynamics);
+  // Free acceleration under the applied forces at the step's start.
+  Vector udot;
+  SimTK::Vector_<SimTK::SpatialVec> A_GB;
+  matter.calcAccelerationIgnoringConstraints(s, m_system->getMobilityForces(s, Stage::Dynamics),
+                                             m_system->getRigidBodyForces(s, Stage::Dynamics), udot, A_GB);
+  Vector u = s.getU() + h * udot;
+  const std::vector<double> P = m_cables.solveStepImpulses(s, u, h);
+  matter.multiplyByN(s, false, u, qdot);
+  std::vector<double> T(P.size());
+  for (size_t i = 0; i < P.size(); ++i) T[i] = P[i] / h;
+  const Vector q0 = s.getQ();
+  s.updQ() = q0 + h * qdot;
+  s.updU() = u;
+  s.updTime() = t_end;
+  return T;
 }
 
 }  // namespace cddr::simbody

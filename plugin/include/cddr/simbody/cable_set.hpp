@@ -155,7 +155,7 @@ class CableSet {
   /// Time stepping: the step's tensions T_i = P_i / h >= 0 (N) into `s`, for
   /// getTension() and isSlack(); the cables that began or stopped pulling
   /// are logged at time t (a tightening with its closing speed before the
-  /// step, `closing`, m/s).
+  /// step, `closing`, m/s; empty: nothing logged, the start's tensions).
   void recordStep(SimTK::State& s, const std::vector<double>& T, const std::vector<double>& closing,
                   double t) const;
 

@@ -25,6 +25,8 @@
 
 #include <Simbody.h>
 
+#include <vector>
+
 namespace cddr::simbody {
 
 class CableTimeStepper {
@@ -38,6 +40,10 @@ class CableTimeStepper {
   /// std::invalid_argument when the model has other enabled constraints or
   /// z states.
   void initialize(const SimTK::State& s);
+  /// The tensions of a first step of h > 0 from the start, as the start
+  /// state's own (without events): what a sample at the start shows, and
+  /// the cables then already pulling log no tightening at the first step.
+  void primeTensions(double h);
   /// One step of h > 0 from getState().
   void step(double h);
   /// One step to t_end > getTime(), which the step ends on exactly.
@@ -57,6 +63,8 @@ class CableTimeStepper {
   long getNumSteps() const { return m_steps; }
 
  private:
+  std::vector<double> advance(SimTK::State& s, double t_end, SimTK::Vector& qdot) const;
+
   const SimTK::MultibodySystem* m_system;
   CableSet m_cables;
   SimTK::State m_state;
