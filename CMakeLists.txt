@@ -53,6 +53,7 @@ add_library(cddr_plugin
   plugin/src/simbody_plant.cpp
   plugin/src/simbody/cable_event_stepper.cpp
   plugin/src/simbody/cable_set.cpp
+  plugin/src/simbody/cable_switching.cpp
   plugin/src/simbody/cable_time_stepper.cpp
   plugin/src/simbody/controller_force.cpp
   plugin/src/simbody/pulleys.cpp
@@ -73,7 +74,8 @@ target_compile_features(cddr_plugin PUBLIC cxx_std_17)
 target_link_libraries(cddr_plugin PUBLIC Eigen3::Eigen cddr_geometry cddr::simbody PRIVATE cddr::ipopt)
 target_compile_options(cddr_plugin INTERFACE ${CDDR_SIMBODY_NDEBUG_FLAG})
 cddr_simbody_sources(plugin/src/simbody_plant.cpp plugin/src/plants.cpp plugin/src/simbody/cable_event_stepper.cpp
-  plugin/src/simbody/cable_set.cpp plugin/src/simbody/cable_time_stepper.cpp plugin/src/simbody/controller_force.cpp
+  plugin/src/simbody/cable_set.cpp
+  plugin/src/simbody/cable_switching.cpp plugin/src/simbody/cable_time_stepper.cpp plugin/src/simbody/controller_force.cpp
   plugin/src/simbody/pulleys.cpp)
 target_compile_options(cddr_plugin PRIVATE -Wall -Wextra)
 
