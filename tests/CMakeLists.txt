@@ -61,6 +61,13 @@ target_compile_definitions(test_shipped PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>
   CDDR_SOURCE_DIR_AT_BUILD="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_shipped cddr cddr_render_module)
 
+# The rigid-cable stress sweeps of scenarios/sweeps/ at CI size, on both
+# rigid-cable methods, and every shipped scenario on the time stepper.
+cddr_test(test_stress_sweep SOURCES test_stress_sweep.cpp)
+target_compile_definitions(test_stress_sweep PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
+  CDDR_SOURCE_DIR_AT_BUILD="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_stress_sweep cddr)
+
 # The installed package, used by a project outside the tree.
 add_test(NAME Install.ADownstreamProjectBuildsAgainstThePackage
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
