@@ -123,15 +123,13 @@ TEST(SimbodyPlant, ACableWithoutTorqueThatIsPulledGoesSlackAtOnce) {
 TEST(SimbodyPlant, ATensionDipWithinOneStepIsNotMissed) {
   // Case 229 of scenarios/sweeps/monte_carlo_mass_inertia.yaml: the paper
   // circle without feedforward, m = 0.87676 kg, J = 6.4392e-4 kg m^2, exact
-  // allocator, continuous control, accuracy 1e-6. Without the step guard
-  // (simbody::TensionDipGuard) a cable's tension dipped below zero and back
-  // between two step ends: the samples showed -0.477 N with the cable still
-  // taut, and one slack event instead of two. Taut rigid cables must not
-  // push: every sample's tension >= -0.01 N. Near its crossings this run's
-  // tensions fall 0.33-0.43 N per ms (measured from its rows), so 0.01 N is
-  // ~25 us of fall: well beyond where the witness puts a crossing (event
-  // times within ~1 us of a tight reference at accuracy 1e-6,
-  // tests/benchmarks/integrators.md), well short of the dip it missed.
+  // allocator, continuous control, accuracy 1e-6. With only Simbody's
+  // step-end witnesses a cable's tension dipped below zero and back between
+  // two step ends: the samples showed -0.477 N with the cable still taut,
+  // and one slack event instead of two. With the event stepper's checks
+  // inside a step (README, "The slack model") taut rigid cables never push:
+  // every sample's tension >= -1e-9 N, the promised floor (a taut cable's
+  // witness is T + 5e-10 N, so the stepper leaves none below -5e-10 N).
   RobotParams p = paperTriangle().params();
   p.mass_kg = 0.8767611642040142;
   for (auto& pulley : p.pulleys) pulley.inertia_kgm2 = 0.0006439204486124096;
@@ -147,8 +145,8 @@ TEST(SimbodyPlant, ATensionDipWithinOneStepIsNotMissed) {
   double lowest = 0, at = 0;
   for (const auto& row : r.samples)
     if (row.tension_N.minCoeff() < lowest) lowest = row.tension_N.minCoeff(), at = row.t_s;
-  EXPECT_GE(lowest, -0.01) << "a taut cable pushed with " << lowest << " N at t = " << at
-                           << " s (tolerance -0.01 N)";
+  EXPECT_GE(lowest, -1e-9) << "a taut cable pushed with " << lowest << " N at t = " << at
+                           << " s (tolerance -1e-9 N)";
   int slack = 0;
   for (const auto& e : r.events) slack += e.kind == CableEventKind::Slack;
   EXPECT_EQ(slack, 2) << "slack events";
