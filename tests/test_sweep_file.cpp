@@ -193,7 +193,8 @@ TEST(ShippedSweeps, EveryShippedSweepLoadsAndEveryCaseValidates) {
       ADD_FAILURE() << e.path() << ": " << x.what();
     }
   }
-  EXPECT_EQ(found, 3) << "scenarios/sweeps/ ships the three sweeps of issue 14";
+  EXPECT_EQ(found, 5) << "scenarios/sweeps/ ships five sweeps: kp_kd_grid, monte_carlo_mass_inertia, drivetrain_sizing, "
+                         "stress_rigid and stress_beyond";
 }
 
 TEST_F(SweepFileTest, NumberTextReadsBackExactly) {
