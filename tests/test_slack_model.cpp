@@ -171,12 +171,14 @@ TEST(SlackModel, TheCaptureHoldsOnlyACableThatWouldComeBackAndLosesAtLeastWhatTh
   // The same kind of impacts, slowed down 1000 times (cable speeds up to
   // 1 mm/s, where captures happen), resolved with the Zeno rule (capture
   // speed v_c = 1e-3 m/s) and without it (v_c = 0). Where a cable that the
-  // plastic impulses leave separating at 1e-9 < s <= v_c ends taut with the
-  // rule, it was captured: held at its length because it carries tension at
-  // zero speed (it would have come back). Where nothing is captured, the two
-  // agree to round-off: a slow separation that would not come back keeps
-  // its speed. The captured impact never gains energy and never keeps more
-  // than the plastic one: the velocities are the kinetic-metric projection
+  // plastic impulses leave separating ends taut with the rule, it was
+  // captured: held at its length because it carries tension at zero speed
+  // (it would have come back); its plastic separation is at most v_c, or a
+  // little above where the others' captures slow it below v_c. Where
+  // nothing is captured, the two agree to round-off: a slow separation
+  // (1e-9 < s <= v_c) that would not come back keeps its speed. The
+  // captured impact never gains energy and never keeps more than the
+  // plastic one: the velocities are the kinetic-metric projection
   // of the same u onto a smaller cone (round-off 1e-12 relative). How much
   // more it takes, against the captured cables' separation energy
   // 1/2 s^T A^-1 s (A from the geometry here), is printed.
@@ -198,12 +200,13 @@ TEST(SlackModel, TheCaptureHoldsOnlyACableThatWouldComeBackAndLosesAtLeastWhatTh
       std::vector<int> captured, slow;
       std::vector<double> separation;
       for (int i = 0; i < n; ++i) {
+        if (!without.cables->isSlack(b, i)) continue;
         const double sep = -without.cables->getPathRate(b, i);
-        if (!without.cables->isSlack(b, i) || !(sep > 1e-9 && sep <= 1e-3)) continue;
-        slow.push_back(i);
         if (!with.cables->isSlack(a, i)) {
           captured.push_back(i);
           separation.push_back(sep);
+        } else if (sep > 1e-9 && sep <= 1e-3) {
+          slow.push_back(i);
         }
       }
       const double kWith = with.kinetic(a), kWithout = without.kinetic(b);
@@ -338,6 +341,190 @@ TEST(SlackModel, ARattlingCableIsCapturedSoTheImpactsDoNotAccumulate) {
   EXPECT_GT(taut, 50) << "premise: the cables tighten again and again";
   std::printf("[ metrics  ] capture speed 1 mm/s, 3 s: %zu events (%d re-tightenings), at most %d of one cable "
               "within 1 ms, lowest tension %.3g N\n", r.events.size(), taut, worst, lowest);
+}
+
+}  // namespace
+namespace {
+
+TEST(SlackModel, TwoCablesThatSlackenEachOtherAreCapturedTogether) {
+  // Case 35 of scenarios/sweeps/stress_beyond.yaml (seed 27): vertical, 8
+  // cables, 1 kHz control, a 3.8 kg mass on an 87 mm circle in 0.83 s. Two
+  // cables next to one anchor see-saw: the impact of one, with the other
+  // captured, leaves a third separating slowly, which comes back 12 us
+  // later and yanks the first open. The capture takes in every cable that
+  // the captures leave separating slower than v_c, so the see-saw ends:
+  // the 2 s run must complete with fewer than kMaxEvents events, no
+  // negative tension. kMaxEvents: 140 measured; capturing only the cables
+  // that the plastic impulses alone leave slow gave 27206 (one pair every
+  // 12-14 us for 0.4 s), so 1000 is far from both.
+  constexpr size_t kMaxEvents = 1000;
+  SweepCase c;
+  c.cables = 8;
+  c.rate_hz = 1000;
+  c.mass = 3.791423716081658;
+  c.radius = 0.04426119258172503;
+  c.inertia = 0.004589366033702886;
+  c.damping = 0.0704159517591735;
+  c.kp = 9858.230098144388;
+  c.kd = 4.8472586589371325;
+  c.circle = 0.08682121128568282;
+  c.period = 0.8266263062943108;
+  const cddr::SimulationResult r = runCase(c, 2.0);
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_LT(r.events.size(), kMaxEvents) << "cable events in 2 s";
+  double lowest = 1e300;
+  for (const auto& row : r.samples)
+    for (int i = 0; i < row.tension_N.size(); ++i) lowest = std::min(lowest, row.tension_N[i]);
+  EXPECT_GE(lowest, -1e-9) << "lowest sampled tension, N";
+  std::printf("[ metrics  ] stress_beyond case 35, 2 s: %zu events, lowest tension %.3g N\n", r.events.size(), lowest);
+}
+
+}  // namespace
+
+namespace {
+
+// ------------------------------------------------- events at one instant
+
+TEST(SlackModel, CablesThatSlackenAndTightenAtOneInstantAreResolvedInOneProblem) {
+  // 600 random states of 3-, 4- and 6-cable rigs with every cable at its
+  // length but a random split into taut (enabled) and slack ones, random
+  // speeds (cable speeds up to 1 m/s) and torques: at such an instant some
+  // taut cables may have to slacken (a negative multiplier) while slack
+  // ones close (an impact) or would close under the tensions of the rest.
+  // One resolve() must leave every witness positive (no cable pushing, no
+  // slack cable closing or stretched), and a second resolve() must change
+  // nothing: no sequence of handlers is needed. The instants where one
+  // resolve() logged both a slackening and a tightening are counted.
+  std::mt19937 rng(72);
+  std::bernoulli_distribution coin(0.5);
+  int both = 0, total = 0;
+  for (int n : {3, 4, 6}) {
+    Rig rig(n, rigid());
+    for (int trial = 0; trial < 200; ++trial) {
+      State s = randomContact(rig, rng);
+      // a random split; the slack cables still at their length
+      rig.system.realize(s, Stage::Instance);
+      for (int i = 0; i < n; ++i)
+        if (coin(rng)) rig.matter.updConstraint(SimTK::ConstraintIndex(i)).disable(s);
+      rig.system.realize(s, Stage::Acceleration);
+      const size_t logged = rig.cables->getEvents(s).size();
+      rig.cables->resolve(s);
+      rig.system.realize(s, Stage::Acceleration);
+      EXPECT_GE(rig.cables->getLowestWitness(s), 0.0)
+          << n << " cables, trial " << trial << ": a cable is inconsistent after one resolve()";
+      bool slackened = false, tightened = false;
+      for (size_t e = logged; e < rig.cables->getEvents(s).size(); ++e) {
+        slackened = slackened || rig.cables->getEvents(s)[e].kind == CableEventKind::Slack;
+        tightened = tightened || rig.cables->getEvents(s)[e].kind == CableEventKind::Taut;
+      }
+      both += slackened && tightened;
+      ++total;
+      State again = s;
+      EXPECT_FALSE(rig.cables->resolve(again)) << n << " cables, trial " << trial << ": a second resolve() changed the state";
+    }
+  }
+  std::printf("[ metrics  ] %d instants, %d with a cable slackening and another tightening\n", total, both);
+  EXPECT_GT(both, total / 10) << "premise: cables slacken and tighten at one instant";
+}
+
+// --------------------------------------------------- dips within a step
+
+/// A torque on one pulley that dips from tau0 by `depth` N m for about
+/// `width` s around t0 (a Gaussian in time): the cable's tension dips with
+/// it, within one integrator step.
+class DippingTorque final : public SimTK::Force::Custom::Implementation {
+ public:
+  DippingTorque(SimTK::MobilizedBody pulley, double tau0, double depth, double t0, double width)
+      : m_pulley(pulley), m_tau0(tau0), m_depth(depth), m_t0(t0), m_width(width) {}
+  double torque(double t) const {
+    const double z = (t - m_t0) / m_width;
+    return m_tau0 - m_depth * std::exp(-z * z);
+  }
+  void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    m_pulley.applyOneMobilityForce(s, SimTK::MobilizerUIndex(0), torque(s.getTime()), mobilityForces);
+  }
+  SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  SimTK::MobilizedBody m_pulley;
+  double m_tau0, m_depth, m_t0, m_width;
+};
+
+TEST(SlackModel, AShortTensionDipInsideAStepIsFoundAndNoStepEndOrSampleShowsANegativeTension) {
+  // The 3-cable rig at rest at its centre, every pulley holding 1 N m
+  // (20 N of tension), pulley 1's torque dipping by 3 N m for a Gaussian of
+  // 20, 50 and 100 us width at t0 = 5.5 ms: cable 1's tension, held taut,
+  // goes to about -40 N for 40-200 us, inside one integrator step and
+  // shorter than the old guard's 0.1 ms step floor (premise below), with
+  // the tension at every step end positive. The steps are at most 1 ms (as
+  // 1 kHz control ticks bound them in `cddr run`); at rest the Merson
+  // integrator takes exactly those, [5, 6] ms among them, whose stage at
+  // 5.5 ms sees the dip while neither step end does (and Simbody's retry of
+  // the rejected step, [5, 5.1] and [5.1, 5.6] ms, would step over it). The
+  // event-driven stepper must find it: cable 1 slack within 3 widths of t0,
+  // and no step end and no 1 kHz output sample showing a taut cable below
+  // -1e-9 N. (A dip between every evaluation of a step is below the
+  // integrator's resolution: it then integrates the forcing itself wrong,
+  // and no step end sees the dip either.)
+  for (double width : {20e-6, 50e-6, 100e-6}) {
+    Rig rig(3, rigid());
+    const double t0 = 5.5e-3;
+    // the torques: 1 N m on pulleys 2 and 3 (the rig's discrete forces), the dipping one on pulley 1
+    SimTK::Force::Custom(rig.forces, new DippingTorque(rig.pulleys[0], 1.0, 3.0, t0, width));
+    rig.system.realizeTopology();
+    State s = rig.stateAt(cddr::Vec2(0, 0));
+    rig.torques[1].setMobilityForce(s, 1.0);
+    rig.torques[2].setMobilityForce(s, 1.0);
+    {  // premise: with every cable held taut, cable 1 pulls before the dip and negative at t0
+      State probe = s;
+      probe.updTime() = t0;
+      rig.system.realize(probe, Stage::Acceleration);
+      EXPECT_LT(rig.cables->getTension(probe, 0), -10.0) << "premise: the dip takes cable 1 below zero";
+      State before = s;
+      rig.system.realize(before, Stage::Acceleration);
+      EXPECT_GT(rig.cables->getTension(before, 0), 10.0) << "premise: cable 1 pulls before the dip";
+    }
+    rig.cables->resolve(s);
+    SimTK::RungeKuttaMersonIntegrator integ(rig.system);
+    integ.setAccuracy(1e-6);
+    integ.setConstraintTolerance(1e-10);
+    integ.setMaximumStepSize(1e-3);
+    cddr::simbody::CableEventStepper stepper(rig.system, integ, *rig.cables);
+    stepper.initialize(s);
+    double lowest = 1e300;
+    State sample;
+    auto check = [&](const State& at) {
+      rig.system.realize(at, Stage::Acceleration);
+      for (int i = 0; i < rig.n; ++i)
+        if (!rig.cables->isSlack(at, i)) lowest = std::min(lowest, rig.cables->getTension(at, i));
+    };
+    for (int k = 1; k <= 20; ++k) {
+      const double t = k * 1e-3;
+      for (;;) {
+        while (stepper.getTime() < t) {
+          stepper.step(0.02);
+          stepper.handlePendingEvent();
+          check(stepper.getState());
+        }
+        if (t >= stepper.getTime()) break;
+        sample = stepper.getState();
+        if (stepper.interpolate(t, sample)) {
+          check(sample);
+          break;
+        }
+      }
+    }
+    stepper.handlePendingEvent();
+    double slackAt = -1;
+    for (const auto& e : rig.cables->getEvents(stepper.getState()))
+      if (e.cable == 0 && e.kind == CableEventKind::Slack && slackAt < 0) slackAt = e.t_s;
+    EXPECT_NEAR(slackAt, t0, 3 * width) << "width " << width << " s: cable 1's slackening (-1: none found)";
+    EXPECT_GE(lowest, -1e-9) << "width " << width << " s: a taut cable's tension at a step end or sample";
+    std::printf("[ metrics  ] dip of %g us: cable 1 slack at %.9f s (t0 %.4f s), lowest taut tension %.3g N\n",
+                width * 1e6, slackAt, t0, lowest);
+  }
 }
 
 }  // namespace

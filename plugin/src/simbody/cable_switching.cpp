@@ -27,7 +27,10 @@ namespace cddr::simbody {
 //     tensions of step 3 would then hold taut at zero speed, is captured:
 //     its s_i = 0 is imposed with the others (Lambda_i of either sign, in a
 //     mixed LCP). Without it, such a cable comes back within 2 s_i / d_i''
-//     and the impacts accumulate (seen: thousands in a millisecond). A
+//     and the impacts accumulate (seen: thousands in a millisecond). The
+//     captures change the others' impulses: a cable they leave separating
+//     slower than v_c is captured too, until none is (else two cables can
+//     see-saw, each impact yanking the other open). A
 //     captured cable must carry tension afterwards; one that step 3 makes
 //     slack is released and the impact solved again, so a cable that would
 //     have separated for good keeps its separation speed.
@@ -159,9 +162,23 @@ bool CableSet::Impl::applyImpact(State& s, std::vector<int>& contact, std::vecto
     s.updU() = u;
     system.realize(s, Stage::Velocity);
   };
+  // A captured cable's s = 0 changes the others' impulses, and may leave
+  // another cable separating slowly: it is captured too, until none is
+  // (a cable released below is not captured again).
+  std::vector<bool> released(k, false);
+  auto captureSlow = [&]() {
+    bool more = false;
+    for (int a = 0; a < k; ++a)
+      if (!captured[a] && !released[a] && lcp.w[a] > kClosingSpeed_mps && lcp.w[a] <= options.capture_speed_mps)
+        captured[a] = true, more = true;
+    return more;
+  };
   for (int round = 0; round <= k; ++round) {
     if (std::find(captured.begin(), captured.end(), true) != captured.end())
-      lcp = detail::solveCableLcp(m.A, v, kRoundoffImpulse_Ns, kClosingSpeed_mps, {}, lcp.taut, captured);
+      for (int grow = 0; grow <= k; ++grow) {
+        lcp = detail::solveCableLcp(m.A, v, kRoundoffImpulse_Ns, kClosingSpeed_mps, {}, lcp.taut, captured);
+        if (!captureSlow()) break;
+      }
     apply();
     if (std::find(captured.begin(), captured.end(), true) == captured.end()) break;
     // A captured cable must carry tension at zero speed (step 3), or it is
@@ -171,12 +188,12 @@ bool CableSet::Impl::applyImpact(State& s, std::vector<int>& contact, std::vecto
       if (stays[a]) at.push_back(contact[a]);
     setEnabled(s, at);
     const std::vector<bool> holds = tautSet(s, at);
-    bool released = false;
+    bool anyReleased = false;
     for (size_t b = 0; b < at.size(); ++b) {
       const auto a = static_cast<size_t>(std::find(contact.begin(), contact.end(), at[b]) - contact.begin());
-      if (captured[a] && !holds[b]) captured[a] = false, released = true;
+      if (captured[a] && !holds[b]) captured[a] = false, released[a] = true, anyReleased = true;
     }
-    if (!released) break;
+    if (!anyReleased) break;
     lcp = detail::solveCableLcp(m.A, v, kRoundoffImpulse_Ns, kClosingSpeed_mps, {}, guess);
     for (int a = 0; a < k; ++a) captured[a] = captured[a] && lcp.w[a] > kClosingSpeed_mps;
   }
