@@ -30,6 +30,7 @@ cddr_test(test_platform_plants SOURCES test_platform_plants.cpp LIBS cddr::plugi
 cddr_test(test_platform_dynamic SOURCES test_platform_dynamic.cpp LIBS cddr::plugin)
 cddr_test(test_friction SOURCES test_friction.cpp LIBS cddr::plugin)
 cddr_test(test_simbody_components SOURCES test_simbody_components.cpp test_simbody_tangent_exits.cpp LIBS cddr::plugin SIMBODY)
+cddr_test(test_slack_model SOURCES test_slack_model.cpp LIBS cddr::plugin SIMBODY)
 cddr_test(test_timing     SOURCES test_timing.cpp     LIBS cddr::plugin)
 cddr_test(test_preflight  SOURCES test_preflight.cpp  LIBS cddr::plugin)
 cddr_test(test_scenario SOURCES test_scenario_parse.cpp test_scenario_reject.cpp test_scenario_robustness.cpp
@@ -62,6 +63,13 @@ cddr_test(test_shipped SOURCES test_shipped.cpp LIBS cddr_scenario cddr_render)
 target_compile_definitions(test_shipped PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
   CDDR_SOURCE_DIR_AT_BUILD="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_shipped cddr cddr_render_module)
+
+# The rigid-cable stress sweeps of scenarios/sweeps/ at CI size, on both
+# rigid-cable methods, and every shipped scenario on the time stepper.
+cddr_test(test_stress_sweep SOURCES test_stress_sweep.cpp)
+target_compile_definitions(test_stress_sweep PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
+  CDDR_SOURCE_DIR_AT_BUILD="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_stress_sweep cddr)
 
 # The installed package, used by a project outside the tree.
 add_test(NAME Install.ADownstreamProjectBuildsAgainstThePackage
