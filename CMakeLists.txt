@@ -97,7 +97,7 @@ configure_file(scenarios/loader/paper_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/g
 
 add_library(cddr_runfiles scenarios/loader/run_files.cpp scenarios/loader/scene_file.cpp
   scenarios/loader/sweep_table.cpp scenarios/loader/scenario_text.cpp scenarios/loader/paper.cpp
-  scenarios/loader/workspace_file.cpp
+  scenarios/loader/workspace_file.cpp scenarios/loader/capped_read.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_texts.cpp)
 target_include_directories(cddr_runfiles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/loader)
 target_link_libraries(cddr_runfiles PUBLIC Eigen3::Eigen cddr_geometry yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
@@ -119,7 +119,7 @@ target_link_libraries(cddr_scenario PUBLIC yaml-cpp cddr_runfiles cddr::plugin P
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
 
 # ------------------------------------------------------------ the program
-add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
+add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp scenarios/runner/out_folder.cpp
   scenarios/runner/workspace_map.cpp)
 target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)

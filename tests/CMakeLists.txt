@@ -39,6 +39,10 @@ target_compile_definitions(test_runner PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>"
   CDDR_RENDER_MODULE_FILE="$<TARGET_FILE_NAME:cddr_render_module>")
 add_dependencies(test_runner cddr)
 cddr_test(test_paper      SOURCES test_paper.cpp      LIBS cddr_runner)
+# Inputs and situations at the edges, run against the program.
+cddr_test(test_edges      SOURCES test_edges.cpp      LIBS cddr_cli cddr_runner nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(test_edges PRIVATE CDDR_BINARY="$<TARGET_FILE:cddr>")
+add_dependencies(test_edges cddr)
 
 # Rendering, video, plots and reports (render/).
 add_subdirectory(render)

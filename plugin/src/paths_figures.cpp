@@ -99,16 +99,25 @@ class Sequence final : public Trajectory {
         fail("sequence: piece " + std::to_string(k + 1) + " has duration " + formatValue(T) +
              " s, must be >= 0 and finite");
       if (k > 0) {
-        const Reference end = m_pieces[k - 1]->at(m_pieces[k - 1]->duration()), start = m_pieces[k]->at(0);
+        // Both the values at the join and the one-sided limits beside it
+        // (a piece may report a special value at its very end: a constant-
+        // speed circle reports v = 0 at t = 0 and moves at once after).
+        const Trajectory& before = *m_pieces[k - 1];
+        const Trajectory& after = *m_pieces[k];
+        const Reference end = before.at(before.duration()), start = after.at(0);
+        const Reference endLimit = oneSided(before, before.duration(), -1), startLimit = oneSided(after, 0.0, +1);
         const std::string join = "sequence: join " + std::to_string(k) + " (piece " + std::to_string(k) +
                                  " -> piece " + std::to_string(k + 1) + "): ";
-        if ((start.X - end.X).norm() > 1e-9)
-          fail(join + "piece " + std::to_string(k + 1) + " starts at X = " + formatPoint(start.X) +
-               " m but piece " + std::to_string(k) + " ends at X = " + formatPoint(end.X) + " m (to 1e-9 m)");
-        if ((start.Xd - end.Xd).norm() > 1e-9)
-          fail(join + "piece " + std::to_string(k + 1) + " starts with Xd = " + formatPoint(start.Xd) +
-               " m/s but piece " + std::to_string(k) + " ends with Xd = " + formatPoint(end.Xd) +
-               " m/s (to 1e-9 m/s)");
+        for (const auto& [s, e] : {std::pair{start, end}, std::pair{startLimit, endLimit}}) {
+          if ((s.X - e.X).norm() > 1e-9)
+            fail(join + "piece " + std::to_string(k + 1) + " starts at X = " + formatPoint(s.X) + " m but piece " +
+                 std::to_string(k) + " ends at X = " + formatPoint(e.X) + " m, " + formatValue((s.X - e.X).norm()) +
+                 " m apart (to 1e-9 m)");
+          if ((s.Xd - e.Xd).norm() > 1e-9)
+            fail(join + "piece " + std::to_string(k + 1) + " starts with Xd = " + formatPoint(s.Xd) +
+                 " m/s but piece " + std::to_string(k) + " ends with Xd = " + formatPoint(e.Xd) + " m/s, " +
+                 formatValue((s.Xd - e.Xd).norm()) + " m/s apart (to 1e-9 m/s)");
+        }
       }
       m_start.push_back(t);
       t += T;
@@ -133,6 +142,20 @@ class Sequence final : public Trajectory {
   }
 
  private:
+  /// The limit of X and Xd at t from one side (`side` +1: from after t,
+  /// -1: from before), extrapolated to first order from dt = 1e-6 s away
+  /// (a quarter of the piece when shorter): the error is of order
+  /// Xdd dt^2 / 2 in X (5e-10 m at 1e3 m/s^2) and jerk dt^2 / 2 in Xd.
+  static Reference oneSided(const Trajectory& piece, double t, int side) {
+    const double T = piece.duration();
+    const double dt = std::min(1e-6, T / 4);
+    if (!(dt > 0)) return piece.at(t);
+    Reference r = piece.at(t + side * dt);
+    r.X -= side * dt * r.Xd;
+    r.Xd -= side * dt * r.Xdd;
+    return r;
+  }
+
   std::vector<std::shared_ptr<const Trajectory>> m_pieces;
   std::vector<double> m_start;
   double m_duration = 0;

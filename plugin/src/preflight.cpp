@@ -87,7 +87,8 @@ void visitReference(const Trajectory& trajectory, double duration_s, double step
   }
 }
 
-PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s) {
+PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s,
+                          const std::function<bool()>& should_stop) {
   if (!(duration_s > 0) || !std::isfinite(duration_s))
     throw std::invalid_argument("preflight: duration = " + detail::formatValue(duration_s) + " s must be > 0");
   if (!(step_s > 0) || !std::isfinite(step_s))
@@ -113,6 +114,10 @@ PreflightReport preflight(const CartesianController& controller, double duration
   const bool dynamic = p.allocation == Allocation::Dynamic;
   visitReference(ideal->trajectory(), duration_s, step_s, std::numeric_limits<double>::infinity(),
                  [&](double t, const Reference& ref) {
+    if (should_stop && should_stop()) {
+      report.interrupted = true;
+      return false;
+    }
     ++report.samples;
     const bool outside = !robot.isInside(ref.X);
     bool wrench = false, torque = false;

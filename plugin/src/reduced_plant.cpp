@@ -86,7 +86,8 @@ class ReducedRun final : public detail::SteppedPlant {
   ReducedRun(const CartesianController& ctrl, const SimulationOptions& opt, bool anchor, long& evaluations,
              long& continued)
       : m_ctrl(ctrl), m_robot(ctrl.robot()), m_sampled(ctrl.params().rate_hz > 0), m_tol(opt.accuracy),
-        m_anchored(anchor && !m_sampled && ctrl.usesNear()), m_evaluations(evaluations), m_continued(continued) {
+        m_anchored(anchor && !m_sampled && ctrl.usesNear()), m_evaluations(evaluations), m_continued(continued),
+        m_options(opt), m_budget(opt.max_steps_per_interval) {
     const Reference start = ctrl.trajectory().at(0);
     const Vec2 X0 = opt.initial_position_m.allFinite() ? opt.initial_position_m : start.X;
     const double theta0 = std::isfinite(opt.initial_theta_rad) ? opt.initial_theta_rad : start.theta;
@@ -100,7 +101,10 @@ class ReducedRun final : public detail::SteppedPlant {
   double time() const override { return m_t; }
 
   void advanceTo(double tStop, double /*limit: this plant stops exactly at tStop*/) override {
+    m_budget.start(m_t, tStop);
     while (m_t < tStop - 1e-14) {
+      detail::checkStop(m_options);  // between steps: a stop asked for ends the run within one step
+      m_budget.step();
       const double h = std::min(m_h, tStop - m_t);
       // The step's anchor: the full allocation at its start (m_out).
       const AllocationResult anchor = m_anchored ? allocationOf(m_out) : AllocationResult{};
@@ -194,6 +198,8 @@ class ReducedRun final : public detail::SteppedPlant {
   bool m_anchored;  ///< continuous control, anchor_allocations and an allocator that uses `near`
   long& m_evaluations;
   long& m_continued;  ///< of those, allocations that continued the anchor's active set
+  const SimulationOptions& m_options;  ///< should_stop, asked between steps
+  detail::StepBudget m_budget;         ///< steps (tried) between two instants
   long m_steps = 0;         ///< accepted steps
   mutable long m_rhs = 0;   ///< right-hand sides evaluated
   State m_y, m_k1;

@@ -79,6 +79,7 @@ void driveRun(SteppedPlant& plant, const RunClock& clock, const Robot& robot, co
     if (!go) return fail("stopped", "stopped by the caller", t);
     return true;
   };
+  double lastRow = 0;
   try {
     if (!emit(plant.sample())) return;
     long tick = 1;
@@ -86,15 +87,28 @@ void driveRun(SteppedPlant& plant, const RunClock& clock, const Robot& robot, co
       double t = clock.sampleTime(k);
       while (tick <= clock.numTicks() && clock.tickTime(tick) <= t + kSameInstant_s) {
         const double tt = clock.tickTime(tick++);
+        checkStop(options);
         plant.advanceTo(tt, tt);
         plant.controlTick();
         if (std::abs(tt - t) <= kSameInstant_s) t = tt;  // one instant: sample after the tick
       }
       const double limit = tick <= clock.numTicks() ? clock.tickTime(tick) : clock.duration();
+      checkStop(options);
       plant.advanceTo(t, std::max(t, limit));
+      lastRow = t;
       if (!emit(plant.sample())) return;
     }
     result.completed = true;
+  } catch (const StopRequested&) {
+    // The last step reached, as a last row (off the grid) when it lies past
+    // the last sample; then the run is "stopped" there.
+    const double t = plant.time();
+    const bool pastLastRow = t > lastRow + kSameInstant_s;
+    try {
+      if (pastLastRow) emit(plant.sample());
+    } catch (const std::exception&) {
+    }
+    fail("stopped", "stopped by the caller", pastLastRow ? t : lastRow);
   } catch (const std::exception& e) {
     fail("integrator", name + ": " + e.what(), plant.time());
   }

@@ -66,6 +66,38 @@ class RunClock {
   long m_regular = 0, m_ticks = 0;
 };
 
+/// Thrown by a plant's advanceTo between integrator steps when
+/// SimulationOptions::should_stop says so (checkStop); driveRun ends the run
+/// "stopped" with a last row at the plant's time.
+struct StopRequested {};
+inline void checkStop(const SimulationOptions& options) {
+  if (options.should_stop && options.should_stop()) throw StopRequested{};
+}
+
+/// Counts a plant's integrator steps between two instants of the run and
+/// throws std::runtime_error past SimulationOptions::max_steps_per_interval.
+class StepBudget {
+ public:
+  explicit StepBudget(long max_steps) : m_max(max_steps) {}
+  /// A new stretch [from, to] begins.
+  void start(double from_s, double to_s) {
+    m_steps = 0;
+    m_from = from_s;
+    m_to = to_s;
+  }
+  /// One more step of the stretch.
+  void step() {
+    if (m_max > 0 && ++m_steps > m_max)
+      throw std::runtime_error("more than " + std::to_string(m_max) + " integrator steps between t = " +
+                               std::to_string(m_from) + " s and t = " + std::to_string(m_to) +
+                               " s (max_steps_per_interval): the integration is stuck or the state explodes");
+  }
+
+ private:
+  long m_max, m_steps = 0;
+  double m_from = 0, m_to = 0;
+};
+
 /// What a plant does between and at the instants of a RunClock.
 class SteppedPlant {
  public:

@@ -164,8 +164,12 @@ void Loader::checkReference(const Model& m) {
   // The whole path, even where the run stops before its end (a run may be
   // made longer; the path is the user's drawing of where the robot goes).
   const double until = std::max(s.simulation.duration_s, m.trajectory->duration());
+  long visited = 0;
   visitReference(*m.trajectory, until, 1e-3, kReferenceSpacing_m,
                  [&](double t, const Reference& ref) {
+                   if (++visited % 4096 == 0 && loadInterrupted())
+                     throw LoadInterrupted("loading interrupted while checking the reference at t = " +
+                                           shortNumber(t) + " s");
                    const std::string when = "the reference at t = " + shortNumber(t) + " s, X_R =";
                    if (const std::string p = outsideProblem(A, ref.X, margin, when, polygon); !p.empty()) {
                      valueError(keyAt(t), p, shortPoint(ref.X));
@@ -199,6 +203,16 @@ void Loader::checkReference(const Model& m) {
 }
 
 // ------------------------------------------------------------------- model
+
+namespace {
+std::function<bool()>& loadInterrupt() {
+  static std::function<bool()> stop;
+  return stop;
+}
+}  // namespace
+
+void setLoadInterrupt(std::function<bool()> stop) { loadInterrupt() = std::move(stop); }
+bool loadInterrupted() { return loadInterrupt() && loadInterrupt()(); }
 
 std::unique_ptr<Plant> Model::makePlant() const {
   return cddr::makePlant(controller, scenario.plant, scenario.simulation.accuracy);

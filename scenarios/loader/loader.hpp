@@ -153,5 +153,7 @@ std::string anchorPath(std::size_t i);
 std::string anchorName(std::size_t i);
 /// "key[k]" for the k-th item (1-based) of a list key.
 std::string itemPath(const std::string& key, std::size_t k);
+/// The process's load interrupt (setLoadInterrupt) says stop.
+bool loadInterrupted();
 
 }  // namespace cddr::scenario

@@ -1,6 +1,10 @@
 // The CSV and G-code readers; see path_files.hpp.
 #include "path_files.hpp"
 
+#include "capped_read.hpp"
+#include "scenario_schema.hpp"
+#include "scenario_yaml.hpp"
+
 #include <atomic>
 #include <cctype>
 #include <charconv>
@@ -18,11 +22,11 @@ std::atomic<long> g_reads{0};
 
 std::string readWhole(const std::string& path, const char* what) {
   ++g_reads;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the " + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  try {
+    return readCapped(path, what, pathFileCap(), "CDDR_MAX_PATH_FILE_BYTES");
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(yaml::printable(path, 4096) + ": cannot read the " + what + ": " + e.what());
+  }
 }
 
 std::string trim(const std::string& s) {
@@ -58,7 +62,8 @@ SampledPath parsePathCsv(const std::string& text, const std::string& origin) {
   int number = 0;
   bool first = true;
   auto fail = [&](const std::string& why) {
-    throw std::runtime_error(origin + ":" + std::to_string(number) + ": " + why);
+    throw std::runtime_error(yaml::printable(origin, 4096) + ":" + std::to_string(number) + ": " +
+                             yaml::printable(why, 400));
   };
   while (std::getline(in, line)) {
     ++number;
@@ -88,11 +93,20 @@ SampledPath parsePathCsv(const std::string& text, const std::string& origin) {
     if (!out.t_s.empty() && !(v[0] > out.t_s.back()))
       fail("time " + shown(v[0]) + " s is not after the previous row's " + shown(out.t_s.back()) +
            " s (times must increase strictly)");
+    // Bounds that keep the reference finite (scenarios/README.md).
+    if (!out.t_s.empty() && !(v[0] - out.t_s.back() >= schema::kMinTimeStep))
+      fail("time " + shown(v[0]) + " s is " + shown(v[0] - out.t_s.back()) + " s after the previous row's; rows " +
+           "must be at least " + shown(schema::kMinTimeStep) + " s apart");
+    if (v[0] > schema::kMaxDuration)
+      fail("time " + shown(v[0]) + " s is beyond " + shown(schema::kMaxDuration) + " s, the longest run");
+    if (std::abs(v[1]) > schema::kMaxCoordinate || std::abs(v[2]) > schema::kMaxCoordinate)
+      fail("point (" + shown(v[1]) + ", " + shown(v[2]) + ") has a coordinate beyond " +
+           shown(schema::kMaxCoordinate) + " m");
     out.t_s.push_back(v[0]);
     out.points_m.emplace_back(v[1], v[2]);
   }
   if (out.t_s.size() < 2)
-    throw std::runtime_error(origin + ": a path needs at least 2 rows of t, x, y; the file has " +
+    throw std::runtime_error(yaml::printable(origin, 4096) + ": a path needs at least 2 rows of t, x, y; the file has " +
                              std::to_string(out.t_s.size()));
   return out;
 }
@@ -116,7 +130,8 @@ std::vector<PathSegment> parseGcode(const std::string& text, const std::string& 
   while (std::getline(in, line)) {
     ++number;
     auto fail = [&](const std::string& why) {
-      throw std::runtime_error(origin + ":" + std::to_string(number) + ": " + why);
+      throw std::runtime_error(yaml::printable(origin, 4096) + ":" + std::to_string(number) + ": " +
+                             yaml::printable(why, 400));
     };
     // Comments: ( ... ) and ; to the end of the line.
     std::string code;
@@ -143,6 +158,12 @@ std::vector<PathSegment> parseGcode(const std::string& text, const std::string& 
       const std::string num = trim(code.substr(i + 1, j - i - 1));
       if (!toNumber(num, v) || !std::isfinite(v)) fail(std::string("word ") + c + " has no number: `" + trim(code.substr(i, j - i)) + "`");
       if (ended) fail("a word after the program's end (M2 / M30)");
+      // G2.9 is not G3: a word with a fraction (G90.1, G20.5) is another
+      // command, which this reader does not implement.
+      if ((c == 'G' || c == 'M') && (v != std::floor(v) || std::abs(v) > 1e6))
+        fail(std::string("unsupported word ") + c + num + " (a " + c +
+             " word with a fraction is a command of its own; the subset is G0 G1 G2 G3 G20 G21 G90 G91, F, X Y I "
+             "J, M2 M30)");
       if (c == 'G') gs.push_back(static_cast<int>(std::lround(v)));
       else if (c == 'N') {
       } else if (c == 'M') {
@@ -150,6 +171,9 @@ std::vector<PathSegment> parseGcode(const std::string& text, const std::string& 
         else fail("unsupported word M" + num + " (the subset is G0 G1 G2 G3 G20 G21 G90 G91, F, X Y I J, M2 M30)");
       } else if (c == 'X' || c == 'Y' || c == 'I' || c == 'J' || c == 'F') {
         if (words.count(c)) fail(std::string("word ") + c + " twice on one line");
+        // 1e6 program units (1 km in mm) is beyond any frame; bounded so the
+        // path stays finite (the frame check says where a point lies).
+        if (std::abs(v) > 1e6) fail(std::string("word ") + c + num + " is beyond 1e6 program units");
         words[c] = v;
       } else if (c == 'Z') {
         fail("Z moves are not supported: the robot is planar");
@@ -219,7 +243,7 @@ std::vector<PathSegment> parseGcode(const std::string& text, const std::string& 
     at = to;
     atM = seg.end_m;
   }
-  if (segments.empty()) throw std::runtime_error(origin + ": the program has no moves");
+  if (segments.empty()) throw std::runtime_error(yaml::printable(origin, 4096) + ": the program has no moves");
   return segments;
 }
 

@@ -2,6 +2,7 @@
 // the overrides and the structure, the messages of every phase, and the
 // entry points. Phase 2 (the values) is values.cpp.
 #include "loader.hpp"
+#include "capped_read.hpp"
 
 #include "scenario_text.hpp"
 #include "scenario_yaml.hpp"
@@ -240,18 +241,14 @@ void Loader::checkStructure(const YAML::Node& node, const tree::Key& spec, const
 // ------------------------------------------------------------- entry points
 
 Model load(const std::string& path, const std::vector<std::string>& overrides) {
-  namespace fs = std::filesystem;
   const std::string shownPath = printable(path, kMaxShownPath);
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st)) throw ScenarioError(shownPath + ": cannot read the scenario file: it does not exist");
-  if (fs::is_directory(st)) throw ScenarioError(shownPath + ": cannot read the scenario file: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(shownPath + ": cannot read the scenario file: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(shownPath + ": cannot read the scenario file: read error");
-  return parse(text.str(), path, overrides);
+  std::string text;
+  try {
+    text = readCapped(path, "scenario file", scenarioFileCap(), "CDDR_MAX_SCENARIO_BYTES");
+  } catch (const std::runtime_error& e) {
+    throw ScenarioError(shownPath + ": cannot read the scenario file: " + e.what());
+  }
+  return parse(text, path, overrides);
 }
 
 Model parse(const std::string& yaml_text, const std::string& origin, const std::vector<std::string>& overrides) {
@@ -263,6 +260,8 @@ Model parse(const std::string& yaml_text, const std::string& origin, const std::
   try {
     return Loader(origin).run(yaml_text, overrides);
   } catch (const ScenarioError&) {
+    throw;
+  } catch (const LoadInterrupted&) {
     throw;
   } catch (const YAML::Exception& e) {
     throw ScenarioError(shownOrigin + ": internal error while reading the scenario (yaml-cpp: " +

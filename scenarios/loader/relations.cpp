@@ -1,6 +1,8 @@
 // Strict loading of scenario files, phase 3 (loader.hpp): the checks that
 // relate keys to each other, on values that are each valid.
 #include "loader.hpp"
+#include "run_files.hpp"
+#include "scenario_schema.hpp"
 
 #include "scenario_text.hpp"
 #include "scenario_yaml.hpp"
@@ -144,6 +146,24 @@ void Loader::checkRelations(Scenario& s) {
                    shortNumber(duration) + " s) so that the output grid k / sample_hz holds at "
                    "least 2 samples within the run",
                formatNumber(hz));
+  // The run's outputs, bounded (schema::kMaxRows, kMaxCsvBytes): rows
+  // k / sample_hz up to duration and the last one at duration.
+  const double rows = std::floor(hz * duration + 1e-9) + 2;
+  const double columns = static_cast<double>(
+      runfiles::layout(static_cast<int>(A.size()), s.robot.platform.has_value()).size());
+  const double bytes = rows * columns * 14.0;
+  if (rows > schema::kMaxRows)
+    valueError(k::output::sample_hz,
+               "gives " + shortNumber(rows) + " rows of timeseries.csv over " + k::simulation::duration + " " +
+                   shortNumber(duration) + " s; at most " + shortNumber(schema::kMaxRows) +
+                   " are written: lower it or the duration",
+               formatNumber(hz));
+  else if (bytes > schema::kMaxCsvBytes)
+    valueError(k::output::sample_hz,
+               "gives a timeseries.csv of about " + shortNumber(bytes / 1e9) + " GB (" + shortNumber(rows) +
+                   " rows of " + shortNumber(columns) + " columns); at most " +
+                   shortNumber(schema::kMaxCsvBytes / 1e9) + " GB are written: lower it or the duration",
+               formatNumber(hz));
 
   double longest = 0;
   for (std::size_t i = 0; i < A.size(); ++i) longest = std::max(longest, (A[(i + 1) % A.size()] - A[i]).norm());
@@ -183,9 +203,53 @@ void Loader::checkTrajectory(Scenario& s, const std::vector<Vec2>& A, double mar
       for (std::size_t i = 0; i < points.size(); ++i) {
         const std::string item = itemPath(k::trajectory::points, i + 1);
         inside(item, points[i], "point " + std::to_string(i + 1));
-        if (t.type == TrajectoryType::Lines && i > 0 && points[i] == points[i - 1])
-          valueError(k::trajectory::points, item + " " + shortPoint(points[i]) + " repeats the point before it",
+        const bool timed = t.type == TrajectoryType::Waypoints && !t.waypoints.times_s.empty();
+        if (!timed && i > 0 && points[i] == points[i - 1])
+          valueError(k::trajectory::points,
+                     item + " " + shortPoint(points[i]) + " repeats the point before it" +
+                         (t.type == TrajectoryType::Waypoints
+                              ? " (a segment of zero length has no time from the limits; give `" +
+                                    k::trajectory::times + "`)"
+                              : ""),
                      shortPoint(points[i]));
+      }
+      // The blends of `lines` (paths.hpp, LinesParams): the arc of radius R
+      // at corner k takes d_k = R tan(theta_k / 2) of each segment beside it,
+      // theta_k the turn there; the two arcs of a segment must fit in it.
+      const double R = t.lines.blend_radius_m;
+      if (t.type == TrajectoryType::Lines && R > 0 && points.size() >= 3 &&
+          std::adjacent_find(points.begin(), points.end()) == points.end()) {
+        const std::size_t n = points.size();
+        std::vector<double> d(n, 0.0), len(n - 1);
+        std::vector<Vec2> dirs(n - 1);
+        for (std::size_t i = 0; i + 1 < n; ++i) {
+          len[i] = (points[i + 1] - points[i]).norm();
+          dirs[i] = (points[i + 1] - points[i]) / len[i];
+        }
+        bool bad = false;
+        for (std::size_t c = 1; c + 1 < n && !bad; ++c) {
+          const Vec2 &u = dirs[c - 1], &w = dirs[c];
+          const double cross = u.x() * w.y() - u.y() * w.x(), dot = u.dot(w);
+          if (dot <= -1 + 1e-12) {
+            valueError(k::trajectory::blend_radius,
+                       "the corner at " + itemPath(k::trajectory::points, c + 1) + " " + shortPoint(points[c]) +
+                           " reverses the direction: no arc blends it (use 0 to stop there)",
+                       formatNumber(R));
+            bad = true;
+          }
+          d[c] = R * std::tan(std::atan2(std::abs(cross), dot) / 2);
+        }
+        for (std::size_t i = 0; i + 1 < n && !bad; ++i)
+          if (d[i] + d[i + 1] > len[i] * (1 + 1e-12)) {
+            const std::size_t c = d[i + 1] > 0 ? i + 1 : i;
+            valueError(k::trajectory::blend_radius,
+                       "does not fit the corner at " + itemPath(k::trajectory::points, c + 1) + " " +
+                           shortPoint(points[c]) + ": the arcs need " + shortNumber(d[i] + d[i + 1]) +
+                           " m of the segment from point " + std::to_string(i + 1) + " to point " +
+                           std::to_string(i + 2) + ", which is " + shortNumber(len[i]) + " m long",
+                       formatNumber(R));
+            bad = true;
+          }
       }
       const std::vector<double>& times = t.waypoints.times_s;
       if (t.type == TrajectoryType::Waypoints && !times.empty()) {
@@ -203,6 +267,14 @@ void Loader::checkTrajectory(Scenario& s, const std::vector<Vec2>& A, double mar
             valueError(k::trajectory::times,
                        "must be strictly increasing: " + itemPath(name, i + 1) + " = " + shortNumber(times[i]) +
                            " s is not after " + itemPath(name, i) + " = " + shortNumber(times[i - 1]) + " s",
+                       "");
+            break;
+          } else if (!(times[i] - times[i - 1] >= schema::kMinTimeStep) || times[i] > schema::kMaxDuration) {
+            valueError(k::trajectory::times,
+                       itemPath(name, i + 1) + " = " + shortNumber(times[i]) + " s after " + itemPath(name, i) +
+                           " = " + shortNumber(times[i - 1]) + " s: the times must be at most " +
+                           shortNumber(schema::kMaxDuration) + " s and at least " +
+                           shortNumber(schema::kMinTimeStep) + " s apart (the reference stays finite)",
                        "");
             break;
           }

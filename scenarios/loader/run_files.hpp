@@ -26,10 +26,15 @@ inline const std::string kVideo = "video.mp4";
 inline const std::string kReport = "report.html";
 inline const std::string kPlots = "plots";    ///< folder: PNG plots, plots.gp, plots.dat
 inline const std::string kFrames = "frames";  ///< folder: PNG frames (--frames)
+/// The run's manifest: {"kind": "run", "files": [...]}, the outputs the run
+/// wrote (runner/out_folder.hpp); only these are ever removed by a later run.
+inline const std::string kRunManifest = ".cddr-run.json";
+/// The lock of a folder's writer (flock), holding "<pid> <host>" while held.
+inline const std::string kLockFile = ".cddr.lock";
 
 /// Every file and folder a `cddr run` may write into its output folder. A
-/// new run into the same folder removes all of them first, so that nothing
-/// of an earlier run survives beside the new one.
+/// new run into the same folder removes those of them that the earlier run's
+/// manifest lists, so that nothing of it survives beside the new one.
 std::vector<std::string> runOutputs();
 
 // ------------------------------------------------------ timeseries.csv columns
@@ -165,7 +170,7 @@ struct Summary {
   /// A word for the failure, for scripts: "integrator" (the plant gave up),
   /// "non_finite" (NaN or infinity in the state or the commands),
   /// "allocator_infeasible" (too many consecutive samples not Optimal),
-  /// "interrupted" (SIGINT/SIGTERM), "stopped" (the caller's on_sample said
+  /// "interrupted" (SIGINT, SIGTERM or SIGHUP), "stopped" (the caller said
   /// stop), "left_workspace" (simulation.stop_outside and the end effector
   /// left the anchors' polygon), "forward_kinematics" (a platform's pose
   /// estimate did not converge or was singular), "exception" (an error
@@ -207,8 +212,9 @@ struct Summary {
   double motor_peak_torque_Nm = 0, motor_rms_torque_Nm = 0, motor_peak_power_W = 0, motor_mean_power_W = 0;
   double peak_pulley_speed_radps = 0, peak_cable_speed_mps = 0, peak_tension_rate_Nps = 0;
   std::vector<SummaryEvent> cable_events;
-  /// The pre-flight check of the reference (cddr/preflight.hpp): "ok" or
-  /// "failed" ("" when it was not run); the first failure as text ("wrench
+  /// The pre-flight check of the reference (cddr/preflight.hpp): "ok",
+  /// "failed", or "interrupted" (a stop signal ended it before every sample
+  /// was checked; none failed); "" when it was not run. The first failure as text ("wrench
   /// at t = 0.123 s, X_R = (0.1, 0.2) m"), the fraction of 1 ms samples that
   /// fail any condition, the first failing time (NaN when ok), and the
   /// failing stretches [t0, t1] in s (every condition), for the plots.

@@ -33,6 +33,7 @@
 
 #include <memory>
 #include <optional>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,6 +46,18 @@ class ScenarioError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Thrown when the process's load interrupt (setLoadInterrupt) asked the
+/// loader to give up: not a problem of the scenario.
+class LoadInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Asked by the loader during its long checks (the reference sampled over
+/// the run, every few thousand samples); true abandons the load with
+/// LoadInterrupted. Process-wide (a program's stop signals); none by default.
+void setLoadInterrupt(std::function<bool()> stop);
 
 /// How a scenario gives its anchors: the regular polygon of `cables` and
 /// `side` (regularPolygonAnchors), or an explicit list.

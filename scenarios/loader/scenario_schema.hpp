@@ -28,6 +28,28 @@ constexpr int kMaxCables = 1000;
 constexpr double kMaxAccuracy = 1.0e-2;
 /// simulation.accuracy when absent with elastic cables (accuracyDefault).
 constexpr double kElasticAccuracy = 1.0e-7;
+/// Longest simulation.duration, s (about 116 days): a double then still
+/// resolves t to 2e-9 s, far below any integrator step.
+constexpr double kMaxDuration = 1.0e7;
+/// Highest output.sample_hz: a row every microsecond.
+constexpr double kMaxSampleHz = 1.0e6;
+/// Most rows of timeseries.csv (duration x sample_hz), and the largest file
+/// its rows may make (bytes, estimated at 14 bytes a value): a run whose
+/// outputs would exceed either is refused when loaded, with the figure.
+constexpr double kMaxRows = 1.0e8;
+constexpr double kMaxCsvBytes = 2.0e10;
+/// The shortest time step between two timed points of a path (`waypoints`
+/// times, the rows of a path CSV), s: the references between them stay
+/// finite (a step of 1e-300 s turns a metre into 1e300 m/s).
+constexpr double kMinTimeStep = 1.0e-6;
+/// The largest coordinate of a path file's point, m (any frame is far
+/// smaller; the frame check then says where).
+constexpr double kMaxCoordinate = 1.0e3;
+/// Motion limits of `lines`, `waypoints` and G-code (m/s, m/s^2, m/s^3):
+/// far beyond a cable robot, they keep the timed pieces finite.
+constexpr double kMaxSpeed = 1.0e3;
+constexpr double kMaxAcceleration = 1.0e6;
+constexpr double kMaxJerk = 1.0e9;
 
 enum class Kind {
   Text,           ///< a UTF-8 string

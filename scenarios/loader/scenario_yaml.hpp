@@ -44,4 +44,9 @@ bool utf8(const std::string& s);
 /// Whether s[i] starts a control character: C0, DEL or a C1 control.
 bool controlAt(const std::string& s, std::size_t i);
 
+/// Why `name` (a scenario's or a sweep's `name`) cannot be one folder name,
+/// out/<name> ("" if it can): one path component (no separator, not `.` or
+/// `..`), printable UTF-8, not read as an option, short enough.
+std::string folderNameProblem(const std::string& name);
+
 }  // namespace cddr::scenario::yaml

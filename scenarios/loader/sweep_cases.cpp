@@ -3,9 +3,13 @@
 // loaded before anything runs.
 #include "sweep_file.hpp"
 
+#include "capped_read.hpp"
+
 #include "scenario.hpp"
 #include "scenario_text.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -93,16 +97,23 @@ std::vector<Case> expand(const SweepFile& s) {
   return cases;
 }
 
-void validateCases(const SweepFile& s, const std::vector<Case>& cases) {
-  std::ifstream in(s.base, std::ios::binary);
-  if (!in) throw SweepError(s.source_file + ": base: cannot read the base scenario `" + s.base + "`");
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::vector<std::string> bad;
+std::vector<std::string> validateCases(const SweepFile& s, const std::vector<Case>& cases) {
+  std::string text;
+  try {
+    text = scenario::readCapped(s.base, "base scenario", scenario::scenarioFileCap(), "CDDR_MAX_SCENARIO_BYTES");
+  } catch (const std::runtime_error& e) {
+    throw SweepError(s.source_file + ": base: cannot read the base scenario `" + s.base + "`: " + e.what());
+  }
+  std::vector<std::string> bad, files{s.source_file, s.base};
   std::size_t rejected = 0;
   for (const Case& c : cases) {
     try {
-      (void)scenario::parse(text.str(), s.base, c.overrides);
+      const scenario::Model m = scenario::parse(text, s.base, c.overrides);
+      const std::string& f = m.scenario.trajectory.source_file;
+      if (!f.empty()) {
+        const std::string abs = std::filesystem::absolute(f).lexically_normal().string();
+        if (std::find(files.begin(), files.end(), abs) == files.end()) files.push_back(abs);
+      }
     } catch (const std::exception& e) {
       if (++rejected > kShownBadCases) continue;
       std::string swept;
@@ -112,7 +123,7 @@ void validateCases(const SweepFile& s, const std::vector<Case>& cases) {
       bad.push_back("case " + std::to_string(c.index) + " (" + swept + "): " + why);
     }
   }
-  if (bad.empty()) return;
+  if (bad.empty()) return files;
   std::string m = s.source_file + ": " + std::to_string(rejected) + " of " + std::to_string(cases.size()) +
                   " cases are rejected, so nothing was run:";
   for (const std::string& b : bad) m += "\n  " + b;

@@ -4,6 +4,8 @@
 // the cases and loading each one's scenario is sweep_cases.cpp.
 #include "sweep_file.hpp"
 
+#include "capped_read.hpp"
+
 #include "run_files.hpp"
 #include "scenario_keys.hpp"
 #include "scenario_schema.hpp"
@@ -100,7 +102,15 @@ class SweepLoader {
     s.source_file = origin_.empty() ? "" : fs::absolute(origin_).lexically_normal().string();
     s.name = fs::path(origin_).stem().string();
     const auto top = entries(root, "", kTopKeys);
-    if (auto* e = at(top, "name")) s.name = text(*e, "name");
+    if (auto* e = at(top, "name")) {
+      s.name = text(*e, "name");
+      if (const std::string problem = y::folderNameProblem(s.name); !problem.empty())
+        fail(e->value.Mark(), "name", problem + "; it names the sweep's folder out/<name>", y::printable(s.name));
+    } else if (const std::string problem = y::folderNameProblem(s.name); !problem.empty()) {
+      fail(YAML::Mark::null_mark(), "name",
+           problem + " (the default is the file's stem: set `name:`); it names the sweep's folder out/<name>",
+           y::printable(s.name));
+    }
     if (auto* e = at(top, "description")) s.description = text(*e, "description");
     if (auto* e = at(top, "base")) {
       const std::string b = text(*e, "base");
@@ -563,15 +573,13 @@ SweepFile parseSweepFile(const std::string& yaml_text, const std::string& origin
 }
 
 SweepFile loadSweepFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw SweepError(path + ": cannot read the sweep file: " +
-                     (fs::exists(path, ec) ? "it is not a regular file" : "it does not exist"));
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw SweepError(path + ": cannot read the sweep file");
-  return parseSweepFile(text.str(), path);
+  std::string text;
+  try {
+    text = scenario::readCapped(path, "sweep file", scenario::scenarioFileCap(), "CDDR_MAX_SCENARIO_BYTES");
+  } catch (const std::runtime_error& e) {
+    throw SweepError(y::printable(path, 4096) + ": cannot read the sweep file: " + e.what());
+  }
+  return parseSweepFile(text, path);
 }
 
 }  // namespace cddr::sweep

@@ -118,10 +118,12 @@ SweepFile parseSweepFile(const std::string& yaml_text, const std::string& origin
 /// Every case, in index order (see the expansion above).
 std::vector<Case> expand(const SweepFile& sweep);
 
-/// Loads every case's scenario (base + overrides); throws SweepError naming
-/// each rejected case by index with its overrides and the loader's message
-/// (the first few cases in full, then a count).
-void validateCases(const SweepFile& sweep, const std::vector<Case>& cases);
+/// Loads and builds every case's scenario (base + overrides: every check the
+/// run makes before simulating); throws SweepError naming each rejected case
+/// by index with its overrides and the loader's message (the first few
+/// cases in full, then a count). Returns the files the cases read: the
+/// sweep file, the base and every path file (absolute, each once).
+std::vector<std::string> validateCases(const SweepFile& sweep, const std::vector<Case>& cases);
 
 /// A number as override text: the shortest that reads back exactly,
 /// integral values without a fraction ("100", "0.0008").

@@ -7,7 +7,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -72,6 +75,45 @@ std::string csvNumber(double v) { return std::isnan(v) ? "" : scenario::text::fo
 
 }  // namespace
 
+std::string fileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read `" + path + "`");
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64, offset basis and prime
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ull;
+    }
+    if (!in) break;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+std::vector<Plan::Input> hashInputs(const std::vector<std::string>& files) {
+  std::vector<Plan::Input> out;
+  for (const std::string& f : files) {
+    if (f.empty()) continue;
+    if (std::any_of(out.begin(), out.end(), [&](const Plan::Input& i) { return i.file == f; })) continue;
+    out.push_back({f, fileHash(f)});
+  }
+  return out;
+}
+
+std::string changedInput(const std::vector<Plan::Input>& before, const std::vector<Plan::Input>& now) {
+  for (const Plan::Input& b : before) {
+    const auto it = std::find_if(now.begin(), now.end(), [&](const Plan::Input& n) { return n.file == b.file; });
+    if (it == now.end()) return "`" + b.file + "` is no longer read";
+    if (it->hash != b.hash) return "`" + b.file + "` changed";
+  }
+  for (const Plan::Input& n : now)
+    if (std::none_of(before.begin(), before.end(), [&](const Plan::Input& b) { return b.file == n.file; }))
+      return "`" + n.file + "` is read now and was not before";
+  return "";
+}
+
 std::string planJson(const Plan& p) {
   json j;
   j["format"] = p.format;
@@ -86,6 +128,8 @@ std::string planJson(const Plan& p) {
                  {"higher_is_better", p.render_higher_is_better}};
   j["plots"] = p.plots;
   j["scatter"] = p.scatter;
+  auto& inputs = j["inputs"] = nlohmann::ordered_json::array();
+  for (const Plan::Input& in : p.inputs) inputs.push_back({{"file", in.file}, {"hash", in.hash}});
   j["cases"] = json::array();
   for (const auto& c : p.cases)
     j["cases"].push_back(
@@ -112,6 +156,9 @@ Plan parsePlan(const std::string& text, const std::string& origin) {
   p.render_higher_is_better = get<bool>(r, "higher_is_better", origin);
   p.plots = get<std::vector<std::string>>(j, "plots", origin);
   if (j.contains("scatter")) p.scatter = get<std::vector<std::vector<std::string>>>(j, "scatter", origin);
+  if (j.contains("inputs"))
+    for (const auto& in : j.at("inputs"))
+      p.inputs.push_back({get<std::string>(in, "file", origin), get<std::string>(in, "hash", origin)});
   for (const json& c : get<json>(j, "cases", origin)) {
     Plan::PlanCase pc;
     pc.index = get<int>(c, "index", origin);

@@ -28,6 +28,13 @@ inline const std::string kSweepCsv = "sweep.csv";
 inline const std::string kSweepJson = "sweep.json";
 inline const std::string kSweepReport = "report.html";
 inline const std::string kSweepPlots = "plots";
+inline const std::string kSlurmDir = "slurm";  ///< a Slurm submission's script, job record and task logs
+/// The sweep's manifest: {"kind": "sweep", "files": [...]} (runner/out_folder.hpp).
+inline const std::string kSweepManifest = ".cddr-sweep.json";
+/// Every file and folder a sweep may write into its folder.
+inline std::vector<std::string> sweepOutputs() {
+  return {kPlanFile, kCasesDir, kSweepCsv, kSweepJson, kSweepPlots, kSweepReport, kSlurmDir};
+}
 
 /// DIR/sweep_plan.json.
 struct Plan {
@@ -56,7 +63,22 @@ struct Plan {
   bool render_higher_is_better = false;
   std::vector<std::string> plots;  ///< summary figures plotted
   std::vector<std::vector<std::string>> scatter;  ///< [x, y] figure pairs plotted
+  /// The files the cases were resolved from (the sweep file, the base, the
+  /// path files its cases read), absolute, each with fileHash() of its
+  /// bytes: `--resume` refuses a sweep whose inputs changed since.
+  struct Input {
+    std::string file, hash;
+  };
+  std::vector<Input> inputs;
 };
+/// The FNV-1a 64-bit hash of a file's bytes, as 16 hex digits; throws
+/// std::runtime_error naming a file that cannot be read.
+std::string fileHash(const std::string& path);
+/// The inputs of `files` with their hashes (Plan::inputs), duplicates once.
+std::vector<Plan::Input> hashInputs(const std::vector<std::string>& files);
+/// The first input of `before` whose file now differs from `now` (changed,
+/// added or gone), as "`FILE` changed"; "" when they are the same.
+std::string changedInput(const std::vector<Plan::Input>& before, const std::vector<Plan::Input>& now);
 std::string planJson(const Plan& plan);
 Plan parsePlan(const std::string& json_text, const std::string& origin);
 /// DIR/sweep_plan.json; throws std::runtime_error naming the file.

@@ -27,27 +27,6 @@ using yaml::shown;
 
 namespace {
 
-/// The longest name: a folder name has at most 255 bytes on the usual file
-/// systems, and `cddr workspace` writes out/<name>_workspace.
-constexpr std::size_t kMaxNameBytes = 255 - std::char_traits<char>::length("_workspace");
-
-/// Why `name` cannot be the output folder out/<name> ("" if it can): it must
-/// be one path component (no separator, not `.` or `..`), printable, not
-/// read as a command-line option and short enough for a folder name.
-std::string folderNameProblem(const std::string& name) {
-  if (name.empty()) return "must not be empty";
-  if (name == "." || name == "..") return "must not be `.` or `..`";
-  if (name.find_first_of("/\\") != std::string::npos) return "must not contain a path separator (`/` or `\\`)";
-  if (name[0] == '-') return "must not start with `-` (commands would read the folder's name as an option)";
-  for (std::size_t i = 0; i < name.size(); ++i)
-    if (yaml::controlAt(name, i)) return "must not contain control characters";
-  if (!yaml::utf8(name)) return "must be UTF-8 text (the bytes shown as \\xNN are not)";
-  if (name.size() > kMaxNameBytes)
-    return "must be at most " + std::to_string(kMaxNameBytes) + " bytes long (it has " + std::to_string(name.size()) +
-           ")";
-  return "";
-}
-
 std::string fileStem(const std::string& origin) {
   std::string stem = std::filesystem::path(origin).stem().string();
   return stem.empty() ? std::string("scenario") : stem;
@@ -516,7 +495,7 @@ Scenario Loader::readValues() {
     }
   }
   if (nameRead) {  // given or the file's stem: it must name a folder
-    const std::string problem = folderNameProblem(s.name);
+    const std::string problem = yaml::folderNameProblem(s.name);
     if (!problem.empty())
       valueError(keys::name,
                  problem + "; it names the run's output folder out/<name>" +

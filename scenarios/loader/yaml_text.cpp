@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <vector>
 
 namespace cddr::scenario::yaml {
@@ -331,5 +332,26 @@ NumStatus toDouble(const YAML::Node& n, double& out) { return scalarToDouble(n, 
 bool number(const YAML::Node& n, double& out) { return scalarToDouble(n, out) == NumStatus::kOk; }
 bool utf8(const std::string& s) { return isUtf8(s); }
 bool controlAt(const std::string& s, std::size_t i) { return isControlAt(s, i); }
+
+namespace {
+/// The longest name: a folder name has at most 255 bytes on the usual file
+/// systems, and `cddr workspace` writes out/<name>_workspace.
+constexpr std::size_t kMaxNameBytes = 255 - std::char_traits<char>::length("_workspace");
+
+}  // namespace
+
+std::string folderNameProblem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name == "." || name == "..") return "must not be `.` or `..`";
+  if (name.find_first_of("/\\") != std::string::npos) return "must not contain a path separator (`/` or `\\`)";
+  if (name[0] == '-') return "must not start with `-` (commands would read the folder's name as an option)";
+  for (std::size_t i = 0; i < name.size(); ++i)
+    if (controlAt(name, i)) return "must not contain control characters";
+  if (!utf8(name)) return "must be UTF-8 text (the bytes shown as \\xNN are not)";
+  if (name.size() > kMaxNameBytes)
+    return "must be at most " + std::to_string(kMaxNameBytes) + " bytes long (it has " + std::to_string(name.size()) +
+           ")";
+  return "";
+}
 
 }  // namespace cddr::scenario::yaml

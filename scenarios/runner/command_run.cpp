@@ -16,9 +16,20 @@ namespace cddr::cli {
 
 /// `cddr run`: load, simulate (streaming the outputs), summarise, render.
 int runScenarioCommand(RunArgs a) {
+  // A signal from here on stops the run and keeps what it has: in every
+  // phase (loading, pre-flight, integration) it is asked for often enough
+  // to end the run at once.
+  installStopHandlers();
+  const auto stopRequested = [] { return stopSignal() != 0; };
   scenario::Model model;
+  scenario::setLoadInterrupt(stopRequested);
   try {
     model = scenario::load(a.file, a.overrides);
+  } catch (const scenario::LoadInterrupted& e) {
+    // Nothing ran and no folder was claimed yet: nothing is written.
+    std::cerr << "cddr: interrupted by " << signalName(stopSignal()) << " while loading " << a.file
+              << " (nothing was run or written): " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "cddr: " << e.what() << "\n";
     return 2;
@@ -26,7 +37,7 @@ int runScenarioCommand(RunArgs a) {
   const scenario::Scenario& s = model.scenario;
   for (const std::string& note : s.notes) std::cerr << "cddr: note: " << note << "\n";
   std::string& outDir = a.out_dir;
-  if (outDir.empty()) outDir = "out/" + s.name;
+  if (outDir.empty() && !a.out_given) outDir = "out/" + s.name;
   const double csvBytes = runner::estimatedCsvBytes(s);
   if (csvBytes > 1e9)
     std::fprintf(stderr,
@@ -35,25 +46,24 @@ int runScenarioCommand(RunArgs a) {
                  csvBytes / 1e9, s.simulation.duration_s, s.simulation.sample_hz,
                  scenario::keys::output::sample_hz.c_str());
 
-  // The output folder is checked (and an earlier run's outputs removed)
-  // before anything is simulated, so an unwritable --out loses no work.
+  // The output folder is claimed (runner::OutputFolder: refused when it is
+  // not ours, locked, the earlier run's listed outputs removed) before
+  // anything is simulated, so an unusable --out loses no work.
   std::unique_ptr<runner::RunWriter> writer;
   try {
-    writer = std::make_unique<runner::RunWriter>(outDir, s);
+    writer = std::make_unique<runner::RunWriter>(outDir, s, a.force);
   } catch (const std::exception& e) {
-    std::cerr << "cddr: --out " << outDir << ": " << e.what() << "\n";
+    std::cerr << "cddr: " << e.what() << "\n";
     return 2;
   }
 
   Progress progress(s.name, s.simulation.duration_s, a.quiet, a.progress_every);
   const bool tty = progress.terminal();
-  // A signal from here on stops the run and keeps what it has (one that
-  // comes during the pre-flight stops it at its first row).
-  installStopHandlers();
-  // The pre-flight check of the reference, before anything is simulated.
+  // The pre-flight check of the reference, before anything is simulated
+  // (a signal ends it, and the run then stops at its first row).
   PreflightReport pre;
   try {
-    pre = runner::preflightScenario(model);
+    pre = runner::preflightScenario(model, stopRequested);
   } catch (const std::exception& e) {
     std::cerr << "cddr: " << a.file << ": cannot set up the run: " << e.what() << "\n";
     return 2;
@@ -72,6 +82,7 @@ int runScenarioCommand(RunArgs a) {
     return stopSignal() == 0;
   };
   options.writer = writer.get();
+  options.should_stop = stopRequested;
   try {
     out = runner::runScenario(model, options);
   } catch (const std::invalid_argument& e) {
@@ -85,8 +96,7 @@ int runScenarioCommand(RunArgs a) {
   if (interrupted && !out.summary.completed) {
     const int sig = stopSignal();
     char buf[96];
-    std::snprintf(buf, sizeof buf, "interrupted by %s at t = %.6g s", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
-                  out.summary.failure_time_s);
+    std::snprintf(buf, sizeof buf, "interrupted by %s at t = %.6g s", signalName(sig), out.summary.failure_time_s);
     out.summary.failure = buf;
     out.summary.failure_kind = "interrupted";
   }
@@ -147,9 +157,16 @@ int runScenarioCommand(RunArgs a) {
       if (m.completed) return 3;
     }
   }
+  try {
+    writer->folder().seal();  // what rendering wrote, in the manifest
+  } catch (const std::exception& e) {
+    std::cerr << "cddr: " << e.what() << "\n";
+  }
   if (!m.completed) {
-    std::fprintf(stderr, "cddr: run failed (%s): %s; outputs up to t = %.6g s are in %s/\n",
-                 m.failure_kind.c_str(), m.failure.c_str(), m.failure_time_s, outDir.c_str());
+    // "outputs up to" is the last row's time (the CSV's last t_s), which may
+    // lie before the failure's.
+    std::fprintf(stderr, "cddr: run failed (%s): %s; outputs up to t = %.6g s (the last row) are in %s/\n",
+                 m.failure_kind.c_str(), m.failure.c_str(), m.end_time_s, outDir.c_str());
     return 1;
   }
   return 0;
@@ -159,7 +176,11 @@ Subcommand addRun(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* run = app.add_subcommand("run", "Run a scenario file and write its results");
   run->add_option("scenario", args->file, "Scenario YAML file")->required();
-  run->add_option("--out,-o", args->out_dir, "Output folder (default: out/<scenario name>)");
+  auto* out = run->add_option("--out,-o", args->out_dir,
+                              "Output folder (default: out/<scenario name>); a non-empty folder must hold an earlier "
+                              "run's outputs (its " + runfiles::kRunManifest + ")");
+  run->add_flag("--force", args->force,
+                "Write into a non-empty folder that holds no earlier run's outputs (none of its files is removed)");
   run->add_option("--set", args->overrides, "Override a scenario value, e.g. --set " + scenario::keys::controller::kp + "=1000")
       ->allow_extra_args(false);
   run->add_flag("--quiet,-q", args->quiet, "No progress line");
@@ -171,7 +192,10 @@ Subcommand addRun(CLI::App& app) {
   run->add_flag("--no-render", args->no_render, "Only the time series and summary: no video, plots or report");
   run->add_flag("--strict-preflight", args->strict_preflight,
                 "A failing pre-flight check of the reference is an input error (exit 2) instead of a warning");
-  return {run, [args] { return runScenarioCommand(*args); }};
+  return {run, [args, out] {
+            args->out_given = out->count() > 0;
+            return runScenarioCommand(*args);
+          }};
 }
 
 }  // namespace cddr::cli

@@ -32,7 +32,8 @@ struct SweepArgs {
   std::string status_backend = "auto";  ///< `sweep status`: auto = slurm when DIR/slurm/job.json exists
   int jobs = 0, index = 0, count = 1;
   double case_timeout_s = 0;
-  bool resume = false, no_render = false, quiet = false, dry_run = false, skip_completed = false;
+  bool resume = false, no_render = false, quiet = false, dry_run = false, skip_completed = false, force = false;
+  const CLI::Option* out_option = nullptr;
   // --backend slurm
   std::string slurm_opt;
   int max_parallel = 0, chunk = 1;
@@ -67,6 +68,7 @@ int runSweepCases(const SweepArgs& a) {
     r.overrides = overrides;
     r.quiet = true;
     r.no_render = !render;
+    r.force = true;  // the case's temporary folder is the sweep's, holding only its cddr.log
     return runScenarioCommand(r);
   };
   try {
@@ -231,10 +233,11 @@ int runSweep(SweepArgs a) {
   if (!optionsFitBackend(a)) return 2;
   SweepFile sweep;
   std::vector<Case> cases;
+  std::vector<Plan::Input> inputs;
   try {
     sweep = loadSweepFile(a.file);
     cases = expand(sweep);
-    validateCases(sweep, cases);
+    inputs = hashInputs(validateCases(sweep, cases));
   } catch (const std::exception& e) {
     std::cerr << "cddr sweep: " << e.what() << "\n";
     return 2;
@@ -243,8 +246,19 @@ int runSweep(SweepArgs a) {
     std::printf("%s: %zu cases, every one loads and validates (nothing run)\n", sweep.name.c_str(), cases.size());
     return 0;
   }
-  if (a.out_dir.empty()) a.out_dir = "out/" + sweep.name;
+  if (a.out_dir.empty() && a.out_option->count() == 0) a.out_dir = "out/" + sweep.name;
+  // The folder is the sweep's for its lifetime (runner::OutputFolder): one
+  // sweep at a time, and nothing in it that no sweep wrote is touched.
+  std::unique_ptr<cddr::runner::OutputFolder> folder;
+  try {
+    folder = std::make_unique<cddr::runner::OutputFolder>(a.out_dir, cddr::runner::FolderKind::Sweep, sweepOutputs(),
+                                                          a.force);
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: " << e.what() << "\n";
+    return 2;
+  }
   Plan plan = makePlan(sweep, cases);
+  plan.inputs = inputs;
   if (a.no_render)
     for (auto& c : plan.cases) c.render = false;
   std::vector<int> todo;
@@ -261,11 +275,23 @@ int runSweep(SweepArgs a) {
                      a.file.c_str(), a.out_dir.c_str(), kPlanFile.c_str());
         return 2;
       }
+      // The same overrides of changed files are other cases: the files the
+      // cases were resolved from must be those the plan recorded, byte for byte.
+      const std::string changed = before.inputs.empty()
+                                      ? "the plan records no input files (an older cddr wrote it)"
+                                      : changedInput(before.inputs, plan.inputs);
+      if (!changed.empty()) {
+        std::fprintf(stderr,
+                     "cddr sweep: --resume: %s since %s/%s was written, so its completed cases are not those of "
+                     "this sweep; run it into a new --out (or without --resume)\n",
+                     changed.c_str(), a.out_dir.c_str(), kPlanFile.c_str());
+        return 2;
+      }
       todo = casesToRun(a.out_dir, before);
       if (!a.quiet)
         std::fprintf(stderr, "cddr sweep: --resume: %zu of %zu cases to run\n", todo.size(), before.cases.size());
     } else {
-      startSweepFolder(a.out_dir, plan);
+      startSweepFolder(*folder, plan);
       for (const auto& c : plan.cases) todo.push_back(c.index);
     }
   } catch (const std::exception& e) {
@@ -306,6 +332,11 @@ int runSweep(SweepArgs a) {
   }
   std::printf("  %d cases run in %.2f s with %d workers%s\n", r.ran, r.wall_time_s, a.jobs > 0 ? a.jobs : coreCount(),
               r.interrupted ? " (interrupted: rerun with --resume)" : "");
+  try {
+    folder->seal();
+  } catch (const std::exception& e) {
+    std::cerr << "cddr sweep: " << e.what() << "\n";
+  }
   if (r.failed > 0 || r.interrupted) return 1;
   return status;
 }
@@ -361,7 +392,11 @@ std::vector<Subcommand> addSweep(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   auto* sweep = app.add_subcommand("sweep", "Run many cases of a base scenario from a sweep file, and collect them");
   sweep->add_option("sweep_file", args->file, "Sweep YAML file");
-  sweep->add_option("--out,-o", args->out_dir, "Sweep folder (default: out/<sweep name>)");
+  args->out_option = sweep->add_option("--out,-o", args->out_dir,
+                                       "Sweep folder (default: out/<sweep name>); a non-empty folder must hold an "
+                                       "earlier sweep's outputs (its " + cddr::sweep::kSweepManifest + ")");
+  sweep->add_flag("--force", args->force,
+                  "Write into a non-empty folder that holds no earlier sweep's outputs (none of its files is removed)");
   sweep->add_option("--jobs,-j", args->jobs, "Worker processes (default: the number of cores)")
       ->check(CLI::PositiveNumber);
   sweep->add_option("--case-timeout", args->case_timeout_s,

@@ -29,6 +29,8 @@ struct RunArgs {
   double progress_every = -1;  ///< s; < 0: 0.1 on a terminal, else 5
   bool keep_frames = false, no_video = false, no_render = false;
   bool strict_preflight = false;
+  bool force = false;      ///< --force: write beside a non-empty folder's files (runner::OutputFolder)
+  bool out_given = false;  ///< --out was given (an empty one is refused, not replaced by out/<name>)
 };
 
 /// `cddr run`: load, simulate (streaming the outputs), summarise, render.

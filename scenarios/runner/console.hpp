@@ -9,13 +9,15 @@
 
 namespace cddr::cli {
 
-/// Installs one-shot handlers for SIGINT and SIGTERM: the first asks the
-/// run to stop (stopSignal() turns non-zero; the run ends at its next
-/// sample with the outputs up to there written), a second one kills the
-/// program at once.
+/// Installs one-shot handlers for SIGINT, SIGTERM and SIGHUP: the first asks
+/// the run to stop (stopSignal() turns non-zero; the run ends within an
+/// integrator step, or a pre-flight sample, with the outputs up to there
+/// written), a second one kills the program at once.
 void installStopHandlers();
 /// The signal that asked the program to stop, or 0.
 int stopSignal();
+/// "SIGINT", "SIGTERM", "SIGHUP" or "a signal".
+const char* signalName(int sig);
 
 /// Prints the pre-flight result to stderr; `lead` ("cddr: warning: " or
 /// "cddr: ") before a failure, `hint` after it. Nothing when it passed.

@@ -82,28 +82,17 @@ double columnValue(const runfiles::ColumnRef& c, const PlantSample& row) {
   throw std::logic_error("timeseries.csv: a column without a value");
 }
 
-std::string failedTo(const std::string& what, const fs::path& p, const std::error_code& ec) {
-  return "cannot " + what + " " + p.string() + ": " + ec.message();
-}
-
 }  // namespace
 
 std::string summaryJson(const RunOutput& run) { return runfiles::summaryJson(run.summary); }
 
-RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s) : m_dir(dirName) {
+RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s, bool force)
+    : m_dir(dirName), m_folder(std::make_unique<OutputFolder>(dirName, FolderKind::Run, runfiles::runOutputs(), force)) {
   const fs::path dir(dirName);
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw std::runtime_error(dir.string() + " exists and is not a folder");
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(failedTo("create the folder", dir, ec));
   // What an earlier run left here would sit beside the new results and
-  // describe another run (an old report.html, video.mp4, plots/).
-  for (const std::string& name : runfiles::runOutputs()) {
-    fs::remove_all(dir / name, ec);
-    if (ec) throw std::runtime_error(failedTo("remove the earlier run's", dir / name, ec));
-    fs::remove(dir / (name + ".part"), ec);
-  }
+  // describe another run (an old report.html, video.mp4, plots/): the
+  // outputs its manifest lists go; nothing else is touched.
+  m_folder->prepare();
   m_csvPart = (dir / (runfiles::kTimeSeries + ".part")).string();
   m_csv = std::fopen(m_csvPart.c_str(), "wb");
   if (!m_csv) throw std::runtime_error("cannot write in " + dir.string() + ": " + std::strerror(errno));
@@ -154,6 +143,7 @@ std::vector<std::string> RunWriter::finish(const RunOutput& run) {
   writeAtomically(sj, summaryJson(run));
   writeAtomically(sc, scenario::toYaml(run.scenario));
   writeAtomically(scene, runfiles::sceneJson(run.scene));
+  m_folder->seal();
   return {ts.string(), sj.string(), sc.string(), scene.string()};
 }
 

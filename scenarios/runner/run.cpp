@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include "describe.hpp"
+#include "scenario_keys.hpp"
 #include "scenario_text.hpp"
 
 #include <algorithm>
@@ -122,9 +123,13 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
   // Slack: from the events where the plant reports them (rigid cables, exact
   // times; a cable slack from the start has its event at t = 0), else from
   // the sampled flags (elastic cables).
+  // Both are measured up to the last row (a failed run's plant may have
+  // logged events after it), so they describe the rows written.
   if (!r.events.empty()) {
     std::vector<double> since;
+    const double end = sum.end_time_s;
     for (const CableEvent& e : r.events) {
+      if (e.t_s > end) continue;
       if (static_cast<size_t>(e.cable) >= since.size()) since.resize(e.cable + 1, -1.0);
       if (e.kind == CableEventKind::Slack) {
         ++sum.slack_events;
@@ -135,7 +140,7 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
       }
     }
     for (double t0 : since)
-      if (t0 >= 0) sum.slack_time_s += sum.end_time_s - t0;
+      if (t0 >= 0) sum.slack_time_s += std::max(0.0, end - t0);
   } else {
     sum.slack_events = m_slackEventsFromFlags;
     sum.slack_time_s = m_slackTimeFromFlags;
@@ -163,8 +168,8 @@ RunOutput runScenario(const scenario::Model& m, std::function<bool(const PlantSa
   return runScenario(m, options);
 }
 
-PreflightReport preflightScenario(const scenario::Model& m) {
-  return preflight(*m.controller, m.scenario.simulation.duration_s);
+PreflightReport preflightScenario(const scenario::Model& m, const std::function<bool()>& should_stop) {
+  return preflight(*m.controller, m.scenario.simulation.duration_s, 1e-3, should_stop);
 }
 
 std::string preflightText(const PreflightReport& r) {
@@ -179,7 +184,7 @@ std::string preflightText(const PreflightReport& r) {
 }
 
 void recordPreflight(const PreflightReport& r, Summary& sum) {
-  sum.preflight = r.ok() ? "ok" : "failed";
+  sum.preflight = !r.ok() ? "failed" : r.interrupted ? "interrupted" : "ok";
   sum.preflight_failure = preflightText(r);
   sum.preflight_failed_fraction = r.failedFraction();
   const PreflightCondition* first = r.firstFailure();
@@ -199,6 +204,7 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
   // The failure policy is the plants' (SimulationOptions); here the rows go
   // to the writer and the summary, then to the caller.
   opt.max_consecutive_allocator_failures = kMaxConsecutiveAllocatorFailures;
+  opt.should_stop = options.should_stop;
   SummaryAccumulator summary(m);
   opt.on_sample = [&](const PlantSample& row) {
     if (options.writer) options.writer->add(row);
@@ -225,6 +231,19 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
   }
   out.summary = summary.finish(out.result, wall);
   recordPreflight(pre, out.summary);
+  // `completed` means the plant reached the duration: a last row short of it
+  // (by more than the grid's round-off) is a failure, whatever the plant said.
+  const double duration = s.simulation.duration_s;
+  if (out.summary.completed && !(out.summary.end_time_s >= duration - 1e-9 * std::max(1.0, duration))) {
+    out.summary.completed = false;
+    out.result.completed = false;
+    out.result.failure_kind = "integrator";
+    out.result.failure_time_s = out.summary.end_time_s;
+    out.result.failure = "the plant ended at t = " + scenario::text::shortNumber(out.summary.end_time_s) +
+                         " s, short of " + scenario::keys::simulation::duration + " " +
+                         scenario::text::shortNumber(duration) + " s";
+    out.summary.failure = out.result.failure;
+  }
   if (!out.summary.completed) {  // the driver (or the start-up above) says why
     out.summary.failure_kind = out.result.failure_kind;
     out.summary.failure_time_s = out.result.failure_time_s;

@@ -2,6 +2,7 @@
 // the run's outputs and summarises the result. Knows nothing of rendering.
 #pragma once
 
+#include "out_folder.hpp"
 #include "run_files.hpp"
 #include "scenario.hpp"
 #include "scene_file.hpp"
@@ -61,11 +62,12 @@ struct RunOutput {
 /// when complete.
 class RunWriter {
  public:
-  /// Prepares `dir` before anything is simulated: created if needed; it must
-  /// be a folder (not a file) that can be written. The outputs an earlier
-  /// run left there (runfiles::runOutputs()) are removed, other files are
-  /// kept. Throws std::runtime_error naming the folder and the problem.
-  RunWriter(const std::string& dir, const scenario::Scenario& s);
+  /// Claims `dir` before anything is simulated (OutputFolder: created if
+  /// needed, locked for the writer's lifetime, refused when it is not empty
+  /// and no run's manifest is there, unless `force`). The outputs the earlier
+  /// run's manifest lists are removed, nothing else. Throws FolderRefused
+  /// (an input error) or std::runtime_error naming the folder and the problem.
+  RunWriter(const std::string& dir, const scenario::Scenario& s, bool force = false);
   ~RunWriter();
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
@@ -74,9 +76,13 @@ class RunWriter {
   /// Returns the paths written.
   std::vector<std::string> finish(const RunOutput& run);
   const std::string& dir() const { return m_dir; }
+  /// The folder, held until the writer is destroyed (rendering writes into
+  /// it after finish(); seal() again then).
+  OutputFolder& folder() { return *m_folder; }
 
  private:
   std::string m_dir, m_csvPart;
+  std::unique_ptr<OutputFolder> m_folder;
   std::FILE* m_csv = nullptr;
   std::vector<runfiles::ColumnRef> m_layout;
   std::string m_line;
@@ -97,11 +103,15 @@ struct RunOptions {
   RunWriter* writer = nullptr;
   /// The pre-flight check already made (preflightScenario); null: made here.
   const PreflightReport* preflight = nullptr;
+  /// Asked between the plant's integrator steps (SimulationOptions::
+  /// should_stop); true ends the run at once, "stopped", with a last row.
+  std::function<bool()> should_stop;
 };
 
 /// The pre-flight check of a model's reference (cddr/preflight.hpp), every
-/// 1 ms over simulation.duration, with the model's controller.
-PreflightReport preflightScenario(const scenario::Model& m);
+/// 1 ms over simulation.duration, with the model's controller; `should_stop`
+/// is asked at every sample (true: the report says interrupted).
+PreflightReport preflightScenario(const scenario::Model& m, const std::function<bool()>& should_stop = {});
 /// "wrench at t = 0.123 s, X_R = (0.1, 0.2) m" for the report's first
 /// failure ("" when it passes).
 std::string preflightText(const PreflightReport& r);

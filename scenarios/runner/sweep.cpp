@@ -90,20 +90,20 @@ Plan makePlan(const SweepFile& s, const std::vector<Case>& cases) {
   return p;
 }
 
-void startSweepFolder(const std::string& dir, const Plan& plan) {
+void startSweepFolder(runner::OutputFolder& folder, const Plan& plan) {
+  const std::string& dir = folder.dir();
+  // The earlier sweep's listed outputs go, its Slurm record (kSlurmDir)
+  // among them, which would otherwise make this a Slurm sweep.
+  folder.prepare();
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir, ec)) throw std::runtime_error("cannot create the sweep folder '" + dir + "'");
-  // "slurm": an earlier Slurm submission's script, job record and task logs
-  // (sweep_slurm.hpp), which would otherwise make this a Slurm sweep.
-  for (const std::string& old : {kPlanFile, kCasesDir, kSweepCsv, kSweepJson, kSweepPlots, kSweepReport,
-                                 std::string("slurm")}) {
-    fs::remove_all(fs::path(dir) / old, ec);
-    if (ec) throw std::runtime_error("cannot remove '" + (fs::path(dir) / old).string() + "': " + ec.message());
-  }
   fs::create_directories(casesDir(dir), ec);
   if (ec) throw std::runtime_error("cannot create '" + casesDir(dir) + "': " + ec.message());
   writeFileAtomically((fs::path(dir) / kPlanFile).string(), planJson(plan));
+}
+
+void startSweepFolder(const std::string& dir, const Plan& plan) {
+  runner::OutputFolder folder(dir, runner::FolderKind::Sweep, sweepOutputs(), false);
+  startSweepFolder(folder, plan);
 }
 
 CaseRecord caseRecordFor(int index, int exit_status, const std::string& run_dir, double wall) {

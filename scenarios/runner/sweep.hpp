@@ -3,6 +3,7 @@
 // Slurm in sweep_slurm.hpp). The files are those of sweep_table.hpp.
 #pragma once
 
+#include "out_folder.hpp"
 #include "sweep_file.hpp"
 #include "sweep_table.hpp"
 
@@ -18,10 +19,12 @@ enum class Backend { Local, Slurm };
 /// The plan of a loaded, validated sweep.
 Plan makePlan(const SweepFile& sweep, const std::vector<Case>& cases);
 
-/// Prepares DIR for a new sweep: creates it, removes what an earlier sweep
-/// wrote there (sweep_plan.json, cases/, sweep.csv, sweep.json, plots/,
-/// report.html, slurm/; other files are kept) and writes sweep_plan.json. Throws
-/// std::runtime_error naming the folder.
+/// Prepares a claimed sweep folder for a new sweep: removes the outputs the
+/// earlier sweep's manifest lists (of sweepOutputs(); nothing else) and
+/// writes sweep_plan.json. Throws std::runtime_error naming the folder.
+void startSweepFolder(runner::OutputFolder& folder, const Plan& plan);
+/// The same for DIR, claimed for the call alone (runner::OutputFolder; throws
+/// runner::FolderRefused for a folder that is not a sweep's).
 void startSweepFolder(const std::string& dir, const Plan& plan);
 
 /// Runs one case exactly as `cddr run BASE --set OVERRIDES --out OUT_DIR

@@ -23,7 +23,7 @@ using Clock = std::chrono::steady_clock;
 namespace cddr::sweep {
 namespace {
 
-/// How many stop signals the pool has had (SIGINT, SIGTERM).
+/// How many stop signals the pool has had (SIGINT, SIGTERM, SIGHUP).
 std::atomic<int> g_stops{0};
 extern "C" void onPoolSignal(int) { g_stops.fetch_add(1); }
 
@@ -46,14 +46,16 @@ class PoolSignals {
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &m_int);
     sigaction(SIGTERM, &sa, &m_term);
+    sigaction(SIGHUP, &sa, &m_hup);
   }
   ~PoolSignals() {
     sigaction(SIGINT, &m_int, nullptr);
     sigaction(SIGTERM, &m_term, nullptr);
+    sigaction(SIGHUP, &m_hup, nullptr);
   }
 
  private:
-  struct sigaction m_int {}, m_term {};
+  struct sigaction m_int {}, m_term {}, m_hup {};
 };
 
 std::string programPath(const LocalOptions& o) {
@@ -86,6 +88,7 @@ pid_t launch(const std::string& program, const std::string& dir, int index, cons
     dfl.sa_handler = SIG_DFL;
     sigaction(SIGINT, &dfl, nullptr);
     sigaction(SIGTERM, &dfl, nullptr);
+    sigaction(SIGHUP, &dfl, nullptr);
     const char* argv[] = {program.c_str(), "sweep", "run-case", dir.c_str(), "--index", idx.c_str(), nullptr};
     ::execv(program.c_str(), const_cast<char* const*>(argv));
     std::fprintf(stderr, "cddr sweep: cannot run '%s': %s\n", program.c_str(), std::strerror(errno));

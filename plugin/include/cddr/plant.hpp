@@ -71,7 +71,17 @@ struct SimulationOptions {
   //   * stop_outside and a row's end effector is outside the anchors' polygon
   //     ("left_workspace");
   bool stop_outside = false;
-  //   * on_sample returns false ("stopped").
+  //   * on_sample returns false ("stopped");
+  //   * should_stop returns true ("stopped"): asked between the plant's
+  //     integrator steps and between the run's instants, so a run stops
+  //     within one step of being asked, with a last row at the last step
+  //     reached (off the sample grid when it fell between samples). It must
+  //     be cheap (an atomic flag set by a signal handler, say);
+  std::function<bool()> should_stop;
+  //   * more than this many integrator steps between two instants of the
+  //     run (samples, control ticks): a stuck or exploding integration
+  //     ("integrator", naming the bound and the stretch; 0 = no bound).
+  long max_steps_per_interval = 1000000;
 };
 
 struct SimulationResult {

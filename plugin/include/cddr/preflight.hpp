@@ -42,6 +42,8 @@ struct PreflightReport {
   long samples = 0;
   PreflightCondition inside{"inside"}, wrench{"wrench"}, torque{"torque"};
   long failed_samples = 0;   ///< samples that fail any condition
+  /// should_stop ended the check early: `samples` were checked of the run.
+  bool interrupted = false;
   bool ok() const { return failed_samples == 0; }
   double failedFraction() const { return samples > 0 ? static_cast<double>(failed_samples) / samples : 0.0; }
   /// The first failing condition by time (nullptr when ok()).
@@ -51,8 +53,11 @@ struct PreflightReport {
 };
 
 /// Samples t = k step_s for k = 0 .. floor(duration_s / step_s), and
-/// duration_s. Throws std::invalid_argument when duration_s or step_s is not > 0.
-PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s = 1e-3);
+/// duration_s. `should_stop` (when given) is asked at every sample; true ends
+/// the check there (report.interrupted). Throws std::invalid_argument when
+/// duration_s or step_s is not > 0.
+PreflightReport preflight(const CartesianController& controller, double duration_s, double step_s = 1e-3,
+                          const std::function<bool()>& should_stop = {});
 
 /// Visits the reference of `trajectory` in time order at the pre-flight's
 /// sample times (t = k step_s for k = 0 .. floor(duration_s / step_s), and

@@ -1,0 +1,628 @@
+// Inputs and situations at the edges, as a careful new user meets them:
+// one section per finding of the list below, in its order, each test run
+// against the program build/cddr (or the library under it).
+//   1. output folders keep the user's files
+//   2. one writer per folder
+//   3. honest completion
+//   4. --resume sees an edited base file
+//   5. signals act at once
+//   6. the figures of a failed run
+//   7. input words are not changed
+//   8. checks that cannot be bypassed
+//   9. rules the loader owns
+//  10. messages keep their format
+//  11. failures carry their name
+//  12. bounded reads
+//  13. a pre-flight that sees fast features
+//  14. small ones
+#include "path_files.hpp"
+#include "run.hpp"
+#include "run_files.hpp"
+#include "sweep_table.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace cddr {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+std::string sourceDir() {
+  const char* dir = std::getenv("CDDR_SOURCE_DIR");
+  return dir ? dir : ".";
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+/// A new, absent folder under the system's temporary folder.
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("cddr_test_edges_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+/// Quotes one shell word.
+std::string sh(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// Runs build/cddr with `args` (shell words) from `cwd` (none: here); its
+/// exit status, its stdout and stderr together in `output`.
+int runCli(const std::string& args, std::string& output, const fs::path& cwd = {}) {
+  const std::string cmd =
+      (cwd.empty() ? std::string() : "cd " + sh(cwd.string()) + " && ") + CDDR_BINARY + " " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return -1;
+  char buf[4096];
+  output.clear();
+  while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) output.append(buf, n);
+  const int status = ::pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Starts build/cddr with `args` (no shell), stdout and stderr to `log`.
+pid_t spawnCli(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stdout);
+    if (f) ::dup2(::fileno(stdout), 2);
+    std::vector<char*> argv{const_cast<char*>(CDDR_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(CDDR_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits up to `seconds` for pid; its exit status, or -1 (killed, timed out).
+int waitCli(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
+int csvRows(const fs::path& file) {
+  std::ifstream csv(file);
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(csv, line)) ++rows;
+  return rows;
+}
+
+/// Every regular file under `dir` with its bytes, by path relative to it.
+std::map<std::string, std::string> filesUnder(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = readFile(e.path());
+  return files;
+}
+
+const std::string kPaper3 = "/scenarios/paper/three_cable_feedforward.yaml";
+
+/// `run` of the paper's 3-cable case, short, exact allocator, no rendering.
+std::string shortRun(const fs::path& out, double duration_s = 0.02) {
+  return "run " + sh(sourceDir() + kPaper3) + " --out " + sh(out.string()) +
+         " --set allocator.method=exact --set simulation.duration=" + std::to_string(duration_s) +
+         " --quiet --no-render";
+}
+
+/// A user's folder: names a run or a sweep writes (report.html, video.mp4,
+/// plots/, frames/, cases/), and others.
+void fillUserFolder(const fs::path& dir) {
+  writeFile(dir / runfiles::kPlots / "my_figure.png", "my figure");
+  writeFile(dir / runfiles::kFrames / "keep.txt", "keep");
+  writeFile(dir / runfiles::kReport, "<html>mine</html>");
+  writeFile(dir / runfiles::kVideo, "my video");
+  writeFile(dir / sweep::kCasesDir / "mine" / "data.txt", "my data");
+  writeFile(dir / "notes.txt", "notes");
+}
+
+/// A two-case sweep of the short paper case, its file in `dir`.
+fs::path twoCaseSweep(const fs::path& dir, const std::string& name = "two") {
+  const fs::path file = dir / (name + ".yaml");
+  writeFile(file, "name: " + name + "\nbase: " + sourceDir() + kPaper3 +
+                      "\nset: {allocator.method: exact, simulation.duration: 0.02}\n"
+                      "axes:\n  grid:\n    controller.kp: [500, 1000]\n");
+  return file;
+}
+
+// =========================================== 1. output folders keep the user's files
+
+TEST(OutputFolders, ARunIntoAUsersFolderIsRefusedAndDeletesNothing) {
+  const fs::path dir = freshDir("userdir");
+  fillUserFolder(dir);
+  const auto before = filesUnder(dir);
+  std::string out;
+  EXPECT_EQ(runCli(shortRun(dir), out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("not empty"));
+  EXPECT_THAT(out, HasSubstr("--force"));
+  EXPECT_EQ(filesUnder(dir), before) << "the user's files must survive byte for byte";
+  EXPECT_FALSE(fs::exists(dir / runfiles::kTimeSeries)) << "nothing is simulated into a refused folder";
+  fs::remove_all(dir);
+}
+
+TEST(OutputFolders, ForceWritesBesideTheUsersFilesAndRemovesNoneOfThem) {
+  const fs::path dir = freshDir("userforce");
+  writeFile(dir / "notes.txt", "notes");
+  writeFile(dir / "data" / "mine.csv", "1,2,3");
+  const auto before = filesUnder(dir);
+  std::string out;
+  ASSERT_EQ(runCli(shortRun(dir) + " --force", out), 0) << out;
+  EXPECT_TRUE(fs::is_regular_file(dir / runfiles::kTimeSeries)) << out;
+  for (const auto& [name, bytes] : before) EXPECT_EQ(readFile(dir / name), bytes) << name << " changed";
+  // A second run into the folder, now the run's, needs no --force and still
+  // keeps the user's files.
+  ASSERT_EQ(runCli(shortRun(dir), out), 0) << out;
+  for (const auto& [name, bytes] : before) EXPECT_EQ(readFile(dir / name), bytes) << name << " changed";
+  fs::remove_all(dir);
+}
+
+TEST(OutputFolders, ForceStillRefusesToOverwriteAUsersFileOfAnOutputsName) {
+  const fs::path dir = freshDir("userclash");
+  fillUserFolder(dir);
+  const auto before = filesUnder(dir);
+  std::string out;
+  EXPECT_EQ(runCli(shortRun(dir) + " --force", out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("would be overwritten"));
+  EXPECT_EQ(filesUnder(dir), before);
+  fs::remove_all(dir);
+}
+
+TEST(OutputFolders, ANewRunRemovesOnlyWhatTheEarlierRunListed) {
+  // The earlier run rendered a report; the new one renders none, so the old
+  // report (of another run) goes; the user's notes stay.
+  const fs::path dir = freshDir("ownrerun");
+  std::string out;
+  const std::string run = "run " + sh(sourceDir() + kPaper3) + " --out " + sh(dir.string()) +
+                          " --set allocator.method=exact --set simulation.duration=0.02 --quiet";
+  ASSERT_EQ(runCli(run + " --no-video", out), 0) << out;
+  ASSERT_TRUE(fs::is_regular_file(dir / runfiles::kReport)) << out;
+  writeFile(dir / "notes.txt", "notes");
+  ASSERT_EQ(runCli(run + " --no-render", out), 0) << out;
+  EXPECT_FALSE(fs::exists(dir / runfiles::kReport)) << "the earlier run's report survived";
+  EXPECT_FALSE(fs::exists(dir / runfiles::kPlots));
+  EXPECT_EQ(readFile(dir / "notes.txt"), "notes");
+  const auto manifest = nlohmann::json::parse(readFile(dir / runfiles::kRunManifest));
+  EXPECT_EQ(manifest["kind"], "run");
+  EXPECT_THAT(manifest["files"].get<std::vector<std::string>>(), Not(::testing::Contains(runfiles::kReport)));
+  fs::remove_all(dir);
+}
+
+TEST(OutputFolders, RootHomeCurrentAndParentFoldersAreRefused) {
+  const fs::path cwd = freshDir("cwd") / "a" / "b";
+  fs::create_directories(cwd);
+  const char* home = std::getenv("HOME");
+  std::vector<std::string> refused = {"/", ".", "..", "../..", "./", ""};
+  if (home && *home) refused.push_back(home);
+  for (const std::string& where : refused) {
+    std::string out;
+    EXPECT_EQ(runCli("run " + sh(sourceDir() + kPaper3) + " --out " + sh(where) +
+                         " --set simulation.duration=0.01 --quiet --no-render",
+                     out, cwd),
+              2)
+        << "--out '" << where << "': " << out;
+    EXPECT_THAT(out, HasSubstr("must not be")) << where;
+  }
+  EXPECT_FALSE(fs::exists("/" + runfiles::kSummary)) << "a run wrote into /";
+  EXPECT_TRUE(fs::is_empty(cwd)) << "a run wrote into the current folder";
+  fs::remove_all(cwd.parent_path().parent_path());
+}
+
+TEST(OutputFolders, ASweepIntoAUsersFolderIsRefusedAndDeletesNothing) {
+  const fs::path work = freshDir("sweepuser");
+  const fs::path file = twoCaseSweep(work);
+  const fs::path dir = work / "ud";
+  fillUserFolder(dir);
+  const auto before = filesUnder(dir);
+  std::string out;
+  EXPECT_EQ(runCli("sweep " + sh(file.string()) + " --out " + sh(dir.string()) + " --quiet --no-render -j 1", out), 2)
+      << out;
+  EXPECT_THAT(out, HasSubstr("not empty"));
+  EXPECT_EQ(filesUnder(dir), before);
+  fs::remove_all(work);
+}
+
+TEST(OutputFolders, SweepAndScenarioNamesAreSingleFolderNames) {
+  const fs::path work = freshDir("names");
+  for (const std::string name : {"../evil", "..", "a/b", "."}) {
+    const fs::path file = work / "bad.yaml";
+    writeFile(file, "name: \"" + name + "\"\nbase: " + sourceDir() + kPaper3 +
+                        "\naxes:\n  grid:\n    controller.kp: [500, 1000]\n");
+    std::string out;
+    EXPECT_EQ(runCli("sweep " + sh(file.string()) + " --quiet --no-render -j 1", out, work), 2) << name << ": " << out;
+    EXPECT_THAT(out, HasSubstr("name: must not")) << name;
+    EXPECT_EQ(runCli("run " + sh(sourceDir() + kPaper3) + " --set name=" + sh(name) + " --quiet --no-render", out, work),
+              2)
+        << name << ": " << out;
+  }
+  EXPECT_FALSE(fs::exists(work.parent_path() / "evil"));
+  EXPECT_FALSE(fs::exists(work / "out")) << "nothing is written for a refused name";
+  fs::remove_all(work);
+}
+
+TEST(OutputFolders, AnEmptyOutIsRefusedNotReplacedByTheDefault) {
+  const fs::path work = freshDir("emptyout");
+  fs::create_directories(work);
+  std::string out;
+  EXPECT_EQ(runCli("run " + sh(sourceDir() + kPaper3) + " --out '' --set simulation.duration=0.01 --quiet --no-render",
+                   out, work),
+            2)
+      << out;
+  EXPECT_THAT(out, HasSubstr("--out \"\": must not be empty"));
+  EXPECT_FALSE(fs::exists(work / "out"));
+  fs::remove_all(work);
+}
+
+// ================================================ 2. one writer per folder
+
+TEST(OneWriter, ASecondRunIntoAHeldFolderIsRefusedAtOnceNamingTheHolder) {
+  const fs::path dir = freshDir("twowriters");
+  const fs::path logA = dir.string() + ".a.log";
+  // a: a long run, 3 cables; b: 4 cables into the same folder.
+  const pid_t a = spawnCli({"run", sourceDir() + kPaper3, "--out", dir.string(), "--set", "allocator.method=exact",
+                            "--set", "simulation.duration=0.4", "--no-render", "--quiet"},
+                           logA);
+  for (int i = 0; i < 3000 && !fs::exists(dir / (runfiles::kTimeSeries + ".part")); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::string out;
+  const auto start = std::chrono::steady_clock::now();
+  const int rcB = runCli("run " + sh(sourceDir() + "/scenarios/paper/four_cable_feedforward.yaml") + " --out " +
+                             sh(dir.string()) + " --set allocator.method=exact --set simulation.duration=0.02 --quiet "
+                             "--no-render",
+                         out);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int rcA = waitCli(a, 120);
+  EXPECT_EQ(rcB, 2) << out;
+  EXPECT_THAT(out, HasSubstr("in use by cddr pid " + std::to_string(a) + " on host " + sweep::hostName()));
+  // "At once": the refusal comes before b loads its plant or simulates; a
+  // generous bound for a loaded machine (a 0.02 s run takes longer).
+  EXPECT_LT(waited, 5.0);
+  EXPECT_EQ(rcA, 0) << readFile(logA);
+  // a's outputs are whole and all a's: 3 cables in the CSV and the summary.
+  const auto j = nlohmann::json::parse(readFile(dir / runfiles::kSummary));
+  EXPECT_TRUE(j["completed"].get<bool>());
+  EXPECT_EQ(j["motors"].size(), 3u);
+  const std::string header = readFile(dir / runfiles::kTimeSeries).substr(0, 4000);
+  EXPECT_THAT(header, HasSubstr("t3_N"));
+  EXPECT_THAT(header, Not(HasSubstr("t4_N")));
+  EXPECT_NEAR(j["duration_s"].get<double>(), 0.4, 1e-9);
+  fs::remove_all(dir);
+  fs::remove(logA);
+}
+
+TEST(OneWriter, ASecondSweepIntoAHeldFolderIsRefused) {
+  const fs::path work = freshDir("twosweeps");
+  const fs::path file = twoCaseSweep(work);
+  const fs::path dir = work / "same";
+  const fs::path log = work / "a.log";
+  const pid_t a = spawnCli({"sweep", file.string(), "--out", dir.string(), "--quiet", "--no-render", "-j", "1"}, log);
+  for (int i = 0; i < 3000 && !fs::exists(dir / sweep::kPlanFile); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::string out;
+  const int rcB = runCli("sweep " + sh(file.string()) + " --out " + sh(dir.string()) + " --quiet --no-render -j 1", out);
+  const int rcA = waitCli(a, 300);
+  EXPECT_EQ(rcB, 2) << out;
+  EXPECT_THAT(out, HasSubstr("in use by cddr pid " + std::to_string(a)));
+  EXPECT_EQ(rcA, 0) << readFile(log);
+  EXPECT_EQ(csvRows(dir / sweep::kSweepCsv), 2);
+  fs::remove_all(work);
+}
+
+
+// ================================================== 3. honest completion
+
+TEST(HonestCompletion, GridsBeyondTheBoundsAreRefusedAtLoadWithTheFigure) {
+  struct Case {
+    std::string sets, expected;
+  };
+  const std::vector<Case> cases = {
+      {"--set simulation.duration=1e20 --set output.sample_hz=1", "simulation.duration: must be in (0, 1e7]"},
+      {"--set simulation.duration=1e300", "simulation.duration: must be in (0, 1e7]"},
+      {"--set output.sample_hz=4e20", "output.sample_hz: must be in (0, 1e6]"},
+      // 1e9 rows: above the 1e8-row cap.
+      {"--set simulation.duration=1e5 --set output.sample_hz=1e4", "gives 1e+09 rows of timeseries.csv"},
+      // 9e7 rows of the 3-cable layout: about 5e10 bytes, above 2e10.
+      {"--set simulation.duration=1e4 --set output.sample_hz=9000", "GB (9e+07 rows of"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = freshDir("grid");
+    std::string out;
+    EXPECT_EQ(runCli("run " + sh(sourceDir() + kPaper3) + " --out " + sh(dir.string()) + " " + c.sets +
+                         " --quiet --no-render",
+                     out),
+              2)
+        << c.sets << ": " << out;
+    EXPECT_THAT(out, HasSubstr(c.expected)) << c.sets;
+    // No 300-digit figure: every line of the message is short.
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) EXPECT_LT(line.size(), 400u) << line;
+    EXPECT_FALSE(fs::exists(dir / runfiles::kSummary)) << c.sets << ": a refused run wrote a summary";
+    fs::remove_all(dir);
+  }
+}
+
+TEST(HonestCompletion, CompletedMeansThePlantReachedTheDuration) {
+  const fs::path dir = freshDir("completed");
+  std::string out;
+  ASSERT_EQ(runCli(shortRun(dir, 0.05) + " --set output.sample_hz=30", out), 0) << out;
+  const auto j = nlohmann::json::parse(readFile(dir / runfiles::kSummary));
+  EXPECT_TRUE(j["completed"].get<bool>());
+  // The grid k / 30 Hz stops at 1/30 s; the last row is at the duration.
+  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), 0.05);
+  EXPECT_EQ(csvRows(dir / runfiles::kTimeSeries), 3);  // t = 0, 1/30, 0.05
+  fs::remove_all(dir);
+}
+
+// ============================================ 4. --resume sees an edited base
+
+TEST(Resume, AnEditedBaseOrSweepFileIsRefusedNamingTheFile) {
+  const fs::path work = freshDir("resume");
+  const fs::path base = work / "base.yaml";
+  writeFile(base, readFile(sourceDir() + kPaper3));
+  const fs::path file = work / "sw.yaml";
+  writeFile(file, "name: sw\nbase: base.yaml\nset: {allocator.method: exact, simulation.duration: 0.02}\n"
+                  "axes:\n  grid:\n    controller.kp: [500, 1000]\n");
+  const fs::path dir = work / "out";
+  const std::string sweep = "sweep " + sh(file.string()) + " --out " + sh(dir.string()) + " --quiet --no-render -j 1";
+  std::string out;
+  ASSERT_EQ(runCli(sweep, out), 0) << out;
+  ASSERT_EQ(runCli(sweep + " --resume", out), 0) << "an unchanged sweep resumes: " << out;
+  // The base edited: the kept cases were run with the old one.
+  writeFile(base, readFile(base) + "# edited\n");
+  EXPECT_EQ(runCli(sweep + " --resume", out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("`" + fs::absolute(base).lexically_normal().string() + "` changed"));
+  writeFile(base, readFile(sourceDir() + kPaper3));
+  ASSERT_EQ(runCli(sweep + " --resume", out), 0) << "the base put back: " << out;
+  writeFile(file, readFile(file) + "# edited\n");
+  EXPECT_EQ(runCli(sweep + " --resume", out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("sw.yaml` changed"));
+  fs::remove_all(work);
+}
+
+// ================================================= 5. signals act at once
+
+/// The bound the program keeps: a stop signal ends the run within 0.2 s in
+/// every phase. Asserted with a factor of 10 for a loaded test machine (the
+/// bound itself is not a CI timing).
+constexpr double kSignalBound_s = 0.2;
+constexpr double kSignalSlack = 10;
+
+struct Stopped {
+  int rc = -1;
+  double after_s = 0;  ///< from the signal to the exit
+  std::string log;
+  fs::path dir;
+};
+
+/// Starts `run ARGS --out DIR`, waits until `ready(dir)` (or `delay_s`),
+/// sends `sig` and measures the time to the exit.
+Stopped stopRun(const std::string& name, std::vector<std::string> args, int sig,
+                const std::function<bool(const fs::path&)>& ready) {
+  Stopped r;
+  r.dir = freshDir(name);
+  const fs::path log = r.dir.string() + ".log";
+  args.insert(args.begin(), {"run", sourceDir() + kPaper3, "--out", r.dir.string(), "--no-render", "--quiet"});
+  const pid_t pid = spawnCli(args, log);
+  for (int i = 0; i < 6000 && !ready(r.dir); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto start = std::chrono::steady_clock::now();
+  ::kill(pid, sig);
+  r.rc = waitCli(pid, 60);
+  r.after_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.log = readFile(log);
+  fs::remove(log);
+  return r;
+}
+
+/// The folder has been claimed (the run is past loading).
+bool claimed(const fs::path& dir) { return fs::exists(dir / runfiles::kRunManifest); }
+/// The run is integrating: the row at t = 0 is written.
+bool integrating(const fs::path& dir) { return csvRows(dir / (runfiles::kTimeSeries + ".part")) >= 1; }
+
+void expectInterrupted(const Stopped& r, const char* signal) {
+  EXPECT_EQ(r.rc, 1) << r.log;
+  EXPECT_LT(r.after_s, kSignalBound_s * kSignalSlack) << "the run took that long to answer " << signal;
+  EXPECT_THAT(r.log, HasSubstr(std::string("interrupted by ") + signal));
+  const auto j = nlohmann::json::parse(readFile(r.dir / runfiles::kSummary));
+  EXPECT_FALSE(j["completed"].get<bool>());
+  EXPECT_EQ(j["failure_kind"], "interrupted");
+  // The summary is complete: every number of the contract is there.
+  for (const auto& n : runfiles::summaryNumbers()) EXPECT_TRUE(j.contains(n.key)) << n.key;
+  EXPECT_GE(csvRows(r.dir / runfiles::kTimeSeries), 1);
+  for (const auto& e : fs::directory_iterator(r.dir)) EXPECT_NE(e.path().extension(), ".part") << e.path();
+}
+
+TEST(Signals, SigintWhileLoadingEndsAtOnceWritingNothing) {
+  // 1e5 s: the loader samples the reference every 1 ms over it (1e8
+  // samples, tens of seconds).
+  const fs::path dir = freshDir("sig_load");
+  const fs::path log = dir.string() + ".log";
+  const pid_t pid = spawnCli({"run", sourceDir() + kPaper3, "--out", dir.string(), "--set", "simulation.duration=1e5",
+                              "--set", "output.sample_hz=1", "--no-render", "--quiet"},
+                             log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto start = std::chrono::steady_clock::now();
+  ::kill(pid, SIGINT);
+  const int rc = waitCli(pid, 60);
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string out = readFile(log);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_LT(after, kSignalBound_s * kSignalSlack);
+  EXPECT_THAT(out, HasSubstr("interrupted by SIGINT while loading"));
+  EXPECT_FALSE(fs::exists(dir)) << "a run interrupted while loading claimed no folder";
+  fs::remove(log);
+}
+
+TEST(Signals, SigintDuringThePreflightEndsTheRunAtOnce) {
+  // 1e4 s at 1 ms: 1e7 pre-flight samples, seconds of work after a 1.5 s load.
+  const auto r = stopRun("sig_pre", {"--set", "simulation.duration=1e4", "--set", "output.sample_hz=1", "--set",
+                                     "allocator.method=exact"},
+                         SIGINT, [](const fs::path& d) {
+                           if (!claimed(d)) return false;
+                           std::this_thread::sleep_for(std::chrono::milliseconds(300));
+                           return true;
+                         });
+  expectInterrupted(r, "SIGINT");
+  const auto j = nlohmann::json::parse(readFile(r.dir / runfiles::kSummary));
+  EXPECT_EQ(j["preflight"], "interrupted");
+  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), 0.0);
+  fs::remove_all(r.dir);
+}
+
+void expectStopBetweenSamples(int sig, const char* name) {
+  // The reduced plant with Ipopt's tensions (~400x real time), one row per
+  // 100 s: the signal comes between rows, seconds before the end.
+  const auto r = stopRun(std::string("sig_int_") + name,
+                         {"--set", "simulation.model=reduced", "--set", "simulation.duration=5000", "--set",
+                          "output.sample_hz=0.01"},
+                         sig, [](const fs::path& d) {
+                           if (!integrating(d)) return false;
+                           std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                           return true;
+                         });
+  expectInterrupted(r, name);
+  // The last row is the last step reached, off the grid; the summary's
+  // times are that row's.
+  const auto j = nlohmann::json::parse(readFile(r.dir / runfiles::kSummary));
+  std::ifstream csv(r.dir / runfiles::kTimeSeries);
+  std::string line, last;
+  while (std::getline(csv, line)) last = line;
+  const double tLast = std::stod(last.substr(0, last.find(',')));
+  EXPECT_GT(tLast, 0.0);
+  EXPECT_LT(tLast, 5000.0);
+  // Off the grid k x 100 s: the run stopped between two samples, at a step
+  // (to within round-off of the time, 1e-6 s).
+  const double offGrid = std::fmod(tLast, 100.0);
+  EXPECT_TRUE(offGrid > 1e-6 && offGrid < 100.0 - 1e-6) << "the last row t = " << tLast << " s is a grid point";
+  EXPECT_NEAR(j["duration_s"].get<double>(), tLast, 1e-9 * std::max(1.0, tLast));
+  EXPECT_NEAR(j["failure_time_s"].get<double>(), tLast, 1e-9 * std::max(1.0, tLast));
+  fs::remove_all(r.dir);
+}
+
+TEST(Signals, SigintBetweenOutputSamplesEndsTheRunAtTheLastStep) { expectStopBetweenSamples(SIGINT, "SIGINT"); }
+TEST(Signals, SigtermBetweenOutputSamplesEndsTheRunAtTheLastStep) { expectStopBetweenSamples(SIGTERM, "SIGTERM"); }
+TEST(Signals, SighupEndsTheRunLikeSigintAndLeavesNoPartFiles) { expectStopBetweenSamples(SIGHUP, "SIGHUP"); }
+
+TEST(Signals, AStepBoundTurnsAStuckIntegrationIntoAFailureWithItsReason) {
+  // The reduced plant with at most 3 steps between two samples 0.5 s apart:
+  // the circle needs more, so the run fails there and says why.
+  auto m = scenario::load(sourceDir() + kPaper3, {"simulation.model=reduced", "allocator.method=exact",
+                                                  "simulation.duration=1", "output.sample_hz=2"});
+  SimulationOptions opt = m.scenario.simulation;
+  opt.max_steps_per_interval = 3;
+  const SimulationResult r = m.makePlant()->simulate(opt);
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.failure_kind, "integrator");
+  EXPECT_THAT(r.failure, HasSubstr("more than 3 integrator steps between t = 0"));
+  // With the default bound the same run completes.
+  opt.max_steps_per_interval = SimulationOptions{}.max_steps_per_interval;
+  EXPECT_TRUE(m.makePlant()->simulate(opt).completed);
+}
+
+// ======================================= 6. the figures of a failed run
+
+TEST(FailedRunFigures, TimesAreThoseOfTheRowsWrittenAndTheMessageSaysTheLastRow) {
+  // A run stopped by its caller between samples: the plant's events (none
+  // here) and the rows agree; slack and outside times are never negative and
+  // "outputs up to" is the CSV's last time.
+  const fs::path dir = freshDir("failfig");
+  std::string out;
+  // K_P = 1e9 at 1 kHz on the reduced plant: non-finite or stopped early.
+  const int rc = runCli("run " + sh(sourceDir() + kPaper3) + " --out " + sh(dir.string()) +
+                            " --set controller.kp=1e9 --set controller.rate_hz=1000 --set output.sample_hz=200"
+                            " --set allocator.method=exact --set simulation.duration=0.2 --quiet --no-render",
+                        out);
+  ASSERT_EQ(rc, 1) << out;
+  const auto j = nlohmann::json::parse(readFile(dir / runfiles::kSummary));
+  EXPECT_GE(j["slack_time_s"].get<double>(), 0.0);
+  EXPECT_GE(j["outside_time_s"].get<double>(), 0.0);
+  EXPECT_GE(j["duration_s"].get<double>(), 0.0);
+  std::ifstream csv(dir / runfiles::kTimeSeries);
+  std::string line, last;
+  while (std::getline(csv, line)) last = line;
+  const double tLast = std::stod(last.substr(0, last.find(',')));
+  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), tLast);
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "outputs up to t = %.6g s", tLast);
+  EXPECT_THAT(out, HasSubstr(expected));
+  // Slack time summed over the cables cannot exceed cables x the rows' span.
+  EXPECT_LE(j["slack_time_s"].get<double>(), 3 * tLast + 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST(FailedRunFigures, SlackEventsAfterTheLastRowDoNotCount) {
+  // A plant's events past the last row (it failed between samples) are
+  // outside the rows written: slack time stops at the last row, >= 0.
+  auto m = scenario::load(sourceDir() + kPaper3, {"simulation.model=reduced", "allocator.method=exact"});
+  SimulationResult r;
+  PlantSample row;
+  row.tension_N = VecN::Constant(3, 1.0);
+  row.control.tension_cmd_N = row.tension_N;
+  row.control.tau_Nm = row.tension_N;
+  row.betad_radps = VecN::Zero(3);
+  row.slack.assign(3, 0);
+  r.samples.push_back(row);  // t = 0 only
+  r.events.push_back({0.0031, 0, CableEventKind::Slack, 0});
+  r.events.push_back({0.0062, 0, CableEventKind::Taut, 0});
+  const runner::Summary s = runner::summarize(m, r, 0.1);
+  EXPECT_EQ(s.slack_time_s, 0.0) << "slack after the last row counted";
+  EXPECT_EQ(s.slack_events, 0);
+}
+
+// ============================================ 7. input words are not changed
+
+TEST(GcodeWords, AWordWithAFractionIsAnErrorNamingTheLine) {
+  for (const std::string word : {"G90.1", "G2.9", "G0.6", "G20.5", "M2.5"}) {
+    const std::string program = "G21 G90\nG1 X0 Y0 F600\n" + word + "\nG1 X10 Y0\n";
+    try {
+      scenario::parseGcode(program, "p.gcode", Vec2::Zero());
+      ADD_FAILURE() << word << " was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_THAT(e.what(), HasSubstr("p.gcode:3: unsupported word " + word)) << word;
+    }
+  }
+  // A whole number written with a fraction of zero is the same command.
+  EXPECT_NO_THROW(scenario::parseGcode("G21 G90.0\nG1.0 X10 Y0 F600\n", "p.gcode", Vec2::Zero()));
+}
+
+}  // namespace
+}  // namespace cddr
