@@ -16,6 +16,8 @@
 //  13. a pre-flight that sees fast features
 //  14. small ones
 #include "path_files.hpp"
+#include "scenario.hpp"
+#include "sweep_file.hpp"
 #include "run.hpp"
 #include "run_files.hpp"
 #include "sweep_table.hpp"
@@ -28,6 +30,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -35,7 +38,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -441,7 +446,8 @@ Stopped stopRun(const std::string& name, std::vector<std::string> args, int sig,
   Stopped r;
   r.dir = freshDir(name);
   const fs::path log = r.dir.string() + ".log";
-  args.insert(args.begin(), {"run", sourceDir() + kPaper3, "--out", r.dir.string(), "--no-render", "--quiet"});
+  args.insert(args.begin(), {"run", sourceDir() + kPaper3, "--out", r.dir.string(), "--no-render",
+                             "--progress-every", "0"});
   const pid_t pid = spawnCli(args, log);
   for (int i = 0; i < 6000 && !ready(r.dir); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const auto start = std::chrono::steady_clock::now();
@@ -455,8 +461,10 @@ Stopped stopRun(const std::string& name, std::vector<std::string> args, int sig,
 
 /// The folder has been claimed (the run is past loading).
 bool claimed(const fs::path& dir) { return fs::exists(dir / runfiles::kRunManifest); }
-/// The run is integrating: the row at t = 0 is written.
-bool integrating(const fs::path& dir) { return csvRows(dir / (runfiles::kTimeSeries + ".part")) >= 1; }
+/// The run is integrating: its progress line (its log, DIR.log) shows the row at t = 0.
+bool integrating(const fs::path& dir) {
+  return readFile(dir.string() + ".log").find("cddr: three_cable_feedforward: t = ") != std::string::npos;
+}
 
 void expectInterrupted(const Stopped& r, const char* signal) {
   EXPECT_EQ(r.rc, 1) << r.log;
@@ -622,6 +630,387 @@ TEST(GcodeWords, AWordWithAFractionIsAnErrorNamingTheLine) {
   }
   // A whole number written with a fraction of zero is the same command.
   EXPECT_NO_THROW(scenario::parseGcode("G21 G90.0\nG1.0 X10 Y0 F600\n", "p.gcode", Vec2::Zero()));
+}
+
+// =============================================== 8. checks that cannot be bypassed
+
+/// `check` of the paper case with `sets`; its exit status and output.
+int check(const std::string& sets, std::string& out, const std::string& file = "") {
+  return runCli("check " + sh(file.empty() ? sourceDir() + kPaper3 : file) + " " + sets, out);
+}
+
+TEST(Bypass, AConstantSpeedCircleAfterAHoldFailsTheVelocityJoin) {
+  // The circle reports v = 0 exactly at its t = 0 and 0.628 m/s just after;
+  // the join is judged on both sides, not on that one value.
+  const fs::path work = freshDir("seqjoin");
+  const fs::path file = work / "seq.yaml";
+  writeFile(file, "name: seq\ntrajectory:\n  type: sequence\n  segments:\n"
+                  "    - {type: hold, center: [0.2, 0], duration: 0.5}\n"
+                  "    - {type: circle, center: [0, 0], radius: 0.2, period: 2.0, profile: constant}\n"
+                  "allocator: {method: exact}\nsimulation: {model: reduced, duration: 2}\n");
+  std::string out;
+  EXPECT_EQ(check("", out, file.string()), 2) << out;
+  EXPECT_THAT(out, HasSubstr("seq.yaml:4: trajectory.segments: sequence: join 1 (piece 1 -> piece 2)"));
+  EXPECT_THAT(out, HasSubstr("0.628319 m/s apart"));
+  // The same circle from rest (bang_bang) joins the hold.
+  writeFile(file, readFile(file).replace(readFile(file).find("constant"), 8, "bang_bang"));
+  EXPECT_EQ(check("", out, file.string()), 0) << out;
+  fs::remove_all(work);
+}
+
+TEST(Bypass, TimesStepsAndLimitsThatWouldMakeTheReferenceInfiniteAreRefused) {
+  const std::string wp = "--set trajectory.type=waypoints --set 'trajectory.points=[[0,0],[0.1,0]]' ";
+  const std::string lines = "--set trajectory.type=lines --set 'trajectory.points=[[0,0],[0.1,0]]' ";
+  struct Case {
+    std::string sets, expected;
+  };
+  const std::vector<Case> cases = {
+      {wp + "--set 'trajectory.times=[0, 1e300]'", "the times must be at most 1e+07 s"},
+      {wp + "--set 'trajectory.times=[0, 1e-300]'", "at least 1e-06 s apart"},
+      {lines + "--set trajectory.max_speed=1e300", "trajectory.max_speed: must be in (0, 1e3]"},
+      {lines + "--set trajectory.max_acceleration=1e300", "trajectory.max_acceleration: must be in (0, 1e6]"},
+      {lines + "--set trajectory.speed_profile=s_curve --set trajectory.max_jerk=1e300",
+       "trajectory.max_jerk: must be in (0, 1e9]"},
+      {"--set 'robot.anchors=[[1e300,0],[0,1e300],[-1e300,-1e300]]'", "has a coordinate beyond 1000 m"},
+  };
+  for (const Case& c : cases) {
+    std::string out;
+    EXPECT_EQ(check(c.sets, out), 2) << c.sets << ": " << out;
+    EXPECT_THAT(out, HasSubstr(c.expected)) << c.sets;
+    EXPECT_THAT(out, Not(HasSubstr("coincides"))) << c.sets;
+  }
+}
+
+TEST(Bypass, APathCsvStepOf1e300IsRefusedNamingTheRow) {
+  EXPECT_THAT([] { scenario::parsePathCsv("t,x,y\n0,0,0\n1e-300,0.1,0\n", "p.csv"); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("p.csv:3: time 1e-300 s is 1e-300 s after")));
+  EXPECT_THAT([] { scenario::parsePathCsv("t,x,y\n0,0,0\n1e300,0.1,0\n", "p.csv"); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("p.csv:3: time 1e+300 s is beyond")));
+  EXPECT_THAT([] { scenario::parsePathCsv("t,x,y\n0,0,0\n1,1e300,0\n", "p.csv"); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("p.csv:3: point (1e+300, 0) has a coordinate")));
+}
+
+// ================================================= 9. rules the loader owns
+
+TEST(LoaderRules, TheFrameOriginRuleComesFromTheLoaderWithTheKeyAndIsDocumented) {
+  std::string out;
+  EXPECT_EQ(check("--set 'robot.anchors=[[0.1,0.1],[1,0.1],[1,1]]' --set 'trajectory.center=[0.7,0.4]' "
+                  "--set trajectory.radius=0.05",
+                  out),
+            2)
+      << out;
+  EXPECT_THAT(out, HasSubstr("robot.anchors: the origin of frame {0}"));
+  EXPECT_THAT(readFile(sourceDir() + "/scenarios/README.md"), HasSubstr("The frame's origin lies inside the polygon"));
+}
+
+TEST(LoaderRules, SweepDryRunRunsTheChecksOfTheBuiltModel) {
+  // A sequence with a gap passes every single key; only the built model
+  // sees it. --dry-run must not call such a sweep valid.
+  const fs::path work = freshDir("dryrun");
+  writeFile(work / "gap.yaml", "name: gap\ntrajectory:\n  type: sequence\n  segments:\n"
+                               "    - {type: hold, center: [0.1, 0], duration: 0.5}\n"
+                               "    - {type: hold, center: [0.0, 0], duration: 0.5}\n"
+                               "allocator: {method: exact}\nsimulation: {model: reduced, duration: 1}\n");
+  writeFile(work / "sw.yaml", "name: sw\nbase: gap.yaml\naxes:\n  grid:\n    controller.kp: [500, 1000]\n");
+  std::string out;
+  EXPECT_EQ(runCli("sweep " + sh((work / "sw.yaml").string()) + " --dry-run", out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("2 of 2 cases are rejected"));
+  EXPECT_THAT(out, HasSubstr("gap.yaml:4: trajectory.segments: sequence: join 1"));
+  EXPECT_THAT(out, Not(HasSubstr("validates")));
+  fs::remove_all(work);
+}
+
+// ============================================== 10. messages keep their format
+
+/// Whether `s` is well-formed UTF-8 with no control character but the
+/// newline that separates a message's errors (an implementation of its own,
+/// not the loader's).
+bool cleanMessage(const std::string& s, std::string& why) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == '\n') {
+      ++i;
+      continue;
+    }
+    if (c < 0x20 || c == 0x7f) {
+      why = "control byte " + std::to_string(c) + " at " + std::to_string(i);
+      return false;
+    }
+    int n = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    if (n < 0 || (n == 1 && c < 0xc2) || i + n >= s.size() + (n == 0 ? 1 : 0)) {
+      why = "bad UTF-8 lead byte " + std::to_string(c) + " at " + std::to_string(i);
+      return false;
+    }
+    unsigned cp = n == 0 ? c : c & (0x3f >> n);
+    for (int k = 1; k <= n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d >> 6) != 0x2) {
+        why = "bad UTF-8 continuation at " + std::to_string(i + k);
+        return false;
+      }
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) || (cp >= 0xd800 && cp <= 0xdfff)) {
+      why = "overlong or invalid code point at " + std::to_string(i);
+      return false;
+    }
+    if (cp >= 0x80 && cp < 0xa0) {
+      why = "C1 control at " + std::to_string(i);
+      return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
+TEST(Messages, EveryMessageOfTheFuzzedInputsIsUtf8WithoutControlCharacters) {
+  // Valid inputs of each message path, with random bytes put in (NUL,
+  // escapes, bytes that are not UTF-8, half sequences among them); every
+  // message any of them gives must be printable. Seeded: reproducible.
+  const std::vector<std::pair<std::string, std::function<void(const std::string&)>>> paths = {
+      {"t,x,y\n0,0,0\n1,0.1,0\n2,0.1,0.1\n", [](const std::string& t) { scenario::parsePathCsv(t, "p\x1b.csv"); }},
+      {"G21 G90\nG1 X0 Y0 F600\nG2 X10 Y0 I5 J0\nM2\n",
+       [](const std::string& t) { scenario::parseGcode(t, "p.gcode", Vec2::Zero()); }},
+      {readFile(sourceDir() + kPaper3), [](const std::string& t) { scenario::parse(t, "s.yaml"); }},
+      {"name: sw\nbase: " + sourceDir() + kPaper3 + "\naxes:\n  grid:\n    controller.kp: [500, 1000]\n",
+       [](const std::string& t) { sweep::parseSweepFile(t, "sw.yaml"); }},
+  };
+  const std::string nasty[] = {std::string(1, '\0'), "\x1b[31m", "\xff", "\xc3", "\xe2\x82", "\x7f", "\xc2\x85",
+                               "\r", "\t", "\xed\xa0\x80", "\xc0\xaf", "\"", "é"};
+  std::mt19937 rng(26);
+  int messages = 0;
+  for (const auto& [valid, parse] : paths) {
+    for (int trial = 0; trial < 300; ++trial) {
+      std::string text = valid;
+      const int edits = 1 + static_cast<int>(rng() % 3);
+      for (int e = 0; e < edits; ++e) {
+        const std::size_t at = rng() % (text.size() + 1);
+        if (rng() % 2) text.insert(at, nasty[rng() % std::size(nasty)]);
+        else if (at < text.size()) text[at] = static_cast<char>(rng() % 256);
+      }
+      try {
+        parse(text);
+      } catch (const std::exception& e) {
+        ++messages;
+        std::string why;
+        EXPECT_TRUE(cleanMessage(e.what(), why)) << why << " in: " << ::testing::PrintToString(std::string(e.what()));
+      }
+    }
+  }
+  EXPECT_GT(messages, 500) << "the fuzzing reached few messages";
+}
+
+TEST(Messages, BytesOfAPathFileAreEscapedAndANulDoesNotCutTheMessage) {
+  try {
+    scenario::parsePathCsv(std::string("t,x,y\n0,0,0\n1,\x1b[31m\xff\0zz,0\n", 24), "p.csv");
+    FAIL() << "accepted";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_THAT(m, HasSubstr("\\x1b[31m\\xff\\x00zz")) << m;
+  }
+}
+
+TEST(Messages, BuildTimeRulesNameTheKeyCountFromOneAndAFolderIsNamedAsOne) {
+  std::string out;
+  // A blend radius that does not fit: the key, the point counted from 1.
+  EXPECT_EQ(check("--set trajectory.type=lines --set 'trajectory.points=[[0,0],[0.1,0],[0.1,0.1]]' "
+                  "--set trajectory.blend_radius=0.5",
+                  out),
+            2);
+  EXPECT_THAT(out, HasSubstr("trajectory.blend_radius: does not fit the corner at trajectory.points[2]"));
+  EXPECT_THAT(out, Not(HasSubstr("points_m")));
+  EXPECT_THAT(out, Not(HasSubstr("blend_radius_m")));
+  // Repeated waypoints without times.
+  EXPECT_EQ(check("--set trajectory.type=waypoints --set 'trajectory.points=[[0,0],[0,0],[0.1,0]]'", out), 2);
+  EXPECT_THAT(out, HasSubstr("trajectory.points[2] [0, 0] repeats the point before it"));
+  EXPECT_THAT(out, Not(HasSubstr("points_m")));
+  // A folder as the path file.
+  const fs::path dir = freshDir("pathdir");
+  fs::create_directories(dir);
+  EXPECT_EQ(check("--set trajectory.type=file --set trajectory.file=" + sh(dir.string()), out), 2);
+  EXPECT_THAT(out, HasSubstr("it is a folder, not a file"));
+  EXPECT_THAT(out, Not(HasSubstr("0 rows")));
+  fs::remove_all(dir);
+}
+
+TEST(Messages, AJoinMessageSaysHowFarApartTwoPointsThatPrintEqualAre) {
+  const fs::path work = freshDir("join");
+  const fs::path file = work / "seq.yaml";
+  writeFile(file, "name: seq\ntrajectory:\n  type: sequence\n  segments:\n"
+                  "    - {type: hold, center: [0.1, 0], duration: 0.5}\n"
+                  "    - {type: hold, center: [0.1000001, 0], duration: 0.5}\n"
+                  "allocator: {method: exact}\nsimulation: {model: reduced, duration: 1}\n");
+  std::string out;
+  EXPECT_EQ(check("", out, file.string()), 2) << out;
+  // Both points print as (0.1, 0); the distance tells them apart.
+  EXPECT_THAT(out, HasSubstr("1e-07 m apart (to 1e-9 m)"));
+  fs::remove_all(work);
+}
+
+// ============================================ 11. failures carry their name
+
+TEST(FailureNames, AFileSizeLimitIsAnOutputFailureAndTheCsvEndsOnAWholeRow) {
+  const fs::path dir = freshDir("fsize");
+  std::string out;
+  // 64 KiB per file (ulimit -f counts 1024-byte blocks): the CSV of a 2 s
+  // run at 1 kHz (~1 MB) cannot be written; summary.json (~3 KB) can.
+  const std::string cmd = "ulimit -f 64; " + std::string(CDDR_BINARY) + " " + shortRun(dir, 2.0);
+  FILE* pipe = ::popen(("sh -c " + sh(cmd) + " 2>&1").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buf[4096];
+  while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed (SIGXFSZ?): " << out;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  const auto j = nlohmann::json::parse(readFile(dir / runfiles::kSummary));
+  EXPECT_FALSE(j["completed"].get<bool>());
+  EXPECT_EQ(j["failure_kind"], "output") << j["failure"];
+  EXPECT_THAT(j["failure"].get<std::string>(), HasSubstr("timeseries.csv"));
+  const std::string csv = readFile(dir / runfiles::kTimeSeries);
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n') << "the CSV ends mid-row";
+  EXPECT_LE(csv.size(), 64u * 1024u);
+  // Every row has the header's number of fields.
+  std::istringstream lines(csv);
+  std::string line, last;
+  std::getline(lines, line);
+  const auto fields = std::count(line.begin(), line.end(), ',');
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << "row " << rows + 1 << " is cut";
+    last = line;
+    ++rows;
+  }
+  ASSERT_GT(rows, 0);
+  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), std::stod(last.substr(0, last.find(','))))
+      << "the summary's time is not the CSV's last row";
+  fs::remove_all(dir);
+}
+
+// ================================================== 12. bounded reads
+
+TEST(BoundedReads, DevZeroAsAScenarioOrAPathFileIsRefusedAtTheCap) {
+  std::string out;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(runCli("check /dev/zero", out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("/dev/zero: cannot read the scenario file: it is larger than 8 MiB"));
+  EXPECT_EQ(check("--set trajectory.type=file --set trajectory.file=/dev/zero", out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("it is larger than 256 MiB"));
+  EXPECT_THAT(out, HasSubstr("CDDR_MAX_PATH_FILE_BYTES"));
+  // The cap is configurable: a 1 KiB cap refuses the paper's own file.
+  EXPECT_EQ(runCli("check " + sh(sourceDir() + kPaper3), out), 0) << out;
+  EXPECT_EQ(runCli("check " + sh(sourceDir() + kPaper3) + " 2>&1; CDDR_MAX_SCENARIO_BYTES=100 " + CDDR_BINARY +
+                       " check " + sh(sourceDir() + kPaper3),
+                   out),
+            2)
+      << out;
+  EXPECT_THAT(out, HasSubstr("larger than"));
+  (void)start;
+}
+
+// ======================================= 13. a pre-flight that sees fast features
+
+TEST(Preflight, ALissajousFigureIsSampledAtItsOwnFrequencyNotOnItsZeroCrossings) {
+  // At [1000, 500] Hz every 1 ms sample is a zero crossing of both axes
+  // (sin(2 pi 1000 k / 1000) = 0): X_R = center at every sample, and the
+  // pre-flight passed a reference that needs 2e6 m/s^2 (1 kg: far beyond a
+  // 50 N tension ceiling) between them. At 999 Hz it fails
+  // on most samples; at its own rate (40 per period of 1000 Hz) so must
+  // the 1000 Hz figure.
+  const std::vector<std::string> sets = {"trajectory.type=lissajous", "trajectory.frequency=[1000, 500]",
+                                         "trajectory.amplitude=[0.05, 0.05]", "trajectory.ramp=0",
+                                         "simulation.duration=0.5", "allocator.method=exact",
+                                         "allocator.max_tension=50"};
+  const auto m = scenario::load(sourceDir() + kPaper3, sets);
+  std::string coverage;
+  const double step = runner::preflightStep(m.scenario, &coverage);
+  EXPECT_DOUBLE_EQ(step, 1.0 / (40 * 1000.0));
+  EXPECT_EQ(coverage, "");
+  const PreflightReport r = runner::preflightScenario(m);
+  EXPECT_FALSE(r.ok()) << "the 1000 Hz figure passed the pre-flight";
+  EXPECT_GT(r.failedFraction(), 0.5);
+  // The same check every 1 ms sees nothing: what the step fixes.
+  EXPECT_TRUE(preflight(*m.controller, 0.5, 1e-3).ok());
+}
+
+TEST(Preflight, LinesAndGcodeSayTheirSamplingMayMissFasterFeatures) {
+  const auto m = scenario::load(sourceDir() + kPaper3, {"trajectory.type=lines",
+                                                        "trajectory.points=[[0, 0], [0.1, 0]]"});
+  std::string coverage;
+  EXPECT_DOUBLE_EQ(runner::preflightStep(m.scenario, &coverage), 1e-3);
+  EXPECT_THAT(coverage, HasSubstr("sampled every 1 ms"));
+  EXPECT_THAT(coverage, HasSubstr("may be missed"));
+  std::string out;
+  EXPECT_EQ(runCli("check " + sh(sourceDir() + kPaper3) +
+                       " --set trajectory.type=lines --set 'trajectory.points=[[0, 0], [0.1, 0]]'",
+                   out),
+            0)
+      << out;
+  EXPECT_THAT(out, HasSubstr("note: pre-flight sampled every 1 ms"));
+}
+
+// ======================================================== 14. small ones
+
+TEST(SmallOnes, ATinyThetaStepIsRefusedBeforeTheSearch) {
+  std::string out;
+  EXPECT_EQ(runCli("workspace " + sh(sourceDir() + "/scenarios/platform/rectangle_crossed.yaml") +
+                       " --theta-step 1e-9 --out " + sh(freshDir("ws").string()),
+                   out),
+            2)
+      << out;
+  EXPECT_THAT(out, HasSubstr("--theta-step = 1e-09 deg must be finite and in [0.01, 90]"));
+}
+
+TEST(SmallOnes, ANegativeIndexIsRefusedWithAShortMessage) {
+  std::string out;
+  EXPECT_EQ(runCli("sweep run-case /tmp --index -1", out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("--index: -1 must be >= 0"));
+  EXPECT_LT(out.size(), 200u) << out;
+  EXPECT_EQ(runCli("run x.yaml --progress-every -1", out), 2) << out;
+  EXPECT_LT(out.size(), 200u) << out;
+}
+
+TEST(SmallOnes, SamplesZeroIsOneErrorNotAlsoAMissingKey) {
+  const std::string text = "name: r\nbase: " + sourceDir() + kPaper3 +
+                           "\naxes:\n  random:\n    samples: 0\n    seed: 1\n    controller.kp: {uniform: [500, 1000]}\n";
+  try {
+    sweep::parseSweepFile(text, "r.yaml");
+    FAIL() << "accepted";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("samples"));
+    EXPECT_THAT(e.what(), Not(HasSubstr("missing `samples`")));
+  }
+}
+
+TEST(SmallOnes, AnEmptySweepOutIsRefused) {
+  const fs::path work = freshDir("sweepemptyout");
+  const fs::path file = twoCaseSweep(work);
+  std::string out;
+  EXPECT_EQ(runCli("sweep " + sh(file.string()) + " --out '' --quiet --no-render", out, work), 2) << out;
+  EXPECT_THAT(out, HasSubstr("--out \"\": must not be empty"));
+  EXPECT_FALSE(fs::exists(work / "out"));
+  fs::remove_all(work);
+}
+
+TEST(SmallOnes, ATimedOutCaseKeepsNoPartFile) {
+  const fs::path work = freshDir("timeout");
+  const fs::path file = work / "slow.yaml";
+  writeFile(file, "name: slow\nbase: " + sourceDir() + kPaper3 +
+                      "\nset: {simulation.duration: 1000, output.sample_hz: 1000, allocator.method: exact}\n"
+                      "axes:\n  grid:\n    controller.kp: [500]\n");
+  const fs::path dir = work / "out";
+  std::string out;
+  EXPECT_EQ(runCli("sweep " + sh(file.string()) + " --out " + sh(dir.string()) +
+                       " --case-timeout 3 --quiet --no-render -j 1",
+                   out),
+            1)
+      << out;
+  const fs::path cdir = dir / sweep::kCasesDir / "0000";
+  ASSERT_TRUE(fs::is_directory(cdir)) << out;
+  EXPECT_THAT(readFile(cdir / sweep::kCaseFile), HasSubstr("timeout"));
+  for (const auto& e : fs::recursive_directory_iterator(cdir))
+    EXPECT_NE(e.path().extension(), ".part") << e.path();
+  fs::remove_all(work);
 }
 
 }  // namespace

@@ -51,6 +51,14 @@ void Loader::anchorError(std::size_t i, const std::string& problem, const Vec2& 
 /// (the plugin's checkConvexPolygon decides; this says it in the file's terms).
 bool Loader::checkAnchorPolygon(const std::vector<Vec2>& A) {
   using Problem = PolygonCheck::Problem;
+  // Bounded first: beyond it the polygon's arithmetic overflows (two
+  // anchors 1e300 apart "coincide").
+  for (std::size_t i = 0; i < A.size(); ++i)
+    if (!(A[i].cwiseAbs().maxCoeff() <= schema::kMaxCoordinate)) {
+      anchorError(i, "has a coordinate beyond " + shortNumber(schema::kMaxCoordinate) +
+                         " m (a frame is metres across)", A[i]);
+      return false;
+    }
   const PolygonCheck c = checkConvexPolygon(A);
   switch (c.problem) {
     case Problem::None: return true;

@@ -174,7 +174,9 @@ struct Summary {
   /// stop), "left_workspace" (simulation.stop_outside and the end effector
   /// left the anchors' polygon), "forward_kinematics" (a platform's pose
   /// estimate did not converge or was singular), "exception" (an error
-  /// thrown during the run); "" when completed.
+  /// thrown during the run), "output" (an output could not be written: a
+  /// full disk, a file size limit; timeseries.csv ends on its last whole
+  /// row); "" when completed.
   std::string failure_kind;
   double failure_time_s = 0;     ///< simulated time of the failure: the failing row's, or the plant's
                                  ///< when the plant itself gave up
@@ -215,7 +217,7 @@ struct Summary {
   /// The pre-flight check of the reference (cddr/preflight.hpp): "ok",
   /// "failed", or "interrupted" (a stop signal ended it before every sample
   /// was checked; none failed); "" when it was not run. The first failure as text ("wrench
-  /// at t = 0.123 s, X_R = (0.1, 0.2) m"), the fraction of 1 ms samples that
+  /// at t = 0.123 s, X_R = (0.1, 0.2) m"), the fraction of its samples that
   /// fail any condition, the first failing time (NaN when ok), and the
   /// failing stretches [t0, t1] in s (every condition), for the plots.
   std::string preflight;

@@ -397,8 +397,8 @@ std::vector<Field> table() {
                        "the pieces of a `sequence`, each a map of the trajectory keys above (`type` and its own "
                        "keys; a `hold` lasts its `duration`)",
                        "a list of ≥ 1 maps, none of type `sequence`; each piece starts where the one before "
-                       "ended, with its velocity (checked to 1e-9 m, 1e-9 m/s when the run is built); `~` for "
-                       "the other types");
+                       "ended, with its velocity (checked when the scenario is loaded, to 1e-9 m and 1e-9 m/s, "
+                       "at the join and just beside it on each side); `~` for the other types");
     f.default_doc = "`~`";
     f.segments = member(CDDR_AT(std::vector<TrajectorySpec>, trajectory.pieces));
     t.push_back(f);

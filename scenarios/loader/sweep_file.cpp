@@ -337,7 +337,9 @@ class SweepLoader {
     for (const Entry& k : entries(group.value, group.path, {})) {
       long v = 0;
       if (k.name == "samples") {
-        if (integer(k, k.value, 1, kMaxCases, v, "samples")) s.samples = static_cast<int>(v), haveSamples = true;
+        // Given, even when its value is refused (that error says why).
+        haveSamples = true;
+        if (integer(k, k.value, 1, kMaxCases, v, "samples")) s.samples = static_cast<int>(v);
         continue;
       }
       if (k.name == "seed") {

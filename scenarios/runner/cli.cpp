@@ -2,7 +2,40 @@
 // CLI11, and the one given run.
 #include "commands.hpp"
 
+#include <cmath>
+#include <string>
+
 namespace cddr::cli {
+
+namespace {
+
+CLI::Validator numberCheck(bool positive) {
+  return CLI::Validator(
+      [positive](std::string& text) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || !std::isfinite(v)) return "`" + text + "` is not a finite number";
+        if (positive ? !(v > 0) : !(v >= 0)) return text + (positive ? " must be > 0" : " must be >= 0");
+        return "";
+      },
+      positive ? "POSITIVE" : "NONNEGATIVE");
+}
+
+}  // namespace
+
+const CLI::Validator& nonNegativeNumber() {
+  static const CLI::Validator v = numberCheck(false);
+  return v;
+}
+const CLI::Validator& positiveNumber() {
+  static const CLI::Validator v = numberCheck(true);
+  return v;
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"cddr: planar cable-direct-driven robot simulator (Simbody plugin)"};

@@ -31,6 +31,9 @@ int runCheck(const CheckArgs& a) {
     return 2;
   }
   const scenario::Scenario& s = m.scenario;
+  std::string coverage;
+  runner::preflightStep(s, &coverage);
+  if (!coverage.empty()) std::cerr << "cddr: note: pre-flight " << coverage << "\n";
   if (r.ok()) {
     std::printf("%s: scenario ok; pre-flight ok (%ld reference samples, every %g ms)\n", s.name.c_str(), r.samples,
                 1e3 * r.step_s);

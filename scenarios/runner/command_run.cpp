@@ -186,7 +186,7 @@ Subcommand addRun(CLI::App& app) {
   run->add_flag("--quiet,-q", args->quiet, "No progress line");
   run->add_option("--progress-every", args->progress_every,
                   "Seconds of wall time between progress lines (default 0.1 on a terminal, else 5)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   run->add_flag("--frames", args->keep_frames, "Also keep the video frames as PNG files in DIR/frames/");
   run->add_flag("--no-video", args->no_video, "Do not write DIR/video.mp4 (plots and report still made)");
   run->add_flag("--no-render", args->no_render, "Only the time series and summary: no video, plots or report");

@@ -398,10 +398,10 @@ std::vector<Subcommand> addSweep(CLI::App& app) {
   sweep->add_flag("--force", args->force,
                   "Write into a non-empty folder that holds no earlier sweep's outputs (none of its files is removed)");
   sweep->add_option("--jobs,-j", args->jobs, "Worker processes (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sweep->add_option("--case-timeout", args->case_timeout_s,
                     "Kill a case running longer than this many seconds (failure_kind timeout)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sweep->add_flag("--resume", args->resume, "Run only the cases of --out that did not complete");
   sweep->add_flag("--no-render", args->no_render, "No case rendered, no plots and no report.html");
   sweep->add_flag("--quiet,-q", args->quiet, "No progress output");
@@ -413,19 +413,19 @@ std::vector<Subcommand> addSweep(CLI::App& app) {
       sweep->add_option("--slurm-opt", args->slurm_opt,
                         "Slurm: sbatch options, e.g. \"--partition=short --time=00:10:00 --mem=2G\""),
       sweep->add_option("--max-parallel", args->max_parallel, "Slurm: at most K array tasks at once")
-          ->check(CLI::PositiveNumber),
+          ->check(positiveNumber()),
       sweep->add_option("--chunk", args->chunk, "Slurm: cases per array task (default 1)")
-          ->check(CLI::PositiveNumber),
+          ->check(positiveNumber()),
       sweep->add_option("--setup-line", args->setup_lines,
                         "Slurm: a shell line each task runs first, e.g. \"module load gcc/12\" (repeatable)")
           ->allow_extra_args(false),
       sweep->add_flag("--wait", args->wait, "Slurm: wait until the array has ended, then collect"),
       sweep->add_option("--poll", args->poll_s, "Slurm --wait: seconds between polls of Slurm (default 10)")
-          ->check(CLI::PositiveNumber)};
+          ->check(positiveNumber())};
   auto* runCase = sweep->add_subcommand("run-case", "Run cases of a sweep folder's plan in this process (a worker)");
   runCase->add_option("dir", args->dir, "Sweep folder (with sweep_plan.json)")->required();
-  runCase->add_option("--index", args->index, "First case")->required()->check(CLI::NonNegativeNumber);
-  runCase->add_option("--count", args->count, "Number of cases (default 1)")->check(CLI::PositiveNumber);
+  runCase->add_option("--index", args->index, "First case")->required()->check(nonNegativeNumber());
+  runCase->add_option("--count", args->count, "Number of cases (default 1)")->check(positiveNumber());
   runCase->add_flag("--skip-completed", args->skip_completed,
                     "Leave the cases that already have a completed folder (a resumed Slurm chunk)");
   auto* collect = sweep->add_subcommand("collect", "Write sweep.csv, sweep.json, the plots and report.html");

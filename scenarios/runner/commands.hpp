@@ -45,6 +45,12 @@ Subcommand addWorkspace(CLI::App& app);
 /// nested ones first (the first one parsed is the one run).
 std::vector<Subcommand> addSweep(CLI::App& app);
 
+/// Checks of a numeric option, as CLI11's NonNegativeNumber and
+/// PositiveNumber but with short messages ("--index: -1 must be >= 0";
+/// CLI11's print the range's upper end, 1.8e308, in all its digits).
+const CLI::Validator& nonNegativeNumber();
+const CLI::Validator& positiveNumber();
+
 /// The whole program: parses the command line and runs the subcommand
 /// given; returns the exit status (bad arguments: 2; --help: 0).
 int main(int argc, char** argv);

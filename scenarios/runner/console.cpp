@@ -28,6 +28,12 @@ void installStopHandlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGHUP, &sa, nullptr);
+  // A file size limit (ulimit -f) is a write error of the outputs (EFBIG,
+  // failure_kind "output"), not a reason to kill the run without a summary.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGXFSZ, &ignore, nullptr);
 }
 
 const char* signalName(int sig) {

@@ -3,6 +3,9 @@
 // temporary name and renamed when complete (no half-written outputs).
 #include "run.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -94,51 +97,89 @@ RunWriter::RunWriter(const std::string& dirName, const scenario::Scenario& s, bo
   // outputs its manifest lists go; nothing else is touched.
   m_folder->prepare();
   m_csvPart = (dir / (runfiles::kTimeSeries + ".part")).string();
-  m_csv = std::fopen(m_csvPart.c_str(), "wb");
-  if (!m_csv) throw std::runtime_error("cannot write in " + dir.string() + ": " + std::strerror(errno));
+  m_csv = ::open(m_csvPart.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (m_csv < 0) throw std::runtime_error("cannot write in " + dir.string() + ": " + std::strerror(errno));
   const int cables = static_cast<int>(s.robot.anchors_m.size());
   const bool torque = s.controller.virtual_input == VirtualInput::Torque;
   const bool platform = s.robot.platform.has_value();
   m_layout = runfiles::layout(cables, platform);
-  std::string header;
-  for (const std::string& name : runfiles::header(cables, torque, platform)) header += (header.empty() ? "" : ",") + name;
-  header += "\n";
-  if (std::fputs(header.c_str(), m_csv) < 0)
-    throw std::runtime_error("cannot write " + m_csvPart + ": " + std::strerror(errno));
+  for (const std::string& name : runfiles::header(cables, torque, platform))
+    m_buffer += (m_buffer.empty() ? "" : ",") + name;
+  m_buffer += "\n";
+  flushRows();
 }
 
 RunWriter::~RunWriter() {
-  if (m_csv) std::fclose(m_csv);
+  if (m_csv >= 0) ::close(m_csv);
+}
+
+void RunWriter::flushRows() {
+  if (m_csv < 0 || m_buffer.empty()) return;
+  std::size_t done = 0;
+  while (done < m_buffer.size()) {
+    const ssize_t n = ::write(m_csv, m_buffer.data() + done, m_buffer.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
+      // The file ends on the last whole row written: cut what the failed
+      // write left of a row (the buffer holds whole rows only).
+      std::size_t keep = 0;  // bytes of the buffer's whole rows that reached the file
+      for (const auto& [end, t] : m_rowEnds)
+        if (end <= done) {
+          keep = end;
+          m_lastWrittenT = t;
+        }
+      if (::ftruncate(m_csv, static_cast<off_t>(m_written + keep)) != 0) {
+      }
+      m_written += keep;
+      m_buffer.clear();
+      m_rowEnds.clear();
+      m_failed = true;
+      throw std::runtime_error("cannot write " + m_csvPart + ": " + why);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  m_written += m_buffer.size();
+  if (!m_rowEnds.empty()) m_lastWrittenT = m_rowEnds.back().second;
+  m_buffer.clear();
+  m_rowEnds.clear();
 }
 
 void RunWriter::add(const PlantSample& row) {
+  if (m_failed) return;
   // %.10g keeps the files byte-identical across runs and readable;
   // std::to_chars with chars_format::general and precision 10 is defined as
   // printf's %.10g in the "C" locale, without printf's format parsing (8 %
   // of a 1 kHz paper run's instructions, measured with callgrind).
-  m_line.clear();
   char buf[32];
   for (size_t c = 0; c < m_layout.size(); ++c) {
-    if (c) m_line += ',';
+    if (c) m_buffer += ',';
     const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, columnValue(m_layout[c], row),
                                          std::chars_format::general, 10);
-    m_line.append(buf, ec == std::errc() ? end : buf);
+    m_buffer.append(buf, ec == std::errc() ? end : buf);
   }
-  m_line += '\n';
-  if (m_csv && std::fwrite(m_line.data(), 1, m_line.size(), m_csv) != m_line.size())
-    throw std::runtime_error("cannot write " + m_csvPart + ": " + std::strerror(errno));
+  m_buffer += '\n';
+  m_rowEnds.emplace_back(m_buffer.size(), row.t_s);
+  // Whole rows in 64 KiB writes.
+  if (m_buffer.size() >= (std::size_t{1} << 16)) flushRows();
 }
 
 std::vector<std::string> RunWriter::finish(const RunOutput& run) {
   const fs::path dir(m_dir);
   const fs::path ts = dir / runfiles::kTimeSeries, sj = dir / runfiles::kSummary, sc = dir / runfiles::kScenario,
                  scene = dir / runfiles::kScene;
-  if (m_csv) {
-    const bool ok = std::fflush(m_csv) == 0;
-    std::fclose(m_csv);
-    m_csv = nullptr;
-    if (!ok) throw std::runtime_error("write failed: " + m_csvPart);
+  if (m_csv >= 0) {
+    std::string failure;
+    try {
+      flushRows();
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    ::close(m_csv);
+    m_csv = -1;
+    // A CSV cut by a write error still ends on a whole row: it is kept.
     fs::rename(m_csvPart, ts);
+    if (!failure.empty()) throw std::runtime_error(failure);
   }
   writeAtomically(sj, summaryJson(run));
   writeAtomically(sc, scenario::toYaml(run.scenario));

@@ -168,8 +168,74 @@ RunOutput runScenario(const scenario::Model& m, std::function<bool(const PlantSa
   return runScenario(m, options);
 }
 
+namespace {
+
+/// The finest step the reference's own timing asks for (s), and whether
+/// that timing is known: a circle's period and a Lissajous figure's
+/// highest frequency (kPreflightSamplesPerPeriod per period), the shortest
+/// time between timed points (waypoints with times, a path CSV; a quarter
+/// of it). `lines` and G-code are timed by the library from their limits:
+/// not known here.
+double referenceStep(const TrajectorySpec& t, bool& known) {
+  constexpr double kPreflightSamplesPerPeriod = 40;
+  const double inf = std::numeric_limits<double>::infinity();
+  auto shortestGap = [](const std::vector<double>& times) {
+    double g = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < times.size(); ++i) g = std::min(g, times[i] - times[i - 1]);
+    return g / 4;
+  };
+  switch (t.type) {
+    case TrajectoryType::Circle: return t.circle.period_s / kPreflightSamplesPerPeriod;
+    case TrajectoryType::Lissajous:
+      return 1.0 / (kPreflightSamplesPerPeriod * t.lissajous.frequency_hz.cwiseAbs().maxCoeff());
+    case TrajectoryType::Hold: return inf;
+    case TrajectoryType::Waypoints:
+      if (t.waypoints.times_s.empty()) break;
+      return shortestGap(t.waypoints.times_s);
+    case TrajectoryType::File: return shortestGap(t.samples.times_s);
+    case TrajectoryType::Sequence: {
+      double step = inf;
+      for (const TrajectorySpec& piece : t.pieces) step = std::min(step, referenceStep(piece, known));
+      return step;
+    }
+    case TrajectoryType::Lines:
+    case TrajectoryType::Gcode: break;
+  }
+  known = false;
+  return inf;
+}
+
+}  // namespace
+
+double preflightStep(const scenario::Scenario& s, std::string* coverage) {
+  bool known = true;
+  const double fine = referenceStep(s.trajectory, known);
+  double step = std::min(kPreflightStep_s, fine);
+  // At most kMaxPreflightSamples, but never coarser than 1 ms.
+  const double duration = s.simulation.duration_s;
+  if (duration / step > kMaxPreflightSamples)
+    step = std::max(step, std::min(kPreflightStep_s, duration / kMaxPreflightSamples));
+  if (coverage) {
+    char buf[200];
+    if (!known)
+      std::snprintf(buf, sizeof buf,
+                    "sampled every %g ms (the reference's segment times are not known here): features faster than "
+                    "that may be missed",
+                    1e3 * step);
+    else if (step > fine * (1 + 1e-12))
+      std::snprintf(buf, sizeof buf,
+                    "sampled every %g ms, coarser than the reference's own timing (%g ms; at most %.0f samples): "
+                    "features faster than that may be missed",
+                    1e3 * step, 1e3 * fine, kMaxPreflightSamples);
+    else
+      buf[0] = '\0';
+    *coverage = buf;
+  }
+  return step;
+}
+
 PreflightReport preflightScenario(const scenario::Model& m, const std::function<bool()>& should_stop) {
-  return preflight(*m.controller, m.scenario.simulation.duration_s, 1e-3, should_stop);
+  return preflight(*m.controller, m.scenario.simulation.duration_s, preflightStep(m.scenario), should_stop);
 }
 
 std::string preflightText(const PreflightReport& r) {
@@ -206,8 +272,14 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
   opt.max_consecutive_allocator_failures = kMaxConsecutiveAllocatorFailures;
   opt.should_stop = options.should_stop;
   SummaryAccumulator summary(m);
+  std::string writeFailure;  // a write error: the run fails as "output"
   opt.on_sample = [&](const PlantSample& row) {
-    if (options.writer) options.writer->add(row);
+    if (options.writer) try {
+        options.writer->add(row);
+      } catch (const std::exception& e) {
+        writeFailure = e.what();
+        return false;
+      }
     summary.add(row);
     return options.on_sample ? options.on_sample(row) : true;
   };
@@ -223,6 +295,17 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
     kind = "exception";
     failure = std::string(plant->name()) + " failed: " + e.what() + " at t = 0 s";
   }
+  if (options.writer && writeFailure.empty()) try {
+      options.writer->flush();
+    } catch (const std::exception& e) {
+      writeFailure = e.what();
+    }
+  if (!writeFailure.empty()) {
+    kind = "output";
+    const double t = options.writer->lastWrittenTime();
+    failure = writeFailure + "; timeseries.csv ends on its last whole row" +
+              (std::isnan(t) ? std::string(" (none)") : ", t = " + scenario::text::shortNumber(t) + " s");
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!kind.empty()) {
     out.result.completed = false;
@@ -230,6 +313,12 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
     out.result.failure_kind = kind;
   }
   out.summary = summary.finish(out.result, wall);
+  if (kind == "output") {
+    // The file's rows, not the rows made: its last whole row's time.
+    const double t = options.writer->lastWrittenTime();
+    out.summary.end_time_s = std::isnan(t) ? 0.0 : t;
+    out.result.failure_time_s = out.summary.end_time_s;
+  }
   recordPreflight(pre, out.summary);
   // `completed` means the plant reached the duration: a last row short of it
   // (by more than the grid's round-off) is a failure, whatever the plant said.

@@ -12,6 +12,7 @@
 
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -71,7 +72,17 @@ class RunWriter {
   ~RunWriter();
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
+  /// Adds a row (written in whole rows, 64 KiB at a time). A write error
+  /// (a full disk, a file size limit, a vanished folder) throws
+  /// std::runtime_error naming the file; the file then ends on its last
+  /// whole row and later rows are dropped.
   void add(const PlantSample& row);
+  /// Writes the rows added so far (throws as add()).
+  void flush() { flushRows(); }
+  /// The time of the file's last whole row, s (NaN before any).
+  double lastWrittenTime() const { return m_lastWrittenT; }
+  /// A write failed: the file ends at lastWrittenTime().
+  bool failed() const { return m_failed; }
   /// Closes timeseries.csv and writes summary.json, scenario.yaml and scene.json.
   /// Returns the paths written.
   std::vector<std::string> finish(const RunOutput& run);
@@ -81,11 +92,17 @@ class RunWriter {
   OutputFolder& folder() { return *m_folder; }
 
  private:
+  void flushRows();
+
   std::string m_dir, m_csvPart;
   std::unique_ptr<OutputFolder> m_folder;
-  std::FILE* m_csv = nullptr;
+  int m_csv = -1;                  ///< timeseries.csv.part
+  std::size_t m_written = 0;       ///< bytes of whole rows in the file
+  bool m_failed = false;           ///< a write failed: no more rows
   std::vector<runfiles::ColumnRef> m_layout;
-  std::string m_line;
+  std::string m_buffer;            ///< whole rows not yet written
+  std::vector<std::pair<std::size_t, double>> m_rowEnds;  ///< each buffered row's end in m_buffer, and its t_s
+  double m_lastWrittenT = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Rewrites DIR/summary.json (after rendering, to record its outcome).
@@ -108,9 +125,20 @@ struct RunOptions {
   std::function<bool()> should_stop;
 };
 
-/// The pre-flight check of a model's reference (cddr/preflight.hpp), every
-/// 1 ms over simulation.duration, with the model's controller; `should_stop`
-/// is asked at every sample (true: the report says interrupted).
+/// The pre-flight's step: 1 ms, or finer where the reference's own timing
+/// asks for it (40 samples per period of a circle or of a Lissajous
+/// figure's highest frequency; a quarter of the shortest time between timed
+/// points), with at most kMaxPreflightSamples (never coarser than 1 ms).
+/// `coverage` (when given) gets "" when the step follows the reference's
+/// timing, else a note that faster features may be missed (`lines` and
+/// G-code, whose timing the library makes).
+constexpr double kPreflightStep_s = 1e-3;
+constexpr double kMaxPreflightSamples = 2e7;
+double preflightStep(const scenario::Scenario& s, std::string* coverage = nullptr);
+
+/// The pre-flight check of a model's reference (cddr/preflight.hpp), at
+/// preflightStep() over simulation.duration, with the model's controller;
+/// `should_stop` is asked at every sample (true: the report says interrupted).
 PreflightReport preflightScenario(const scenario::Model& m, const std::function<bool()>& should_stop = {});
 /// "wrench at t = 0.123 s, X_R = (0.1, 0.2) m" for the report's first
 /// failure ("" when it passes).

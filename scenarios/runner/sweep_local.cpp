@@ -105,6 +105,12 @@ void recordForWorker(const std::string& dir, const Worker& w, pid_t pid, int exi
   const std::string temp = caseTempDir(dir, w.id, hostName(), pid);
   std::error_code ec;
   fs::create_directories(temp, ec);
+  // What the worker was writing when it died is incomplete: its ".part"
+  // files go (its finished files and its log stay).
+  std::vector<fs::path> parts;
+  for (const auto& e : fs::recursive_directory_iterator(temp, ec))
+    if (e.path().extension() == ".part") parts.push_back(e.path());
+  for (const fs::path& p : parts) fs::remove(p, ec);
   CaseRecord r;
   r.index = w.index;
   r.exit_status = exit_status;

@@ -135,8 +135,10 @@ WorkspaceMapResult writePlatformMaps(const scenario::Scenario& s, const Robot& r
   r.moment_Nm = checkedOption("--moment", req.moment_Nm.value_or(kDefaultTestMoment_Nm), "N m", 0, false,
                               std::numeric_limits<double>::infinity());
   r.theta_max_deg = checkedOption("--theta-max", req.theta_max_deg.value_or(kDefaultThetaMax_deg), "deg", 0, true, 180);
-  r.theta_step_deg =
-      checkedOption("--theta-step", req.theta_step_deg.value_or(kDefaultThetaStep_deg), "deg", 0, true, r.theta_max_deg);
+  // At least 0.01 deg: at most 18000 steps of the search over 180 deg (a
+  // step of 1e-9 deg would take hours).
+  r.theta_step_deg = checkedOption("--theta-step", req.theta_step_deg.value_or(kDefaultThetaStep_deg), "deg", 0.01,
+                                   false, r.theta_max_deg);
 
   PlatformWorkspaceParams p;
   p.nx = p.ny = req.grid;
