@@ -361,9 +361,9 @@ TEST(HonestCompletion, GridsBeyondTheBoundsAreRefusedAtLoadWithTheFigure) {
     std::string sets, expected;
   };
   const std::vector<Case> cases = {
-      {"--set simulation.duration=1e20 --set output.sample_hz=1", "simulation.duration: must be in (0, 1e7]"},
-      {"--set simulation.duration=1e300", "simulation.duration: must be in (0, 1e7]"},
-      {"--set output.sample_hz=4e20", "output.sample_hz: must be in (0, 1e6]"},
+      {"--set simulation.duration=1e20 --set output.sample_hz=1", "simulation.duration: must be <= 1e7"},
+      {"--set simulation.duration=1e300", "simulation.duration: must be <= 1e7"},
+      {"--set output.sample_hz=4e20", "output.sample_hz: must be <= 1e6"},
       // 1e9 rows: above the 1e8-row cap.
       {"--set simulation.duration=1e5 --set output.sample_hz=1e4", "gives 1e+09 rows of timeseries.csv"},
       // 9e7 rows of the 3-cable layout: about 5e10 bytes, above 2e10.
@@ -550,6 +550,34 @@ TEST(Signals, SigintBetweenOutputSamplesEndsTheRunAtTheLastStep) { expectStopBet
 TEST(Signals, SigtermBetweenOutputSamplesEndsTheRunAtTheLastStep) { expectStopBetweenSamples(SIGTERM, "SIGTERM"); }
 TEST(Signals, SighupEndsTheRunLikeSigintAndLeavesNoPartFiles) { expectStopBetweenSamples(SIGHUP, "SIGHUP"); }
 
+TEST(Signals, SigintWhileRenderingEndsTheRenderingAtOnceAndKeepsTheRun) {
+  // 4 s at 30 fps: 120 frames and an H.264 encode, seconds of rendering.
+  Stopped r;
+  r.dir = freshDir("sig_render");
+  const fs::path log = r.dir.string() + ".log";
+  const pid_t pid = spawnCli({"run", sourceDir() + kPaper3, "--out", r.dir.string(), "--set", "allocator.method=exact",
+                              "--set", "simulation.duration=4", "--set", "simulation.model=reduced", "--quiet"},
+                             log);
+  // Rendering has begun once the summary is written (before the frames).
+  for (int i = 0; i < 12000 && !fs::exists(r.dir / runfiles::kSummary); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto start = std::chrono::steady_clock::now();
+  ::kill(pid, SIGINT);
+  r.rc = waitCli(pid, 60);
+  r.after_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.log = readFile(log);
+  EXPECT_EQ(r.rc, 1) << r.log;
+  EXPECT_LT(r.after_s, kSignalBound_s * kSignalSlack);
+  EXPECT_THAT(r.log, HasSubstr("rendering interrupted by SIGINT"));
+  const auto j = nlohmann::json::parse(readFile(r.dir / runfiles::kSummary));
+  EXPECT_TRUE(j["completed"].get<bool>()) << "the simulation itself completed";
+  EXPECT_EQ(j["rendering"], "interrupted by SIGINT");
+  EXPECT_FALSE(fs::exists(r.dir / runfiles::kVideo)) << "a video cut short was left";
+  fs::remove_all(r.dir);
+  fs::remove(log);
+}
+
 TEST(Signals, AStepBoundTurnsAStuckIntegrationIntoAFailureWithItsReason) {
   // The reduced plant with at most 3 steps between two samples 0.5 s apart:
   // the circle needs more, so the run fails there and says why.
@@ -667,10 +695,10 @@ TEST(Bypass, TimesStepsAndLimitsThatWouldMakeTheReferenceInfiniteAreRefused) {
   const std::vector<Case> cases = {
       {wp + "--set 'trajectory.times=[0, 1e300]'", "the times must be at most 1e+07 s"},
       {wp + "--set 'trajectory.times=[0, 1e-300]'", "at least 1e-06 s apart"},
-      {lines + "--set trajectory.max_speed=1e300", "trajectory.max_speed: must be in (0, 1e3]"},
-      {lines + "--set trajectory.max_acceleration=1e300", "trajectory.max_acceleration: must be in (0, 1e6]"},
+      {lines + "--set trajectory.max_speed=1e300", "trajectory.max_speed: must be <= 1e3"},
+      {lines + "--set trajectory.max_acceleration=1e300", "trajectory.max_acceleration: must be <= 1e6"},
       {lines + "--set trajectory.speed_profile=s_curve --set trajectory.max_jerk=1e300",
-       "trajectory.max_jerk: must be in (0, 1e9]"},
+       "trajectory.max_jerk: must be <= 1e9"},
       {"--set 'robot.anchors=[[1e300,0],[0,1e300],[-1e300,-1e300]]'", "has a coordinate beyond 1000 m"},
   };
   for (const Case& c : cases) {
@@ -828,7 +856,7 @@ TEST(Messages, BuildTimeRulesNameTheKeyCountFromOneAndAFolderIsNamedAsOne) {
   const fs::path dir = freshDir("pathdir");
   fs::create_directories(dir);
   EXPECT_EQ(check("--set trajectory.type=file --set trajectory.file=" + sh(dir.string()), out), 2);
-  EXPECT_THAT(out, HasSubstr("it is a folder, not a file"));
+  EXPECT_THAT(out, HasSubstr("it is a directory, not a file"));
   EXPECT_THAT(out, Not(HasSubstr("0 rows")));
   fs::remove_all(dir);
 }

@@ -789,6 +789,8 @@ TEST(Outputs, ANewRunRemovesWhatAnEarlierRunLeft) {
   for (const fs::path& f : {dir / runfiles::kReport, dir / runfiles::kVideo, dir / runfiles::kPlots / "old.png",
                            dir / runfiles::kFrames / "frame_000.png", dir / "notes.txt"})
     std::ofstream(f) << "old";
+  // The earlier run's manifest lists what it wrote (runner::OutputFolder).
+  std::ofstream(dir / runfiles::kRunManifest) << nlohmann::json{{"kind", "run"}, {"files", runfiles::runOutputs()}};
   runner::writeOutputs(dir.string(), runner::runScenario(shortPaperScenario(0.01)));
   for (const std::string& gone : {runfiles::kReport, runfiles::kVideo, runfiles::kPlots, runfiles::kFrames})
     EXPECT_FALSE(fs::exists(dir / gone)) << gone << " of the earlier run is still there";

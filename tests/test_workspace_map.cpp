@@ -215,8 +215,8 @@ TEST(WorkspaceMap, BadPlatformOptionsAreRejectedByName) {
   add("--moment = -1 N m must be finite and >= 0", [](auto& r) { r.moment_Nm = -1; });
   add("--theta-max = 0 deg must be finite and in (0, 180]", [](auto& r) { r.theta_max_deg = 0; });
   add("--theta-max = 270 deg", [](auto& r) { r.theta_max_deg = 270; });
-  add("--theta-step = 0 deg must be finite and in (0, 45]", [](auto& r) { r.theta_step_deg = 0; });
-  add("--theta-step = 50 deg must be finite and in (0, 45]", [](auto& r) { r.theta_step_deg = 50; });
+  add("--theta-step = 0 deg must be finite and in [0.01, 45]", [](auto& r) { r.theta_step_deg = 0; });
+  add("--theta-step = 50 deg must be finite and in [0.01, 45]", [](auto& r) { r.theta_step_deg = 50; });
   add("--grid = 1", [](auto& r) { r.grid = 1; });
   for (const Case& c : cases) {
     const std::string m = rejection(s, c.req);

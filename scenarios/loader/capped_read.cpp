@@ -37,7 +37,7 @@ std::string readCapped(const std::string& path, const std::string& what, std::si
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st)) throw std::runtime_error(lead + "it does not exist");
-  if (fs::is_directory(st)) throw std::runtime_error(lead + "it is a folder, not a file");
+  if (fs::is_directory(st)) throw std::runtime_error(lead + "it is a directory, not a file");
   const std::string tooLarge = "it is larger than " + mib(cap) + ", the cap for a " + what + " (" + variable +
                                " raises it)";
   if (fs::is_regular_file(st)) {

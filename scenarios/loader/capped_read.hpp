@@ -16,7 +16,7 @@ std::size_t scenarioFileCap();
 std::size_t pathFileCap();
 
 /// The bytes of `path`; throws std::runtime_error with the reason alone ("it
-/// does not exist", "it is a folder, not a file", "it is larger than ... ",
+/// does not exist", "it is a directory, not a file", "it is larger than ... ",
 /// a read error), for the caller to put after the file's name.
 std::string readCapped(const std::string& path, const std::string& what, std::size_t cap,
                        const char* cap_variable);

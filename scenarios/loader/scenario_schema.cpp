@@ -29,6 +29,13 @@ std::function<std::string(double)> positive() {
 std::function<std::string(double)> nonNegative(const std::string& why = "") {
   return [why](double v) { return v >= 0 ? std::string() : "must be >= 0" + why; };
 }
+/// 0 < v <= hi, said as "must be > 0" or "must be <= hi" (the bound
+/// keeps what follows from the value finite).
+std::function<std::string(double)> positiveAtMost(double hi, const std::string& shown) {
+  return [=](double v) {
+    return !(v > 0) ? std::string("must be > 0") : v <= hi ? std::string() : "must be <= " + shown;
+  };
+}
 /// lo < v <= hi.
 std::function<std::string(double)> leftOpen(double lo, double hi, const std::string& shown) {
   return [=](double v) { return v > lo && v <= hi ? std::string() : "must be in " + shown; };
@@ -366,16 +373,16 @@ std::vector<Field> table() {
                      member(CDDR_AT(double, trajectory.lines.limits.max_speed_mps),
                           CDDR_AT(double, trajectory.waypoints.max_speed_mps),
                           CDDR_AT(double, trajectory.gcode.limits.max_speed_mps)),
-                     "m/s", "speed limit (`lines`; `waypoints` without `times`)", "in (0, 1e3]", leftOpen(0, kMaxSpeed, "(0, 1e3]")));
+                     "m/s", "speed limit (`lines`; `waypoints` without `times`)", "> 0, ≤ 1e3", positiveAtMost(kMaxSpeed, "1e3")));
   t.push_back(number(k::trajectory::max_acceleration,
                      member(CDDR_AT(double, trajectory.lines.limits.max_acceleration_mps2),
                           CDDR_AT(double, trajectory.waypoints.max_acceleration_mps2),
                           CDDR_AT(double, trajectory.gcode.limits.max_acceleration_mps2)),
-                     "m/s^2", "acceleration limit (as `max_speed`)", "in (0, 1e6]", leftOpen(0, kMaxAcceleration, "(0, 1e6]")));
+                     "m/s^2", "acceleration limit (as `max_speed`)", "> 0, ≤ 1e6", positiveAtMost(kMaxAcceleration, "1e6")));
   t.push_back(number(k::trajectory::max_jerk,
                      member(CDDR_AT(double, trajectory.lines.limits.max_jerk_mps3),
                           CDDR_AT(double, trajectory.gcode.limits.max_jerk_mps3)),
-                     "m/s^3", "jerk limit (`lines` with `s_curve`)", "in (0, 1e9]", leftOpen(0, kMaxJerk, "(0, 1e9]")));
+                     "m/s^3", "jerk limit (`lines` with `s_curve`)", "> 0, ≤ 1e9", positiveAtMost(kMaxJerk, "1e9")));
   t.push_back(number(k::trajectory::blend_radius, member(CDDR_AT(double, trajectory.lines.blend_radius_m)), "m",
                      "corner blend radius of `lines` (needs `trapezoidal`): the path does not stop at corners",
                      "≥ 0; 0 = stop at every corner", nonNegative()));
@@ -501,7 +508,7 @@ std::vector<Field> table() {
                      "the Simbody plant's integrator (the reduced plant has its own Dormand-Prince 5(4))",
                      CDDR_AT(std::optional<SimbodyIntegrator>, plant.integrator)));
   t.push_back(number(k::simulation::duration, member(CDDR_AT(double, simulation.duration_s)), "s", "simulated time",
-                     "in (0, 1e7] (about 116 days)", leftOpen(0, kMaxDuration, "(0, 1e7]")));
+                     "> 0, ≤ 1e7 (about 116 days)", positiveAtMost(kMaxDuration, "1e7")));
   {
     Field f = number(k::simulation::accuracy, member(CDDR_AT(double, simulation.accuracy)), "",
                      "integrator relative accuracy", "in (0, 1e-2]", leftOpen(0, kMaxAccuracy, "(0, 1e-2]"));
@@ -519,10 +526,10 @@ std::vector<Field> table() {
   t.push_back(number(k::output::sample_hz, member(CDDR_AT(double, simulation.sample_hz)), "Hz",
                      "rows per second of `timeseries.csv`: a row at every t = k / `sample_hz` from 0 up to "
                      "`duration`, and one at t = `duration`",
-                     "in (0, 1e6], ≥ 1 / `" + k::simulation::duration +
+                     "> 0, ≤ 1e6, ≥ 1 / `" + k::simulation::duration +
                          "` (at least 2 rows on the grid); at most 1e8 rows (`sample_hz` × `duration`) and an "
                          "estimated 2e10 bytes (20 GB) of `timeseries.csv`",
-                     leftOpen(0, kMaxSampleHz, "(0, 1e6]")));
+                     positiveAtMost(kMaxSampleHz, "1e6")));
   t.push_back(boolean(k::output::video::enabled, member(CDDR_AT(bool, video.enabled)), "write `video.mp4` (H.264)"));
   t.push_back(number(k::output::video::fps, member(CDDR_AT(double, video.fps)), "Hz",
                      "video frames per second of simulated time", "(0, 240]", leftOpen(0, 240, "(0, 240]")));

@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -135,10 +136,12 @@ int runScenarioCommand(RunArgs a) {
     cddr::render::RenderOptions ro;
     ro.video = !a.no_video;
     ro.keep_frames = a.keep_frames;
-    if (tty)
-      ro.progress = [](const std::string& stage, double f) {
-        std::fprintf(stderr, "\r  rendering %s: %3.0f %%", stage.c_str(), 100 * f);
-      };
+    // Called at every frame and stage: a stop signal ends the rendering
+    // there (the simulation's outputs stand).
+    ro.progress = [tty](const std::string& stage, double f) {
+      if (stopSignal() != 0) throw std::runtime_error(std::string("interrupted by ") + signalName(stopSignal()));
+      if (tty) std::fprintf(stderr, "\r  rendering %s: %3.0f %%", stage.c_str(), 100 * f);
+    };
     try {
       const auto r = runner::renderModule().render_run(outDir, ro);
       if (tty) std::fprintf(stderr, "\r%60s\r", "");
@@ -147,6 +150,20 @@ int runScenarioCommand(RunArgs a) {
                     r.video_seconds_wall);
       if (!r.report_path.empty()) std::printf("  report %s (plots in %s/plots/)\n", r.report_path.c_str(), outDir.c_str());
     } catch (const std::exception& e) {
+      if (stopSignal() != 0) {
+        // A video cut short is no video: it goes (it is this run's own).
+        std::error_code ec;
+        std::filesystem::remove(std::filesystem::path(outDir) / runfiles::kVideo, ec);
+        std::cerr << "\ncddr: rendering " << e.what() << "; the run's outputs are in " << outDir << "/\n";
+        out.summary.rendering = e.what();
+        try {
+          runner::writeSummary(outDir, out);
+          writer->folder().seal();
+        } catch (const std::exception& w) {
+          std::cerr << "cddr: cannot record the interruption in " << outDir << "/summary.json: " << w.what() << "\n";
+        }
+        return 1;
+      }
       std::cerr << "\ncddr: rendering failed: " << e.what() << "\n";
       out.summary.rendering = std::string("failed: ") + e.what();
       try {
