@@ -578,6 +578,37 @@ TEST(Signals, SigintWhileRenderingEndsTheRenderingAtOnceAndKeepsTheRun) {
   fs::remove(log);
 }
 
+TEST(Signals, SighupStopsASweepAndItsRunningCaseAtOnce) {
+  const fs::path work = freshDir("sig_sweep");
+  const fs::path file = work / "long.yaml";
+  writeFile(file, "name: long\nbase: " + sourceDir() + kPaper3 +
+                      "\nset: {simulation.model: reduced, simulation.duration: 5000, output.sample_hz: 0.01}\n"
+                      "axes:\n  grid:\n    controller.kp: [500]\n");
+  const fs::path dir = work / "out";
+  const fs::path log = work / "sweep.log";
+  const pid_t pid = spawnCli({"sweep", file.string(), "--out", dir.string(), "--no-render", "-j", "1"}, log);
+  // The case runs once its temporary folder has its run manifest (loaded).
+  auto running = [&] {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / sweep::kCasesDir, ec))
+      if (fs::exists(e.path() / runfiles::kRunManifest)) return true;
+    return false;
+  };
+  for (int i = 0; i < 6000 && !running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto start = std::chrono::steady_clock::now();
+  ::kill(pid, SIGHUP);
+  const int rc = waitCli(pid, 60);
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(rc, 1) << readFile(log);
+  // The pool asks the case to stop and collects: a generous factor for the
+  // collection and a loaded machine.
+  EXPECT_LT(after, 2 * kSignalBound_s * kSignalSlack) << readFile(log);
+  const std::string record = readFile(dir / sweep::kCasesDir / "0000" / sweep::kCaseFile);
+  EXPECT_THAT(record, HasSubstr("interrupted")) << record;
+  fs::remove_all(work);
+}
+
 TEST(Signals, AStepBoundTurnsAStuckIntegrationIntoAFailureWithItsReason) {
   // The reduced plant with at most 3 steps between two samples 0.5 s apart:
   // the circle needs more, so the run fails there and says why.

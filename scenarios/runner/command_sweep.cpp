@@ -343,7 +343,10 @@ int runSweep(SweepArgs a) {
 
 int runSweepCollect(const SweepArgs& a) {
   try {
+    // The sweep's folder, held while collecting (not while a sweep runs in it).
+    cddr::runner::OutputFolder folder(a.dir, cddr::runner::FolderKind::Sweep, cddr::sweep::sweepOutputs(), false);
     const int status = collectSweep(a.dir, !a.no_render, a.quiet);
+    folder.seal();
     printSweepCounts(cddr::sweep::loadSweepJson((std::filesystem::path(a.dir) / cddr::sweep::kSweepJson).string()),
                      a.dir);
     return status;
