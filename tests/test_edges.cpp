@@ -44,6 +44,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace cddr {
@@ -740,6 +741,20 @@ TEST(Bypass, TimesStepsAndLimitsThatWouldMakeTheReferenceInfiniteAreRefused) {
   }
 }
 
+TEST(Bypass, APlatformAngleOfABillionDegreesIsRefused) {
+  // theta0_deg 1e9 took 115 s to answer Ctrl-C; ten turns is the bound.
+  std::string out;
+  EXPECT_EQ(check("--set trajectory.orientation.theta0_deg=1e9", out,
+                  sourceDir() + "/scenarios/platform/rectangle_crossed.yaml"),
+            2)
+      << out;
+  EXPECT_THAT(out, HasSubstr("trajectory.orientation.theta0_deg: must be within ±3600"));
+  EXPECT_EQ(check("--set trajectory.orientation.amplitude_deg=-1e9", out,
+                  sourceDir() + "/scenarios/platform/rectangle_crossed.yaml"),
+            2)
+      << out;
+}
+
 TEST(Bypass, APathCsvStepOf1e300IsRefusedNamingTheRow) {
   EXPECT_THAT([] { scenario::parsePathCsv("t,x,y\n0,0,0\n1e-300,0.1,0\n", "p.csv"); },
               ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("p.csv:3: time 1e-300 s is 1e-300 s after")));
@@ -903,6 +918,22 @@ TEST(Messages, AJoinMessageSaysHowFarApartTwoPointsThatPrintEqualAre) {
   EXPECT_EQ(check("", out, file.string()), 2) << out;
   // Both points print as (0.1, 0); the distance tells them apart.
   EXPECT_THAT(out, HasSubstr("1e-07 m apart (to 1e-9 m)"));
+  fs::remove_all(work);
+}
+
+TEST(Messages, APathFilePointOutsideTheFrameIsNamedOnceWithItsLine) {
+  const fs::path work = freshDir("farpoint");
+  writeFile(work / "far.gcode", "G21 G90\nG1 X0 Y0 F600\nG1 X900 Y0\n");
+  writeFile(work / "far.csv", "t,x,y\n0,0,0\n1,5,0\n");
+  for (const auto& [type, file, line] : {std::tuple{"gcode", "far.gcode", 3}, std::tuple{"file", "far.csv", 3}}) {
+    writeFile(work / "s.yaml", std::string("name: s\ntrajectory: {type: ") + type + ", file: " + file +
+                                   "}\nallocator: {method: exact}\nsimulation: {model: reduced, duration: 1}\n");
+    std::string out;
+    EXPECT_EQ(check("", out, (work / "s.yaml").string()), 2) << out;
+    EXPECT_THAT(out, HasSubstr(std::string(file) + ":" + std::to_string(line) + ": the point"));
+    // Once: one error for the point, not a second one for the reference.
+    EXPECT_EQ(out.find("must lie strictly inside"), out.rfind("must lie strictly inside")) << out;
+  }
   fs::remove_all(work);
 }
 

@@ -3,6 +3,7 @@
 // trajectory and the controller made), and the checks that the built
 // objects answer (the reference against the frame and the drums).
 #include "loader.hpp"
+#include "scenario_yaml.hpp"
 
 #include "path_files.hpp"
 #include "scenario_text.hpp"
@@ -66,7 +67,21 @@ void Loader::resolveRobot(Scenario& s) const {
 /// parameter sets; false (with the errors reported) when one cannot be used.
 bool Loader::readPathFile(Scenario& s) {
   bool ok = true;
+  const std::vector<Vec2>& A = s.robot.anchors_m;
+  const double margin = frameMargin(A);
+  const std::string polygon = polygonName(s.frame);
   auto read = [&](TrajectorySpec& t, const std::string& key) {
+    // The file's own points against the frame first, named by their line
+    // (the reference check after names only a time).
+    auto pointsInside = [&](const std::vector<Vec2>& points, const std::vector<int>& lines) {
+      for (std::size_t i = 0; i < points.size() && i < lines.size(); ++i)
+        if (const std::string p = outsideProblem(A, points[i], margin, "the point", polygon); !p.empty()) {
+          valueError(key, yaml::printable(t.source_file, kMaxShownPath) + ":" + std::to_string(lines[i]) + ": " + p,
+                     text::quoted(t.source_file));
+          ok = false;
+          return;
+        }
+    };
     try {
       if (t.type == TrajectoryType::File) {
         const SampledPath path = readPathCsv(t.source_file);
@@ -74,8 +89,13 @@ bool Loader::readPathFile(Scenario& s) {
         t.samples.points_m = path.points_m;
         t.samples.times_s = path.t_s;
         t.samples.interpolation = WaypointInterpolation::Cubic;
+        pointsInside(path.points_m, path.lines);
       } else if (t.type == TrajectoryType::Gcode) {
-        t.gcode.segments = readGcode(t.source_file, t.gcode_origin_m);
+        std::vector<int> lines;
+        t.gcode.segments = readGcode(t.source_file, t.gcode_origin_m, &lines);
+        std::vector<Vec2> ends;
+        for (const PathSegment& seg : t.gcode.segments) ends.push_back(seg.end_m);
+        pointsInside(ends, lines);
       }
     } catch (const std::runtime_error& e) {
       valueError(key, e.what(), text::quoted(t.source_file));
@@ -138,14 +158,8 @@ void Loader::checkReference(const Model& m) {
   const Scenario& s = m.scenario;
   const Robot& robot = *m.robot;
   const std::vector<Vec2>& A = s.robot.anchors_m;
-  double longest = 0;
-  for (std::size_t i = 0; i < A.size(); ++i) longest = std::max(longest, (A[(i + 1) % A.size()] - A[i]).norm());
-  const double margin = kMarginFraction * longest;
-  const std::string polygon = s.frame.anchors_m.empty()
-                                  ? "the regular " + std::to_string(s.frame.cables) + "-gon of side " +
-                                        shortNumber(s.frame.side_m) + " m (" + k::robot::cables + ", " +
-                                        k::robot::side + ")"
-                                  : "the polygon of " + k::robot::anchors;
+  const double margin = frameMargin(A);
+  const std::string polygon = polygonName(s.frame);
   // The key that draws the path at time t: a sequence's piece, else the path's.
   std::vector<double> pieceEnds;
   if (s.trajectory.type == TrajectoryType::Sequence) {

@@ -125,6 +125,10 @@ class Loader {
   void checkTrajectory(Scenario& s, const std::vector<Vec2>& A, double margin, const std::string& polygon);
   void checkPlatform(Scenario& s, const std::vector<Vec2>& A, double margin, const std::string& polygon);
   void checkPulleyExits(Scenario& s, const std::vector<Vec2>& A);
+  /// The frame as messages name it ("the regular 3-gon of side 1 m (...)").
+  static std::string polygonName(const FrameSpec& frame);
+  /// kMarginFraction of the polygon's longest edge, m.
+  static double frameMargin(const std::vector<Vec2>& A);
   /// Why X is not strictly inside the polygon A with `margin` ("" when it is).
   std::string outsideProblem(const std::vector<Vec2>& A, const Vec2& X, double margin, const std::string& what,
                              const std::string& polygon) const;

@@ -104,6 +104,7 @@ SampledPath parsePathCsv(const std::string& text, const std::string& origin) {
            shown(schema::kMaxCoordinate) + " m");
     out.t_s.push_back(v[0]);
     out.points_m.emplace_back(v[1], v[2]);
+    out.lines.push_back(number);
   }
   if (out.t_s.size() < 2)
     throw std::runtime_error(yaml::printable(origin, 4096) + ": a path needs at least 2 rows of t, x, y; the file has " +
@@ -116,7 +117,9 @@ long pathFileReads() { return g_reads.load(); }
 SampledPath readPathCsv(const std::string& path) { return parsePathCsv(readWhole(path, "path CSV"), path); }
 
 // ---------------------------------------------------------------- G-code
-std::vector<PathSegment> parseGcode(const std::string& text, const std::string& origin, const Vec2& offset) {
+std::vector<PathSegment> parseGcode(const std::string& text, const std::string& origin, const Vec2& offset,
+                                    std::vector<int>* lines) {
+  if (lines) lines->clear();
   std::vector<PathSegment> segments;
   std::istringstream in(text);
   std::string line;
@@ -240,6 +243,7 @@ std::vector<PathSegment> parseGcode(const std::string& text, const std::string& 
       continue;  // a zero-length line
     }
     segments.push_back(seg);
+    if (lines) lines->push_back(number);
     at = to;
     atM = seg.end_m;
   }
@@ -247,8 +251,8 @@ std::vector<PathSegment> parseGcode(const std::string& text, const std::string& 
   return segments;
 }
 
-std::vector<PathSegment> readGcode(const std::string& path, const Vec2& offset_m) {
-  return parseGcode(readWhole(path, "G-code program"), path, offset_m);
+std::vector<PathSegment> readGcode(const std::string& path, const Vec2& offset_m, std::vector<int>* lines) {
+  return parseGcode(readWhole(path, "G-code program"), path, offset_m, lines);
 }
 
 }  // namespace cddr::scenario

@@ -18,6 +18,7 @@ namespace cddr::scenario {
 struct SampledPath {
   std::vector<double> t_s;
   std::vector<Vec2> points_m;
+  std::vector<int> lines;  ///< the file's line (1-based) of each row
 };
 SampledPath readPathCsv(const std::string& path);
 SampledPath parsePathCsv(const std::string& text, const std::string& origin);
@@ -31,11 +32,13 @@ SampledPath parsePathCsv(const std::string& text, const std::string& origin);
 /// an error naming the line. The program starts at its origin (0, 0);
 /// `offset_m` is where that origin is in the robot's frame. Z moves are
 /// rejected (a planar robot). Zero-length moves are skipped.
-std::vector<PathSegment> readGcode(const std::string& path, const Vec2& offset_m);
+/// `lines` (when given) gets the program's line (1-based) of each segment.
+std::vector<PathSegment> readGcode(const std::string& path, const Vec2& offset_m, std::vector<int>* lines = nullptr);
 
 /// How many path files (CSV or G-code) this process has read: a loaded
 /// model reads each of its files once (test_runner holds a run to it).
 long pathFileReads();
-std::vector<PathSegment> parseGcode(const std::string& text, const std::string& origin, const Vec2& offset_m);
+std::vector<PathSegment> parseGcode(const std::string& text, const std::string& origin, const Vec2& offset_m,
+                                    std::vector<int>* lines = nullptr);
 
 }  // namespace cddr::scenario

@@ -108,13 +108,22 @@ std::string Loader::outsideProblem(const std::vector<Vec2>& A, const Vec2& X, do
   return m.str();
 }
 
+std::string Loader::polygonName(const FrameSpec& frame) {
+  return frame.anchors_m.empty() ? "the regular " + std::to_string(frame.cables) + "-gon of side " +
+                                       shortNumber(frame.side_m) + " m (" + k::robot::cables + ", " + k::robot::side +
+                                       ")"
+                                 : "the polygon of " + k::robot::anchors;
+}
+
+double Loader::frameMargin(const std::vector<Vec2>& A) {
+  double longest = 0;
+  for (std::size_t i = 0; i < A.size(); ++i) longest = std::max(longest, (A[(i + 1) % A.size()] - A[i]).norm());
+  return kMarginFraction * longest;
+}
+
 void Loader::checkRelations(Scenario& s) {
   FrameSpec& frame = s.frame;
-  const std::string polygon = frame.anchors_m.empty()
-                                  ? "the regular " + std::to_string(frame.cables) + "-gon of side " +
-                                        shortNumber(frame.side_m) + " m (" + k::robot::cables + ", " + k::robot::side +
-                                        ")"
-                                  : "the polygon of " + k::robot::anchors;
+  const std::string polygon = polygonName(frame);
   if (!frame.anchors_m.empty()) {
     if (has(k::robot::cables) && static_cast<std::size_t>(frame.cables) != frame.anchors_m.size())
       valueError(k::robot::cables,
@@ -173,9 +182,7 @@ void Loader::checkRelations(Scenario& s) {
                    shortNumber(schema::kMaxCsvBytes / 1e9) + " GB are written: lower it or the duration",
                formatNumber(hz));
 
-  double longest = 0;
-  for (std::size_t i = 0; i < A.size(); ++i) longest = std::max(longest, (A[(i + 1) % A.size()] - A[i]).norm());
-  const double margin = kMarginFraction * longest;
+  const double margin = frameMargin(A);
   checkTrajectory(s, A, margin, polygon);
   const Vec2& X0 = s.simulation.initial_position_m;
   if (!std::isnan(X0[0]) && !std::isnan(X0[1]))

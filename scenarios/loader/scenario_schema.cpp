@@ -36,6 +36,11 @@ std::function<std::string(double)> positiveAtMost(double hi, const std::string& 
     return !(v > 0) ? std::string("must be > 0") : v <= hi ? std::string() : "must be <= " + shown;
   };
 }
+/// |v| <= limit (an angle of a few turns: beyond, the pose arithmetic
+/// loses its digits).
+std::function<std::string(double)> within(double limit, const std::string& shown) {
+  return [=](double v) { return std::abs(v) <= limit ? std::string() : "must be within " + shown; };
+}
 /// lo < v <= hi.
 std::function<std::string(double)> leftOpen(double lo, double hi, const std::string& shown) {
   return [=](double v) { return v > lo && v <= hi ? std::string() : "must be in " + shown; };
@@ -420,12 +425,12 @@ std::vector<Field> table() {
                      "of a sequence's pieces)",
                      CDDR_AT(OrientationProfile, trajectory.orientation.profile)));
   t.push_back(number(k::trajectory::orientation::theta0_deg, degrees(CDDR_AT(double, trajectory.orientation.theta0_rad)),
-                     "deg", "θ_R at the start (platform)", "any finite number"));
+                     "deg", "θ_R at the start (platform)", "within ±3600 (ten turns)", within(3600, "±3600")));
   t.push_back(number(k::trajectory::orientation::amplitude_deg,
                      degrees(CDDR_AT(double, trajectory.orientation.amplitude_rad)), "deg",
                      "`follow_path`: the turn of θ_R over the whole path (θ_R = theta0 + amplitude s(t)/s_total, s "
                      "the arc length)",
-                     "any finite number"));
+                     "within ±3600 (ten turns)", within(3600, "±3600")));
 
   // ------------------------------------------------------------ controller
   t.push_back(choice(k::controller::law, controlLaws(), "control law", CDDR_AT(ControlLaw, controller.law)));
