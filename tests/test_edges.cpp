@@ -930,7 +930,8 @@ TEST(Messages, APathFilePointOutsideTheFrameIsNamedOnceWithItsLine) {
                                    "}\nallocator: {method: exact}\nsimulation: {model: reduced, duration: 1}\n");
     std::string out;
     EXPECT_EQ(check("", out, (work / "s.yaml").string()), 2) << out;
-    EXPECT_THAT(out, HasSubstr(std::string(file) + ":" + std::to_string(line) + ": the point"));
+    EXPECT_THAT(out, HasSubstr("trajectory.file: the reference at t = "));
+    EXPECT_THAT(out, HasSubstr(std::string(file) + ":" + std::to_string(line) + " holds ["));
     // Once: one error for the point, not a second one for the reference.
     EXPECT_EQ(out.find("must lie strictly inside"), out.rfind("must lie strictly inside")) << out;
   }

@@ -71,14 +71,13 @@ bool Loader::readPathFile(Scenario& s) {
   const double margin = frameMargin(A);
   const std::string polygon = polygonName(s.frame);
   auto read = [&](TrajectorySpec& t, const std::string& key) {
-    // The file's own points against the frame first, named by their line
-    // (the reference check after names only a time).
-    auto pointsInside = [&](const std::vector<Vec2>& points, const std::vector<int>& lines) {
+    // The file's first point outside the frame, for the reference check's
+    // message (which names a time, not the file's line).
+    auto firstOutside = [&](const std::vector<Vec2>& points, const std::vector<int>& lines) {
       for (std::size_t i = 0; i < points.size() && i < lines.size(); ++i)
-        if (const std::string p = outsideProblem(A, points[i], margin, "the point", polygon); !p.empty()) {
-          valueError(key, yaml::printable(t.source_file, kMaxShownPath) + ":" + std::to_string(lines[i]) + ": " + p,
-                     text::quoted(t.source_file));
-          ok = false;
+        if (pathPointOutside_.empty() && !outsideProblem(A, points[i], margin, "", polygon).empty()) {
+          pathPointOutside_ = " (" + yaml::printable(t.source_file, kMaxShownPath) + ":" + std::to_string(lines[i]) +
+                              " holds " + shortPoint(points[i]) + ", outside the frame)";
           return;
         }
     };
@@ -89,13 +88,13 @@ bool Loader::readPathFile(Scenario& s) {
         t.samples.points_m = path.points_m;
         t.samples.times_s = path.t_s;
         t.samples.interpolation = WaypointInterpolation::Cubic;
-        pointsInside(path.points_m, path.lines);
+        firstOutside(path.points_m, path.lines);
       } else if (t.type == TrajectoryType::Gcode) {
         std::vector<int> lines;
         t.gcode.segments = readGcode(t.source_file, t.gcode_origin_m, &lines);
         std::vector<Vec2> ends;
         for (const PathSegment& seg : t.gcode.segments) ends.push_back(seg.end_m);
-        pointsInside(ends, lines);
+        firstOutside(ends, lines);
       }
     } catch (const std::runtime_error& e) {
       valueError(key, e.what(), text::quoted(t.source_file));
@@ -186,7 +185,7 @@ void Loader::checkReference(const Model& m) {
                                            shortNumber(t) + " s");
                    const std::string when = "the reference at t = " + shortNumber(t) + " s, X_R =";
                    if (const std::string p = outsideProblem(A, ref.X, margin, when, polygon); !p.empty()) {
-                     valueError(keyAt(t), p, shortPoint(ref.X));
+                     valueError(keyAt(t), p + pathPointOutside_, shortPoint(ref.X));
                      return false;
                    }
                    if (!robot.hasTangentExits()) return true;

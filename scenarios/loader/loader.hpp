@@ -137,6 +137,10 @@ class Loader {
   Model build(Scenario s);
   void resolveRobot(Scenario& s) const;
   bool readPathFile(Scenario& s);
+  /// The first point of a path file read (readPathFile) that lies outside
+  /// the frame, as " (FILE:LINE holds [x, y], outside the frame)"; "" when
+  /// none does.
+  std::string pathPointOutside() const { return pathPointOutside_; }
   void checkReference(const Model& m);
 
   std::string source_;  // as given (Scenario::source_file)
@@ -144,6 +148,7 @@ class Loader {
   YAML::Node root_;
   std::map<std::string, std::string> overridden_;  // key path -> the --set text
   std::vector<std::string> errors_;
+  std::string pathPointOutside_;
   /// A piece of trajectory.segments, checked with its scenario's robot (the
   /// orientation is the whole sequence's: its scenario checks the path).
   bool piece_ = false;
