@@ -181,7 +181,8 @@ struct Summary {
   double failure_time_s = 0;     ///< simulated time of the failure: the failing row's, or the plant's
                                  ///< when the plant itself gave up
   /// "" when the run was not rendered or rendering succeeded; else
-  /// "failed: <why>" (the simulation's results stand).
+  /// "failed: <why>", or "interrupted by SIGINT" (SIGTERM, SIGHUP) when a
+  /// stop signal ended it (the simulation's results stand).
   std::string rendering;
   double end_time_s = 0;         ///< time of the last sample, s (duration_s in summary.json)
   double peak_error_x_m = 0, peak_error_y_m = 0, peak_error_m = 0, t_peak_s = 0;
