@@ -648,7 +648,11 @@ TEST(FailedRunFigures, TimesAreThoseOfTheRowsWrittenAndTheMessageSaysTheLastRow)
   std::string line, last;
   while (std::getline(csv, line)) last = line;
   const double tLast = std::stod(last.substr(0, last.find(',')));
-  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), tLast);
+  // The CSV has 10 significant digits.
+  EXPECT_NEAR(j["duration_s"].get<double>(), tLast, 1e-9 * std::abs(tLast));
+  // The last row is the last state reached: the plant's failure time.
+  EXPECT_NEAR(j["failure_time_s"].get<double>(), tLast, 1e-9 * std::abs(tLast));
+  EXPECT_GT(tLast, 0.0) << "the run failed between samples; its last state is past t = 0";
   char expected[64];
   std::snprintf(expected, sizeof expected, "outputs up to t = %.6g s", tLast);
   EXPECT_THAT(out, HasSubstr(expected));
@@ -973,7 +977,8 @@ TEST(FailureNames, AFileSizeLimitIsAnOutputFailureAndTheCsvEndsOnAWholeRow) {
     ++rows;
   }
   ASSERT_GT(rows, 0);
-  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), std::stod(last.substr(0, last.find(','))))
+  const double tLast = std::stod(last.substr(0, last.find(',')));
+  EXPECT_NEAR(j["duration_s"].get<double>(), tLast, 1e-9 * std::abs(tLast))  // 10 digits in the CSV
       << "the summary's time is not the CSV's last row";
   fs::remove_all(dir);
 }

@@ -1,5 +1,6 @@
 #include "run_clock.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <utility>
@@ -110,7 +111,17 @@ void driveRun(SteppedPlant& plant, const RunClock& clock, const Robot& robot, co
     }
     fail("stopped", "stopped by the caller", pastLastRow ? t : lastRow);
   } catch (const std::exception& e) {
-    fail("integrator", name + ": " + e.what(), plant.time());
+    // The last state the plant reached, as a last row when it lies past the
+    // last sample (a failure between samples), so that the outputs and the
+    // summary's times reach it.
+    const std::string why = name + ": " + e.what();
+    const double t = plant.time();
+    try {
+      if (std::isfinite(t) && t > lastRow + kSameInstant_s) emit(plant.sample());
+    } catch (const std::exception&) {
+    } catch (const StopRequested&) {
+    }
+    fail("integrator", why, t);
   }
 }
 
