@@ -102,7 +102,7 @@ configure_file(scenarios/outputs/paper_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/
 
 add_library(cddr_runfiles scenarios/outputs/run_files.cpp scenarios/outputs/scene_file.cpp
   scenarios/outputs/sweep_table.cpp scenarios/outputs/scenario_text.cpp scenarios/outputs/paper.cpp
-  scenarios/outputs/workspace_file.cpp
+  scenarios/outputs/workspace_file.cpp scenarios/outputs/capped_read.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_texts.cpp)
 target_include_directories(cddr_runfiles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/outputs)
 target_link_libraries(cddr_runfiles PUBLIC Eigen3::Eigen cddr_geometry yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
@@ -124,7 +124,7 @@ target_link_libraries(cddr_scenario PUBLIC yaml-cpp cddr_runfiles cddr::plugin P
 target_compile_options(cddr_scenario PRIVATE -Wall -Wextra)
 
 # ------------------------------------------------------------ the program
-add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp
+add_library(cddr_runner scenarios/runner/run.cpp scenarios/runner/outputs.cpp scenarios/runner/out_folder.cpp
   scenarios/runner/workspace_map.cpp)
 target_include_directories(cddr_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/runner)
 target_link_libraries(cddr_runner PUBLIC cddr_scenario cddr::plugin PRIVATE nlohmann_json::nlohmann_json)

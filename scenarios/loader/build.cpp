@@ -3,6 +3,7 @@
 // trajectory and the controller made), and the checks that the built
 // objects answer (the reference against the frame and the drums).
 #include "loader.hpp"
+#include "scenario_yaml.hpp"
 
 #include "path_files.hpp"
 #include "scenario_text.hpp"
@@ -70,7 +71,20 @@ void Loader::resolveRobot(Scenario& s) const {
 /// parameter sets; false (with the errors reported) when one cannot be used.
 bool Loader::readPathFile(Scenario& s) {
   bool ok = true;
+  const std::vector<Vec2>& A = s.robot.anchors_m;
+  const double margin = frameMargin(A);
+  const std::string polygon = polygonName(s.frame);
   auto read = [&](TrajectorySpec& t, const std::string& key) {
+    // The file's first point outside the frame, for the reference check's
+    // message (which names a time, not the file's line).
+    auto firstOutside = [&](const std::vector<Vec2>& points, const std::vector<int>& lines) {
+      for (std::size_t i = 0; i < points.size() && i < lines.size(); ++i)
+        if (pathPointOutside_.empty() && !outsideProblem(A, points[i], margin, "", polygon).empty()) {
+          pathPointOutside_ = " (" + yaml::printable(t.source_file, kMaxShownPath) + ":" + std::to_string(lines[i]) +
+                              " holds " + shortPoint(points[i]) + ", outside the frame)";
+          return;
+        }
+    };
     try {
       if (t.type == TrajectoryType::File) {
         const SampledPath path = readPathCsv(t.source_file);
@@ -78,8 +92,13 @@ bool Loader::readPathFile(Scenario& s) {
         t.samples.points_m = path.points_m;
         t.samples.times_s = path.t_s;
         t.samples.interpolation = WaypointInterpolation::Cubic;
+        firstOutside(path.points_m, path.lines);
       } else if (t.type == TrajectoryType::Gcode) {
-        t.gcode.segments = readGcode(t.source_file, t.gcode_origin_m);
+        std::vector<int> lines;
+        t.gcode.segments = readGcode(t.source_file, t.gcode_origin_m, &lines);
+        std::vector<Vec2> ends;
+        for (const PathSegment& seg : t.gcode.segments) ends.push_back(seg.end_m);
+        firstOutside(ends, lines);
       }
     } catch (const std::runtime_error& e) {
       valueError(key, e.what(), text::quoted(t.source_file));
@@ -151,14 +170,8 @@ void Loader::checkReference(const Model& m) {
   const Scenario& s = m.scenario;
   const Robot& robot = *m.robot;
   const std::vector<Vec2>& A = s.robot.anchors_m;
-  double longest = 0;
-  for (std::size_t i = 0; i < A.size(); ++i) longest = std::max(longest, (A[(i + 1) % A.size()] - A[i]).norm());
-  const double margin = kMarginFraction * longest;
-  const std::string polygon = s.frame.anchors_m.empty()
-                                  ? "the regular " + std::to_string(s.frame.cables) + "-gon of side " +
-                                        shortNumber(s.frame.side_m) + " m (" + k::robot::cables + ", " +
-                                        k::robot::side + ")"
-                                  : "the polygon of " + k::robot::anchors;
+  const double margin = frameMargin(A);
+  const std::string polygon = polygonName(s.frame);
   // The key that draws the path at time t: a sequence's piece, else the path's.
   std::vector<double> pieceEnds;
   if (s.trajectory.type == TrajectoryType::Sequence) {
@@ -177,11 +190,16 @@ void Loader::checkReference(const Model& m) {
   // The whole path, even where the run stops before its end (a run may be
   // made longer; the path is the user's drawing of where the robot goes).
   const double until = std::max(s.simulation.duration_s, m.trajectory->duration());
+  long visited = 0;
   visitReference(*m.trajectory, until, 1e-3, kReferenceSpacing_m,
                  [&](double t, const Reference& ref) {
+                   if (++visited % 4096 == 0 && loadInterrupted())
+                     throw LoadInterrupted("loading interrupted while checking the reference at t = " +
+                                           shortNumber(t) + " s");
                    if (insideDistance(A, ref.X) < margin) {  // the message is built only for a point outside
                      const std::string when = "the reference at t = " + shortNumber(t) + " s, X_R =";
-                     valueError(keyAt(t), outsideProblem(A, ref.X, margin, when, polygon), shortPoint(ref.X));
+                     valueError(keyAt(t), outsideProblem(A, ref.X, margin, when, polygon) + pathPointOutside_,
+                                shortPoint(ref.X));
                      return false;
                    }
                    if (!robot.hasTangentExits()) return true;
@@ -212,6 +230,16 @@ void Loader::checkReference(const Model& m) {
 }
 
 // ------------------------------------------------------------------- model
+
+namespace {
+std::function<bool()>& loadInterrupt() {
+  static std::function<bool()> stop;
+  return stop;
+}
+}  // namespace
+
+void setLoadInterrupt(std::function<bool()> stop) { loadInterrupt() = std::move(stop); }
+bool loadInterrupted() { return loadInterrupt() && loadInterrupt()(); }
 
 std::unique_ptr<Plant> Model::makePlant() const {
   return cddr::makePlant(controller, scenario.plant, scenario.simulation.accuracy);

@@ -125,6 +125,10 @@ class Loader {
   void checkTrajectory(Scenario& s, const std::vector<Vec2>& A, double margin, const std::string& polygon);
   void checkPlatform(Scenario& s, const std::vector<Vec2>& A, double margin, const std::string& polygon);
   void checkPulleyExits(Scenario& s, const std::vector<Vec2>& A);
+  /// The frame as messages name it ("the regular 3-gon of side 1 m (...)").
+  static std::string polygonName(const FrameSpec& frame);
+  /// kMarginFraction of the polygon's longest edge, m.
+  static double frameMargin(const std::vector<Vec2>& A);
   /// Why X is not strictly inside the polygon A with `margin` ("" when it is).
   std::string outsideProblem(const std::vector<Vec2>& A, const Vec2& X, double margin, const std::string& what,
                              const std::string& polygon) const;
@@ -133,6 +137,10 @@ class Loader {
   Model build(Scenario s);
   void resolveRobot(Scenario& s) const;
   bool readPathFile(Scenario& s);
+  /// The first point of a path file read (readPathFile) that lies outside
+  /// the frame, as " (FILE:LINE holds [x, y], outside the frame)"; "" when
+  /// none does.
+  std::string pathPointOutside() const { return pathPointOutside_; }
   void checkReference(const Model& m);
 
   std::string source_;  // as given (Scenario::source_file)
@@ -140,6 +148,7 @@ class Loader {
   YAML::Node root_;
   std::map<std::string, std::string> overridden_;  // key path -> the --set text
   std::vector<std::string> errors_;
+  std::string pathPointOutside_;
   /// A piece of trajectory.segments, checked with its scenario's robot (the
   /// orientation is the whole sequence's: its scenario checks the path).
   bool piece_ = false;
@@ -153,5 +162,7 @@ std::string anchorPath(std::size_t i);
 std::string anchorName(std::size_t i);
 /// "key[k]" for the k-th item (1-based) of a list key.
 std::string itemPath(const std::string& key, std::size_t k);
+/// The process's load interrupt (setLoadInterrupt) says stop.
+bool loadInterrupted();
 
 }  // namespace cddr::scenario

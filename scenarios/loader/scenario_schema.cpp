@@ -29,6 +29,18 @@ std::function<std::string(double)> positive() {
 std::function<std::string(double)> nonNegative(const std::string& why = "") {
   return [why](double v) { return v >= 0 ? std::string() : "must be >= 0" + why; };
 }
+/// 0 < v <= hi, said as "must be > 0" or "must be <= hi" (the bound
+/// keeps what follows from the value finite).
+std::function<std::string(double)> positiveAtMost(double hi, const std::string& shown) {
+  return [=](double v) {
+    return !(v > 0) ? std::string("must be > 0") : v <= hi ? std::string() : "must be <= " + shown;
+  };
+}
+/// |v| <= limit (an angle of a few turns: beyond, the pose arithmetic
+/// loses its digits).
+std::function<std::string(double)> within(double limit, const std::string& shown) {
+  return [=](double v) { return std::abs(v) <= limit ? std::string() : "must be within " + shown; };
+}
 /// lo < v <= hi.
 std::function<std::string(double)> leftOpen(double lo, double hi, const std::string& shown) {
   return [=](double v) { return v > lo && v <= hi ? std::string() : "must be in " + shown; };
@@ -352,8 +364,8 @@ std::vector<Field> table() {
   }
   {
     Field f = declared(k::trajectory::times, Kind::Numbers, "s", "arrival time at each waypoint (`waypoints`)",
-                       "one per point, strictly increasing, the first 0; or `~`: timed from `max_speed` and "
-                       "`max_acceleration`");
+                       "one per point, strictly increasing by at least 1e-6 s, the first 0, at most 1e7; or `~`: "
+                       "timed from `max_speed` and `max_acceleration`");
     f.default_doc = "`~`";
     f.numbers = member(CDDR_AT(std::vector<double>, trajectory.waypoints.times_s));
     t.push_back(f);
@@ -366,16 +378,16 @@ std::vector<Field> table() {
                      member(CDDR_AT(double, trajectory.lines.limits.max_speed_mps),
                           CDDR_AT(double, trajectory.waypoints.max_speed_mps),
                           CDDR_AT(double, trajectory.gcode.limits.max_speed_mps)),
-                     "m/s", "speed limit (`lines`; `waypoints` without `times`)", "> 0", positive()));
+                     "m/s", "speed limit (`lines`; `waypoints` without `times`)", "> 0, ≤ 1e3", positiveAtMost(kMaxSpeed, "1e3")));
   t.push_back(number(k::trajectory::max_acceleration,
                      member(CDDR_AT(double, trajectory.lines.limits.max_acceleration_mps2),
                           CDDR_AT(double, trajectory.waypoints.max_acceleration_mps2),
                           CDDR_AT(double, trajectory.gcode.limits.max_acceleration_mps2)),
-                     "m/s^2", "acceleration limit (as `max_speed`)", "> 0", positive()));
+                     "m/s^2", "acceleration limit (as `max_speed`)", "> 0, ≤ 1e6", positiveAtMost(kMaxAcceleration, "1e6")));
   t.push_back(number(k::trajectory::max_jerk,
                      member(CDDR_AT(double, trajectory.lines.limits.max_jerk_mps3),
                           CDDR_AT(double, trajectory.gcode.limits.max_jerk_mps3)),
-                     "m/s^3", "jerk limit (`lines` with `s_curve`)", "> 0", positive()));
+                     "m/s^3", "jerk limit (`lines` with `s_curve`)", "> 0, ≤ 1e9", positiveAtMost(kMaxJerk, "1e9")));
   t.push_back(number(k::trajectory::blend_radius, member(CDDR_AT(double, trajectory.lines.blend_radius_m)), "m",
                      "corner blend radius of `lines` (needs `trapezoidal`): the path does not stop at corners",
                      "≥ 0; 0 = stop at every corner", nonNegative()));
@@ -397,8 +409,8 @@ std::vector<Field> table() {
                        "the pieces of a `sequence`, each a map of the trajectory keys above (`type` and its own "
                        "keys; a `hold` lasts its `duration`)",
                        "a list of ≥ 1 maps, none of type `sequence`; each piece starts where the one before "
-                       "ended, with its velocity (checked to 1e-9 m, 1e-9 m/s when the run is built); `~` for "
-                       "the other types");
+                       "ended, with its velocity (checked when the scenario is loaded, to 1e-9 m and 1e-9 m/s, "
+                       "at the join and just beside it on each side); `~` for the other types");
     f.default_doc = "`~`";
     f.segments = member(CDDR_AT(std::vector<TrajectorySpec>, trajectory.pieces));
     t.push_back(f);
@@ -413,12 +425,12 @@ std::vector<Field> table() {
                      "of a sequence's pieces)",
                      CDDR_AT(OrientationProfile, trajectory.orientation.profile)));
   t.push_back(number(k::trajectory::orientation::theta0_deg, degrees(CDDR_AT(double, trajectory.orientation.theta0_rad)),
-                     "deg", "θ_R at the start (platform)", "any finite number"));
+                     "deg", "θ_R at the start (platform)", "within ±3600 (ten turns)", within(3600, "±3600")));
   t.push_back(number(k::trajectory::orientation::amplitude_deg,
                      degrees(CDDR_AT(double, trajectory.orientation.amplitude_rad)), "deg",
                      "`follow_path`: the turn of θ_R over the whole path (θ_R = theta0 + amplitude s(t)/s_total, s "
                      "the arc length)",
-                     "any finite number"));
+                     "within ±3600 (ten turns)", within(3600, "±3600")));
 
   // ------------------------------------------------------------ controller
   t.push_back(choice(k::controller::law, controlLaws(), "control law", CDDR_AT(ControlLaw, controller.law)));
@@ -501,7 +513,7 @@ std::vector<Field> table() {
                      "the Simbody plant's integrator (the reduced plant has its own Dormand-Prince 5(4))",
                      CDDR_AT(std::optional<SimbodyIntegrator>, plant.integrator)));
   t.push_back(number(k::simulation::duration, member(CDDR_AT(double, simulation.duration_s)), "s", "simulated time",
-                     "> 0", positive()));
+                     "> 0, ≤ 1e7 (about 116 days)", positiveAtMost(kMaxDuration, "1e7")));
   {
     Field f = number(k::simulation::accuracy, member(CDDR_AT(double, simulation.accuracy)), "",
                      "integrator relative accuracy", "in (0, 1e-2]", leftOpen(0, kMaxAccuracy, "(0, 1e-2]"));
@@ -523,7 +535,10 @@ std::vector<Field> table() {
   t.push_back(number(k::output::sample_hz, member(CDDR_AT(double, simulation.sample_hz)), "Hz",
                      "rows per second of `timeseries.csv`: a row at every t = k / `sample_hz` from 0 up to "
                      "`duration`, and one at t = `duration`",
-                     "≥ 1 / `" + k::simulation::duration + "` (at least 2 rows on the grid)", positive()));
+                     "> 0, ≤ 1e6, ≥ 1 / `" + k::simulation::duration +
+                         "` (at least 2 rows on the grid); at most 1e8 rows (`sample_hz` × `duration`) and an "
+                         "estimated 2e10 bytes (20 GB) of `timeseries.csv`",
+                     positiveAtMost(kMaxSampleHz, "1e6")));
   t.push_back(boolean(k::output::video::enabled, member(CDDR_AT(bool, video.enabled)), "write `video.mp4` (H.264)"));
   t.push_back(number(k::output::video::fps, member(CDDR_AT(double, video.fps)), "Hz",
                      "video frames per second of simulated time", "(0, 240]", leftOpen(0, 240, "(0, 240]")));

@@ -26,10 +26,15 @@ inline const std::string kVideo = "video.mp4";
 inline const std::string kReport = "report.html";
 inline const std::string kPlots = "plots";    ///< folder: PNG plots, plots.gp, plots.dat
 inline const std::string kFrames = "frames";  ///< folder: PNG frames (--frames)
+/// The run's manifest: {"kind": "run", "files": [...]}, the outputs the run
+/// wrote (runner/out_folder.hpp); only these are ever removed by a later run.
+inline const std::string kRunManifest = ".cddr-run.json";
+/// The lock of a folder's writer (flock), holding "<pid> <host>" while held.
+inline const std::string kLockFile = ".cddr.lock";
 
 /// Every file and folder a `cddr run` may write into its output folder. A
-/// new run into the same folder removes all of them first, so that nothing
-/// of an earlier run survives beside the new one.
+/// new run into the same folder removes those of them that the earlier run's
+/// manifest lists, so that nothing of it survives beside the new one.
 std::vector<std::string> runOutputs();
 
 // ------------------------------------------------------ timeseries.csv columns
@@ -165,16 +170,19 @@ struct Summary {
   /// A word for the failure, for scripts: "integrator" (the plant gave up),
   /// "non_finite" (NaN or infinity in the state or the commands),
   /// "allocator_infeasible" (too many consecutive samples not Optimal),
-  /// "interrupted" (SIGINT/SIGTERM), "stopped" (the caller's on_sample said
+  /// "interrupted" (SIGINT, SIGTERM or SIGHUP), "stopped" (the caller said
   /// stop), "left_workspace" (simulation.stop_outside and the end effector
   /// left the anchors' polygon), "forward_kinematics" (a platform's pose
   /// estimate did not converge or was singular), "exception" (an error
-  /// thrown during the run); "" when completed.
+  /// thrown during the run), "output" (an output could not be written: a
+  /// full disk, a file size limit; timeseries.csv ends on its last whole
+  /// row); "" when completed.
   std::string failure_kind;
   double failure_time_s = 0;     ///< simulated time of the failure: the failing row's, or the plant's
                                  ///< when the plant itself gave up
   /// "" when the run was not rendered or rendering succeeded; else
-  /// "failed: <why>" (the simulation's results stand).
+  /// "failed: <why>", or "interrupted by SIGINT" (SIGTERM, SIGHUP) when a
+  /// stop signal ended it (the simulation's results stand).
   std::string rendering;
   double end_time_s = 0;         ///< time of the last sample, s (duration_s in summary.json)
   double peak_error_x_m = 0, peak_error_y_m = 0, peak_error_m = 0, t_peak_s = 0;
@@ -207,9 +215,10 @@ struct Summary {
   double motor_peak_torque_Nm = 0, motor_rms_torque_Nm = 0, motor_peak_power_W = 0, motor_mean_power_W = 0;
   double peak_pulley_speed_radps = 0, peak_cable_speed_mps = 0, peak_tension_rate_Nps = 0;
   std::vector<SummaryEvent> cable_events;
-  /// The pre-flight check of the reference (cddr/preflight.hpp): "ok" or
-  /// "failed" ("" when it was not run); the first failure as text ("wrench
-  /// at t = 0.123 s, X_R = (0.1, 0.2) m"), the fraction of 1 ms samples that
+  /// The pre-flight check of the reference (cddr/preflight.hpp): "ok",
+  /// "failed", or "interrupted" (a stop signal ended it before every sample
+  /// was checked; none failed); "" when it was not run. The first failure as text ("wrench
+  /// at t = 0.123 s, X_R = (0.1, 0.2) m"), the fraction of its samples that
   /// fail any condition, the first failing time (NaN when ok), and the
   /// failing stretches [t0, t1] in s (every condition), for the plots.
   std::string preflight;

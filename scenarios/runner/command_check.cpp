@@ -31,6 +31,9 @@ int runCheck(const CheckArgs& a) {
     return 2;
   }
   const scenario::Scenario& s = m.scenario;
+  std::string coverage;
+  runner::preflightStep(s, &coverage);
+  if (!coverage.empty()) std::cerr << "cddr: note: pre-flight " << coverage << "\n";
   // How long the path takes beside the run (a held point lasts the run).
   char times[160] = "";
   if (s.trajectory.type != TrajectoryType::Hold)

@@ -29,6 +29,8 @@ struct RunArgs {
   double progress_every = -1;  ///< s; < 0: 0.1 on a terminal, else 5
   bool keep_frames = false, no_video = false, no_render = false;
   bool strict_preflight = false;
+  bool force = false;      ///< --force: write beside a non-empty folder's files (runner::OutputFolder)
+  bool out_given = false;  ///< --out was given (an empty one is refused, not replaced by out/<name>)
 };
 
 /// `cddr run`: load, simulate (streaming the outputs), summarise, render.
@@ -42,6 +44,12 @@ Subcommand addWorkspace(CLI::App& app);
 /// `cddr sweep` and its subcommands run-case, collect and status, the
 /// nested ones first (the first one parsed is the one run).
 std::vector<Subcommand> addSweep(CLI::App& app);
+
+/// Checks of a numeric option, as CLI11's NonNegativeNumber and
+/// PositiveNumber but with short messages ("--index: -1 must be >= 0";
+/// CLI11's print the range's upper end, 1.8e308, in all its digits).
+const CLI::Validator& nonNegativeNumber();
+const CLI::Validator& positiveNumber();
 
 /// The whole program: parses the command line and runs the subcommand
 /// given; returns the exit status (bad arguments: 2; --help: 0).

@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include "describe.hpp"
+#include "scenario_keys.hpp"
 #include "scenario_text.hpp"
 
 #include <algorithm>
@@ -122,9 +123,13 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
   // Slack: from the events where the plant reports them (rigid cables, exact
   // times; a cable slack from the start has its event at t = 0), else from
   // the sampled flags (elastic cables).
+  // Both are measured up to the last row (a failed run's plant may have
+  // logged events after it), so they describe the rows written.
   if (!r.events.empty()) {
     std::vector<double> since;
+    const double end = sum.end_time_s;
     for (const CableEvent& e : r.events) {
+      if (e.t_s > end) continue;
       if (static_cast<size_t>(e.cable) >= since.size()) since.resize(e.cable + 1, -1.0);
       if (e.kind == CableEventKind::Slack) {
         ++sum.slack_events;
@@ -135,7 +140,7 @@ Summary SummaryAccumulator::finish(const SimulationResult& r, double wall) const
       }
     }
     for (double t0 : since)
-      if (t0 >= 0) sum.slack_time_s += sum.end_time_s - t0;
+      if (t0 >= 0) sum.slack_time_s += std::max(0.0, end - t0);
   } else {
     sum.slack_events = m_slackEventsFromFlags;
     sum.slack_time_s = m_slackTimeFromFlags;
@@ -163,8 +168,74 @@ RunOutput runScenario(const scenario::Model& m, std::function<bool(const PlantSa
   return runScenario(m, options);
 }
 
-PreflightReport preflightScenario(const scenario::Model& m) {
-  return preflight(*m.controller, m.scenario.simulation.duration_s);
+namespace {
+
+/// The finest step the reference's own timing asks for (s), and whether
+/// that timing is known: a circle's period and a Lissajous figure's
+/// highest frequency (kPreflightSamplesPerPeriod per period), the shortest
+/// time between timed points (waypoints with times, a path CSV; a quarter
+/// of it). `lines` and G-code are timed by the library from their limits:
+/// not known here.
+double referenceStep(const TrajectorySpec& t, bool& known) {
+  constexpr double kPreflightSamplesPerPeriod = 40;
+  const double inf = std::numeric_limits<double>::infinity();
+  auto shortestGap = [](const std::vector<double>& times) {
+    double g = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < times.size(); ++i) g = std::min(g, times[i] - times[i - 1]);
+    return g / 4;
+  };
+  switch (t.type) {
+    case TrajectoryType::Circle: return t.circle.period_s / kPreflightSamplesPerPeriod;
+    case TrajectoryType::Lissajous:
+      return 1.0 / (kPreflightSamplesPerPeriod * t.lissajous.frequency_hz.cwiseAbs().maxCoeff());
+    case TrajectoryType::Hold: return inf;
+    case TrajectoryType::Waypoints:
+      if (t.waypoints.times_s.empty()) break;
+      return shortestGap(t.waypoints.times_s);
+    case TrajectoryType::File: return shortestGap(t.samples.times_s);
+    case TrajectoryType::Sequence: {
+      double step = inf;
+      for (const TrajectorySpec& piece : t.pieces) step = std::min(step, referenceStep(piece, known));
+      return step;
+    }
+    case TrajectoryType::Lines:
+    case TrajectoryType::Gcode: break;
+  }
+  known = false;
+  return inf;
+}
+
+}  // namespace
+
+double preflightStep(const scenario::Scenario& s, std::string* coverage) {
+  bool known = true;
+  const double fine = referenceStep(s.trajectory, known);
+  double step = std::min(kPreflightStep_s, fine);
+  // At most kMaxPreflightSamples, but never coarser than 1 ms.
+  const double duration = s.simulation.duration_s;
+  if (duration / step > kMaxPreflightSamples)
+    step = std::max(step, std::min(kPreflightStep_s, duration / kMaxPreflightSamples));
+  if (coverage) {
+    char buf[200];
+    if (!known)
+      std::snprintf(buf, sizeof buf,
+                    "sampled every %g ms (the reference's segment times are not known here): features faster than "
+                    "that may be missed",
+                    1e3 * step);
+    else if (step > fine * (1 + 1e-12))
+      std::snprintf(buf, sizeof buf,
+                    "sampled every %g ms, coarser than the reference's own timing (%g ms; at most %.0f samples): "
+                    "features faster than that may be missed",
+                    1e3 * step, 1e3 * fine, kMaxPreflightSamples);
+    else
+      buf[0] = '\0';
+    *coverage = buf;
+  }
+  return step;
+}
+
+PreflightReport preflightScenario(const scenario::Model& m, const std::function<bool()>& should_stop) {
+  return preflight(*m.controller, m.scenario.simulation.duration_s, preflightStep(m.scenario), should_stop);
 }
 
 std::string preflightText(const PreflightReport& r) {
@@ -179,7 +250,7 @@ std::string preflightText(const PreflightReport& r) {
 }
 
 void recordPreflight(const PreflightReport& r, Summary& sum) {
-  sum.preflight = r.ok() ? "ok" : "failed";
+  sum.preflight = !r.ok() ? "failed" : r.interrupted ? "interrupted" : "ok";
   sum.preflight_failure = preflightText(r);
   sum.preflight_failed_fraction = r.failedFraction();
   const PreflightCondition* first = r.firstFailure();
@@ -199,9 +270,16 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
   // The failure policy is the plants' (SimulationOptions); here the rows go
   // to the writer and the summary, then to the caller.
   opt.max_consecutive_allocator_failures = kMaxConsecutiveAllocatorFailures;
+  opt.should_stop = options.should_stop;
   SummaryAccumulator summary(m);
+  std::string writeFailure;  // a write error: the run fails as "output"
   opt.on_sample = [&](const PlantSample& row) {
-    if (options.writer) options.writer->add(row);
+    if (options.writer) try {
+        options.writer->add(row);
+      } catch (const std::exception& e) {
+        writeFailure = e.what();
+        return false;
+      }
     summary.add(row);
     return options.on_sample ? options.on_sample(row) : true;
   };
@@ -217,6 +295,17 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
     kind = "exception";
     failure = std::string(plant->name()) + " failed: " + e.what() + " at t = 0 s";
   }
+  if (options.writer && writeFailure.empty()) try {
+      options.writer->flush();
+    } catch (const std::exception& e) {
+      writeFailure = e.what();
+    }
+  if (!writeFailure.empty()) {
+    kind = "output";
+    const double t = options.writer->lastWrittenTime();
+    failure = writeFailure + "; timeseries.csv ends on its last whole row" +
+              (std::isnan(t) ? std::string(" (none)") : ", t = " + scenario::text::shortNumber(t) + " s");
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!kind.empty()) {
     out.result.completed = false;
@@ -224,7 +313,26 @@ RunOutput runScenario(const scenario::Model& m, const RunOptions& options) {
     out.result.failure_kind = kind;
   }
   out.summary = summary.finish(out.result, wall);
+  if (kind == "output") {
+    // The file's rows, not the rows made: its last whole row's time.
+    const double t = options.writer->lastWrittenTime();
+    out.summary.end_time_s = std::isnan(t) ? 0.0 : t;
+    out.result.failure_time_s = out.summary.end_time_s;
+  }
   recordPreflight(pre, out.summary);
+  // `completed` means the plant reached the duration: a last row short of it
+  // (by more than the grid's round-off) is a failure, whatever the plant said.
+  const double duration = s.simulation.duration_s;
+  if (out.summary.completed && !(out.summary.end_time_s >= duration - 1e-9 * std::max(1.0, duration))) {
+    out.summary.completed = false;
+    out.result.completed = false;
+    out.result.failure_kind = "integrator";
+    out.result.failure_time_s = out.summary.end_time_s;
+    out.result.failure = "the plant ended at t = " + scenario::text::shortNumber(out.summary.end_time_s) +
+                         " s, short of " + scenario::keys::simulation::duration + " " +
+                         scenario::text::shortNumber(duration) + " s";
+    out.summary.failure = out.result.failure;
+  }
   if (!out.summary.completed) {  // the driver (or the start-up above) says why
     out.summary.failure_kind = out.result.failure_kind;
     out.summary.failure_time_s = out.result.failure_time_s;
