@@ -304,11 +304,13 @@ TEST(OutputFolders, AnEmptyOutIsRefusedNotReplacedByTheDefault) {
 TEST(OneWriter, ASecondRunIntoAHeldFolderIsRefusedAtOnceNamingTheHolder) {
   const fs::path dir = freshDir("twowriters");
   const fs::path logA = dir.string() + ".a.log";
-  // a: a long run, 3 cables; b: 4 cables into the same folder.
-  const pid_t a = spawnCli({"run", sourceDir() + kPaper3, "--out", dir.string(), "--set", "allocator.method=exact",
-                            "--set", "simulation.duration=0.4", "--no-render", "--quiet"},
+  // a: a long run (seconds of pre-flight and integration), 3 cables; b: 4
+  // cables into the same folder while a holds it; then a is stopped.
+  const pid_t a = spawnCli({"run", sourceDir() + kPaper3, "--out", dir.string(), "--set", "simulation.model=reduced",
+                            "--set", "simulation.duration=5000", "--set", "output.sample_hz=0.01", "--no-render",
+                            "--quiet"},
                            logA);
-  for (int i = 0; i < 3000 && !fs::exists(dir / (runfiles::kTimeSeries + ".part")); ++i)
+  for (int i = 0; i < 6000 && !fs::exists(dir / runfiles::kRunManifest); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::string out;
   const auto start = std::chrono::steady_clock::now();
@@ -317,43 +319,52 @@ TEST(OneWriter, ASecondRunIntoAHeldFolderIsRefusedAtOnceNamingTheHolder) {
                              "--no-render",
                          out);
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const int rcA = waitCli(a, 120);
+  ::kill(a, SIGINT);
+  const int rcA = waitCli(a, 60);
   EXPECT_EQ(rcB, 2) << out;
   EXPECT_THAT(out, HasSubstr("in use by cddr pid " + std::to_string(a) + " on host " + sweep::hostName()));
-  // "At once": the refusal comes before b loads its plant or simulates; a
-  // generous bound for a loaded machine (a 0.02 s run takes longer).
+  // "At once": the refusal comes before b builds its plant or simulates; a
+  // generous bound for a loaded machine.
   EXPECT_LT(waited, 5.0);
-  EXPECT_EQ(rcA, 0) << readFile(logA);
+  EXPECT_EQ(rcA, 1) << readFile(logA);
   // a's outputs are whole and all a's: 3 cables in the CSV and the summary.
   const auto j = nlohmann::json::parse(readFile(dir / runfiles::kSummary));
-  EXPECT_TRUE(j["completed"].get<bool>());
+  EXPECT_EQ(j["failure_kind"], "interrupted");
   EXPECT_EQ(j["motors"].size(), 3u);
   const std::string header = readFile(dir / runfiles::kTimeSeries).substr(0, 4000);
   EXPECT_THAT(header, HasSubstr("t3_N"));
   EXPECT_THAT(header, Not(HasSubstr("t4_N")));
-  EXPECT_NEAR(j["duration_s"].get<double>(), 0.4, 1e-9);
+  EXPECT_NE(readFile(dir / runfiles::kScenario).find("three_cable_feedforward"), std::string::npos);
   fs::remove_all(dir);
   fs::remove(logA);
 }
 
 TEST(OneWriter, ASecondSweepIntoAHeldFolderIsRefused) {
   const fs::path work = freshDir("twosweeps");
-  const fs::path file = twoCaseSweep(work);
+  const fs::path file = work / "long.yaml";
+  writeFile(file, "name: long\nbase: " + sourceDir() + kPaper3 +
+                      "\nset: {simulation.model: reduced, simulation.duration: 5000, output.sample_hz: 0.01}\n"
+                      "axes:\n  grid:\n    controller.kp: [500, 1000]\n");
   const fs::path dir = work / "same";
   const fs::path log = work / "a.log";
   const pid_t a = spawnCli({"sweep", file.string(), "--out", dir.string(), "--quiet", "--no-render", "-j", "1"}, log);
-  for (int i = 0; i < 3000 && !fs::exists(dir / sweep::kPlanFile); ++i)
+  for (int i = 0; i < 6000 && !fs::exists(dir / sweep::kPlanFile); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::string out;
-  const int rcB = runCli("sweep " + sh(file.string()) + " --out " + sh(dir.string()) + " --quiet --no-render -j 1", out);
-  const int rcA = waitCli(a, 300);
+  const int rcB = runCli("sweep " + sh(twoCaseSweep(work, "other").string()) + " --out " + sh(dir.string()) +
+                             " --quiet --no-render -j 1",
+                         out);
+  ::kill(a, SIGINT);
+  const int rcA = waitCli(a, 60);
   EXPECT_EQ(rcB, 2) << out;
   EXPECT_THAT(out, HasSubstr("in use by cddr pid " + std::to_string(a)));
-  EXPECT_EQ(rcA, 0) << readFile(log);
+  EXPECT_EQ(rcA, 1) << readFile(log);
+  // a's plan and table: its own two cases, none of b's.
+  EXPECT_THAT(readFile(dir / sweep::kPlanFile), HasSubstr("\"long\""));
+  EXPECT_THAT(readFile(dir / sweep::kPlanFile), Not(HasSubstr("\"other\"")));
   EXPECT_EQ(csvRows(dir / sweep::kSweepCsv), 2);
   fs::remove_all(work);
 }
-
 
 // ================================================== 3. honest completion
 
