@@ -563,17 +563,17 @@ TEST(Signals, SigtermBetweenOutputSamplesEndsTheRunAtTheLastStep) { expectStopBe
 TEST(Signals, SighupEndsTheRunLikeSigintAndLeavesNoPartFiles) { expectStopBetweenSamples(SIGHUP, "SIGHUP"); }
 
 TEST(Signals, SigintWhileRenderingEndsTheRenderingAtOnceAndKeepsTheRun) {
-  // 4 s at 30 fps: 120 frames and an H.264 encode, seconds of rendering.
+  // 10 s at 30 fps: 300 frames and an H.264 encode, seconds of rendering.
   Stopped r;
   r.dir = freshDir("sig_render");
   const fs::path log = r.dir.string() + ".log";
   const pid_t pid = spawnCli({"run", sourceDir() + kPaper3, "--out", r.dir.string(), "--set", "allocator.method=exact",
-                              "--set", "simulation.duration=4", "--set", "simulation.model=reduced", "--quiet"},
+                              "--set", "simulation.duration=10", "--set", "simulation.model=reduced", "--quiet"},
                              log);
   // Rendering has begun once the summary is written (before the frames).
   for (int i = 0; i < 12000 && !fs::exists(r.dir / runfiles::kSummary); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const auto start = std::chrono::steady_clock::now();
   ::kill(pid, SIGINT);
   r.rc = waitCli(pid, 60);
