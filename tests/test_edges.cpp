@@ -299,6 +299,20 @@ TEST(OutputFolders, AnEmptyOutIsRefusedNotReplacedByTheDefault) {
   fs::remove_all(work);
 }
 
+TEST(OutputFolders, PlotsACompareReportDrewIntoARunFolderAreTheRunsOutputs) {
+  // `cddr report` draws the plots of a run that has none into its folder;
+  // the next run into that folder takes them for its own, not the user's.
+  const fs::path work = freshDir("reportplots");
+  const fs::path dir = work / "a";
+  std::string out;
+  ASSERT_EQ(runCli(shortRun(dir), out), 0) << out;
+  ASSERT_EQ(runCli("report " + sh(dir.string()) + " --out " + sh((work / "cmp").string()), out), 0) << out;
+  ASSERT_TRUE(fs::is_directory(dir / runfiles::kPlots)) << out;
+  EXPECT_EQ(runCli(shortRun(dir), out), 0) << out;
+  EXPECT_FALSE(fs::exists(dir / runfiles::kPlots)) << "the earlier plots describe another run";
+  fs::remove_all(work);
+}
+
 // ================================================ 2. one writer per folder
 
 TEST(OneWriter, ASecondRunIntoAHeldFolderIsRefusedAtOnceNamingTheHolder) {

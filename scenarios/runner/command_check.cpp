@@ -62,6 +62,9 @@ struct ReportArgs {
 int runReport(const ReportArgs& a) {
   try {
     const auto files = runner::renderModule().write_comparison_report(a.out, a.dirs);
+    // The plots it drew into a run's folder are that folder's outputs now.
+    for (const std::string& dir : a.dirs)
+      runner::recordOutputs(dir, runner::FolderKind::Run, runfiles::runOutputs());
     std::printf("comparison of %zu runs: %s\n", a.dirs.size(), files.front().c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -204,4 +204,19 @@ void OutputFolder::seal() {
   writeManifest(m_manifest, m_kind, present);
 }
 
+void recordOutputs(const std::string& dir, FolderKind kind, const std::vector<std::string>& outputs) {
+  const fs::path manifest = fs::path(dir) / manifestName(kind);
+  std::vector<std::string> listed;
+  if (!readManifest(manifest, kind, listed)) return;
+  std::error_code ec;
+  bool added = false;
+  for (const std::string& name : outputs)
+    if (std::find(listed.begin(), listed.end(), name) == listed.end() &&
+        fs::exists(fs::symlink_status(fs::path(dir) / name, ec))) {
+      listed.push_back(name);
+      added = true;
+    }
+  if (added) writeManifest(manifest, kind, listed);
+}
+
 }  // namespace cddr::runner

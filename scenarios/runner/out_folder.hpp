@@ -57,6 +57,11 @@ class OutputFolder {
   int m_lockFd = -1;
 };
 
+/// Adds to the manifest of kind `kind` in `dir` (when there is one) the
+/// names of `outputs` that exist there now: for a writer that adds outputs
+/// to another's folder (`cddr report` draws a run's plots into it).
+void recordOutputs(const std::string& dir, FolderKind kind, const std::vector<std::string>& outputs);
+
 /// Why `dir` cannot be an output folder by its place alone (empty, `/`, the
 /// home folder, the current folder or one above it), or "" when it can.
 std::string outFolderPlaceProblem(const std::string& dir);
