@@ -15,6 +15,10 @@
 //  12. bounded reads
 //  13. a pre-flight that sees fast features
 //  14. small ones
+//
+// Longer than 600 lines: the file reads as the list above, one section per
+// finding with the tests and helpers of that finding beside it; split, the
+// list would be read across files.
 #include "path_files.hpp"
 #include "scenario.hpp"
 #include "sweep_file.hpp"
