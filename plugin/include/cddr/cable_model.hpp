@@ -44,7 +44,7 @@ struct CableSetOptions {
   /// without it). Never gains energy; beyond the plastic impact it removes
   /// about the captured cables' separation energy, which the re-impact
   /// would have taken (of the order of 1/2 m_eff v_c^2, 5e-7 J for 1 kg;
-  /// at most 1.12 times 1/2 s^T A_KK^-1 s over 3405 random captures,
+  /// at most 1.12 times 1/2 s^T A_KK^-1 s over 3429 random captures,
   /// tests/test_slack_model.cpp).
   double capture_speed_mps = 1e-3;
 };
