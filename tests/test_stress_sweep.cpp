@@ -148,6 +148,28 @@ TEST(StressSweep, BeyondTheRangesEightCablesElasticCablesTorqueLimitsAndEncoders
   EXPECT_EQ(rows.size(), 32u);
 }
 
+TEST(StressSweep, PickAndPlaceWithTheStaticAllocationRunsToItsEndOnBothMethods) {
+  // paths/pick_and_place.yaml with `allocation: static`: a cable slack for
+  // 1.2 s while the end effector closes on its anchor, which stopped the
+  // event-driven plant at t = 3.144 s ("unable to advance time"). Both
+  // methods must run its 4 s with no negative tension.
+  const fs::path src = sourceDir();
+  const fs::path dir = fs::temp_directory_path() / ("cddr_test_pick_static_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  for (const char* method : {"auto", "time_stepping"}) {
+    std::string out;
+    const int rc = runCommand(std::string(CDDR_BINARY) + " run " + (src / "scenarios/paths/pick_and_place.yaml").string() +
+                                  " --set controller.allocation=static --set simulation.integrator=" + method +
+                                  " --no-render --quiet --out " + (dir / method).string(),
+                              out);
+    EXPECT_EQ(rc, 0) << method << ":\n" << out;
+    const std::string summary = readFile(dir / method / "summary.json");
+    EXPECT_GE(summaryNumber(summary, "min_tension_N"), kTensionFloor_N) << method;
+    EXPECT_GT(summaryNumber(summary, "slack_time_s"), 1.0) << method << ": premise: a cable is slack for over 1 s";
+  }
+  fs::remove_all(dir);
+}
+
 TEST(StressSweep, EveryShippedScenarioRunsToItsEndOnTheTimeSteppingMethod) {
   // The second method for rigid cables on every shipped scenario (a
   // reduced-plant scenario ignores the integrator; an elastic one steps its
