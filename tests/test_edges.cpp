@@ -546,12 +546,15 @@ TEST(Signals, SigintDuringThePreflightEndsTheRunAtOnce) {
   fs::remove_all(r.dir);
 }
 
-void expectStopBetweenSamples(int sig, const char* name) {
-  // The reduced plant with Ipopt's tensions (~400x real time), one row per
-  // 100 s: the signal comes between rows, seconds before the end.
-  const auto r = stopRun(std::string("sig_int_") + name,
-                         {"--set", "simulation.model=reduced", "--set", "simulation.duration=5000", "--set",
-                          "output.sample_hz=0.01"},
+/// `plant` is a --set list that chooses the plant: the reduced plant with
+/// Ipopt's tensions (~400x real time), or the Simbody plant (event-driven
+/// or time-stepping; a few times real time, so its 100 s between rows are
+/// tens of seconds of wall time: only a check at its steps stops it in time).
+void expectStopBetweenSamples(int sig, const char* name, std::vector<std::string> plant = {"simulation.model=reduced"}) {
+  // One row per 100 s: the signal comes between rows, long before the end.
+  std::vector<std::string> args = {"--set", "simulation.duration=5000", "--set", "output.sample_hz=0.01"};
+  for (const std::string& p : plant) args.insert(args.end(), {"--set", p});
+  const auto r = stopRun(std::string("sig_int_") + name + std::to_string(plant.size()), args,
                          sig, [](const fs::path& d) {
                            if (!integrating(d)) return false;
                            std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -579,6 +582,13 @@ void expectStopBetweenSamples(int sig, const char* name) {
 TEST(Signals, SigintBetweenOutputSamplesEndsTheRunAtTheLastStep) { expectStopBetweenSamples(SIGINT, "SIGINT"); }
 TEST(Signals, SigtermBetweenOutputSamplesEndsTheRunAtTheLastStep) { expectStopBetweenSamples(SIGTERM, "SIGTERM"); }
 TEST(Signals, SighupEndsTheRunLikeSigintAndLeavesNoPartFiles) { expectStopBetweenSamples(SIGHUP, "SIGHUP"); }
+TEST(Signals, SigintBetweenOutputSamplesEndsASimbodyRunAtTheLastStep) {
+  expectStopBetweenSamples(SIGINT, "SIGINT", {"simulation.model=simbody", "allocator.method=exact"});
+}
+TEST(Signals, SigintBetweenOutputSamplesEndsATimeSteppingRunAtTheLastStep) {
+  expectStopBetweenSamples(SIGINT, "SIGINT",
+                           {"simulation.model=simbody", "allocator.method=exact", "simulation.integrator=time_stepping"});
+}
 
 TEST(Signals, SigintWhileRenderingEndsTheRenderingAtOnceAndKeepsTheRun) {
   // 10 s at 30 fps: 300 frames and an H.264 encode, seconds of rendering.
@@ -651,6 +661,21 @@ TEST(Signals, AStepBoundTurnsAStuckIntegrationIntoAFailureWithItsReason) {
   EXPECT_EQ(r.failure_kind, "integrator");
   EXPECT_THAT(r.failure, HasSubstr("more than 3 integrator steps between t = 0"));
   // With the default bound the same run completes.
+  opt.max_steps_per_interval = SimulationOptions{}.max_steps_per_interval;
+  EXPECT_TRUE(m.makePlant()->simulate(opt).completed);
+}
+
+TEST(Signals, AStepBoundTurnsAStuckSimbodyIntegrationIntoAFailureWithItsReason) {
+  // The same on the Simbody plant (event-driven: its error control takes
+  // many more than 3 steps over 0.5 s of the circle).
+  auto m = scenario::load(sourceDir() + kPaper3, {"simulation.model=simbody", "allocator.method=exact",
+                                                  "simulation.duration=1", "output.sample_hz=2"});
+  SimulationOptions opt = m.scenario.simulation;
+  opt.max_steps_per_interval = 3;
+  const SimulationResult r = m.makePlant()->simulate(opt);
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.failure_kind, "integrator");
+  EXPECT_THAT(r.failure, HasSubstr("more than 3 integrator steps between t = 0"));
   opt.max_steps_per_interval = SimulationOptions{}.max_steps_per_interval;
   EXPECT_TRUE(m.makePlant()->simulate(opt).completed);
 }

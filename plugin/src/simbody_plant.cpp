@@ -213,6 +213,7 @@ class SimbodyRun final : public detail::SteppedPlant {
              const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
       : m_b(build(robot, controller, tau, plantOptions)),
         m_integ(makeIntegrator(plantOptions.integrator, m_b->system)), m_stepper(m_b->system, *m_integ, *m_b->cables),
+        m_options(opt), m_budget(opt.max_steps_per_interval),
         m_anchorAllocations(plantOptions.anchor_allocations && m_b->controlled) {
     State state = startState(*m_b, robot, controller, plantOptions, opt);
     // The cables that cannot start taut (their tension would be negative)
@@ -239,7 +240,10 @@ class SimbodyRun final : public detail::SteppedPlant {
   void advanceTo(double t, double limit) override {
     m_sampleT = t;
     m_limit = limit;
+    m_budget.start(m_stepper.getTime(), t);
     while (m_stepper.getTime() < t) {
+      detail::checkStop(m_options);  // between steps: a stop asked for ends the run within one step
+      m_budget.step();
       if (m_stepper.handlePendingEvent()) m_sampleStale = Stale::All;
       if (m_anchorAllocations) m_b->motors.beginStep(m_stepper.getState());
       m_stepper.step(limit);
@@ -297,6 +301,8 @@ class SimbodyRun final : public detail::SteppedPlant {
   std::unique_ptr<RunSystem> m_b;
   std::unique_ptr<SimTK::Integrator> m_integ;
   simbody::CableEventStepper m_stepper;
+  const SimulationOptions& m_options;  // outlives the run (simulate()'s argument)
+  detail::StepBudget m_budget;         // steps between two instants of the run
   double m_sampleT = 0;         // the time asked for by the last advanceTo
   double m_limit = 0;           // and its limit
   State m_sample;               // the interpolated sample's state
@@ -317,7 +323,7 @@ class TimeSteppingRun final : public detail::SteppedPlant {
   TimeSteppingRun(const Robot& robot, const std::shared_ptr<const CartesianController>& controller, const VecN& tau,
                   const SimbodyPlantOptions& plantOptions, const SimulationOptions& opt)
       : m_b(build(robot, controller, tau, plantOptions)), m_stepper(m_b->system, *m_b->cables),
-        m_h(plantOptions.time_step_s) {
+        m_h(plantOptions.time_step_s), m_options(opt) {
     if (!(m_h > 0) || !std::isfinite(m_h))
       throw std::invalid_argument("simbody plant: time step = " + std::to_string(m_h) + " s must be finite and > 0");
     m_stepper.initialize(startState(*m_b, robot, controller, plantOptions, opt));
@@ -333,6 +339,8 @@ class TimeSteppingRun final : public detail::SteppedPlant {
   void advanceTo(double t, double limit) override {
     m_sampleT = t;
     while (m_stepper.getTime() < t) {
+      // Between steps; fixed steps of h cannot stick, so no step bound.
+      detail::checkStop(m_options);
       const double t0 = m_stepper.getTime();
       keepApplied();
       if (limit - t0 <= m_h * (1 + 1e-9)) m_stepper.stepTo(limit);
@@ -388,6 +396,7 @@ class TimeSteppingRun final : public detail::SteppedPlant {
   std::unique_ptr<RunSystem> m_b;
   simbody::CableTimeStepper m_stepper;
   double m_h;
+  const SimulationOptions& m_options;  // outlives the run (simulate()'s argument)
   double m_sampleT = 0;
   ControlOutput m_applied;
   State m_sample;
