@@ -457,10 +457,17 @@ TEST(Resume, AnEditedBaseOrSweepFileIsRefusedNamingTheFile) {
 // ================================================= 5. signals act at once
 
 /// The bound the program keeps: a stop signal ends the run within 0.2 s in
-/// every phase. Asserted with a factor of 10 for a loaded test machine (the
+/// every phase. Asserted with a factor of 10 for a loaded test machine, 50
+/// under AddressSanitizer (the
 /// bound itself is not a CI timing).
 constexpr double kSignalBound_s = 0.2;
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer (tools/sanitize.sh) every step and frame of the
+// program is several times slower; the bound itself is the same.
+constexpr double kSignalSlack = 50;
+#else
 constexpr double kSignalSlack = 10;
+#endif
 
 struct Stopped {
   int rc = -1;
@@ -479,7 +486,9 @@ Stopped stopRun(const std::string& name, std::vector<std::string> args, int sig,
   args.insert(args.begin(), {"run", sourceDir() + kPaper3, "--out", r.dir.string(), "--no-render",
                              "--progress-every", "0"});
   const pid_t pid = spawnCli(args, log);
-  for (int i = 0; i < 6000 && !ready(r.dir); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // Up to 120 s for the run to be ready (loading and the pre-flight take
+  // tens of seconds under the sanitizers).
+  for (int i = 0; i < 24000 && !ready(r.dir); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const auto start = std::chrono::steady_clock::now();
   ::kill(pid, sig);
   r.rc = waitCli(pid, 60);
@@ -552,7 +561,7 @@ TEST(Signals, SigintDuringThePreflightEndsTheRunAtOnce) {
 /// tens of seconds of wall time: only a check at its steps stops it in time).
 void expectStopBetweenSamples(int sig, const char* name, std::vector<std::string> plant = {"simulation.model=reduced"}) {
   // One row per 100 s: the signal comes between rows, long before the end.
-  std::vector<std::string> args = {"--set", "simulation.duration=5000", "--set", "output.sample_hz=0.01"};
+  std::vector<std::string> args = {"--set", "simulation.duration=1000", "--set", "output.sample_hz=0.01"};
   for (const std::string& p : plant) args.insert(args.end(), {"--set", p});
   const auto r = stopRun(std::string("sig_int_") + name + std::to_string(plant.size()), args,
                          sig, [](const fs::path& d) {
@@ -569,7 +578,7 @@ void expectStopBetweenSamples(int sig, const char* name, std::vector<std::string
   while (std::getline(csv, line)) last = line;
   const double tLast = std::stod(last.substr(0, last.find(',')));
   EXPECT_GT(tLast, 0.0);
-  EXPECT_LT(tLast, 5000.0);
+  EXPECT_LT(tLast, 1000.0);
   // Off the grid k x 100 s: the run stopped between two samples, at a step
   // (to within round-off of the time, 1e-6 s).
   const double offGrid = std::fmod(tLast, 100.0);
